@@ -1,0 +1,33 @@
+// CLI command registration. Each command family lives in its own file and registers itself in
+// main.cpp; its callback returns the process exit code (0 ok, 2 invalid input, 1 runtime failure).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace osprey::cli {
+
+using Action = std::function<int()>;
+
+/// Adds a subcommand whose callback stores its action in `selected`, run by main after parsing.
+inline CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& help,
+                             Action& selected, Action action) {
+  CLI::App* sub = parent.add_subcommand(name, help);
+  sub->callback([&selected, action = std::move(action)] { selected = action; });
+  return sub;
+}
+
+/// Options every graph command shares: --set, --plugin-path.
+struct GraphOptions {
+  std::string graph;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugin_path;
+};
+void add_graph_options(CLI::App& sub, GraphOptions& options);
+
+void add_run_commands(CLI::App& app, Action& selected);     // run, check, graph dot
+void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
+
+}  // namespace osprey::cli

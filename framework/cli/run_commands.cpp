@@ -1,0 +1,130 @@
+// osprey run / check / graph dot.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "command.hpp"
+#include "osprey/framework/graph.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/runtime.hpp"
+
+namespace osprey::cli {
+namespace fs = std::filesystem;
+
+void add_graph_options(CLI::App& sub, GraphOptions& o) {
+  sub.add_option("graph", o.graph, "Graph file (YAML)")->required()->check(CLI::ExistingFile);
+  sub.add_option("--set", o.overrides, "Override: NODE.PARAM[.SUB]=VALUE, NODE.rate=HZ, seed=N, duration=S")
+      ->take_all();
+  sub.add_option("--plugin-path", o.plugin_path, "Extra plugin directory, searched first");
+}
+
+namespace {
+
+struct Loaded {
+  std::unique_ptr<PluginLoader> loader;
+  ValidatedGraph graph;
+};
+
+Loaded load(const GraphOptions& o) {
+  GraphSpec spec = parse_graph(o.graph, o.overrides);
+  std::vector<fs::path> path(o.plugin_path.begin(), o.plugin_path.end());
+  path.insert(path.end(), spec.plugin_path.begin(), spec.plugin_path.end());
+  for (auto& p : PluginLoader::default_search_path()) path.push_back(p);
+  Loaded l;
+  l.loader = std::make_unique<PluginLoader>(path);
+  l.graph = validate_graph(std::move(spec), *l.loader);
+  return l;
+}
+
+struct RunArgs {
+  GraphOptions graph;
+  double duration = 0;
+  std::string out;
+  std::string summary;
+  bool real_time = false;
+  std::vector<std::string> log_levels;
+};
+
+int run(const RunArgs& a) {
+  Loaded l = load(a.graph);
+  RunOptions options;
+  options.real_time = a.real_time;
+  if (a.duration > 0) options.duration_s = a.duration;
+  options.output_dir = a.out;
+  for (const std::string& level : a.log_levels) {
+    const auto eq = level.find('=');
+    if (eq == std::string::npos) options.log_level = level;
+    else options.node_log_levels[level.substr(0, eq)] = level.substr(eq + 1);
+  }
+  static const std::vector<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
+  const auto check_level = [&](const std::string& lv) {
+    if (std::find(levels.begin(), levels.end(), lv) == levels.end())
+      throw InputError("--log-level: '" + lv + "' is not a level; expected one of trace, debug, info, warn, error, off");
+  };
+  check_level(options.log_level);
+  for (const auto& [node, lv] : options.node_log_levels) {
+    check_level(lv);
+    bool found = false;
+    for (const auto& n : l.graph.spec.nodes) found = found || n.name == node;
+    if (!found) throw InputError("--log-level: graph has no node '" + node + "'");
+  }
+  const std::string name = l.graph.spec.name;
+  RunResult result;
+  {
+    Runtime runtime(std::move(l.graph), *l.loader, options);
+    result = runtime.run();
+  }
+  const std::string json = run_result_to_json(result, name);
+  if (!a.summary.empty()) {
+    std::ofstream f(a.summary);
+    if (!f) throw InputError("--summary: cannot write '" + a.summary + "'");
+    f << json;
+  }
+  if (!a.out.empty()) {
+    std::ofstream f(fs::path(a.out) / "run.json");
+    f << json;
+  }
+  std::cerr << (result.success ? "run finished: " : "run FAILED: ") << result.stop_reason << " (sim "
+            << result.sim_time_s << " s, wall " << result.wall_time_s << " s)\n";
+  if (result.real_time)
+    for (const NodeStats& n : result.nodes)
+      std::cerr << "  " << n.name << ": " << n.steps << " steps, " << n.overruns << " overruns, worst latency "
+                << n.worst_latency_s * 1e3 << " ms\n";
+  return result.success ? 0 : 1;
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app, Action& selected) {
+  static RunArgs run_args;
+  CLI::App* run_cmd = add_command(app, "run", "Run a graph", selected, [] { return run(run_args); });
+  add_graph_options(*run_cmd, run_args.graph);
+  run_cmd->add_option("--duration", run_args.duration, "Run length in seconds (overrides the graph's)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--out", run_args.out, "Output folder: recorded log, osprey.log, run.json");
+  run_cmd->add_option("--summary", run_args.summary, "Write the run summary JSON here");
+  run_cmd->add_flag("--real-time", run_args.real_time, "Run on the real-time clock (default: sim time, lockstep)");
+  run_cmd->add_option("--log-level", run_args.log_levels, "LEVEL for all nodes, or NODE=LEVEL (repeatable)");
+
+  static GraphOptions check_args;
+  CLI::App* check_cmd = add_command(app, "check", "Validate a graph without running it", selected, [] {
+    Loaded l = load(check_args);
+    std::cout << "graph '" << l.graph.spec.name << "' is valid: " << l.graph.nodes.size() << " nodes, "
+              << l.graph.spec.connections.size() << " connections\n";
+    return 0;
+  });
+  add_graph_options(*check_cmd, check_args);
+
+  CLI::App* graph_cmd = app.add_subcommand("graph", "Graph tools");
+  graph_cmd->require_subcommand(1);
+  static GraphOptions dot_args;
+  CLI::App* dot_cmd = add_command(*graph_cmd, "dot", "Print the graph in Graphviz dot", selected, [] {
+    Loaded l = load(dot_args);
+    std::cout << graph_to_dot(l.graph);
+    return 0;
+  });
+  add_graph_options(*dot_cmd, dot_args);
+}
+
+}  // namespace osprey::cli

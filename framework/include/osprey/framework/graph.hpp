@@ -1,0 +1,85 @@
+// YAML graphs: parse (with includes, --set overrides and ${ENV}), then validate strictly against
+// the plugins' descriptors before anything is created. Format: docs/graphs.md.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "osprey/descriptor.hpp"
+#include "osprey/time.hpp"
+#include "osprey/value.hpp"
+
+namespace osprey {
+
+class PluginLoader;
+struct LoadedPlugin;
+
+struct NodeSpec {
+  std::string name;
+  std::string plugin;
+  std::optional<double> rate_hz;
+  std::string log_level;  ///< empty = the run's default
+  std::string process;    ///< deploy: the process this node runs in (empty = the only one)
+  Value params = Value::make_map();
+  SourceLocation where, plugin_where, rate_where;
+};
+
+struct PortRef {
+  std::string node;
+  std::string port;
+  std::string str() const { return node + "." + port; }
+};
+
+struct ConnectionSpec {
+  PortRef from, to;
+  std::size_t depth = 1;  ///< queue depth of the reading input
+  SourceLocation where;
+};
+
+struct GraphSpec {
+  std::filesystem::path file;  ///< the top-level file
+  std::string name;
+  std::uint64_t seed = 0;
+  std::optional<double> duration_s;
+  std::vector<std::filesystem::path> plugin_path;  ///< absolute
+  std::vector<NodeSpec> nodes;
+  std::vector<ConnectionSpec> connections;
+  bool record_all = false;
+  std::vector<std::pair<PortRef, SourceLocation>> record;
+};
+
+/// Parses `file` and its includes and applies `overrides` ("node.param[.sub]=value", or
+/// "seed=..", "duration=..", "node.rate=..", "node.log_level=.."). Throws InputError.
+GraphSpec parse_graph(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+struct ResolvedNode {
+  const NodeSpec* spec = nullptr;
+  const LoadedPlugin* plugin = nullptr;
+  Value params;       ///< validated: defaults filled in, paths absolute, nested plugins resolved
+  Time period = 0;    ///< ns
+  int order = 0;      ///< position in the step order
+};
+
+struct ValidatedGraph {
+  GraphSpec spec;
+  std::vector<ResolvedNode> nodes;       ///< in declaration order
+  std::vector<int> step_order;           ///< node indices in the documented step order
+  std::vector<PortRef> recorded;         ///< outputs to record
+};
+
+/// Validates every node, parameter and connection; collects all errors and throws one
+/// InputError listing them (each "file:line:column: what was wrong; what was expected").
+ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader);
+
+/// Validates `value` against `schema`, filling defaults, resolving paths and nested plugins.
+/// Appends messages to `errors`; `owner` names the object ("node 'x'", "x.solver").
+Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, const std::string& owner,
+                      const SourceLocation& owner_where, PluginLoader& loader, std::vector<std::string>& errors);
+
+/// Graphviz text of nodes, ports and connections.
+std::string graph_to_dot(const ValidatedGraph& graph);
+
+}  // namespace osprey

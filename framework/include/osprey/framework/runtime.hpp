@@ -1,0 +1,83 @@
+// Instantiates a validated graph and runs it on the sim-time or real-time executor.
+//
+// Sim time (lockstep): the executor keeps each node's next release time in integer nanoseconds
+// (k * period, no drift). At each instant it steps every due node once, in the graph's step
+// order: topological over connections (writers before readers), ties and cycles broken by
+// declaration order. A message published at t is visible to readers stepped later at t. The run
+// covers [0, duration): a 1 s run of a 100 Hz node has 100 steps, at 0, 10, ..., 990 ms.
+//
+// Real time: one thread per node, released at its period on the steady clock; a step that ends
+// after the next release counts as an overrun, and missed releases are skipped. Per node: steps,
+// overruns, worst-case step latency (release to end of step).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "osprey/framework/graph.hpp"
+#include "osprey/value.hpp"
+
+namespace osprey {
+
+class PluginLoader;
+class Component;
+
+struct RunOptions {
+  bool real_time = false;
+  std::optional<double> duration_s;      ///< overrides the graph's
+  std::filesystem::path output_dir;      ///< empty: nothing written
+  std::string log_level = "info";        ///< default level of every node's logger
+  std::map<std::string, std::string> node_log_levels;  ///< from the CLI, override the graph's
+  bool log_to_stderr = true;
+};
+
+struct NodeStats {
+  std::string name;
+  std::string plugin;
+  std::uint64_t steps = 0;
+  std::uint64_t overruns = 0;
+  double worst_latency_s = 0.0;  ///< real time only
+  double mean_step_s = 0.0;      ///< real time only
+};
+
+struct RunResult {
+  bool success = true;
+  std::string stop_reason;  ///< "duration reached", a node's request, or the failure
+  std::string failed_node;  ///< empty unless a node failed
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  bool real_time = false;
+  std::vector<NodeStats> nodes;
+  Value reports = Value::make_map();  ///< {node: {key: value}} from Context::report
+};
+
+class Runtime {
+ public:
+  /// Creates, checks and configures every node, connects ports and opens the recorder.
+  /// Throws InputError (bad input found by a plugin) or std::runtime_error (plugin failure),
+  /// both naming the node.
+  Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options);
+  ~Runtime();
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+  /// Activates, runs to the end (duration, a stop request or a failure), deactivates.
+  RunResult run();
+
+  const ValidatedGraph& graph() const;
+  /// The node named `name` (for tests and tools), or nullptr.
+  Component* node(const std::string& name) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// {"graph", "success", "stop_reason", "sim_time_s", "wall_time_s", "nodes": [...], "reports"}.
+std::string run_result_to_json(const RunResult& result, const std::string& graph_name);
+
+}  // namespace osprey

@@ -1,0 +1,25 @@
+// YAML files to osprey::Value trees that remember file, line and column.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "osprey/value.hpp"
+
+namespace osprey {
+
+/// Parses a YAML file into a Value. Scalars become bool / int / double / null where YAML's core
+/// schema says so (quoted scalars stay strings); `${VAR}` and `${VAR:-default}` in scalars are
+/// replaced from the environment. Throws InputError naming file:line:column on a syntax error, an
+/// undefined variable or a duplicate map key.
+Value load_yaml_file(const std::filesystem::path& file);
+/// Parses YAML text; `origin` names it in messages (a file name, "--set", ...).
+Value load_yaml_string(std::string_view text, const std::string& origin);
+/// A YAML scalar or flow value given on the command line (--set k=v).
+Value parse_yaml_scalar(std::string_view text, const std::string& origin);
+
+/// Writes a Value as YAML flow / JSON-like text (for messages and `osprey plugins`).
+std::string to_display_string(const Value& v);
+
+}  // namespace osprey

@@ -1,0 +1,273 @@
+#include <algorithm>
+#include <set>
+
+#include "osprey/framework/graph.hpp"
+#include "osprey/framework/text.hpp"
+#include "osprey/framework/yaml_value.hpp"
+
+namespace osprey {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
+                                           "include", "nodes", "connections", "record", "deploy"};
+const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "process", "doc"};
+const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos"};
+const std::vector<std::string> kIncludeKeys = {"file", "set"};
+const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin", "process"};
+constexpr int kMaxIncludeDepth = 16;
+
+void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) {
+  for (const auto& [k, v] : map.as_map())
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      throw InputError(v.where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
+                                      "; expected one of " + text::quoted_list(allowed));
+}
+
+const Value& require_key(const Value& map, const std::string& key, const std::string& what) {
+  const Value* v = map.find(key);
+  if (!v || v->is_null()) throw InputError(map.where(), what + " is missing required key '" + key + "'");
+  return *v;
+}
+
+std::string require_string(const Value& v, const std::string& what) {
+  if (!v.is_string()) throw InputError(v.where(), what + " must be a string, got a " + Value::kind_name(v.kind()));
+  return v.as_string();
+}
+
+PortRef parse_port_ref(const Value& v, const std::string& what) {
+  const std::string s = require_string(v, what);
+  const auto dot = s.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == s.size() || s.find('.', dot + 1) != std::string::npos)
+    throw InputError(v.where(), what + " '" + s + "' must be NODE.PORT, e.g. estimator.state");
+  return PortRef{s.substr(0, dot), s.substr(dot + 1)};
+}
+
+/// Splits "a.b.c=value" into {"a","b","c"} and the value text.
+std::pair<std::vector<std::string>, std::string> split_override(const std::string& text, const SourceLocation& where) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(where, "override '" + text + "' must be KEY=VALUE, e.g. controller.kp=2.0");
+  std::vector<std::string> path;
+  std::string key = text.substr(0, eq);
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    path.push_back(key.substr(start, dot - start));
+    if (path.back().empty()) throw InputError(where, "override key '" + key + "' has an empty component");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return {path, text.substr(eq + 1)};
+}
+
+class Parser {
+ public:
+  GraphSpec spec;
+
+  void parse_file(const fs::path& file, int depth, std::vector<fs::path>& stack) {
+    if (depth > kMaxIncludeDepth) throw InputError("includes nest deeper than 16 levels at " + file.string());
+    const fs::path canonical = fs::weakly_canonical(file);
+    if (std::find(stack.begin(), stack.end(), canonical) != stack.end())
+      throw InputError("include cycle: " + file.string() + " includes itself");
+    stack.push_back(canonical);
+    const Value root = load_yaml_file(file);
+    if (root.is_null()) throw InputError(SourceLocation{file.string(), 1, 1}, "the graph file is empty");
+    if (!root.is_map())
+      throw InputError(root.where(), "a graph file must be a map with keys 'nodes', 'connections', ...");
+    check_keys(root, kTopKeys, "the graph");
+    const fs::path dir = canonical.parent_path();
+
+    if (const Value* v = root.find("osprey")) {
+      if (!v->is_int() || v->as_int() != 1)
+        throw InputError(v->where(), "unsupported graph format version; expected 'osprey: 1'");
+    }
+    if (const Value* inc = root.find("include")) {
+      if (!inc->is_list()) throw InputError(inc->where(), "'include' must be a list of {file: PATH, set: {...}}");
+      for (const Value& item : inc->as_list()) {
+        Value entry = item;
+        if (item.is_string()) {
+          entry = Value::make_map();
+          entry.set_where(item.where());
+          entry.set("file", item);
+        }
+        if (!entry.is_map()) throw InputError(item.where(), "an include must be a path or {file: PATH, set: {...}}");
+        check_keys(entry, kIncludeKeys, "an include");
+        const Value& f = require_key(entry, "file", "an include");
+        fs::path target = require_string(f, "include 'file'");
+        if (target.is_relative()) target = dir / target;
+        if (!fs::exists(target)) throw InputError(f.where(), "included file '" + target.string() + "' does not exist");
+        parse_file(target, depth + 1, stack);
+        if (const Value* set = entry.find("set")) {
+          if (!set->is_map()) throw InputError(set->where(), "'set' must be a map of KEY: VALUE overrides");
+          for (const auto& [k, v] : set->as_map()) apply_override(split_override(k + "=", v.where()).first, v, v.where());
+        }
+      }
+    }
+    if (const Value* v = root.find("name")) spec.name = require_string(*v, "'name'");
+    if (const Value* v = root.find("seed")) {
+      if (!v->is_int() || v->as_int() < 0) throw InputError(v->where(), "'seed' must be a non-negative integer");
+      spec.seed = static_cast<std::uint64_t>(v->as_int());
+    }
+    if (const Value* v = root.find("duration")) spec.duration_s = positive_number(*v, "'duration'");
+    if (const Value* v = root.find("plugin_path")) {
+      const auto add = [&](const Value& e) {
+        fs::path p = require_string(e, "a plugin_path entry");
+        spec.plugin_path.push_back(p.is_relative() ? dir / p : p);
+      };
+      if (v->is_list()) {
+        for (const Value& e : v->as_list()) add(e);
+      } else {
+        add(*v);
+      }
+    }
+    if (const Value* nodes = root.find("nodes")) {
+      if (!nodes->is_list()) throw InputError(nodes->where(), "'nodes' must be a list of {name, plugin, rate, params}");
+      for (const Value& n : nodes->as_list()) spec.nodes.push_back(parse_node(n));
+    }
+    if (const Value* conns = root.find("connections")) {
+      if (!conns->is_list()) throw InputError(conns->where(), "'connections' must be a list of {from: NODE.PORT, to: NODE.PORT}");
+      for (const Value& c : conns->as_list()) spec.connections.push_back(parse_connection(c));
+    }
+    if (const Value* rec = root.find("record")) {
+      if (rec->is_string() && rec->as_string() == "all") {
+        spec.record_all = true;
+      } else if (rec->is_list()) {
+        for (const Value& r : rec->as_list()) spec.record.emplace_back(parse_port_ref(r, "a record entry"), r.where());
+      } else {
+        throw InputError(rec->where(), "'record' must be 'all' or a list of NODE.PORT outputs");
+      }
+    }
+    stack.pop_back();
+  }
+
+  static double positive_number(const Value& v, const std::string& what) {
+    if (!v.is_number() || v.as_double() <= 0) throw InputError(v.where(), what + " must be a positive number");
+    return v.as_double();
+  }
+
+  NodeSpec parse_node(const Value& n) {
+    if (!n.is_map()) throw InputError(n.where(), "a node must be a map {name, plugin, rate, params}");
+    check_keys(n, kNodeKeys, "a node");
+    NodeSpec node;
+    node.where = n.where();
+    node.name = require_string(require_key(n, "name", "a node"), "a node's 'name'");
+    if (node.name.empty() || node.name.find_first_of(". /=") != std::string::npos)
+      throw InputError(n.find("name")->where(), "node name '" + node.name + "' must be non-empty without '.', ' ', '/', '='");
+    const Value& plugin = require_key(n, "plugin", "node '" + node.name + "'");
+    node.plugin = require_string(plugin, "a node's 'plugin'");
+    node.plugin_where = plugin.where();
+    if (const Value* r = n.find("rate")) {
+      node.rate_hz = positive_number(*r, "node '" + node.name + "' 'rate' (Hz)");
+      node.rate_where = r->where();
+    }
+    if (const Value* l = n.find("log_level")) node.log_level = require_string(*l, "'log_level'");
+    if (const Value* p = n.find("process")) node.process = require_string(*p, "'process'");
+    if (const Value* p = n.find("params")) {
+      if (!p->is_null()) {
+        if (!p->is_map()) throw InputError(p->where(), "node '" + node.name + "' 'params' must be a map");
+        node.params = *p;
+      } else {
+        node.params.set_where(p->where());
+      }
+    } else {
+      node.params.set_where(n.where());
+    }
+    return node;
+  }
+
+  static ConnectionSpec parse_connection(const Value& c) {
+    if (!c.is_map()) throw InputError(c.where(), "a connection must be {from: NODE.PORT, to: NODE.PORT}");
+    check_keys(c, kConnectionKeys, "a connection");
+    ConnectionSpec conn;
+    conn.where = c.where();
+    conn.from = parse_port_ref(require_key(c, "from", "a connection"), "'from'");
+    conn.to = parse_port_ref(require_key(c, "to", "a connection"), "'to'");
+    if (const Value* d = c.find("depth")) {
+      if (!d->is_int() || d->as_int() < 1 || d->as_int() > 100000)
+        throw InputError(d->where(), "'depth' must be an integer in [1, 100000]");
+      conn.depth = static_cast<std::size_t>(d->as_int());
+    }
+    return conn;
+  }
+
+  NodeSpec* find_node(const std::string& name) {
+    for (auto& n : spec.nodes)
+      if (n.name == name) return &n;
+    return nullptr;
+  }
+
+  void apply_override(const std::vector<std::string>& path, Value value, const SourceLocation& where) {
+    if (path.size() == 1) {
+      const std::string& key = path[0];
+      if (key == "seed") {
+        if (!value.is_int() || value.as_int() < 0) throw InputError(where, "seed must be a non-negative integer");
+        spec.seed = static_cast<std::uint64_t>(value.as_int());
+      } else if (key == "duration") {
+        spec.duration_s = positive_number(value, "duration");
+      } else {
+        throw InputError(where, "override '" + key + "' must be NODE.PARAM=VALUE, seed=N or duration=S");
+      }
+      return;
+    }
+    NodeSpec* node = find_node(path[0]);
+    if (!node) {
+      std::vector<std::string> names;
+      for (const auto& n : spec.nodes) names.push_back(n.name);
+      throw InputError(where, "override names unknown node '" + path[0] + "'" + text::did_you_mean(path[0], names));
+    }
+    if (path.size() == 2 && std::find(kNodeFieldOverrides.begin(), kNodeFieldOverrides.end(), path[1]) != kNodeFieldOverrides.end()) {
+      if (path[1] == "rate") {
+        node->rate_hz = positive_number(value, "rate");
+        node->rate_where = where;
+      } else if (path[1] == "plugin") {
+        node->plugin = require_string(value, "plugin");
+        node->plugin_where = where;
+      } else if (path[1] == "process") {
+        node->process = require_string(value, "process");
+      } else {
+        node->log_level = require_string(value, "log_level");
+      }
+      return;
+    }
+    Value* cursor = &node->params;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+      // Nested plugin parameters may be addressed without the 'params' level: nmpc.solver.max_iterations.
+      if (cursor->find("plugin") && cursor->find("params") && path[i] != "params" && path[i] != "plugin")
+        cursor = cursor->find("params");
+      Value* next = cursor->find(path[i]);
+      if (!next) {
+        Value m = Value::make_map();
+        m.set_where(where);
+        next = &cursor->set(path[i], std::move(m));
+      }
+      if (!next->is_map()) throw InputError(where, "override path '" + path[i] + "' is not a map");
+      cursor = next;
+    }
+    if (cursor->find("plugin") && cursor->find("params") && path.back() != "params" && path.back() != "plugin")
+      cursor = cursor->find("params");
+    value.set_where(where);
+    cursor->set(path.back(), std::move(value));
+  }
+};
+
+}  // namespace
+
+GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& overrides) {
+  if (!fs::exists(file)) throw InputError("graph file '" + file.string() + "' does not exist");
+  Parser parser;
+  parser.spec.file = fs::weakly_canonical(file);
+  std::vector<fs::path> stack;
+  parser.parse_file(file, 0, stack);
+  if (parser.spec.name.empty()) parser.spec.name = file.stem().string();
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    const SourceLocation where{"--set #" + std::to_string(i + 1) + " '" + overrides[i] + "'", 0, 0};
+    auto [path, text] = split_override(overrides[i], where);
+    Value v = parse_yaml_scalar(text, where.file);
+    parser.apply_override(path, std::move(v), where);
+  }
+  return std::move(parser.spec);
+}
+
+}  // namespace osprey

@@ -1,0 +1,378 @@
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <set>
+
+#include "osprey/framework/graph.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/text.hpp"
+#include "osprey/framework/yaml_value.hpp"
+
+namespace osprey {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string range_text(const ParamSpec& s) {
+  if (s.min && s.max) return "[" + to_display_string(Value::from_double(*s.min)) + ", " +
+                             to_display_string(Value::from_double(*s.max)) + "]";
+  if (s.min) return ">= " + to_display_string(Value::from_double(*s.min));
+  if (s.max) return "<= " + to_display_string(Value::from_double(*s.max));
+  return "";
+}
+
+bool in_range(const ParamSpec& s, double x) {
+  return std::isfinite(x) && (!s.min || x >= *s.min) && (!s.max || x <= *s.max);
+}
+
+std::string where_of(const Value& v, const SourceLocation& fallback) {
+  return (v.where().known() ? v.where() : fallback).str();
+}
+
+}  // namespace
+
+Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, const std::string& owner,
+                      const SourceLocation& owner_where, PluginLoader& loader, std::vector<std::string>& errors) {
+  Value out = Value::make_map();
+  out.set_where(value.where().known() ? value.where() : owner_where);
+  std::vector<std::string> names;
+  for (const auto& s : schema) names.push_back(s.name);
+
+  if (!value.is_map()) {
+    errors.push_back(where_of(value, owner_where) + ": parameters of " + owner + " must be a map");
+    return out;
+  }
+  for (const auto& [key, v] : value.as_map()) {
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      errors.push_back(where_of(v, owner_where) + ": unknown parameter '" + key + "' for " + owner +
+                       text::did_you_mean(key, names) + "; expected one of " + text::quoted_list(names));
+  }
+  for (const ParamSpec& s : schema) {
+    const Value* given = value.find(s.name);
+    if (!given || given->is_null()) {
+      if (s.required()) {
+        errors.push_back(owner_where.str() + ": " + owner + " is missing required parameter '" + s.name + "' (" +
+                         std::string(param_type_name(s.type)) + (s.doc.empty() ? "" : ": " + s.doc) + ")");
+        continue;
+      }
+      given = &*s.default_value;
+    }
+    const Value& v = *given;
+    const std::string at = where_of(v, owner_where) + ": parameter '" + s.name + "' of " + owner;
+    const auto type_error = [&](const std::string& expected) {
+      errors.push_back(at + " must be " + expected + ", got " + to_display_string(v));
+    };
+    Value result = v;
+    switch (s.type) {
+      case ParamType::Bool:
+        if (!v.is_bool()) type_error("true or false");
+        break;
+      case ParamType::Int:
+        if (!v.is_int()) type_error("an integer");
+        else if (!in_range(s, static_cast<double>(v.as_int()))) errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
+        break;
+      case ParamType::Double:
+        if (!v.is_number()) {
+          type_error("a number");
+        } else {
+          result = Value::from_double(v.as_double());
+          result.set_where(v.where());
+          if (!in_range(s, v.as_double())) errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
+        }
+        break;
+      case ParamType::String:
+        if (!v.is_string()) {
+          type_error("a string");
+        } else if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v.as_string()) == s.choices.end()) {
+          errors.push_back(at + " = '" + v.as_string() + "' is not allowed" + text::did_you_mean(v.as_string(), s.choices) +
+                           "; expected one of " + text::quoted_list(s.choices));
+        }
+        break;
+      case ParamType::Path:
+        if (!v.is_string()) {
+          type_error("a file path");
+        } else {
+          fs::path p = v.as_string();
+          if (p.is_relative() && v.where().known() && v.where().line > 0)
+            p = fs::path(v.where().file).parent_path() / p;
+          std::error_code ec;
+          if (!fs::exists(p, ec)) {
+            errors.push_back(at + ": file '" + p.string() + "' does not exist");
+          } else {
+            result = Value::from_string(fs::weakly_canonical(p, ec).string());
+            result.set_where(v.where());
+          }
+        }
+        break;
+      case ParamType::DoubleList:
+        if (!v.is_list()) {
+          type_error("a list of numbers");
+        } else {
+          Value list = Value::make_list();
+          list.set_where(v.where());
+          for (std::size_t i = 0; i < v.as_list().size(); ++i) {
+            const Value& e = v.as_list()[i];
+            if (!e.is_number()) {
+              errors.push_back(at + ": element " + std::to_string(i) + " must be a number, got " + to_display_string(e));
+            } else {
+              if (!in_range(s, e.as_double()))
+                errors.push_back(at + ": element " + std::to_string(i) + " = " + to_display_string(e) + " is out of range " + range_text(s));
+              Value d = Value::from_double(e.as_double());
+              d.set_where(e.where());
+              list.push_back(std::move(d));
+            }
+          }
+          if (s.size && v.as_list().size() != *s.size)
+            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " + std::to_string(v.as_list().size()));
+          result = std::move(list);
+        }
+        break;
+      case ParamType::StringList:
+        if (!v.is_list()) {
+          type_error("a list of strings");
+        } else {
+          for (const Value& e : v.as_list())
+            if (!e.is_string()) errors.push_back(at + ": every element must be a string, got " + to_display_string(e));
+          if (s.size && v.as_list().size() != *s.size)
+            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " + std::to_string(v.as_list().size()));
+        }
+        break;
+      case ParamType::Map:
+        if (!v.is_map()) type_error("a map");
+        break;
+      case ParamType::Plugin: {
+        const std::string family(family_name(s.plugin_family));
+        const std::string shape = "{plugin: NAME, params: {...}} naming a " + family + " plugin";
+        if (!v.is_map() || !v.find("plugin") || !v.find("plugin")->is_string()) {
+          type_error(shape);
+          break;
+        }
+        bool shape_ok = true;
+        for (const auto& [k, e] : v.as_map())
+          if (k != "plugin" && k != "params") {
+            errors.push_back(where_of(e, owner_where) + ": unknown key '" + k + "' in nested plugin '" + s.name +
+                             "' of " + owner + "; expected 'plugin' and 'params'");
+            shape_ok = false;
+          }
+        const Value& name_value = *v.find("plugin");
+        const std::string& name = name_value.as_string();
+        const LoadedPlugin* plugin = nullptr;
+        try {
+          plugin = &loader.load(name);
+        } catch (const InputError& e) {
+          errors.push_back(where_of(name_value, owner_where) + ": " + e.what());
+          break;
+        }
+        if (plugin->descriptor->family != s.plugin_family) {
+          errors.push_back(where_of(name_value, owner_where) + ": parameter '" + s.name + "' of " + owner + " needs a " +
+                           family + " plugin, but '" + name + "' is a " +
+                           std::string(family_name(plugin->descriptor->family)));
+          break;
+        }
+        Value nested_params = Value::make_map();
+        if (const Value* p = v.find("params"); p && !p->is_null()) nested_params = *p;
+        nested_params.set_where(v.find("params") ? v.find("params")->where() : v.where());
+        Value filled = validate_params(nested_params, plugin->descriptor->params, owner + "'s " + s.name + " ('" + name + "')",
+                                       v.where().known() ? v.where() : owner_where, loader, errors);
+        if (!shape_ok) break;
+        result = Value::make_map();
+        result.set_where(v.where());
+        result.set("plugin", name_value);
+        result.set("params", std::move(filled));
+        break;
+      }
+    }
+    out.set(s.name, std::move(result));
+  }
+  return out;
+}
+
+ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
+  ValidatedGraph g;
+  g.spec = std::move(spec);
+  std::vector<std::string> errors;
+  std::map<std::string, int> index;
+  std::vector<std::string> node_names;
+
+  for (const NodeSpec& n : g.spec.nodes) {
+    if (index.count(n.name)) {
+      errors.push_back(n.where.str() + ": duplicate node name '" + n.name + "' (first defined at " +
+                       g.spec.nodes[static_cast<std::size_t>(index[n.name])].where.str() + ")");
+      continue;
+    }
+    index[n.name] = static_cast<int>(g.nodes.size());
+    node_names.push_back(n.name);
+    ResolvedNode r;
+    r.spec = &n;
+    g.nodes.push_back(std::move(r));
+  }
+  for (ResolvedNode& r : g.nodes) {
+    const NodeSpec& n = *r.spec;
+    try {
+      r.plugin = &loader.load(n.plugin);
+    } catch (const InputError& e) {
+      errors.push_back(n.plugin_where.str() + ": node '" + n.name + "': " + e.what());
+      continue;
+    }
+    const PluginDescriptor& d = *r.plugin->descriptor;
+    if (!is_node_family(d.family)) {
+      errors.push_back(n.plugin_where.str() + ": plugin '" + n.plugin + "' is a " + std::string(family_name(d.family)) +
+                       " (an algorithm, not a graph node); give it to a component as a parameter, e.g. "
+                       "solver: {plugin: " + n.plugin + ", params: {...}}");
+      r.plugin = nullptr;
+      continue;
+    }
+    const double rate = n.rate_hz.value_or(d.default_rate_hz);
+    if (rate <= 0) {
+      errors.push_back(n.where.str() + ": node '" + n.name + "' needs a 'rate' in Hz (plugin '" + n.plugin + "' has no default rate)");
+    } else {
+      r.period = static_cast<Time>(std::llround(1e9 / rate));
+      if (r.period <= 0) errors.push_back(n.rate_where.str() + ": rate of node '" + n.name + "' is too high");
+    }
+    if (!n.log_level.empty()) {
+      static const std::vector<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
+      if (std::find(levels.begin(), levels.end(), n.log_level) == levels.end())
+        errors.push_back(n.where.str() + ": node '" + n.name + "' log_level '" + n.log_level + "' is not a level" +
+                         text::did_you_mean(n.log_level, levels) + "; expected one of " + text::quoted_list(levels));
+    }
+    r.params = validate_params(n.params, d.params, "node '" + n.name + "' (plugin '" + n.plugin + "')",
+                               n.params.where().known() ? n.params.where() : n.where, loader, errors);
+  }
+
+  // Connections: ports exist, directions and types match, one writer per input.
+  std::map<std::string, const ConnectionSpec*> writer_of;
+  std::vector<std::vector<int>> successors(g.nodes.size());
+  const auto port_of = [&](const PortRef& ref, PortDirection dir, const SourceLocation& where,
+                           int& node_index) -> const PortSpec* {
+    auto it = index.find(ref.node);
+    if (it == index.end()) {
+      errors.push_back(where.str() + ": unknown node '" + ref.node + "' in '" + ref.str() + "'" +
+                       text::did_you_mean(ref.node, node_names));
+      return nullptr;
+    }
+    node_index = it->second;
+    const ResolvedNode& r = g.nodes[static_cast<std::size_t>(node_index)];
+    if (!r.plugin) return nullptr;  // already reported
+    const PluginDescriptor& d = *r.plugin->descriptor;
+    std::vector<std::string> same_direction;
+    for (const auto& p : d.ports)
+      if (p.direction == dir) same_direction.push_back(p.name);
+    const PortSpec* p = d.find_port(ref.port);
+    const char* dir_name = dir == PortDirection::Output ? "output" : "input";
+    if (!p) {
+      errors.push_back(where.str() + ": node '" + ref.node + "' (plugin '" + d.name + "') has no " + dir_name + " port '" +
+                       ref.port + "'" + text::did_you_mean(ref.port, same_direction) + "; its " + dir_name + "s are " +
+                       text::quoted_list(same_direction));
+      return nullptr;
+    }
+    if (p->direction != dir) {
+      errors.push_back(where.str() + ": '" + ref.str() + "' is an " +
+                       (dir == PortDirection::Output ? std::string("input") : std::string("output")) + " port, but a connection's '" +
+                       (dir == PortDirection::Output ? "from" : "to") + "' must be an " + dir_name +
+                       (same_direction.empty() ? "" : "; " + std::string(dir_name) + "s of '" + ref.node + "' are " + text::quoted_list(same_direction)));
+      return nullptr;
+    }
+    return p;
+  };
+  for (const ConnectionSpec& c : g.spec.connections) {
+    int from_index = -1, to_index = -1;
+    const PortSpec* out = port_of(c.from, PortDirection::Output, c.where, from_index);
+    const PortSpec* in = port_of(c.to, PortDirection::Input, c.where, to_index);
+    if (!out || !in) continue;
+    if (out->type != in->type) {
+      errors.push_back(c.where.str() + ": port type mismatch: " + c.from.str() + " writes " + out->type + " but " +
+                       c.to.str() + " expects " + in->type);
+      continue;
+    }
+    const std::string key = c.to.str();
+    if (auto it = writer_of.find(key); it != writer_of.end()) {
+      errors.push_back(c.where.str() + ": input " + key + " already has a writer (" + it->second->from.str() + ", connected at " +
+                       it->second->where.str() + "); an input takes exactly one writer");
+      continue;
+    }
+    writer_of[key] = &c;
+    successors[static_cast<std::size_t>(from_index)].push_back(to_index);
+  }
+  for (const ResolvedNode& r : g.nodes) {
+    if (!r.plugin) continue;
+    for (const PortSpec& p : r.plugin->descriptor->ports)
+      if (p.direction == PortDirection::Input && p.required && !writer_of.count(r.spec->name + "." + p.name))
+        errors.push_back(r.spec->where.str() + ": required input '" + r.spec->name + "." + p.name + "' (" + p.type +
+                         ") is not connected" + (p.doc.empty() ? "" : ": " + p.doc));
+  }
+  // Recorded outputs.
+  if (g.spec.record_all) {
+    for (const ResolvedNode& r : g.nodes)
+      if (r.plugin)
+        for (const PortSpec& p : r.plugin->descriptor->ports)
+          if (p.direction == PortDirection::Output) g.recorded.push_back(PortRef{r.spec->name, p.name});
+  } else {
+    for (const auto& [ref, where] : g.spec.record) {
+      int idx = -1;
+      if (port_of(ref, PortDirection::Output, where, idx)) g.recorded.push_back(ref);
+    }
+  }
+
+  if (!errors.empty()) {
+    std::string message = errors.size() == 1 ? errors[0] : std::to_string(errors.size()) + " errors:\n";
+    if (errors.size() > 1)
+      for (const auto& e : errors) message += "  " + e + "\n";
+    if (!message.empty() && message.back() == '\n') message.pop_back();
+    throw InputError(message);
+  }
+
+  // Step order: topological over connections (writers before readers), ties and cycles broken by
+  // declaration order. Within one instant this lets data flow from sensors to actuators.
+  const std::size_t n = g.nodes.size();
+  std::vector<int> indegree(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int s : successors[i])
+      if (static_cast<std::size_t>(s) != i) ++indegree[static_cast<std::size_t>(s)];
+  std::vector<bool> done(n, false);
+  std::priority_queue<int, std::vector<int>, std::greater<>> ready;
+  for (std::size_t i = 0; i < n; ++i)
+    if (indegree[i] == 0) ready.push(static_cast<int>(i));
+  while (g.step_order.size() < n) {
+    if (ready.empty()) {  // a cycle: release its first-declared node
+      for (std::size_t i = 0; i < n; ++i)
+        if (!done[i]) { indegree[i] = 0; ready.push(static_cast<int>(i)); break; }
+    }
+    const int i = ready.top();
+    ready.pop();
+    if (done[static_cast<std::size_t>(i)]) continue;
+    done[static_cast<std::size_t>(i)] = true;
+    g.nodes[static_cast<std::size_t>(i)].order = static_cast<int>(g.step_order.size());
+    g.step_order.push_back(i);
+    for (int s : successors[static_cast<std::size_t>(i)])
+      if (!done[static_cast<std::size_t>(s)] && --indegree[static_cast<std::size_t>(s)] == 0) ready.push(s);
+  }
+  return g;
+}
+
+std::string graph_to_dot(const ValidatedGraph& g) {
+  std::string out = "digraph \"" + g.spec.name + "\" {\n  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\"];\n";
+  for (const ResolvedNode& r : g.nodes) {
+    const PluginDescriptor& d = *r.plugin->descriptor;
+    std::string inputs, outputs;
+    for (const auto& p : d.ports) {
+      std::string& side = p.direction == PortDirection::Input ? inputs : outputs;
+      side += (side.empty() ? "" : "|") + std::string("<") + p.name + "> " + p.name;
+    }
+    out += "  \"" + r.spec->name + "\" [label=\"{{" + inputs + "}|" + r.spec->name + "\\n(" + d.name + ", " +
+           std::string(family_name(d.family)) + ", " + to_display_string(Value::from_double(1e9 / static_cast<double>(r.period))) +
+           " Hz)|{" + outputs + "}}\"];\n";
+  }
+  for (const ConnectionSpec& c : g.spec.connections) {
+    std::string type;
+    for (const ResolvedNode& r : g.nodes)
+      if (r.spec->name == c.from.node)
+        if (const PortSpec* p = r.plugin->descriptor->find_port(c.from.port)) type = p->type;
+    out += "  \"" + c.from.node + "\":\"" + c.from.port + "\" -> \"" + c.to.node + "\":\"" + c.to.port +
+           "\" [label=\"" + type + "\"];\n";
+  }
+  out += "}\n";
+  return out;
+}
+
+}  // namespace osprey

@@ -1,0 +1,492 @@
+#include "osprey/framework/runtime.hpp"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <queue>
+#include <thread>
+
+#include "osprey/component.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/recorder.hpp"
+#include "osprey/message.hpp"
+
+namespace osprey {
+namespace fs = std::filesystem;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+spdlog::level::level_enum to_spdlog(const std::string& level) {
+  if (level == "trace") return spdlog::level::trace;
+  if (level == "debug") return spdlog::level::debug;
+  if (level == "warn") return spdlog::level::warn;
+  if (level == "error") return spdlog::level::err;
+  if (level == "off") return spdlog::level::off;
+  return spdlog::level::info;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+/// Everything the contexts of one run share.
+struct Shared {
+  bool real_time = false;
+  std::atomic<Time> sim_now{0};
+  SteadyClock::time_point start = SteadyClock::now();
+  std::uint64_t seed = 0;
+  std::string output_dir;
+  std::vector<spdlog::sink_ptr> sinks;
+  PluginLoader* loader = nullptr;
+
+  std::mutex mutex;  // guards the fields below
+  std::atomic<bool> stop{false};
+  bool stop_success = true;
+  std::string stop_reason;
+  Value reports = Value::make_map();
+
+  Time now() const {
+    if (!real_time) return sim_now.load(std::memory_order_relaxed);
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - start).count();
+  }
+  void request_stop(bool success, std::string reason) {
+    std::lock_guard lock(mutex);
+    if (stop.load()) return;  // the first reason wins
+    stop_success = success;
+    stop_reason = std::move(reason);
+    stop.store(true);
+  }
+};
+
+class SpdLogger final : public Logger {
+ public:
+  SpdLogger(std::shared_ptr<spdlog::logger> logger, const Shared& shared) : logger_(std::move(logger)), shared_(shared) {}
+  void log(LogLevel level, std::string_view message) override {
+    const auto l = static_cast<spdlog::level::level_enum>(static_cast<int>(level));
+    if (!logger_->should_log(l)) return;
+    // Every line carries the executor's clock, never only the wall clock.
+    logger_->log(l, "t={:.3f} {}", to_seconds(shared_.now()), message);
+  }
+  bool enabled(LogLevel level) const override {
+    return logger_->should_log(static_cast<spdlog::level::level_enum>(static_cast<int>(level)));
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> logger_;
+  const Shared& shared_;
+};
+
+class Factory final : public PluginFactory {
+ public:
+  explicit Factory(PluginLoader& loader) : loader_(loader) {}
+
+ protected:
+  RawPluginObject create_raw(const Value& spec, std::string_view interface_name, std::uint32_t interface_version) override {
+    const Value* name = spec.find("plugin");
+    const Value* params = spec.find("params");
+    if (!name || !name->is_string() || !params)
+      throw std::logic_error("nested plugin parameter was not validated as {plugin, params}");
+    RawPluginObject raw = loader_.create(name->as_string(), interface_name, interface_version);
+    raw.params = params;
+    return raw;
+  }
+
+ private:
+  PluginLoader& loader_;
+};
+
+class ContextImpl final : public Context {
+ public:
+  ContextImpl(std::string name, Shared& shared, spdlog::level::level_enum level)
+      : name_(std::move(name)), shared_(shared), factory_(*shared.loader), level_(level) {
+    auto logger = std::make_shared<spdlog::logger>(name_, shared.sinks.begin(), shared.sinks.end());
+    logger->set_level(level);
+    logger_ = std::make_unique<SpdLogger>(std::move(logger), shared);
+    seed_ = splitmix64(shared.seed ^ fnv1a(name_));
+  }
+  const std::string& name() const override { return name_; }
+  Logger& logger() override { return *logger_; }
+  Time now() const override { return shared_.now(); }
+  std::uint64_t seed() const override { return seed_; }
+  bool real_time() const override { return shared_.real_time; }
+  const std::string& output_dir() const override { return shared_.output_dir; }
+  PluginFactory& plugins() override { return factory_; }
+  std::unique_ptr<Context> child(std::string_view child) override {
+    return std::make_unique<ContextImpl>(name_ + "." + std::string(child), shared_, level_);
+  }
+  void request_stop(bool success, std::string_view reason) override {
+    shared_.request_stop(success, name_ + ": " + std::string(reason));
+  }
+  void report(std::string_view key, Value value) override {
+    std::lock_guard lock(shared_.mutex);
+    Value* mine = shared_.reports.find(name_);
+    if (!mine) mine = &shared_.reports.set(name_, Value::make_map());
+    mine->set(key, std::move(value));
+  }
+
+ private:
+  std::string name_;
+  Shared& shared_;
+  Factory factory_;
+  spdlog::level::level_enum level_;
+  std::unique_ptr<SpdLogger> logger_;
+  std::uint64_t seed_ = 0;
+};
+
+struct Node {
+  const ResolvedNode* resolved = nullptr;
+  std::unique_ptr<ContextImpl> context;
+  PluginPtr<Component> component;
+  NodeStats stats;
+  double total_step_s = 0.0;
+};
+
+std::string describe(const Node& n) {
+  return "node '" + n.resolved->spec->name + "' (plugin '" + n.resolved->plugin->descriptor->name + "')";
+}
+
+void check_ports(const Node& n) {
+  const PluginDescriptor& d = *n.resolved->plugin->descriptor;
+  for (const PortSpec& p : d.ports) {
+    const PortBase* port = n.component->find_port(p.name);
+    if (!port || port->direction() != p.direction || port->type().name != p.type)
+      throw std::runtime_error(describe(n) + " is inconsistent with its descriptor: port '" + p.name + "' (" + p.type +
+                               ") is declared but the component " +
+                               (port ? "has it with another type or direction" : "does not have it"));
+  }
+  for (const PortBase* port : n.component->ports())
+    if (!d.find_port(port->name()))
+      throw std::runtime_error(describe(n) + " has port '" + port->name() + "' that its descriptor does not declare");
+}
+
+}  // namespace
+
+struct Runtime::Impl {
+  ValidatedGraph graph;
+  RunOptions options;
+  Shared shared;
+  std::vector<Node> nodes;  // declaration order
+  std::unique_ptr<Recorder> recorder;
+  bool activated = false;
+
+  RunResult run_sim(Time end);
+  RunResult run_real_time(Time end);
+  void deactivate_all(RunResult& result);
+};
+
+Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.graph = std::move(graph);
+  m.options = std::move(options);
+  m.shared.real_time = m.options.real_time;
+  m.shared.seed = m.graph.spec.seed;
+  m.shared.loader = &loader;
+  m.shared.output_dir = m.options.output_dir.string();
+  if (m.options.log_to_stderr) {
+    auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+    sink->set_pattern("[%^%l%$] [%n] %v");
+    m.shared.sinks.push_back(sink);
+  }
+  if (!m.options.output_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(m.options.output_dir, ec);
+    if (ec) throw InputError("cannot create output directory '" + m.options.output_dir.string() + "': " + ec.message());
+    auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((m.options.output_dir / "osprey.log").string(), true);
+    file_sink->set_pattern("[%l] [%n] %v");
+    m.shared.sinks.push_back(file_sink);
+  }
+
+  m.nodes.resize(m.graph.nodes.size());
+  for (std::size_t i = 0; i < m.graph.nodes.size(); ++i) {
+    Node& n = m.nodes[i];
+    n.resolved = &m.graph.nodes[i];
+    const NodeSpec& spec = *n.resolved->spec;
+    std::string level = m.options.log_level;
+    if (!spec.log_level.empty()) level = spec.log_level;
+    if (auto it = m.options.node_log_levels.find(spec.name); it != m.options.node_log_levels.end()) level = it->second;
+    n.context = std::make_unique<ContextImpl>(spec.name, m.shared, to_spdlog(level));
+    n.stats.name = spec.name;
+    n.stats.plugin = spec.plugin;
+    RawPluginObject raw = loader.create(spec.plugin, Component::kInterfaceName, Component::kInterfaceVersion);
+    n.component = PluginPtr<Component>(static_cast<Component*>(raw.object), PluginDeleter<Component>{raw.library});
+    check_ports(n);
+    try {
+      n.component->configure(Params(n.resolved->params), *n.context);
+    } catch (const InputError& e) {
+      throw InputError(describe(n) + ": " + e.what());
+    } catch (const std::exception& e) {
+      throw std::runtime_error(describe(n) + " failed to configure: " + e.what());
+    }
+  }
+  const auto find = [&](const std::string& name) -> Node& {
+    for (Node& n : m.nodes)
+      if (n.resolved->spec->name == name) return n;
+    throw std::logic_error("validated graph names unknown node " + name);
+  };
+  for (const ConnectionSpec& c : m.graph.spec.connections) {
+    auto* out = dynamic_cast<OutputBase*>(find(c.from.node).component->find_port(c.from.port));
+    auto* in = dynamic_cast<InputBase*>(find(c.to.node).component->find_port(c.to.port));
+    if (!out || !in) throw std::logic_error("validated connection has no ports: " + c.from.str() + " -> " + c.to.str());
+    in->set_depth(c.depth);
+    out->connect(*in);
+  }
+  if (!m.options.output_dir.empty() && !m.graph.recorded.empty()) {
+    m.recorder = std::make_unique<Recorder>(m.options.output_dir / "log");
+    for (const PortRef& r : m.graph.recorded) {
+      auto* out = dynamic_cast<OutputBase*>(find(r.node).component->find_port(r.port));
+      if (out) m.recorder->add(*out, r.str());
+    }
+  }
+}
+
+Runtime::~Runtime() {
+  Impl& m = *impl_;
+  RunResult ignored;
+  m.deactivate_all(ignored);
+  m.recorder.reset();
+  // Messages are destroyed by code of the library that created them: drop every held message
+  // while all libraries are still loaded, then the nodes in reverse order.
+  for (Node& n : m.nodes)
+    if (n.component)
+      for (PortBase* p : n.component->ports())
+        if (auto* in = dynamic_cast<InputBase*>(p)) in->clear();
+  for (auto it = m.nodes.rbegin(); it != m.nodes.rend(); ++it) it->component.reset();
+}
+
+const ValidatedGraph& Runtime::graph() const { return impl_->graph; }
+
+Component* Runtime::node(const std::string& name) const {
+  for (const Node& n : impl_->nodes)
+    if (n.resolved->spec->name == name) return n.component.get();
+  return nullptr;
+}
+
+void Runtime::Impl::deactivate_all(RunResult& result) {
+  if (!activated) return;
+  activated = false;
+  for (auto it = graph.step_order.rbegin(); it != graph.step_order.rend(); ++it) {
+    Node& n = nodes[static_cast<std::size_t>(*it)];
+    try {
+      n.component->deactivate();
+    } catch (const std::exception& e) {
+      if (result.success) {
+        result.success = false;
+        result.failed_node = n.resolved->spec->name;
+        result.stop_reason = describe(n) + " failed to deactivate: " + e.what();
+      }
+    }
+  }
+  if (recorder) recorder->flush();
+}
+
+RunResult Runtime::run() {
+  Impl& m = *impl_;
+  const std::optional<double> duration = m.options.duration_s ? m.options.duration_s : m.graph.spec.duration_s;
+  if (!duration)
+    throw InputError(m.graph.spec.file.string() + ": no run duration; give 'duration: SECONDS' in the graph or --duration");
+  const Time end = from_seconds(*duration);
+
+  const auto wall_start = SteadyClock::now();
+  RunResult result;
+  result.real_time = m.options.real_time;
+  m.shared.start = SteadyClock::now();
+  for (int i : m.graph.step_order) {
+    Node& n = m.nodes[static_cast<std::size_t>(i)];
+    try {
+      n.component->activate();
+    } catch (const std::exception& e) {
+      result.success = false;
+      result.failed_node = n.resolved->spec->name;
+      result.stop_reason = describe(n) + " failed to activate: " + e.what();
+      m.activated = true;
+      m.deactivate_all(result);
+      return result;
+    }
+  }
+  m.activated = true;
+  m.shared.start = SteadyClock::now();
+  RunResult r = m.options.real_time ? m.run_real_time(end) : m.run_sim(end);
+  result.success = r.success;
+  result.failed_node = r.failed_node;
+  result.stop_reason = r.stop_reason;
+  result.sim_time_s = r.sim_time_s;
+  m.deactivate_all(result);
+  result.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  for (Node& n : m.nodes) {
+    if (n.stats.steps > 0) n.stats.mean_step_s = n.total_step_s / static_cast<double>(n.stats.steps);
+    result.nodes.push_back(n.stats);
+  }
+  {
+    std::lock_guard lock(m.shared.mutex);
+    result.reports = m.shared.reports;
+  }
+  return result;
+}
+
+RunResult Runtime::Impl::run_sim(Time end) {
+  RunResult result;
+  // (next release, position in step order): the heap yields due nodes in step order.
+  using Entry = std::pair<Time, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> due;
+  std::vector<std::uint64_t> releases(nodes.size(), 0);
+  for (std::size_t k = 0; k < graph.step_order.size(); ++k) due.emplace(0, static_cast<int>(k));
+  Time t = 0;
+  while (!due.empty()) {
+    const auto [when, position] = due.top();
+    if (when >= end) break;
+    due.pop();
+    t = when;
+    shared.sim_now.store(t, std::memory_order_relaxed);
+    const int index = graph.step_order[static_cast<std::size_t>(position)];
+    Node& n = nodes[static_cast<std::size_t>(index)];
+    try {
+      n.component->step(t);
+    } catch (const std::exception& e) {
+      result.success = false;
+      result.failed_node = n.resolved->spec->name;
+      result.stop_reason = describe(n) + " failed at t=" + std::to_string(to_seconds(t)) + " s: " + e.what();
+      result.sim_time_s = to_seconds(t);
+      return result;
+    }
+    ++n.stats.steps;
+    const std::uint64_t k = ++releases[static_cast<std::size_t>(index)];
+    due.emplace(static_cast<Time>(k) * n.resolved->period, position);
+    if (shared.stop.load(std::memory_order_relaxed)) {
+      std::lock_guard lock(shared.mutex);
+      result.success = shared.stop_success;
+      result.stop_reason = shared.stop_reason;
+      result.sim_time_s = to_seconds(t);
+      return result;
+    }
+  }
+  result.stop_reason = "duration reached";
+  result.sim_time_s = to_seconds(end);
+  return result;
+}
+
+RunResult Runtime::Impl::run_real_time(Time end) {
+  RunResult result;
+  std::mutex failure_mutex;
+  std::vector<std::thread> threads;
+  const auto start = shared.start;
+  for (int index : graph.step_order) {
+    Node& n = nodes[static_cast<std::size_t>(index)];
+    threads.emplace_back([&, start] {
+      const Time period = n.resolved->period;
+      std::uint64_t k = 0;
+      while (!shared.stop.load()) {
+        const Time release = static_cast<Time>(k) * period;
+        if (release >= end) break;
+        const auto release_time = start + std::chrono::nanoseconds(release);
+        std::this_thread::sleep_until(release_time);
+        if (shared.stop.load()) break;
+        const auto begin = SteadyClock::now();
+        try {
+          n.component->step(shared.now());
+        } catch (const std::exception& e) {
+          std::lock_guard lock(failure_mutex);
+          if (result.success) {
+            result.success = false;
+            result.failed_node = n.resolved->spec->name;
+            result.stop_reason = describe(n) + " failed at t=" + std::to_string(to_seconds(shared.now())) + " s: " + e.what();
+          }
+          shared.request_stop(false, result.stop_reason);
+          break;
+        }
+        const auto finish = SteadyClock::now();
+        ++n.stats.steps;
+        n.total_step_s += std::chrono::duration<double>(finish - begin).count();
+        n.stats.worst_latency_s = std::max(n.stats.worst_latency_s, std::chrono::duration<double>(finish - release_time).count());
+        // Skip releases that already passed; each skipped period is an overrun.
+        const Time elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(finish - start).count();
+        std::uint64_t next = k + 1;
+        if (elapsed >= static_cast<Time>(next) * period) {
+          const auto late_to = static_cast<std::uint64_t>(elapsed / period) + 1;
+          n.stats.overruns += late_to - next;
+          next = late_to;
+        }
+        k = next;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  const Time stopped_at = shared.now();
+  result.sim_time_s = to_seconds(std::min(stopped_at, end));
+  if (result.success) {
+    std::lock_guard lock(shared.mutex);
+    if (shared.stop.load()) {
+      result.success = shared.stop_success;
+      result.stop_reason = shared.stop_reason;
+    } else {
+      result.stop_reason = "duration reached";
+    }
+  }
+  return result;
+}
+
+namespace {
+nlohmann::ordered_json to_json(const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Null: return nullptr;
+    case Value::Kind::Bool: return v.as_bool();
+    case Value::Kind::Int: return v.as_int();
+    case Value::Kind::Double: return v.as_double();
+    case Value::Kind::String: return v.as_string();
+    case Value::Kind::List: {
+      nlohmann::ordered_json j = nlohmann::ordered_json::array();
+      for (const Value& e : v.as_list()) j.push_back(to_json(e));
+      return j;
+    }
+    case Value::Kind::Map: {
+      nlohmann::ordered_json j = nlohmann::ordered_json::object();
+      for (const auto& [k, e] : v.as_map()) j[k] = to_json(e);
+      return j;
+    }
+  }
+  return nullptr;
+}
+}  // namespace
+
+std::string run_result_to_json(const RunResult& r, const std::string& graph_name) {
+  nlohmann::ordered_json j;
+  j["graph"] = graph_name;
+  j["success"] = r.success;
+  j["stop_reason"] = r.stop_reason;
+  if (!r.failed_node.empty()) j["failed_node"] = r.failed_node;
+  j["clock"] = r.real_time ? "real_time" : "sim_time";
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  for (const NodeStats& n : r.nodes) {
+    nlohmann::ordered_json e;
+    e["name"] = n.name;
+    e["plugin"] = n.plugin;
+    e["steps"] = n.steps;
+    if (r.real_time) {
+      e["overruns"] = n.overruns;
+      e["worst_latency_s"] = n.worst_latency_s;
+      e["mean_step_s"] = n.mean_step_s;
+    }
+    nodes.push_back(e);
+  }
+  j["nodes"] = nodes;
+  j["reports"] = to_json(r.reports);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace osprey

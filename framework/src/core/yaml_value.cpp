@@ -1,0 +1,191 @@
+#include "osprey/framework/yaml_value.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "osprey/message.hpp"
+
+namespace osprey {
+namespace {
+
+SourceLocation location(const std::string& origin, const YAML::Mark& mark) {
+  // yaml-cpp marks are 0-based.
+  return SourceLocation{origin, mark.line + 1, mark.column + 1};
+}
+
+std::string substitute_env(const std::string& text, const SourceLocation& where) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (text[i] == '$' && i + 1 < text.size() && text[i + 1] == '{') {
+      const std::size_t close = text.find('}', i + 2);
+      if (close == std::string::npos)
+        throw InputError(where, "unterminated '${' in '" + text + "'; expected ${NAME} or ${NAME:-default}");
+      std::string inner = text.substr(i + 2, close - i - 2);
+      std::string fallback;
+      bool has_fallback = false;
+      if (const std::size_t dash = inner.find(":-"); dash != std::string::npos) {
+        fallback = inner.substr(dash + 2);
+        inner = inner.substr(0, dash);
+        has_fallback = true;
+      }
+      if (inner.empty()) throw InputError(where, "empty variable name in '" + text + "'");
+      if (const char* env = std::getenv(inner.c_str())) {
+        out += env;
+      } else if (has_fallback) {
+        out += fallback;
+      } else {
+        throw InputError(where, "environment variable '" + inner +
+                                    "' is not set; set it or write ${" + inner + ":-default}");
+      }
+      i = close + 1;
+    } else {
+      out += text[i++];
+    }
+  }
+  return out;
+}
+
+Value scalar_value(const std::string& raw, bool quoted, const SourceLocation& where) {
+  const std::string s = substitute_env(raw, where);
+  Value v;
+  if (quoted) {
+    v = Value::from_string(s);
+  } else if (s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL") {
+    v = Value();
+  } else if (s == "true" || s == "True" || s == "TRUE") {
+    v = Value::from_bool(true);
+  } else if (s == "false" || s == "False" || s == "FALSE") {
+    v = Value::from_bool(false);
+  } else {
+    std::int64_t i = 0;
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    const char* int_first = (*first == '+') ? first + 1 : first;
+    if (auto [p, ec] = std::from_chars(int_first, last, i); ec == std::errc() && p == last) {
+      v = Value::from_int(i);
+    } else {
+      double d = 0;
+      if (auto [q, ec2] = std::from_chars(int_first, last, d); ec2 == std::errc() && q == last && std::isfinite(d)) {
+        v = Value::from_double(d);
+      } else if (s == ".inf" || s == "+.inf" || s == ".Inf") {
+        v = Value::from_double(HUGE_VAL);
+      } else if (s == "-.inf" || s == "-.Inf") {
+        v = Value::from_double(-HUGE_VAL);
+      } else {
+        v = Value::from_string(s);
+      }
+    }
+  }
+  v.set_where(where);
+  return v;
+}
+
+Value convert(const YAML::Node& node, const std::string& origin) {
+  const SourceLocation where = location(origin, node.Mark());
+  switch (node.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null: {
+      Value v;
+      v.set_where(where);
+      return v;
+    }
+    case YAML::NodeType::Scalar:
+      return scalar_value(node.Scalar(), node.Tag() == "!", where);
+    case YAML::NodeType::Sequence: {
+      Value v = Value::make_list();
+      v.set_where(where);
+      for (const auto& item : node) v.push_back(convert(item, origin));
+      return v;
+    }
+    case YAML::NodeType::Map: {
+      Value v = Value::make_map();
+      v.set_where(where);
+      for (const auto& kv : node) {
+        const SourceLocation key_where = location(origin, kv.first.Mark());
+        if (!kv.first.IsScalar()) throw InputError(key_where, "map keys must be plain names");
+        const std::string key = kv.first.Scalar();
+        if (v.find(key))
+          throw InputError(key_where, "duplicate key '" + key + "'");
+        Value child = convert(kv.second, origin);
+        // A key's location is more useful than its value's for "unknown parameter" messages; the
+        // value keeps its own when it has one (null values have no useful mark).
+        if (child.is_null() || !child.where().known()) child.set_where(key_where);
+        v.set(key, std::move(child));
+      }
+      return v;
+    }
+  }
+  return Value();
+}
+
+Value parse(std::string_view text, const std::string& origin) {
+  try {
+    return convert(YAML::Load(std::string(text)), origin);
+  } catch (const YAML::Exception& e) {
+    throw InputError(location(origin, e.mark), "YAML syntax error: " + e.msg);
+  }
+}
+
+void append_display(std::string& out, const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Null: out += "null"; break;
+    case Value::Kind::Bool: out += v.as_bool() ? "true" : "false"; break;
+    case Value::Kind::Int: append_number(out, v.as_int()); break;
+    case Value::Kind::Double: append_number(out, v.as_double()); break;
+    case Value::Kind::String: out += "\"" + v.as_string() + "\""; break;
+    case Value::Kind::List: {
+      out += "[";
+      bool first = true;
+      for (const Value& e : v.as_list()) {
+        if (!first) out += ", ";
+        first = false;
+        append_display(out, e);
+      }
+      out += "]";
+      break;
+    }
+    case Value::Kind::Map: {
+      out += "{";
+      bool first = true;
+      for (const auto& [k, e] : v.as_map()) {
+        if (!first) out += ", ";
+        first = false;
+        out += k + ": ";
+        append_display(out, e);
+      }
+      out += "}";
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+Value load_yaml_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError("cannot read '" + file.string() + "': no such file or not readable");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), file.string());
+}
+
+Value load_yaml_string(std::string_view text, const std::string& origin) { return parse(text, origin); }
+
+Value parse_yaml_scalar(std::string_view text, const std::string& origin) {
+  Value v = parse(text, origin);
+  return v;
+}
+
+std::string to_display_string(const Value& v) {
+  std::string out;
+  append_display(out, v);
+  return out;
+}
+
+}  // namespace osprey

@@ -1,0 +1,527 @@
+// Model construction, kinematics, mass matrix (CRBA), bias (RNEA), forward dynamics and the
+// discrete step of paper (5)-(7).
+#include "osprey/multibody/model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+
+#include "osprey/multibody/loader.hpp"
+#include "model_impl.hpp"
+#include "rnea.hpp"
+#include "validation.hpp"
+
+namespace osprey::multibody {
+
+using geometry::hat;
+using geometry::Pose;
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+
+/// Always-on check of a caller's argument (cheap; the message is built only on failure).
+inline void require(bool ok, const char* function, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("osprey::multibody::Model::") + function + ": " + what);
+}
+
+std::string where(const RobotDescription& d) {
+  if (!d.source.empty()) return d.source + ": ";
+  return "robot description '" + d.name + "': ";
+}
+
+[[noreturn]] void fail(const RobotDescription& d, const std::string& message) {
+  throw ModelError(where(d) + message);
+}
+
+/// Spatial inertia of a body about its link origin from mass, COM and inertia about the COM.
+void set_inertia(detail::Body& body, const InertiaDescription& in) {
+  body.mass = in.mass;
+  body.h = in.mass * in.com;
+  const Matrix3d C = hat(in.com);
+  body.I_O = in.rotational - in.mass * C * C;
+}
+
+void validate_and_build(detail::ModelImpl& m) {
+  const RobotDescription& d = m.description;
+  if (d.bodies.empty()) fail(d, "expected at least one body (the floating base)");
+  if (d.bodies[0].parent != -1) fail(d, "bodies[0] must be the floating base (parent -1)");
+  for (std::size_t i = 0; i < d.bodies.size(); ++i) {
+    const BodyDescription& b = d.bodies[i];
+    const std::string body = "body '" + b.name + "': ";
+    if (const std::string p = detail::inertia_problem(b.inertia); !p.empty()) fail(d, body + p);
+    if (i == 0) continue;
+    if (b.parent < 0 || b.parent >= static_cast<int>(i)) {
+      fail(d, body + "parent index must refer to an earlier body (tree in topological order)");
+    }
+    if (const std::string p = detail::rotation_problem(b.joint_origin.R); !p.empty()) {
+      fail(d, body + "joint origin: " + p);
+    }
+    if (!b.joint_origin.p.allFinite()) fail(d, body + "joint origin position must be finite");
+    if (!b.joint_axis.allFinite() || b.joint_axis.norm() < 1e-9) {
+      fail(d, body + "joint '" + b.joint_name + "' needs a non-zero axis");
+    }
+    if (!(b.position_lower <= b.position_upper)) {
+      fail(d, body + "joint '" + b.joint_name + "' needs lower limit <= upper limit");
+    }
+    if (!(b.effort_limit > 0.0) || !std::isfinite(b.effort_limit)) {
+      fail(d, body + "joint '" + b.joint_name +
+                  "' needs a finite positive torque/force limit (URDF <limit effort> or YAML "
+                  "joint_torque_limits)");
+    }
+  }
+  for (std::size_t i = 0; i < d.rotors.size(); ++i) {
+    const RotorDescription& r = d.rotors[i];
+    const std::string rotor = "rotor '" + r.name + "': ";
+    if (!r.position.allFinite()) fail(d, rotor + "position must be finite");
+    if (!r.axis.allFinite() || r.axis.norm() < 1e-9) fail(d, rotor + "axis must be non-zero");
+    if (r.spin != 1 && r.spin != -1) fail(d, rotor + "spin must be +1 or -1");
+    if (!(r.thrust_constant > 0.0) || !std::isfinite(r.thrust_constant)) {
+      fail(d, rotor + "thrust_constant must be > 0");
+    }
+    if (!(r.moment_constant >= 0.0) || !std::isfinite(r.moment_constant)) {
+      fail(d, rotor + "moment_constant must be >= 0");
+    }
+    if (!(r.min_speed >= 0.0 && r.min_speed < r.max_speed && std::isfinite(r.max_speed))) {
+      fail(d, rotor + "speeds must satisfy 0 <= min_speed < max_speed < inf");
+    }
+  }
+  std::vector<std::string> frame_names;
+  for (const FrameDescription& f : d.frames) {
+    if (f.body < 0 || f.body >= static_cast<int>(d.bodies.size())) {
+      fail(d, "frame '" + f.name + "': body index out of range");
+    }
+    for (const std::string& other : frame_names) {
+      if (other == f.name) fail(d, "frame name '" + f.name + "' is used twice");
+    }
+    frame_names.push_back(f.name);
+  }
+  m.tip_frame = -1;
+  for (std::size_t i = 0; i < d.frames.size(); ++i) {
+    if (d.frames[i].name == d.tip_frame) m.tip_frame = static_cast<int>(i);
+  }
+  if (m.tip_frame < 0) {
+    std::string message = "tip link '" + d.tip_frame + "' is not a link of the model";
+    if (const std::string near = nearest_name(d.tip_frame, frame_names); !near.empty()) {
+      message += "; did you mean '" + near + "'?";
+    }
+    fail(d, message);
+  }
+
+  const int nb = static_cast<int>(d.bodies.size());
+  m.n = nb - 1;
+  m.nv = 6 + m.n;
+  m.ndx = 12 + 2 * m.n;
+  m.nrot = static_cast<int>(d.rotors.size());
+  m.nu = m.nrot + m.n;
+  m.bodies.resize(static_cast<std::size_t>(nb));
+  m.total_mass = 0.0;
+  m.r_lower.resize(m.n);
+  m.r_upper.resize(m.n);
+  m.u_lower.resize(m.nu);
+  m.u_upper.resize(m.nu);
+  for (int i = 0; i < nb; ++i) {
+    const BodyDescription& b = d.bodies[static_cast<std::size_t>(i)];
+    detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
+    body.parent = b.parent;
+    set_inertia(body, b.inertia);
+    m.total_mass += b.inertia.mass;
+    if (i == 0) continue;
+    body.revolute = b.joint_type == JointType::kRevolute;
+    body.axis = b.joint_axis.normalized();
+    body.E_tree = b.joint_origin.R;
+    body.p_tree = b.joint_origin.p;
+    const Matrix3d K = hat(body.axis);
+    body.EK = body.E_tree * K;
+    body.EK2 = body.E_tree * K * K;
+    body.E_axis = body.E_tree * body.axis;
+    m.r_lower[i - 1] = b.position_lower;
+    m.r_upper[i - 1] = b.position_upper;
+    m.u_lower[m.nrot + i - 1] = -b.effort_limit;
+    m.u_upper[m.nrot + i - 1] = b.effort_limit;
+  }
+  if (!(m.total_mass > 0.0)) fail(d, "total mass must be positive");
+
+  // Constant control matrix B, paper §II: rotor i pushes k_t a_i at c_i and twists s_i k_m a_i.
+  m.B = MatrixXd::Zero(m.nv, m.nu);
+  for (int i = 0; i < m.nrot; ++i) {
+    const RotorDescription& r = d.rotors[static_cast<std::size_t>(i)];
+    const Vector3d a = r.axis.normalized();
+    m.B.col(i).head<3>() = r.position.cross(r.thrust_constant * a) + r.spin * r.moment_constant * a;
+    m.B.col(i).segment<3>(3) = r.thrust_constant * a;
+    m.u_lower[i] = r.min_speed * r.min_speed;
+    m.u_upper[i] = r.max_speed * r.max_speed;
+  }
+  m.B.bottomRightCorner(m.n, m.n).setIdentity();
+}
+
+}  // namespace
+
+// ---- Model: construction and parameters ----------------------------------------------------------
+
+Model::Model(RobotDescription description, const Vector3d& gravity) {
+  auto impl = std::make_shared<detail::ModelImpl>();
+  impl->description = std::move(description);
+  if (!gravity.allFinite()) fail(impl->description, "gravity must be finite");
+  impl->gravity = gravity;
+  validate_and_build(*impl);
+  impl_ = std::move(impl);
+  // M(r) must be positive definite; it fails only if a joint moves no mass or inertia.
+  Data data = create_data();
+  const State x = neutral_state();
+  compute_mass_matrix(data, x.r);
+  const MatrixXd& M = data.mass_matrix();
+  for (int j = 0; j < impl_->n; ++j) {
+    if (!(M(6 + j, 6 + j) > 1e-12)) {
+      fail(impl_->description, "joint '" +
+                                   impl_->description.bodies[static_cast<std::size_t>(j + 1)].joint_name +
+                                   "' moves no mass or inertia: the mass matrix is singular");
+    }
+  }
+  if (Eigen::LLT<MatrixXd>(M).info() != Eigen::Success) {
+    fail(impl_->description, "the mass matrix is not positive definite at the neutral configuration");
+  }
+}
+
+int Model::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
+int Model::num_joints() const { return impl_->n; }
+int Model::num_velocities() const { return impl_->nv; }
+int Model::num_tangent() const { return impl_->ndx; }
+int Model::num_rotors() const { return impl_->nrot; }
+int Model::num_controls() const { return impl_->nu; }
+const RobotDescription& Model::description() const { return impl_->description; }
+const Vector3d& Model::gravity() const { return impl_->gravity; }
+double Model::total_mass() const { return impl_->total_mass; }
+const MatrixXd& Model::control_matrix() const { return impl_->B; }
+const VectorXd& Model::control_lower_bound() const { return impl_->u_lower; }
+const VectorXd& Model::control_upper_bound() const { return impl_->u_upper; }
+const VectorXd& Model::joint_lower_limit() const { return impl_->r_lower; }
+const VectorXd& Model::joint_upper_limit() const { return impl_->r_upper; }
+int Model::tip_frame_id() const { return impl_->tip_frame; }
+
+int Model::joint_index(const std::string& name) const {
+  std::vector<std::string> names;
+  const auto& bodies = impl_->description.bodies;
+  for (std::size_t i = 1; i < bodies.size(); ++i) {
+    if (bodies[i].joint_name == name) return static_cast<int>(i) - 1;
+    names.push_back(bodies[i].joint_name);
+  }
+  std::string message = where(impl_->description) + "no joint named '" + name + "'";
+  if (const std::string near = nearest_name(name, names); !near.empty()) {
+    message += "; did you mean '" + near + "'?";
+  }
+  throw ModelError(message);
+}
+
+int Model::frame_id(const std::string& name) const {
+  std::vector<std::string> names;
+  const auto& frames = impl_->description.frames;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].name == name) return static_cast<int>(i);
+    names.push_back(frames[i].name);
+  }
+  std::string message = where(impl_->description) + "no frame named '" + name + "'";
+  if (const std::string near = nearest_name(name, names); !near.empty()) {
+    message += "; did you mean '" + near + "'?";
+  }
+  throw ModelError(message);
+}
+
+State Model::neutral_state() const {
+  State x;
+  x.r = VectorXd::Zero(impl_->n).cwiseMax(impl_->r_lower).cwiseMin(impl_->r_upper);
+  x.v = VectorXd::Zero(impl_->nv);
+  return x;
+}
+
+Data Model::create_data() const {
+  const detail::ModelImpl& m = *impl_;
+  auto d = std::make_unique<detail::DataImpl>();
+  const auto nb = m.bodies.size();
+  d->owner = &m;
+  d->world.assign(nb, Pose::Identity());
+  d->in_base.assign(nb, Pose::Identity());
+  d->work.resize(nb);
+  d->rnea_work.resize(nb);
+  d->M = MatrixXd::Zero(m.nv, m.nv);
+  d->llt = Eigen::LLT<MatrixXd>(m.nv);
+  d->llt.compute(MatrixXd::Identity(m.nv, m.nv));
+  d->b = VectorXd::Zero(m.nv);
+  d->tau = VectorXd::Zero(m.nv);
+  d->vdot = VectorXd::Zero(m.nv);
+  d->zero_nv = VectorXd::Zero(m.nv);
+  d->rhs = VectorXd::Zero(m.nv);
+  d->v_next = VectorXd::Zero(m.nv);
+  d->ad = detail::make_inverse_dynamics_derivatives(m);
+  d->D = MatrixXd::Zero(m.nv, m.n + m.nv);
+  d->dv_dx = MatrixXd::Zero(m.nv, m.ndx);
+  d->dv_du = MatrixXd::Zero(m.nv, m.nu);
+  const State x = neutral_state();
+  d->x_plus = x;
+  d->x_minus = x;
+  d->y_plus = x;
+  d->y_minus = x;
+  d->dx = VectorXd::Zero(m.ndx);
+  d->dy = VectorXd::Zero(m.ndx);
+  d->u_pert = VectorXd::Zero(m.nu);
+  return Data(std::move(d));
+}
+
+// ---- kinematics ------------------------------------------------------------------------------------
+
+void Model::forward_kinematics(Data& data, const Pose& g, const Eigen::Ref<const VectorXd>& r) const {
+  detail::DataImpl& d = *data.impl_;
+  const detail::ModelImpl& m = *impl_;
+  require(d.owner == &m, "forward_kinematics", "data was created by another model");
+  require(r.size() == m.n, "forward_kinematics", "r has the wrong size");
+  d.in_base[0] = Pose::Identity();
+  d.world[0] = g;
+  for (std::size_t i = 1; i < m.bodies.size(); ++i) {
+    const detail::Body& body = m.bodies[i];
+    detail::BodyWork& w = d.work[i];
+    detail::joint_transform(body, r[static_cast<Eigen::Index>(i) - 1], w.E, w.p);
+    const Pose& parent = d.in_base[static_cast<std::size_t>(body.parent)];
+    Pose& x = d.in_base[i];
+    x.R.noalias() = parent.R * w.E;
+    x.p = parent.p;
+    x.p.noalias() += parent.R * w.p;
+    d.world[i].R.noalias() = g.R * x.R;
+    d.world[i].p = g.p;
+    d.world[i].p.noalias() += g.R * x.p;
+  }
+}
+
+Pose Model::frame_pose(const Data& data, int frame) const {
+  const detail::DataImpl& d = *data.impl_;
+  require(d.owner == impl_.get(), "frame_pose", "data was created by another model");
+  require(frame >= 0 && frame < static_cast<int>(impl_->description.frames.size()), "frame_pose",
+          "frame id out of range");
+  const FrameDescription& f = impl_->description.frames[static_cast<std::size_t>(frame)];
+  return d.world[static_cast<std::size_t>(f.body)] * f.placement;
+}
+
+Vector3d Model::center_of_mass(Data& data, const Pose& g, const Eigen::Ref<const VectorXd>& r) const {
+  forward_kinematics(data, g, r);
+  Vector3d sum = Vector3d::Zero();
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    const detail::Body& body = impl_->bodies[i];
+    const Pose& x = data.impl_->world[i];
+    sum += body.mass * x.p + x.R * body.h;
+  }
+  return sum / impl_->total_mass;
+}
+
+// ---- dynamics ----------------------------------------------------------------------------------------
+
+namespace {
+
+/// Composite rigid body algorithm: M(r) of paper (4), using the joint transforms in d.work.
+void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
+  const int nb = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < nb; ++i) {
+    const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
+    detail::CompositeInertia& c = d.work[static_cast<std::size_t>(i)].composite;
+    c.mass = body.mass;
+    c.h = body.h;
+    c.I = body.I_O;
+  }
+  // Accumulate composite inertias towards the base: child inertia expressed in the parent frame,
+  // I_P = E I_C E^T - (hat(E h) hat(p) + hat(p) hat(E h) + m hat(p)^2), h_P = E h + m p.
+  for (int i = nb - 1; i >= 1; --i) {
+    const detail::BodyWork& w = d.work[static_cast<std::size_t>(i)];
+    const detail::CompositeInertia& c = w.composite;
+    detail::CompositeInertia& parent =
+        d.work[static_cast<std::size_t>(m.bodies[static_cast<std::size_t>(i)].parent)].composite;
+    const Vector3d Eh = w.E * c.h;
+    const Matrix3d P = hat(w.p);
+    const Matrix3d H = hat(Eh);
+    parent.mass += c.mass;
+    parent.h += Eh + c.mass * w.p;
+    parent.I.noalias() += w.E * c.I * w.E.transpose();
+    parent.I.noalias() -= H * P + P * H + c.mass * P * P;
+  }
+  Eigen::MatrixXd& M = d.M;
+  {
+    const detail::CompositeInertia& c = d.work[0].composite;
+    M.topLeftCorner<3, 3>() = 0.5 * (c.I + c.I.transpose());  // exactly symmetric
+    M.block<3, 3>(0, 3) = hat(c.h);
+    M.block<3, 3>(3, 0) = -hat(c.h);
+    M.block<3, 3>(3, 3) = c.mass * Matrix3d::Identity();
+  }
+  for (int i = 1; i < nb; ++i) {
+    const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
+    const detail::CompositeInertia& c = d.work[static_cast<std::size_t>(i)].composite;
+    // F = I_c S_i, the force that unit joint acceleration needs, in body i coordinates.
+    Vector3d n, f;
+    if (body.revolute) {
+      n = c.I * body.axis;
+      f = body.axis.cross(c.h);
+    } else {
+      n = c.h.cross(body.axis);
+      f = c.mass * body.axis;
+    }
+    const int ci = 5 + i;
+    M(ci, ci) = body.revolute ? body.axis.dot(n) : body.axis.dot(f);
+    int j = i;
+    while (true) {
+      const detail::BodyWork& w = d.work[static_cast<std::size_t>(j)];
+      const Vector3d Ef = w.E * f;
+      n = w.E * n + w.p.cross(Ef);
+      f = Ef;
+      j = m.bodies[static_cast<std::size_t>(j)].parent;
+      if (j == 0) break;
+      const detail::Body& bj = m.bodies[static_cast<std::size_t>(j)];
+      const double value = bj.revolute ? bj.axis.dot(n) : bj.axis.dot(f);
+      M(5 + j, ci) = value;
+      M(ci, 5 + j) = value;
+    }
+    M.block<3, 1>(0, ci) = n;
+    M.block<3, 1>(3, ci) = f;
+    M.block<1, 3>(ci, 0) = n.transpose();
+    M.block<1, 3>(ci, 3) = f.transpose();
+  }
+}
+
+void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d,
+                             const Eigen::Ref<const VectorXd>& r) {
+  for (std::size_t i = 1; i < m.bodies.size(); ++i) {
+    detail::BodyWork& w = d.work[i];
+    detail::joint_transform(m.bodies[i], r[static_cast<Eigen::Index>(i) - 1], w.E, w.p);
+  }
+}
+
+/// Double-precision RNEA using the generic template on a scratch RneaBody array built over d.work.
+void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d& R,
+                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v,
+                 const double* a, VectorXd& tau);
+
+}  // namespace
+
+void Model::compute_mass_matrix(Data& data, const Eigen::Ref<const VectorXd>& r) const {
+  detail::DataImpl& d = *data.impl_;
+  require(d.owner == impl_.get(), "compute_mass_matrix", "data was created by another model");
+  require(r.size() == impl_->n, "compute_mass_matrix", "r has the wrong size");
+  update_joint_transforms(*impl_, d, r);
+  crba(*impl_, d);
+}
+
+void Model::compute_bias(Data& data, const Matrix3d& R, const Eigen::Ref<const VectorXd>& r,
+                         const Eigen::Ref<const VectorXd>& v) const {
+  detail::DataImpl& d = *data.impl_;
+  require(d.owner == impl_.get(), "compute_bias", "data was created by another model");
+  require(r.size() == impl_->n && v.size() == impl_->nv, "compute_bias", "r or v has the wrong size");
+  rnea_double(*impl_, d, R, r, v, d.zero_nv.data(), d.b);
+}
+
+void Model::inverse_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<const VectorXd>& r,
+                             const Eigen::Ref<const VectorXd>& v,
+                             const Eigen::Ref<const VectorXd>& a) const {
+  detail::DataImpl& d = *data.impl_;
+  require(d.owner == impl_.get(), "inverse_dynamics", "data was created by another model");
+  require(r.size() == impl_->n && v.size() == impl_->nv && a.size() == impl_->nv, "inverse_dynamics",
+          "r, v or a has the wrong size");
+  d.rhs = a;  // a may not be contiguous-double-backed in general; copy (no allocation, same size)
+  rnea_double(*impl_, d, R, r, v, d.rhs.data(), d.tau);
+}
+
+void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<const VectorXd>& r,
+                             const Eigen::Ref<const VectorXd>& v,
+                             const Eigen::Ref<const VectorXd>& u) const {
+  detail::DataImpl& d = *data.impl_;
+  const detail::ModelImpl& m = *impl_;
+  require(d.owner == &m, "forward_dynamics", "data was created by another model");
+  require(r.size() == m.n && v.size() == m.nv && u.size() == m.nu, "forward_dynamics",
+          "r, v or u has the wrong size");
+  update_joint_transforms(m, d, r);
+  crba(m, d);
+  rnea_double(m, d, R, r, v, d.zero_nv.data(), d.b);
+  d.llt.compute(d.M);
+  d.vdot.noalias() = m.B * u;
+  d.vdot -= d.b;
+  d.llt.solveInPlace(d.vdot);  // paper (3): vdot = M^-1 (B u - b)
+}
+
+void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
+                 State& x_next) const {
+  const detail::ModelImpl& m = *impl_;
+  require(x_next.r.size() == m.n && x_next.v.size() == m.nv, "step", "x_next has the wrong size");
+  forward_dynamics(data, x.g.R, x.r, x.v, u);
+  detail::DataImpl& d = *data.impl_;
+  d.v_next = x.v + dt * d.vdot;                            // (7)
+  x_next.r = x.r + dt * d.v_next.tail(m.n);                // (6)
+  const geometry::Vector6 xi = dt * d.v_next.head<6>();
+  x_next.g = x.g * geometry::cay(xi);                      // (5)
+  x_next.v = d.v_next;
+}
+
+void Model::integrate(const State& x, const Eigen::Ref<const VectorXd>& dx, State& out) const {
+  const detail::ModelImpl& m = *impl_;
+  require(dx.size() == m.ndx && x.r.size() == m.n && out.r.size() == m.n && out.v.size() == m.nv,
+          "integrate", "size mismatch");
+  out.g = x.g * geometry::cay(dx.head<6>());
+  out.r = x.r + dx.segment(6, m.n);
+  out.v = x.v + dx.tail(m.nv);
+}
+
+void Model::difference(const State& x0, const State& x1, Eigen::Ref<VectorXd> dx) const {
+  const detail::ModelImpl& m = *impl_;
+  require(dx.size() == m.ndx && x0.r.size() == m.n && x1.r.size() == m.n, "difference",
+          "size mismatch");
+  dx.head<6>() = geometry::lift(x1.g, x0.g);
+  dx.segment(6, m.n) = x1.r - x0.r;
+  dx.tail(m.nv) = x1.v - x0.v;
+}
+
+VectorXd Model::hover_controls(Data& data, const Eigen::Ref<const VectorXd>& r) const {
+  const detail::ModelImpl& m = *impl_;
+  const VectorXd v = VectorXd::Zero(m.nv);
+  compute_bias(data, Matrix3d::Identity(), r, v);
+  const VectorXd& b = data.bias();
+  VectorXd u(m.nu);
+  const MatrixXd Bb = m.B.topLeftCorner(6, m.nrot);
+  u.head(m.nrot) = Bb.completeOrthogonalDecomposition().solve(b.head<6>());
+  u.tail(m.n) = b.tail(m.n);
+  const double residual = (Bb * u.head(m.nrot) - b.head<6>()).norm();
+  if (!(residual <= 1e-9 * std::max(1.0, b.head<6>().norm()))) {
+    std::ostringstream out;
+    out << "the rotors cannot hold the base still at this joint configuration (wrench residual "
+        << residual << ")";
+    fail(m.description, out.str());
+  }
+  return u;
+}
+
+namespace {
+
+void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d& R,
+                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v,
+                 const double* a, VectorXd& tau) {
+  // Gravity in base link axes: R^T g.
+  const Vector3d gravity_in_base = R.transpose() * m.gravity;
+  detail::rnea<double, double>(m, gravity_in_base, r.data(), v.data(), a, d.rnea_work.data(), tau.data());
+}
+
+}  // namespace
+
+// ---- Data ------------------------------------------------------------------------------------------
+
+Data::Data(std::unique_ptr<detail::DataImpl> impl) : impl_(std::move(impl)) {}
+Data::Data(Data&&) noexcept = default;
+Data& Data::operator=(Data&&) noexcept = default;
+Data::~Data() = default;
+
+const Pose& Data::body_pose(int body) const { return impl_->world.at(static_cast<std::size_t>(body)); }
+const Pose& Data::body_pose_in_base(int body) const {
+  return impl_->in_base.at(static_cast<std::size_t>(body));
+}
+const MatrixXd& Data::mass_matrix() const { return impl_->M; }
+const VectorXd& Data::bias() const { return impl_->b; }
+const VectorXd& Data::generalized_forces() const { return impl_->tau; }
+const VectorXd& Data::acceleration() const { return impl_->vdot; }
+
+}  // namespace osprey::multibody

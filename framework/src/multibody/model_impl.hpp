@@ -1,0 +1,119 @@
+// Internal representation of Model and Data (not installed, not part of the public API).
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "osprey/multibody/model.hpp"
+
+namespace osprey::multibody::detail {
+
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+
+/// Per-body workspace of rnea() for scalar S.
+template <class S>
+struct RneaBody {
+  Mat3<S> E;      // link frame in parent frame (rotation)
+  Vec3<S> p;      // ... and position (only used for prismatic joints; revolute use p_tree)
+  Vec3<S> w, v;   // spatial velocity
+  Vec3<S> aw, av; // spatial acceleration (gravity included as a base acceleration)
+  Vec3<S> n, f;   // spatial force transmitted by the joint
+};
+
+/// One body as the recursive algorithms need it: everything in the body's link frame, the joint
+/// transform split so that E(r) = E_tree + sin(r) EK + (1 - cos(r)) EK2 (Rodrigues, revolute) or
+/// p(r) = p_tree + E_axis r (prismatic) needs no matrix product at run time.
+struct Body {
+  int parent = -1;
+  bool revolute = true;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d E_tree = Eigen::Matrix3d::Identity();  // link frame at r = 0 in parent frame
+  Eigen::Vector3d p_tree = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d EK = Eigen::Matrix3d::Zero();   // E_tree hat(axis)
+  Eigen::Matrix3d EK2 = Eigen::Matrix3d::Zero();  // E_tree hat(axis)^2
+  Eigen::Vector3d E_axis = Eigen::Vector3d::Zero();  // E_tree axis
+  // Spatial inertia about the link origin: I (w, v) = (I_O w + h x v, m v - h x w).
+  double mass = 0.0;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // mass * com
+  Eigen::Matrix3d I_O = Eigen::Matrix3d::Zero();
+};
+
+/// Computes the derivatives D = d(M(r) a + b(q, v)) / d(r, v) at fixed a and R (columns: r then
+/// v) by forward-mode AD; one implementation per dual-number width (inverse_dynamics_ad.cpp).
+class InverseDynamicsDerivatives {
+ public:
+  virtual ~InverseDynamicsDerivatives() = default;
+  virtual void compute(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base,
+                       const Eigen::VectorXd& r, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
+                       Eigen::MatrixXd& D) = 0;
+};
+
+/// Makes the AD workspace for a model (chooses the dual-number width from n).
+std::unique_ptr<InverseDynamicsDerivatives> make_inverse_dynamics_derivatives(const ModelImpl& model);
+
+struct ModelImpl {
+  RobotDescription description;
+  std::vector<Body> bodies;
+  int n = 0, nv = 6, ndx = 12, nrot = 0, nu = 0;
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  double total_mass = 0.0;
+  Eigen::MatrixXd B;
+  Eigen::VectorXd u_lower, u_upper, r_lower, r_upper;
+  int tip_frame = 0;
+};
+
+/// Pose of a body's link frame in its parent's at joint position q (double only).
+inline void joint_transform(const Body& b, double q, Eigen::Matrix3d& E, Eigen::Vector3d& p) {
+  if (b.revolute) {
+    const double s = std::sin(q), c1 = 1.0 - std::cos(q);
+    E = b.E_tree + s * b.EK + c1 * b.EK2;
+    p = b.p_tree;
+  } else {
+    E = b.E_tree;
+    p = b.p_tree + b.E_axis * q;
+  }
+}
+
+/// Composite rigid-body inertia about a link origin (same layout as Body's inertia).
+struct CompositeInertia {
+  double mass = 0.0;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+};
+
+/// Double-precision per-body workspace of the recursive algorithms.
+struct BodyWork {
+  Eigen::Matrix3d E = Eigen::Matrix3d::Identity();  // link frame in parent frame at current r
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w, v, aw, av, n, f;  // velocity, acceleration, force, in body coordinates
+  CompositeInertia composite;
+};
+
+struct DataImpl {
+  const ModelImpl* owner = nullptr;
+  std::vector<geometry::Pose> world, in_base;
+  std::vector<BodyWork> work;
+  std::vector<RneaBody<double>> rnea_work;
+  Eigen::MatrixXd M;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::VectorXd b, tau, vdot, zero_nv, rhs, v_next;
+  // Linearization workspace.
+  std::unique_ptr<InverseDynamicsDerivatives> ad;
+  Eigen::MatrixXd D;       // nv x (n + nv): d(ID)/d(r, v)
+  Eigen::MatrixXd dv_dx;   // nv x ndx: d v' / d x
+  Eigen::MatrixXd dv_du;   // nv x nu:  d v' / d u
+  // Finite-difference workspace.
+  State x_plus, x_minus, y_plus, y_minus;
+  Eigen::VectorXd dx, dy, u_pert;
+};
+
+}  // namespace osprey::multibody::detail

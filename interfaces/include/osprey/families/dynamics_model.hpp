@@ -1,0 +1,224 @@
+// Plugin family 'dynamics_model': state manifold, discrete step, linearization (paper §II, (15)).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "osprey/context.hpp"
+#include "osprey/descriptor.hpp"
+#include "osprey/params.hpp"
+
+namespace osprey {
+
+/// Preallocated workspace of a DynamicsModel (model / data split): created once by
+/// DynamicsModel::create_data(), then passed to every step / linearize call, which never
+/// allocate. Models derive from it to add their own buffers.
+class DynamicsData {
+ public:
+  virtual ~DynamicsData() = default;
+
+  // Buffers of the finite-difference linearization, sized by create_data().
+  Eigen::VectorXd fd_x_plus, fd_x_minus, fd_f0, fd_f_plus, fd_f_minus, fd_dx, fd_d_plus, fd_d_minus;
+  Eigen::VectorXd fd_u_plus, fd_u_minus;
+};
+
+/// A discrete-time dynamics model on a state manifold.
+///
+/// For aerial manipulators (floating_base() == true) the state vector is laid out, as the paper's
+/// x = (g, r, v) with g = (R, p) the base link frame's pose in the world:
+///   x  = (p[3], quaternion (w, x, y, z)[4], r[n], omega[3], nu[3], r_dot[n]),   nx  = 13 + 2n
+/// and tangent vectors (trivialized variations dx = (dg, dr, dv), paper §III-D) are ordered
+///   dx = (dg_omega[3], dg_nu[3], dr[n], d_omega[3], d_nu[3], d_r_dot[n]),      ndx = 12 + 2n
+/// i.e. (omega, nu, r, ...) exactly as the paper orders them; dg = (g^-1 delta g)^vee.
+/// V = (omega, nu) are body-fixed at the base link frame's origin, in its axes. Controls are
+/// u = (rotor speeds squared..., joint torques...), paper §II.
+///
+/// Models without a floating base (test models, third-party systems) use any layout with
+/// nx == ndx and plain vector addition, and say so by floating_base() == false.
+///
+/// Public methods check sizes once and call the Do* hooks (non-virtual interface).
+class DynamicsModel {
+ public:
+  static constexpr const char* kInterfaceName = "osprey.DynamicsModel";
+  static constexpr std::uint32_t kInterfaceVersion = 1;
+  static constexpr PluginFamily kFamily = PluginFamily::DynamicsModel;
+  using FamilyRoot = DynamicsModel;
+
+  using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+  using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+  using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+
+  virtual ~DynamicsModel() = default;
+  DynamicsModel() = default;
+  DynamicsModel(const DynamicsModel&) = delete;
+  DynamicsModel& operator=(const DynamicsModel&) = delete;
+
+  /// Builds the immutable model from validated parameters. After this the model never changes.
+  void configure(const Params& params, Context& context) {
+    DoConfigure(params, context);
+    if (nx_ <= 0 || ndx_ <= 0 || nu_ < 0 || nv_ < 0)
+      throw std::logic_error("dynamics model did not set its sizes in DoConfigure");
+    if (u_min_.size() != nu_ || u_max_.size() != nu_)
+      throw std::logic_error("dynamics model did not set its control bounds in DoConfigure");
+  }
+
+  int nx() const { return nx_; }    ///< size of the state vector
+  int ndx() const { return ndx_; }  ///< size of a tangent vector (trivialized variation)
+  int nv() const { return nv_; }    ///< size of the velocity v = (V, r_dot); 0 without floating base
+  int nu() const { return nu_; }    ///< number of controls
+  bool floating_base() const { return floating_base_; }
+  /// Control bounds: rotor speeds squared within the rotors' speed limits, joint torque limits.
+  const Eigen::VectorXd& u_min() const { return u_min_; }
+  const Eigen::VectorXd& u_max() const { return u_max_; }
+
+  /// A preallocated workspace for this model.
+  std::unique_ptr<DynamicsData> create_data() const {
+    std::unique_ptr<DynamicsData> d = DoCreateData();
+    for (Eigen::VectorXd* v : {&d->fd_x_plus, &d->fd_x_minus, &d->fd_f0, &d->fd_f_plus, &d->fd_f_minus})
+      v->setZero(nx_);
+    for (Eigen::VectorXd* v : {&d->fd_dx, &d->fd_d_plus, &d->fd_d_minus}) v->setZero(ndx_);
+    d->fd_u_plus.setZero(nu_);
+    d->fd_u_minus.setZero(nu_);
+    return d;
+  }
+
+  /// The neutral state: identity pose, zero joint angles and velocities.
+  void neutral(VectorRef x) const { check(x, nx_, "x"); DoNeutral(x); }
+  /// Retract, the paper's x + dx (14): out = x (+) dx. `out` may alias `x`.
+  void integrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const {
+    check(x, nx_, "x"); check(dx, ndx_, "dx"); check(out, nx_, "out");
+    DoIntegrate(x, dx, out);
+  }
+  /// Lift, the paper's x1 - x0 (13): out = x1 (-) x0, a tangent vector at x0.
+  void difference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const {
+    check(x0, nx_, "x0"); check(x1, nx_, "x1"); check(out, ndx_, "out");
+    DoDifference(x0, x1, out);
+  }
+  /// One discrete step x_next = f(x, u, dt). `x_next` must not alias `x`.
+  void step(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, DynamicsData& data) const {
+    check(x, nx_, "x"); check(u, nu_, "u"); check(x_next, nx_, "x_next");
+    DoStep(x, u, dt, x_next, data);
+  }
+  /// The linearization (15): dx_next = A dx + B du in trivialized coordinates, by the model's
+  /// preferred method (exact where the model provides it, else central finite differences).
+  void linearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
+                 DynamicsData& data) const {
+    check_linearize(x, u, A, B);
+    DoLinearize(x, u, dt, A, B, data);
+  }
+  /// The paper's central finite differences with the overloaded operators (§III-D): the
+  /// reference, and the fallback for models without derivatives.
+  void linearize_finite_difference(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A,
+                                   MatrixRef B, DynamicsData& data, double eps = 1e-6) const {
+    check_linearize(x, u, A, B);
+    DynamicsData& d = data;
+    DoStep(x, u, dt, d.fd_f0, d);
+    for (int i = 0; i < ndx_; ++i) {
+      d.fd_dx.setZero();
+      d.fd_dx[i] = eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
+      d.fd_dx[i] = -eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
+      DoStep(d.fd_x_plus, u, dt, d.fd_f_plus, d);
+      DoStep(d.fd_x_minus, u, dt, d.fd_f_minus, d);
+      DoDifference(d.fd_f0, d.fd_f_plus, d.fd_d_plus);
+      DoDifference(d.fd_f0, d.fd_f_minus, d.fd_d_minus);
+      A.col(i) = (d.fd_d_plus - d.fd_d_minus) / (2 * eps);
+    }
+    for (int j = 0; j < nu_; ++j) {
+      d.fd_u_plus = u;
+      d.fd_u_minus = u;
+      const double h = eps * std::max(1.0, std::abs(u[j]));
+      d.fd_u_plus[j] += h;
+      d.fd_u_minus[j] -= h;
+      DoStep(x, d.fd_u_plus, dt, d.fd_f_plus, d);
+      DoStep(x, d.fd_u_minus, dt, d.fd_f_minus, d);
+      DoDifference(d.fd_f0, d.fd_f_plus, d.fd_d_plus);
+      DoDifference(d.fd_f0, d.fd_f_minus, d.fd_d_minus);
+      B.col(j) = (d.fd_d_plus - d.fd_d_minus) / (2 * h);
+    }
+  }
+
+  // ---- Kinematics and mass properties (floating-base models; others may return nothing). ----
+
+  /// Names of the frames forward kinematics can report (links, tip).
+  const std::vector<std::string>& frame_names() const { return frame_names_; }
+  /// Index of a named frame, or -1.
+  int frame_index(std::string_view name) const {
+    for (std::size_t i = 0; i < frame_names_.size(); ++i)
+      if (frame_names_[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+  /// World pose of frame `frame` at state x.
+  void frame_pose(ConstVectorRef x, int frame, Eigen::Ref<Eigen::Vector3d> position,
+                  Eigen::Ref<Eigen::Matrix3d> rotation, DynamicsData& data) const {
+    check(x, nx_, "x");
+    if (frame < 0 || frame >= static_cast<int>(frame_names_.size()))
+      throw std::out_of_range("frame index out of range");
+    DoFramePose(x, frame, position, rotation, data);
+  }
+  double total_mass() const { return total_mass_; }
+  /// World position of the centre of mass at state x.
+  Eigen::Vector3d center_of_mass(ConstVectorRef x, DynamicsData& data) const {
+    check(x, nx_, "x");
+    return DoCenterOfMass(x, data);
+  }
+
+ protected:
+  virtual void DoConfigure(const Params& params, Context& context) = 0;
+  virtual std::unique_ptr<DynamicsData> DoCreateData() const { return std::make_unique<DynamicsData>(); }
+  virtual void DoNeutral(VectorRef x) const = 0;
+  virtual void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const = 0;
+  virtual void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const = 0;
+  virtual void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next,
+                      DynamicsData& data) const = 0;
+  /// Default: central finite differences.
+  virtual void DoLinearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
+                           DynamicsData& data) const {
+    linearize_finite_difference(x, u, dt, A, B, data);
+  }
+  virtual void DoFramePose(ConstVectorRef, int, Eigen::Ref<Eigen::Vector3d> position,
+                           Eigen::Ref<Eigen::Matrix3d> rotation, DynamicsData&) const {
+    position.setZero();
+    rotation.setIdentity();
+  }
+  virtual Eigen::Vector3d DoCenterOfMass(ConstVectorRef, DynamicsData&) const { return Eigen::Vector3d::Zero(); }
+
+  /// For DoConfigure.
+  void set_sizes(int nx, int ndx, int nv, int nu, bool floating_base) {
+    nx_ = nx; ndx_ = ndx; nv_ = nv; nu_ = nu; floating_base_ = floating_base;
+  }
+  void set_control_bounds(Eigen::VectorXd u_min, Eigen::VectorXd u_max) {
+    u_min_ = std::move(u_min);
+    u_max_ = std::move(u_max);
+  }
+  void set_frames(std::vector<std::string> names) { frame_names_ = std::move(names); }
+  void set_total_mass(double m) { total_mass_ = m; }
+
+ private:
+  static void check(const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what) {
+    if (v.size() != n)
+      throw std::invalid_argument(std::string("dynamics model: ") + what + " has size " +
+                                  std::to_string(v.size()) + ", expected " + std::to_string(n));
+  }
+  void check_linearize(ConstVectorRef x, ConstVectorRef u, const MatrixRef& A, const MatrixRef& B) const {
+    check(x, nx_, "x");
+    check(u, nu_, "u");
+    if (A.rows() != ndx_ || A.cols() != ndx_ || B.rows() != ndx_ || B.cols() != nu_)
+      throw std::invalid_argument("dynamics model: A must be ndx x ndx and B ndx x nu");
+  }
+
+  int nx_ = 0, ndx_ = 0, nv_ = 0, nu_ = 0;
+  bool floating_base_ = false;
+  Eigen::VectorXd u_min_, u_max_;
+  std::vector<std::string> frame_names_;
+  double total_mass_ = 0.0;
+};
+
+}  // namespace osprey

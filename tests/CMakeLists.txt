@@ -1,0 +1,38 @@
+# Tests: unit (framework math and core), integration (whole graphs through the real loader and
+# executor, the CLI, invalid graph files), and plugins built only for tests (bad ABI etc.).
+# Labels: 'unit' and 'integration' run by default; 'long' scenarios only with `ctest -L long`.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(plugins)
+
+file(GLOB OSPREY_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+list(FILTER OSPREY_UNIT_TEST_SOURCES EXCLUDE REGEX "multibody_")
+add_executable(osprey_unit_tests ${OSPREY_UNIT_TEST_SOURCES})
+target_link_libraries(osprey_unit_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
+                      yaml-cpp urdfdom::urdfdom_model)
+target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
+target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+target_compile_definitions(osprey_integration_tests PRIVATE
+  OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  OSPREY_CLI="$<TARGET_FILE:osprey>"
+  OSPREY_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_dependencies(osprey_integration_tests osprey osprey_test_plugins)
+gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
+
+# Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message
+# in its first line: "# expect: <fragment>".
+file(GLOB OSPREY_INVALID_GRAPHS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/graphs/invalid/*.yaml)
+foreach(graph ${OSPREY_INVALID_GRAPHS})
+  get_filename_component(stem ${graph} NAME_WE)
+  add_test(NAME invalid_graph.${stem}
+           COMMAND ${CMAKE_COMMAND} -DOSPREY=$<TARGET_FILE:osprey> -DGRAPH=${graph}
+                   -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_invalid_graph.cmake)
+  set_tests_properties(invalid_graph.${stem} PROPERTIES LABELS integration)
+endforeach()

@@ -1,0 +1,18 @@
+# Runs `osprey check GRAPH` and asserts exit code 2 and the expected message fragment(s), given in
+# the graph's leading comment lines "# expect: <fragment>".
+file(STRINGS ${GRAPH} expect_lines REGEX "^# expect: ")
+if(NOT expect_lines)
+  message(FATAL_ERROR "${GRAPH} has no '# expect: ' line")
+endif()
+set(ENV{OSPREY_PLUGIN_PATH} ${PLUGINS})
+execute_process(COMMAND ${OSPREY} check ${GRAPH} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "expected exit code 2, got ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+foreach(line ${expect_lines})
+  string(REGEX REPLACE "^# expect: " "" fragment "${line}")
+  string(FIND "${err}" "${fragment}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "message lacks '${fragment}'\nstderr: ${err}")
+  endif()
+endforeach()

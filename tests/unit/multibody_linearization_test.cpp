@@ -1,0 +1,116 @@
+// The exact linearization of the discrete step (paper (15)) against central finite differences
+// with the overloaded operators (paper §III-D), on random states of every model.
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "osprey/geometry/lie.hpp"
+#include "osprey/multibody/loader.hpp"
+#include "osprey/multibody/model.hpp"
+
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
+#endif
+
+namespace osprey::multibody {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+std::filesystem::path source_dir() {
+  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
+  return OSPREY_SOURCE_DIR;
+}
+
+double uniform(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+State random_state(const Model& model, std::mt19937& rng) {
+  State x = model.neutral_state();
+  x.g.R = geometry::so3_exp(Vector3d(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2)));
+  x.g.p = Vector3d(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, 0, 3));
+  for (int j = 0; j < model.num_joints(); ++j) {
+    x.r[j] = uniform(rng, std::max(model.joint_lower_limit()[j], -3.0), std::min(model.joint_upper_limit()[j], 3.0));
+  }
+  for (int k = 0; k < model.num_velocities(); ++k) x.v[k] = uniform(rng, -2, 2);
+  return x;
+}
+
+VectorXd random_controls(const Model& model, std::mt19937& rng) {
+  VectorXd u(model.num_controls());
+  for (int i = 0; i < model.num_controls(); ++i) {
+    const double hi = model.control_upper_bound()[i];
+    u[i] = i < model.num_rotors() ? uniform(rng, 0.1, 0.5) * hi : uniform(rng, -0.5, 0.5) * hi;
+  }
+  return u;
+}
+
+class MultibodyLinearization : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MultibodyLinearization, ExactMatchesFiniteDifferences) {
+  const Model model(load_model(source_dir() / GetParam()));
+  Data data = model.create_data();
+  const int ndx = model.num_tangent(), nu = model.num_controls();
+  MatrixXd A(ndx, ndx), B(ndx, nu), A_fd(ndx, ndx), B_fd(ndx, nu);
+  std::mt19937 rng(1234);
+  for (const double dt : {0.01, 0.05}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const State x = random_state(model, rng);
+      const VectorXd u = random_controls(model, rng);
+      model.linearize(data, x, u, dt, A, B);
+      model.linearize_finite_differences(data, x, u, dt, A_fd, B_fd, 1e-6);
+      const double scale_A = std::max(1.0, A.cwiseAbs().maxCoeff());
+      const double scale_B = std::max(1e-12, B.cwiseAbs().maxCoeff());
+      EXPECT_LE((A - A_fd).cwiseAbs().maxCoeff(), 1e-6 * scale_A) << "A exact\n" << A << "\nA fd\n" << A_fd;
+      EXPECT_LE((B - B_fd).cwiseAbs().maxCoeff(), 1e-6 * scale_B) << "B exact\n" << B << "\nB fd\n" << B_fd;
+    }
+  }
+}
+
+TEST_P(MultibodyLinearization, LinearizationPredictsSmallPerturbations) {
+  // An independent check of the convention dx = (g^-1 delta g)^vee: f(x + e dx, u + e du) - f(x, u)
+  // is A e dx + B e du to first order.
+  const Model model(load_model(source_dir() / GetParam()));
+  Data data = model.create_data();
+  const int ndx = model.num_tangent(), nu = model.num_controls();
+  MatrixXd A(ndx, ndx), B(ndx, nu);
+  std::mt19937 rng(99);
+  const State x = random_state(model, rng);
+  const VectorXd u = random_controls(model, rng);
+  VectorXd dx(ndx), du(nu);
+  for (int i = 0; i < ndx; ++i) dx[i] = uniform(rng, -1, 1);
+  for (int j = 0; j < nu; ++j) du[j] = uniform(rng, -1, 1) * model.control_upper_bound()[j] * 1e-3;
+  const double dt = 0.02;
+  model.linearize(data, x, u, dt, A, B);
+  State y = x, y_pert = x, x_pert = x;
+  model.step(data, x, u, dt, y);
+  const VectorXd predicted = A * dx + B * du;
+  double previous_error = 0.0;
+  for (const double e : {1e-3, 5e-4}) {
+    model.integrate(x, e * dx, x_pert);
+    model.step(data, x_pert, u + e * du, dt, y_pert);
+    VectorXd dy(ndx);
+    model.difference(y, y_pert, dy);
+    const double error = (dy - e * predicted).norm();
+    EXPECT_LE(error, 1e-2 * e * predicted.norm());
+    if (previous_error > 0.0) {
+      EXPECT_NEAR(previous_error / error, 4.0, 0.5);  // second-order remainder
+    }
+    previous_error = error;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, MultibodyLinearization,
+                         ::testing::Values("configs/models/quadrotor_arm.yaml", "configs/models/quadrotor.yaml",
+                                           "configs/models/hexarotor_arm.yaml", "tests/data/models/branching.yaml"));
+
+}  // namespace
+}  // namespace osprey::multibody

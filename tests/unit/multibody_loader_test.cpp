@@ -1,0 +1,166 @@
+// Loading the shipped models and rejecting bad model files (osprey::multibody::load_model).
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "osprey/multibody/loader.hpp"
+#include "osprey/multibody/model.hpp"
+
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
+#endif
+
+namespace osprey::multibody {
+namespace {
+
+std::filesystem::path source_dir() {
+  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
+  return OSPREY_SOURCE_DIR;
+}
+std::filesystem::path shipped(const std::string& file) { return source_dir() / "configs/models" / file; }
+std::filesystem::path test_data(const std::string& file) { return source_dir() / "tests/data/models" / file; }
+
+/// Runs `load`, expects a ModelError and returns its message.
+template <class F>
+std::string error_of(F&& load) {
+  try {
+    load();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ModelError";
+  return {};
+}
+
+TEST(MultibodyLoader, QuadrotorArmMatchesThePaperPrototype) {
+  const Model model(load_model(shipped("quadrotor_arm.yaml")));
+  EXPECT_EQ(model.description().name, "quadrotor_arm");
+  EXPECT_EQ(model.num_bodies(), 3);  // gripper and tip merged into link_2
+  EXPECT_EQ(model.num_joints(), 2);
+  EXPECT_EQ(model.num_velocities(), 8);
+  EXPECT_EQ(model.num_tangent(), 16);
+  EXPECT_EQ(model.num_rotors(), 4);
+  EXPECT_EQ(model.num_controls(), 6);
+  EXPECT_NEAR(model.total_mass(), 1.63, 1e-12);
+  EXPECT_EQ(model.joint_index("joint_2"), 1);
+  EXPECT_EQ(model.frame_id("gripper_tip"), model.tip_frame_id());
+  EXPECT_DOUBLE_EQ(model.joint_lower_limit()[0], 1.309);
+  EXPECT_DOUBLE_EQ(model.joint_upper_limit()[0], 2.880);
+  EXPECT_DOUBLE_EQ(model.control_upper_bound()[4], 2.5);
+  EXPECT_DOUBLE_EQ(model.control_lower_bound()[5], -1.5);
+  EXPECT_DOUBLE_EQ(model.control_upper_bound()[0], 1070.0 * 1070.0);
+  const auto& base = model.description().bodies[0];
+  EXPECT_DOUBLE_EQ(base.inertia.mass, 1.4);
+  EXPECT_DOUBLE_EQ(base.inertia.rotational(2, 2), 0.04517);
+  const auto& link2 = model.description().bodies[2];
+  EXPECT_NEAR(link2.inertia.mass, 0.13, 1e-15);  // link_2 + gripper
+  EXPECT_NEAR(link2.inertia.com.z(), (0.1 * 0.11 + 0.03 * 0.24) / 0.13, 1e-12);
+  EXPECT_TRUE(link2.joint_origin.p.isApprox(Eigen::Vector3d(0.025, 0, 0.175)));
+  EXPECT_TRUE(link2.joint_axis.isApprox(Eigen::Vector3d::UnitY()));
+
+  // Tip pose at r = (pi/2, 0): arm straight forward, 0.528 m from the centre (> 2 l = 0.5 m).
+  Data data = model.create_data();
+  Eigen::Vector2d r(M_PI / 2, 0.0);
+  model.forward_kinematics(data, geometry::Pose::Identity(), r);
+  const geometry::Pose tip = model.frame_pose(data, model.tip_frame_id());
+  EXPECT_TRUE(tip.p.isApprox(Eigen::Vector3d(0.0732 + 0.175 + 0.28, 0, -0.1 - 0.025), 1e-12)) << tip.p.transpose();
+}
+
+TEST(MultibodyLoader, OtherShippedModels) {
+  const Model quad(load_model(shipped("quadrotor.yaml")));
+  EXPECT_EQ(quad.num_joints(), 0);
+  EXPECT_EQ(quad.num_rotors(), 4);
+  EXPECT_EQ(quad.num_tangent(), 12);
+  const Model hexa(load_model(shipped("hexarotor_arm.yaml")));
+  EXPECT_EQ(hexa.num_joints(), 3);
+  EXPECT_EQ(hexa.num_rotors(), 6);
+  EXPECT_EQ(hexa.num_controls(), 9);
+  EXPECT_NEAR(hexa.total_mass(), 2.6, 1e-12);
+  const Model branching(load_model(test_data("branching.yaml")));
+  EXPECT_EQ(branching.num_joints(), 3);
+  EXPECT_EQ(branching.description().bodies[3].joint_type, JointType::kPrismatic);
+  EXPECT_EQ(branching.description().bodies[2].parent, 1);  // through the fixed bracket
+  EXPECT_EQ(branching.description().bodies[3].parent, 0);
+}
+
+TEST(MultibodyLoader, MissingFiles) {
+  std::string m = error_of([] { load_model(test_data("does_not_exist.yaml")); });
+  EXPECT_NE(m.find("does_not_exist.yaml"), std::string::npos) << m;
+  EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
+  m = error_of([] { load_model(test_data("missing_urdf.yaml")); });
+  EXPECT_NE(m.find("missing_urdf.yaml:2:"), std::string::npos) << m;
+  EXPECT_NE(m.find("no_such_robot.urdf: cannot open URDF file"), std::string::npos) << m;
+  m = error_of([] { load_urdf(test_data("nope.urdf"), "base_link"); });
+  EXPECT_NE(m.find("nope.urdf: cannot open URDF file"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, MalformedFiles) {
+  std::string m = error_of([] { load_urdf(test_data("malformed.urdf"), "base_link"); });
+  EXPECT_NE(m.find("malformed.urdf: malformed URDF"), std::string::npos) << m;
+  m = error_of([] { load_model(test_data("malformed.yaml")); });
+  EXPECT_NE(m.find("malformed.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("malformed YAML"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, NonPositiveDefiniteInertia) {
+  const std::string m = error_of([] { load_urdf(test_data("non_pd_inertia.urdf"), "base_link"); });
+  EXPECT_NE(m.find("non_pd_inertia.urdf: link 'bad_link'"), std::string::npos) << m;
+  EXPECT_NE(m.find("positive definite"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, UnsupportedJointTypes) {
+  std::string m = error_of([] { load_urdf(test_data("floating_joint.urdf"), "base_link"); });
+  EXPECT_NE(m.find("floating_joint.urdf: joint 'loose'"), std::string::npos) << m;
+  EXPECT_NE(m.find("unsupported type 'floating'"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected revolute, continuous, prismatic or fixed"), std::string::npos) << m;
+  m = error_of([] { load_urdf(test_data("planar_joint.urdf"), "base_link"); });
+  EXPECT_NE(m.find("unsupported type 'planar'"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, WrongNamesSuggestTheNearestOne) {
+  std::string m = error_of([] { load_model(test_data("bad_tip.yaml")); });
+  EXPECT_NE(m.find("bad_tip.yaml:4:11: tip link 'gripper_tpi' is not a link"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'gripper_tip'?"), std::string::npos) << m;
+  m = error_of([] { load_model(test_data("bad_key.yaml")); });
+  EXPECT_NE(m.find("bad_key.yaml:5:1: unknown key 'rotor_default'"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'rotor_defaults'?"), std::string::npos) << m;
+  m = error_of([] { load_model(test_data("bad_joint_limit.yaml")); });
+  EXPECT_NE(m.find("'joint_3' is not an actuated joint"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'joint_"), std::string::npos) << m;
+  m = error_of([] { load_urdf(shipped("quadrotor_arm.urdf"), "base_lnk"); });
+  EXPECT_NE(m.find("did you mean 'base_link'?"), std::string::npos) << m;
+  m = error_of([] { load_urdf(shipped("quadrotor_arm.urdf"), "link_1"); });
+  EXPECT_NE(m.find("must be the root"), std::string::npos) << m;
+  const Model model(load_model(shipped("quadrotor_arm.yaml")));
+  m = error_of([&] { model.frame_id("link2"); });
+  EXPECT_NE(m.find("did you mean 'link_2'?"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, ModelRejectsInconsistentDescriptions) {
+  RobotDescription d = load_model(shipped("quadrotor_arm.yaml"));
+  d.tip_frame = "grippr_tip";
+  std::string m = error_of([&] { Model{d}; });
+  EXPECT_NE(m.find("did you mean 'gripper_tip'?"), std::string::npos) << m;
+  d = load_model(shipped("quadrotor_arm.yaml"));
+  d.bodies[1].inertia.rotational(0, 0) = -1.0;
+  m = error_of([&] { Model{d}; });
+  EXPECT_NE(m.find("body 'link_1'"), std::string::npos) << m;
+  d = load_model(shipped("quadrotor_arm.yaml"));
+  d.rotors[0].spin = 0;
+  m = error_of([&] { Model{d}; });
+  EXPECT_NE(m.find("spin must be +1 or -1"), std::string::npos) << m;
+  d = load_model(shipped("quadrotor_arm.yaml"));
+  d.bodies[2].inertia = InertiaDescription{};  // link_2 and gripper massless: joint 2 moves nothing
+  m = error_of([&] { Model{d}; });
+  EXPECT_NE(m.find("joint 'joint_2' moves no mass"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, NearestName) {
+  EXPECT_EQ(nearest_name("gripper_tpi", {"base_link", "gripper_tip", "gripper"}), "gripper_tip");
+  EXPECT_EQ(nearest_name("x", {}), "");
+}
+
+}  // namespace
+}  // namespace osprey::multibody
