@@ -227,6 +227,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (rate <= 0) {
       errors.push_back(n.where.str() + ": node '" + n.name + "' needs a 'rate' in Hz (plugin '" + n.plugin + "' has no default rate)");
     } else {
+      r.rate_hz = rate;
       r.period = static_cast<Time>(std::llround(1e9 / rate));
       if (r.period <= 0) errors.push_back(n.rate_where.str() + ": rate of node '" + n.name + "' is too high");
     }

@@ -27,7 +27,8 @@ struct Recorder::Impl {
     std::string line;
   };
   std::mutex mutex;
-  std::map<const OutputBase*, Topic> topics;
+  std::vector<Topic> topics;                    // in the order they were added
+  std::map<const OutputBase*, std::size_t> index;
   std::condition_variable wake;
   bool stopping = false;
   std::thread flusher;
@@ -43,7 +44,7 @@ Recorder::Recorder(fs::path log_dir) : impl_(std::make_unique<Impl>()), dir_(std
     std::unique_lock lock(impl->mutex);
     while (!impl->stopping) {
       impl->wake.wait_for(lock, std::chrono::milliseconds(50));
-      for (auto& [port, t] : impl->topics) std::fflush(t.file);
+      for (auto& t : impl->topics) std::fflush(t.file);
     }
   });
 }
@@ -55,7 +56,7 @@ Recorder::~Recorder() {
   }
   impl_->wake.notify_all();
   impl_->flusher.join();
-  for (auto& [port, t] : impl_->topics) std::fclose(t.file);
+  for (auto& t : impl_->topics) std::fclose(t.file);
 }
 
 void Recorder::add(OutputBase& port, const std::string& topic) {
@@ -69,20 +70,21 @@ void Recorder::add(OutputBase& port, const std::string& topic) {
     t.name = topic;
     t.type = &port.type();
     t.file = f;
-    impl_->topics.emplace(&port, std::move(t));
+    impl_->index.emplace(&port, impl_->topics.size());
+    impl_->topics.push_back(std::move(t));
     // Rewritten on every add so the index is complete however the run ends.
     std::ofstream index(dir_ / "topics.csv", std::ios::trunc);
     index << "topic,type,file\n";
-    for (const auto& [p, tt] : impl_->topics) index << tt.name << ',' << tt.type->name << ',' << tt.name << ".csv\n";
+    for (const auto& tt : impl_->topics) index << tt.name << ',' << tt.type->name << ',' << tt.name << ".csv\n";
   }
   port.add_tap(*this);
 }
 
 void Recorder::on_message(const OutputBase& port, const std::shared_ptr<const void>& message) {
   std::lock_guard lock(impl_->mutex);
-  auto it = impl_->topics.find(&port);
-  if (it == impl_->topics.end()) return;
-  Impl::Topic& t = it->second;
+  auto it = impl_->index.find(&port);
+  if (it == impl_->index.end()) return;
+  Impl::Topic& t = impl_->topics[it->second];
   if (!t.header_written) {
     t.line = "stamp";
     t.type->csv_header(message.get(), t.line);
@@ -100,7 +102,7 @@ void Recorder::on_message(const OutputBase& port, const std::shared_ptr<const vo
 
 void Recorder::flush() {
   std::lock_guard lock(impl_->mutex);
-  for (auto& [port, t] : impl_->topics) std::fflush(t.file);
+  for (auto& t : impl_->topics) std::fflush(t.file);
 }
 
 std::size_t TopicLog::column(const std::string& name) const {

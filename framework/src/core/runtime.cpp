@@ -365,7 +365,7 @@ RunResult Runtime::Impl::run_sim(Time end) {
     }
     ++n.stats.steps;
     const std::uint64_t k = ++releases[static_cast<std::size_t>(index)];
-    due.emplace(static_cast<Time>(k) * n.resolved->period, position);
+    due.emplace(n.resolved->release_time(k), position);
     if (shared.stop.load(std::memory_order_relaxed)) {
       std::lock_guard lock(shared.mutex);
       result.success = shared.stop_success;
@@ -390,7 +390,7 @@ RunResult Runtime::Impl::run_real_time(Time end) {
       const Time period = n.resolved->period;
       std::uint64_t k = 0;
       while (!shared.stop.load()) {
-        const Time release = static_cast<Time>(k) * period;
+        const Time release = n.resolved->release_time(k);
         if (release >= end) break;
         const auto release_time = start + std::chrono::nanoseconds(release);
         std::this_thread::sleep_until(release_time);
@@ -415,7 +415,7 @@ RunResult Runtime::Impl::run_real_time(Time end) {
         // Skip releases that already passed; each skipped period is an overrun.
         const Time elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(finish - start).count();
         std::uint64_t next = k + 1;
-        if (elapsed >= static_cast<Time>(next) * period) {
+        if (elapsed >= n.resolved->release_time(next)) {
           const auto late_to = static_cast<std::uint64_t>(elapsed / period) + 1;
           n.stats.overruns += late_to - next;
           next = late_to;

@@ -96,7 +96,14 @@ Value convert(const YAML::Node& node, const std::string& origin) {
       return v;
     }
     case YAML::NodeType::Scalar:
-      return scalar_value(node.Scalar(), node.Tag() == "!", where);
+    {
+      // A quoted scalar is a string, except one that is exactly "${VAR}": it takes the type of
+      // the variable's value, so numbers can come from the environment in flow maps too.
+      const std::string& text = node.Scalar();
+      const bool whole_variable = text.size() > 3 && text.rfind("${", 0) == 0 && text.back() == '}' &&
+                                  text.find('}') == text.size() - 1;
+      return scalar_value(text, node.Tag() == "!" && !whole_variable, where);
+    }
     case YAML::NodeType::Sequence: {
       Value v = Value::make_list();
       v.set_where(where);

@@ -9,6 +9,7 @@
 // R -> R cay(dtheta), d gamma = hat(gamma) dtheta, and gravity acts as a base acceleration, so
 // da/d(dtheta) has hat(gamma) in its linear-base rows and zeros elsewhere. Nothing depends on the
 // base position.
+#include <algorithm>
 #include <cmath>
 
 #include "osprey/multibody/model.hpp"
@@ -90,14 +91,16 @@ void Model::linearize_finite_differences(Data& data, const State& x, const Eigen
     difference(d.y_minus, d.y_plus, d.dy);
     A.col(i) = scale * d.dy;
   }
+  // Controls span many magnitudes (rotor speeds squared ~1e5, torques ~1): relative steps.
   for (int j = 0; j < m.nu; ++j) {
+    const double h = eps * std::max(1.0, std::abs(u[j]));
     d.u_pert = u;
-    d.u_pert[j] += eps;
+    d.u_pert[j] += h;
     step(data, x, d.u_pert, dt, d.y_plus);
-    d.u_pert[j] -= 2.0 * eps;
+    d.u_pert[j] -= 2.0 * h;
     step(data, x, d.u_pert, dt, d.y_minus);
     difference(d.y_minus, d.y_plus, d.dy);
-    Bk.col(j) = scale * d.dy;
+    Bk.col(j) = d.dy / (2.0 * h);
   }
 }
 

@@ -59,7 +59,11 @@ struct ResolvedNode {
   const NodeSpec* spec = nullptr;
   const LoadedPlugin* plugin = nullptr;
   Value params;       ///< validated: defaults filled in, paths absolute, nested plugins resolved
-  Time period = 0;    ///< ns
+  double rate_hz = 0.0;
+  Time period = 0;    ///< ns, rounded; release k is at release_time(k), which does not drift
+  Time release_time(std::uint64_t k) const {
+    return static_cast<Time>(static_cast<double>(k) * (1e9 / rate_hz) + 0.5);
+  }
   int order = 0;      ///< position in the step order
 };
 

@@ -128,7 +128,8 @@ class Model {
   void linearize(Data& data, const State& x, const Eigen::Ref<const Eigen::VectorXd>& u, double dt,
                  Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B) const;
   /// The same Jacobians by central finite differences with the overloaded operators (13), (14),
-  /// paper §III-D; reference and fallback for linearize().
+  /// paper §III-D; reference and fallback for linearize(). State directions use the step `eps`,
+  /// control j uses eps * max(1, |u_j|) (rotor inputs are speeds squared, ~1e5).
   void linearize_finite_differences(Data& data, const State& x,
                                     const Eigen::Ref<const Eigen::VectorXd>& u, double dt,
                                     Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B,
