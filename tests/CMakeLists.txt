@@ -36,3 +36,10 @@ foreach(graph ${OSPREY_INVALID_GRAPHS})
                    -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_invalid_graph.cmake)
   set_tests_properties(invalid_graph.${stem} PROPERTIES LABELS integration)
 endforeach()
+
+# The installed SDK builds and runs a third-party plugin (examples/third_party_plugin/).
+add_test(NAME sdk.third_party_plugin
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/third_party_plugin -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sdk_work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party.cmake)
+set_tests_properties(sdk.third_party_plugin PROPERTIES LABELS integration TIMEOUT 600)
