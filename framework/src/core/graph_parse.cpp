@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "osprey/framework/graph.hpp"
@@ -11,17 +12,20 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
-                                           "include", "nodes", "connections", "record", "deploy"};
-const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "process", "doc"};
-const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos"};
+                                           "include", "nodes", "connections", "record"};
+const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
+const std::vector<std::string> kConnectionKeys = {"from", "to", "depth"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
-const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin", "process"};
+const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin"};
+// Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
+constexpr double kMinRateHz = 1e-3;
+constexpr double kMaxRateHz = 1e9;
 constexpr int kMaxIncludeDepth = 16;
 
 void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) {
   for (const auto& [k, v] : map.as_map())
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      throw InputError(v.where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
+      throw InputError(v.key_where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
                                       "; expected one of " + text::quoted_list(allowed));
 }
 
@@ -32,7 +36,7 @@ const Value& require_key(const Value& map, const std::string& key, const std::st
 }
 
 std::string require_string(const Value& v, const std::string& what) {
-  if (!v.is_string()) throw InputError(v.where(), what + " must be a string, got a " + Value::kind_name(v.kind()));
+  if (!v.is_string()) throw InputError(v.where(), what + " must be a string, got " + Value::a_kind(v.kind()));
   return v.as_string();
 }
 
@@ -66,11 +70,17 @@ class Parser {
  public:
   GraphSpec spec;
 
-  void parse_file(const fs::path& file, int depth, std::vector<fs::path>& stack) {
-    if (depth > kMaxIncludeDepth) throw InputError("includes nest deeper than 16 levels at " + file.string());
+  void parse_file(const fs::path& file, int depth, std::vector<fs::path>& stack, const SourceLocation& included_at) {
     const fs::path canonical = fs::weakly_canonical(file);
-    if (std::find(stack.begin(), stack.end(), canonical) != stack.end())
-      throw InputError("include cycle: " + file.string() + " includes itself");
+    if (depth > kMaxIncludeDepth)
+      throw InputError(included_at, "includes nest deeper than " + std::to_string(kMaxIncludeDepth) + " levels");
+    if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+      std::string chain;
+      for (const auto& f : stack) chain += f.filename().string() + " -> ";
+      throw InputError(included_at, "include cycle: " + chain + canonical.filename().string());
+    }
+    if (fs::is_directory(canonical))
+      throw InputError(included_at, "'" + file.string() + "' is a directory, not a graph file");
     stack.push_back(canonical);
     const Value root = load_yaml_file(file);
     if (root.is_null()) throw InputError(SourceLocation{file.string(), 1, 1}, "the graph file is empty");
@@ -98,7 +108,7 @@ class Parser {
         fs::path target = require_string(f, "include 'file'");
         if (target.is_relative()) target = dir / target;
         if (!fs::exists(target)) throw InputError(f.where(), "included file '" + target.string() + "' does not exist");
-        parse_file(target, depth + 1, stack);
+        parse_file(target, depth + 1, stack, f.where());
         if (const Value* set = entry.find("set")) {
           if (!set->is_map()) throw InputError(set->where(), "'set' must be a map of KEY: VALUE overrides");
           for (const auto& [k, v] : set->as_map()) apply_override(split_override(k + "=", v.where()).first, v, v.where());
@@ -106,6 +116,7 @@ class Parser {
       }
     }
     if (const Value* v = root.find("name")) spec.name = require_string(*v, "'name'");
+    if (const Value* v = root.find("description")) require_string(*v, "'description'");
     if (const Value* v = root.find("seed")) {
       if (!v->is_int() || v->as_int() < 0) throw InputError(v->where(), "'seed' must be a non-negative integer");
       spec.seed = static_cast<std::uint64_t>(v->as_int());
@@ -114,7 +125,9 @@ class Parser {
     if (const Value* v = root.find("plugin_path")) {
       const auto add = [&](const Value& e) {
         fs::path p = require_string(e, "a plugin_path entry");
-        spec.plugin_path.push_back(p.is_relative() ? dir / p : p);
+        if (p.is_relative()) p = dir / p;
+        if (!fs::is_directory(p)) throw InputError(e.where(), "plugin_path entry '" + p.string() + "' is not a directory");
+        spec.plugin_path.push_back(p);
       };
       if (v->is_list()) {
         for (const Value& e : v->as_list()) add(e);
@@ -143,8 +156,15 @@ class Parser {
   }
 
   static double positive_number(const Value& v, const std::string& what) {
-    if (!v.is_number() || v.as_double() <= 0) throw InputError(v.where(), what + " must be a positive number");
+    if (!v.is_number() || !(v.as_double() > 0) || !std::isfinite(v.as_double()))
+      throw InputError(v.where(), what + " must be a positive finite number, got " + to_display_string(v));
     return v.as_double();
+  }
+  static double rate(const Value& v, const std::string& what) {
+    const double r = positive_number(v, what);
+    if (r < kMinRateHz || r > kMaxRateHz)
+      throw InputError(v.where(), what + " = " + to_display_string(v) + " Hz is outside [0.001, 1e9] Hz");
+    return r;
   }
 
   NodeSpec parse_node(const Value& n) {
@@ -159,11 +179,13 @@ class Parser {
     node.plugin = require_string(plugin, "a node's 'plugin'");
     node.plugin_where = plugin.where();
     if (const Value* r = n.find("rate")) {
-      node.rate_hz = positive_number(*r, "node '" + node.name + "' 'rate' (Hz)");
+      node.rate_hz = rate(*r, "node '" + node.name + "' 'rate' (Hz)");
       node.rate_where = r->where();
     }
-    if (const Value* l = n.find("log_level")) node.log_level = require_string(*l, "'log_level'");
-    if (const Value* p = n.find("process")) node.process = require_string(*p, "'process'");
+    if (const Value* l = n.find("log_level")) {
+      node.log_level = require_string(*l, "'log_level'");
+      node.log_level_where = l->where();
+    }
     if (const Value* p = n.find("params")) {
       if (!p->is_null()) {
         if (!p->is_map()) throw InputError(p->where(), "node '" + node.name + "' 'params' must be a map");
@@ -182,8 +204,12 @@ class Parser {
     check_keys(c, kConnectionKeys, "a connection");
     ConnectionSpec conn;
     conn.where = c.where();
-    conn.from = parse_port_ref(require_key(c, "from", "a connection"), "'from'");
-    conn.to = parse_port_ref(require_key(c, "to", "a connection"), "'to'");
+    const Value& from = require_key(c, "from", "a connection");
+    const Value& to = require_key(c, "to", "a connection");
+    conn.from = parse_port_ref(from, "'from'");
+    conn.to = parse_port_ref(to, "'to'");
+    conn.from_where = from.where();
+    conn.to_where = to.where();
     if (const Value* d = c.find("depth")) {
       if (!d->is_int() || d->as_int() < 1 || d->as_int() > 100000)
         throw InputError(d->where(), "'depth' must be an integer in [1, 100000]");
@@ -207,7 +233,7 @@ class Parser {
       } else if (key == "duration") {
         spec.duration_s = positive_number(value, "duration");
       } else {
-        throw InputError(where, "override '" + key + "' must be NODE.PARAM=VALUE, seed=N or duration=S");
+        throw InputError(where, "override '" + key + "' must be NODE.PARAM=VALUE, NODE.rate=HZ, seed=N or duration=S");
       }
       return;
     }
@@ -219,15 +245,14 @@ class Parser {
     }
     if (path.size() == 2 && std::find(kNodeFieldOverrides.begin(), kNodeFieldOverrides.end(), path[1]) != kNodeFieldOverrides.end()) {
       if (path[1] == "rate") {
-        node->rate_hz = positive_number(value, "rate");
+        node->rate_hz = rate(value, "rate");
         node->rate_where = where;
       } else if (path[1] == "plugin") {
         node->plugin = require_string(value, "plugin");
         node->plugin_where = where;
-      } else if (path[1] == "process") {
-        node->process = require_string(value, "process");
       } else {
         node->log_level = require_string(value, "log_level");
+        node->log_level_where = where;
       }
       return;
     }
@@ -259,7 +284,7 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
   Parser parser;
   parser.spec.file = fs::weakly_canonical(file);
   std::vector<fs::path> stack;
-  parser.parse_file(file, 0, stack);
+  parser.parse_file(file, 0, stack, SourceLocation{file.string(), 0, 0});
   if (parser.spec.name.empty()) parser.spec.name = file.stem().string();
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     const SourceLocation where{"--set #" + std::to_string(i + 1) + " '" + overrides[i] + "'", 0, 0};

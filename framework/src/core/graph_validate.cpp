@@ -8,17 +8,23 @@
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/framework/yaml_value.hpp"
+#include "osprey/message.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
 
 namespace {
 
+std::string number_text(double x) {
+  std::string out;
+  append_number(out, x);
+  return out;
+}
+
 std::string range_text(const ParamSpec& s) {
-  if (s.min && s.max) return "[" + to_display_string(Value::from_double(*s.min)) + ", " +
-                             to_display_string(Value::from_double(*s.max)) + "]";
-  if (s.min) return ">= " + to_display_string(Value::from_double(*s.min));
-  if (s.max) return "<= " + to_display_string(Value::from_double(*s.max));
+  if (s.min && s.max) return "[" + number_text(*s.min) + ", " + number_text(*s.max) + "]";
+  if (s.min) return ">= " + number_text(*s.min);
+  if (s.max) return "<= " + number_text(*s.max);
   return "";
 }
 
@@ -45,7 +51,7 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
   }
   for (const auto& [key, v] : value.as_map()) {
     if (std::find(names.begin(), names.end(), key) == names.end())
-      errors.push_back(where_of(v, owner_where) + ": unknown parameter '" + key + "' for " + owner +
+      errors.push_back((v.key_where().known() ? v.key_where() : owner_where).str() + ": unknown parameter '" + key + "' for " + owner +
                        text::did_you_mean(key, names) + "; expected one of " + text::quoted_list(names));
   }
   for (const ParamSpec& s : schema) {
@@ -73,8 +79,8 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         else if (!in_range(s, static_cast<double>(v.as_int()))) errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
         break;
       case ParamType::Double:
-        if (!v.is_number()) {
-          type_error("a number");
+        if (!v.is_number() || !std::isfinite(v.as_double())) {
+          type_error("a finite number");
         } else {
           result = Value::from_double(v.as_double());
           result.set_where(v.where());
@@ -151,7 +157,7 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         bool shape_ok = true;
         for (const auto& [k, e] : v.as_map())
           if (k != "plugin" && k != "params") {
-            errors.push_back(where_of(e, owner_where) + ": unknown key '" + k + "' in nested plugin '" + s.name +
+            errors.push_back((e.key_where().known() ? e.key_where() : owner_where).str() + ": unknown key '" + k + "' in nested plugin '" + s.name +
                              "' of " + owner + "; expected 'plugin' and 'params'");
             shape_ok = false;
           }
@@ -234,7 +240,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!n.log_level.empty()) {
       static const std::vector<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
       if (std::find(levels.begin(), levels.end(), n.log_level) == levels.end())
-        errors.push_back(n.where.str() + ": node '" + n.name + "' log_level '" + n.log_level + "' is not a level" +
+        errors.push_back((n.log_level_where.known() ? n.log_level_where : n.where).str() + ": node '" + n.name + "' log_level '" + n.log_level + "' is not a level" +
                          text::did_you_mean(n.log_level, levels) + "; expected one of " + text::quoted_list(levels));
     }
     r.params = validate_params(n.params, d.params, "node '" + n.name + "' (plugin '" + n.plugin + "')",
@@ -245,7 +251,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   std::map<std::string, const ConnectionSpec*> writer_of;
   std::vector<std::vector<int>> successors(g.nodes.size());
   const auto port_of = [&](const PortRef& ref, PortDirection dir, const SourceLocation& where,
-                           int& node_index) -> const PortSpec* {
+                           int& node_index, const std::string& role) -> const PortSpec* {
     auto it = index.find(ref.node);
     if (it == index.end()) {
       errors.push_back(where.str() + ": unknown node '" + ref.node + "' in '" + ref.str() + "'" +
@@ -269,8 +275,8 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
     if (p->direction != dir) {
       errors.push_back(where.str() + ": '" + ref.str() + "' is an " +
-                       (dir == PortDirection::Output ? std::string("input") : std::string("output")) + " port, but a connection's '" +
-                       (dir == PortDirection::Output ? "from" : "to") + "' must be an " + dir_name +
+                       (dir == PortDirection::Output ? std::string("input") : std::string("output")) + " port, but " + role +
+                       " must be an " + dir_name +
                        (same_direction.empty() ? "" : "; " + std::string(dir_name) + "s of '" + ref.node + "' are " + text::quoted_list(same_direction)));
       return nullptr;
     }
@@ -278,8 +284,10 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   };
   for (const ConnectionSpec& c : g.spec.connections) {
     int from_index = -1, to_index = -1;
-    const PortSpec* out = port_of(c.from, PortDirection::Output, c.where, from_index);
-    const PortSpec* in = port_of(c.to, PortDirection::Input, c.where, to_index);
+    const PortSpec* out = port_of(c.from, PortDirection::Output, c.from_where.known() ? c.from_where : c.where, from_index,
+                                  "a connection's 'from'");
+    const PortSpec* in = port_of(c.to, PortDirection::Input, c.to_where.known() ? c.to_where : c.where, to_index,
+                                 "a connection's 'to'");
     if (!out || !in) continue;
     if (out->type != in->type) {
       errors.push_back(c.where.str() + ": port type mismatch: " + c.from.str() + " writes " + out->type + " but " +
@@ -288,7 +296,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
     const std::string key = c.to.str();
     if (auto it = writer_of.find(key); it != writer_of.end()) {
-      errors.push_back(c.where.str() + ": input " + key + " already has a writer (" + it->second->from.str() + ", connected at " +
+      errors.push_back((c.to_where.known() ? c.to_where : c.where).str() + ": input " + key + " already has a writer (" + it->second->from.str() + ", connected at " +
                        it->second->where.str() + "); an input takes exactly one writer");
       continue;
     }
@@ -311,7 +319,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   } else {
     for (const auto& [ref, where] : g.spec.record) {
       int idx = -1;
-      if (port_of(ref, PortDirection::Output, where, idx)) g.recorded.push_back(ref);
+      if (port_of(ref, PortDirection::Output, where, idx, "a record entry")) g.recorded.push_back(ref);
     }
   }
 

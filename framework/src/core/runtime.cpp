@@ -112,8 +112,8 @@ class Factory final : public PluginFactory {
 
 class ContextImpl final : public Context {
  public:
-  ContextImpl(std::string name, Shared& shared, spdlog::level::level_enum level)
-      : name_(std::move(name)), shared_(shared), factory_(*shared.loader), level_(level) {
+  ContextImpl(std::string name, Shared& shared, spdlog::level::level_enum level, double rate_hz)
+      : name_(std::move(name)), shared_(shared), factory_(*shared.loader), level_(level), rate_hz_(rate_hz) {
     auto logger = std::make_shared<spdlog::logger>(name_, shared.sinks.begin(), shared.sinks.end());
     logger->set_level(level);
     logger_ = std::make_unique<SpdLogger>(std::move(logger), shared);
@@ -124,10 +124,11 @@ class ContextImpl final : public Context {
   Time now() const override { return shared_.now(); }
   std::uint64_t seed() const override { return seed_; }
   bool real_time() const override { return shared_.real_time; }
+  double rate_hz() const override { return rate_hz_; }
   const std::string& output_dir() const override { return shared_.output_dir; }
   PluginFactory& plugins() override { return factory_; }
   std::unique_ptr<Context> child(std::string_view child) override {
-    return std::make_unique<ContextImpl>(name_ + "." + std::string(child), shared_, level_);
+    return std::make_unique<ContextImpl>(name_ + "." + std::string(child), shared_, level_, rate_hz_);
   }
   void request_stop(bool success, std::string_view reason) override {
     shared_.request_stop(success, name_ + ": " + std::string(reason));
@@ -144,6 +145,7 @@ class ContextImpl final : public Context {
   Shared& shared_;
   Factory factory_;
   spdlog::level::level_enum level_;
+  double rate_hz_;
   std::unique_ptr<SpdLogger> logger_;
   std::uint64_t seed_ = 0;
 };
@@ -219,7 +221,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
     std::string level = m.options.log_level;
     if (!spec.log_level.empty()) level = spec.log_level;
     if (auto it = m.options.node_log_levels.find(spec.name); it != m.options.node_log_levels.end()) level = it->second;
-    n.context = std::make_unique<ContextImpl>(spec.name, m.shared, to_spdlog(level));
+    n.context = std::make_unique<ContextImpl>(spec.name, m.shared, to_spdlog(level), n.resolved->rate_hz);
     n.stats.name = spec.name;
     n.stats.plugin = spec.plugin;
     RawPluginObject raw = loader.create(spec.plugin, Component::kInterfaceName, Component::kInterfaceVersion);

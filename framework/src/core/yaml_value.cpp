@@ -117,9 +117,10 @@ Value convert(const YAML::Node& node, const std::string& origin) {
         const SourceLocation key_where = location(origin, kv.first.Mark());
         if (!kv.first.IsScalar()) throw InputError(key_where, "map keys must be plain names");
         const std::string key = kv.first.Scalar();
-        if (v.find(key))
-          throw InputError(key_where, "duplicate key '" + key + "'");
+        if (const Value* first = v.find(key))
+          throw InputError(key_where, "duplicate key '" + key + "' (first given at " + first->key_where().str() + ")");
         Value child = convert(kv.second, origin);
+        child.set_key_where(key_where);
         // A key's location is more useful than its value's for "unknown parameter" messages; the
         // value keeps its own when it has one (null values have no useful mark).
         if (child.is_null() || !child.where().known()) child.set_where(key_where);
@@ -133,7 +134,16 @@ Value convert(const YAML::Node& node, const std::string& origin) {
 
 Value parse(std::string_view text, const std::string& origin) {
   try {
-    return convert(YAML::Load(std::string(text)), origin);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
+    if (documents.size() > 1)
+      throw InputError(location(origin, documents[1].Mark()),
+                       "a second YAML document ('---'); a file holds exactly one document");
+    if (documents.empty()) {
+      Value v;
+      v.set_where(SourceLocation{origin, 1, 1});
+      return v;
+    }
+    return convert(documents[0], origin);
   } catch (const YAML::Exception& e) {
     throw InputError(location(origin, e.mark), "YAML syntax error: " + e.msg);
   }
@@ -144,7 +154,13 @@ void append_display(std::string& out, const Value& v) {
     case Value::Kind::Null: out += "null"; break;
     case Value::Kind::Bool: out += v.as_bool() ? "true" : "false"; break;
     case Value::Kind::Int: append_number(out, v.as_int()); break;
-    case Value::Kind::Double: append_number(out, v.as_double()); break;
+    case Value::Kind::Double: {
+      const std::size_t start = out.size();
+      append_number(out, v.as_double());
+      // Keep 3.0 distinguishable from the integer 3 in messages.
+      if (out.find_first_of(".eEin", start) == std::string::npos) out += ".0";
+      break;
+    }
     case Value::Kind::String: out += "\"" + v.as_string() + "\""; break;
     case Value::Kind::List: {
       out += "[";

@@ -36,7 +36,7 @@ class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
       // Seed: direction k (k < n: r_k; else v_{k-n}) gets derivative slot k - start.
       for (int k = 0; k < n; ++k) seed(r_[static_cast<std::size_t>(k)], r[k], k - start);
       for (int k = 0; k < nv; ++k) seed(v_[static_cast<std::size_t>(k)], v[k], n + k - start);
-      rnea<Dual, double>(model, gravity_in_base, r_.data(), v_.data(), a.data(), work_.data(),
+      rnea<true>(model, gravity_in_base, r_.data(), v_.data(), a.data(), work_.data(),
                          tau_.data());
       const int width = std::min(W, directions - start);
       for (int row = 0; row < nv; ++row) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -140,6 +141,16 @@ void validate_and_build(detail::ModelImpl& m) {
     body.EK = body.E_tree * K;
     body.EK2 = body.E_tree * K * K;
     body.E_axis = body.E_tree * body.axis;
+    body.axis_index = -1;
+    if (body.revolute && body.E_tree == Matrix3d::Identity()) {
+      for (int k = 0; k < 3; ++k) {
+        const Vector3d e = Vector3d::Unit(k);
+        if (body.axis == e || body.axis == -e) {
+          body.axis_index = k;
+          body.axis_sign = body.axis.dot(e);
+        }
+      }
+    }
     m.r_lower[i - 1] = b.position_lower;
     m.r_upper[i - 1] = b.position_upper;
     m.u_lower[m.nrot + i - 1] = -b.effort_limit;
@@ -183,7 +194,8 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
                                    "' moves no mass or inertia: the mass matrix is singular");
     }
   }
-  if (Eigen::LLT<MatrixXd>(M).info() != Eigen::Success) {
+  MatrixXd L = M;
+  if (!detail::cholesky_factor(M, L)) {
     fail(impl_->description, "the mass matrix is not positive definite at the neutral configuration");
   }
 }
@@ -247,10 +259,9 @@ Data Model::create_data() const {
   d->world.assign(nb, Pose::Identity());
   d->in_base.assign(nb, Pose::Identity());
   d->work.resize(nb);
-  d->rnea_work.resize(nb);
+  d->composite.resize(nb);
   d->M = MatrixXd::Zero(m.nv, m.nv);
-  d->llt = Eigen::LLT<MatrixXd>(m.nv);
-  d->llt.compute(MatrixXd::Identity(m.nv, m.nv));
+  d->L = MatrixXd::Identity(m.nv, m.nv);
   d->b = VectorXd::Zero(m.nv);
   d->tau = VectorXd::Zero(m.nv);
   d->vdot = VectorXd::Zero(m.nv);
@@ -283,8 +294,8 @@ void Model::forward_kinematics(Data& data, const Pose& g, const Eigen::Ref<const
   d.world[0] = g;
   for (std::size_t i = 1; i < m.bodies.size(); ++i) {
     const detail::Body& body = m.bodies[i];
-    detail::BodyWork& w = d.work[i];
-    detail::joint_transform(body, r[static_cast<Eigen::Index>(i) - 1], w.E, w.p);
+    detail::RneaBody<double>& w = d.work[i];
+    detail::joint_transform(body, r[static_cast<Eigen::Index>(i) - 1], w);
     const Pose& parent = d.in_base[static_cast<std::size_t>(body.parent)];
     Pose& x = d.in_base[i];
     x.R.noalias() = parent.R * w.E;
@@ -320,12 +331,18 @@ Vector3d Model::center_of_mass(Data& data, const Pose& g, const Eigen::Ref<const
 
 namespace {
 
+inline Matrix3d skew(const Vector3d& a) {
+  Matrix3d S;
+  S << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return S;
+}
+
 /// Composite rigid body algorithm: M(r) of paper (4), using the joint transforms in d.work.
 void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
   const int nb = static_cast<int>(m.bodies.size());
   for (int i = 0; i < nb; ++i) {
     const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
-    detail::CompositeInertia& c = d.work[static_cast<std::size_t>(i)].composite;
+    detail::CompositeInertia& c = d.composite[static_cast<std::size_t>(i)];
     c.mass = body.mass;
     c.h = body.h;
     c.I = body.I_O;
@@ -333,13 +350,13 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
   // Accumulate composite inertias towards the base: child inertia expressed in the parent frame,
   // I_P = E I_C E^T - (hat(E h) hat(p) + hat(p) hat(E h) + m hat(p)^2), h_P = E h + m p.
   for (int i = nb - 1; i >= 1; --i) {
-    const detail::BodyWork& w = d.work[static_cast<std::size_t>(i)];
-    const detail::CompositeInertia& c = w.composite;
+    const detail::RneaBody<double>& w = d.work[static_cast<std::size_t>(i)];
+    const detail::CompositeInertia& c = d.composite[static_cast<std::size_t>(i)];
     detail::CompositeInertia& parent =
-        d.work[static_cast<std::size_t>(m.bodies[static_cast<std::size_t>(i)].parent)].composite;
+        d.composite[static_cast<std::size_t>(m.bodies[static_cast<std::size_t>(i)].parent)];
     const Vector3d Eh = w.E * c.h;
-    const Matrix3d P = hat(w.p);
-    const Matrix3d H = hat(Eh);
+    const Matrix3d P = skew(w.p);
+    const Matrix3d H = skew(Eh);
     parent.mass += c.mass;
     parent.h += Eh + c.mass * w.p;
     parent.I.noalias() += w.E * c.I * w.E.transpose();
@@ -347,15 +364,15 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
   }
   Eigen::MatrixXd& M = d.M;
   {
-    const detail::CompositeInertia& c = d.work[0].composite;
+    const detail::CompositeInertia& c = d.composite[0];
     M.topLeftCorner<3, 3>() = 0.5 * (c.I + c.I.transpose());  // exactly symmetric
-    M.block<3, 3>(0, 3) = hat(c.h);
-    M.block<3, 3>(3, 0) = -hat(c.h);
+    M.block<3, 3>(0, 3) = skew(c.h);
+    M.block<3, 3>(3, 0) = -skew(c.h);
     M.block<3, 3>(3, 3) = c.mass * Matrix3d::Identity();
   }
   for (int i = 1; i < nb; ++i) {
     const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
-    const detail::CompositeInertia& c = d.work[static_cast<std::size_t>(i)].composite;
+    const detail::CompositeInertia& c = d.composite[static_cast<std::size_t>(i)];
     // F = I_c S_i, the force that unit joint acceleration needs, in body i coordinates.
     Vector3d n, f;
     if (body.revolute) {
@@ -369,7 +386,7 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
     M(ci, ci) = body.revolute ? body.axis.dot(n) : body.axis.dot(f);
     int j = i;
     while (true) {
-      const detail::BodyWork& w = d.work[static_cast<std::size_t>(j)];
+      const detail::RneaBody<double>& w = d.work[static_cast<std::size_t>(j)];
       const Vector3d Ef = w.E * f;
       n = w.E * n + w.p.cross(Ef);
       f = Ef;
@@ -390,8 +407,7 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
 void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d,
                              const Eigen::Ref<const VectorXd>& r) {
   for (std::size_t i = 1; i < m.bodies.size(); ++i) {
-    detail::BodyWork& w = d.work[i];
-    detail::joint_transform(m.bodies[i], r[static_cast<Eigen::Index>(i) - 1], w.E, w.p);
+    detail::joint_transform(m.bodies[i], r[static_cast<Eigen::Index>(i) - 1], d.work[i]);
   }
 }
 
@@ -415,6 +431,7 @@ void Model::compute_bias(Data& data, const Matrix3d& R, const Eigen::Ref<const V
   detail::DataImpl& d = *data.impl_;
   require(d.owner == impl_.get(), "compute_bias", "data was created by another model");
   require(r.size() == impl_->n && v.size() == impl_->nv, "compute_bias", "r or v has the wrong size");
+  update_joint_transforms(*impl_, d, r);
   rnea_double(*impl_, d, R, r, v, d.zero_nv.data(), d.b);
 }
 
@@ -425,6 +442,7 @@ void Model::inverse_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
   require(d.owner == impl_.get(), "inverse_dynamics", "data was created by another model");
   require(r.size() == impl_->n && v.size() == impl_->nv && a.size() == impl_->nv, "inverse_dynamics",
           "r, v or a has the wrong size");
+  update_joint_transforms(*impl_, d, r);
   d.rhs = a;  // a may not be contiguous-double-backed in general; copy (no allocation, same size)
   rnea_double(*impl_, d, R, r, v, d.rhs.data(), d.tau);
 }
@@ -440,10 +458,14 @@ void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
   update_joint_transforms(m, d, r);
   crba(m, d);
   rnea_double(m, d, R, r, v, d.zero_nv.data(), d.b);
-  d.llt.compute(d.M);
-  d.vdot.noalias() = m.B * u;
+  if (!detail::cholesky_factor(d.M, d.L)) {
+    throw std::runtime_error("osprey::multibody::Model::forward_dynamics: mass matrix not positive definite");
+  }
+  // B u: rotor block in the top six rows, identity joint block.
+  d.vdot.head<6>().noalias() = m.B.topLeftCorner(6, m.nrot) * u.head(m.nrot);
+  d.vdot.tail(m.n) = u.tail(m.n);
   d.vdot -= d.b;
-  d.llt.solveInPlace(d.vdot);  // paper (3): vdot = M^-1 (B u - b)
+  detail::cholesky_solve(d.L, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
 }
 
 void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
@@ -503,10 +525,87 @@ void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d
                  const double* a, VectorXd& tau) {
   // Gravity in base link axes: R^T g.
   const Vector3d gravity_in_base = R.transpose() * m.gravity;
-  detail::rnea<double, double>(m, gravity_in_base, r.data(), v.data(), a, d.rnea_work.data(), tau.data());
+  detail::rnea<false>(m, gravity_in_base, r.data(), v.data(), a, d.work.data(), tau.data());
 }
 
 }  // namespace
+
+// ---- Cholesky ----------------------------------------------------------------------------------
+
+// Right-looking / axpy forms: the inner loops are independent updates over contiguous columns, not
+// one long dependency chain. The sizes of the shipped models (6 + n <= 14) get instantiations with
+// a compile-time size, which the compiler unrolls; larger models use the same code with run-time n.
+namespace {
+
+template <int kN>
+bool cholesky_factor_n(const double* M, double* L, Eigen::Index n_runtime) {
+  const Eigen::Index n = kN > 0 ? kN : n_runtime;
+  for (Eigen::Index k = 0; k < n * n; ++k) L[k] = M[k];
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double* col_j = L + j * n;
+    const double d = col_j[j];
+    if (!(d > 0.0)) return false;
+    const double ljj = std::sqrt(d);
+    const double inv = 1.0 / ljj;
+    col_j[j] = ljj;
+    for (Eigen::Index i = j + 1; i < n; ++i) col_j[i] *= inv;
+    for (Eigen::Index k = j + 1; k < n; ++k) {  // trailing update, lower triangle only
+      double* col_k = L + k * n;
+      const double f = col_j[k];
+      for (Eigen::Index i = k; i < n; ++i) col_k[i] -= col_j[i] * f;
+    }
+  }
+  return true;
+}
+
+template <int kN>
+void cholesky_solve_n(const double* L, double* x, Eigen::Index n_runtime) {
+  const Eigen::Index n = kN > 0 ? kN : n_runtime;
+  for (Eigen::Index j = 0; j < n; ++j) {  // L y = b, column by column
+    const double* col = L + j * n;
+    x[j] /= col[j];
+    const double xj = x[j];
+    for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= col[i] * xj;
+  }
+  for (Eigen::Index j = n - 1; j >= 0; --j) {  // L^T x = y: column j of L is row j of L^T
+    const double* col = L + j * n;
+    double s = x[j];
+    for (Eigen::Index i = j + 1; i < n; ++i) s -= col[i] * x[i];
+    x[j] = s / col[j];
+  }
+}
+
+template <class F>
+decltype(auto) dispatch_size(Eigen::Index n, F&& f) {
+  switch (n) {
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7: return f(std::integral_constant<int, 7>{});
+    case 8: return f(std::integral_constant<int, 8>{});
+    case 9: return f(std::integral_constant<int, 9>{});
+    case 10: return f(std::integral_constant<int, 10>{});
+    case 11: return f(std::integral_constant<int, 11>{});
+    case 12: return f(std::integral_constant<int, 12>{});
+    case 13: return f(std::integral_constant<int, 13>{});
+    case 14: return f(std::integral_constant<int, 14>{});
+    default: return f(std::integral_constant<int, 0>{});
+  }
+}
+
+}  // namespace
+
+bool detail::cholesky_factor(const MatrixXd& M, MatrixXd& L) {
+  return dispatch_size(M.rows(), [&](auto size) {
+    return cholesky_factor_n<decltype(size)::value>(M.data(), L.data(), M.rows());
+  });
+}
+
+void detail::cholesky_solve(const MatrixXd& L, Eigen::Ref<MatrixXd> B) {
+  dispatch_size(L.rows(), [&](auto size) {
+    for (Eigen::Index c = 0; c < B.cols(); ++c) {
+      cholesky_solve_n<decltype(size)::value>(L.data(), B.col(c).data(), L.rows());
+    }
+  });
+}
 
 // ---- Data ------------------------------------------------------------------------------------------
 

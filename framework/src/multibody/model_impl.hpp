@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -22,8 +21,9 @@ using Mat3 = Eigen::Matrix<S, 3, 3>;
 /// Per-body workspace of rnea() for scalar S.
 template <class S>
 struct RneaBody {
-  Mat3<S> E;      // link frame in parent frame (rotation)
-  Vec3<S> p;      // ... and position (only used for prismatic joints; revolute use p_tree)
+  Mat3<S> E;      // link frame in parent frame: rotation (general revolute axes; see Body::axis_index)
+  Vec3<S> p;      // ... and position (prismatic joints; revolute ones use Body::p_tree)
+  S c, s;         // cos and sin of the joint angle (revolute)
   Vec3<S> w, v;   // spatial velocity
   Vec3<S> aw, av; // spatial acceleration (gravity included as a base acceleration)
   Vec3<S> n, f;   // spatial force transmitted by the joint
@@ -36,6 +36,10 @@ struct Body {
   int parent = -1;
   bool revolute = true;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  // Fast path for the common URDF case: a revolute joint whose origin has no rotation and whose
+  // axis is +-e_k. Then E(r) = Rot(e_k, axis_sign r) and rotations cost 4 products, not 9.
+  int axis_index = -1;  // k in {0, 1, 2}, or -1 for the general case
+  double axis_sign = 1.0;
   Eigen::Matrix3d E_tree = Eigen::Matrix3d::Identity();  // link frame at r = 0 in parent frame
   Eigen::Vector3d p_tree = Eigen::Vector3d::Zero();
   Eigen::Matrix3d EK = Eigen::Matrix3d::Zero();   // E_tree hat(axis)
@@ -71,15 +75,18 @@ struct ModelImpl {
   int tip_frame = 0;
 };
 
-/// Pose of a body's link frame in its parent's at joint position q (double only).
-inline void joint_transform(const Body& b, double q, Eigen::Matrix3d& E, Eigen::Vector3d& p) {
+/// Pose (x.E, x.p) of a body's link frame in its parent's at joint position q, with x.c, x.s
+/// (double only).
+inline void joint_transform(const Body& b, double q, RneaBody<double>& x) {
   if (b.revolute) {
-    const double s = std::sin(q), c1 = 1.0 - std::cos(q);
-    E = b.E_tree + s * b.EK + c1 * b.EK2;
-    p = b.p_tree;
+    x.c = std::cos(q);
+    x.s = std::sin(q);
+    x.E = b.E_tree + x.s * b.EK + (1.0 - x.c) * b.EK2;
+    x.p = b.p_tree;
+    x.s *= b.axis_sign;  // the fast path rotates about +e_k
   } else {
-    E = b.E_tree;
-    p = b.p_tree + b.E_axis * q;
+    x.E = b.E_tree;
+    x.p = b.p_tree + b.E_axis * q;
   }
 }
 
@@ -90,21 +97,20 @@ struct CompositeInertia {
   Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
 };
 
-/// Double-precision per-body workspace of the recursive algorithms.
-struct BodyWork {
-  Eigen::Matrix3d E = Eigen::Matrix3d::Identity();  // link frame in parent frame at current r
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w, v, aw, av, n, f;  // velocity, acceleration, force, in body coordinates
-  CompositeInertia composite;
-};
+/// Cholesky factorization M = L L^T of a small SPD matrix into the lower triangle of L (same
+/// size, preallocated); false if M is not positive definite. Plain loops: for the sizes here
+/// (6 + n <= ~20) this is several times faster than Eigen's dynamic-size LLT.
+bool cholesky_factor(const Eigen::MatrixXd& M, Eigen::MatrixXd& L);
+/// Solves L L^T X = B in place for every column of B.
+void cholesky_solve(const Eigen::MatrixXd& L, Eigen::Ref<Eigen::MatrixXd> B);
 
 struct DataImpl {
   const ModelImpl* owner = nullptr;
   std::vector<geometry::Pose> world, in_base;
-  std::vector<BodyWork> work;
-  std::vector<RneaBody<double>> rnea_work;
+  std::vector<RneaBody<double>> work;  // joint transforms and RNEA workspace
+  std::vector<CompositeInertia> composite;
   Eigen::MatrixXd M;
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd L;  // Cholesky factor of M
   Eigen::VectorXd b, tau, vdot, zero_nv, rhs, v_next;
   // Linearization workspace.
   std::unique_ptr<InverseDynamicsDerivatives> ad;

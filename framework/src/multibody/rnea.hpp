@@ -50,12 +50,73 @@ inline void body_force(const Body& body, RneaBody<S>& x) {
   x.f = body.mass * x.av - cross<S>(body.h, x.aw) + cross<S>(x.w, Iv_f);
 }
 
+/// E^T x: a parent-frame vector in the child frame.
+template <class S, class T>
+inline Vec3<S> to_child(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
+  if (!body.revolute) return mul_transpose<S>(body.E_tree, x);
+  if (body.axis_index < 0) return mul_transpose<S>(j.E, x);
+  const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;  // e_a x e_b = e_k
+  Vec3<S> out;
+  out[a] = j.c * x[a] + j.s * x[b];
+  out[b] = j.c * x[b] - j.s * x[a];
+  out[k] = x[k];
+  return out;
+}
+
+/// E x: a child-frame vector in the parent frame.
+template <class S, class T>
+inline Vec3<S> to_parent(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
+  if (!body.revolute) return mul<S>(body.E_tree, x);
+  if (body.axis_index < 0) return mul<S>(j.E, x);
+  const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
+  Vec3<S> out;
+  out[a] = j.c * x[a] - j.s * x[b];
+  out[b] = j.s * x[a] + j.c * x[b];
+  out[k] = x[k];
+  return out;
+}
+
+/// w x (axis qd) for a joint axis.
+template <class S>
+inline Vec3<S> cross_axis(const Body& body, const Vec3<S>& w, const S& qd) {
+  if (body.axis_index < 0) return cross<S>(w, Vec3<S>(body.axis * qd));
+  const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
+  const S sq = body.axis_sign * qd;
+  Vec3<S> out;
+  out[a] = w[b] * sq;   // (w x e_k)_a = w_b
+  out[b] = -w[a] * sq;  // (w x e_k)_b = -w_a
+  out[k] = S(0.0);
+  return out;
+}
+
+/// Joint transform of body i at q (dual numbers); the double path precomputes it instead.
+template <class S>
+inline void joint_transform(const Body& body, const S& q, RneaBody<S>& x) {
+  using std::cos;
+  using std::sin;
+  if (body.revolute) {
+    x.c = cos(q);
+    x.s = sin(q);
+    if (body.axis_index < 0) {
+      const S c1 = 1.0 - x.c;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) x.E(a, b) = body.E_tree(a, b) + x.s * body.EK(a, b) + c1 * body.EK2(a, b);
+    } else if (body.axis_sign < 0.0) {
+      x.s = -x.s;
+    }
+  } else {
+    x.p = Vec3<S>(body.p_tree[0] + body.E_axis[0] * q, body.p_tree[1] + body.E_axis[1] * q,
+                  body.p_tree[2] + body.E_axis[2] * q);
+  }
+}
+
 /// Inverse dynamics tau = M(r) a + b(q, v) (paper (3) read from left to right).
+/// @tparam kComputeTransforms false if work[i] already holds the joint transforms at r (double).
 /// @param gravity_in_base R^T g_world. @param r joint positions (n). @param qd velocity v (6+n).
 /// @param qdd acceleration a (6+n). @param tau output (6+n).
-template <class S, class Acc>
+template <bool kComputeTransforms, class S>
 void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const S* r, const S* qd,
-          const Acc* qdd, RneaBody<S>* work, S* tau) {
+          const double* qdd, RneaBody<S>* work, S* tau) {
   const auto& bodies = model.bodies;
   const int nb = static_cast<int>(bodies.size());
   {
@@ -64,46 +125,43 @@ void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const 
     x.v = Vec3<S>(qd[3], qd[4], qd[5]);
     // Gravity as a fictitious upward acceleration of the base (Featherstone's trick).
     x.aw = Vec3<S>(S(qdd[0]), S(qdd[1]), S(qdd[2]));
-    x.av = Vec3<S>(qdd[3] - gravity_in_base[0], qdd[4] - gravity_in_base[1],
-                   qdd[5] - gravity_in_base[2]);
+    x.av = Vec3<S>(S(qdd[3] - gravity_in_base[0]), S(qdd[4] - gravity_in_base[1]),
+                   S(qdd[5] - gravity_in_base[2]));
     body_force(bodies[0], x);
   }
   for (int i = 1; i < nb; ++i) {
     const Body& body = bodies[static_cast<std::size_t>(i)];
     const RneaBody<S>& parent = work[body.parent];
     RneaBody<S>& x = work[i];
-    const S& q = r[i - 1];
+    if constexpr (kComputeTransforms) joint_transform(body, r[i - 1], x);
     const S& dq = qd[5 + i];
-    const Acc& ddq = qdd[5 + i];
+    const double ddq = qdd[5 + i];
     Vec3<S> v_at_child, a_at_child;  // parent's linear velocity/acceleration at the child origin
     if (body.revolute) {
-      using std::cos;
-      using std::sin;
-      const S s = sin(q);
-      const S c1 = 1.0 - cos(q);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) x.E(a, b) = body.E_tree(a, b) + s * body.EK(a, b) + c1 * body.EK2(a, b);
       v_at_child = parent.v + cross<S>(parent.w, body.p_tree);
       a_at_child = parent.av + cross<S>(parent.aw, body.p_tree);
     } else {
-      x.E = body.E_tree.template cast<S>();
-      x.p = Vec3<S>(body.p_tree[0] + body.E_axis[0] * q, body.p_tree[1] + body.E_axis[1] * q,
-                    body.p_tree[2] + body.E_axis[2] * q);
       v_at_child = parent.v + cross<S>(parent.w, x.p);
       a_at_child = parent.av + cross<S>(parent.aw, x.p);
     }
-    x.w = mul_transpose<S>(x.E, parent.w);
-    x.v = mul_transpose<S>(x.E, v_at_child);
-    x.aw = mul_transpose<S>(x.E, parent.aw);
-    x.av = mul_transpose<S>(x.E, a_at_child);
-    const Vec3<S> kdq = body.axis * dq;  // joint axis times its rate
+    x.w = to_child(body, x, parent.w);
+    x.v = to_child(body, x, v_at_child);
+    x.aw = to_child(body, x, parent.aw);
+    x.av = to_child(body, x, a_at_child);
+    // Joint motion S qd (S = (axis, 0) revolute, (0, axis) prismatic) and its velocity product.
     if (body.revolute) {
-      x.w += kdq;
-      x.aw += body.axis * ddq + cross<S>(x.w, kdq);
-      x.av += cross<S>(x.v, kdq);
+      for (int k = 0; k < 3; ++k) {
+        x.w[k] += body.axis[k] * dq;
+        x.aw[k] += body.axis[k] * ddq;
+      }
+      x.aw += cross_axis(body, x.w, dq);
+      x.av += cross_axis(body, x.v, dq);
     } else {
-      x.v += kdq;
-      x.av += body.axis * ddq + cross<S>(x.w, kdq);
+      for (int k = 0; k < 3; ++k) {
+        x.v[k] += body.axis[k] * dq;
+        x.av[k] += body.axis[k] * ddq;
+      }
+      x.av += cross<S>(x.w, Vec3<S>(body.axis * dq));
     }
     body_force(body, x);
   }
@@ -112,11 +170,11 @@ void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const 
     RneaBody<S>& x = work[i];
     tau[5 + i] = body.revolute ? S(dot(body.axis, x.n)) : S(dot(body.axis, x.f));
     RneaBody<S>& parent = work[body.parent];
-    const Vec3<S> Ef = mul<S>(x.E, x.f);
+    const Vec3<S> Ef = to_parent(body, x, x.f);
     if (body.revolute) {
-      parent.n += mul<S>(x.E, x.n) + cross<S>(body.p_tree, Ef);
+      parent.n += to_parent(body, x, x.n) + cross<S>(body.p_tree, Ef);
     } else {
-      parent.n += mul<S>(x.E, x.n) + cross<S>(x.p, Ef);
+      parent.n += to_parent(body, x, x.n) + cross<S>(x.p, Ef);
     }
     parent.f += Ef;
   }

@@ -52,6 +52,8 @@ class Context {
   /// Seed for this object's random generators, derived from the graph seed and name().
   virtual std::uint64_t seed() const = 0;
   virtual bool real_time() const = 0;
+  /// The node's step rate [Hz] (nested plugins: their node's rate).
+  virtual double rate_hz() const = 0;
   /// Folder of the run's outputs (logs, summaries); empty when the run writes none.
   virtual const std::string& output_dir() const = 0;
   virtual PluginFactory& plugins() = 0;

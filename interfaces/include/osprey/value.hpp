@@ -108,6 +108,9 @@ class Value {
 
   const SourceLocation& where() const { return where_; }
   void set_where(SourceLocation where) { where_ = std::move(where); }
+  /// Where the key that holds this value in its parent map was written (unknown otherwise).
+  const SourceLocation& key_where() const { return key_where_.known() ? key_where_ : where_; }
+  void set_key_where(SourceLocation where) { key_where_ = std::move(where); }
 
   static const char* kind_name(Kind k) {
     switch (k) {
@@ -124,10 +127,17 @@ class Value {
 
  private:
   void expect(Kind k) const {
-    if (kind_ != k)
-      throw InputError(where_, std::string("expected a ") + kind_name(k) + ", got a " +
-                                   kind_name(kind_));
+    if (kind_ != k) throw InputError(where_, std::string("expected ") + a_kind(k) + ", got " + a_kind(kind_));
   }
+
+ public:
+  /// "a string", "an integer", ...
+  static std::string a_kind(Kind k) {
+    const std::string n = kind_name(k);
+    return (n[0] == 'i' ? "an " : "a ") + n;
+  }
+
+ private:
 
   Kind kind_ = Kind::Null;
   bool b_ = false;
@@ -137,6 +147,7 @@ class Value {
   List list_;
   Map map_;
   SourceLocation where_;
+  SourceLocation key_where_;
 };
 
 }  // namespace osprey

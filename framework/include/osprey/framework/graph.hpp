@@ -22,9 +22,8 @@ struct NodeSpec {
   std::string plugin;
   std::optional<double> rate_hz;
   std::string log_level;  ///< empty = the run's default
-  std::string process;    ///< deploy: the process this node runs in (empty = the only one)
   Value params = Value::make_map();
-  SourceLocation where, plugin_where, rate_where;
+  SourceLocation where, plugin_where, rate_where, log_level_where;
 };
 
 struct PortRef {
@@ -36,7 +35,7 @@ struct PortRef {
 struct ConnectionSpec {
   PortRef from, to;
   std::size_t depth = 1;  ///< queue depth of the reading input
-  SourceLocation where;
+  SourceLocation where, from_where, to_where;
 };
 
 struct GraphSpec {

@@ -1,0 +1,5 @@
+# Helper for ../include_set_unknown_node.yaml: one valid node, 'src'.
+osprey: 1
+nodes:
+  - name: src
+    plugin: mock_source

@@ -1,0 +1,106 @@
+// The hot-path algorithms do not allocate: global operator new is replaced by a counting one.
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+#include <random>
+#include <string>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "osprey/multibody/loader.hpp"
+#include "osprey/multibody/model.hpp"
+
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (all other forms forward to these).
+// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
+// exactly the pairing intended here (every operator new above allocates with malloc).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace osprey::multibody {
+namespace {
+
+std::filesystem::path source_dir() {
+  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
+  return OSPREY_SOURCE_DIR;
+}
+
+class MultibodyAllocation : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MultibodyAllocation, HotPathsDoNotAllocate) {
+  const Model model(load_model(source_dir() / GetParam()));
+  Data data = model.create_data();
+  const int ndx = model.num_tangent(), nu = model.num_controls();
+  Eigen::MatrixXd A(ndx, ndx), B(ndx, nu);
+  State x = model.neutral_state();
+  x.v.setConstant(0.3);
+  x.g.R = geometry::so3_exp(Eigen::Vector3d(0.1, -0.2, 0.3));
+  State y = x;
+  const Eigen::VectorXd u = 0.25 * model.control_upper_bound();
+  Eigen::VectorXd dx = Eigen::VectorXd::Constant(ndx, 1e-3);
+
+  const long before = g_allocations.load();
+  for (int k = 0; k < 3; ++k) {
+    model.step(data, x, u, 0.01, y);
+    model.step(data, y, u, 0.01, y);  // in place
+    model.linearize(data, x, u, 0.01, A, B);
+    model.linearize_finite_differences(data, x, u, 0.01, A, B);
+    model.forward_kinematics(data, x.g, x.r);
+    model.compute_mass_matrix(data, x.r);
+    model.compute_bias(data, x.g.R, x.r, x.v);
+    model.forward_dynamics(data, x.g.R, x.r, x.v, u);
+    model.inverse_dynamics(data, x.g.R, x.r, x.v, data.acceleration());
+    model.integrate(x, dx, y);
+    model.difference(x, y, dx);
+    (void)model.frame_pose(data, model.tip_frame_id());
+    (void)model.center_of_mass(data, x.g, x.r);
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0) << "allocations in the hot path";
+  EXPECT_TRUE(A.allFinite() && B.allFinite());
+}
+
+TEST(MultibodyAllocationCounter, CountsAllocations) {
+  const long before = g_allocations.load();
+  auto* p = new std::string(100, 'x');  // a heap string
+  delete p;
+  EXPECT_GE(g_allocations.load() - before, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, MultibodyAllocation,
+                         ::testing::Values("configs/models/quadrotor_arm.yaml", "configs/models/quadrotor.yaml",
+                                           "configs/models/hexarotor_arm.yaml", "tests/data/models/branching.yaml"));
+
+}  // namespace
+}  // namespace osprey::multibody
