@@ -7,12 +7,26 @@ include(GoogleTest)
 add_subdirectory(plugins)
 
 file(GLOB OSPREY_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-list(FILTER OSPREY_UNIT_TEST_SOURCES EXCLUDE REGEX "multibody_")
+# Tests that replace the global operator new (allocation counting) get an executable each.
+list(FILTER OSPREY_UNIT_TEST_SOURCES EXCLUDE REGEX "_allocation_test\\.cpp$")
 add_executable(osprey_unit_tests ${OSPREY_UNIT_TEST_SOURCES})
 target_link_libraries(osprey_unit_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       yaml-cpp urdfdom::urdfdom_model)
 target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Not under the sanitizers: ASan owns operator new there.
+file(GLOB OSPREY_ALLOCATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_allocation_test.cpp)
+if(OSPREY_SANITIZE)
+  set(OSPREY_ALLOCATION_TEST_SOURCES "")
+endif()
+foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
+  get_filename_component(stem ${source} NAME_WE)
+  add_executable(osprey_${stem} ${source})
+  target_link_libraries(osprey_${stem} PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+  target_compile_definitions(osprey_${stem} PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endforeach()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
