@@ -73,6 +73,25 @@ connections:
   EXPECT_TRUE(run_graph(g).success);
 }
 
+TEST(Runtime, StepOrderHoldsAcrossRateGroups) {
+  TempDir dir;
+  // Reader at 100 Hz declared before its 50 Hz writer, with a third rate in between: at t = 0 all
+  // are due and the writer must step first, so the reader has its first message at t = 0.
+  const auto g = dir.write("g.yaml", R"(
+duration: 1.0
+nodes:
+  - {name: sink, plugin: mock_sink, rate: 100, params: {stop_after_messages: 1}}
+  - {name: other, plugin: mock_source, rate: 30}
+  - {name: src, plugin: mock_source, rate: 50}
+connections:
+  - {from: src.out, to: sink.in}
+)");
+  const RunResult r = run_graph(g);
+  EXPECT_TRUE(r.success);
+  EXPECT_NE(r.stop_reason.find("sink: stop_after_messages"), std::string::npos) << r.stop_reason;
+  EXPECT_EQ(r.sim_time_s, 0.0);
+}
+
 TEST(Runtime, SameSeedGivesByteIdenticalLogsAndOtherSeedDoesNot) {
   TempDir a, b, c;
   const auto graph = source_path("configs/graphs/demo_mock.yaml");

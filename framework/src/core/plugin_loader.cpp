@@ -67,8 +67,9 @@ std::vector<fs::path> PluginLoader::default_search_path() {
     while (std::getline(ss, item, ':'))
       if (!item.empty()) out.emplace_back(item);
   }
-  out.emplace_back(OSPREY_INSTALL_PLUGIN_DIR);
-  // Relative to the running executable: build/bin/../plugins and <prefix>/bin/../lib/osprey/plugins.
+  // The install directory of the running executable first (build/bin/../plugins in the build tree,
+  // <prefix>/bin/../lib/osprey/plugins when installed), so a build tree never picks up a stale
+  // installed plugin; then the configured install prefix.
   boost::system::error_code ec;
   const auto exe = boost::dll::program_location(ec);
   if (!ec) {
@@ -76,6 +77,7 @@ std::vector<fs::path> PluginLoader::default_search_path() {
     out.push_back(dir / ".." / "plugins");
     out.push_back(dir / ".." / "lib" / "osprey" / "plugins");
   }
+  out.emplace_back(OSPREY_INSTALL_PLUGIN_DIR);
   return out;
 }
 

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <queue>
+#include <algorithm>
 #include <thread>
 
 #include "osprey/component.hpp"
@@ -342,18 +342,29 @@ RunResult Runtime::run() {
 
 RunResult Runtime::Impl::run_sim(Time end) {
   RunResult result;
-  // (next release, position in step order): the heap yields due nodes in step order.
-  using Entry = std::pair<Time, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> due;
-  std::vector<std::uint64_t> releases(nodes.size(), 0);
-  for (std::size_t k = 0; k < graph.step_order.size(); ++k) due.emplace(0, static_cast<int>(k));
-  Time t = 0;
-  while (!due.empty()) {
-    const auto [when, position] = due.top();
-    if (when >= end) break;
-    due.pop();
-    t = when;
-    shared.sim_now.store(t, std::memory_order_relaxed);
+  // Nodes with the same rate are released at the same instants (all start at t = 0), so the
+  // schedule is kept per rate group: at each instant the due groups' nodes (each group sorted by
+  // step order) are merged by step-order position. Cheaper than a heap over nodes.
+  struct Group {
+    const ResolvedNode* timing = nullptr;
+    std::uint64_t k = 0;
+    Time next = 0;
+    std::vector<int> positions;  // into graph.step_order, ascending
+    std::size_t cursor = 0;
+  };
+  std::vector<Group> groups;
+  for (std::size_t position = 0; position < graph.step_order.size(); ++position) {
+    const ResolvedNode& r = graph.nodes[static_cast<std::size_t>(graph.step_order[position])];
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.timing->rate_hz == r.rate_hz; });
+    if (it == groups.end()) {
+      groups.push_back(Group{&r, 0, 0, {}, 0});
+      it = groups.end() - 1;
+    }
+    it->positions.push_back(static_cast<int>(position));
+  }
+  std::vector<Group*> due;
+  due.reserve(groups.size());
+  const auto step_node = [&](int position, Time t) -> bool {
     const int index = graph.step_order[static_cast<std::size_t>(position)];
     Node& n = nodes[static_cast<std::size_t>(index)];
     try {
@@ -363,18 +374,42 @@ RunResult Runtime::Impl::run_sim(Time end) {
       result.failed_node = n.resolved->spec->name;
       result.stop_reason = describe(n) + " failed at t=" + std::to_string(to_seconds(t)) + " s: " + e.what();
       result.sim_time_s = to_seconds(t);
-      return result;
+      return false;
     }
     ++n.stats.steps;
-    const std::uint64_t k = ++releases[static_cast<std::size_t>(index)];
-    due.emplace(n.resolved->release_time(k), position);
     if (shared.stop.load(std::memory_order_relaxed)) {
       std::lock_guard lock(shared.mutex);
       result.success = shared.stop_success;
       result.stop_reason = shared.stop_reason;
       result.sim_time_s = to_seconds(t);
-      return result;
+      return false;
     }
+    return true;
+  };
+  while (!groups.empty()) {
+    Time t = groups.front().next;
+    for (const Group& g : groups) t = std::min(t, g.next);
+    if (t >= end) break;
+    shared.sim_now.store(t, std::memory_order_relaxed);
+    due.clear();
+    for (Group& g : groups)
+      if (g.next == t) {
+        g.cursor = 0;
+        due.push_back(&g);
+      }
+    if (due.size() == 1) {
+      for (int position : due.front()->positions)
+        if (!step_node(position, t)) return result;
+    } else {
+      while (true) {
+        Group* best = nullptr;
+        for (Group* g : due)
+          if (g->cursor < g->positions.size() && (!best || g->positions[g->cursor] < best->positions[best->cursor])) best = g;
+        if (!best) break;
+        if (!step_node(best->positions[best->cursor++], t)) return result;
+      }
+    }
+    for (Group* g : due) g->next = g->timing->release_time(++g->k);
   }
   result.stop_reason = "duration reached";
   result.sim_time_s = to_seconds(end);
