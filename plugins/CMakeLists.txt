@@ -1,3 +1,4 @@
 # One folder per plugin family group; one shared library per plugin (libosprey_<name>.so) in
 # build/plugins/. Plugins depend on interfaces/ and framework/ only, never on each other.
 add_subdirectory(mock)
+add_subdirectory(quadrotor_arm)

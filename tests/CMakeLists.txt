@@ -30,7 +30,8 @@ endforeach()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
-target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(osprey_integration_tests PRIVATE
   OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -29,5 +29,6 @@ void add_graph_options(CLI::App& sub, GraphOptions& options);
 
 void add_run_commands(CLI::App& app, Action& selected);     // run, check, graph dot
 void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
+void add_model_commands(CLI::App& app, Action& selected);   // model info / eval / simulate
 
 }  // namespace osprey::cli

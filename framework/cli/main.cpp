@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   osprey::cli::Action selected;
   osprey::cli::add_run_commands(app, selected);
   osprey::cli::add_plugin_commands(app, selected);
+  osprey::cli::add_model_commands(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

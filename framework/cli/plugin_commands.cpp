@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/yaml_value.hpp"
+#include "osprey/message.hpp"
 #include "osprey/version.hpp"
 
 namespace osprey::cli {
@@ -79,8 +80,14 @@ int list_plugins(const PluginsArgs& a) {
       std::cout << "    param " << s.name << " : " << param_type_name(s.type);
       if (s.type == ParamType::Plugin) std::cout << "<" << family_name(s.plugin_family) << ">";
       std::cout << (s.required() ? " (required)" : " = " + to_display_string(*s.default_value));
-      if (s.min || s.max)
-        std::cout << " in [" << (s.min ? std::to_string(*s.min) : "-inf") << ", " << (s.max ? std::to_string(*s.max) : "inf") << "]";
+      const auto number = [](double x) {
+        std::string out;
+        append_number(out, x);
+        return out;
+      };
+      if (s.min && s.max) std::cout << " in [" << number(*s.min) << ", " << number(*s.max) << "]";
+      else if (s.min) std::cout << " >= " << number(*s.min);
+      else if (s.max) std::cout << " <= " << number(*s.max);
       if (!s.choices.empty()) {
         std::cout << " one of {";
         for (std::size_t i = 0; i < s.choices.size(); ++i) std::cout << (i ? ", " : "") << s.choices[i];

@@ -1,0 +1,1 @@
+osprey_add_plugin(quadrotor_arm SOURCES quadrotor_arm.cpp)
