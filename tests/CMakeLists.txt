@@ -24,7 +24,8 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
   get_filename_component(stem ${source} NAME_WE)
   add_executable(osprey_${stem} ${source})
   target_link_libraries(osprey_${stem} PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
-  target_compile_definitions(osprey_${stem} PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(osprey_${stem} PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -59,18 +59,39 @@ class QuadrotorArm final : public osprey::DynamicsModel {
   }
   std::unique_ptr<osprey::DynamicsData> DoCreateData() const override { return std::make_unique<QuadrotorArmData>(*model_); }
   void DoNeutral(VectorRef x) const override { mb::flat_from_state(model_->neutral_state(), x); }
+  // integrate / difference / difference_jacobian work on the flat vector with fixed-size types:
+  // they run inside solver line searches and costs, where nothing may allocate.
+  static osprey::geometry::Pose pose_of(ConstVectorRef x) {
+    osprey::geometry::Pose g;
+    g.p = x.head<3>();
+    g.R = osprey::geometry::rotation_from_wxyz(x[3], x[4], x[5], x[6]);
+    return g;
+  }
+  static void set_pose(const osprey::geometry::Pose& g, VectorRef x) {
+    x.head<3>() = g.p;
+    x.segment<4>(3) = osprey::geometry::wxyz_from_rotation(g.R);
+  }
   void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const override {
-    // Not a hot path of the solvers' inner loops; a local state keeps the interface simple.
-    mb::State s = model_->neutral_state();
-    mb::state_from_flat(x, s);
-    model_->integrate(s, dx, s);
-    mb::flat_from_state(s, out);
+    // Paper (14): (g cay(dg), r + dr, v + dv).
+    const int n = model_->num_joints();
+    const osprey::geometry::Pose g = osprey::geometry::retract(pose_of(x), dx.head<6>());
+    out.segment(7, n) = x.segment(7, n) + dx.segment(6, n);
+    out.tail(6 + n) = x.tail(6 + n) + dx.tail(6 + n);
+    set_pose(g, out);
   }
   void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const override {
-    mb::State a = model_->neutral_state(), b = model_->neutral_state();
-    mb::state_from_flat(x0, a);
-    mb::state_from_flat(x1, b);
-    model_->difference(a, b, out);
+    // Paper (13): (cay^-1(g0^-1 g1), r1 - r0, v1 - v0).
+    const int n = model_->num_joints();
+    out.head<6>() = osprey::geometry::lift(pose_of(x1), pose_of(x0));
+    out.segment(6, n) = x1.segment(7, n) - x0.segment(7, n);
+    out.tail(6 + n) = x1.tail(6 + n) - x0.tail(6 + n);
+  }
+  void DoDifferenceJacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
+                            osprey::DynamicsData&) const override {
+    // d/d dg of cay^-1(g0^-1 g1 cay(dg)) at 0 is dcay^-1(-Delta), Delta = g1 - g0 (paper (17)).
+    J.setIdentity();
+    const osprey::geometry::Vector6 delta = osprey::geometry::lift(pose_of(x1), pose_of(x0));
+    J.topLeftCorner<6, 6>() = osprey::geometry::dcay_inv(-delta);
   }
   void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);

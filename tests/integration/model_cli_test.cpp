@@ -8,6 +8,7 @@
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/standalone_context.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "test_support.hpp"
 
@@ -106,51 +107,9 @@ TEST(ModelCli, BadInputIsAClearErrorWithExitTwo) {
 
 // ---- the plugin ------------------------------------------------------------------------------
 
-class NullContext final : public Context {
- public:
-  explicit NullContext(PluginLoader& loader) : factory_(loader) {}
-  const std::string& name() const override { return name_; }
-  Logger& logger() override { return logger_; }
-  Time now() const override { return 0; }
-  std::uint64_t seed() const override { return 1; }
-  bool real_time() const override { return false; }
-  double rate_hz() const override { return 0; }
-  const std::string& output_dir() const override { return name_; }
-  PluginFactory& plugins() override { return factory_; }
-  std::unique_ptr<Context> child(std::string_view) override { return nullptr; }
-  void request_stop(bool, std::string_view) override {}
-  void report(std::string_view, Value) override {}
-
- private:
-  struct SilentLogger final : Logger {
-    void log(LogLevel, std::string_view) override {}
-    bool enabled(LogLevel) const override { return false; }
-  } logger_;
-  struct Factory final : PluginFactory {
-    explicit Factory(PluginLoader& l) : loader(l) {}
-    RawPluginObject create_raw(const Value& spec, std::string_view iface, std::uint32_t version) override {
-      const Value* name = spec.find("plugin");
-      if (!name) throw std::logic_error("spec without plugin");
-      // As the host does: validate against the schema (defaults, paths) before configure.
-      const LoadedPlugin& plugin = loader.load(name->as_string());
-      std::vector<std::string> errors;
-      const Value* given = spec.find("params");
-      validated.push_back(validate_params(given ? *given : Value::make_map(), plugin.descriptor->params, "test",
-                                          spec.where(), loader, errors));
-      if (!errors.empty()) throw InputError(errors.front());
-      RawPluginObject raw = loader.create(name->as_string(), iface, version);
-      raw.params = &validated.back();
-      return raw;
-    }
-    PluginLoader& loader;
-    std::list<Value> validated;
-  } factory_;
-  std::string name_ = "test";
-};
-
 TEST(QuadrotorArmPlugin, LoadsEveryShippedModelAndItsJacobiansMatchFiniteDifferences) {
   PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
-  NullContext context(loader);
+  StandaloneContext context(loader);
   for (const auto& name : kModels) {
     Value spec = load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + model_path(name) + "}\n", "spec");
     PluginPtr<DynamicsModel> model = context.plugins().create<DynamicsModel>(spec, context);
@@ -187,7 +146,7 @@ TEST(QuadrotorArmPlugin, LoadsEveryShippedModelAndItsJacobiansMatchFiniteDiffere
 
 TEST(QuadrotorArmPlugin, BadModelPathIsAnInputErrorNamingTheParameter) {
   PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
-  NullContext context(loader);
+  StandaloneContext context(loader);
   Value spec = load_yaml_string("plugin: quadrotor_arm\nparams: {model: " +
                                     source_path("tests/data/models/malformed.yaml").string() + "}\n",
                                 "spec.yaml");

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -68,6 +69,8 @@ class Context {
 template <class T>
 PluginPtr<T> PluginFactory::create(const Value& spec, Context& context) {
   RawPluginObject raw = create_raw(spec, T::kInterfaceName, T::kInterfaceVersion);
+  if (raw.object == nullptr || raw.params == nullptr)
+    throw std::logic_error("plugin factory returned no object or no parameters for '" + raw.name + "'");
   PluginPtr<T> object(static_cast<T*>(raw.object), PluginDeleter<T>{std::move(raw.library)});
   object->configure(Params(*raw.params), context);
   return object;

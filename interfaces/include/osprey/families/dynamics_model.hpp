@@ -163,6 +163,23 @@ class DynamicsModel {
       throw std::out_of_range("frame index out of range");
     DoFramePose(x, frame, position, rotation, data);
   }
+  /// Jacobian of the world position of frame `frame` with respect to the state, in trivialized
+  /// coordinates: J (3 x ndx) with delta p = J dx. Default: central differences through integrate.
+  void frame_position_jacobian(ConstVectorRef x, int frame, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& data) const {
+    check(x, nx_, "x");
+    if (J.rows() != 3 || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be 3 x ndx");
+    if (frame < 0 || frame >= static_cast<int>(frame_names_.size())) throw std::out_of_range("frame index out of range");
+    DoFramePositionJacobian(x, frame, J, data);
+  }
+  /// Jacobian of the lift x1 (-) x0 with respect to x1 in trivialized coordinates: J (ndx x ndx)
+  /// with d(x1 (-) x0) = J dx1. For the pose block this is dcay^-1(-Delta) (paper (17));
+  /// Euclidean blocks are the identity. Default: central differences through integrate.
+  void difference_jacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& data) const {
+    check(x0, nx_, "x0");
+    check(x1, nx_, "x1");
+    if (J.rows() != ndx_ || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be ndx x ndx");
+    DoDifferenceJacobian(x0, x1, J, data);
+  }
   double total_mass() const { return total_mass_; }
   /// World position of the centre of mass at state x.
   Eigen::Vector3d center_of_mass(ConstVectorRef x, DynamicsData& data) const {
@@ -189,6 +206,36 @@ class DynamicsModel {
     rotation.setIdentity();
   }
   virtual Eigen::Vector3d DoCenterOfMass(ConstVectorRef, DynamicsData&) const { return Eigen::Vector3d::Zero(); }
+  virtual void DoFramePositionJacobian(ConstVectorRef x, int frame, Eigen::Ref<Eigen::MatrixXd> J,
+                                       DynamicsData& d) const {
+    const double eps = 1e-6;
+    Eigen::Vector3d p_plus, p_minus;
+    Eigen::Matrix3d R;
+    for (int i = 0; i < ndx_; ++i) {
+      d.fd_dx.setZero();
+      d.fd_dx[i] = eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
+      d.fd_dx[i] = -eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
+      DoFramePose(d.fd_x_plus, frame, p_plus, R, d);
+      DoFramePose(d.fd_x_minus, frame, p_minus, R, d);
+      J.col(i) = (p_plus - p_minus) / (2 * eps);
+    }
+  }
+  virtual void DoDifferenceJacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
+                                    DynamicsData& d) const {
+    const double eps = 1e-6;
+    for (int i = 0; i < ndx_; ++i) {
+      d.fd_dx.setZero();
+      d.fd_dx[i] = eps;
+      DoIntegrate(x1, d.fd_dx, d.fd_x_plus);
+      d.fd_dx[i] = -eps;
+      DoIntegrate(x1, d.fd_dx, d.fd_x_minus);
+      DoDifference(x0, d.fd_x_plus, d.fd_d_plus);
+      DoDifference(x0, d.fd_x_minus, d.fd_d_minus);
+      J.col(i) = (d.fd_d_plus - d.fd_d_minus) / (2 * eps);
+    }
+  }
 
   /// For DoConfigure.
   void set_sizes(int nx, int ndx, int nv, int nu, bool floating_base) {

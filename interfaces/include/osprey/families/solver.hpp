@@ -1,8 +1,4 @@
 // Plugin family 'solver': optimal control over a dynamics model (paper §III).
-//
-// Interface version 1 is the minimal contract: a problem (model, horizon, step, initial state,
-// quadratic state/control tracking costs of (11)-(12), control bounds), a warm start and a budget
-// in; a trajectory and statistics out. The optimal-control issue extends the cost description.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,39 +8,54 @@
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/ocp/residual.hpp"
 #include "osprey/params.hpp"
 
 namespace osprey {
 
-/// min  sum_k 1/2 |x_k - x_ref_k|^2_Q + 1/2 |u_k - u_ref_k|^2_R  +  1/2 |x_N - x_ref_N|^2_Qf
-/// s.t. x_{k+1} = f(x_k, u_k, dt), u_min <= u_k <= u_max      (paper (9)-(12); "-" is the lift)
+/// min_{u_0..u_{N-1}}  sum_{k=0}^{N} sum_{terms active at k} 1/2 |r(x_k, u_k)|^2
+/// s.t. x_{k+1} = f(x_k, u_k, dt),  u_min <= u_k <= u_max                    (paper (9)-(12))
+/// Stage N is terminal: only terms that do not use u apply there.
 struct OptimalControlProblem {
   const DynamicsModel* model = nullptr;
   int horizon = 0;   ///< N
   double dt = 0.0;   ///< step [s]
-  Eigen::VectorXd x0;                ///< nx
-  std::vector<Eigen::VectorXd> x_ref;  ///< N+1 states (nx)
-  std::vector<Eigen::VectorXd> u_ref;  ///< N controls (nu)
-  Eigen::VectorXd Q, R, Qf;          ///< diagonal weights: ndx, nu, ndx
-  Eigen::VectorXd u_min, u_max;      ///< nu; empty = the model's bounds
+  Eigen::VectorXd x0;              ///< initial state (nx)
+  std::vector<CostTerm> costs;
+  Eigen::VectorXd u_min, u_max;    ///< nu each; empty = the model's bounds
+  /// Controls for the solver's own initial guess when no warm start is given (nu); empty = the
+  /// midpoint of the bounds.
+  Eigen::VectorXd u_guess;
 };
 
 struct Trajectory {
   std::vector<Eigen::VectorXd> x;  ///< N+1 states
   std::vector<Eigen::VectorXd> u;  ///< N controls
+  bool empty() const { return u.empty(); }
 };
 
 enum class SolverStatus { Converged, BudgetExhausted, Diverged, InvalidProblem };
 
+inline const char* status_name(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::Converged: return "converged";
+    case SolverStatus::BudgetExhausted: return "budget_exhausted";
+    case SolverStatus::Diverged: return "diverged";
+    case SolverStatus::InvalidProblem: return "invalid_problem";
+  }
+  return "?";
+}
+
 struct SolverStatistics {
   SolverStatus status = SolverStatus::InvalidProblem;
   int iterations = 0;
-  std::vector<double> cost;           ///< per iteration
-  std::vector<double> gradient_norm;  ///< per iteration
-  std::vector<double> regularization; ///< per iteration
-  std::vector<int> line_search_steps; ///< per iteration
+  std::vector<double> cost;            ///< after each iteration (index 0: the initial guess)
+  std::vector<double> gradient_norm;   ///< per iteration
+  std::vector<double> regularization;  ///< per iteration
+  std::vector<int> line_search_steps;  ///< per iteration (backtracking halvings)
   double solve_time_s = 0.0;
   std::string message;  ///< why it stopped
+  double final_cost() const { return cost.empty() ? 0.0 : cost.back(); }
 };
 
 struct SolverBudget {
@@ -52,6 +63,8 @@ struct SolverBudget {
   double max_time_s = 1e9;  ///< wall-time budget
 };
 
+/// Solvers may keep a workspace across calls: solve() is not const and one solver object serves
+/// one problem shape at a time (it reallocates when the shape changes, never inside iterations).
 class Solver {
  public:
   static constexpr const char* kInterfaceName = "osprey.Solver";
@@ -62,8 +75,10 @@ class Solver {
   virtual ~Solver() = default;
 
   void configure(const Params& params, Context& context) { DoConfigure(params, context); }
-  /// Solves `problem` from `warm_start` (empty = the solver's own initial guess). Never returns
-  /// NaN: on failure the best trajectory found, and a status that says why.
+  /// Solves `problem` from `warm_start` (empty = the solver's own initial guess; the warm start's
+  /// controls are used, its states recomputed by rollout). Never returns NaN: on failure the best
+  /// trajectory found (at worst the rollout of the initial guess) and a status that says why.
+  /// `solution` may be the same object as `warm_start`.
   SolverStatistics solve(const OptimalControlProblem& problem, const Trajectory& warm_start,
                          const SolverBudget& budget, Trajectory& solution) {
     return DoSolve(problem, warm_start, budget, solution);
