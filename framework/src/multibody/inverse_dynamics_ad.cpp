@@ -1,16 +1,17 @@
 // Exact derivatives of inverse dynamics by forward-mode automatic differentiation.
 //
-// Dual numbers are the hand-written fixed-width Dual<W> of dual.hpp (no expression templates, no
-// allocation; several times cheaper than Eigen's AutoDiffScalar with the same arithmetic). The
-// width W is chosen from the number of directions n + (6 + n) — one for each joint position and
-// each velocity — among a few compiled widths; models with more directions than the widest dual are
-// differentiated in chunks of W directions.
+// Dual numbers are Eigen's AutoDiffScalar (unsupported/Eigen/AutoDiff, shipped by libeigen3-dev)
+// with a FIXED-size derivative vector, so no evaluation allocates. (No Debian package offers a
+// fixed-size forward-mode AD integrated with Eigen other than this one: `apt-cache search
+// autodiff` lists none.) The width W is chosen from the number of directions n + (6 + n) — one
+// for each joint position and each velocity — among a few compiled widths; models with more
+// directions than the widest dual are differentiated in chunks of W directions.
 #include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>  // needs Eigen/Core first
 
-#include "dual.hpp"
 #include "model_impl.hpp"
 #include "rnea.hpp"
 
@@ -20,7 +21,7 @@ namespace {
 template <int W>
 class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
  public:
-  using Dual = detail::Dual<W>;
+  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, W, 1>>;
 
   explicit AutoDiffInverseDynamics(const ModelImpl& model)
       : work_(model.bodies.size()),
@@ -38,17 +39,18 @@ class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
       rnea<true>(model, gravity_in_base, r_.data(), v_.data(), a.data(), work_.data(),
                          tau_.data());
       const int width = std::min(W, directions - start);
-      for (int col = 0; col < width; ++col) {
-        double* out = D.col(start + col).data();
-        for (int row = 0; row < nv; ++row) out[row] = tau_[static_cast<std::size_t>(row)].d[col];
+      for (int row = 0; row < nv; ++row) {
+        D.row(row).segment(start, width) =
+            tau_[static_cast<std::size_t>(row)].derivatives().head(width).transpose();
       }
     }
   }
 
  private:
   static void seed(Dual& x, double value, int slot) {
-    x = Dual(value);
-    if (slot >= 0 && slot < W) x.d[slot] = 1.0;
+    x.value() = value;
+    x.derivatives().setZero();
+    if (slot >= 0 && slot < W) x.derivatives()[slot] = 1.0;
   }
 
   std::vector<RneaBody<Dual>> work_;

@@ -38,7 +38,7 @@ void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorX
 
   const Eigen::Vector3d gamma = x.g.R.transpose() * m.gravity;
   d.ad->compute(m, gamma, x.r, x.v, d.vdot, d.D);
-  detail::cholesky_solve(d.L, d.L_inv_diag, d.D);  // M^-1 d(ID)/d(r, v)
+  detail::cholesky_solve(d.L, d.D);  // M^-1 d(ID)/d(r, v)
 
   // dv'/dx, columns (dg, dr, dv): (7) differentiated.
   d.dv_dx.setZero();
@@ -48,7 +48,7 @@ void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorX
   d.dv_dx.rightCols(nv).diagonal().array() += 1.0;
   // dv'/du = dt M^-1 B.
   d.dv_du = m.B;
-  detail::cholesky_solve(d.L, d.L_inv_diag, d.dv_du);
+  detail::cholesky_solve(d.L, d.dv_du);
   d.dv_du *= dt;
 
   // Rows of dv' (bottom), dr' = dr + dt drdot' (6), dg' from (5):

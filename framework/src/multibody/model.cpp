@@ -46,9 +46,6 @@ void set_inertia(detail::Body& body, const InertiaDescription& in) {
   body.h = in.mass * in.com;
   const Matrix3d C = hat(in.com);
   body.I_O = in.rotational - in.mass * C * C;
-  body.com = in.mass > 0.0 ? Vector3d(in.com) : Vector3d::Zero();
-  body.I_C = 0.5 * (in.rotational + in.rotational.transpose());
-  body.I_C_diagonal = body.I_C(0, 1) == 0.0 && body.I_C(0, 2) == 0.0 && body.I_C(1, 2) == 0.0;
 }
 
 void validate_and_build(detail::ModelImpl& m) {
@@ -198,8 +195,7 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
     }
   }
   MatrixXd L = M;
-  VectorXd inv_diag(M.rows());
-  if (!detail::cholesky_factor(M, L, inv_diag)) {
+  if (!detail::cholesky_factor(M, L)) {
     fail(impl_->description, "the mass matrix is not positive definite at the neutral configuration");
   }
 }
@@ -266,7 +262,6 @@ Data Model::create_data() const {
   d->composite.resize(nb);
   d->M = MatrixXd::Zero(m.nv, m.nv);
   d->L = MatrixXd::Identity(m.nv, m.nv);
-  d->L_inv_diag = VectorXd::Ones(m.nv);
   d->b = VectorXd::Zero(m.nv);
   d->tau = VectorXd::Zero(m.nv);
   d->vdot = VectorXd::Zero(m.nv);
@@ -463,14 +458,14 @@ void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
   update_joint_transforms(m, d, r);
   crba(m, d);
   rnea_double(m, d, R, r, v, d.zero_nv.data(), d.b);
-  if (!detail::cholesky_factor(d.M, d.L, d.L_inv_diag)) {
+  if (!detail::cholesky_factor(d.M, d.L)) {
     throw std::runtime_error("osprey::multibody::Model::forward_dynamics: mass matrix not positive definite");
   }
   // B u: rotor block in the top six rows, identity joint block.
   d.vdot.head<6>().noalias() = m.B.topLeftCorner(6, m.nrot) * u.head(m.nrot);
   d.vdot.tail(m.n) = u.tail(m.n);
   d.vdot -= d.b;
-  detail::cholesky_solve(d.L, d.L_inv_diag, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
+  detail::cholesky_solve(d.L, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
 }
 
 void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
@@ -539,50 +534,12 @@ void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d
 
 // Right-looking / axpy forms: the inner loops are independent updates over contiguous columns, not
 // one long dependency chain. The sizes of the shipped models (6 + n <= 14) get instantiations with
-// a compile-time size, completely unrolled by unroll<> below (straight-line code, constant
-// offsets); larger models use plain loops with run-time n. The factor keeps 1 / L_jj so that the
-// solves multiply instead of divide. Multi-column solves work on two columns at a time in one
-// SSE2 register (GCC/Clang vector extension; SSE2 is part of x86-64, no -march needed).
+// a compile-time size, which the compiler unrolls; larger models use the same code with run-time n.
 namespace {
 
-/// f(integral_constant<int, B>), ..., f(integral_constant<int, E - 1>), inlined.
-template <int B, int E, class F>
-OSPREY_MB_INLINE void unroll(F&& f) {
-  if constexpr (B < E) {
-    f(std::integral_constant<int, B>{});
-    unroll<B + 1, E>(f);
-  }
-}
-
 template <int kN>
-bool cholesky_factor_fixed(const double* M, double* L, double* inv_diag) {
-  constexpr int n = kN;
-  bool ok = true;
-  for (int k = 0; k < n * n; ++k) L[k] = M[k];
-  unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {
-    constexpr int j = decltype(J)::value;
-    double* col_j = L + j * n;
-    const double d = col_j[j];
-    if (!(d > 0.0)) ok = false;
-    const double ljj = std::sqrt(d);
-    const double inv = 1.0 / ljj;
-    col_j[j] = ljj;
-    inv_diag[j] = inv;
-    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE { col_j[decltype(I)::value] *= inv; });
-    unroll<j + 1, n>([&](auto K) OSPREY_MB_LAMBDA_INLINE {
-      constexpr int k = decltype(K)::value;
-      double* col_k = L + k * n;
-      const double f = col_j[k];
-      unroll<k, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
-        constexpr int i = decltype(I)::value;
-        col_k[i] -= col_j[i] * f;
-      });
-    });
-  });
-  return ok;
-}
-
-bool cholesky_factor_dynamic(const double* M, double* L, double* inv_diag, Eigen::Index n) {
+bool cholesky_factor_n(const double* M, double* L, Eigen::Index n_runtime) {
+  const Eigen::Index n = kN > 0 ? kN : n_runtime;
   for (Eigen::Index k = 0; k < n * n; ++k) L[k] = M[k];
   for (Eigen::Index j = 0; j < n; ++j) {
     double* col_j = L + j * n;
@@ -591,7 +548,6 @@ bool cholesky_factor_dynamic(const double* M, double* L, double* inv_diag, Eigen
     const double ljj = std::sqrt(d);
     const double inv = 1.0 / ljj;
     col_j[j] = ljj;
-    inv_diag[j] = inv;
     for (Eigen::Index i = j + 1; i < n; ++i) col_j[i] *= inv;
     for (Eigen::Index k = j + 1; k < n; ++k) {  // trailing update, lower triangle only
       double* col_k = L + k * n;
@@ -602,69 +558,21 @@ bool cholesky_factor_dynamic(const double* M, double* L, double* inv_diag, Eigen
   return true;
 }
 
-/// Solves L L^T x = b in place; T is double (one column) or a two-column SIMD pair.
-template <int kN, class T>
-OSPREY_MB_INLINE void cholesky_solve_fixed(const double* L, const double* inv_diag, T* x) {
-  constexpr int n = kN;
-  unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {  // L y = b, column by column
-    constexpr int j = decltype(J)::value;
+template <int kN>
+void cholesky_solve_n(const double* L, double* x, Eigen::Index n_runtime) {
+  const Eigen::Index n = kN > 0 ? kN : n_runtime;
+  for (Eigen::Index j = 0; j < n; ++j) {  // L y = b, column by column
     const double* col = L + j * n;
-    const T xj = x[j] * inv_diag[j];
-    x[j] = xj;
-    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
-      constexpr int i = decltype(I)::value;
-      x[i] -= col[i] * xj;
-    });
-  });
-  unroll<0, n>([&](auto JR) OSPREY_MB_LAMBDA_INLINE {  // L^T x = y: column j of L is row j of L^T
-    constexpr int j = n - 1 - decltype(JR)::value;
-    const double* col = L + j * n;
-    T s = x[j];
-    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
-      constexpr int i = decltype(I)::value;
-      s -= col[i] * x[i];
-    });
-    x[j] = s * inv_diag[j];
-  });
-}
-
-void cholesky_solve_dynamic(const double* L, const double* inv_diag, double* x, Eigen::Index n) {
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double* col = L + j * n;
-    x[j] *= inv_diag[j];
+    x[j] /= col[j];
     const double xj = x[j];
     for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= col[i] * xj;
   }
-  for (Eigen::Index j = n - 1; j >= 0; --j) {
+  for (Eigen::Index j = n - 1; j >= 0; --j) {  // L^T x = y: column j of L is row j of L^T
     const double* col = L + j * n;
     double s = x[j];
     for (Eigen::Index i = j + 1; i < n; ++i) s -= col[i] * x[i];
-    x[j] = s * inv_diag[j];
+    x[j] = s / col[j];
   }
-}
-
-#if defined(__GNUC__)
-using Pair = double __attribute__((vector_size(16)));
-#endif
-
-template <int kN>
-void cholesky_solve_columns(const double* L, const double* inv_diag, double* B, Eigen::Index cols,
-                            Eigen::Index stride) {
-  Eigen::Index c = 0;
-#if defined(__GNUC__)
-  for (; c + 1 < cols; c += 2) {
-    double* b0 = B + c * stride;
-    double* b1 = b0 + stride;
-    Pair x[kN];
-    for (int i = 0; i < kN; ++i) x[i] = Pair{b0[i], b1[i]};
-    cholesky_solve_fixed<kN>(L, inv_diag, x);
-    for (int i = 0; i < kN; ++i) {
-      b0[i] = x[i][0];
-      b1[i] = x[i][1];
-    }
-  }
-#endif
-  for (; c < cols; ++c) cholesky_solve_fixed<kN>(L, inv_diag, B + c * stride);
 }
 
 template <class F>
@@ -685,26 +593,16 @@ decltype(auto) dispatch_size(Eigen::Index n, F&& f) {
 
 }  // namespace
 
-bool detail::cholesky_factor(const MatrixXd& M, MatrixXd& L, VectorXd& inv_diag) {
+bool detail::cholesky_factor(const MatrixXd& M, MatrixXd& L) {
   return dispatch_size(M.rows(), [&](auto size) {
-    constexpr int k = decltype(size)::value;
-    if constexpr (k > 0) {
-      return cholesky_factor_fixed<k>(M.data(), L.data(), inv_diag.data());
-    } else {
-      return cholesky_factor_dynamic(M.data(), L.data(), inv_diag.data(), M.rows());
-    }
+    return cholesky_factor_n<decltype(size)::value>(M.data(), L.data(), M.rows());
   });
 }
 
-void detail::cholesky_solve(const MatrixXd& L, const VectorXd& inv_diag, Eigen::Ref<MatrixXd> B) {
+void detail::cholesky_solve(const MatrixXd& L, Eigen::Ref<MatrixXd> B) {
   dispatch_size(L.rows(), [&](auto size) {
-    constexpr int k = decltype(size)::value;
-    if constexpr (k > 0) {
-      cholesky_solve_columns<k>(L.data(), inv_diag.data(), B.data(), B.cols(), B.outerStride());
-    } else {
-      for (Eigen::Index c = 0; c < B.cols(); ++c) {
-        cholesky_solve_dynamic(L.data(), inv_diag.data(), B.col(c).data(), L.rows());
-      }
+    for (Eigen::Index c = 0; c < B.cols(); ++c) {
+      cholesky_solve_n<decltype(size)::value>(L.data(), B.col(c).data(), L.rows());
     }
   });
 }

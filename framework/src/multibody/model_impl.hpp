@@ -18,24 +18,15 @@ using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S>
 using Mat3 = Eigen::Matrix<S, 3, 3>;
 
-/// A plain 3-vector of scalar S for the recursions of rnea.hpp: no expression templates, so dual
-/// numbers (dual.hpp) are combined one coordinate at a time without temporaries.
-template <class S>
-struct V3 {
-  S c[3];
-  S& operator[](int i) { return c[i]; }
-  const S& operator[](int i) const { return c[i]; }
-};
-
 /// Per-body workspace of rnea() for scalar S.
 template <class S>
 struct RneaBody {
   Mat3<S> E;      // link frame in parent frame: rotation (general revolute axes; see Body::axis_index)
   Vec3<S> p;      // ... and position (prismatic joints; revolute ones use Body::p_tree)
   S c, s;         // cos and sin of the joint angle (revolute)
-  V3<S> w, v;     // spatial velocity
-  V3<S> aw, av;   // spatial acceleration (gravity included as a base acceleration)
-  V3<S> n, f;     // spatial force transmitted by the joint
+  Vec3<S> w, v;   // spatial velocity
+  Vec3<S> aw, av; // spatial acceleration (gravity included as a base acceleration)
+  Vec3<S> n, f;   // spatial force transmitted by the joint
 };
 
 /// One body as the recursive algorithms need it: everything in the body's link frame, the joint
@@ -58,12 +49,6 @@ struct Body {
   double mass = 0.0;
   Eigen::Vector3d h = Eigen::Vector3d::Zero();  // mass * com
   Eigen::Matrix3d I_O = Eigen::Matrix3d::Zero();
-  // The same inertia about the centre of mass, for the Newton-Euler form of rnea.hpp: centre of
-  // mass com (zero for a massless body), rotational inertia I_C about it in link axes, and whether
-  // I_C is diagonal (then I_C x costs 3 products, not 9).
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();
-  bool I_C_diagonal = false;
 };
 
 /// Computes the derivatives D = d(M(r) a + b(q, v)) / d(r, v) at fixed a and R (columns: r then
@@ -113,12 +98,11 @@ struct CompositeInertia {
 };
 
 /// Cholesky factorization M = L L^T of a small SPD matrix into the lower triangle of L (same
-/// size, preallocated) and 1 / L_jj into inv_diag (size n); false if M is not positive definite.
-/// Unrolled straight-line code for the sizes here (6 + n <= 14), plain loops beyond: several
-/// times faster than Eigen's dynamic-size LLT.
-bool cholesky_factor(const Eigen::MatrixXd& M, Eigen::MatrixXd& L, Eigen::VectorXd& inv_diag);
-/// Solves L L^T X = B in place for every column of B (inv_diag from cholesky_factor).
-void cholesky_solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& inv_diag, Eigen::Ref<Eigen::MatrixXd> B);
+/// size, preallocated); false if M is not positive definite. Plain loops: for the sizes here
+/// (6 + n <= ~20) this is several times faster than Eigen's dynamic-size LLT.
+bool cholesky_factor(const Eigen::MatrixXd& M, Eigen::MatrixXd& L);
+/// Solves L L^T X = B in place for every column of B.
+void cholesky_solve(const Eigen::MatrixXd& L, Eigen::Ref<Eigen::MatrixXd> B);
 
 struct DataImpl {
   const ModelImpl* owner = nullptr;
@@ -127,7 +111,6 @@ struct DataImpl {
   std::vector<CompositeInertia> composite;
   Eigen::MatrixXd M;
   Eigen::MatrixXd L;  // Cholesky factor of M
-  Eigen::VectorXd L_inv_diag;  // 1 / L_jj
   Eigen::VectorXd b, tau, vdot, zero_nv, rhs, v_next;
   // Linearization workspace.
   std::unique_ptr<InverseDynamicsDerivatives> ad;

@@ -12,46 +12,38 @@
 
 #include "model_impl.hpp"
 
-#if defined(__GNUC__)
-#define OSPREY_MB_INLINE inline __attribute__((always_inline))
-#define OSPREY_MB_LAMBDA_INLINE __attribute__((always_inline))
-#else
-#define OSPREY_MB_INLINE inline
-#define OSPREY_MB_LAMBDA_INLINE
-#endif
-
 namespace osprey::multibody::detail {
 
 // The helpers below take mixed scalar types (double and S) and return S; every line is one
 // expression per coordinate so that dual numbers evaluate their derivative part in one pass.
 
 template <class S, class A, class B>
-OSPREY_MB_INLINE Vec3<S> cross(const Vec3<A>& a, const Vec3<B>& b) {
+inline Vec3<S> cross(const Vec3<A>& a, const Vec3<B>& b) {
   return Vec3<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
 }
 
 template <class S, class A, class B>
-OSPREY_MB_INLINE Vec3<S> mul(const Mat3<A>& E, const Vec3<B>& x) {
+inline Vec3<S> mul(const Mat3<A>& E, const Vec3<B>& x) {
   return Vec3<S>(E(0, 0) * x[0] + E(0, 1) * x[1] + E(0, 2) * x[2],
                  E(1, 0) * x[0] + E(1, 1) * x[1] + E(1, 2) * x[2],
                  E(2, 0) * x[0] + E(2, 1) * x[1] + E(2, 2) * x[2]);
 }
 
 template <class S, class A, class B>
-OSPREY_MB_INLINE Vec3<S> mul_transpose(const Mat3<A>& E, const Vec3<B>& x) {
+inline Vec3<S> mul_transpose(const Mat3<A>& E, const Vec3<B>& x) {
   return Vec3<S>(E(0, 0) * x[0] + E(1, 0) * x[1] + E(2, 0) * x[2],
                  E(0, 1) * x[0] + E(1, 1) * x[1] + E(2, 1) * x[2],
                  E(0, 2) * x[0] + E(1, 2) * x[1] + E(2, 2) * x[2]);
 }
 
 template <class A, class B>
-OSPREY_MB_INLINE auto dot(const Vec3<A>& a, const Vec3<B>& b) {
+inline auto dot(const Vec3<A>& a, const Vec3<B>& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 /// f = I a + v x* (I v) for one body (Newton-Euler in body coordinates).
 template <class S>
-OSPREY_MB_INLINE void body_force(const Body& body, RneaBody<S>& x) {
+inline void body_force(const Body& body, RneaBody<S>& x) {
   const Vec3<S> Iv_n = mul<S>(body.I_O, x.w) + cross<S>(body.h, x.v);
   const Vec3<S> Iv_f = body.mass * x.v - cross<S>(body.h, x.w);
   x.n = mul<S>(body.I_O, x.aw) + cross<S>(body.h, x.av) + cross<S>(x.w, Iv_n) + cross<S>(x.v, Iv_f);
@@ -60,7 +52,7 @@ OSPREY_MB_INLINE void body_force(const Body& body, RneaBody<S>& x) {
 
 /// E^T x: a parent-frame vector in the child frame.
 template <class S, class T>
-OSPREY_MB_INLINE Vec3<S> to_child(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
+inline Vec3<S> to_child(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
   if (!body.revolute) return mul_transpose<S>(body.E_tree, x);
   if (body.axis_index < 0) return mul_transpose<S>(j.E, x);
   const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;  // e_a x e_b = e_k
@@ -73,7 +65,7 @@ OSPREY_MB_INLINE Vec3<S> to_child(const Body& body, const RneaBody<S>& j, const 
 
 /// E x: a child-frame vector in the parent frame.
 template <class S, class T>
-OSPREY_MB_INLINE Vec3<S> to_parent(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
+inline Vec3<S> to_parent(const Body& body, const RneaBody<S>& j, const Vec3<T>& x) {
   if (!body.revolute) return mul<S>(body.E_tree, x);
   if (body.axis_index < 0) return mul<S>(j.E, x);
   const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
@@ -86,7 +78,7 @@ OSPREY_MB_INLINE Vec3<S> to_parent(const Body& body, const RneaBody<S>& j, const
 
 /// w x (axis qd) for a joint axis.
 template <class S>
-OSPREY_MB_INLINE Vec3<S> cross_axis(const Body& body, const Vec3<S>& w, const S& qd) {
+inline Vec3<S> cross_axis(const Body& body, const Vec3<S>& w, const S& qd) {
   if (body.axis_index < 0) return cross<S>(w, Vec3<S>(body.axis * qd));
   const int k = body.axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
   const S sq = body.axis_sign * qd;
@@ -99,7 +91,7 @@ OSPREY_MB_INLINE Vec3<S> cross_axis(const Body& body, const Vec3<S>& w, const S&
 
 /// Joint transform of body i at q (dual numbers); the double path precomputes it instead.
 template <class S>
-OSPREY_MB_INLINE void joint_transform(const Body& body, const S& q, RneaBody<S>& x) {
+inline void joint_transform(const Body& body, const S& q, RneaBody<S>& x) {
   using std::cos;
   using std::sin;
   if (body.revolute) {
