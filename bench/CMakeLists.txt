@@ -23,5 +23,6 @@ target_link_libraries(osprey_bench PRIVATE osprey_framework osprey_compile_optio
 # Fallback only; the benchmark finds its plugins relative to its own location first
 # (<exe dir>/../bench/plugins), so it runs from any working directory.
 target_compile_definitions(osprey_bench PRIVATE OSPREY_BENCH_PLUGIN_DIR="${OSPREY_BENCH_PLUGIN_DIR}")
+target_compile_definitions(osprey_bench PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The graphs it runs use the in-tree mock plugins and the bench plugins: build them with it.
 add_dependencies(osprey_bench ${OSPREY_BENCH_PLUGIN_TARGETS} osprey_plugin_mock_source osprey_plugin_mock_sink)

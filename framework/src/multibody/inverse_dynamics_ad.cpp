@@ -1,17 +1,16 @@
 // Exact derivatives of inverse dynamics by forward-mode automatic differentiation.
 //
-// Dual numbers are Eigen's AutoDiffScalar (unsupported/Eigen/AutoDiff, shipped by libeigen3-dev)
-// with a FIXED-size derivative vector, so no evaluation allocates. (No Debian package offers a
-// fixed-size forward-mode AD integrated with Eigen other than this one: `apt-cache search
-// autodiff` lists none.) The width W is chosen from the number of directions n + (6 + n) — one
-// for each joint position and each velocity — among a few compiled widths; models with more
-// directions than the widest dual are differentiated in chunks of W directions.
+// Dual numbers are the hand-written fixed-width Dual<W> of dual.hpp (no expression templates, no
+// allocation; several times cheaper than Eigen's AutoDiffScalar with the same arithmetic). The
+// width W is chosen from the number of directions n + (6 + n) — one for each joint position and
+// each velocity — among a few compiled widths; models with more directions than the widest dual are
+// differentiated in chunks of W directions.
 #include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>  // needs Eigen/Core first
 
+#include "dual.hpp"
 #include "model_impl.hpp"
 #include "rnea.hpp"
 
@@ -21,7 +20,7 @@ namespace {
 template <int W>
 class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
  public:
-  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, W, 1>>;
+  using Dual = detail::Dual<W>;
 
   explicit AutoDiffInverseDynamics(const ModelImpl& model)
       : work_(model.bodies.size()),
@@ -30,7 +29,7 @@ class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
         tau_(static_cast<std::size_t>(model.nv)) {}
 
   void compute(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const Eigen::VectorXd& r,
-               const Eigen::VectorXd& v, const Eigen::VectorXd& a, Eigen::MatrixXd& D) override {
+               const Eigen::VectorXd& v, const Eigen::VectorXd& a, Eigen::MatrixXd& DT) override {
     const int n = model.n, nv = model.nv, directions = n + nv;
     for (int start = 0; start < directions; start += W) {
       // Seed: direction k (k < n: r_k; else v_{k-n}) gets derivative slot k - start.
@@ -39,18 +38,18 @@ class AutoDiffInverseDynamics final : public InverseDynamicsDerivatives {
       rnea<true>(model, gravity_in_base, r_.data(), v_.data(), a.data(), work_.data(),
                          tau_.data());
       const int width = std::min(W, directions - start);
-      for (int row = 0; row < nv; ++row) {
-        D.row(row).segment(start, width) =
-            tau_[static_cast<std::size_t>(row)].derivatives().head(width).transpose();
+      for (int row = 0; row < nv; ++row) {  // column `row` of D^T holds row `row` of D
+        const double* d = tau_[static_cast<std::size_t>(row)].d;
+        double* out = DT.col(row).data() + start;
+        for (int col = 0; col < width; ++col) out[col] = d[col];
       }
     }
   }
 
  private:
   static void seed(Dual& x, double value, int slot) {
-    x.value() = value;
-    x.derivatives().setZero();
-    if (slot >= 0 && slot < W) x.derivatives()[slot] = 1.0;
+    x = Dual(value);
+    if (slot >= 0 && slot < W) x.d[slot] = 1.0;
   }
 
   std::vector<RneaBody<Dual>> work_;

@@ -29,41 +29,62 @@ inline void require(bool ok, const char* function, const char* what) {
 void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
                       Eigen::Ref<MatrixXd> A, Eigen::Ref<MatrixXd> Bk) const {
   const detail::ModelImpl& m = *impl_;
-  const int n = m.n, nv = m.nv;
+  const int n = m.n, nv = m.nv, nu = m.nu, ndx = m.ndx;
   require(A.rows() == m.ndx && A.cols() == m.ndx, "linearize", "A must be ndx x ndx");
   require(Bk.rows() == m.ndx && Bk.cols() == m.nu, "linearize", "B must be ndx x nu");
   forward_dynamics(data, x.g.R, x.r, x.v, u);
   detail::DataImpl& d = *data.impl_;
   d.v_next = x.v + dt * d.vdot;
 
+  // G = [d(ID)/d(r, v) | B] (nv x (n + nv + nu)), then G <- M^-1 G in one solve with all
+  // right-hand sides at once; kept transposed (GT) so that the solve updates contiguous columns.
   const Eigen::Vector3d gamma = x.g.R.transpose() * m.gravity;
-  d.ad->compute(m, gamma, x.r, x.v, d.vdot, d.D);
-  detail::cholesky_solve(d.L, d.D);  // M^-1 d(ID)/d(r, v)
+  d.ad->compute(m, gamma, x.r, x.v, d.vdot, d.GT);
+  d.GT.middleRows(n + nv, nu) = m.B.transpose();
+  detail::cholesky_solve_rows(d.L, d.L_inv_diag, d.GT);
+  const Eigen::Index ld = d.GT.rows();  // column c of M^-1 G is row c of GT: stride ld
 
-  // dv'/dx, columns (dg, dr, dv): (7) differentiated.
-  d.dv_dx.setZero();
-  d.dv_dx.block<3, 3>(3, 0) = dt * geometry::hat(gamma);
-  d.dv_dx.middleCols(6, n) = -dt * d.D.leftCols(n);
-  d.dv_dx.rightCols(nv) = -dt * d.D.rightCols(nv);
-  d.dv_dx.rightCols(nv).diagonal().array() += 1.0;
-  // dv'/du = dt M^-1 B.
-  d.dv_du = m.B;
-  detail::cholesky_solve(d.L, d.dv_du);
-  d.dv_du *= dt;
-
-  // Rows of dv' (bottom), dr' = dr + dt drdot' (6), dg' from (5):
-  // g' = g cay(xi), xi = dt V'  =>  dg' = Ad_{cay(xi)^-1} dg + dcay(-xi) dt dV', with dcay of (19)
-  // (the right-trivialized derivative; cay(xi)^-1 dcay = dcay(-xi) in body coordinates).
-  A.bottomRows(nv) = d.dv_dx;
-  Bk.bottomRows(nv) = d.dv_du;
-  A.middleRows(6, n) = dt * d.dv_dx.bottomRows(n);
-  A.block(6, 6, n, n).diagonal().array() += 1.0;
-  Bk.middleRows(6, n) = dt * d.dv_du.bottomRows(n);
+  // Each column of (A, B_k) from the column y = dv'/d(.) of (7) differentiated:
+  //   dv'/d(dg) = [0; dt hat(gamma) (linear rows, dtheta columns); 0], dv'/dr = -dt M^-1 dID/dr,
+  //   dv'/dv = 1 - dt M^-1 dID/dv, dv'/du = dt M^-1 B;
+  // rows dv' = y, dr' = dr + dt y_r (6), and from (5), g' = g cay(xi), xi = dt V':
+  //   dg' = Ad_{cay(xi)^-1} dg + dcay(-xi) dt dV', with dcay of (19) (the right-trivialized
+  //   derivative; cay(xi)^-1 dcay = dcay(-xi) in body coordinates).
   const geometry::Vector6 xi = dt * d.v_next.head<6>();
-  const geometry::Matrix6 L = dt * geometry::dcay(-xi);
-  A.topRows<6>().noalias() = L * d.dv_dx.topRows<6>();
-  A.topLeftCorner<6, 6>() += geometry::Ad(geometry::cay(xi).inverse());
-  Bk.topRows<6>().noalias() = L * d.dv_du.topRows<6>();
+  const geometry::Matrix6 L6 = dt * geometry::dcay(-xi);
+  const geometry::Matrix6 Ad_inv = geometry::Ad(geometry::cay(xi).inverse());
+  const Eigen::Matrix3d G = dt * geometry::hat(gamma);
+  auto fill = [&](double* col, const double* y_src, double y_scale, int unit_v, int unit_r,
+                  const double* top_add) {
+    // col: one column of A or B_k (ndx entries); y = y_scale * y_src (+ e_unit_v), or 0 if null.
+    double* y = col + 6 + n;
+    if (y_src != nullptr) {
+      for (int k = 0; k < nv; ++k) y[k] = y_scale * y_src[k * ld];
+    } else {
+      for (int k = 0; k < nv; ++k) y[k] = 0.0;
+    }
+    if (unit_v >= 0) y[unit_v] += 1.0;
+    for (int j = 0; j < n; ++j) col[6 + j] = dt * y[6 + j];
+    if (unit_r >= 0) col[6 + unit_r] += 1.0;
+    Eigen::Map<geometry::Vector6> top(col);
+    top.noalias() = L6 * Eigen::Map<const geometry::Vector6>(y);
+    if (top_add != nullptr) top += Eigen::Map<const geometry::Vector6>(top_add);
+  };
+  for (int c = 0; c < 6; ++c) {  // dg = (dtheta, dp)
+    double* col = A.col(c).data();
+    fill(col, nullptr, 0.0, -1, -1, Ad_inv.col(c).data());
+    if (c < 3) {
+      double* y = col + 6 + n;
+      for (int k = 0; k < 3; ++k) y[3 + k] = G(k, c);
+      Eigen::Map<geometry::Vector6> top(col);
+      top.noalias() += L6.middleCols<3>(3) * G.col(c);
+    }
+  }
+  const double* GT = d.GT.data();
+  for (int j = 0; j < n; ++j) fill(A.col(6 + j).data(), GT + j, -dt, -1, j, nullptr);
+  for (int k = 0; k < nv; ++k) fill(A.col(6 + n + k).data(), GT + n + k, -dt, k, -1, nullptr);
+  for (int j = 0; j < nu; ++j) fill(Bk.col(j).data(), GT + n + nv + j, dt, -1, -1, nullptr);
+  (void)ndx;
 }
 
 void Model::linearize_finite_differences(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u,

@@ -3,6 +3,7 @@
 #include "osprey/multibody/model.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -46,6 +47,10 @@ void set_inertia(detail::Body& body, const InertiaDescription& in) {
   body.h = in.mass * in.com;
   const Matrix3d C = hat(in.com);
   body.I_O = in.rotational - in.mass * C * C;
+  body.I_O = (0.5 * (body.I_O + body.I_O.transpose())).eval();  // exactly symmetric (CRBA relies on it)
+  body.com = in.mass > 0.0 ? Vector3d(in.com) : Vector3d::Zero();
+  body.I_C = 0.5 * (in.rotational + in.rotational.transpose());
+  body.I_C_diagonal = body.I_C(0, 1) == 0.0 && body.I_C(0, 2) == 0.0 && body.I_C(1, 2) == 0.0;
 }
 
 void validate_and_build(detail::ModelImpl& m) {
@@ -147,6 +152,8 @@ void validate_and_build(detail::ModelImpl& m) {
         const Vector3d e = Vector3d::Unit(k);
         if (body.axis == e || body.axis == -e) {
           body.axis_index = k;
+          body.axis_a = (k + 1) % 3;
+          body.axis_b = (k + 2) % 3;
           body.axis_sign = body.axis.dot(e);
         }
       }
@@ -195,7 +202,8 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
     }
   }
   MatrixXd L = M;
-  if (!detail::cholesky_factor(M, L)) {
+  VectorXd inv_diag(M.rows());
+  if (!detail::cholesky_factor(M, L, inv_diag)) {
     fail(impl_->description, "the mass matrix is not positive definite at the neutral configuration");
   }
 }
@@ -262,6 +270,7 @@ Data Model::create_data() const {
   d->composite.resize(nb);
   d->M = MatrixXd::Zero(m.nv, m.nv);
   d->L = MatrixXd::Identity(m.nv, m.nv);
+  d->L_inv_diag = VectorXd::Ones(m.nv);
   d->b = VectorXd::Zero(m.nv);
   d->tau = VectorXd::Zero(m.nv);
   d->vdot = VectorXd::Zero(m.nv);
@@ -269,9 +278,8 @@ Data Model::create_data() const {
   d->rhs = VectorXd::Zero(m.nv);
   d->v_next = VectorXd::Zero(m.nv);
   d->ad = detail::make_inverse_dynamics_derivatives(m);
-  d->D = MatrixXd::Zero(m.nv, m.n + m.nv);
-  d->dv_dx = MatrixXd::Zero(m.nv, m.ndx);
-  d->dv_du = MatrixXd::Zero(m.nv, m.nu);
+  // Rows: r, v, u directions, padded with zero rows to a multiple of 8 for the row solve.
+  d->GT = MatrixXd::Zero((m.n + m.nv + m.nu + 7) / 8 * 8, m.nv);
   const State x = neutral_state();
   d->x_plus = x;
   d->x_minus = x;
@@ -337,6 +345,31 @@ inline Matrix3d skew(const Vector3d& a) {
   return S;
 }
 
+/// E I E^T for a symmetric I, with the axis-aligned fast path (E = rotation about e_k).
+inline Matrix3d rotate_inertia(const detail::Body& body, const detail::RneaBody<double>& w, const Matrix3d& I) {
+  if (!(body.revolute && body.axis_index >= 0)) {
+    const Matrix3d T = w.E * I;
+    Matrix3d out;
+    out.noalias() = T * w.E.transpose();
+    return out;
+  }
+  // E restricted to the (a, b) plane is [[c, -s], [s, c]]; e_k is fixed.
+  const int k = body.axis_index, a = body.axis_a, b = body.axis_b;
+  const double c = w.c, s = w.s;
+  Matrix3d out;
+  out(k, k) = I(k, k);
+  const double xa = c * I(a, k) - s * I(b, k), xb = s * I(a, k) + c * I(b, k);
+  out(a, k) = out(k, a) = xa;
+  out(b, k) = out(k, b) = xb;
+  // [[c, -s], [s, c]] [[Iaa, Iab], [Iab, Ibb]] [[c, s], [-s, c]]
+  const double Iaa = I(a, a), Ibb = I(b, b), Iab = I(a, b);
+  const double cc = c * c, ss = s * s, cs = c * s;
+  out(a, a) = cc * Iaa - 2.0 * cs * Iab + ss * Ibb;
+  out(b, b) = ss * Iaa + 2.0 * cs * Iab + cc * Ibb;
+  out(a, b) = out(b, a) = cs * (Iaa - Ibb) + (cc - ss) * Iab;
+  return out;
+}
+
 /// Composite rigid body algorithm: M(r) of paper (4), using the joint transforms in d.work.
 void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
   const int nb = static_cast<int>(m.bodies.size());
@@ -348,19 +381,30 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
     c.I = body.I_O;
   }
   // Accumulate composite inertias towards the base: child inertia expressed in the parent frame,
-  // I_P = E I_C E^T - (hat(E h) hat(p) + hat(p) hat(E h) + m hat(p)^2), h_P = E h + m p.
+  // I_P = E I_C E^T - (hat(E h) hat(p) + hat(p) hat(E h) + m hat(p)^2), h_P = E h + m p; with
+  // hat(a) hat(b) = b a^T - (a . b) 1 the bracket is p Eh^T + Eh p^T + m p p^T - (2 Eh.p + m p.p) 1.
   for (int i = nb - 1; i >= 1; --i) {
+    const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
     const detail::RneaBody<double>& w = d.work[static_cast<std::size_t>(i)];
     const detail::CompositeInertia& c = d.composite[static_cast<std::size_t>(i)];
-    detail::CompositeInertia& parent =
-        d.composite[static_cast<std::size_t>(m.bodies[static_cast<std::size_t>(i)].parent)];
-    const Vector3d Eh = w.E * c.h;
-    const Matrix3d P = skew(w.p);
-    const Matrix3d H = skew(Eh);
+    detail::CompositeInertia& parent = d.composite[static_cast<std::size_t>(body.parent)];
+    const Vector3d& p = body.revolute ? body.p_tree : w.p;
+    const detail::V3<double> ch{{c.h[0], c.h[1], c.h[2]}};
+    const detail::V3<double> Eh3 = detail::to_parent(body, w, ch);
+    const Vector3d Eh(Eh3[0], Eh3[1], Eh3[2]);
     parent.mass += c.mass;
-    parent.h += Eh + c.mass * w.p;
-    parent.I.noalias() += w.E * c.I * w.E.transpose();
-    parent.I.noalias() -= H * P + P * H + c.mass * P * P;
+    parent.h += Eh + c.mass * p;
+    const Matrix3d EIE = rotate_inertia(body, w, c.I);
+    const Vector3d q = Eh + 0.5 * c.mass * p;  // p Eh^T + Eh p^T + m p p^T = p q^T + q p^T
+    const double diag = 2.0 * Eh.dot(p) + c.mass * p.dot(p);
+    for (int b = 0; b < 3; ++b) {  // symmetric: the lower triangle, then mirrored
+      parent.I(b, b) += EIE(b, b) - 2.0 * p[b] * q[b] + diag;
+      for (int a = b + 1; a < 3; ++a) {
+        const double value = parent.I(a, b) + EIE(a, b) - (p[a] * q[b] + q[a] * p[b]);
+        parent.I(a, b) = value;
+        parent.I(b, a) = value;
+      }
+    }
   }
   Eigen::MatrixXd& M = d.M;
   {
@@ -374,40 +418,58 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
     const detail::Body& body = m.bodies[static_cast<std::size_t>(i)];
     const detail::CompositeInertia& c = d.composite[static_cast<std::size_t>(i)];
     // F = I_c S_i, the force that unit joint acceleration needs, in body i coordinates.
-    Vector3d n, f;
+    detail::V3<double> n, f;
     if (body.revolute) {
-      n = c.I * body.axis;
-      f = body.axis.cross(c.h);
+      const Vector3d In = c.I * body.axis, Jf = body.axis.cross(c.h);
+      n = detail::V3<double>{{In[0], In[1], In[2]}};
+      f = detail::V3<double>{{Jf[0], Jf[1], Jf[2]}};
     } else {
-      n = c.h.cross(body.axis);
-      f = c.mass * body.axis;
+      const Vector3d Jn = c.h.cross(body.axis);
+      n = detail::V3<double>{{Jn[0], Jn[1], Jn[2]}};
+      f = detail::V3<double>{{c.mass * body.axis[0], c.mass * body.axis[1], c.mass * body.axis[2]}};
     }
     const int ci = 5 + i;
-    M(ci, ci) = body.revolute ? body.axis.dot(n) : body.axis.dot(f);
+    M(ci, ci) = body.revolute ? detail::dot_axis(body, n) : detail::dot_axis(body, f);
     int j = i;
     while (true) {
-      const detail::RneaBody<double>& w = d.work[static_cast<std::size_t>(j)];
-      const Vector3d Ef = w.E * f;
-      n = w.E * n + w.p.cross(Ef);
-      f = Ef;
-      j = m.bodies[static_cast<std::size_t>(j)].parent;
-      if (j == 0) break;
       const detail::Body& bj = m.bodies[static_cast<std::size_t>(j)];
-      const double value = bj.revolute ? bj.axis.dot(n) : bj.axis.dot(f);
+      const detail::RneaBody<double>& w = d.work[static_cast<std::size_t>(j)];
+      const detail::V3<double> Ef = detail::to_parent(bj, w, f);
+      if (bj.revolute) {
+        n = detail::to_parent(bj, w, n) + detail::cross(bj.p_tree, Ef);
+      } else {
+        const detail::V3<double> p{{w.p[0], w.p[1], w.p[2]}};
+        n = detail::to_parent(bj, w, n) + detail::cross(p, Ef);
+      }
+      f = Ef;
+      j = bj.parent;
+      if (j == 0) break;
+      const detail::Body& bp = m.bodies[static_cast<std::size_t>(j)];
+      const double value = bp.revolute ? detail::dot_axis(bp, n) : detail::dot_axis(bp, f);
       M(5 + j, ci) = value;
       M(ci, 5 + j) = value;
     }
-    M.block<3, 1>(0, ci) = n;
-    M.block<3, 1>(3, ci) = f;
-    M.block<1, 3>(ci, 0) = n.transpose();
-    M.block<1, 3>(ci, 3) = f.transpose();
+    for (int k = 0; k < 3; ++k) {
+      M(k, ci) = M(ci, k) = n[k];
+      M(3 + k, ci) = M(ci, 3 + k) = f[k];
+    }
   }
 }
 
+/// Joint transforms for the dynamics (rnea<false>, crba): like detail::joint_transform, but the
+/// axis-aligned revolute fast path needs only (c, s), not E.
 void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d,
                              const Eigen::Ref<const VectorXd>& r) {
   for (std::size_t i = 1; i < m.bodies.size(); ++i) {
-    detail::joint_transform(m.bodies[i], r[static_cast<Eigen::Index>(i) - 1], d.work[i]);
+    const detail::Body& body = m.bodies[i];
+    detail::RneaBody<double>& w = d.work[i];
+    const double q = r[static_cast<Eigen::Index>(i) - 1];
+    if (body.revolute && body.axis_index >= 0) {
+      detail::sin_cos(q, w.s, w.c);
+      w.s *= body.axis_sign;
+    } else {
+      detail::joint_transform(body, q, w);
+    }
   }
 }
 
@@ -458,14 +520,22 @@ void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
   update_joint_transforms(m, d, r);
   crba(m, d);
   rnea_double(m, d, R, r, v, d.zero_nv.data(), d.b);
-  if (!detail::cholesky_factor(d.M, d.L)) {
+  if (!detail::cholesky_factor(d.M, d.L, d.L_inv_diag)) {
     throw std::runtime_error("osprey::multibody::Model::forward_dynamics: mass matrix not positive definite");
   }
   // B u: rotor block in the top six rows, identity joint block.
-  d.vdot.head<6>().noalias() = m.B.topLeftCorner(6, m.nrot) * u.head(m.nrot);
-  d.vdot.tail(m.n) = u.tail(m.n);
-  d.vdot -= d.b;
-  detail::cholesky_solve(d.L, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
+  // (A plain loop: Eigen's dynamic-size matrix-vector product costs more than it computes here.)
+  {
+    Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+    const double* B = m.B.data();
+    const Eigen::Index ld = m.B.outerStride();
+    for (int i = 0; i < m.nrot; ++i) wrench += u[i] * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(B + i * ld);
+    double* vdot = d.vdot.data();
+    const double* b = d.b.data();
+    for (int k = 0; k < 6; ++k) vdot[k] = wrench[k] - b[k];
+    for (int j = 0; j < m.n; ++j) vdot[6 + j] = u[m.nrot + j] - b[6 + j];
+  }
+  detail::cholesky_solve(d.L, d.L_inv_diag, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
 }
 
 void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
@@ -534,12 +604,50 @@ void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d
 
 // Right-looking / axpy forms: the inner loops are independent updates over contiguous columns, not
 // one long dependency chain. The sizes of the shipped models (6 + n <= 14) get instantiations with
-// a compile-time size, which the compiler unrolls; larger models use the same code with run-time n.
+// a compile-time size, completely unrolled by unroll<> below (straight-line code, constant
+// offsets); larger models use plain loops with run-time n. The factor keeps 1 / L_jj so that the
+// solves multiply instead of divide. Multi-column solves work on two columns at a time in one
+// SSE2 register (GCC/Clang vector extension; SSE2 is part of x86-64, no -march needed).
 namespace {
 
+/// f(integral_constant<int, B>), ..., f(integral_constant<int, E - 1>), inlined.
+template <int B, int E, class F>
+OSPREY_MB_INLINE void unroll(F&& f) {
+  if constexpr (B < E) {
+    f(std::integral_constant<int, B>{});
+    unroll<B + 1, E>(f);
+  }
+}
+
 template <int kN>
-bool cholesky_factor_n(const double* M, double* L, Eigen::Index n_runtime) {
-  const Eigen::Index n = kN > 0 ? kN : n_runtime;
+bool cholesky_factor_fixed(const double* M, double* L, double* inv_diag) {
+  constexpr int n = kN;
+  bool ok = true;
+  std::memcpy(L, M, sizeof(double) * n * n);
+  unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {
+    constexpr int j = decltype(J)::value;
+    double* col_j = L + j * n;
+    const double d = col_j[j];
+    if (!(d > 0.0)) ok = false;
+    const double ljj = std::sqrt(d);
+    const double inv = 1.0 / ljj;
+    col_j[j] = ljj;
+    inv_diag[j] = inv;
+    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE { col_j[decltype(I)::value] *= inv; });
+    unroll<j + 1, n>([&](auto K) OSPREY_MB_LAMBDA_INLINE {
+      constexpr int k = decltype(K)::value;
+      double* col_k = L + k * n;
+      const double f = col_j[k];
+      unroll<k, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
+        constexpr int i = decltype(I)::value;
+        col_k[i] -= col_j[i] * f;
+      });
+    });
+  });
+  return ok;
+}
+
+bool cholesky_factor_dynamic(const double* M, double* L, double* inv_diag, Eigen::Index n) {
   for (Eigen::Index k = 0; k < n * n; ++k) L[k] = M[k];
   for (Eigen::Index j = 0; j < n; ++j) {
     double* col_j = L + j * n;
@@ -548,6 +656,7 @@ bool cholesky_factor_n(const double* M, double* L, Eigen::Index n_runtime) {
     const double ljj = std::sqrt(d);
     const double inv = 1.0 / ljj;
     col_j[j] = ljj;
+    inv_diag[j] = inv;
     for (Eigen::Index i = j + 1; i < n; ++i) col_j[i] *= inv;
     for (Eigen::Index k = j + 1; k < n; ++k) {  // trailing update, lower triangle only
       double* col_k = L + k * n;
@@ -558,21 +667,69 @@ bool cholesky_factor_n(const double* M, double* L, Eigen::Index n_runtime) {
   return true;
 }
 
-template <int kN>
-void cholesky_solve_n(const double* L, double* x, Eigen::Index n_runtime) {
-  const Eigen::Index n = kN > 0 ? kN : n_runtime;
-  for (Eigen::Index j = 0; j < n; ++j) {  // L y = b, column by column
+/// Solves L L^T x = b in place; T is double (one column) or a two-column SIMD pair.
+template <int kN, class T>
+OSPREY_MB_INLINE void cholesky_solve_fixed(const double* L, const double* inv_diag, T* x) {
+  constexpr int n = kN;
+  unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {  // L y = b, column by column
+    constexpr int j = decltype(J)::value;
     const double* col = L + j * n;
-    x[j] /= col[j];
+    const T xj = x[j] * inv_diag[j];
+    x[j] = xj;
+    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
+      constexpr int i = decltype(I)::value;
+      x[i] -= col[i] * xj;
+    });
+  });
+  unroll<0, n>([&](auto JR) OSPREY_MB_LAMBDA_INLINE {  // L^T x = y: column j of L is row j of L^T
+    constexpr int j = n - 1 - decltype(JR)::value;
+    const double* col = L + j * n;
+    T s = x[j];
+    unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
+      constexpr int i = decltype(I)::value;
+      s -= col[i] * x[i];
+    });
+    x[j] = s * inv_diag[j];
+  });
+}
+
+void cholesky_solve_dynamic(const double* L, const double* inv_diag, double* x, Eigen::Index n) {
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* col = L + j * n;
+    x[j] *= inv_diag[j];
     const double xj = x[j];
     for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= col[i] * xj;
   }
-  for (Eigen::Index j = n - 1; j >= 0; --j) {  // L^T x = y: column j of L is row j of L^T
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
     const double* col = L + j * n;
     double s = x[j];
     for (Eigen::Index i = j + 1; i < n; ++i) s -= col[i] * x[i];
-    x[j] = s / col[j];
+    x[j] = s * inv_diag[j];
   }
+}
+
+#if defined(__GNUC__)
+using Pair = double __attribute__((vector_size(16)));
+#endif
+
+template <int kN>
+void cholesky_solve_columns(const double* L, const double* inv_diag, double* B, Eigen::Index cols,
+                            Eigen::Index stride) {
+  Eigen::Index c = 0;
+#if defined(__GNUC__)
+  for (; c + 1 < cols; c += 2) {
+    double* b0 = B + c * stride;
+    double* b1 = b0 + stride;
+    Pair x[kN];
+    for (int i = 0; i < kN; ++i) x[i] = Pair{b0[i], b1[i]};
+    cholesky_solve_fixed<kN>(L, inv_diag, x);
+    for (int i = 0; i < kN; ++i) {
+      b0[i] = x[i][0];
+      b1[i] = x[i][1];
+    }
+  }
+#endif
+  for (; c < cols; ++c) cholesky_solve_fixed<kN>(L, inv_diag, B + c * stride);
 }
 
 template <class F>
@@ -593,18 +750,122 @@ decltype(auto) dispatch_size(Eigen::Index n, F&& f) {
 
 }  // namespace
 
-bool detail::cholesky_factor(const MatrixXd& M, MatrixXd& L) {
+bool detail::cholesky_factor(const MatrixXd& M, MatrixXd& L, VectorXd& inv_diag) {
   return dispatch_size(M.rows(), [&](auto size) {
-    return cholesky_factor_n<decltype(size)::value>(M.data(), L.data(), M.rows());
+    constexpr int k = decltype(size)::value;
+    if constexpr (k > 0) {
+      return cholesky_factor_fixed<k>(M.data(), L.data(), inv_diag.data());
+    } else {
+      return cholesky_factor_dynamic(M.data(), L.data(), inv_diag.data(), M.rows());
+    }
   });
 }
 
-void detail::cholesky_solve(const MatrixXd& L, Eigen::Ref<MatrixXd> B) {
+void detail::cholesky_solve(const MatrixXd& L, const VectorXd& inv_diag, Eigen::Ref<MatrixXd> B) {
   dispatch_size(L.rows(), [&](auto size) {
-    for (Eigen::Index c = 0; c < B.cols(); ++c) {
-      cholesky_solve_n<decltype(size)::value>(L.data(), B.col(c).data(), L.rows());
+    constexpr int k = decltype(size)::value;
+    if constexpr (k > 0) {
+      cholesky_solve_columns<k>(L.data(), inv_diag.data(), B.data(), B.cols(), B.outerStride());
+    } else {
+      for (Eigen::Index c = 0; c < B.cols(); ++c) {
+        cholesky_solve_dynamic(L.data(), inv_diag.data(), B.col(c).data(), L.rows());
+      }
     }
   });
+}
+
+namespace {
+
+#if defined(__GNUC__)
+/// Unaligned loads and stores of a Pair (compile to movupd).
+inline Pair load_pair(const double* p) {
+  Pair x;
+  std::memcpy(&x, p, sizeof(Pair));
+  return x;
+}
+inline void store_pair(double* p, Pair x) { std::memcpy(p, &x, sizeof(Pair)); }
+#endif
+
+/// The row solve on rows [r0, r0 + 8) of BT: the 8 entries of the column being solved stay in
+/// four registers while the earlier columns are subtracted.
+void cholesky_solve_rows_block8(const double* l, const double* inv_diag, double* X, Eigen::Index n,
+                                Eigen::Index ld) {
+#if defined(__GNUC__)
+  for (Eigen::Index j = 0; j < n; ++j) {  // Y L^T = BT
+    double* xj = X + j * ld;
+    Pair a0 = load_pair(xj), a1 = load_pair(xj + 2), a2 = load_pair(xj + 4), a3 = load_pair(xj + 6);
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double f = l[i * n + j];
+      const double* xi = X + i * ld;
+      a0 -= f * load_pair(xi);
+      a1 -= f * load_pair(xi + 2);
+      a2 -= f * load_pair(xi + 4);
+      a3 -= f * load_pair(xi + 6);
+    }
+    const double s = inv_diag[j];
+    store_pair(xj, a0 * s);
+    store_pair(xj + 2, a1 * s);
+    store_pair(xj + 4, a2 * s);
+    store_pair(xj + 6, a3 * s);
+  }
+  for (Eigen::Index j = n - 1; j >= 0; --j) {  // X L = Y
+    double* xj = X + j * ld;
+    const double* col = l + j * n;
+    Pair a0 = load_pair(xj), a1 = load_pair(xj + 2), a2 = load_pair(xj + 4), a3 = load_pair(xj + 6);
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      const double f = col[i];
+      const double* xi = X + i * ld;
+      a0 -= f * load_pair(xi);
+      a1 -= f * load_pair(xi + 2);
+      a2 -= f * load_pair(xi + 4);
+      a3 -= f * load_pair(xi + 6);
+    }
+    const double s = inv_diag[j];
+    store_pair(xj, a0 * s);
+    store_pair(xj + 2, a1 * s);
+    store_pair(xj + 4, a2 * s);
+    store_pair(xj + 6, a3 * s);
+  }
+#else
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double* xj = X + j * ld;
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double f = l[i * n + j];
+      for (int k = 0; k < 8; ++k) xj[k] -= f * X[i * ld + k];
+    }
+    for (int k = 0; k < 8; ++k) xj[k] *= inv_diag[j];
+  }
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
+    double* xj = X + j * ld;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      const double f = l[j * n + i];
+      for (int k = 0; k < 8; ++k) xj[k] -= f * X[i * ld + k];
+    }
+    for (int k = 0; k < 8; ++k) xj[k] *= inv_diag[j];
+  }
+#endif
+}
+
+}  // namespace
+
+void detail::cholesky_solve_rows(const MatrixXd& L, const VectorXd& inv_diag, MatrixXd& BT) {
+  const Eigen::Index n = L.rows(), rows = BT.rows();
+  // Rows come in blocks of 8 (the caller pads BT); a remainder, if any, row by row.
+  Eigen::Index r0 = 0;
+  for (; r0 + 8 <= rows; r0 += 8) cholesky_solve_rows_block8(L.data(), inv_diag.data(), BT.data() + r0, n, rows);
+  for (; r0 < rows; ++r0) {
+    double* X = BT.data() + r0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double s = X[j * rows];
+      for (Eigen::Index i = 0; i < j; ++i) s -= L(j, i) * X[i * rows];
+      X[j * rows] = s * inv_diag[j];
+    }
+    for (Eigen::Index j = n - 1; j >= 0; --j) {
+      double s = X[j * rows];
+      for (Eigen::Index i = j + 1; i < n; ++i) s -= L(i, j) * X[i * rows];
+      X[j * rows] = s * inv_diag[j];
+    }
+  }
 }
 
 // ---- Data ------------------------------------------------------------------------------------------
