@@ -1,7 +1,8 @@
 # osprey::framework — the host (loader, graph, executor, recorder, logging) and the math every
 # plugin shares (geometry, multibody). A shared library, so the host and all plugins use one copy.
 file(GLOB OSPREY_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp)
 add_library(osprey_framework SHARED ${OSPREY_FRAMEWORK_SOURCES})
 add_library(osprey::framework ALIAS osprey_framework)
 set_target_properties(osprey_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME osprey_framework

@@ -2,3 +2,5 @@
 # build/plugins/. Plugins depend on interfaces/ and framework/ only, never on each other.
 add_subdirectory(mock)
 add_subdirectory(quadrotor_arm)
+add_subdirectory(gauss_newton)
+add_subdirectory(stagewise_newton)

@@ -30,5 +30,6 @@ void add_graph_options(CLI::App& sub, GraphOptions& options);
 void add_run_commands(CLI::App& app, Action& selected);     // run, check, graph dot
 void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
 void add_model_commands(CLI::App& app, Action& selected);   // model info / eval / simulate
+void add_solve_commands(CLI::App& app, Action& selected);   // solve
 
 }  // namespace osprey::cli

@@ -115,6 +115,36 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     position = pose.p;
     rotation = pose.R;
   }
+  void DoFramePositionJacobian(ConstVectorRef x, int frame, Eigen::Ref<Eigen::MatrixXd> J,
+                               osprey::DynamicsData& data) const override {
+    // Analytic positional Jacobian of a frame in trivialized coordinates (delta p_f = J dx).
+    // p_f = p + R p_f^b(r), with p_f^b the frame's position in the base link frame. The retraction
+    // x (+) dx = (g cay(dg), r + dr, v + dv) with cay(dg) = I + hat6(dg) + O(|dg|^2) gives, to first
+    // order, R' = R (I + [d_omega]x) and p' = p + R d_nu, so
+    //   delta p_f = R d_nu + R [d_omega]x p_f^b + sum_j (d p_f / d r_j) dr_j
+    //             = R d_nu - R [p_f^b]x d_omega + ...
+    // Joint j moves body i = j + 1 (its joint frame is the child link frame, axis a_i in it): for
+    // every body i on the chain from the frame's body to the base, with world pose g_i,
+    //   revolute:  d p_f / d r_j = (R_i a_i) x (p_f - p_i);   prismatic: d p_f / d r_j = R_i a_i;
+    // joints off the chain do not move the frame, and neither do the velocities.
+    auto& d = static_cast<QuadrotorArmData&>(data);
+    mb::state_from_flat(x, d.x);
+    model_->forward_kinematics(d.data, d.x.g, d.x.r);
+    const mb::RobotDescription& desc = model_->description();
+    const mb::FrameDescription& f = desc.frames[static_cast<std::size_t>(frame)];
+    const osprey::geometry::Pose pf = model_->frame_pose(d.data, frame);
+    const Eigen::Matrix3d& R = d.x.g.R;
+    const Eigen::Vector3d pb = R.transpose() * (pf.p - d.x.g.p);
+    J.setZero();
+    J.block<3, 3>(0, 0) = -R * osprey::geometry::hat(pb);
+    J.block<3, 3>(0, 3) = R;
+    for (int b = f.body; b > 0; b = desc.bodies[static_cast<std::size_t>(b)].parent) {
+      const mb::BodyDescription& body = desc.bodies[static_cast<std::size_t>(b)];
+      const osprey::geometry::Pose& gi = d.data.body_pose(b);
+      const Eigen::Vector3d a = gi.R * body.joint_axis;
+      J.col(6 + b - 1) = body.joint_type == mb::JointType::kRevolute ? Eigen::Vector3d(a.cross(pf.p - gi.p)) : a;
+    }
+  }
   Eigen::Vector3d DoCenterOfMass(ConstVectorRef x, osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);
     mb::state_from_flat(x, d.x);

@@ -1,0 +1,205 @@
+// osprey solve: loads a problem file (docs/problems.md), solves it once from the default initial
+// guess with the solver plugin it names, prints JSON statistics; --csv writes the trajectory.
+// Exit codes: 0 converged or budget exhausted, 2 invalid input, 1 solver failure (diverged,
+// invalid problem, non-finite result, controls outside the bounds).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/standalone_context.hpp"
+#include "osprey/framework/yaml_value.hpp"
+#include "osprey/ocp/evaluator.hpp"
+#include "osprey/ocp/problem_file.hpp"
+
+namespace osprey::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct SolveArgs {
+  std::string problem;
+  std::string solver;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugin_path;
+  std::string csv;
+  int max_iterations = -1;
+};
+
+Json vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  Json j = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+Json vec(const std::vector<double>& v) {
+  Json j = Json::array();
+  for (double d : v) j.push_back(d);
+  return j;
+}
+
+Json state_json(const DynamicsModel& m, const Eigen::VectorXd& x) {
+  if (!m.floating_base()) return Json{{"x", vec(x)}};
+  const Eigen::Index nq = m.nx() - m.nv();
+  return Json{{"q", vec(x.head(nq))}, {"v", vec(x.tail(m.nv()))}};
+}
+
+std::vector<std::string> state_columns(const DynamicsModel& m) {
+  std::vector<std::string> c;
+  if (!m.floating_base()) {
+    for (int i = 0; i < m.nx(); ++i) c.push_back("x" + std::to_string(i + 1));
+    return c;
+  }
+  const int n = m.nv() - 6;
+  c = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+  for (int i = 0; i < n; ++i) c.push_back("r" + std::to_string(i + 1));
+  for (const char* s : {"wx", "wy", "wz", "vx", "vy", "vz"}) c.emplace_back(s);
+  for (int i = 0; i < n; ++i) c.push_back("rd" + std::to_string(i + 1));
+  return c;
+}
+
+int solve(const SolveArgs& a) {
+  std::vector<fs::path> path(a.plugin_path.begin(), a.plugin_path.end());
+  for (auto& p : PluginLoader::default_search_path()) path.push_back(p);
+  PluginLoader loader(path);
+  StandaloneContext context(loader, "solve");
+
+  // --solver and --max-iterations are overrides applied before the --set ones.
+  std::vector<std::string> overrides;
+  if (!a.solver.empty()) overrides.push_back("solver.plugin=" + a.solver);
+  if (a.max_iterations >= 0) overrides.push_back("budget.max_iterations=" + std::to_string(a.max_iterations));
+  overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
+  ocp::LoadedProblem lp = ocp::load_problem(a.problem, overrides, context);
+  const DynamicsModel& model = *lp.model;
+
+  std::unique_ptr<Context> solver_context = context.child("solver");
+  PluginPtr<Solver> solver = context.plugins().create<Solver>(lp.solver_spec, *solver_context);
+  const std::string solver_name = lp.solver_spec.find("plugin")->as_string();
+
+  ocp::ProblemEvaluator evaluator(lp.problem);
+  Trajectory solution;
+  const SolverStatistics stats = solver->solve(lp.problem, Trajectory{}, lp.budget, solution);
+
+  // Check what came back: shape, finiteness, bounds.
+  std::string failure;
+  bool shaped = solution.x.size() == static_cast<std::size_t>(lp.problem.horizon) + 1 &&
+                solution.u.size() == static_cast<std::size_t>(lp.problem.horizon);
+  for (const auto& x : solution.x) shaped = shaped && x.size() == model.nx();
+  for (const auto& u : solution.u) shaped = shaped && u.size() == model.nu();
+  double violation = 0.0;
+  double final_cost = std::numeric_limits<double>::quiet_NaN();
+  bool finite = shaped;
+  if (shaped) {
+    for (const auto& x : solution.x) finite = finite && x.allFinite();
+    for (const auto& u : solution.u) {
+      finite = finite && u.allFinite();
+      violation = std::max(violation, (evaluator.u_min() - u).cwiseMax(u - evaluator.u_max()).maxCoeff());
+    }
+    violation = std::max(0.0, violation);
+    if (finite) final_cost = evaluator.total_cost(solution);
+  }
+  if (!shaped) failure = "the solver returned a trajectory of the wrong shape";
+  else if (!finite) failure = "the solver returned a non-finite trajectory";
+  else if (stats.status == SolverStatus::Diverged || stats.status == SolverStatus::InvalidProblem)
+    failure = std::string("solver status '") + status_name(stats.status) + "'" +
+              (stats.message.empty() ? "" : ": " + stats.message);
+  else if (violation > 1e-9 * (1.0 + std::max(evaluator.u_max().cwiseAbs().maxCoeff(), evaluator.u_min().cwiseAbs().maxCoeff())))
+    failure = "the solver returned controls outside the bounds (by " + std::to_string(violation) + ")";
+
+  Json j;
+  j["problem"] = lp.name;
+  j["solver"] = solver_name;
+  j["status"] = status_name(stats.status);
+  j["message"] = stats.message;
+  j["iterations"] = stats.iterations;
+  j["horizon"] = lp.problem.horizon;
+  j["dt"] = lp.problem.dt;
+  j["duration_s"] = lp.duration_s;
+  j["cost"] = vec(stats.cost);
+  j["gradient_norm"] = vec(stats.gradient_norm);
+  j["solve_time_s"] = stats.solve_time_s;
+  j["final_cost"] = final_cost;
+  if (shaped && finite) {
+    Json terms = Json::object();
+    for (std::size_t i = 0; i < lp.problem.costs.size(); ++i) {
+      const CostTerm& t = lp.problem.costs[i];
+      double c = 0.0;
+      auto data = t.residual->create_data(model);
+      const Eigen::VectorXd no_u;
+      for (int k = t.first_stage; k <= t.last_stage; ++k) {
+        if (k == lp.problem.horizon && t.residual->uses_control()) continue;
+        t.residual->calc(model, evaluator.model_data(), solution.x[static_cast<std::size_t>(k)],
+                         k < lp.problem.horizon ? solution.u[static_cast<std::size_t>(k)] : no_u, *data);
+        c += 0.5 * data->r.squaredNorm();
+      }
+      terms[lp.cost_names[i]] = c;
+    }
+    j["final_cost_terms"] = terms;
+    j["final_state"] = state_json(model, solution.x.back());
+    if (lp.tip_frame >= 0) {
+      Eigen::Vector3d p;
+      Eigen::Matrix3d R;
+      model.frame_pose(solution.x.back(), lp.tip_frame, p, R, evaluator.model_data());
+      j["tip_frame"] = model.frame_names()[static_cast<std::size_t>(lp.tip_frame)];
+      j["tip_position"] = vec(p);
+    }
+  }
+  j["max_control_bound_violation"] = violation;
+  if (!failure.empty()) j["error"] = failure;
+
+  if (!a.csv.empty() && shaped) {
+    std::ofstream csv(a.csv);
+    if (!csv) throw InputError("--csv: cannot write '" + a.csv + "'");
+    csv.precision(17);
+    csv << "t";
+    for (const auto& c : state_columns(model)) csv << ',' << c;
+    for (int i = 0; i < model.nu(); ++i) csv << ",u" << i + 1;
+    if (lp.tip_frame >= 0) csv << ",tip_x,tip_y,tip_z";
+    csv << "\n";
+    for (int k = 0; k <= lp.problem.horizon; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      csv << k * lp.problem.dt;
+      for (Eigen::Index c = 0; c < model.nx(); ++c) csv << ',' << solution.x[i][c];
+      for (int c = 0; c < model.nu(); ++c) {
+        csv << ',';
+        if (k < lp.problem.horizon) csv << solution.u[i][c];  // the terminal stage has no control
+      }
+      if (lp.tip_frame >= 0) {
+        Eigen::Vector3d p;
+        Eigen::Matrix3d R;
+        model.frame_pose(solution.x[i], lp.tip_frame, p, R, evaluator.model_data());
+        csv << ',' << p.x() << ',' << p.y() << ',' << p.z();
+      }
+      csv << "\n";
+    }
+  }
+
+  std::cout << j.dump(2) << "\n";
+  if (!failure.empty()) {
+    std::cerr << "error: " << failure << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_solve_commands(CLI::App& app, Action& selected) {
+  static SolveArgs args;
+  CLI::App* sub = add_command(app, "solve", "Solve an optimal control problem file once; JSON statistics to stdout",
+                              selected, [] { return solve(args); });
+  sub->add_option("problem", args.problem, "Problem file (YAML, docs/problems.md)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--solver", args.solver, "Solver plugin (replaces the file's solver and its params)");
+  sub->add_option("--set", args.overrides, "Override: KEY[.SUB]=VALUE, e.g. horizon=100, solver.params.X=V")->take_all();
+  sub->add_option("--csv", args.csv, "Write the trajectory here (t, x..., u..., tip position)");
+  sub->add_option("--max-iterations", args.max_iterations, "Iteration budget (budget.max_iterations)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--plugin-path", args.plugin_path, "Extra plugin directory, searched first");
+}
+
+}  // namespace osprey::cli

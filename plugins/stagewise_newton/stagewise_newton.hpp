@@ -1,0 +1,105 @@
+// stagewise_newton: box-constrained DDP / Stagewise Newton on trivialized linearizations (paper
+// §III-D, (15)-(20)), with the box QP of Tassa, Mansard & Todorov 2014 in the backward pass.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "box_qp.hpp"
+#include "osprey/context.hpp"
+#include "osprey/families/solver.hpp"
+#include "osprey/ocp/evaluator.hpp"
+
+namespace osprey::stagewise_newton {
+
+struct Settings {
+  double gradient_tolerance = 1e-6;  ///< on the 2-norm of the free controls' gradient
+  double cost_tolerance = 1e-9;      ///< on the relative cost change of an accepted step
+  double regularization_initial = 1e-9;
+  double regularization_min = 1e-12;
+  double regularization_max = 1e10;
+  double regularization_increase = 10.0;
+  double regularization_decrease = 10.0;
+  double line_search_min_step = 1e-4;
+  double line_search_acceptance = 0.1;
+  int line_search_max_steps = 20;
+  bool verbose = false;
+};
+
+/// Everything one iteration touches, sized for one problem shape. Stage quantities are stacked
+/// over z = (dx, du) (tangent vectors ordered (omega, nu, r, ...) as the paper orders them, see
+/// dynamics_model.hpp) so that each stage of the Riccati sweep is two matrix products:
+///   F_k = [A_k B_k] (15),  l_k = (lx, lu) (17),  L_k = [lxx .; lux luu] (18, lower triangle).
+struct Workspace {
+  /// Sizes every buffer. Allocates; only when the problem shape changes.
+  void resize(int horizon, int nx, int ndx, int nu);
+  bool has_shape(int horizon, int nx, int ndx, int nu) const {
+    return horizon == horizon_ && nx == nx_ && ndx == ndx_ && nu == nu_;
+  }
+
+  int horizon_ = -1, nx_ = -1, ndx_ = -1, nu_ = -1;
+  Trajectory current, candidate;     // the accepted iterate and the line-search trial
+  std::vector<Eigen::MatrixXd> F;    // ndx x (ndx + nu), stages 0..N-1
+  std::vector<Eigen::VectorXd> l;    // ndx + nu, stages 0..N (lu = 0 at N)
+  std::vector<Eigen::MatrixXd> L;    // (ndx + nu)^2, stages 0..N, lower triangle
+  std::vector<Eigen::VectorXd> k;    // feed-forward steps
+  std::vector<Eigen::MatrixXd> K;    // feedback gains (free subspace)
+  double expected_linear = 0.0, expected_quadratic = 0.0;  // sum k^T Qu, sum 1/2 k^T Quu k
+  Eigen::VectorXd Vx, q, lower, upper, dx, work_u, terminal_u, lambda, stacked;
+  Eigen::MatrixXd Vxx, VF, Q, Quu, Quu_regularized, GK;
+  BoxQp qp;
+};
+
+/// What a problem's evaluator was built for; a solve with a different problem rebuilds it.
+struct ProblemSignature {
+  bool matches(const OptimalControlProblem& problem) const;
+  void assign(const OptimalControlProblem& problem);
+
+  const OptimalControlProblem* problem = nullptr;
+  const DynamicsModel* model = nullptr;
+  int horizon = 0;
+  double dt = 0.0;
+  std::vector<std::weak_ptr<const Residual>> residuals;
+  std::vector<int> stages;  // first, last per cost term
+  Eigen::VectorXd u_min, u_max, u_guess;
+};
+
+class StagewiseNewton final : public Solver {
+ public:
+  static PluginDescriptor describe();
+
+ protected:
+  void DoConfigure(const Params& params, Context& context) override;
+  SolverStatistics DoSolve(const OptimalControlProblem& problem, const Trajectory& warm_start,
+                           const SolverBudget& budget, Trajectory& solution) override;
+
+ private:
+  enum class BackwardResult { Ok, NotPositiveDefinite, NonFinite };
+
+  /// (Re)builds the evaluator and the workspace when the problem differs from the last one.
+  void prepare(const OptimalControlProblem& problem);
+  /// x_0 = problem.x0, x_{k+1} = f(x_k, u_k): the total cost, +infinity when not finite.
+  double rollout(Trajectory& trajectory);
+  /// A_k, B_k and the cost derivatives along the current iterate; returns the 2-norm of the
+  /// gradient of the total cost with respect to the free controls (+infinity if anything is
+  /// not finite).
+  double linearize();
+  /// Riccati recursion with a box QP per stage at regularization mu.
+  BackwardResult backward_pass(double mu);
+  /// u = u_k + alpha k_ff + K (x_new (-) x_k), clamped, rolled out into the candidate: its cost.
+  double forward_pass(double alpha);
+  /// Holds the states from the first non-finite one at the last finite one.
+  void make_finite(Trajectory& trajectory) const;
+
+  Settings settings_;
+  Context* context_ = nullptr;
+  /// Levenberg-Marquardt regularization; persists across iterations and solve() calls (MPC).
+  double regularization_ = 0.0;
+  const OptimalControlProblem* problem_ = nullptr;
+  std::unique_ptr<ocp::ProblemEvaluator> evaluator_;
+  ProblemSignature signature_;
+  Workspace workspace_;
+};
+
+}  // namespace osprey::stagewise_newton

@@ -1,0 +1,5 @@
+# expect: the problem is missing required key 'model'
+osprey_problem: 1
+horizon: 50
+duration: 3.0
+costs: [{type: tilt, max_tilt_deg: 30, weight: 1}]

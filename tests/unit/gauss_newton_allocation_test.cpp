@@ -1,0 +1,137 @@
+// The gauss_newton solver does not allocate inside its iterations: global operator new is replaced
+// by a counting one, and a solve of K iterations must allocate exactly as much as a solve of one
+// (the per-solve set-up: evaluator, statistics, message).
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+#include <string>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include "osprey/families/dynamics_model.hpp"
+#include "osprey/families/solver.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/standalone_context.hpp"
+#include "osprey/framework/yaml_value.hpp"
+#include "osprey/multibody/loader.hpp"
+#include "osprey/multibody/model.hpp"
+#include "osprey/ocp/residuals.hpp"
+
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/)"
+#endif
+#ifndef OSPREY_BINARY_DIR
+#error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (all other forms forward to these).
+// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
+// exactly the pairing intended here (every operator new above allocates with malloc).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace osprey {
+namespace {
+
+std::filesystem::path source_dir() {
+  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
+  return OSPREY_SOURCE_DIR;
+}
+
+struct Case {
+  std::string solver_params;
+  int horizon;
+};
+
+class GaussNewtonAllocation : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GaussNewtonAllocation, IterationsDoNotAllocate) {
+  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  StandaloneContext context(loader);
+  const std::string model_file = (source_dir() / "configs/models/quadrotor_arm.yaml").string();
+  PluginPtr<DynamicsModel> model =
+      context.create<DynamicsModel>(load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + model_file + "}\n", "m"));
+  PluginPtr<Solver> solver = context.create<Solver>(load_yaml_string(
+      "plugin: gauss_newton\nparams: " + GetParam().solver_params + "\n", "s"));
+
+  const multibody::Model mb(multibody::load_model(model_file));
+  multibody::Data mb_data = mb.create_data();
+  const Eigen::VectorXd u_hover = mb.hover_controls(mb_data, mb.neutral_state().r);
+  const int N = GetParam().horizon;
+  OptimalControlProblem p;
+  p.model = model.get();
+  p.horizon = N;
+  p.dt = 0.04;
+  p.x0.resize(model->nx());
+  model->neutral(p.x0);
+  p.x0[2] = 1.0;
+  Eigen::VectorXd target(model->nx());
+  model->neutral(target);
+  target.head<3>() = Eigen::Vector3d(1.0, 0.0, 1.0);
+  Eigen::VectorXd wu = Eigen::VectorXd::Constant(model->nu(), 0.1);
+  wu.head(4).setConstant(1.0 / (u_hover[0] * u_hover[0]));
+  p.costs.push_back({ocp::make_state_residual(*model, target, Eigen::VectorXd::Constant(model->ndx(), 10.0)), N, N});
+  p.costs.push_back({ocp::make_control_residual(*model, u_hover, wu), 0, N - 1});
+  p.u_guess = u_hover;
+
+  Trajectory solution;
+  SolverBudget budget;
+  budget.max_iterations = 1;
+  (void)solver->solve(p, Trajectory{}, budget, solution);  // sizes the workspace
+
+  const long before_one = g_allocations.load();
+  const SolverStatistics one = solver->solve(p, Trajectory{}, budget, solution);
+  const long one_iteration = g_allocations.load() - before_one;
+  budget.max_iterations = 5;
+  const long before_five = g_allocations.load();
+  const SolverStatistics five = solver->solve(p, Trajectory{}, budget, solution);
+  const long five_iterations = g_allocations.load() - before_five;
+
+  ASSERT_EQ(one.iterations, 1) << one.message;
+  ASSERT_EQ(five.iterations, 5) << five.message;
+  EXPECT_EQ(five_iterations, one_iteration) << "allocations inside Gauss-Newton iterations";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Parametrizations, GaussNewtonAllocation,
+    ::testing::Values(Case{"{gradient_tolerance: 0, cost_tolerance: 0}", 50},
+                      Case{"{gradient_tolerance: 0, cost_tolerance: 0, parametrization: bspline, knots: 12}", 50},
+                      Case{"{gradient_tolerance: 0, cost_tolerance: 0, max_decision_size: 600}", 100}));
+
+TEST(GaussNewtonAllocationCounter, CountsAllocations) {
+  const long before = g_allocations.load();
+  auto* p = new std::string(100, 'x');
+  delete p;
+  EXPECT_GE(g_allocations.load() - before, 1);
+}
+
+}  // namespace
+}  // namespace osprey

@@ -1,0 +1,147 @@
+// The evaluator's per-iteration calls do not allocate (the solvers' iterations rely on it): global
+// operator new is replaced by a counting one. Plugins (quadrotor_arm, mock_dynamics) are loaded
+// from the build tree.
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <new>
+#include <string>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/framework/standalone_context.hpp"
+#include "osprey/ocp/evaluator.hpp"
+#include "osprey/ocp/problem_file.hpp"
+
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined"
+#endif
+#ifndef OSPREY_BINARY_DIR
+#error "OSPREY_BINARY_DIR must be defined"
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (all other forms forward to these).
+// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
+// exactly the pairing intended here (every operator new above allocates with malloc).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace osprey::ocp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Fixture {
+  PluginLoader loader{{fs::path(OSPREY_BINARY_DIR) / "plugins"}};
+  StandaloneContext context{loader};
+};
+
+/// Every per-iteration call of the evaluator, once, on a shaped trajectory.
+void exercise(ProblemEvaluator& ev, Trajectory& t, Trajectory& shifted, Eigen::VectorXd& lx, Eigen::VectorXd& lu,
+              Eigen::MatrixXd& lxx, Eigen::MatrixXd& luu, Eigen::MatrixXd& lux, std::vector<Eigen::VectorXd>& r,
+              std::vector<Eigen::MatrixXd>& Rx, std::vector<Eigen::MatrixXd>& Ru, double& sink) {
+  const int N = ev.horizon();
+  sink += ev.rollout(t);
+  sink += ev.total_cost(t);
+  for (int k = 0; k <= N; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const Eigen::VectorXd& u = t.u[std::min(i, t.u.size() - 1)];
+    sink += ev.stage_cost(k, t.x[i], u);
+    sink += ev.stage_derivatives(k, t.x[i], u, lx, lu, lxx, luu, lux);
+    ev.stage_residual(k, t.x[i], u, r[i], Rx[i], Ru[i]);
+    sink += lx.sum() + lxx.sum() + r[i].sum();
+  }
+  ev.shift_warm_start(t, shifted);
+  ev.shift_warm_start(t, t);
+  ev.clamp_controls(t.u[0]);
+}
+
+void check_problem(const fs::path& file, const std::vector<std::string>& overrides) {
+  Fixture f;
+  const LoadedProblem lp = load_problem(file, overrides, f.context);
+  ProblemEvaluator ev(lp.problem);
+  const int N = ev.horizon(), ndx = ev.ndx(), nu = ev.nu();
+  Trajectory t, shifted;
+  ev.initial_guess(t);
+  ev.shape(shifted);
+  Eigen::VectorXd lx(ndx), lu(nu);
+  Eigen::MatrixXd lxx(ndx, ndx), luu(nu, nu), lux(nu, ndx);
+  std::vector<Eigen::VectorXd> r;
+  std::vector<Eigen::MatrixXd> Rx, Ru;
+  for (int k = 0; k <= N; ++k) {
+    const int nr = ev.stage_residual_size(k);
+    r.emplace_back(nr);
+    Rx.emplace_back(nr, ndx);
+    Ru.emplace_back(nr, nu);
+  }
+  double sink = 0;
+  exercise(ev, t, shifted, lx, lu, lxx, luu, lux, r, Rx, Ru, sink);  // warm-up
+  const long before = g_allocations.load();
+  for (int rep = 0; rep < 2; ++rep) exercise(ev, t, shifted, lx, lu, lxx, luu, lux, r, Rx, Ru, sink);
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0) << file << ": allocations in the evaluator's per-iteration calls";
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(OcpAllocation, GraspProblemOnQuadrotorArmDoesNotAllocate) {
+  check_problem(fs::path(OSPREY_SOURCE_DIR) / "configs/problems/grasp.yaml", {});
+}
+
+TEST(OcpAllocation, EuclideanProblemOnMockDynamicsDoesNotAllocate) {
+  // Default (finite-difference) difference_jacobian on a Euclidean model.
+  const fs::path dir = fs::temp_directory_path() / ("osprey_ocp_alloc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "mock.yaml";
+  {
+    std::ofstream out(file);
+    out << "osprey_problem: 1\n"
+           "model: {plugin: mock_dynamics, params: {size: 3, u_limit: 2}}\n"
+           "horizon: 20\ndt: 0.05\n"
+           "initial_state: {x: [1, 0, -1, 0, 0, 0]}\n"
+           "costs:\n"
+           "  - {type: state, weights: 1.0}\n"
+           "  - {type: control, weights: [0.1, 0.2, 0.3]}\n";
+  }
+  check_problem(file, {});
+  fs::remove_all(dir);
+}
+
+TEST(OcpAllocationCounter, CountsAllocations) {
+  const long before = g_allocations.load();
+  auto* p = new std::string(100, 'x');
+  delete p;
+  EXPECT_GE(g_allocations.load() - before, 1);
+}
+
+}  // namespace
+}  // namespace osprey::ocp
