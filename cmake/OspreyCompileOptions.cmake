@@ -15,4 +15,7 @@ if(OSPREY_SANITIZE)
   target_compile_options(osprey_compile_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(osprey_compile_options INTERFACE -fsanitize=address,undefined)
+  # ASan instrumentation makes GCC 12 report -Wmaybe-uninitialized inside libstdc++ (std::regex,
+  # std::function) that the same code does not produce without it; keep -Werror meaningful.
+  target_compile_options(osprey_compile_options INTERFACE -Wno-maybe-uninitialized)
 endif()
