@@ -19,6 +19,8 @@
 #include "osprey/multibody/model.hpp"
 #include "osprey/ocp/residuals.hpp"
 
+#include "allocation_counter.hpp"
+
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/)"
 #endif
@@ -26,37 +28,6 @@
 #error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
 #endif
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (all other forms forward to these).
-// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
-// exactly the pairing intended here (every operator new above allocates with malloc).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace osprey {
 namespace {
@@ -107,13 +78,13 @@ TEST_P(GaussNewtonAllocation, IterationsDoNotAllocate) {
   budget.max_iterations = 1;
   (void)solver->solve(p, Trajectory{}, budget, solution);  // sizes the workspace
 
-  const long before_one = g_allocations.load();
+  const long before_one = ::osprey::test::allocation_count();
   const SolverStatistics one = solver->solve(p, Trajectory{}, budget, solution);
-  const long one_iteration = g_allocations.load() - before_one;
+  const long one_iteration = ::osprey::test::allocation_count() - before_one;
   budget.max_iterations = 5;
-  const long before_five = g_allocations.load();
+  const long before_five = ::osprey::test::allocation_count();
   const SolverStatistics five = solver->solve(p, Trajectory{}, budget, solution);
-  const long five_iterations = g_allocations.load() - before_five;
+  const long five_iterations = ::osprey::test::allocation_count() - before_five;
 
   ASSERT_EQ(one.iterations, 1) << one.message;
   ASSERT_EQ(five.iterations, 5) << five.message;
@@ -127,10 +98,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"{gradient_tolerance: 0, cost_tolerance: 0, max_decision_size: 600}", 100}));
 
 TEST(GaussNewtonAllocationCounter, CountsAllocations) {
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   auto* p = new std::string(100, 'x');
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 1);
+  EXPECT_GE(::osprey::test::allocation_count() - before, 1);
 }
 
 }  // namespace

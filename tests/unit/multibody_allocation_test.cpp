@@ -12,41 +12,12 @@
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 
+#include "allocation_counter.hpp"
+
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
 #endif
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (all other forms forward to these).
-// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
-// exactly the pairing intended here (every operator new above allocates with malloc).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace osprey::multibody {
 namespace {
@@ -70,7 +41,7 @@ TEST_P(MultibodyAllocation, HotPathsDoNotAllocate) {
   const Eigen::VectorXd u = 0.25 * model.control_upper_bound();
   Eigen::VectorXd dx = Eigen::VectorXd::Constant(ndx, 1e-3);
 
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   for (int k = 0; k < 3; ++k) {
     model.step(data, x, u, 0.01, y);
     model.step(data, y, u, 0.01, y);  // in place
@@ -86,16 +57,16 @@ TEST_P(MultibodyAllocation, HotPathsDoNotAllocate) {
     (void)model.frame_pose(data, model.tip_frame_id());
     (void)model.center_of_mass(data, x.g, x.r);
   }
-  const long after = g_allocations.load();
+  const long after = ::osprey::test::allocation_count();
   EXPECT_EQ(after - before, 0) << "allocations in the hot path";
   EXPECT_TRUE(A.allFinite() && B.allFinite());
 }
 
 TEST(MultibodyAllocationCounter, CountsAllocations) {
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   auto* p = new std::string(100, 'x');  // a heap string
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 1);
+  EXPECT_GE(::osprey::test::allocation_count() - before, 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, MultibodyAllocation,

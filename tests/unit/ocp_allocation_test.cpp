@@ -17,6 +17,8 @@
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 
+#include "allocation_counter.hpp"
+
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined"
 #endif
@@ -24,37 +26,6 @@
 #error "OSPREY_BINARY_DIR must be defined"
 #endif
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (all other forms forward to these).
-// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
-// exactly the pairing intended here (every operator new above allocates with malloc).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace osprey::ocp {
 namespace {
@@ -106,9 +77,9 @@ void check_problem(const fs::path& file, const std::vector<std::string>& overrid
   }
   double sink = 0;
   exercise(ev, t, shifted, lx, lu, lxx, luu, lux, r, Rx, Ru, sink);  // warm-up
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   for (int rep = 0; rep < 2; ++rep) exercise(ev, t, shifted, lx, lu, lxx, luu, lux, r, Rx, Ru, sink);
-  const long after = g_allocations.load();
+  const long after = ::osprey::test::allocation_count();
   EXPECT_EQ(after - before, 0) << file << ": allocations in the evaluator's per-iteration calls";
   EXPECT_TRUE(std::isfinite(sink));
 }
@@ -137,10 +108,10 @@ TEST(OcpAllocation, EuclideanProblemOnMockDynamicsDoesNotAllocate) {
 }
 
 TEST(OcpAllocationCounter, CountsAllocations) {
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   auto* p = new std::string(100, 'x');
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 1);
+  EXPECT_GE(::osprey::test::allocation_count() - before, 1);
 }
 
 }  // namespace

@@ -19,6 +19,8 @@
 #include "osprey/multibody/model.hpp"
 #include "osprey/ocp/residuals.hpp"
 
+#include "allocation_counter.hpp"
+
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/)"
 #endif
@@ -26,37 +28,6 @@
 #error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
 #endif
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (all other forms forward to these).
-// GCC flags free() inside a replaced operator delete as mismatched once both are inlined; that is
-// exactly the pairing intended here (every operator new above allocates with malloc).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace osprey {
 namespace {
@@ -77,9 +48,9 @@ class StagewiseNewtonAllocation : public ::testing::Test {
   long count(const OptimalControlProblem& problem, int iterations, Trajectory& out) {
     SolverBudget budget;
     budget.max_iterations = iterations;
-    const long before = g_allocations.load();
+    const long before = ::osprey::test::allocation_count();
     const SolverStatistics stats = solver_->solve(problem, {}, budget, out);
-    const long after = g_allocations.load();
+    const long after = ::osprey::test::allocation_count();
     EXPECT_EQ(stats.status, SolverStatus::BudgetExhausted) << stats.message;
     EXPECT_EQ(stats.iterations, iterations) << stats.message;
     return after - before;
@@ -100,10 +71,10 @@ class StagewiseNewtonAllocation : public ::testing::Test {
 };
 
 TEST_F(StagewiseNewtonAllocation, CounterCountsAllocations) {
-  const long before = g_allocations.load();
+  const long before = ::osprey::test::allocation_count();
   auto* p = new std::string(100, 'x');
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 1);
+  EXPECT_GE(::osprey::test::allocation_count() - before, 1);
 }
 
 TEST_F(StagewiseNewtonAllocation, QuadrotorArmIterationsDoNotAllocate) {
