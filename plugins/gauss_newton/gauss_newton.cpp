@@ -307,7 +307,9 @@ class GaussNewton final : public osprey::Solver {
       upper_.setZero(n);
       free_.setZero(n);
       H_.setZero(n, n);
-      llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+      // Sizes the factor's storage; compute() also sets its status (moving from LLT(n) would
+      // copy an uninitialized status, which UBSan reports).
+      llt_.compute(Eigen::MatrixXd::Identity(n, n));
     }
     for (int i = 0; i < param_.blocks(); ++i) {
       lower_.segment(i * nu, nu) = ev.u_min();

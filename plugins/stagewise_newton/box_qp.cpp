@@ -25,7 +25,9 @@ void BoxQp::resize(int n) {
   work_.setZero(n);
   inverse_diagonal_.setZero(n);
   reduced_.setZero(n, n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Sizes the factor's storage; compute() also sets its status (moving from LLT(n) would
+  // copy an uninitialized status, which UBSan reports).
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   factorized_ = false;
   num_free_ = n;
   iterations_ = 0;
