@@ -119,18 +119,10 @@ class DynamicsModel {
     check_linearize(x, u, A, B);
     DynamicsData& d = data;
     DoStep(x, u, dt, d.fd_f0, d);
-    for (int i = 0; i < ndx_; ++i) {
-      d.fd_dx.setZero();
-      d.fd_dx[i] = eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
-      d.fd_dx[i] = -eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
-      DoStep(d.fd_x_plus, u, dt, d.fd_f_plus, d);
-      DoStep(d.fd_x_minus, u, dt, d.fd_f_minus, d);
-      DoDifference(d.fd_f0, d.fd_f_plus, d.fd_d_plus);
-      DoDifference(d.fd_f0, d.fd_f_minus, d.fd_d_minus);
-      A.col(i) = (d.fd_d_plus - d.fd_d_minus) / (2 * eps);
-    }
+    central_differences_in_state(x, A, d, eps, d.fd_d_plus, d.fd_d_minus, [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
+      DoStep(xp, u, dt, d.fd_f_plus, d);
+      DoDifference(d.fd_f0, d.fd_f_plus, out);
+    });
     for (int j = 0; j < nu_; ++j) {
       d.fd_u_plus = u;
       d.fd_u_minus = u;
@@ -208,33 +200,17 @@ class DynamicsModel {
   virtual Eigen::Vector3d DoCenterOfMass(ConstVectorRef, DynamicsData&) const { return Eigen::Vector3d::Zero(); }
   virtual void DoFramePositionJacobian(ConstVectorRef x, int frame, Eigen::Ref<Eigen::MatrixXd> J,
                                        DynamicsData& d) const {
-    const double eps = 1e-6;
     Eigen::Vector3d p_plus, p_minus;
     Eigen::Matrix3d R;
-    for (int i = 0; i < ndx_; ++i) {
-      d.fd_dx.setZero();
-      d.fd_dx[i] = eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
-      d.fd_dx[i] = -eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
-      DoFramePose(d.fd_x_plus, frame, p_plus, R, d);
-      DoFramePose(d.fd_x_minus, frame, p_minus, R, d);
-      J.col(i) = (p_plus - p_minus) / (2 * eps);
-    }
+    central_differences_in_state(x, J, d, 1e-6, p_plus, p_minus, [&](const Eigen::VectorXd& xp, Eigen::Vector3d& p) {
+      DoFramePose(xp, frame, p, R, d);
+    });
   }
   virtual void DoDifferenceJacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
                                     DynamicsData& d) const {
-    const double eps = 1e-6;
-    for (int i = 0; i < ndx_; ++i) {
-      d.fd_dx.setZero();
-      d.fd_dx[i] = eps;
-      DoIntegrate(x1, d.fd_dx, d.fd_x_plus);
-      d.fd_dx[i] = -eps;
-      DoIntegrate(x1, d.fd_dx, d.fd_x_minus);
-      DoDifference(x0, d.fd_x_plus, d.fd_d_plus);
-      DoDifference(x0, d.fd_x_minus, d.fd_d_minus);
-      J.col(i) = (d.fd_d_plus - d.fd_d_minus) / (2 * eps);
-    }
+    central_differences_in_state(x1, J, d, 1e-6, d.fd_d_plus, d.fd_d_minus, [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
+      DoDifference(x0, xp, out);
+    });
   }
 
   /// For DoConfigure.
@@ -259,6 +235,23 @@ class DynamicsModel {
     check(u, nu_, "u");
     if (A.rows() != ndx_ || A.cols() != ndx_ || B.rows() != ndx_ || B.cols() != nu_)
       throw std::invalid_argument("dynamics model: A must be ndx x ndx and B ndx x nu");
+  }
+
+  /// The paper's central differences along every tangent direction of x (§III-D): column i of J
+  /// is (eval(x (+) eps e_i) - eval(x (-) eps e_i)) / (2 eps). Uses d's perturbation buffers.
+  template <class Out, class Eval>
+  void central_differences_in_state(ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& d, double eps,
+                                    Out& plus, Out& minus, Eval&& eval) const {
+    for (int i = 0; i < ndx_; ++i) {
+      d.fd_dx.setZero();
+      d.fd_dx[i] = eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
+      d.fd_dx[i] = -eps;
+      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
+      eval(d.fd_x_plus, plus);
+      eval(d.fd_x_minus, minus);
+      J.col(i) = (plus - minus) / (2 * eps);
+    }
   }
 
   int nx_ = 0, ndx_ = 0, nv_ = 0, nu_ = 0;
