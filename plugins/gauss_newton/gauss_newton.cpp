@@ -37,6 +37,7 @@ std::string format(double v) {
 
 struct Settings {
   ControlParametrization::Kind parametrization = ControlParametrization::Kind::Controls;
+  bool stabilize = true;  ///< stabilized rollout (controls parametrization only)
   int degree = 3;
   int knots = 10;
   int max_decision_size = 600;
@@ -63,6 +64,11 @@ class GaussNewton final : public osprey::Solver {
         ParamSpec::string("parametrization", "controls")
             .one_of({"controls", "bspline"})
             .describe("decision vector: the controls u_0..u_{N-1}, or the knots of a clamped uniform B-spline"),
+        ParamSpec::string("stabilization", "auto")
+            .one_of({"auto", "lqr", "none"})
+            .describe("trial rollouts: 'lqr' closes a feedback loop around the current trajectory (LQR gains of the cost's "
+                      "Gauss-Newton model; controls parametrization only), 'none' is open-loop single shooting, 'auto' = "
+                      "lqr for controls, none for bspline"),
         ParamSpec::integer("degree", 3).range(1, 7).describe("B-spline degree p (bspline only)"),
         ParamSpec::integer("knots", 10).range(2, 10000).describe(
             "number l of B-spline knots (control points), p + 1 <= l <= N (bspline only)"),
@@ -89,6 +95,13 @@ class GaussNewton final : public osprey::Solver {
   void DoConfigure(const osprey::Params& p, osprey::Context&) override {
     s_.parametrization = p.get_string("parametrization") == "bspline" ? ControlParametrization::Kind::BSpline
                                                                       : ControlParametrization::Kind::Controls;
+    const std::string stabilization = p.get_string("stabilization");
+    if (stabilization == "lqr" && s_.parametrization == ControlParametrization::Kind::BSpline)
+      throw osprey::InputError(p.where("stabilization"),
+                               "stabilization 'lqr' needs parametrization 'controls' (a feedback would leave the "
+                               "B-spline's control space); use 'none' or 'auto'");
+    s_.stabilize = stabilization == "lqr" ||
+                   (stabilization == "auto" && s_.parametrization == ControlParametrization::Kind::Controls);
     s_.degree = static_cast<int>(p.get_int("degree"));
     s_.knots = static_cast<int>(p.get_int("knots"));
     s_.max_decision_size = static_cast<int>(p.get_int("max_decision_size"));
@@ -174,7 +187,7 @@ class GaussNewton final : public osprey::Solver {
         break;
       }
 
-      shooting_.linearize(ev, param_, traj_);
+      shooting_.linearize(ev, param_, traj_, s_.stabilize);
       shooting_.normal_equations(param_);
       const Eigen::MatrixXd& G = shooting_.normal_matrix();
       const Eigen::VectorXd& g = shooting_.gradient();
@@ -208,7 +221,8 @@ class GaussNewton final : public osprey::Solver {
             Gs_.noalias() = G.selfadjointView<Eigen::Lower>() * projected_;
             predicted = -(g.dot(projected_) + 0.5 * projected_.dot(Gs_));
             if (!(predicted > 0.0)) continue;
-            trial_cost = ShootingLeastSquares::rollout(ev, param_, xi_trial_, trial_);
+            trial_cost = s_.stabilize ? shooting_.rollout_stabilized(ev, xi_trial_, traj_, trial_)
+                                      : ShootingLeastSquares::rollout(ev, param_, xi_trial_, trial_);
             if (!std::isfinite(trial_cost)) continue;
             any_finite = true;
             const double actual = cost - trial_cost;
@@ -240,6 +254,8 @@ class GaussNewton final : public osprey::Solver {
 
       const double previous = cost;
       const double ratio = (previous - trial_cost) / predicted;
+      // The stabilized rollout applied u = v + K dx: the new point in v is those controls.
+      if (s_.stabilize) param_.fit(trial_.u, xi_trial_);
       xi_.swap(xi_trial_);
       std::swap(traj_, trial_);
       cost = trial_cost;

@@ -192,8 +192,11 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
 
-  for (const bool bspline : {false, true}) {
-    SCOPED_TRACE(bspline ? "bspline" : "controls");
+  // Open-loop controls, open-loop B-spline, and the stabilized rollout (u = v + K (x (-) xbar)
+  // around the linearized trajectory), whose Jacobian is with respect to v.
+  for (const int variant : {0, 1, 2}) {
+    const bool bspline = variant == 1, stabilized = variant == 2;
+    SCOPED_TRACE(variant == 0 ? "controls" : bspline ? "bspline" : "stabilized");
     gauss_newton::ControlParametrization param;
     if (bspline) param.configure_bspline(N, m->nu(), 2, 4);
     else param.configure_controls(N, m->nu());
@@ -208,7 +211,14 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
     Trajectory traj;
     const double cost = gauss_newton::ShootingLeastSquares::rollout(ev, param, xi, traj);
     ASSERT_TRUE(std::isfinite(cost));
-    ls.linearize(ev, param, traj);
+    ls.linearize(ev, param, traj, stabilized);
+    if (stabilized) {
+      // The gains are nonzero (the arm and the attitude are unstable open loop), and at v = u the
+      // stabilized rollout reproduces the linearized trajectory.
+      EXPECT_GT(ls.gain(0).norm(), 0.0);
+      Trajectory again;
+      EXPECT_NEAR(ls.rollout_stabilized(ev, xi, traj, again), cost, 1e-12 * cost);
+    }
     const Eigen::VectorXd h = ls.h();
     const Eigen::MatrixXd J = ls.jacobian();
     EXPECT_NEAR(0.5 * h.squaredNorm(), cost, 1e-12 * cost);
@@ -223,8 +233,13 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
       Eigen::VectorXd xp = xi, xm = xi;
       xp[i] += eps;
       xm[i] -= eps;
-      gauss_newton::ShootingLeastSquares::rollout(ev, param, xp, plus);
-      gauss_newton::ShootingLeastSquares::rollout(ev, param, xm, minus);
+      if (stabilized) {
+        ls.rollout_stabilized(ev, xp, traj, plus);
+        ls.rollout_stabilized(ev, xm, traj, minus);
+      } else {
+        gauss_newton::ShootingLeastSquares::rollout(ev, param, xp, plus);
+        gauss_newton::ShootingLeastSquares::rollout(ev, param, xm, minus);
+      }
       ls_plus.residual(ev, plus);
       ls_minus.residual(ev, minus);
       J_fd.col(i) = (ls_plus.h() - ls_minus.h()) / (2 * eps);
@@ -411,20 +426,59 @@ TEST_F(GaussNewtonTest, InvalidProblemsAreReportedWithTheReason) {
   EXPECT_THROW(solver("{parametrization: bspline, degree: 4, knots: 3}"), InputError);
 }
 
-TEST_F(GaussNewtonTest, SolvesTheShippedGraspProblem) {
+// The paper's grasp problem: Gauss-Newton shooting and Stagewise Newton (DDP) reach the same
+// optimum from the same initial guess (hover held) at tight tolerances.
+TEST_F(GaussNewtonTest, BothSolversReachTheSameOptimumOnTheGraspProblem) {
   const auto file = source_path("configs/problems/grasp.yaml");
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file;
+  ASSERT_TRUE(std::filesystem::exists(file)) << file;
   ocp::LoadedProblem loaded = ocp::load_problem(file, {}, context_);
-  const int size = loaded.problem.horizon * loaded.problem.model->nu();
-  auto gn = solver(size <= 600 ? "{}" : "{parametrization: bspline, knots: 16}");
-  Trajectory solution;
-  SolverBudget budget = loaded.budget;
-  budget.max_iterations = std::max(budget.max_iterations, 100);
-  const SolverStatistics stats = gn->solve(loaded.problem, Trajectory{}, budget, solution);
-  EXPECT_TRUE(stats.status == SolverStatus::Converged || stats.status == SolverStatus::BudgetExhausted) << stats.message;
-  EXPECT_TRUE(finite(solution));
-  EXPECT_TRUE(nonincreasing(stats.cost));
-  EXPECT_LT(stats.final_cost(), stats.cost.front());
+  SolverBudget budget;
+  budget.max_iterations = 400;
+  budget.max_time_s = 600;
+
+  auto gn = solver("{gradient_tolerance: 0, cost_tolerance: 1e-12}");
+  Trajectory gn_solution;
+  const SolverStatistics gn_stats = gn->solve(loaded.problem, Trajectory{}, budget, gn_solution);
+  EXPECT_EQ(gn_stats.status, SolverStatus::Converged) << gn_stats.message;
+  EXPECT_TRUE(finite(gn_solution));
+  EXPECT_TRUE(nonincreasing(gn_stats.cost));
+  EXPECT_TRUE(within_bounds(gn_solution, loaded.problem.model->u_min(), loaded.problem.model->u_max()));
+
+  auto ddp = context_.create<Solver>(
+      load_yaml_string("plugin: stagewise_newton\nparams: {gradient_tolerance: 0, cost_tolerance: 1e-12}\n", "solver"));
+  Trajectory ddp_solution;
+  const SolverStatistics ddp_stats = ddp->solve(loaded.problem, Trajectory{}, budget, ddp_solution);
+  EXPECT_EQ(ddp_stats.status, SolverStatus::Converged) << ddp_stats.message;
+
+  // The initial guess costs ~485; the optimum well below 1, the same for both.
+  EXPECT_LT(gn_stats.final_cost(), 1.0);
+  EXPECT_NEAR(gn_stats.final_cost(), ddp_stats.final_cost(), 1e-6 * ddp_stats.final_cost());
+  // The same trajectory, not only the same cost: the terminal states agree.
+  Eigen::VectorXd d(loaded.problem.model->ndx());
+  loaded.problem.model->difference(ddp_solution.x.back(), gn_solution.x.back(), d);
+  EXPECT_LT(d.norm(), 1e-3);
+}
+
+// Open-loop single shooting (the paper's form) still runs on it, but crawls: the stabilized
+// rollout is what makes it converge.
+TEST_F(GaussNewtonTest, StabilizedRolloutBeatsOpenLoopShootingOnTheGraspProblem) {
+  ocp::LoadedProblem loaded = ocp::load_problem(source_path("configs/problems/grasp.yaml"), {}, context_);
+  SolverBudget budget;
+  budget.max_iterations = 40;
+  Trajectory open_loop, stabilized;
+  const SolverStatistics a = solver("{stabilization: none}")->solve(loaded.problem, Trajectory{}, budget, open_loop);
+  const SolverStatistics b = solver("{stabilization: lqr}")->solve(loaded.problem, Trajectory{}, budget, stabilized);
+  EXPECT_TRUE(nonincreasing(a.cost));
+  EXPECT_TRUE(nonincreasing(b.cost));
+  EXPECT_TRUE(finite(open_loop));
+  EXPECT_LT(b.final_cost(), 0.5 * a.final_cost());
+  // 'lqr' is refused with the B-spline, naming the parameter.
+  try {
+    solver("{parametrization: bspline, stabilization: lqr}");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stabilization"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
