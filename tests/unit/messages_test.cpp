@@ -1,0 +1,60 @@
+// The shared message types: every one is a Message, and the recorder's CSV visitors cover all of
+// their fields (header and row have the same number of columns, values read back exactly).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "osprey/message.hpp"
+#include "osprey/messages/actuators.hpp"
+#include "osprey/messages/gripper.hpp"
+#include "osprey/messages/imu.hpp"
+#include "osprey/messages/joint_state.hpp"
+#include "osprey/messages/pose.hpp"
+#include "osprey/messages/state.hpp"
+
+namespace osprey {
+namespace {
+
+template <Message T>
+std::pair<std::string, std::string> csv(const T& m) {
+  std::string header, row;
+  message_type<T>().csv_header(&m, header);
+  message_type<T>().csv_row(&m, row);
+  return {header, row};
+}
+
+std::size_t columns(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), ',')); }
+
+TEST(Messages, CsvHeaderAndRowAgree) {
+  msg::Pose pose;
+  pose.position = {1.0, 2.0, 3.5};
+  auto [h, r] = csv(pose);
+  EXPECT_EQ(h, ",position.0,position.1,position.2,orientation.0,orientation.1,orientation.2,orientation.3,valid");
+  EXPECT_EQ(r, ",1,2,3.5,1,0,0,0,1");
+
+  msg::ReferenceTrajectory ref;
+  ref.start = 5;
+  ref.dt = 0.06;
+  ref.nx = 2;
+  ref.nu = 1;
+  ref.states = {0.1, 0.2, 0.3, 0.4};
+  ref.controls = {7.0};
+  std::tie(h, r) = csv(ref);
+  EXPECT_EQ(columns(h), columns(r));
+  EXPECT_EQ(r, ",5,0.06,2,1,0,0.1,0.2,0.3,0.4,7");
+
+  msg::JointCommand jc;
+  jc.position = {0.5, -0.5};
+  jc.velocity = {0.0, 0.0};
+  std::tie(h, r) = csv(jc);
+  EXPECT_EQ(h, ",mode,position.0,position.1,velocity.0,velocity.1");
+  EXPECT_EQ(columns(h), columns(r));
+
+  for (const auto& [hh, rr] : {csv(msg::Imu{}), csv(msg::JointState{}), csv(msg::RotorCommand{}),
+                               csv(msg::GripperCommand{}), csv(msg::GripperState{}), csv(msg::MultibodyState{})})
+    EXPECT_EQ(columns(hh), columns(rr)) << hh;
+}
+
+}  // namespace
+}  // namespace osprey
