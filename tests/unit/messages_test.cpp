@@ -30,23 +30,26 @@ TEST(Messages, CsvHeaderAndRowAgree) {
   msg::Pose pose;
   pose.position = {1.0, 2.0, 3.5};
   auto [h, r] = csv(pose);
-  EXPECT_EQ(h, ",position.0,position.1,position.2,orientation.0,orientation.1,orientation.2,orientation.3,valid");
-  EXPECT_EQ(r, ",1,2,3.5,1,0,0,0,1");
+  EXPECT_EQ(h, ",position.0,position.1,position.2,orientation.0,orientation.1,orientation.2,orientation.3");
+  EXPECT_EQ(r, ",1,2,3.5,1,0,0,0");
 
   msg::ReferenceTrajectory ref;
   ref.start = 5;
   ref.dt = 0.06;
   ref.nx = 2;
   ref.nu = 1;
-  ref.states = {0.1, 0.2, 0.3, 0.4};
-  ref.controls = {7.0};
+  ref.states = Eigen::Vector4d(0.1, 0.2, 0.3, 0.4);
+  ref.controls = Eigen::VectorXd::Constant(1, 7.0);
   std::tie(h, r) = csv(ref);
   EXPECT_EQ(columns(h), columns(r));
   EXPECT_EQ(r, ",5,0.06,2,1,0,0.1,0.2,0.3,0.4,7");
+  EXPECT_EQ(ref.horizon(), 1);
+  ref.controls.resize(2);
+  EXPECT_EQ(ref.horizon(), 0);
 
   msg::JointCommand jc;
-  jc.position = {0.5, -0.5};
-  jc.velocity = {0.0, 0.0};
+  jc.position = Eigen::Vector2d(0.5, -0.5);
+  jc.velocity = Eigen::Vector2d::Zero();
   std::tie(h, r) = csv(jc);
   EXPECT_EQ(h, ",mode,position.0,position.1,velocity.0,velocity.1");
   EXPECT_EQ(columns(h), columns(r));

@@ -622,7 +622,7 @@ Eigen::VectorXd hover_controls(const DynamicsModel& model, const Eigen::Ref<cons
   return u.cwiseMax(model.u_min()).cwiseMin(model.u_max());
 }
 
-LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>& overrides, StandaloneContext& context) {
+LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>& overrides, Context& context) {
   if (!fs::exists(file)) throw InputError("problem file '" + file.string() + "' does not exist");
   std::vector<fs::path> stack;
   Value root = load_tree(file, 0, stack, SourceLocation{file.string(), 0, 0});

@@ -41,6 +41,6 @@ Eigen::VectorXd hover_controls(const DynamicsModel& model, const Eigen::Ref<cons
 /// ("horizon=100", "solver.params.max_iterations=20"). Every error is an InputError naming the
 /// file, line and column. `context` creates the model plugin and must outlive the result.
 LoadedProblem load_problem(const std::filesystem::path& file, const std::vector<std::string>& overrides,
-                           StandaloneContext& context);
+                           Context& context);
 
 }  // namespace osprey::ocp

@@ -7,11 +7,11 @@
 
 namespace osprey::msg {
 
-/// close = true closes the gripper, false opens it.
+/// Open or close the gripper. A gripper keeps following the last command it received.
 struct GripperCommand {
   static constexpr std::string_view kTypeName = "osprey.msg.GripperCommand";
   Time stamp = 0;
-  bool close = false;
+  bool close = false;  ///< true: close (grasp); false: open (release)
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {
@@ -19,15 +19,15 @@ struct GripperCommand {
   }
 };
 
-/// closed: the gripper is (commanded and) closed. held: an object is physically held (a driver
-/// must never report held without the object actually at the gripper). opening: finger opening
-/// in [0, 1] (1 = fully open).
+/// What the gripper is doing. `held` is the only statement that an object is in the gripper:
+/// publishers set it only when the object is actually attached to the gripper and at the
+/// gripper's tip, never from the command alone.
 struct GripperState {
   static constexpr std::string_view kTypeName = "osprey.msg.GripperState";
   Time stamp = 0;
-  bool closed = false;
-  bool held = false;
-  double opening = 1.0;
+  bool closed = false;   ///< fully closed (opening == 0)
+  bool held = false;     ///< an object is grasped and moves with the gripper
+  double opening = 1.0;  ///< fraction of the full stroke: 1 fully open, 0 closed
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {

@@ -1,26 +1,32 @@
-// Inertial measurement unit.
+// Inertial measurement unit sample: gyroscope and accelerometer.
 #pragma once
 
-#include <array>
+#include <Eigen/Core>
 #include <string_view>
 
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
 
-/// One IMU sample in the IMU's body frame (aligned with the base link frame): angular velocity
-/// [rad/s] and specific force (acceleration minus gravity, what an accelerometer measures; at rest
-/// level it reads (0, 0, +9.81)) [m/s^2].
+/// One IMU sample, both vectors in the IMU frame (for osprey's vehicles: the base link frame,
+/// x forward, z up through the rotor plane).
+///
+/// `stamp` is the sample time on the executor's clock. Measured values include the sensor's
+/// noise and bias; a truth output of the same type would carry neither.
 struct Imu {
   static constexpr std::string_view kTypeName = "osprey.msg.Imu";
   Time stamp = 0;
-  std::array<double, 3> angular_velocity{0.0, 0.0, 0.0};
-  std::array<double, 3> specific_force{0.0, 0.0, 0.0};
+  /// Angular velocity of the IMU frame relative to the world, in IMU axes [rad/s] (the omega of
+  /// the paper's body-fixed twist V = (omega, nu)).
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+  /// Specific force a - g in IMU axes [m/s^2]: what an accelerometer reads. At rest and level it
+  /// is (0, 0, +9.81); in free fall it is zero.
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {
     v("angular_velocity", m.angular_velocity);
-    v("specific_force", m.specific_force);
+    v("linear_acceleration", m.linear_acceleration);
   }
 };
 

@@ -1,26 +1,31 @@
-// Measured joint states of the arm.
+// Measured state of the arm joints.
 #pragma once
 
+#include <Eigen/Core>
 #include <string_view>
-#include <vector>
 
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
 
-/// Joint positions [rad], velocities [rad/s] and applied torques [N m] in the model's joint order.
+/// Positions, velocities and actuator torques of every arm joint, in the order of the model's
+/// joint vector r (depth-first over the URDF tree; the same order as msg::JointCommand).
+/// `stamp` is the measurement time.
 struct JointState {
   static constexpr std::string_view kTypeName = "osprey.msg.JointState";
   Time stamp = 0;
-  std::vector<double> position;
-  std::vector<double> velocity;
-  std::vector<double> effort;
+  /// r [rad] (revolute) or [m] (prismatic).
+  Eigen::VectorXd position;
+  /// r_dot [rad/s] or [m/s].
+  Eigen::VectorXd velocity;
+  /// Torque [N m] (force [N]) the joint actuator applied, after its limit.
+  Eigen::VectorXd torque;
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {
     v("position", m.position);
     v("velocity", m.velocity);
-    v("effort", m.effort);
+    v("torque", m.torque);
   }
 };
 

@@ -1,30 +1,32 @@
-// Rigid-body pose messages (motion capture, object poses).
+// Pose of a rigid frame in the world frame (motion capture, object poses, references).
 #pragma once
 
-#include <array>
+#include <Eigen/Core>
 #include <string_view>
 
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
 
-/// Pose of a body frame in the world frame (z up): position [m] and orientation as a unit
-/// quaternion (w, x, y, z) rotating body vectors into the world. `stamp` is the time the pose was
-/// valid (measurement time, before any transport latency), on the executor's clock.
+/// Pose of one frame in the world frame (z up, gravity -z).
+///
+/// `stamp` is the time the pose was valid (the measurement time on the executor's clock), not
+/// the time it was published: a sensor with latency publishes it later than `stamp`. Which frame
+/// it describes is fixed by the publishing port (e.g. the base link frame for a vehicle's motion
+/// capture, the object's body frame for an object pose); the port's documentation says so.
 struct Pose {
   static constexpr std::string_view kTypeName = "osprey.msg.Pose";
   Time stamp = 0;
-  std::array<double, 3> position{0.0, 0.0, 0.0};
-  std::array<double, 4> orientation{1.0, 0.0, 0.0, 0.0};
-  /// False when the source lost the body (occlusion, out of view): position/orientation are then
-  /// the last known values and must not be fused.
-  bool valid = true;
+  /// Origin of the frame in world coordinates [m].
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  /// Orientation as a unit quaternion (w, x, y, z): rotates frame coordinates into world
+  /// coordinates. Publishers normalize it and keep w >= 0.
+  Eigen::Vector4d orientation = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {
     v("position", m.position);
     v("orientation", m.orientation);
-    v("valid", m.valid);
   }
 };
 

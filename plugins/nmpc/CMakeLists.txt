@@ -1,0 +1,1 @@
+osprey_add_plugin(nmpc SOURCES nmpc.cpp)

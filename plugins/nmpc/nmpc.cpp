@@ -1,0 +1,429 @@
+// nmpc: nonlinear model-predictive control over the full multibody dynamics (README.md).
+//
+// Owns a solver plugin and, through a problem template file (docs/problems.md), a dynamics-model
+// plugin. For every goal from the mission it builds the problem (target, duration, the estimated
+// start), solves it, and publishes the whole reference trajectory (states and controls). Modes:
+//   open_loop  solve once per goal (the paper's: the object pose is frozen when the approach starts);
+//   receding   replan every period from the estimated state, shrinking the horizon towards the fixed
+//              arrival time (dt = time to go / N), warm-started from the previous solution;
+//   direct     receding, and the first control goes straight to the plant (rotor speeds squared and
+//              joint torques), bypassing the tracking controllers.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "osprey/component.hpp"
+#include "osprey/families/dynamics_model.hpp"
+#include "osprey/families/solver.hpp"
+#include "osprey/messages/actuators.hpp"
+#include "osprey/messages/planning.hpp"
+#include "osprey/messages/state.hpp"
+#include "osprey/ocp/problem_file.hpp"
+#include "osprey/plugin.hpp"
+
+namespace {
+
+using osprey::Time;
+using osprey::msg::ManipulationGoal;
+using osprey::msg::PlannerStatus;
+
+enum class Mode { OpenLoop, Receding, Direct };
+
+std::string list(const double* v, int n) {
+  std::string s = "[";
+  char buf[32];
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+    if (i) s += ", ";
+    s += buf;
+  }
+  return s + "]";
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+class Nmpc final : public osprey::Component {
+ public:
+  static osprey::PluginDescriptor describe() {
+    using osprey::ParamSpec;
+    osprey::PluginDescriptor d;
+    d.name = "nmpc";
+    d.version = "1.0.0";
+    d.description =
+        "Nonlinear MPC on the full multibody dynamics: solves a problem template per goal and publishes the "
+        "reference trajectory (open_loop, receding with a shrinking horizon, or direct actuator commands)";
+    d.default_rate_hz = 100.0;
+    d.params = {
+        ParamSpec::path("problem").describe(
+            "problem template (docs/problems.md) with a tip_position cost named by 'reach_term'; its model is the "
+            "NMPC's dynamics model"),
+        ParamSpec::plugin("solver", osprey::PluginFamily::Solver, "stagewise_newton").describe("the solver plugin"),
+        ParamSpec::string("mode", "receding")
+            .one_of({"open_loop", "receding", "direct"})
+            .describe("open_loop: one solve per goal; receding: replan every period; direct: receding and send u_0 "
+                      "to the plant"),
+        ParamSpec::string("reach_term", "reach").describe("name of the template's tip_position cost the goals retarget"),
+        ParamSpec::string("base_frame", "base_link").describe("frame that base goals bring to the target"),
+        ParamSpec::integer("first_iterations", 100).range(1, 100000).describe(
+            "iteration budget of the first solve of a goal (cold start)"),
+        ParamSpec::integer("replan_iterations", 3).range(1, 100000).describe(
+            "iteration budget of every replan (warm-started; receding and direct)"),
+        ParamSpec::real("min_dt", 0.01).range(1e-4, 1.0).describe(
+            "receding: stop replanning once time to go / N falls below this [s]; the reference then runs out"),
+        ParamSpec::real("max_solve_time_s", 0.0).range(0.0, 60.0).describe(
+            "wall-time budget per solve in real-time runs (0: none). Never applied in sim time, where it would make "
+            "runs irreproducible"),
+    };
+    d.ports = {
+        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (flat x of the model)"),
+        osprey::input_spec<ManipulationGoal>("goal", "goals from the mission"),
+        osprey::output_spec<osprey::msg::ReferenceTrajectory>("reference", "the planned trajectory (states, controls)"),
+        osprey::output_spec<PlannerStatus>("status", "planner state for the current goal, every step"),
+        osprey::output_spec<osprey::msg::RotorCommand>("rotors", "direct mode: rotor speeds squared u_0"),
+        osprey::output_spec<osprey::msg::JointCommand>("joints", "direct mode: joint torques u_0 (torque mode)"),
+    };
+    return d;
+  }
+
+ protected:
+  void DoConfigure(const osprey::Params& p) override {
+    problem_file_ = p.get_string("problem");
+    const std::string mode = p.get_string("mode");
+    mode_ = mode == "open_loop" ? Mode::OpenLoop : mode == "direct" ? Mode::Direct : Mode::Receding;
+    reach_term_ = p.get_string("reach_term");
+    base_frame_ = p.get_string("base_frame");
+    first_iterations_ = static_cast<int>(p.get_int("first_iterations"));
+    replan_iterations_ = static_cast<int>(p.get_int("replan_iterations"));
+    min_dt_ = p.get_double("min_dt");
+    max_solve_time_s_ = p.get_double("max_solve_time_s");
+
+    solver_context_ = context().child("solver");
+    solver_ = context().plugins().create<osprey::Solver>(p.at("solver"), *solver_context_);
+    // Load the template once now: a bad file, a missing reach term or base frame fails at load time.
+    load(osprey::msg::ManipulationGoal{}, nullptr);
+    nx_ = loaded_->model->nx();
+    nu_ = loaded_->model->nu();
+    n_rotors_ = nu_ - static_cast<int>(loaded_->model->nv() > 6 ? loaded_->model->nv() - 6 : 0);
+    if (loaded_->tip_frame < 0)
+      throw osprey::InputError(p.where("problem"), problem_file_ + ": the NMPC template needs a 'tip_frame'");
+    solve_ms_.reserve(1 << 16);
+  }
+
+  void DoStep(Time t) override {
+    if (auto s = state_.latest(); s && s->valid && static_cast<int>(s->x.size()) == nx_) {
+      x_ = s->x;
+      have_state_ = true;
+    }
+    if (auto g = goal_port_.latest(); g && g->sequence > goal_.sequence) start_goal(*g, t);
+
+    if (active_ && mode_ != Mode::OpenLoop && state_code_ != PlannerStatus::kFailed && have_reference_) {
+      const double to_go = osprey::to_seconds(arrival_ - t);
+      if (goal_.kind != ManipulationGoal::kHold && to_go / horizon_ >= min_dt_) replan(t, to_go);
+    }
+    if (active_ && have_reference_ && state_code_ == PlannerStatus::kTracking && t >= arrival_)
+      state_code_ = PlannerStatus::kArrived;
+    if (mode_ == Mode::Direct && have_reference_) send_direct(t);
+    publish_status(t);
+  }
+
+  void DoDeactivate() override {
+    auto& c = context();
+    c.report("solves", osprey::Value::from_int(static_cast<std::int64_t>(solve_ms_.size())));
+    c.report("failures", osprey::Value::from_int(failures_));
+    c.report("goals", osprey::Value::from_int(goals_));
+    const double rate = replan_time_s_ > 0 ? static_cast<double>(replans_) / replan_time_s_ : 0.0;
+    c.report("rate_hz", osprey::Value::from_double(mode_ == Mode::OpenLoop ? 0.0 : rate));
+    c.report("solve_ms_p50", osprey::Value::from_double(percentile(solve_ms_, 0.5)));
+    c.report("solve_ms_p90", osprey::Value::from_double(percentile(solve_ms_, 0.9)));
+    c.report("solve_ms_max", osprey::Value::from_double(
+                                 solve_ms_.empty() ? 0.0 : *std::max_element(solve_ms_.begin(), solve_ms_.end())));
+    c.report("overruns", osprey::Value::from_int(overruns_));
+  }
+
+ private:
+  struct ActiveGoal {
+    std::int64_t sequence = 0;
+    int kind = ManipulationGoal::kHold;
+  };
+
+  /// The template with a goal's overrides: target, duration, start pose, and for base goals the
+  /// reach term turned into a frame_position term on the base frame.
+  void load(const ManipulationGoal& g, const Eigen::VectorXd* x) {
+    std::vector<std::string> overrides;
+    if (x != nullptr) {
+      const Eigen::VectorXd& s = *x;
+      overrides.push_back("duration=" + std::to_string(g.duration_s));
+      overrides.push_back("costs." + reach_term_ + ".target=" + list(g.target.data(), 3));
+      if (g.kind == ManipulationGoal::kBase) {
+        overrides.push_back("costs." + reach_term_ + ".type=frame_position");
+        overrides.push_back("costs." + reach_term_ + ".frame=" + base_frame_);
+      }
+      // The template's start (and so its hover guess): the estimated position and joints, level,
+      // with the estimated heading. problem.x0 gets the full estimate afterwards.
+      overrides.push_back("initial_state.position=" + list(s.data(), 3));
+      const Eigen::Quaterniond q(s[3], s[4], s[5], s[6]);
+      const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
+      const double yaw = std::atan2(fwd.y(), fwd.x());
+      const double level[4] = {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
+      overrides.push_back("initial_state.quaternion=" + list(level, 4));
+      const int n = loaded_ ? loaded_->model->nv() - 6 : 0;
+      if (n > 0) overrides.push_back("initial_state.joints=" + list(s.data() + 7, n));
+    }
+    // model_context_ of the previous problem must outlive its model: keep both in the struct.
+    auto next = std::make_unique<osprey::ocp::LoadedProblem>(
+        osprey::ocp::load_problem(problem_file_, overrides, context()));
+    if (x == nullptr) {
+      bool found = false;
+      for (const std::string& name : next->cost_names) found = found || name == reach_term_;
+      if (!found)
+        throw osprey::InputError(problem_file_ + ": no cost named '" + reach_term_ + "' (param reach_term)");
+      if (next->model->frame_index(base_frame_) < 0)
+        throw osprey::InputError(problem_file_ + ": the model has no frame '" + base_frame_ + "' (param base_frame)");
+    }
+    loaded_ = std::move(next);
+  }
+
+  void start_goal(const ManipulationGoal& g, Time t) {
+    goal_.sequence = g.sequence;
+    goal_.kind = g.kind;
+    ++goals_;
+    solves_this_goal_ = 0;
+    active_ = true;
+    if (!have_state_) {
+      state_code_ = PlannerStatus::kFailed;
+      context().logger().warn("goal " + std::to_string(g.sequence) + " before any valid state: ignored");
+      return;
+    }
+    if (g.kind == ManipulationGoal::kHold) {
+      hold(t);
+      return;
+    }
+    if (!(g.duration_s > 0.0)) {
+      state_code_ = PlannerStatus::kFailed;
+      context().logger().warn("goal " + std::to_string(g.sequence) + ": duration_s must be positive");
+      return;
+    }
+    try {
+      load(g, &x_);
+    } catch (const std::exception& e) {
+      state_code_ = PlannerStatus::kFailed;
+      ++failures_;
+      context().logger().warn(std::string("goal ") + std::to_string(g.sequence) + ": " + e.what());
+      return;
+    }
+    horizon_ = loaded_->problem.horizon;
+    loaded_->problem.x0 = x_;
+    arrival_ = t + osprey::from_seconds(g.duration_s);
+    state_code_ = PlannerStatus::kPlanning;
+    have_reference_ = false;
+    solution_ = osprey::Trajectory{};
+    if (solve(t, first_iterations_, osprey::Trajectory{})) state_code_ = PlannerStatus::kTracking;
+  }
+
+  /// A hold goal: the current pose at rest, hover controls (no solve).
+  void hold(Time t) {
+    Eigen::VectorXd x = x_;
+    const int nv = loaded_->model->nv();
+    x.tail(nv).setZero();
+    const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
+    const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
+    const double yaw = std::atan2(fwd.y(), fwd.x());
+    x.segment(3, 4) << std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2);
+    Eigen::VectorXd u;
+    try {
+      u = osprey::ocp::hover_controls(*loaded_->model, x, loaded_->problem.dt);
+    } catch (const std::exception&) {
+      u = loaded_->hover_u.size() == nu_ ? loaded_->hover_u : Eigen::VectorXd::Zero(nu_);
+    }
+    const int N = loaded_->problem.horizon;
+    solution_.x.assign(static_cast<std::size_t>(N) + 1, x);
+    solution_.u.assign(static_cast<std::size_t>(N), u);
+    solution_start_ = t;
+    solution_dt_ = loaded_->problem.dt;
+    arrival_ = t;
+    have_reference_ = true;
+    state_code_ = PlannerStatus::kArrived;
+    publish_reference(t);
+  }
+
+  void replan(Time t, double to_go) {
+    osprey::OptimalControlProblem& problem = loaded_->problem;
+    problem.x0 = x_;
+    const double dt = to_go / horizon_;
+    // Warm start: the previous solution resampled on the new (shorter) grid.
+    resample(t, dt, warm_);
+    problem.dt = dt;
+    const auto start = std::chrono::steady_clock::now();
+    solve(t, replan_iterations_, warm_);
+    ++replans_;
+    if (last_replan_ >= 0) replan_time_s_ += osprey::to_seconds(t - last_replan_);
+    last_replan_ = t;
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (context().rate_hz() > 0 && ms * 1e-3 > 1.0 / context().rate_hz()) ++overruns_;
+  }
+
+  /// Solves the current problem; publishes and keeps the result if it is usable.
+  bool solve(Time t, int iterations, const osprey::Trajectory& warm) {
+    osprey::SolverBudget budget;
+    budget.max_iterations = iterations;
+    if (context().real_time() && max_solve_time_s_ > 0) budget.max_time_s = max_solve_time_s_;
+    const auto start = std::chrono::steady_clock::now();
+    const osprey::SolverStatistics stats = solver_->solve(loaded_->problem, warm, budget, trial_);
+    solve_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    ++solves_this_goal_;
+    last_iterations_ = stats.iterations;
+    last_status_ = static_cast<int>(stats.status);
+    bool finite = !trial_.x.empty() && trial_.u.size() + 1 == trial_.x.size();
+    for (const auto& x : trial_.x) finite = finite && x.allFinite();
+    for (const auto& u : trial_.u) finite = finite && u.allFinite();
+    const bool usable = finite && (stats.status == osprey::SolverStatus::Converged ||
+                                   stats.status == osprey::SolverStatus::BudgetExhausted);
+    if (!usable) {
+      ++failures_;
+      state_code_ = PlannerStatus::kFailed;
+      context().logger().warn("goal " + std::to_string(goal_.sequence) + ": solver " +
+                              osprey::status_name(stats.status) + ": " + stats.message +
+                              " (the last good reference stays in force)");
+      return false;
+    }
+    std::swap(solution_, trial_);
+    solution_start_ = t;
+    solution_dt_ = loaded_->problem.dt;
+    last_cost_ = stats.final_cost();
+    have_reference_ = true;
+    publish_reference(t);
+    return true;
+  }
+
+  /// u and x of the current solution resampled at t + k dt (linear in u, nearest stage in x: the
+  /// solvers roll the states out again from x0 anyway).
+  void resample(Time t, double dt, osprey::Trajectory& out) const {
+    const int N = static_cast<int>(solution_.u.size());
+    out.u.resize(static_cast<std::size_t>(N));
+    out.x.resize(static_cast<std::size_t>(N) + 1);
+    const auto at = [&](double s) {  // fractional stage of the old grid
+      return std::clamp((osprey::to_seconds(t - solution_start_) + s) / solution_dt_, 0.0, static_cast<double>(N));
+    };
+    for (int k = 0; k <= N; ++k) {
+      const double f = at(k * dt);
+      const int i = std::min(static_cast<int>(std::floor(f)), N);
+      out.x[static_cast<std::size_t>(k)] = solution_.x[static_cast<std::size_t>(std::min(static_cast<int>(std::lround(f)), N))];
+      if (k == N) break;
+      const int j = std::min(i, N - 1);
+      const double w = std::clamp(f - j, 0.0, 1.0);
+      const int j1 = std::min(j + 1, N - 1);
+      out.u[static_cast<std::size_t>(k)] =
+          (1.0 - w) * solution_.u[static_cast<std::size_t>(j)] + w * solution_.u[static_cast<std::size_t>(j1)];
+    }
+  }
+
+  void publish_reference(Time t) {
+    auto m = std::make_shared<osprey::msg::ReferenceTrajectory>();
+    m->stamp = t;
+    m->start = solution_start_;
+    m->dt = solution_dt_;
+    m->nx = nx_;
+    m->nu = nu_;
+    m->sequence = ++reference_sequence_;
+    m->states.resize(static_cast<Eigen::Index>(solution_.x.size()) * nx_);
+    for (std::size_t k = 0; k < solution_.x.size(); ++k) m->states.segment(static_cast<Eigen::Index>(k) * nx_, nx_) = solution_.x[k];
+    m->controls.resize(static_cast<Eigen::Index>(solution_.u.size()) * nu_);
+    for (std::size_t k = 0; k < solution_.u.size(); ++k) m->controls.segment(static_cast<Eigen::Index>(k) * nu_, nu_) = solution_.u[k];
+    reference_.publish(std::move(m));
+    // The planned tip position at the reference's end (for the mission's checks and the log).
+    Eigen::Vector3d p;
+    Eigen::Matrix3d R;
+    loaded_->model->frame_pose(solution_.x.back(), loaded_->tip_frame, p, R, *model_data());
+    planned_tip_ = p;
+  }
+
+  osprey::DynamicsData* model_data() {
+    if (!model_data_ || model_data_owner_ != loaded_->model.get()) {
+      model_data_ = loaded_->model->create_data();
+      model_data_owner_ = loaded_->model.get();
+    }
+    return model_data_.get();
+  }
+
+  /// Direct mode: the control of the current solution at time t (zero-order hold per stage).
+  void send_direct(Time t) {
+    const int N = static_cast<int>(solution_.u.size());
+    if (N == 0) return;
+    const double f = osprey::to_seconds(t - solution_start_) / solution_dt_;
+    const int k = std::clamp(static_cast<int>(std::floor(f)), 0, N - 1);
+    const Eigen::VectorXd& u = solution_.u[static_cast<std::size_t>(k)];
+    auto r = std::make_shared<osprey::msg::RotorCommand>();
+    r->stamp = t;
+    r->speeds_squared = u.head(n_rotors_);
+    rotors_.publish(std::move(r));
+    if (nu_ > n_rotors_) {
+      auto j = std::make_shared<osprey::msg::JointCommand>();
+      j->stamp = t;
+      j->mode = osprey::msg::JointControlMode::kTorque;
+      j->torque = u.tail(nu_ - n_rotors_);
+      joints_.publish(std::move(j));
+    }
+  }
+
+  void publish_status(Time t) {
+    auto s = std::make_shared<PlannerStatus>();
+    s->stamp = t;
+    s->goal_sequence = goal_.sequence;
+    s->state = state_code_;
+    s->time_to_go_s = active_ ? std::max(0.0, osprey::to_seconds(arrival_ - t)) : 0.0;
+    s->solves = solves_this_goal_;
+    s->iterations = last_iterations_;
+    s->solver_status = last_status_;
+    s->cost = last_cost_;
+    s->planned_tip = planned_tip_;
+    status_.publish(std::move(s));
+  }
+
+  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state"};
+  osprey::InputPort<ManipulationGoal> goal_port_{*this, "goal"};
+  osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
+  osprey::OutputPort<PlannerStatus> status_{*this, "status"};
+  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
+  osprey::OutputPort<osprey::msg::JointCommand> joints_{*this, "joints"};
+
+  std::string problem_file_, reach_term_, base_frame_;
+  Mode mode_ = Mode::Receding;
+  int first_iterations_ = 100, replan_iterations_ = 3;
+  double min_dt_ = 0.01, max_solve_time_s_ = 0.0;
+
+  std::unique_ptr<osprey::Context> solver_context_;
+  osprey::PluginPtr<osprey::Solver> solver_;
+  std::unique_ptr<osprey::ocp::LoadedProblem> loaded_;
+  std::unique_ptr<osprey::DynamicsData> model_data_;
+  const osprey::DynamicsModel* model_data_owner_ = nullptr;
+  int nx_ = 0, nu_ = 0, n_rotors_ = 0, horizon_ = 1;
+
+  Eigen::VectorXd x_;
+  bool have_state_ = false, active_ = false, have_reference_ = false;
+  ActiveGoal goal_;
+  Time arrival_ = 0, solution_start_ = 0, last_replan_ = -1;
+  double solution_dt_ = 0.0, last_cost_ = 0.0, replan_time_s_ = 0.0;
+  osprey::Trajectory solution_, trial_, warm_;
+  Eigen::Vector3d planned_tip_ = Eigen::Vector3d::Zero();
+  int state_code_ = PlannerStatus::kIdle, last_status_ = 0;
+  std::int64_t last_iterations_ = 0, solves_this_goal_ = 0, reference_sequence_ = 0;
+  std::int64_t goals_ = 0, failures_ = 0, replans_ = 0, overruns_ = 0;
+  std::vector<double> solve_ms_;
+};
+
+}  // namespace
+
+OSPREY_PLUGIN(Nmpc)
