@@ -70,6 +70,7 @@ int run(const RunArgs& a) {
     if (!found) throw InputError("--log-level: graph has no node '" + node + "'");
   }
   const std::string name = l.graph.spec.name;
+  const GraphSpec spec = l.graph.spec;
   RunResult result;
   {
     Runtime runtime(std::move(l.graph), *l.loader, options);
@@ -81,10 +82,15 @@ int run(const RunArgs& a) {
     if (!f) throw InputError("--summary: cannot write '" + a.summary + "'");
     f << json;
   }
+  std::string human;
+  const std::string summary = run_summary_to_json(result, spec, &human);
   if (!a.out.empty()) {
     std::ofstream f(fs::path(a.out) / "run.json");
     f << json;
+    std::ofstream s(fs::path(a.out) / "summary.json");
+    s << summary;
   }
+  if (!spec.summary.empty()) std::cerr << "summary (" << name << "):\n" << human;
   std::cerr << (result.success ? "run finished: " : "run FAILED: ") << result.stop_reason << " (sim "
             << result.sim_time_s << " s, wall " << result.wall_time_s << " s)\n";
   if (result.real_time)

@@ -164,6 +164,30 @@ class GaussNewton final : public osprey::Solver {
     param_.fit(traj_.u, xi_);
     xi_ = xi_.cwiseMax(lower_).cwiseMin(upper_);
     double cost = ShootingLeastSquares::rollout(ev, param_, xi_, traj_);
+    // The open-loop rollout of the initial controls may diverge through the unstable dynamics
+    // when the start is off their plan (MPC: the previous plan shifted, or the hover guess from a
+    // moving start). Roll out instead with the stabilizing feedback around a reference (the warm
+    // start's states, else x0 at rest: the hover the guess holds) and keep the better start.
+    if (s_.stabilize) {
+      const bool warm_states = warm_states_usable(ev, warm_start);
+      for (std::size_t k = 0; k < trial_.x.size(); ++k) {
+        if (warm_states) {
+          trial_.x[k] = warm_start.x[k];
+        } else {
+          trial_.x[k] = problem.x0;
+          if (problem.model->floating_base()) trial_.x[k].tail(problem.model->nv()).setZero();
+        }
+      }
+      for (std::size_t k = 0; k < trial_.u.size(); ++k) trial_.u[k] = traj_.u[k];
+      reference_ = trial_;
+      shooting_.linearize(ev, param_, reference_, true);
+      const double stabilized = shooting_.rollout_stabilized(ev, xi_, reference_, trial_);
+      if (std::isfinite(stabilized) && !(stabilized >= cost)) {
+        std::swap(traj_, trial_);
+        param_.fit(traj_.u, xi_);
+        cost = stabilized;
+      }
+    }
     stats.cost.push_back(std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity());
 
     std::optional<SolverStatus> status;
@@ -349,6 +373,14 @@ class GaussNewton final : public osprey::Solver {
     return {};
   }
 
+  /// The warm start's states have the problem's shape and are finite.
+  static bool warm_states_usable(const osprey::ocp::ProblemEvaluator& ev, const osprey::Trajectory& warm) {
+    if (warm.x.size() != static_cast<std::size_t>(ev.horizon()) + 1) return false;
+    for (const auto& x : warm.x)
+      if (x.size() != ev.nx() || !x.allFinite()) return false;
+    return true;
+  }
+
   /// Marks the bound-constrained variables (at a bound, with the gradient pushing outward) as
   /// fixed for this iteration; returns the max-norm of the projected gradient.
   double active_set(const Eigen::VectorXd& g) {
@@ -392,7 +424,7 @@ class GaussNewton final : public osprey::Solver {
   Settings s_;
   ControlParametrization param_;
   ShootingLeastSquares shooting_;
-  osprey::Trajectory traj_, trial_;
+  osprey::Trajectory traj_, trial_, reference_;
   Eigen::VectorXd xi_, xi_trial_, step_, projected_, Gs_, rhs_, scaling_, lower_, upper_, free_;
   Eigen::MatrixXd H_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

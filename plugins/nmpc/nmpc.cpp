@@ -267,7 +267,9 @@ class Nmpc final : public osprey::Component {
     resample(t, dt, warm_);
     problem.dt = dt;
     const auto start = std::chrono::steady_clock::now();
-    solve(t, replan_iterations_, warm_);
+    // A warm start that no longer fits (the open-loop rollout of the shifted controls from a state
+    // far off the plan diverges) gets one cold retry from the hover guess before the goal fails.
+    if (!solve(t, replan_iterations_, warm_, false)) solve(t, first_iterations_, osprey::Trajectory{});
     ++replans_;
     if (last_replan_ >= 0) replan_time_s_ += osprey::to_seconds(t - last_replan_);
     last_replan_ = t;
@@ -276,7 +278,7 @@ class Nmpc final : public osprey::Component {
   }
 
   /// Solves the current problem; publishes and keeps the result if it is usable.
-  bool solve(Time t, int iterations, const osprey::Trajectory& warm) {
+  bool solve(Time t, int iterations, const osprey::Trajectory& warm, bool final_attempt = true) {
     osprey::SolverBudget budget;
     budget.max_iterations = iterations;
     if (context().real_time() && max_solve_time_s_ > 0) budget.max_time_s = max_solve_time_s_;
@@ -292,6 +294,7 @@ class Nmpc final : public osprey::Component {
     const bool usable = finite && (stats.status == osprey::SolverStatus::Converged ||
                                    stats.status == osprey::SolverStatus::BudgetExhausted);
     if (!usable) {
+      if (!final_attempt) return false;
       ++failures_;
       state_code_ = PlannerStatus::kFailed;
       context().logger().warn("goal " + std::to_string(goal_.sequence) + ": solver " +

@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
-                                           "include", "nodes", "connections", "record"};
+                                           "include", "nodes", "connections", "record", "summary"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
 const std::vector<std::string> kConnectionKeys = {"from", "to", "depth"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
@@ -150,6 +150,18 @@ class Parser {
         for (const Value& r : rec->as_list()) spec.record.emplace_back(parse_port_ref(r, "a record entry"), r.where());
       } else {
         throw InputError(rec->where(), "'record' must be 'all' or a list of NODE.PORT outputs");
+      }
+    }
+    if (const Value* sum = root.find("summary")) {
+      if (!sum->is_map()) throw InputError(sum->where(), "'summary' must be a map {KEY: NODE.REPORT, ...}");
+      for (const auto& [key, ref] : sum->as_map()) {
+        if (!ref.is_string() || ref.as_string().find('.') == std::string::npos)
+          throw InputError(ref.where(), "summary '" + key + "' must be NODE.REPORT (a node's report key), got " +
+                                            to_display_string(ref));
+        const std::string& r = ref.as_string();
+        const auto dot = r.find('.');
+        std::erase_if(spec.summary, [&](const auto& e) { return e.first == key; });  // an include's entry is replaced
+        spec.summary.push_back({key, {PortRef{r.substr(0, dot), r.substr(dot + 1)}, ref.where()}});
       }
     }
     stack.pop_back();

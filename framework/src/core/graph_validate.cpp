@@ -323,6 +323,14 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
   }
 
+  // Summary entries name existing nodes (report keys are known only at run time).
+  for (const auto& [key, entry] : g.spec.summary) {
+    const auto& [ref, where] = entry;
+    if (!index.count(ref.node))
+      errors.push_back(where.str() + ": summary '" + key + "' names unknown node '" + ref.node + "'" +
+                       text::did_you_mean(ref.node, node_names));
+  }
+
   if (!errors.empty()) {
     std::string message = errors.size() == 1 ? errors[0] : std::to_string(errors.size()) + " errors:\n";
     if (errors.size() > 1)
@@ -382,6 +390,26 @@ std::string graph_to_dot(const ValidatedGraph& g) {
   }
   out += "}\n";
   return out;
+}
+
+RawPluginObject create_validated_plugin(PluginLoader& loader, const Value& spec, std::string_view interface_name,
+                                        std::uint32_t interface_version, std::list<Value>& store) {
+  const Value* name = spec.is_map() ? spec.find("plugin") : nullptr;
+  if (!name || !name->is_string()) throw InputError(spec.where(), "expected {plugin: NAME, params: {...}}");
+  const LoadedPlugin& plugin = loader.load(name->as_string());
+  std::vector<std::string> errors;
+  const Value* given = spec.find("params");
+  Value params = validate_params(given && !given->is_null() ? *given : Value::make_map(), plugin.descriptor->params,
+                                 "plugin '" + name->as_string() + "'", spec.where(), loader, errors);
+  if (!errors.empty()) {
+    std::string message = errors.front();
+    for (std::size_t i = 1; i < errors.size(); ++i) message += "\n" + errors[i];
+    throw InputError(message);
+  }
+  RawPluginObject raw = loader.create(name->as_string(), interface_name, interface_version);
+  store.push_back(std::move(params));
+  raw.params = &store.back();
+  return raw;
 }
 
 }  // namespace osprey

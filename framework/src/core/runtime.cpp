@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <list>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <algorithm>
@@ -96,18 +97,17 @@ class Factory final : public PluginFactory {
   explicit Factory(PluginLoader& loader) : loader_(loader) {}
 
  protected:
+  // Specs from the graph were validated at load; specs a plugin builds itself (a problem file's
+  // model) are validated here. Validation is idempotent.
   RawPluginObject create_raw(const Value& spec, std::string_view interface_name, std::uint32_t interface_version) override {
-    const Value* name = spec.find("plugin");
-    const Value* params = spec.find("params");
-    if (!name || !name->is_string() || !params)
-      throw std::logic_error("nested plugin parameter was not validated as {plugin, params}");
-    RawPluginObject raw = loader_.create(name->as_string(), interface_name, interface_version);
-    raw.params = params;
-    return raw;
+    std::lock_guard lock(mutex_);
+    return create_validated_plugin(loader_, spec, interface_name, interface_version, validated_);
   }
 
  private:
   PluginLoader& loader_;
+  std::mutex mutex_;
+  std::list<Value> validated_;  // params handed to plugins; stable addresses
 };
 
 class ContextImpl final : public Context {
@@ -523,6 +523,29 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   }
   j["nodes"] = nodes;
   j["reports"] = to_json(r.reports);
+  return j.dump(2) + "\n";
+}
+
+std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::string* text) {
+  nlohmann::ordered_json j;
+  j["graph"] = spec.name;
+  j["success"] = r.success;
+  j["stop_reason"] = r.stop_reason;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  for (const auto& [key, entry] : spec.summary) {
+    const PortRef& ref = entry.first;
+    const Value* node = r.reports.is_map() ? r.reports.find(ref.node) : nullptr;
+    const Value* value = node && node->is_map() ? node->find(ref.port) : nullptr;
+    j[key] = value ? to_json(*value) : nlohmann::ordered_json();
+  }
+  if (text) {
+    for (const auto& [key, value] : j.items()) {
+      if (key == "graph") continue;
+      *text += "  " + key + ": " + (value.is_string() ? value.get<std::string>() : value.dump()) + "\n";
+    }
+  }
   return j.dump(2) + "\n";
 }
 

@@ -33,24 +33,8 @@ struct StandaloneContext::Impl final : PluginFactory {
 
  protected:
   RawPluginObject create_raw(const Value& spec, std::string_view interface_name, std::uint32_t interface_version) override {
-    const Value* name = spec.find("plugin");
-    if (!spec.is_map() || !name || !name->is_string())
-      throw InputError(spec.where(), "expected {plugin: NAME, params: {...}}");
-    const LoadedPlugin& plugin = loader->load(name->as_string());
-    std::vector<std::string> errors;
-    const Value* given = spec.find("params");
-    Value params = validate_params(given && !given->is_null() ? *given : Value::make_map(), plugin.descriptor->params,
-                                   "plugin '" + name->as_string() + "'", spec.where(), *loader, errors);
-    if (!errors.empty()) {
-      std::string message = errors.front();
-      for (std::size_t i = 1; i < errors.size(); ++i) message += "\n" + errors[i];
-      throw InputError(message);
-    }
-    RawPluginObject raw = loader->create(name->as_string(), interface_name, interface_version);
     std::lock_guard lock(mutex);
-    validated.push_back(std::move(params));
-    raw.params = &validated.back();
-    return raw;
+    return create_validated_plugin(*loader, spec, interface_name, interface_version, validated);
   }
   friend class StandaloneContext;
 };

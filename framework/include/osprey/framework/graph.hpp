@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <list>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/time.hpp"
 #include "osprey/value.hpp"
@@ -48,6 +50,9 @@ struct GraphSpec {
   std::vector<ConnectionSpec> connections;
   bool record_all = false;
   std::vector<std::pair<PortRef, SourceLocation>> record;
+  /// `summary:` {KEY: NODE.REPORT, ...}: what the run's summary.json shows, from Context::report
+  /// (PortRef::port holds the report key). In file order.
+  std::vector<std::pair<std::string, std::pair<PortRef, SourceLocation>>> summary;
 };
 
 /// Parses `file` and its includes and applies `overrides` ("node.param[.sub]=value", or
@@ -81,6 +86,13 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader);
 /// Appends messages to `errors`; `owner` names the object ("node 'x'", "x.solver").
 Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, const std::string& owner,
                       const SourceLocation& owner_where, PluginLoader& loader, std::vector<std::string>& errors);
+
+/// A PluginFactory::create_raw for hosts: validates `spec` ({plugin: NAME, params: {...}}) against
+/// the plugin's schema (filling defaults; already-validated specs pass unchanged), creates the
+/// object, and keeps the validated params in `store` (stable addresses; the caller locks).
+/// Throws InputError listing every problem.
+RawPluginObject create_validated_plugin(PluginLoader& loader, const Value& spec, std::string_view interface_name,
+                                        std::uint32_t interface_version, std::list<Value>& store);
 
 /// Graphviz text of nodes, ports and connections.
 std::string graph_to_dot(const ValidatedGraph& graph);

@@ -80,4 +80,9 @@ class Runtime {
 /// {"graph", "success", "stop_reason", "sim_time_s", "wall_time_s", "nodes": [...], "reports"}.
 std::string run_result_to_json(const RunResult& result, const std::string& graph_name);
 
+/// The run's summary.json: graph, success, stop_reason, sim_time_s, wall_time_s, then every
+/// `summary:` entry of the graph (KEY: the report NODE.REPORT, null when the node did not report
+/// it). `text` receives the same as "KEY: value" lines for people.
+std::string run_summary_to_json(const RunResult& result, const GraphSpec& spec, std::string* text = nullptr);
+
 }  // namespace osprey

@@ -1,0 +1,424 @@
+// pick_and_place: the mission of the paper's experiment (§IV), as a state machine over a planner
+// (nmpc or manual_reference, both answer msg::ManipulationGoal) and the gripper:
+//   wait -> take_off -> approach -> grasp -> retrieve -> place -> release -> land -> done,
+// with timeouts and an abort to a safe hover on any failure (README.md lists the checks).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "osprey/component.hpp"
+#include "osprey/families/dynamics_model.hpp"
+#include "osprey/messages/gripper.hpp"
+#include "osprey/messages/mission.hpp"
+#include "osprey/messages/planning.hpp"
+#include "osprey/messages/pose.hpp"
+#include "osprey/messages/state.hpp"
+#include "osprey/plugin.hpp"
+
+namespace {
+
+using osprey::Time;
+using osprey::to_seconds;
+using osprey::msg::ManipulationGoal;
+using osprey::msg::PlannerStatus;
+
+enum Phase : int { kWait = 0, kTakeOff, kApproach, kGrasp, kRetrieve, kPlace, kRelease, kLand, kDone, kAbort };
+
+const char* phase_name(int p) {
+  static const char* names[] = {"wait",  "take_off", "approach", "grasp", "retrieve",
+                                "place", "release",  "land",     "done",  "abort"};
+  return p >= 0 && p <= kAbort ? names[p] : "?";
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+Eigen::Vector3d vec3(const osprey::Params& p, const char* name) {
+  const std::vector<double> v = p.get_doubles(name);
+  return {v[0], v[1], v[2]};
+}
+
+class PickAndPlace final : public osprey::Component {
+ public:
+  static osprey::PluginDescriptor describe() {
+    using osprey::ParamSpec;
+    osprey::PluginDescriptor d;
+    d.name = "pick_and_place";
+    d.version = "1.0.0";
+    d.description =
+        "Pick-and-place mission: take off, approach and grasp the object, retrieve it, place it, land; aborts to a "
+        "safe hover on solver failure, a lost object, excessive tilt, a stale state or a timeout";
+    d.default_rate_hz = 50.0;
+    d.params = {
+        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
+            .describe("dynamics model for the kinematics (tip position): the same URDF as the plant"),
+        ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
+        ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0}).length(3).describe(
+            "grasp point relative to the object's origin, world axes [m]: the tip goes there"),
+        ParamSpec::real("cruise_height", 1.2).range(0.1, 100).describe("take-off target height of the base [m]"),
+        ParamSpec::real("takeoff_duration_s", 2.0).range(0.1, 60).describe("planned take-off time [s]"),
+        ParamSpec::real("approach_duration_s", 3.0).range(0.1, 60).describe(
+            "planned time from the approach start to the tip at the grasp point [s] (paper: 2-5 s)"),
+        ParamSpec::real("grasp_tolerance_m", 0.03).range(1e-4, 1).describe("tip error below which the gripper closes [m]"),
+        ParamSpec::real("settle_timeout_s", 2.0).range(0, 60).describe(
+            "time after a planned arrival to get within tolerance before the phase fails [s]"),
+        ParamSpec::real("close_timeout_s", 1.0).range(0.01, 60).describe("time for the gripper to report held [s]"),
+        ParamSpec::real("lift_height", 0.3).range(0.0, 10).describe("retrieve: lift the tip this much [m]"),
+        ParamSpec::real("retrieve_duration_s", 1.5).range(0.1, 60).describe("planned lift time [s]"),
+        ParamSpec::reals("place_position").length(3).describe("where the object's origin is to be placed, world [m]"),
+        ParamSpec::real("place_duration_s", 3.0).range(0.1, 60).describe("planned transfer time [s]"),
+        ParamSpec::real("place_tolerance_m", 0.05).range(1e-4, 10).describe(
+            "placed: the released object rests within this distance of place_position [m]"),
+        ParamSpec::real("release_wait_s", 1.0).range(0.0, 60).describe("wait after opening before measuring [s]"),
+        ParamSpec::reals("land_position").length(3).describe("base target of the landing phase, world [m]"),
+        ParamSpec::real("land_duration_s", 3.0).range(0.1, 60).describe("planned landing time [s]"),
+        ParamSpec::real("base_tolerance_m", 0.1).range(1e-4, 10).describe("base position tolerance of take-off and landing [m]"),
+        ParamSpec::real("max_tilt_deg", 45.0).range(1, 90).describe("abort above this tilt [deg]"),
+        ParamSpec::real("object_lost_m", 0.1).range(1e-3, 10).describe(
+            "abort when a held object is farther than this from the grasp point [m]"),
+        ParamSpec::real("retarget_m", 0.03).range(1e-4, 10).describe(
+            "approach: send a new goal when the object estimate moves more than this [m]"),
+        ParamSpec::real("phase_timeout_s", 15.0).range(0.1, 600).describe("abort when a phase lasts longer [s]"),
+        ParamSpec::real("stale_timeout_s", 0.2).range(0.0, 60).describe("abort when the state is invalid this long [s]"),
+        ParamSpec::real("abort_hold_s", 2.0).range(0.0, 60).describe("hover this long after an abort, then end the run [s]"),
+        ParamSpec::boolean("stop_when_done", true).describe("end the run when the mission finishes or aborts"),
+    };
+    d.ports = {
+        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated vehicle and arm state", true),
+        osprey::input_spec<osprey::msg::Pose>("object", "object pose (ground truth or vision)", true),
+        osprey::input_spec<osprey::msg::GripperState>("gripper", "gripper state: held only when physically held", true),
+        osprey::input_spec<PlannerStatus>("planner", "status of the planner answering the goals", true),
+        osprey::output_spec<ManipulationGoal>("goal", "goals for the planner"),
+        osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
+        osprey::output_spec<osprey::msg::MissionStatus>("status", "phase and live checks, every step"),
+    };
+    return d;
+  }
+
+ protected:
+  void DoConfigure(const osprey::Params& p) override {
+    model_context_ = context().child("model");
+    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
+    data_ = model_->create_data();
+    tip_ = model_->frame_index(p.get_string("tip_frame"));
+    if (tip_ < 0) throw osprey::InputError(p.where("tip_frame"), "the model has no frame '" + p.get_string("tip_frame") + "'");
+    grasp_offset_ = vec3(p, "grasp_offset");
+    cruise_height_ = p.get_double("cruise_height");
+    takeoff_s_ = p.get_double("takeoff_duration_s");
+    approach_s_ = p.get_double("approach_duration_s");
+    grasp_tol_ = p.get_double("grasp_tolerance_m");
+    settle_s_ = p.get_double("settle_timeout_s");
+    close_s_ = p.get_double("close_timeout_s");
+    lift_ = p.get_double("lift_height");
+    retrieve_s_ = p.get_double("retrieve_duration_s");
+    place_ = vec3(p, "place_position");
+    place_s_ = p.get_double("place_duration_s");
+    place_tol_ = p.get_double("place_tolerance_m");
+    release_s_ = p.get_double("release_wait_s");
+    land_ = vec3(p, "land_position");
+    land_s_ = p.get_double("land_duration_s");
+    base_tol_ = p.get_double("base_tolerance_m");
+    max_tilt_deg_ = p.get_double("max_tilt_deg");
+    lost_m_ = p.get_double("object_lost_m");
+    retarget_m_ = p.get_double("retarget_m");
+    phase_timeout_s_ = p.get_double("phase_timeout_s");
+    stale_s_ = p.get_double("stale_timeout_s");
+    abort_hold_s_ = p.get_double("abort_hold_s");
+    stop_when_done_ = p.get_bool("stop_when_done");
+  }
+
+  void DoStep(Time t) override {
+    now_ = t;
+    read_inputs(t);
+    if (phase_ != kWait && phase_ != kDone && phase_ != kAbort) safety_checks(t);
+    switch (phase_) {
+      case kWait: wait(t); break;
+      case kTakeOff: take_off(t); break;
+      case kApproach: approach(t); break;
+      case kGrasp: grasp(t); break;
+      case kRetrieve: retrieve(t); break;
+      case kPlace: place(t); break;
+      case kRelease: release(t); break;
+      case kLand: land(t); break;
+      case kDone: break;
+      case kAbort:
+        if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_) {
+          stop_sent_ = true;
+          context().request_stop(false, "mission aborted in " + std::string(phase_name(aborted_in_)) + ": " + abort_reason_);
+        }
+        break;
+    }
+    publish_status(t);
+  }
+
+  void DoDeactivate() override {
+    auto& c = context();
+    c.report("phase", osprey::Value::from_string(phase_name(phase_)));
+    c.report("success", osprey::Value::from_bool(phase_ == kDone));
+    c.report("grasped", osprey::Value::from_bool(grasped_));
+    c.report("time_to_grasp_s", osprey::Value::from_double(time_to_grasp_s_));
+    c.report("tip_error_at_grasp_m", osprey::Value::from_double(tip_error_at_grasp_));
+    c.report("placed", osprey::Value::from_bool(placed_));
+    c.report("placement_error_m", osprey::Value::from_double(placement_error_));
+    c.report("max_tilt_deg", osprey::Value::from_double(max_tilt_seen_));
+    c.report("mission_time_s", osprey::Value::from_double(mission_start_ >= 0 ? to_seconds(now_ - mission_start_) : 0.0));
+    c.report("abort_reason", osprey::Value::from_string(abort_reason_));
+    if (phase_ == kAbort) c.report("aborted_in", osprey::Value::from_string(phase_name(aborted_in_)));
+  }
+
+ private:
+  void read_inputs(Time t) {
+    if (auto s = state_in_.latest(); s && static_cast<int>(s->x.size()) == model_->nx()) {
+      state_valid_ = s->valid && s->x.allFinite();
+      if (state_valid_) {
+        x_ = s->x;
+        have_state_ = true;
+        last_valid_state_ = t;
+        Eigen::Matrix3d R;
+        model_->frame_pose(x_, tip_, tip_pos_, R, *data_);
+        const Eigen::Quaterniond q(x_[3], x_[4], x_[5], x_[6]);
+        const double c = std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
+        tilt_deg_ = std::acos(c) * 180.0 / M_PI;
+        speed_ = x_.segment(7 + model_->nv() - 6 + 3, 3).norm();  // |nu|, the base's linear speed
+      }
+    }
+    if (auto o = object_in_.latest()) {
+      object_ = o->position;
+      have_object_ = true;
+    }
+    if (auto g = gripper_in_.latest()) {
+      held_ = g->held;
+      have_gripper_ = true;
+    }
+    if (auto pl = planner_in_.latest()) planner_ = *pl;
+  }
+
+  void safety_checks(Time t) {
+    max_tilt_seen_ = std::max(max_tilt_seen_, tilt_deg_);
+    if (tilt_deg_ > max_tilt_deg_) return abort(t, "tilt " + fmt(tilt_deg_) + " deg > max_tilt_deg " + fmt(max_tilt_deg_));
+    if (to_seconds(t - last_valid_state_) > stale_s_) return abort(t, "no valid state for " + fmt(to_seconds(t - last_valid_state_)) + " s");
+    if (to_seconds(t - phase_start_) > phase_timeout_s_)
+      return abort(t, std::string(phase_name(phase_)) + " timed out after " + fmt(phase_timeout_s_) + " s");
+    if (goal_sequence_ > 0 && planner_.goal_sequence == goal_sequence_ && planner_.state == PlannerStatus::kFailed)
+      return abort(t, "the planner failed on goal " + std::to_string(goal_sequence_) + " (solver status " +
+                          std::to_string(planner_.solver_status) + ")");
+    // An object that drops off its stand before it is held is a failed grasp, not a target to chase.
+    if ((phase_ == kApproach || phase_ == kGrasp) && !held_ && object_.z() < object_on_stand_.z() - lost_m_)
+      return abort(t, "the object fell off its stand (" + fmt(object_on_stand_.z() - object_.z()) + " m down)");
+    if ((phase_ == kRetrieve || phase_ == kPlace) && (!held_ || (object_ - (tip_pos_ - grasp_offset_)).norm() > lost_m_))
+      return abort(t, held_ ? "the object is " + fmt((object_ - (tip_pos_ - grasp_offset_)).norm()) + " m from the gripper"
+                            : "the gripper lost the object");
+  }
+
+  void enter(int phase, Time t) {
+    context().logger().info(std::string("phase ") + phase_name(phase_) + " -> " + phase_name(phase) + " at t = " +
+                            fmt(to_seconds(t)) + " s");
+    phase_ = phase;
+    phase_start_ = t;
+  }
+
+  void abort(Time t, const std::string& reason) {
+    if (phase_ == kAbort) return;
+    abort_reason_ = reason;
+    aborted_in_ = phase_;
+    context().logger().warn("abort in " + std::string(phase_name(phase_)) + ": " + reason + "; holding a hover");
+    send_goal(t, ManipulationGoal::kHold, Eigen::Vector3d::Zero(), 0.0);
+    enter(kAbort, t);
+  }
+
+  void send_goal(Time t, int kind, const Eigen::Vector3d& target, double duration) {
+    auto g = std::make_shared<ManipulationGoal>();
+    g->stamp = t;
+    g->sequence = ++goal_sequence_;
+    g->kind = kind;
+    g->target = target;
+    g->duration_s = duration;
+    g->holding = held_;
+    goal_target_ = target;
+    goal_.publish(std::move(g));
+  }
+
+  void gripper(Time t, bool close) {
+    auto c = std::make_shared<osprey::msg::GripperCommand>();
+    c->stamp = t;
+    c->close = close;
+    gripper_out_.publish(std::move(c));
+  }
+
+  /// The planner has answered the current goal and its planned arrival time has passed.
+  bool planner_arrived() const {
+    return planner_.goal_sequence == goal_sequence_ && planner_.state == PlannerStatus::kArrived;
+  }
+  double since_arrival(Time t) {
+    if (!planner_arrived()) {
+      arrived_at_ = -1;
+      return -1.0;
+    }
+    if (arrived_at_ < 0) arrived_at_ = t;
+    return to_seconds(t - arrived_at_);
+  }
+
+  void wait(Time t) {
+    if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
+    mission_start_ = t;
+    gripper(t, false);
+    home_ = x_.head<3>();
+    send_goal(t, ManipulationGoal::kBase, Eigen::Vector3d(home_.x(), home_.y(), cruise_height_), takeoff_s_);
+    enter(kTakeOff, t);
+  }
+
+  void take_off(Time t) {
+    const double arrived = since_arrival(t);
+    const double err = (x_.head<3>() - goal_target_).norm();
+    if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) return start_approach(t);
+    if (arrived > settle_s_) abort(t, "take-off: base " + fmt(err) + " m from the target after the planned arrival");
+  }
+
+  void start_approach(Time t) {
+    approach_start_ = t;
+    object_on_stand_ = object_;
+    grasp_point_ = object_ + grasp_offset_;
+    send_goal(t, ManipulationGoal::kTip, grasp_point_, approach_s_);
+    arrival_time_ = t + osprey::from_seconds(approach_s_);
+    enter(kApproach, t);
+  }
+
+  void approach(Time t) {
+    // A moving object estimate (vision) retargets the planner with the remaining time.
+    const Eigen::Vector3d point = object_ + grasp_offset_;
+    const double to_go = to_seconds(arrival_time_ - t);
+    if ((point - grasp_point_).norm() > retarget_m_ && to_go > 0.3) {
+      grasp_point_ = point;
+      send_goal(t, ManipulationGoal::kTip, grasp_point_, to_go);
+    }
+    const double err = (tip_pos_ - grasp_point_).norm();
+    tip_error_ = err;
+    const double arrived = since_arrival(t);
+    if (arrived >= 0 && err < grasp_tol_) {
+      tip_error_at_grasp_ = err;
+      gripper(t, true);
+      return enter(kGrasp, t);
+    }
+    if (arrived > settle_s_)
+      abort(t, "approach: tip " + fmt(err) + " m from the grasp point " + fmt(settle_s_) + " s after the planned arrival");
+  }
+
+  void grasp(Time t) {
+    tip_error_ = (tip_pos_ - grasp_point_).norm();
+    if (held_) {
+      time_to_grasp_s_ = to_seconds(t - approach_start_);
+      object_at_grasp_ = object_;
+      send_goal(t, ManipulationGoal::kTip, tip_pos_ + Eigen::Vector3d(0, 0, lift_), retrieve_s_);
+      return enter(kRetrieve, t);
+    }
+    if (to_seconds(t - phase_start_) > close_s_) abort(t, "the gripper closed but does not hold the object");
+  }
+
+  void retrieve(Time t) {
+    tip_error_ = (tip_pos_ - goal_target_).norm();
+    const double arrived = since_arrival(t);
+    // Grasped: held, and lifted with the gripper (an object knocked off the stand is not).
+    if (held_ && object_.z() > object_at_grasp_.z() + 0.5 * lift_) grasped_ = true;
+    if (arrived >= 0 && tip_error_ < 2 * grasp_tol_) {
+      if (!grasped_) return abort(t, "retrieve: the object did not rise with the gripper");
+      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_, place_s_);
+      return enter(kPlace, t);
+    }
+    if (arrived > settle_s_) abort(t, "retrieve: tip " + fmt(tip_error_) + " m from the lift point after the planned arrival");
+  }
+
+  void place(Time t) {
+    tip_error_ = (tip_pos_ - goal_target_).norm();
+    const double arrived = since_arrival(t);
+    if (arrived >= 0 && tip_error_ < grasp_tol_) {
+      gripper(t, false);
+      return enter(kRelease, t);
+    }
+    if (arrived > settle_s_) abort(t, "place: tip " + fmt(tip_error_) + " m from the drop-off point after the planned arrival");
+  }
+
+  void release(Time t) {
+    if (to_seconds(t - phase_start_) < release_s_) return;
+    placement_error_ = (object_ - place_).norm();
+    placed_ = !held_ && placement_error_ <= place_tol_;
+    if (held_) return abort(t, "release: the gripper still holds the object");
+    send_goal(t, ManipulationGoal::kBase, land_, land_s_);
+    enter(kLand, t);
+  }
+
+  void land(Time t) {
+    const double arrived = since_arrival(t);
+    const double err = (x_.head<3>() - land_).norm();
+    tip_error_ = err;
+    if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) {
+      enter(kDone, t);
+      if (stop_when_done_ && !stop_sent_) {
+        stop_sent_ = true;
+        context().request_stop(placed_, placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
+      }
+      return;
+    }
+    if (arrived > settle_s_) abort(t, "land: base " + fmt(err) + " m from the landing point after the planned arrival");
+  }
+
+  void publish_status(Time t) {
+    auto s = std::make_shared<osprey::msg::MissionStatus>();
+    s->stamp = t;
+    s->phase = phase_;
+    s->phase_time_s = to_seconds(t - phase_start_);
+    s->tip_error_m = tip_error_;
+    s->tilt_deg = tilt_deg_;
+    s->holding = held_;
+    s->aborted = phase_ == kAbort;
+    status_out_.publish(std::move(s));
+  }
+
+  osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state"};
+  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object"};
+  osprey::InputPort<osprey::msg::GripperState> gripper_in_{*this, "gripper"};
+  osprey::InputPort<PlannerStatus> planner_in_{*this, "planner"};
+  osprey::OutputPort<ManipulationGoal> goal_{*this, "goal"};
+  osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command"};
+  osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status"};
+
+  std::unique_ptr<osprey::Context> model_context_;
+  osprey::PluginPtr<osprey::DynamicsModel> model_;
+  std::unique_ptr<osprey::DynamicsData> data_;
+  int tip_ = -1;
+
+  Eigen::Vector3d grasp_offset_, place_, land_;
+  double cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2, close_s_ = 1;
+  double lift_ = 0.3, retrieve_s_ = 1.5, place_s_ = 3, place_tol_ = 0.05, release_s_ = 1, land_s_ = 3;
+  double base_tol_ = 0.1, max_tilt_deg_ = 45, lost_m_ = 0.1, retarget_m_ = 0.03, phase_timeout_s_ = 15;
+  double stale_s_ = 0.2, abort_hold_s_ = 2;
+  bool stop_when_done_ = true;
+
+  int phase_ = kWait, aborted_in_ = kWait;
+  Time now_ = 0, phase_start_ = 0, mission_start_ = -1, approach_start_ = 0, arrival_time_ = 0;
+  Time last_valid_state_ = 0, arrived_at_ = -1;
+  Eigen::VectorXd x_;
+  Eigen::Vector3d tip_pos_ = Eigen::Vector3d::Zero(), object_ = Eigen::Vector3d::Zero(), home_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d grasp_point_ = Eigen::Vector3d::Zero(), goal_target_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_at_grasp_ = Eigen::Vector3d::Zero(), object_on_stand_ = Eigen::Vector3d::Zero();
+  bool have_state_ = false, state_valid_ = false, have_object_ = false, have_gripper_ = false, held_ = false;
+  double tilt_deg_ = 0, speed_ = 0, tip_error_ = 0, max_tilt_seen_ = 0;
+  PlannerStatus planner_;
+  std::int64_t goal_sequence_ = 0;
+  bool stop_sent_ = false;
+
+  bool grasped_ = false, placed_ = false;
+  double time_to_grasp_s_ = 0, tip_error_at_grasp_ = 0, placement_error_ = 0;
+  std::string abort_reason_;
+};
+
+}  // namespace
+
+OSPREY_PLUGIN(PickAndPlace)

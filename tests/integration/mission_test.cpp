@@ -1,0 +1,110 @@
+// The pick_and_place mission through the real loader and executor on the ideal manipulator
+// (mock_manipulator), with the manual baseline or the NMPC as the planner: the complete mission,
+// and every abort path (a gripper that never holds, an object knocked off its stand, a drop while
+// carrying, excessive tilt, a stale state, a failing solver), each ending in a safe hover with the
+// reason in the run's summary.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace osprey::test {
+namespace {
+
+struct Mission {
+  int exit_code = -1;
+  std::string output;
+  nlohmann::json summary;
+};
+
+Mission run_mission(const std::string& graph, const std::string& sets = "") {
+  TempDir dir;
+  const CommandResult r = run_cli("run " + source_path(graph).string() + " --out " + dir.path().string() + " " + sets);
+  Mission m;
+  m.exit_code = r.exit_code;
+  m.output = r.output;
+  const std::string text = read_file(dir.path() / "summary.json");
+  if (!text.empty()) m.summary = nlohmann::json::parse(text);
+  return m;
+}
+
+const std::string kManual = "configs/graphs/mock_pick_and_place.yaml";
+const std::string kNmpc = "tests/graphs/mission/mock_pick_and_place_nmpc.yaml";
+
+TEST(Mission, ManualBaselineCompletesThePickAndPlace) {
+  const Mission m = run_mission(kManual);
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(m.summary["success"], true) << m.summary.dump(2);
+  EXPECT_EQ(m.summary["grasped"], true);
+  EXPECT_EQ(m.summary["placed"], true);
+  EXPECT_LT(m.summary["placement_error_m"].get<double>(), 0.05);
+  EXPECT_LT(m.summary["tip_error_at_grasp_m"].get<double>(), 0.03);
+  // Sequential waypoints: far slower than the NMPC's planned 3 s.
+  EXPECT_GT(m.summary["time_to_grasp_s"].get<double>(), 6.0);
+  EXPECT_NE(m.output.find("phase land -> done"), std::string::npos) << m.output;
+}
+
+void expect_abort(const Mission& m, const std::string& phase, const std::string& reason) {
+  EXPECT_EQ(m.exit_code, 1) << m.output;
+  EXPECT_EQ(m.summary["success"], false) << m.summary.dump(2);
+  EXPECT_EQ(m.summary["aborted_in"], phase) << m.summary.dump(2);
+  EXPECT_NE(m.summary["abort_reason"].get<std::string>().find(reason), std::string::npos) << m.summary.dump(2);
+  EXPECT_NE(m.output.find("holding a hover"), std::string::npos) << m.output;
+  EXPECT_EQ(m.summary["placed"], false);
+}
+
+TEST(Mission, AGripperThatNeverHoldsAborts) {
+  const Mission m = run_mission(kManual, "--set plant.never_hold=true");
+  expect_abort(m, "grasp", "does not hold the object");
+  EXPECT_EQ(m.summary["grasped"], false);
+}
+
+TEST(Mission, AnObjectKnockedOffItsStandIsAFailedGraspNotASuccess) {
+  const Mission m = run_mission(kManual, "--set plant.knock_object_at_s=4.0");
+  expect_abort(m, "approach", "fell off its stand");
+  EXPECT_EQ(m.summary["grasped"], false);
+}
+
+TEST(Mission, ADropWhileCarryingAborts) {
+  // The manual baseline grasps at ~9.4 s and carries from ~11 s on.
+  const Mission m = run_mission(kManual, "--set plant.drop_at_s=12.0");
+  expect_abort(m, "place", "lost the object");
+  EXPECT_EQ(m.summary["grasped"], true);  // it was lifted before it dropped
+}
+
+TEST(Mission, ExcessiveTiltAborts) {
+  const Mission m = run_mission(kManual, "--set plant.tilt_at_s=3.0");
+  expect_abort(m, "approach", "tilt");
+  EXPECT_GT(m.summary["max_tilt_deg"].get<double>(), 45.0);
+}
+
+TEST(Mission, AStaleStateAborts) {
+  const Mission m = run_mission(kManual, "--set plant.stale_at_s=3.0");
+  expect_abort(m, "approach", "no valid state");
+}
+
+TEST(Mission, ASolverFailureKeepsTheLastReferenceAndAborts) {
+  const Mission m = run_mission(kNmpc, "--set planner.solver.plugin=mock_solver --set planner.solver.params.status=diverged");
+  expect_abort(m, "take_off", "planner failed");
+  EXPECT_NE(m.output.find("the last good reference stays in force"), std::string::npos) << m.output;
+}
+
+TEST(Mission, AGraphWithoutThePlannerStatusIsRefusedAtLoad) {
+  TempDir dir;
+  std::string graph = read_file(source_path(kManual));
+  const std::string line = "  - {from: planner.status, to: mission.planner}\n";
+  ASSERT_NE(graph.find(line), std::string::npos);
+  graph.erase(graph.find(line), line.size());
+  // Relative model paths: keep the file next to the original.
+  const auto file = source_path("configs/graphs/.mission_test_missing.yaml");
+  std::ofstream(file) << graph;
+  const CommandResult r = run_cli("check " + file.string());
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("required input 'mission.planner'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace osprey::test
