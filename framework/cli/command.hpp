@@ -31,5 +31,6 @@ void add_run_commands(CLI::App& app, Action& selected);     // run, check, graph
 void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
 void add_model_commands(CLI::App& app, Action& selected);   // model info / eval / simulate
 void add_solve_commands(CLI::App& app, Action& selected);   // solve
+void add_scenario_commands(CLI::App& app, Action& selected);  // scenario
 
 }  // namespace osprey::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   osprey::cli::add_plugin_commands(app, selected);
   osprey::cli::add_model_commands(app, selected);
   osprey::cli::add_solve_commands(app, selected);
+  osprey::cli::add_scenario_commands(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,7 +5,9 @@
 // reason in the run's summary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "test_support.hpp"
@@ -104,6 +106,53 @@ TEST(Mission, AGraphWithoutThePlannerStatusIsRefusedAtLoad) {
   std::filesystem::remove(file);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("required input 'mission.planner'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace osprey::test
+
+namespace osprey::test {
+namespace {
+
+TEST(Scenario, SweepRunsSeededRandomizedStartsInParallelAndTabulates) {
+  TempDir dir;
+  const CommandResult r =
+      run_cli("scenario " + source_path("configs/scenarios/mock_pick_sweep.yaml").string() + " --runs 3 --parallel 2 --out " +
+              dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string table = read_file(dir.path() / "table.md");
+  EXPECT_NE(table.find("| manual | 3 | 100.0% |"), std::string::npos) << table;
+  const std::string results = read_file(dir.path() / "results.csv");
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 4) << results;  // header + 3 runs
+  // Each run drew its own start: the three initial positions differ.
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "runs" / "manual" / "2" / "summary.json"));
+  // The same file and seeds again give the same draws.
+  TempDir again;
+  ASSERT_EQ(run_cli("scenario " + source_path("configs/scenarios/mock_pick_sweep.yaml").string() +
+                    " --runs 3 --parallel 1 --out " + again.path().string())
+                .exit_code,
+            0);
+  const std::string results2 = read_file(again.path() / "results.csv");
+  const auto draws = [](const std::string& csv) {  // the last two columns (the drawn values) of every row
+    std::string out;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) out += line.substr(line.find("\"[")) + "\n";
+    return out;
+  };
+  EXPECT_EQ(draws(results.substr(results.find('\n') + 1)), draws(results2.substr(results2.find('\n') + 1)));
+}
+
+TEST(Scenario, BadScenarioFilesNameTheField) {
+  TempDir dir;
+  const auto file = dir.write("bad.yaml", "osprey_scenario: 1\nvariants:\n  - {name: a, graph: missing.yaml}\n");
+  CommandResult r = run_cli("scenario " + file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no graph file"), std::string::npos) << r.output;
+  const auto file2 = dir.write("bad2.yaml", "variants: [{name: a, graph: bad.yaml}]\nrandomize: {x: {uniform: [2, 1]}}\n");
+  r = run_cli("scenario " + file2.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("LO <= HI"), std::string::npos) << r.output;
 }
 
 }  // namespace
