@@ -376,6 +376,8 @@ class PickAndPlace final : public osprey::Component {
     s->phase_time_s = to_seconds(t - phase_start_);
     s->tip_error_m = tip_error_;
     s->tilt_deg = tilt_deg_;
+    s->tip = tip_pos_;
+    s->object = object_;
     s->holding = held_;
     s->aborted = phase_ == kAbort;
     status_out_.publish(std::move(s));

@@ -18,6 +18,8 @@ struct MissionStatus {
   double phase_time_s = 0.0;   ///< time since the phase began
   double tip_error_m = 0.0;    ///< |tip - current target| (grasp point while approaching)
   double tilt_deg = 0.0;       ///< angle between the base z axis and the world z axis
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();     ///< gripper tip position (from the state) [m]
+  Eigen::Vector3d object = Eigen::Vector3d::Zero();  ///< object position as the mission sees it [m]
   bool holding = false;        ///< the gripper reports the object held
   bool aborted = false;
 
@@ -27,6 +29,8 @@ struct MissionStatus {
     v("phase_time_s", m.phase_time_s);
     v("tip_error_m", m.tip_error_m);
     v("tilt_deg", m.tilt_deg);
+    v("tip", m.tip);
+    v("object", m.object);
     v("holding", m.holding);
     v("aborted", m.aborted);
   }
