@@ -26,3 +26,14 @@ add_executable(osprey ${OSPREY_CLI_SOURCES})
 target_link_libraries(osprey PRIVATE osprey_framework osprey_compile_options CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog fmt::fmt)
 install(TARGETS osprey RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The solver conformance suite (osprey::solver_conformance), built where GoogleTest is available.
+option(OSPREY_BUILD_SOLVER_CONFORMANCE "Build and install the solver conformance suite (needs GoogleTest)" ON)
+if(OSPREY_BUILD_SOLVER_CONFORMANCE)
+  find_package(GTest)
+  if(GTest_FOUND)
+    add_subdirectory(testing)
+  else()
+    message(STATUS "GoogleTest not found: the solver conformance suite is not built")
+  endif()
+endif()

@@ -43,6 +43,15 @@ add_dependencies(osprey_integration_tests osprey osprey_test_plugins)
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 
+# The solver conformance suite (osprey::solver_conformance) against the built-in solvers.
+if(TARGET osprey_solver_conformance)
+  add_executable(osprey_solver_conformance_tests ${CMAKE_CURRENT_SOURCE_DIR}/conformance/builtin_solvers_test.cpp)
+  target_link_libraries(osprey_solver_conformance_tests PRIVATE osprey_solver_conformance osprey_compile_options
+                        GTest::gtest_main)
+  add_dependencies(osprey_solver_conformance_tests osprey_plugin_stagewise_newton osprey_plugin_gauss_newton)
+  gtest_discover_tests(osprey_solver_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+endif()
+
 # Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message
 # in its first line: "# expect: <fragment>".
 file(GLOB OSPREY_INVALID_GRAPHS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/graphs/invalid/*.yaml)
@@ -60,3 +69,13 @@ add_test(NAME sdk.third_party_plugin
                  -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/third_party_plugin -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sdk_work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party.cmake)
 set_tests_properties(sdk.third_party_plugin PROPERTIES LABELS integration TIMEOUT 600)
+
+# The installed SDK builds a third-party solver (examples/third_party_solver/) that passes the
+# solver conformance suite, and the installed host solves problems with it (~30 s).
+if(TARGET osprey_solver_conformance)
+  add_test(NAME sdk.third_party_solver
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/third_party_solver
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sdk_solver_work -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party_solver.cmake)
+  set_tests_properties(sdk.third_party_solver PROPERTIES LABELS integration TIMEOUT 600)
+endif()
