@@ -70,6 +70,8 @@ class PickAndPlace final : public osprey::Component {
         ParamSpec::real("grasp_tolerance_m", 0.03).range(1e-4, 1).describe("tip error below which the gripper closes [m]"),
         ParamSpec::real("settle_timeout_s", 2.0).range(0, 60).describe(
             "time after a planned arrival to get within tolerance before the phase fails [s]"),
+        ParamSpec::real("carry_tolerance_m", 0.08).range(1e-4, 1).describe(
+            "tip error that counts as arrived while carrying (retrieve, place) [m]: the payload loads the arm"),
         ParamSpec::real("close_timeout_s", 1.0).range(0.01, 60).describe("time for the gripper to report held [s]"),
         ParamSpec::real("lift_height", 0.3).range(0.0, 10).describe("retrieve: lift the tip this much [m]"),
         ParamSpec::real("retrieve_duration_s", 1.5).range(0.1, 60).describe("planned lift time [s]"),
@@ -117,6 +119,7 @@ class PickAndPlace final : public osprey::Component {
     grasp_tol_ = p.get_double("grasp_tolerance_m");
     settle_s_ = p.get_double("settle_timeout_s");
     close_s_ = p.get_double("close_timeout_s");
+    carry_tol_ = p.get_double("carry_tolerance_m");
     lift_ = p.get_double("lift_height");
     retrieve_s_ = p.get_double("retrieve_duration_s");
     place_ = vec3(p, "place_position");
@@ -327,7 +330,7 @@ class PickAndPlace final : public osprey::Component {
     const double arrived = since_arrival(t);
     // Grasped: held, and lifted with the gripper (an object knocked off the stand is not).
     if (held_ && object_.z() > object_at_grasp_.z() + 0.5 * lift_) grasped_ = true;
-    if (arrived >= 0 && tip_error_ < 2 * grasp_tol_) {
+    if (arrived >= 0 && tip_error_ < carry_tol_) {
       if (!grasped_) return abort(t, "retrieve: the object did not rise with the gripper");
       send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_, place_s_);
       return enter(kPlace, t);
@@ -338,7 +341,7 @@ class PickAndPlace final : public osprey::Component {
   void place(Time t) {
     tip_error_ = (tip_pos_ - goal_target_).norm();
     const double arrived = since_arrival(t);
-    if (arrived >= 0 && tip_error_ < grasp_tol_) {
+    if (arrived >= 0 && tip_error_ < carry_tol_) {
       gripper(t, false);
       return enter(kRelease, t);
     }
@@ -397,7 +400,7 @@ class PickAndPlace final : public osprey::Component {
   int tip_ = -1;
 
   Eigen::Vector3d grasp_offset_, place_, land_;
-  double cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2, close_s_ = 1;
+  double carry_tol_ = 0.08, cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2, close_s_ = 1;
   double lift_ = 0.3, retrieve_s_ = 1.5, place_s_ = 3, place_tol_ = 0.05, release_s_ = 1, land_s_ = 3;
   double base_tol_ = 0.1, max_tilt_deg_ = 45, lost_m_ = 0.1, retarget_m_ = 0.03, phase_timeout_s_ = 15;
   double stale_s_ = 0.2, abort_hold_s_ = 2;

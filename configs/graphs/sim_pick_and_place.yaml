@@ -1,0 +1,29 @@
+# The project's main job (issue 5): closed-loop aerial pick-and-place in simulation with NMPC
+# references (receding horizon on the full multibody dynamics, Stagewise Newton), faster than real
+# time in sim time. README's first command runs it and plots the result:
+#   osprey run configs/graphs/sim_pick_and_place.yaml --out out/sim_pick_and_place
+osprey: 1
+name: sim_pick_and_place
+include:
+  - file: sim_pick_and_place_base.yaml
+nodes:
+  - name: planner
+    plugin: nmpc
+    rate: 50
+    params:
+      problem: ../problems/nmpc_reach.yaml
+      solver: {plugin: stagewise_newton}
+      mode: receding
+      first_iterations: 100
+      replan_iterations: 3
+summary:
+  nmpc_rate_hz: planner.rate_hz
+  nmpc_solve_ms_p50: planner.solve_ms_p50
+  nmpc_solve_ms_max: planner.solve_ms_max
+  nmpc_failures: planner.failures
+connections:
+  - {from: estimator.state, to: planner.state}
+  - {from: planner.reference, to: controller.reference}
+  - {from: planner.reference, to: arm.reference}
+  - {from: planner.status, to: mission.planner}
+  - {from: mission.goal, to: planner.goal}

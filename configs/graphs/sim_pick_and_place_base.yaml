@@ -1,0 +1,71 @@
+# Everything of the simulated pick-and-place except the planner (included by
+# sim_pick_and_place.yaml: NMPC, and sim_pick_and_place_manual.yaml: the manual baseline).
+#   MuJoCo plant (500 Hz node, 1 kHz physics) -> mocap 120 Hz + IMU -> mocap_ekf (250 Hz)
+#   -> planner (reference) -> feedback_linearization (rotors, 250 Hz) + joint_pid (servos, 250 Hz)
+#   mission (50 Hz): take off, approach, grasp, retrieve, place, release, land.
+# The object sits on a stand at (0, 0, 0.87) (its centre at 0.9 m); the drop-off pad is at
+# (1.2, 0.8, 0.87).
+osprey: 1
+name: sim_pick_and_place_base
+seed: 1
+duration: 40.0
+nodes:
+  - name: plant
+    plugin: sim_mujoco
+    rate: 500
+    params:
+      model: ../models/quadrotor_arm.yaml
+      timestep: 0.001
+      initial_position: [-1.5, 0.0, 1.0]
+      start_in_hover: true
+      stand_position: [0.0, 0.0, 0.87]
+      place_position: [1.2, 0.8, 0.87]
+      object_mass: 0.1
+  - name: estimator
+    plugin: mocap_ekf
+    rate: 250
+    params:
+      model: ../models/quadrotor_arm.yaml
+  - name: controller
+    plugin: feedback_linearization
+    rate: 250
+    params:
+      model: ../models/quadrotor_arm.yaml
+      ki_position: [1.0, 1.0, 2.0]   # the payload and the model mismatch are not in the model
+  - name: arm
+    plugin: joint_pid
+    rate: 250
+    params:
+      model: ../models/quadrotor_arm.yaml
+      output: position
+  - name: mission
+    plugin: pick_and_place
+    rate: 50
+    params:
+      model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
+      cruise_height: 1.0
+      place_position: [1.2, 0.8, 0.9]
+      land_position: [0.6, 0.8, 0.6]
+summary:
+  success: mission.success
+  grasped: mission.grasped
+  time_to_grasp_s: mission.time_to_grasp_s
+  tip_error_at_grasp_m: mission.tip_error_at_grasp_m
+  placed: mission.placed
+  placement_error_m: mission.placement_error_m
+  max_tilt_deg: mission.max_tilt_deg
+  abort_reason: mission.abort_reason
+  aborted_in: mission.aborted_in
+connections:
+  - {from: plant.mocap_pose, to: estimator.mocap}
+  - {from: plant.imu, to: estimator.imu}
+  - {from: plant.joint_state, to: estimator.joints}
+  - {from: plant.joint_state, to: arm.joints}
+  - {from: estimator.state, to: controller.state}
+  - {from: estimator.state, to: mission.state}
+  - {from: controller.rotors, to: plant.rotor_command}
+  - {from: arm.command, to: plant.joint_command}
+  - {from: plant.object_pose, to: mission.object}
+  - {from: plant.gripper_state, to: mission.gripper}
+  - {from: mission.gripper_command, to: plant.gripper_command}
+record: all
