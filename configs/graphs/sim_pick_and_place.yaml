@@ -16,6 +16,7 @@ nodes:
       mode: receding
       first_iterations: 100
       replan_iterations: 3
+      min_dt: 0.02
 summary:
   nmpc_rate_hz: planner.rate_hz
   nmpc_solve_ms_p50: planner.solve_ms_p50

@@ -4,7 +4,7 @@
 #   -> planner (reference) -> feedback_linearization (rotors, 250 Hz) + joint_pid (servos, 250 Hz)
 #   mission (50 Hz): take off, approach, grasp, retrieve, place, release, land.
 # The object sits on a stand at (0, 0, 0.87) (its centre at 0.9 m); the drop-off pad is at
-# (1.2, 0.8, 0.87).
+# (1.2, 0, 0.87).
 osprey: 1
 name: sim_pick_and_place_base
 seed: 1
@@ -19,7 +19,7 @@ nodes:
       initial_position: [-1.5, 0.0, 1.0]
       start_in_hover: true
       stand_position: [0.0, 0.0, 0.87]
-      place_position: [1.2, 0.8, 0.87]
+      place_position: [1.2, 0.0, 0.87]
       object_mass: 0.1
   - name: estimator
     plugin: mocap_ekf
@@ -44,8 +44,8 @@ nodes:
     params:
       model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
       cruise_height: 1.0
-      place_position: [1.2, 0.8, 0.9]
-      land_position: [0.6, 0.8, 0.6]
+      place_position: [1.2, 0.0, 0.9]
+      land_position: [0.6, 0.0, 0.6]
 summary:
   success: mission.success
   grasped: mission.grasped

@@ -36,10 +36,17 @@ costs:
     stages: terminal
     target: [0.0, 0.0, 0.9]
     weights: 1000.0
+  # Arrive at rest and level: a hover the tracking controller can hold after the reference ends.
+  # Heading is free (the arm reaches in the body's x-z plane: the vehicle turns to the target).
   - name: arrive
     type: state
     stages: terminal
-    weights: {orientation: 10.0, angular_velocity: 10.0, linear_velocity: 10.0, joint_velocities: 1.0}
+    weights: {angular_velocity: 100.0, linear_velocity: 100.0, joint_velocities: 10.0}
+  - name: level
+    type: tilt
+    stages: terminal
+    max_tilt_deg: 0
+    weight: 1.0e6
   - name: joint_limits
     type: joint_limits
     lower: [1.309, -1.5707963267948966]

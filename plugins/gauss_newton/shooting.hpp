@@ -242,18 +242,31 @@ class ShootingLeastSquares {
   /// recursion). Quu is regularized relative to its diagonal (rotor inputs are speeds squared,
   /// joint torques ~1); a stage whose Quu cannot be factored gets K = 0. Controls at a bound get
   /// a zero gain row. Allocation-free.
+  /// Weights added to the cost's Gauss-Newton model for the gains only: a unit weight on every
+  /// tangent component of the state and a full control range costing as much, so that the
+  /// feedback also holds modes the cost leaves free (the arm held up against gravity, the attitude)
+  /// without driving the controls to their bounds.
+  static constexpr double kStateWeight = 1.0;
+  static constexpr double kControlWeight = 1.0;
+
   void compute_gains(ocp::ProblemEvaluator& evaluator, const Trajectory& traj) {
     const Eigen::VectorXd& lo = evaluator.u_min();
     const Eigen::VectorXd& hi = evaluator.u_max();
     const auto N = static_cast<std::size_t>(N_);
     P_.noalias() = Rx_[N].transpose() * Rx_[N];
+    P_.diagonal().array() += kStateWeight;
     for (int k = N_ - 1; k >= 0; --k) {
       const auto i = static_cast<std::size_t>(k);
       PA_.noalias() = P_ * A_[i];
       PB_.noalias() = P_ * B_[i];
       Qxx_.noalias() = Rx_[i].transpose() * Rx_[i];
+      Qxx_.diagonal().array() += kStateWeight;
       Qxx_.noalias() += A_[i].transpose() * PA_;
       Quu_.noalias() = Ru_[i].transpose() * Ru_[i];
+      for (int c = 0; c < nu_; ++c) {
+        const double range = hi[c] - lo[c];
+        Quu_(c, c) += std::isfinite(range) && range > 0 ? kControlWeight / (range * range) : 0.0;
+      }
       Quu_.noalias() += B_[i].transpose() * PB_;
       Qux_.noalias() = Ru_[i].transpose() * Rx_[i];
       Qux_.noalias() += B_[i].transpose() * PA_;
