@@ -58,7 +58,7 @@ summary:
   aborted_in: mission.aborted_in
 connections:
   - {from: plant.mocap_pose, to: estimator.mocap}
-  - {from: plant.imu, to: estimator.imu}
+  - {from: plant.imu, to: estimator.imu, depth: 4}   # 1 kHz IMU into a 250 Hz estimator
   - {from: plant.joint_state, to: estimator.joints}
   - {from: plant.joint_state, to: arm.joints}
   - {from: estimator.state, to: controller.state}

@@ -1,0 +1,1 @@
+osprey_add_plugin(feedback_linearization SOURCES feedback_linearization.cpp)

@@ -1,0 +1,388 @@
+// feedback_linearization: the paper's high-rate nonlinear tracking controller of the vehicle
+// (§I, §IV-B): it tracks the NMPC reference's pose and velocity with a geometric controller on
+// SE(3), linearizing the locked vehicle + arm through its 6 x 6 spatial inertia, with the NMPC's
+// rotor wrench as feed-forward, and allocates thrust and torques to rotor speeds squared.
+//
+// Control law (all vectors of the base link origin; R the base attitude, M the total mass):
+//   W_ff = (tau_ff, f_ff) = B_r u_ref          reference rotor inputs (coupled vehicle + arm), or
+//        = (M(r) vdot_ref + b(q, v))_base      inverse dynamics of the reference, when it has no controls
+//   a_fb  = -Kp e_p - Kd e_v - Ki int e_p      world frame, e = actual - reference
+//   F_d   = R_ref f_ff + M a_fb                desired force (world), tilt limited
+//   R_d   = [b1 b2 b3], b3 = F_d / |F_d|, heading b1 from the reference's x axis
+//   alpha = -K_R e_R - K_w e_w,  e_R = vee(R_d^T R - R^T R_d) / 2,  e_w = w - R^T R_d R_d^T R_ref w_ref
+//   tau   = tau_ff + M6_ww(r) alpha + M6_wv(r) R^T a_fb      (M6: top-left 6 x 6 of M(r), paper (4))
+//   T     = F_d . R e_z + e_z . M6_vw(r) alpha
+// The M6 terms are the feedback linearization of the locked system: the torque that makes the
+// linear correction act at the base origin without rotating the vehicle when the centre of mass
+// (arm) is offset, and the rotational inertia of vehicle + arm at the current joint angles.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "osprey/message_pool.hpp"
+#include "osprey/families/controller.hpp"
+#include "osprey/geometry/lie.hpp"
+#include "osprey/messages/actuators.hpp"
+#include "osprey/messages/state.hpp"
+#include "osprey/messages/vector.hpp"
+#include "osprey/multibody/flat_state.hpp"
+#include "osprey/multibody/loader.hpp"
+#include "osprey/multibody/model.hpp"
+#include "osprey/plugin.hpp"
+#include "reference_sampler.hpp"
+#include "rotor_allocation.hpp"
+
+namespace osprey::feedback_linearization {
+namespace {
+
+namespace mb = osprey::multibody;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+Vector3d vector3(const std::vector<double>& v) { return Vector3d(v[0], v[1], v[2]); }
+
+class FeedbackLinearization final : public osprey::Controller {
+ public:
+  static osprey::PluginDescriptor describe() {
+    using osprey::ParamSpec;
+    osprey::PluginDescriptor d;
+    d.name = "feedback_linearization";
+    d.version = "1.0.0";
+    d.description =
+        "Geometric SE(3) tracking of a reference trajectory, feedback-linearized through the vehicle + arm's locked "
+        "inertia, with the reference's rotor wrench as feed-forward; prioritized allocation to rotor speeds squared";
+    d.default_rate_hz = 250.0;
+    d.params = {
+        ParamSpec::path("model").describe("model YAML (URDF + rotors): mass, inertia, centre of mass, rotor geometry"),
+        ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity magnitude along -z [m/s^2]"),
+        ParamSpec::reals("kp_position", std::vector<double>{6.25, 6.25, 9.0}).length(3).range(0, 1e4)
+            .describe("position gains (world x, y, z) [1/s^2]"),
+        ParamSpec::reals("kd_velocity", std::vector<double>{5.0, 5.0, 6.0}).length(3).range(0, 1e4)
+            .describe("velocity gains (world x, y, z) [1/s]"),
+        ParamSpec::reals("ki_position", std::vector<double>{0.0, 0.0, 0.0}).length(3).range(0, 1e4)
+            .describe("integral gains on the position error (world x, y, z) [1/s^3]"),
+        ParamSpec::reals("integral_limit", std::vector<double>{2.0, 2.0, 2.0}).length(3).range(0, 100)
+            .describe("bound of each integral term [m/s^2]"),
+        ParamSpec::reals("kp_attitude", std::vector<double>{150.0, 150.0, 40.0}).length(3).range(0, 1e6)
+            .describe("attitude gains (body x, y, z) [1/s^2]"),
+        ParamSpec::reals("kd_rate", std::vector<double>{24.0, 24.0, 12.0}).length(3).range(0, 1e5)
+            .describe("angular rate gains (body x, y, z) [1/s]"),
+        ParamSpec::real("max_tilt_rad", 0.7).range(0.05, 1.5).describe("largest tilt of the desired force from vertical [rad]"),
+        ParamSpec::boolean("use_reference_controls", true)
+            .describe("feed-forward from the reference's rotor inputs; false: inverse dynamics of the reference states"),
+        ParamSpec::real("state_timeout_s", 0.1).range(1e-3, 10).describe("a state older than this counts as invalid [s]"),
+        ParamSpec::real("stale_hold_s", 0.5).range(0, 10)
+            .describe("on an invalid state, repeat the last command this long before the failsafe [s]"),
+        ParamSpec::real("failsafe_thrust_ratio", 0.9).range(0, 1.5)
+            .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors at minimum)"),
+    };
+    d.ports = {
+        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state x", true),
+        osprey::input_spec<osprey::msg::ReferenceTrajectory>("reference", "trajectory to track (states and controls)"),
+        osprey::output_spec<osprey::msg::RotorCommand>("rotors", "rotor speeds squared, model rotor order"),
+        osprey::output_spec<osprey::msg::Vector>(
+            "wrench", "commanded (torque[3], force[3]) then allocated (torque[3], force[3]) on the base, body axes"),
+    };
+    return d;
+  }
+
+ protected:
+  void DoConfigure(const osprey::Params& p) override {
+    try {
+      model_.emplace(mb::load_model(p.get_string("model")), Vector3d(0, 0, -p.get_double("gravity")));
+    } catch (const mb::ModelError& e) {
+      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
+    }
+    const mb::Model& m = *model_;
+    n_ = m.num_joints();
+    nr_ = m.num_rotors();
+    nx_ = mb::flat_state_size(n_);
+    nv_ = m.num_velocities();
+    nu_ = m.num_controls();
+    mass_ = m.total_mass();
+    gravity_ = p.get_double("gravity");
+    rotor_block_ = m.control_matrix().topLeftCorner(6, nr_);
+    try {
+      allocation_.emplace(rotor_block_, m.control_lower_bound().head(nr_), m.control_upper_bound().head(nr_));
+    } catch (const std::invalid_argument& e) {
+      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
+    }
+    kp_ = vector3(p.get_doubles("kp_position"));
+    kd_ = vector3(p.get_doubles("kd_velocity"));
+    ki_ = vector3(p.get_doubles("ki_position"));
+    integral_limit_ = vector3(p.get_doubles("integral_limit"));
+    kR_ = vector3(p.get_doubles("kp_attitude"));
+    kw_ = vector3(p.get_doubles("kd_rate"));
+    tan_max_tilt_ = std::tan(p.get_double("max_tilt_rad"));
+    use_controls_ = p.get_bool("use_reference_controls");
+    state_timeout_ = osprey::from_seconds(p.get_double("state_timeout_s"));
+    stale_hold_ = osprey::from_seconds(p.get_double("stale_hold_s"));
+    failsafe_ratio_ = p.get_double("failsafe_thrust_ratio");
+
+    data_.emplace(m.create_data());
+    r_.setZero(n_);
+    v_.setZero(nv_);
+    r_ref_.setZero(n_);
+    v_ref_.setZero(nv_);
+    zero_v_.setZero(nv_);
+    last_r_ = m.neutral_state().r;
+    sample_.resize(nx_, nu_, nv_);
+    u_.setZero(nr_);
+    last_u_.setZero(nr_);
+    failsafe_u_.setZero(nr_);
+    osprey::msg::RotorCommand rotors;
+    rotors.speeds_squared.setZero(nr_);
+    rotors_pool_.emplace(rotors);
+    osprey::msg::Vector wrench;
+    wrench.data.assign(12, 0.0);
+    wrench_pool_.emplace(wrench);
+  }
+
+  void DoActivate() override {
+    const double rate = context().rate_hz();
+    if (rate > 0 && rate < 250.0)
+      log().warn("running at " + std::to_string(rate) + " Hz; the attitude gains assume at least 250 Hz");
+  }
+
+  void DoStep(osprey::Time t) override {
+    const double dt = have_step_ ? std::clamp(osprey::to_seconds(t - last_step_), 0.0, 0.1) : 0.0;
+    have_step_ = true;
+    last_step_ = t;
+    read_references(t);
+    const std::shared_ptr<const osprey::msg::MultibodyState> s = state_.latest();
+    if (!s || !usable(*s, t)) {
+      hold_or_failsafe(t);
+      return;
+    }
+    if (invalid_) {
+      log().info("state valid again: tracking");
+      invalid_ = false;
+      in_failsafe_ = false;
+    }
+    const mb::Model& m = *model_;
+    mb::Data& data = *data_;
+    const double* x = s->x.data();
+    const Vector3d p(x[0], x[1], x[2]);
+    const Matrix3d R = osprey::geometry::rotation_from_wxyz(x[3], x[4], x[5], x[6]);
+    for (int j = 0; j < n_; ++j) r_[j] = x[7 + j];
+    for (int i = 0; i < nv_; ++i) v_[i] = x[7 + n_ + i];
+    const Vector3d omega = v_.head<3>();
+    const Vector3d v_world = R * v_.segment<3>(3);
+    last_r_ = r_;
+
+    // ---- reference at t (or hover at the first state's position, level, with its heading) ----
+    const osprey::msg::ReferenceTrajectory* ref = current_ ? current_.get() : next_.get();
+    if (ref) {
+      sample_reference(*ref, t, n_, sample_);
+    } else {
+      if (!hold_set_) {
+        hold_p_ = p;
+        hold_yaw_ = std::atan2(R(1, 0), R(0, 0));
+        hold_set_ = true;
+        log().info("no reference yet: holding the first state's position, level");
+      }
+      sample_.x.setZero();
+      sample_.x.head<3>() = hold_p_;
+      sample_.x[3] = std::cos(0.5 * hold_yaw_);
+      sample_.x[6] = std::sin(0.5 * hold_yaw_);
+      sample_.x.segment(7, n_) = r_;
+      sample_.vdot.setZero();
+    }
+    const Vector3d p_ref = sample_.x.head<3>();
+    const Matrix3d R_ref = osprey::geometry::rotation_from_wxyz(sample_.x[3], sample_.x[4], sample_.x[5], sample_.x[6]);
+    r_ref_ = sample_.x.segment(7, n_);
+    v_ref_ = sample_.x.segment(7 + n_, nv_);
+    const Vector3d omega_ref = v_ref_.head<3>();
+    const Vector3d v_ref_world = R_ref * v_ref_.segment<3>(3);
+
+    // ---- feed-forward wrench on the base, reference body axes ----
+    Eigen::Matrix<double, 6, 1> w_ff;
+    if (ref && use_controls_) {
+      w_ff.noalias() = rotor_block_ * sample_.u.head(nr_);
+    } else {
+      m.inverse_dynamics(data, R_ref, r_ref_, v_ref_, sample_.vdot);
+      w_ff = data.generalized_forces().head<6>();
+    }
+
+    // ---- translation: desired force ----
+    const Vector3d e_p = p - p_ref;
+    const Vector3d e_v = v_world - v_ref_world;
+    for (int i = 0; i < 3; ++i) {
+      if (ki_[i] > 0) {
+        integral_[i] += e_p[i] * dt;
+        const double bound = integral_limit_[i] / ki_[i];
+        integral_[i] = std::clamp(integral_[i], -bound, bound);
+      } else {
+        integral_[i] = 0.0;
+      }
+    }
+    const Vector3d a_fb = -kp_.cwiseProduct(e_p) - kd_.cwiseProduct(e_v) - ki_.cwiseProduct(integral_);
+    Vector3d F = R_ref * w_ff.tail<3>() + mass_ * a_fb;
+    F.z() = std::max(F.z(), 0.1 * mass_ * gravity_);
+    const double horizontal = F.head<2>().norm(), horizontal_max = F.z() * tan_max_tilt_;
+    if (horizontal > horizontal_max) F.head<2>() *= horizontal_max / horizontal;
+
+    // ---- attitude: desired frame from the force direction and the reference heading ----
+    const Vector3d b3 = F.normalized();
+    Vector3d b2 = b3.cross(R_ref.col(0));
+    Vector3d b1;
+    if (b2.norm() > 1e-6) {
+      b2.normalize();
+      b1 = b2.cross(b3);
+    } else {  // reference x axis along the force: take the heading from its y axis
+      b1 = R_ref.col(1).cross(b3).normalized();
+      b2 = b3.cross(b1);
+    }
+    Matrix3d R_d;
+    R_d.col(0) = b1;
+    R_d.col(1) = b2;
+    R_d.col(2) = b3;
+    const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
+    const Vector3d e_w = omega - R.transpose() * R_ref * omega_ref;
+    const Vector3d alpha = -kR_.cwiseProduct(e_R) - kw_.cwiseProduct(e_w);
+
+    // ---- feedback linearization through the locked spatial inertia at the current r ----
+    m.compute_mass_matrix(data, r_);
+    const auto M6 = data.mass_matrix().topLeftCorner<6, 6>();
+    const Vector3d a_fb_body = R.transpose() * a_fb;
+    const Vector3d tau = w_ff.head<3>() + M6.topLeftCorner<3, 3>() * alpha + M6.topRightCorner<3, 3>() * a_fb_body;
+    const double T = std::max(0.0, F.dot(R.col(2)) + M6.block<1, 3>(5, 0).dot(alpha));
+
+    const Eigen::Vector4d w(T, tau.x(), tau.y(), tau.z());
+    const RotorAllocation::Result result = allocation_->allocate(w, u_);
+    if (result.saturated) ++saturated_steps_;
+    last_u_ = u_;
+    have_command_ = true;
+    publish(t, w, u_);
+  }
+
+  void DoDeactivate() override {
+    auto report = [&](const char* key, std::int64_t value) { context().report(key, osprey::Value::from_int(value)); };
+    report("references_received", references_received_);
+    report("references_rejected", references_rejected_);
+    report("saturated_steps", saturated_steps_);
+    report("stale_steps", stale_steps_);
+    report("failsafe_steps", failsafe_steps_);
+  }
+
+ private:
+  bool usable(const osprey::msg::MultibodyState& s, osprey::Time t) const {
+    if (!s.valid || s.x.size() != nx_ || t - s.stamp > state_timeout_ || !s.x.allFinite()) return false;
+    return s.x.segment<4>(3).squaredNorm() > 1e-18;
+  }
+
+  void read_references(osprey::Time t) {
+    while (auto m = reference_.take()) {
+      ++references_received_;
+      const std::string problem = check_reference(*m, nx_, nu_);
+      if (!problem.empty()) {
+        if (references_rejected_++ == 0) log().warn("ignoring a reference trajectory: " + problem);
+        continue;
+      }
+      // A new reference replaces the previous one from its start on.
+      if (m->start <= t) {
+        current_ = std::move(m);
+        next_.reset();
+      } else {
+        next_ = std::move(m);
+      }
+    }
+    if (next_ && t >= next_->start) {
+      current_ = std::move(next_);
+      next_.reset();
+    }
+  }
+
+  /// The state is missing, invalid or old: repeat the last command for stale_hold_s, then the
+  /// failsafe (level-hover wrench at the last joint angles, scaled by failsafe_thrust_ratio).
+  /// Before the first command nothing is published.
+  void hold_or_failsafe(osprey::Time t) {
+    if (!have_command_) return;
+    ++stale_steps_;
+    if (!invalid_) {
+      invalid_ = true;
+      invalid_since_ = t;
+      log().warn("state invalid or older than state_timeout_s: repeating the last command");
+    }
+    if (t - invalid_since_ <= stale_hold_) {
+      publish_allocated(t, last_u_);
+      return;
+    }
+    if (!in_failsafe_) {
+      in_failsafe_ = true;
+      log().warn("state invalid for longer than stale_hold_s: failsafe (level-hover wrench x failsafe_thrust_ratio)");
+      mb::Data& data = *data_;
+      model_->compute_bias(data, Matrix3d::Identity(), last_r_, zero_v_);
+      const Eigen::Matrix<double, 6, 1> hover = data.bias().head<6>();
+      failsafe_w_ = failsafe_ratio_ * Eigen::Vector4d(hover[5], hover[0], hover[1], hover[2]);
+      allocation_->allocate(failsafe_w_, failsafe_u_);
+    }
+    ++failsafe_steps_;
+    publish(t, failsafe_w_, failsafe_u_);
+  }
+
+  void publish_allocated(osprey::Time t, const VectorXd& u) {
+    auto rotors = rotors_pool_->acquire();
+    rotors->stamp = t;
+    rotors->speeds_squared = u;
+    rotors_.publish(std::shared_ptr<const osprey::msg::RotorCommand>(std::move(rotors)));
+  }
+
+  void publish(osprey::Time t, const Eigen::Vector4d& w, const VectorXd& u) {
+    publish_allocated(t, u);
+    auto wrench = wrench_pool_->acquire();
+    wrench->stamp = t;
+    double* d = wrench->data.data();
+    d[0] = w[1];
+    d[1] = w[2];
+    d[2] = w[3];
+    d[3] = 0.0;
+    d[4] = 0.0;
+    d[5] = w[0];
+    const Eigen::Matrix<double, 6, 1> achieved = rotor_block_ * u;
+    for (int i = 0; i < 6; ++i) d[6 + i] = achieved[i];
+    wrench_.publish(std::shared_ptr<const osprey::msg::Vector>(std::move(wrench)));
+  }
+
+  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state"};
+  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
+  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
+  osprey::OutputPort<osprey::msg::Vector> wrench_{*this, "wrench"};
+
+  std::optional<mb::Model> model_;
+  std::optional<mb::Data> data_;
+  std::optional<RotorAllocation> allocation_;
+  std::optional<MessagePool<osprey::msg::RotorCommand>> rotors_pool_;
+  std::optional<MessagePool<osprey::msg::Vector>> wrench_pool_;
+  int n_ = 0, nr_ = 0, nx_ = 0, nv_ = 0, nu_ = 0;
+  double mass_ = 0.0, gravity_ = 9.81;
+  Eigen::MatrixXd rotor_block_;
+  Vector3d kp_, kd_, ki_, integral_limit_, kR_, kw_;
+  Vector3d integral_ = Vector3d::Zero();
+  double tan_max_tilt_ = 1.0;
+  bool use_controls_ = true;
+  osprey::Time state_timeout_ = 0, stale_hold_ = 0;
+  double failsafe_ratio_ = 0.9;
+
+  std::shared_ptr<const osprey::msg::ReferenceTrajectory> current_, next_;
+  ReferenceSample sample_;
+  VectorXd r_, v_, r_ref_, v_ref_, zero_v_, last_r_;
+  VectorXd u_, last_u_, failsafe_u_;
+  Eigen::Vector4d failsafe_w_ = Eigen::Vector4d::Zero();
+  bool hold_set_ = false;
+  Vector3d hold_p_ = Vector3d::Zero();
+  double hold_yaw_ = 0.0;
+  bool have_step_ = false, have_command_ = false, invalid_ = false, in_failsafe_ = false;
+  osprey::Time last_step_ = 0, invalid_since_ = 0;
+  std::int64_t references_received_ = 0, references_rejected_ = 0, saturated_steps_ = 0, stale_steps_ = 0,
+               failsafe_steps_ = 0;
+};
+
+}  // namespace
+}  // namespace osprey::feedback_linearization
+
+OSPREY_PLUGIN(osprey::feedback_linearization::FeedbackLinearization)

@@ -1,0 +1,1 @@
+osprey_add_plugin(joint_pid SOURCES joint_pid.cpp)
