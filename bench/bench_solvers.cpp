@@ -92,7 +92,7 @@ void solver_iteration(benchmark::State& state, const std::string& stem, const st
       state.SkipWithError(("invalid problem: " + first.message).c_str());
       return;
     }
-    std::int64_t iterations = 0, solves = 0;
+    std::int64_t iterations = 0, solves = 0, halvings = 0;
     double wall_ns = 0.0, cpu_ns = 0.0, final_cost = 0.0;
     for (auto _ : state) {
       const double cpu_begin = thread_cpu_ns();
@@ -104,6 +104,7 @@ void solver_iteration(benchmark::State& state, const std::string& stem, const st
       benchmark::DoNotOptimize(solution.u.data());
       benchmark::ClobberMemory();
       iterations += stats.iterations;
+      for (int h : stats.line_search_steps) halvings += h;
       ++solves;
       final_cost = stats.final_cost();
       if (stats.status == osprey::SolverStatus::InvalidProblem ||
@@ -120,6 +121,8 @@ void solver_iteration(benchmark::State& state, const std::string& stem, const st
     state.counters["ms_per_iteration"] = wall_ns * 1e-6 / static_cast<double>(iterations);
     state.counters["cpu_ms_per_iteration"] = cpu_ns * 1e-6 / static_cast<double>(iterations);
     state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);  // per solve
+    // Line-search halvings per iteration: each is one more rollout (forward pass) in that iteration.
+    state.counters["halvings_per_iteration"] = static_cast<double>(halvings) / static_cast<double>(iterations);
     state.counters["horizon"] = static_cast<double>(problem.horizon);
     state.counters["final_cost"] = final_cost;
   } catch (const std::exception& e) {
@@ -189,7 +192,7 @@ void BM_NmpcUpdate(benchmark::State& state) {
     evaluator.shape(warm);
     osprey::SolverBudget one;
     one.max_iterations = 1;
-    std::int64_t iterations = 0, updates = 0;
+    std::int64_t iterations = 0, updates = 0, halvings = 0;
     double cost_sum = 0.0;
     for (auto _ : state) {
       problem.x0 = solution.x[1];  // same size: no allocation
@@ -198,6 +201,7 @@ void BM_NmpcUpdate(benchmark::State& state) {
       benchmark::DoNotOptimize(solution.u.data());
       benchmark::ClobberMemory();
       iterations += stats.iterations;
+      for (int h : stats.line_search_steps) halvings += h;
       ++updates;
       cost_sum += stats.final_cost();
       if (failed(stats.status)) {
@@ -207,6 +211,7 @@ void BM_NmpcUpdate(benchmark::State& state) {
     }
     if (updates == 0) return;
     state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(updates);  // per update
+    state.counters["halvings"] = static_cast<double>(halvings) / static_cast<double>(updates);     // per update
     state.counters["mean_cost"] = cost_sum / static_cast<double>(updates);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());

@@ -17,6 +17,7 @@ nodes:
       first_iterations: 100
       replan_iterations: 3
       min_dt: 0.02
+      payload_mass: 0.1       # the object (plant.object_mass)
 summary:
   nmpc_rate_hz: planner.rate_hz
   nmpc_solve_ms_p50: planner.solve_ms_p50

@@ -83,6 +83,9 @@ class Nmpc final : public osprey::Component {
             "iteration budget of every replan (warm-started; receding and direct)"),
         ParamSpec::real("min_dt", 0.01).range(1e-4, 1.0).describe(
             "receding: stop replanning once time to go / N falls below this [s]; the reference then runs out"),
+        ParamSpec::real("payload_mass", 0.0).range(0.0, 100.0).describe(
+            "mass of the object [kg]: while a goal says the gripper holds it, the model carries it at the tip "
+            "(the template's model plugin must take 'payload_mass', as quadrotor_arm does)"),
         ParamSpec::real("max_solve_time_s", 0.0).range(0.0, 60.0).describe(
             "wall-time budget per solve in real-time runs (0: none). Never applied in sim time, where it would make "
             "runs irreproducible"),
@@ -109,6 +112,7 @@ class Nmpc final : public osprey::Component {
     replan_iterations_ = static_cast<int>(p.get_int("replan_iterations"));
     min_dt_ = p.get_double("min_dt");
     max_solve_time_s_ = p.get_double("max_solve_time_s");
+    payload_mass_ = p.get_double("payload_mass");
 
     solver_context_ = context().child("solver");
     solver_ = context().plugins().create<osprey::Solver>(p.at("solver"), *solver_context_);
@@ -167,6 +171,10 @@ class Nmpc final : public osprey::Component {
       const Eigen::VectorXd& s = *x;
       overrides.push_back("duration=" + std::to_string(g.duration_s));
       overrides.push_back("costs." + reach_term_ + ".target=" + list(g.target.data(), 3));
+      if (g.holding && payload_mass_ > 0.0) {
+        const double m[1] = {payload_mass_};
+        overrides.push_back("model.params.payload_mass=" + list(m, 1).substr(1, list(m, 1).size() - 2));
+      }
       if (g.kind == ManipulationGoal::kBase) {
         overrides.push_back("costs." + reach_term_ + ".type=frame_position");
         overrides.push_back("costs." + reach_term_ + ".frame=" + base_frame_);
@@ -226,6 +234,7 @@ class Nmpc final : public osprey::Component {
     }
     horizon_ = loaded_->problem.horizon;
     loaded_->problem.x0 = x_;
+    last_replan_ = -1;  // the rate counts replanning periods, not the gaps between goals
     arrival_ = t + osprey::from_seconds(g.duration_s);
     state_code_ = PlannerStatus::kPlanning;
     have_reference_ = false;
@@ -405,7 +414,7 @@ class Nmpc final : public osprey::Component {
   std::string problem_file_, reach_term_, base_frame_;
   Mode mode_ = Mode::Receding;
   int first_iterations_ = 100, replan_iterations_ = 3;
-  double min_dt_ = 0.01, max_solve_time_s_ = 0.0;
+  double min_dt_ = 0.01, max_solve_time_s_ = 0.0, payload_mass_ = 0.0;
 
   std::unique_ptr<osprey::Context> solver_context_;
   osprey::PluginPtr<osprey::Solver> solver_;

@@ -15,9 +15,16 @@ namespace mb = osprey::multibody;
 
 class QuadrotorArmData final : public osprey::DynamicsData {
  public:
-  QuadrotorArmData(const mb::Model& m) : data(m.create_data()), x(m.neutral_state()), x_next(m.neutral_state()) {}
+  QuadrotorArmData(const mb::Model& m)
+      : data(m.create_data()), x(m.neutral_state()), x_next(m.neutral_state()),
+        fk_q(Eigen::VectorXd::Zero(7 + m.num_joints())) {}
   mb::Data data;
   mb::State x, x_next;  // unpacked state buffers
+  /// The configuration (p, quaternion, r) = x[0 .. 7 + n) whose forward kinematics `data` holds:
+  /// cost terms ask for several frames (and their Jacobians) at the same state, one after the
+  /// other. Only forward_kinematics writes the body poses (step and linearize do not).
+  Eigen::VectorXd fk_q;
+  bool fk_valid = false;
 };
 
 class QuadrotorArm final : public osprey::DynamicsModel {
@@ -34,6 +41,8 @@ class QuadrotorArm final : public osprey::DynamicsModel {
             .describe("exact (analytic + forward-mode AD) or the paper's central finite differences"),
         ParamSpec::real("fd_epsilon", 1e-6).range(1e-10, 1e-2).describe("finite-difference step"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity magnitude along -z [m/s^2]"),
+        ParamSpec::real("payload_mass", 0.0).range(0, 100).describe(
+            "a held object: point mass at the tip frame [kg] (the NMPC sets it while the gripper holds one)"),
     };
     return d;
   }
@@ -43,7 +52,9 @@ class QuadrotorArm final : public osprey::DynamicsModel {
  protected:
   void DoConfigure(const osprey::Params& p, osprey::Context&) override {
     try {
-      model_.emplace(mb::load_model(p.get_string("model")), Eigen::Vector3d(0, 0, -p.get_double("gravity")));
+      mb::RobotDescription description = mb::load_model(p.get_string("model"));
+      mb::add_point_mass(description, description.tip_frame, p.get_double("payload_mass"));
+      model_.emplace(std::move(description), Eigen::Vector3d(0, 0, -p.get_double("gravity")));
     } catch (const mb::ModelError& e) {
       throw osprey::InputError(p.where("model"), e.what());
     }
@@ -106,11 +117,21 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     if (exact_) model_->linearize(d.data, d.x, u, dt, A, B);
     else model_->linearize_finite_differences(d.data, d.x, u, dt, A, B, eps_);
   }
+  /// Forward kinematics at x into d.data, unless d.data already holds them for x's configuration
+  /// (bit-for-bit the same numbers: forward kinematics depends on nothing else).
+  void kinematics(ConstVectorRef x, QuadrotorArmData& d) const {
+    const Eigen::Index nq = d.fk_q.size();
+    if (d.fk_valid && x.head(nq) == d.fk_q) return;
+    d.fk_valid = false;
+    mb::state_from_flat(x, d.x);
+    model_->forward_kinematics(d.data, d.x.g, d.x.r);
+    d.fk_q = x.head(nq);
+    d.fk_valid = true;
+  }
   void DoFramePose(ConstVectorRef x, int frame, Eigen::Ref<Eigen::Vector3d> position,
                    Eigen::Ref<Eigen::Matrix3d> rotation, osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);
-    mb::state_from_flat(x, d.x);
-    model_->forward_kinematics(d.data, d.x.g, d.x.r);
+    kinematics(x, d);
     const osprey::geometry::Pose pose = model_->frame_pose(d.data, frame);
     position = pose.p;
     rotation = pose.R;
@@ -128,13 +149,13 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     //   revolute:  d p_f / d r_j = (R_i a_i) x (p_f - p_i);   prismatic: d p_f / d r_j = R_i a_i;
     // joints off the chain do not move the frame, and neither do the velocities.
     auto& d = static_cast<QuadrotorArmData&>(data);
-    mb::state_from_flat(x, d.x);
-    model_->forward_kinematics(d.data, d.x.g, d.x.r);
+    kinematics(x, d);
     const mb::RobotDescription& desc = model_->description();
     const mb::FrameDescription& f = desc.frames[static_cast<std::size_t>(frame)];
     const osprey::geometry::Pose pf = model_->frame_pose(d.data, frame);
-    const Eigen::Matrix3d& R = d.x.g.R;
-    const Eigen::Vector3d pb = R.transpose() * (pf.p - d.x.g.p);
+    const osprey::geometry::Pose& g = d.data.body_pose(0);  // the base: g itself
+    const Eigen::Matrix3d& R = g.R;
+    const Eigen::Vector3d pb = R.transpose() * (pf.p - g.p);
     J.setZero();
     J.block<3, 3>(0, 0) = -R * osprey::geometry::hat(pb);
     J.block<3, 3>(0, 3) = R;
@@ -147,8 +168,12 @@ class QuadrotorArm final : public osprey::DynamicsModel {
   }
   Eigen::Vector3d DoCenterOfMass(ConstVectorRef x, osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);
+    d.fk_valid = false;  // center_of_mass runs forward kinematics itself
     mb::state_from_flat(x, d.x);
-    return model_->center_of_mass(d.data, d.x.g, d.x.r);
+    const Eigen::Vector3d c = model_->center_of_mass(d.data, d.x.g, d.x.r);
+    d.fk_q = x.head(d.fk_q.size());
+    d.fk_valid = true;
+    return c;
   }
 
  private:

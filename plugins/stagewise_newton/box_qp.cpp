@@ -15,8 +15,9 @@ constexpr double kMinStep = 1e-20;
 constexpr double kMinRelativeImprovement = 1e-14;
 }  // namespace
 
-void BoxQp::resize(int n) {
+void BoxQp::resize(int n, int gain_columns) {
   n_ = n;
+  gain_transposed_.setZero(gain_columns, n);
   clamped_.assign(static_cast<std::size_t>(n), 0);
   factorized_clamped_.assign(static_cast<std::size_t>(n), 0);
   gradient_.setZero(n);
@@ -127,27 +128,75 @@ BoxQp::Result BoxQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, c
 
 void BoxQp::solve_in_place(Eigen::Ref<Eigen::MatrixXd> Z) const {
   // Row operations over all right-hand sides at once: independent columns pipeline, where one
-  // column's substitution would wait on every previous entry.
-  const Eigen::MatrixXd& L = llt_.matrixLLT();  // lower triangle: L with reduced = L L^T
+  // column's substitution would wait on every previous entry. Raw loops: Eigen's row
+  // expressions on a strided block cost several times the arithmetic at these sizes.
+  const Eigen::MatrixXd& Lm = llt_.matrixLLT();  // lower triangle: L with reduced = L L^T
+  const double* L = Lm.data();
+  const Eigen::Index ldl = Lm.outerStride(), ld = Z.outerStride(), cols = Z.cols();
+  const double* inv = inverse_diagonal_.data();
+  double* z = Z.data();
   for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < i; ++j) Z.row(i) -= L(i, j) * Z.row(j);
-    Z.row(i) *= inverse_diagonal_[i];
+    for (int j = 0; j < i; ++j) {
+      const double a = L[i + j * ldl];  // L(i, j)
+      for (Eigen::Index c = 0; c < cols; ++c) z[i + c * ld] -= a * z[j + c * ld];
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) z[i + c * ld] *= inv[i];
   }
   for (int i = n_ - 1; i >= 0; --i) {
-    for (int j = i + 1; j < n_; ++j) Z.row(i) -= L(j, i) * Z.row(j);
-    Z.row(i) *= inverse_diagonal_[i];
+    for (int j = i + 1; j < n_; ++j) {
+      const double a = L[j + i * ldl];  // L(j, i)
+      for (Eigen::Index c = 0; c < cols; ++c) z[i + c * ld] -= a * z[j + c * ld];
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) z[i + c * ld] *= inv[i];
   }
 }
 
-void BoxQp::free_gain(const Eigen::Ref<const Eigen::MatrixXd>& R, Eigen::MatrixXd& K) const {
+void BoxQp::free_gain(const Eigen::Ref<const Eigen::MatrixXd>& R, Eigen::MatrixXd& K) {
   if (num_free_ == 0) {
     K.setZero();
     return;
   }
-  K = -R;
-  for (int j = 0; j < n_; ++j)
-    if (clamped(j)) K.row(j).setZero();
-  solve_in_place(K);
+  if (R.cols() != gain_transposed_.rows()) {
+    K = -R;
+    for (int j = 0; j < n_; ++j)
+      if (clamped(j)) K.row(j).setZero();
+    solve_in_place(K);
+    return;
+  }
+  // The row operations of solve_in_place on X = K^T, where each row of K is a contiguous column:
+  // the same operations in the same order, so the same numbers.
+  Eigen::MatrixXd& X = gain_transposed_;
+  const Eigen::Index m = X.rows();
+  for (int j = 0; j < n_; ++j) {
+    double* x = X.col(j).data();
+    if (clamped(j)) {
+      for (Eigen::Index r = 0; r < m; ++r) x[r] = 0.0;
+    } else {
+      for (Eigen::Index r = 0; r < m; ++r) x[r] = -R(j, r);
+    }
+  }
+  const Eigen::MatrixXd& Lm = llt_.matrixLLT();
+  for (int i = 0; i < n_; ++i) {
+    double* xi = X.col(i).data();
+    for (int j = 0; j < i; ++j) {
+      const double a = Lm(i, j);
+      const double* xj = X.col(j).data();
+      for (Eigen::Index r = 0; r < m; ++r) xi[r] -= a * xj[r];
+    }
+    const double d = inverse_diagonal_[i];
+    for (Eigen::Index r = 0; r < m; ++r) xi[r] *= d;
+  }
+  for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = X.col(i).data();
+    for (int j = i + 1; j < n_; ++j) {
+      const double a = Lm(j, i);
+      const double* xj = X.col(j).data();
+      for (Eigen::Index r = 0; r < m; ++r) xi[r] -= a * xj[r];
+    }
+    const double d = inverse_diagonal_[i];
+    for (Eigen::Index r = 0; r < m; ++r) xi[r] *= d;
+  }
+  K = X.transpose();
 }
 
 }  // namespace osprey::stagewise_newton

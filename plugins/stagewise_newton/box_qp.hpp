@@ -14,8 +14,9 @@ class BoxQp {
  public:
   enum class Result { Solved, NotPositiveDefinite };
 
-  /// Sizes every buffer for n variables. Allocates; call when n changes.
-  void resize(int n);
+  /// Sizes every buffer for n variables and gains of `gain_columns` columns (free_gain). Allocates;
+  /// call when a size changes.
+  void resize(int n, int gain_columns = 0);
   int size() const { return n_; }
 
   /// Solves the QP from the initial guess `x` (clamped into the box first); the solution is left
@@ -33,8 +34,9 @@ class BoxQp {
 
   /// The feedback gain restricted to the free subspace (box-DDP): K_f = -H_ff^-1 R_f and zero rows
   /// for clamped variables. R and K have n rows and any (equal) number of columns; K must not
-  /// alias R. Valid after a successful solve().
-  void free_gain(const Eigen::Ref<const Eigen::MatrixXd>& R, Eigen::MatrixXd& K) const;
+  /// alias R. Valid after a successful solve(). With the gain_columns given to resize() the
+  /// solve runs on K^T (contiguous columns, vectorizable), else row by row; the same arithmetic.
+  void free_gain(const Eigen::Ref<const Eigen::MatrixXd>& R, Eigen::MatrixXd& K);
 
  private:
   /// Factorizes H with clamped rows and columns replaced by the identity: block-diagonal after a
@@ -52,6 +54,7 @@ class BoxQp {
   bool factorized_ = false;
   Eigen::VectorXd gradient_, search_, trial_, work_, inverse_diagonal_;
   Eigen::MatrixXd reduced_;
+  Eigen::MatrixXd gain_transposed_;  ///< gain_columns x n: K^T during free_gain
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

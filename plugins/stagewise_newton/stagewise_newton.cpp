@@ -57,48 +57,16 @@ void Workspace::resize(int horizon, int nx, int ndx, int nu) {
   L.assign(n + 1, Eigen::MatrixXd::Zero(nz, nz));
   k.assign(n, Eigen::VectorXd::Zero(nu));
   K.assign(n, Eigen::MatrixXd::Zero(nu, ndx));
-  for (Eigen::VectorXd* v : {&Vx, &dx, &lambda}) v->setZero(ndx);
+  for (Eigen::VectorXd* v : {&Vx, &dx}) v->setZero(ndx);
   for (Eigen::VectorXd* v : {&lower, &upper, &work_u, &terminal_u}) v->setZero(nu);
-  for (Eigen::VectorXd* v : {&q, &stacked}) v->setZero(nz);
+  q.setZero(nz);
   Vxx.setZero(ndx, ndx);
   VF.setZero(ndx, nz);
   Q.setZero(nz, nz);
   for (Eigen::MatrixXd* m : {&Quu, &Quu_regularized}) m->setZero(nu, nu);
   GK.setZero(nu, ndx);
-  qp.resize(nu);
-}
-
-// ---- problem signature --------------------------------------------------------------------------
-
-bool ProblemSignature::matches(const OptimalControlProblem& p) const {
-  if (&p != problem || p.model != model || p.horizon != horizon || p.dt != dt) return false;
-  if (p.costs.size() != residuals.size()) return false;
-  for (std::size_t i = 0; i < residuals.size(); ++i) {
-    // A residual destroyed and another allocated at its address must not look the same.
-    if (residuals[i].expired() || residuals[i].lock() != p.costs[i].residual) return false;
-    if (stages[2 * i] != p.costs[i].first_stage || stages[2 * i + 1] != p.costs[i].last_stage) return false;
-  }
-  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return a.size() == b.size() && (a.array() == b.array()).all();
-  };
-  return same(u_min, p.u_min) && same(u_max, p.u_max) && same(u_guess, p.u_guess);
-}
-
-void ProblemSignature::assign(const OptimalControlProblem& p) {
-  problem = &p;
-  model = p.model;
-  horizon = p.horizon;
-  dt = p.dt;
-  residuals.clear();
-  stages.clear();
-  for (const CostTerm& term : p.costs) {
-    residuals.emplace_back(term.residual);
-    stages.push_back(term.first_stage);
-    stages.push_back(term.last_stage);
-  }
-  u_min = p.u_min;
-  u_max = p.u_max;
-  u_guess = p.u_guess;
+  scratch.setZero(std::max(kernels::scratch_size(nz, ndx), kernels::scratch_size(ndx, nu)), 1);
+  qp.resize(nu, ndx);
 }
 
 // ---- plugin -------------------------------------------------------------------------------------
@@ -114,8 +82,10 @@ PluginDescriptor StagewiseNewton::describe() {
   const Settings s;
   d.params = {
       ParamSpec::real("gradient_tolerance", s.gradient_tolerance).range(0, 1e10)
-          .describe("converged when the 2-norm of the total cost's gradient with respect to the free controls "
-                    "(those not held at a bound by the gradient) is at most this"),
+          .describe("converged when the scaled gradient norm sqrt(sum over stages and free controls of "
+                    "Qu_j^2 / Quu_jj) is at most this [sqrt(cost)]: the Q-function gradient of every control "
+                    "divided by the square root of its curvature, so rotor speeds squared and joint torques "
+                    "weigh alike; controls held at a bound by the gradient are left out"),
       ParamSpec::real("cost_tolerance", s.cost_tolerance).range(0, 1)
           .describe("converged when an accepted step (or, after a failed line search, the predicted step) "
                     "changes the cost by at most this fraction of it"),
@@ -138,6 +108,9 @@ PluginDescriptor StagewiseNewton::describe() {
                     "the quadratic model predicts (and the cost decreases)"),
       ParamSpec::integer("line_search_max_steps", s.line_search_max_steps).range(0, 60)
           .describe("most halvings of alpha per iteration"),
+      ParamSpec::boolean("stabilized_start", s.stabilized_start)
+          .describe("roll the initial controls out through a stabilizing feedback around the warm start's states "
+                    "(or x0 at rest) and keep it when it beats the open-loop rollout (MPC from a state off the plan)"),
       ParamSpec::boolean("verbose", s.verbose).describe("log every iteration through the context logger at debug level"),
   };
   return d;
@@ -156,6 +129,7 @@ void StagewiseNewton::DoConfigure(const Params& p, Context& context) {
   settings_.line_search_acceptance = p.get_double("line_search_acceptance");
   settings_.line_search_max_steps = static_cast<int>(p.get_int("line_search_max_steps"));
   settings_.verbose = p.get_bool("verbose");
+  settings_.stabilized_start = p.get_bool("stabilized_start");
   if (settings_.regularization_min > settings_.regularization_max)
     throw InputError(p.where("regularization_min"), "regularization_min (" + std::to_string(settings_.regularization_min) +
                                                         ") must not exceed regularization_max (" +
@@ -168,10 +142,11 @@ void StagewiseNewton::DoConfigure(const Params& p, Context& context) {
 }
 
 void StagewiseNewton::prepare(const OptimalControlProblem& problem) {
-  if (!evaluator_ || !signature_.matches(problem)) {
+  // The evaluator holds the problem's residuals, so matches() cannot mistake a new residual at a
+  // recycled address for the old one.
+  if (!evaluator_ || !evaluator_->matches(problem)) {
     evaluator_.reset();
     evaluator_ = std::make_unique<ocp::ProblemEvaluator>(problem);  // validates; throws InputError
-    signature_.assign(problem);
   }
   problem_ = &problem;
   const auto& m = evaluator_->model();
@@ -194,7 +169,7 @@ double StagewiseNewton::rollout(Trajectory& t) {
   return std::isfinite(cost) ? cost : kInfinity;
 }
 
-double StagewiseNewton::linearize() {
+bool StagewiseNewton::linearize() {
   Workspace& w = workspace_;
   const DynamicsModel& m = evaluator_->model();
   DynamicsData& data = evaluator_->model_data();
@@ -215,28 +190,7 @@ double StagewiseNewton::linearize() {
                                   L.bottomRightCorner(nu, nu), L.bottomLeftCorner(nu, ndx));
     check += l.sum() + L.sum();
   }
-  if (!std::isfinite(check)) return kInfinity;
-
-  // Gradient of the total cost with respect to u_k by the adjoint recursion
-  // lambda_k = lx_k + A_k^T lambda_{k+1}, dJ/du_k = lu_k + B_k^T lambda_{k+1}. Controls at a bound
-  // whose gradient points out of the box satisfy their KKT condition and are left out.
-  const Eigen::VectorXd& u_min = evaluator_->u_min();
-  const Eigen::VectorXd& u_max = evaluator_->u_max();
-  w.lambda = w.l[at(N)].head(ndx);
-  double sum = 0.0;
-  for (int k = N - 1; k >= 0; --k) {
-    const std::size_t s = at(k);
-    w.stacked = w.l[s];
-    w.stacked.noalias() += w.F[s].transpose() * w.lambda;
-    for (int j = 0; j < nu; ++j) {
-      const double g = w.stacked[ndx + j], u = t.u[s][j];
-      const bool held = (u <= u_min[j] && g > 0.0) || (u >= u_max[j] && g < 0.0);
-      if (!held) sum += g * g;
-    }
-    w.lambda = w.stacked.head(ndx);
-  }
-  const double norm = std::sqrt(sum);
-  return std::isfinite(norm) ? norm : kInfinity;
+  return std::isfinite(check);
 }
 
 StagewiseNewton::BackwardResult StagewiseNewton::backward_pass(double mu) {
@@ -249,16 +203,17 @@ StagewiseNewton::BackwardResult StagewiseNewton::backward_pass(double mu) {
   symmetrize_from_lower(w.Vxx);
   w.expected_linear = 0.0;
   w.expected_quadratic = 0.0;
+  double scaled_gradient = 0.0;  // sum of Qu_j^2 / Quu_jj over the free controls
   for (int k = N - 1; k >= 0; --k) {
     const std::size_t s = at(k);
     const Eigen::MatrixXd& F = w.F[s];
     // Q-function of stage k around the current iterate with Gauss-Newton Hessians (17)-(18):
     //   q = l + F^T Vx,  Q = L + F^T Vxx F  (lower triangle; blocks Qxx, Qux, Quu).
     w.q = w.l[s];
-    w.q.noalias() += F.transpose() * w.Vx;
-    w.VF.noalias() = w.Vxx * F;
+    kernels::add_transpose_times(F, w.Vx, w.q);
+    kernels::multiply(w.Vxx, F, w.VF);
     w.Q = w.L[s];
-    w.Q.triangularView<Eigen::Lower>() += F.transpose() * w.VF;
+    kernels::add_lower_transpose_product(1.0, F, w.VF, w.Q, w.scratch);
     const auto Qx = w.q.head(ndx);
     const auto Qu = w.q.tail(nu);
     const auto Qxx = w.Q.topLeftCorner(ndx, ndx);
@@ -274,6 +229,16 @@ StagewiseNewton::BackwardResult StagewiseNewton::backward_pass(double mu) {
     const double floor = max_diagonal > 0.0 ? std::numeric_limits<double>::epsilon() * max_diagonal : 1.0;
     w.Quu_regularized = w.Quu;
     for (int j = 0; j < nu; ++j) w.Quu_regularized(j, j) += mu * std::max(w.Quu(j, j), floor);
+
+    // The convergence measure (README, "Scaled gradient"): Qu_j / sqrt(Quu_jj) is invariant to the
+    // unit of u_j (rotor speeds squared ~1e5 and joint torques ~1 alike); Qu_j^2 / (2 Quu_jj) is
+    // the decrease a Newton step along u_j alone would predict. Controls at a bound with the
+    // gradient pointing out of the box satisfy their KKT condition and are left out.
+    for (int j = 0; j < nu; ++j) {
+      const double g = Qu[j], u = w.current.u[s][j];
+      const bool held = (u <= u_min[j] && g > 0.0) || (u >= u_max[j] && g < 0.0);
+      if (!held) scaled_gradient += g * g / std::max(w.Quu(j, j), floor);
+    }
 
     // The box QP on the step: u_min - u_k <= du <= u_max - u_k (Tassa et al. 2014), warm-started
     // from the previous iteration's step at this stage.
@@ -302,14 +267,16 @@ StagewiseNewton::BackwardResult StagewiseNewton::backward_pass(double mu) {
     for (int j = 0; j < nu; ++j) w.Quu_regularized(j, j) += w.Quu_regularized(j, j) - w.Quu(j, j);
     w.GK.noalias() = w.Quu_regularized.lazyProduct(K);
     w.Vxx.triangularView<Eigen::Lower>() = Qxx;
-    w.Vxx.triangularView<Eigen::Lower>() -= K.transpose() * w.GK;
+    kernels::add_lower_transpose_product(-1.0, K, w.GK, w.Vxx, w.scratch);
     symmetrize_from_lower(w.Vxx);
   }
-  if (!std::isfinite(w.expected_linear + w.expected_quadratic + w.Vxx.sum())) return BackwardResult::NonFinite;
+  if (!std::isfinite(w.expected_linear + w.expected_quadratic + w.Vxx.sum() + scaled_gradient))
+    return BackwardResult::NonFinite;
+  w.gradient_norm = std::sqrt(scaled_gradient);
   return BackwardResult::Ok;
 }
 
-double StagewiseNewton::forward_pass(double alpha) {
+double StagewiseNewton::forward_pass(double alpha, double current, double min_decrease) {
   Workspace& w = workspace_;
   const DynamicsModel& m = evaluator_->model();
   DynamicsData& data = evaluator_->model_data();
@@ -328,11 +295,55 @@ double StagewiseNewton::forward_pass(double alpha) {
     // The QP keeps u_k + k_ff inside the box; this guards round-off and the feedback term.
     c.u[s] = c.u[s].cwiseMax(u_min).cwiseMin(u_max);
     cost += evaluator_->stage_cost(k, c.x[s], c.u[s]);
+    // Stage costs are sums of squares, so the rounded running sum never decreases: once it fails
+    // the acceptance test (cost < current, current - cost >= min_decrease), so does the total.
+    if (!(cost < current && current - cost >= min_decrease)) return kInfinity;
     m.step(c.x[s], c.u[s], problem_->dt, c.x[s + 1], data);
     if (!c.x[s + 1].allFinite()) return kInfinity;
   }
   cost += evaluator_->stage_cost(N, c.x[at(N)], w.terminal_u);
   return std::isfinite(cost) ? cost : kInfinity;
+}
+
+double StagewiseNewton::stabilized_rollout(const Trajectory& warm_start) {
+  Workspace& w = workspace_;
+  const DynamicsModel& m = evaluator_->model();
+  const int N = problem_->horizon, ndx = w.ndx_, nu = w.nu_;
+  bool warm_states = warm_start.x.size() == at(N) + 1;
+  for (std::size_t i = 0; warm_states && i < warm_start.x.size(); ++i)
+    warm_states = warm_start.x[i].size() == m.nx() && warm_start.x[i].allFinite();
+  for (int k = 0; k <= N; ++k) {
+    Eigen::VectorXd& x = w.current.x[at(k)];
+    if (warm_states) {
+      x = warm_start.x[at(k)];
+    } else {
+      x = problem_->x0;
+      if (m.floating_base()) x.tail(m.nv()).setZero();
+    }
+  }
+  if (!linearize()) return kInfinity;
+  // The gains of the cost's own model leave free what the cost does not weigh (the arm held up
+  // against gravity, the attitude under velocity-only costs), and those modes diverge within a
+  // horizon. For these gains only: a unit weight on every tangent component, and a full control
+  // range costing as much.
+  const Eigen::VectorXd& u_min = evaluator_->u_min();
+  const Eigen::VectorXd& u_max = evaluator_->u_max();
+  for (int k = 0; k <= N; ++k) {
+    Eigen::MatrixXd& L = w.L[at(k)];
+    L.diagonal().head(ndx).array() += 1.0;
+    if (k == N) continue;
+    for (int j = 0; j < nu; ++j) {
+      const double range = u_max[j] - u_min[j];
+      if (std::isfinite(range) && range > 0.0) L(ndx + j, ndx + j) += 1.0 / (range * range);
+    }
+  }
+  BackwardResult result = backward_pass(regularization_);
+  for (double mu = std::max(regularization_, 1e-9); result == BackwardResult::NotPositiveDefinite && mu < 1e6; mu *= 100)
+    result = backward_pass(mu);
+  for (auto& kff : w.k) kff.setZero();
+  if (result != BackwardResult::Ok) return kInfinity;
+  // alpha = 0: the initial controls plus the feedback on the deviation from the reference.
+  return forward_pass(0.0, kInfinity, -kInfinity);
 }
 
 void StagewiseNewton::make_finite(Trajectory& t) const {
@@ -349,7 +360,6 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
     prepare(problem);
   } catch (const std::exception& e) {
     evaluator_.reset();
-    signature_ = ProblemSignature();
     stats.status = SolverStatus::InvalidProblem;
     stats.message = e.what();
     return stats;
@@ -406,27 +416,35 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
   };
 
   double cost = rollout(w.current);
+  if (settings_.stabilized_start) {
+    // Worth a backward pass unless the open loop is already the plan: a finite rollout from x0
+    // at rest without reference states (the default guess holds that rest).
+    bool at_rest = !model.floating_base() || problem.x0.tail(model.nv()).isZero(0.0);
+    if (!std::isfinite(cost) || !warm_start.x.empty() || !at_rest) {
+      const double stabilized = stabilized_rollout(warm_start);
+      if (stabilized < cost) {
+        std::swap(w.current, w.candidate);
+        cost = stabilized;
+      } else {
+        cost = rollout(w.current);  // stabilized_rollout overwrote the states
+      }
+    }
+  }
   stats.cost.push_back(cost);
   if (!std::isfinite(cost)) {
     make_finite(w.current);
     set_message(stats, "diverged: the rollout of the initial guess has no finite cost");
     return finish(SolverStatus::Diverged);
   }
-  double gradient = linearize();
-  if (!std::isfinite(gradient)) {
+  if (!linearize()) {
     set_message(stats, "diverged: non-finite derivatives at the initial guess");
     return finish(SolverStatus::Diverged);
   }
-  stats.gradient_norm.push_back(gradient);
 
   Logger* log = settings_.verbose && context_->logger().enabled(LogLevel::Debug) ? &context_->logger() : nullptr;
   const double increase = settings_.regularization_increase, decrease = settings_.regularization_decrease;
   for (;;) {
-    if (gradient <= settings_.gradient_tolerance) {
-      set_message(stats, "converged: gradient norm %.3e <= gradient_tolerance %.3e", gradient,
-                  settings_.gradient_tolerance);
-      return finish(SolverStatus::Converged);
-    }
+    // Here the current iterate is linearized, unless the budget ended the last iteration.
     if (stats.iterations >= max_iterations) {
       set_message(stats, "budget exhausted: max_iterations (%d) reached", max_iterations);
       return finish(SolverStatus::BudgetExhausted);
@@ -435,7 +453,6 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       set_message(stats, "budget exhausted: wall time %.3e s >= %.3e s", elapsed(), budget.max_time_s);
       return finish(SolverStatus::BudgetExhausted);
     }
-    ++stats.iterations;
 
     // Backward pass; Quu not positive definite raises the regularization and sweeps again.
     BackwardResult result = backward_pass(regularization_);
@@ -445,6 +462,7 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       result = backward_pass(regularization_);
     }
     if (result != BackwardResult::Ok) {
+      ++stats.iterations;
       stats.regularization.push_back(regularization_);
       stats.line_search_steps.push_back(0);
       stats.cost.push_back(cost);
@@ -455,6 +473,16 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
                     settings_.regularization_max);
       return finish(SolverStatus::Diverged);
     }
+    // The scaled gradient of the current iterate, from this backward pass: a stationary point
+    // ends the solve before the iteration counts.
+    const double gradient = w.gradient_norm;
+    stats.gradient_norm.push_back(gradient);
+    if (gradient <= settings_.gradient_tolerance) {
+      set_message(stats, "converged: scaled gradient norm %.3e <= gradient_tolerance %.3e", gradient,
+                  settings_.gradient_tolerance);
+      return finish(SolverStatus::Converged);
+    }
+    ++stats.iterations;
     const double mu = regularization_;
 
     // Backtracking line search on the expected decrease -(alpha sum k^T Qu + alpha^2 sum 1/2 k^T Quu k).
@@ -462,9 +490,10 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
     int halvings = 0;
     bool accepted = false;
     for (;;) {
-      trial = forward_pass(alpha);
       const double expected = -(alpha * w.expected_linear + alpha * alpha * w.expected_quadratic);
-      if (trial < cost && cost - trial >= settings_.line_search_acceptance * expected) {
+      const double min_decrease = settings_.line_search_acceptance * expected;
+      trial = forward_pass(alpha, cost, min_decrease);
+      if (trial < cost && cost - trial >= min_decrease) {
         accepted = true;
         break;
       }
@@ -494,15 +523,12 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       }
       // The budget ends the solve at the loop's head, without a linearization nobody would use.
       if (stats.iterations >= max_iterations || elapsed() >= budget.max_time_s) continue;
-      gradient = linearize();
-      if (!std::isfinite(gradient)) {
+      if (!linearize()) {
         set_message(stats, "diverged: non-finite derivatives at iteration %d", stats.iterations);
         return finish(SolverStatus::Diverged);
       }
-      stats.gradient_norm.push_back(gradient);
     } else {
       stats.cost.push_back(cost);
-      stats.gradient_norm.push_back(gradient);
       const double predicted = -(w.expected_linear + w.expected_quadratic);
       if (log) {
         char line[200];

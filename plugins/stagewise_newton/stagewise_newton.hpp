@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "box_qp.hpp"
+#include "kernels.hpp"
 #include "osprey/context.hpp"
 #include "osprey/families/solver.hpp"
 #include "osprey/ocp/evaluator.hpp"
@@ -14,7 +15,9 @@
 namespace osprey::stagewise_newton {
 
 struct Settings {
-  double gradient_tolerance = 1e-6;  ///< on the 2-norm of the free controls' gradient
+  /// On the scaled gradient norm sqrt(sum_k sum_j free Qu_kj^2 / Quu_kjj) (README: "Scaled
+  /// gradient"), in units of sqrt(cost), the same for every control unit.
+  double gradient_tolerance = 1e-6;
   double cost_tolerance = 1e-9;      ///< on the relative cost change of an accepted step
   double regularization_initial = 1e-9;
   double regularization_min = 1e-12;
@@ -25,6 +28,9 @@ struct Settings {
   double line_search_acceptance = 0.1;
   int line_search_max_steps = 20;
   bool verbose = false;
+  /// Initial trajectory through a stabilizing feedback around the warm start's states (or x0 at
+  /// rest) instead of the open-loop rollout of the initial controls (README: "Initial rollout").
+  bool stabilized_start = true;
 };
 
 /// Everything one iteration touches, sized for one problem shape. Stage quantities are stacked
@@ -46,23 +52,11 @@ struct Workspace {
   std::vector<Eigen::VectorXd> k;    // feed-forward steps
   std::vector<Eigen::MatrixXd> K;    // feedback gains (free subspace)
   double expected_linear = 0.0, expected_quadratic = 0.0;  // sum k^T Qu, sum 1/2 k^T Quu k
-  Eigen::VectorXd Vx, q, lower, upper, dx, work_u, terminal_u, lambda, stacked;
+  double gradient_norm = 0.0;  // the scaled gradient of the last backward pass (Settings::gradient_tolerance)
+  Eigen::VectorXd Vx, q, lower, upper, dx, work_u, terminal_u;
   Eigen::MatrixXd Vxx, VF, Q, Quu, Quu_regularized, GK;
+  Eigen::MatrixXd scratch;  // of the kernels (kernels.hpp)
   BoxQp qp;
-};
-
-/// What a problem's evaluator was built for; a solve with a different problem rebuilds it.
-struct ProblemSignature {
-  bool matches(const OptimalControlProblem& problem) const;
-  void assign(const OptimalControlProblem& problem);
-
-  const OptimalControlProblem* problem = nullptr;
-  const DynamicsModel* model = nullptr;
-  int horizon = 0;
-  double dt = 0.0;
-  std::vector<std::weak_ptr<const Residual>> residuals;
-  std::vector<int> stages;  // first, last per cost term
-  Eigen::VectorXd u_min, u_max, u_guess;
 };
 
 class StagewiseNewton final : public Solver {
@@ -81,14 +75,19 @@ class StagewiseNewton final : public Solver {
   void prepare(const OptimalControlProblem& problem);
   /// x_0 = problem.x0, x_{k+1} = f(x_k, u_k): the total cost, +infinity when not finite.
   double rollout(Trajectory& trajectory);
-  /// A_k, B_k and the cost derivatives along the current iterate; returns the 2-norm of the
-  /// gradient of the total cost with respect to the free controls (+infinity if anything is
-  /// not finite).
-  double linearize();
-  /// Riccati recursion with a box QP per stage at regularization mu.
+  /// The initial controls rolled out through the feedback of one backward pass around reference
+  /// states (the warm start's, or x0 at rest), into workspace_.candidate; returns its cost.
+  double stabilized_rollout(const Trajectory& warm_start);
+  /// A_k, B_k and the cost derivatives along the current iterate; false if any is not finite.
+  bool linearize();
+  /// Riccati recursion with a box QP per stage at regularization mu; also the scaled gradient
+  /// of the current iterate (Workspace::gradient_norm).
   BackwardResult backward_pass(double mu);
   /// u = u_k + alpha k_ff + K (x_new (-) x_k), clamped, rolled out into the candidate: its cost.
-  double forward_pass(double alpha);
+  /// +infinity (the candidate left incomplete) as soon as the running sum of the non-negative
+  /// stage costs fails the line search's test (sum < current, current - sum >= min_decrease):
+  /// the total would fail it too, so the decision is the same as after the whole rollout.
+  double forward_pass(double alpha, double current, double min_decrease);
   /// Holds the states from the first non-finite one at the last finite one.
   void make_finite(Trajectory& trajectory) const;
 
@@ -97,8 +96,8 @@ class StagewiseNewton final : public Solver {
   /// Levenberg-Marquardt regularization; persists across iterations and solve() calls (MPC).
   double regularization_ = 0.0;
   const OptimalControlProblem* problem_ = nullptr;
+  /// Kept across solve() calls while ProblemEvaluator::matches(problem); it holds the residuals.
   std::unique_ptr<ocp::ProblemEvaluator> evaluator_;
-  ProblemSignature signature_;
   Workspace workspace_;
 };
 

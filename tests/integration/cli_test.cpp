@@ -9,7 +9,7 @@ namespace {
 TEST(Cli, VersionPrintsFrameworkAndAbi) {
   const auto r = run_cli("version");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.output.find("framework ABI 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("framework ABI 2"), std::string::npos) << r.output;
 }
 
 TEST(Cli, HelpExitsZeroAndUnknownCommandExitsTwo) {
@@ -37,7 +37,7 @@ TEST(Cli, PluginsJsonHasDescriptorFields) {
   const auto r = run_cli("plugins --json --family solver");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"interface\": \"osprey.Solver\""), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"abi_version\": 1"), std::string::npos);
+  EXPECT_NE(r.output.find("\"abi_version\": 2"), std::string::npos);
   EXPECT_EQ(r.output.find("mock_controller"), std::string::npos);
   EXPECT_EQ(run_cli("plugins --family solvers").exit_code, 2);
 }

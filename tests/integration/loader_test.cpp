@@ -28,7 +28,7 @@ TEST(Loader, RefusesAnotherAbiNamingBothVersions) {
   auto loader = test_loader();
   const std::string e = load_error(loader, "test_bad_abi");
   EXPECT_NE(e.find("built for framework ABI version 42"), std::string::npos) << e;
-  EXPECT_NE(e.find("this host has ABI version 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("this host has ABI version 2"), std::string::npos) << e;
 }
 
 TEST(Loader, RefusesAnotherInterfaceVersionNamingBoth) {

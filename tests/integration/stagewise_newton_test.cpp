@@ -270,6 +270,32 @@ TEST_F(StagewiseNewtonTest, WarmStartControlsAreRolledOutAndClampedAndRegulariza
   EXPECT_TRUE(finite(out));
 }
 
+TEST_F(StagewiseNewtonTest, ANewResidualInTheSameProblemObjectIsANewProblem) {
+  // The solver keeps its evaluator across solves while the problem matches; the evaluator holds
+  // the residuals, so a residual replaced by a new one (even if the old one is gone and the
+  // allocator could reuse its address) is seen, and the solve equals a fresh solver's.
+  LinearQuadratic lq;
+  auto m = model(lq.spec());
+  OptimalControlProblem p = lq.problem(*m, 1e6);
+  auto s = solver();
+  Trajectory first, again, fresh;
+  ASSERT_EQ(s->solve(p, {}, {}, first).status, SolverStatus::Converged);
+  for (int round = 0; round < 3; ++round) {
+    lq.u_ref[0] += 0.25;  // the control target moves: a new control residual object
+    p.costs[2].residual.reset();
+    p.costs[2].residual = ocp::make_control_residual(*m, lq.u_ref, lq.r);
+    const SolverStatistics a = s->solve(p, {}, {}, again);
+    const SolverStatistics b = solver()->solve(p, {}, {}, fresh);
+    EXPECT_EQ(a.status, SolverStatus::Converged) << a.message;
+    // (The regularization carries over between solves, so equal up to the solver's accuracy.)
+    EXPECT_NEAR(a.final_cost(), b.final_cost(), 1e-9 * b.final_cost()) << "round " << round;
+    EXPECT_NEAR(a.final_cost(), lq.cost(lq.riccati()), 1e-9 * a.final_cost()) << "round " << round;
+    EXPECT_NEAR(a.final_cost(), lq.cost(again), 1e-9 * a.final_cost()) << "round " << round;
+    for (int k = 0; k < lq.N; ++k)
+      EXPECT_LT((again.u[k] - fresh.u[k]).cwiseAbs().maxCoeff(), 1e-6) << "round " << round << " stage " << k;
+  }
+}
+
 TEST_F(StagewiseNewtonTest, BudgetsEndTheSolveWithAFiniteBestTrajectory) {
   LinearQuadratic lq;
   lq.x0 = (VectorXd(4) << 3.0, -2.0, 0.0, 1.0).finished();

@@ -14,7 +14,7 @@ const osprey::PluginDescriptor& descriptor() {
 }
 void* create() { return nullptr; }
 const osprey::PluginEntry* entry() {
-  static const osprey::PluginEntry e{osprey::kPluginMagic, osprey::kFrameworkAbiVersion + 41, &descriptor, &create};
+  static const osprey::PluginEntry e{osprey::kPluginMagic, 42, &descriptor, &create};
   return &e;
 }
 }  // namespace

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "osprey/geometry/lie.hpp"
 #include "osprey/ocp/evaluator.hpp"
@@ -202,6 +204,129 @@ TEST(OcpResiduals, FloatingBaseJacobiansMatchFiniteDifferences) {
   }
   EXPECT_GT(tilt_active, 5);  // the check saw the active branches
   EXPECT_GT(limits_active, 5);
+}
+
+/// Euclidean, but its lift is skewed: x1 (-) x0 = M (x1 - x0) with a dense M, so the state
+/// residual's Jacobian has no identity block (the dense products must be used).
+class SkewedModel final : public DynamicsModel {
+ public:
+  void init() {
+    set_sizes(3, 3, 0, 2, false);
+    set_control_bounds(VectorXd::Constant(2, -5.0), VectorXd::Constant(2, 5.0));
+    M_ << 1.0, 0.5, 0.0, 0.0, 1.0, -0.3, 0.2, 0.0, 1.0;
+  }
+
+ protected:
+  void DoConfigure(const Params&, Context&) override { init(); }
+  void DoNeutral(VectorRef x) const override { x.setZero(); }
+  void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const override { out = x + M_.inverse() * dx; }
+  void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const override { out = M_ * (x1 - x0); }
+  void DoDifferenceJacobian(ConstVectorRef, ConstVectorRef, Eigen::Ref<MatrixXd> J, DynamicsData&) const override {
+    J = M_;
+  }
+  void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef xn, DynamicsData&) const override {
+    xn = x;
+    xn.head<2>() += dt * u;
+  }
+
+ private:
+  Eigen::Matrix3d M_;
+};
+
+/// Residual::add_gauss_newton of `res` at (x, u) against the dense products of the Rx, Ru that
+/// calc_diff gives: lx += Rx^T r, lxx += Rx^T Rx (lower triangle) and, with the control, lu, luu,
+/// lux; the outputs start from arbitrary values (the terms add to them).
+void check_gauss_newton(const DynamicsModel& m, const Residual& res, const VectorXd& x, const VectorXd& u,
+                        bool with_control, const std::string& what) {
+  auto md = m.create_data();
+  auto d = res.create_data(m);
+  res.calc_diff(m, *md, x, u, *d);
+  const int ndx = m.ndx(), nu = m.nu();
+  const VectorXd lx0 = VectorXd::LinSpaced(ndx, -1.0, 2.0), lu0 = VectorXd::LinSpaced(nu, 0.5, -0.5);
+  const MatrixXd lxx0 = MatrixXd::Constant(ndx, ndx, 0.25), luu0 = MatrixXd::Constant(nu, nu, -0.5),
+                 lux0 = MatrixXd::Constant(nu, ndx, 0.125);
+  VectorXd lx = lx0, lu = lu0;
+  MatrixXd lxx = lxx0, luu = luu0, lux = lux0;
+  GaussNewtonTerms out{lx, lu, lxx, luu, lux};
+  res.add_gauss_newton(*d, with_control, out);
+  const auto lower = [](const MatrixXd& a) { return MatrixXd(a.triangularView<Eigen::Lower>()); };
+  const double tol = 1e-13;
+  const VectorXd ex = lx0 + d->Rx.transpose() * d->r;
+  const MatrixXd exx = lxx0 + d->Rx.transpose() * d->Rx;
+  EXPECT_LT((lx - ex).norm(), tol * (1 + ex.norm())) << what << ": lx";
+  EXPECT_LT((lower(lxx) - lower(exx)).norm(), tol * (1 + exx.norm())) << what << ": lxx\n" << lxx << "\nexpected\n" << exx;
+  if (with_control) {
+    const VectorXd eu = lu0 + d->Ru.transpose() * d->r;
+    const MatrixXd euu = luu0 + d->Ru.transpose() * d->Ru, eux = lux0 + d->Ru.transpose() * d->Rx;
+    EXPECT_LT((lu - eu).norm(), tol * (1 + eu.norm())) << what << ": lu";
+    EXPECT_LT((lower(luu) - lower(euu)).norm(), tol * (1 + euu.norm())) << what << ": luu";
+    EXPECT_LT((lux - eux).norm(), tol * (1 + eux.norm())) << what << ": lux";
+  } else {
+    EXPECT_EQ(lu, lu0) << what << ": lu without the control";
+    EXPECT_EQ(luu, luu0) << what << ": luu without the control";
+    EXPECT_EQ(lux, lux0) << what << ": lux without the control";
+  }
+}
+
+TEST(OcpResiduals, GaussNewtonTermsEqualTheDenseProducts) {
+  // Every residual's structured add_gauss_newton against Rx^T r, Rx^T Rx, ... of its Jacobians,
+  // with the soft constraints active and inactive.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  const auto f = make_model<FloatingModel>();
+  const auto e = make_model<EuclidModel>();
+  const auto k = make_model<SkewedModel>();
+  int tilt_active = 0, limits_active = 0, ground_active = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const VectorXd x = random_state(*f, rng), target = random_state(*f, rng);
+    const VectorXd u = VectorXd::NullaryExpr(2, [&] { return uni(rng); });
+    VectorXd w = VectorXd::NullaryExpr(14, [&] { return 1 + uni(rng); });
+    for (bool control : {true, false}) {
+      check_gauss_newton(*f, *make_state_residual(*f, target, w), x, u, control, "state");
+      check_gauss_newton(*f, *make_control_residual(*f, VectorXd::Constant(2, 0.2), Eigen::Vector2d(3, 0.5)), x, u,
+                         control, "control");
+    }
+    check_gauss_newton(*f, *make_frame_position_residual(*f, 1, Eigen::Vector3d(1, -1, 0.5), Eigen::Vector3d(1, 2, 3)),
+                       x, u, false, "tip");
+    check_gauss_newton(*f, *make_tilt_residual(*f, 0.3, 7.0), x, u, false, "tilt");
+    check_gauss_newton(*f, *make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0),
+                       x, u, false, "joint limits");
+    check_gauss_newton(*f, *make_ground_clearance_residual(*f, {0, 1}, 0.2, 10.0), x, u, false, "ground");
+    // Velocity-only (the paper's Q_k): the pose part of the lift is skipped, the residual is the same.
+    w.head(6).setZero();
+    const auto velocity = make_state_residual(*f, target, w);
+    check_gauss_newton(*f, *velocity, x, u, false, "velocity state");
+    check_jacobians(*f, *velocity, x, u, "velocity state");
+    {
+      auto md = f->create_data();
+      auto d = velocity->create_data(*f);
+      velocity->calc_diff(*f, *md, x, u, *d);
+      VectorXd lift(14);
+      f->difference(target, x, lift);
+      EXPECT_EQ(d->r, VectorXd(w.cwiseSqrt().cwiseProduct(lift))) << "velocity state: r";
+    }
+    // Euclidean and skewed models (the latter takes the dense fallback).
+    const VectorXd xe = random_state(*e, rng), te = random_state(*e, rng);
+    check_gauss_newton(*e, *make_state_residual(*e, te, Eigen::Vector3d(1, 2, 0)), xe, u, false, "euclidean state");
+    check_gauss_newton(*e, *make_ground_clearance_residual(*e, {0}, 0.5, 3.0), xe, u, false, "euclidean ground");
+    check_gauss_newton(*k, *make_state_residual(*k, te, Eigen::Vector3d(1, 2, 3)), xe, u, false, "skewed state");
+
+    auto md = f->create_data();
+    const auto count = [&](const Residual& r) {
+      auto d = r.create_data(*f);
+      r.calc(*f, *md, x, u, *d);
+      return d->r.cwiseAbs().maxCoeff() > 0 ? 1 : 0;
+    };
+    tilt_active += count(*make_tilt_residual(*f, 0.3, 7.0));
+    limits_active += count(*make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0));
+    ground_active += count(*make_ground_clearance_residual(*f, {0, 1}, 0.2, 10.0));
+  }
+  EXPECT_GT(tilt_active, 3);
+  EXPECT_LT(tilt_active, 20);
+  EXPECT_GT(limits_active, 3);
+  EXPECT_LT(limits_active, 20);
+  EXPECT_GT(ground_active, 3);
+  EXPECT_LT(ground_active, 20);
 }
 
 TEST(OcpResiduals, SoftConstraintValues) {
@@ -480,6 +605,53 @@ TEST(OcpEvaluator, CallsCheckSizesAndStages) {
   EXPECT_THROW(ev.stage_derivatives(0, x, u, lx, lu, lxx, luu, lux), std::invalid_argument);
   Trajectory wrong;
   EXPECT_THROW(ev.total_cost(wrong), std::invalid_argument);
+}
+
+TEST(OcpEvaluator, HoldsItsResidualsAndMatchesOnlyTheProblemItWasBuiltFor) {
+  const auto m = make_model<EuclidModel>();
+  OptimalControlProblem p = euclid_problem(*m);
+  const std::weak_ptr<const Residual> state = p.costs[0].residual;
+  const Eigen::Vector3d x(0.3, -0.2, 0.1);
+  const Eigen::Vector2d u(0.4, -0.6);
+  {
+    ProblemEvaluator ev(p);
+    const double c1 = ev.stage_cost(1, x, u);
+    EXPECT_TRUE(ev.matches(p));
+    p.x0[0] += 0.5;  // MPC moves x0: still the same problem
+    EXPECT_TRUE(ev.matches(p));
+
+    // The caller drops its cost terms: the evaluator still has them (and still evaluates them).
+    const std::vector<CostTerm> costs = p.costs;
+    p.costs.clear();
+    EXPECT_FALSE(ev.matches(p));
+    EXPECT_FALSE(state.expired());
+    EXPECT_EQ(ev.stage_cost(1, x, u), c1);
+    p.costs = costs;
+    EXPECT_TRUE(ev.matches(p));
+
+    // Anything the evaluator was built from, changed, is another problem.
+    const auto differs = [&](const std::function<void(OptimalControlProblem&)>& change, const char* what) {
+      const OptimalControlProblem saved = p;
+      change(p);
+      EXPECT_FALSE(ev.matches(p)) << what;
+      p = saved;
+      EXPECT_TRUE(ev.matches(p)) << what;
+    };
+    differs(
+        [&](OptimalControlProblem& q) {
+          q.costs[0].residual = make_state_residual(*m, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 2, 3));
+        },
+        "a new residual object (even with the same parameters)");
+    differs([](OptimalControlProblem& q) { q.costs[2].first_stage -= 1; }, "a stage range");
+    differs([](OptimalControlProblem& q) { q.horizon += 1; }, "the horizon");
+    differs([](OptimalControlProblem& q) { q.dt *= 2; }, "dt");
+    differs([](OptimalControlProblem& q) { q.u_min = VectorXd::Constant(2, -1.0); }, "u_min");
+    differs([](OptimalControlProblem& q) { q.u_guess = VectorXd::Constant(2, 0.1); }, "u_guess");
+    const OptimalControlProblem copy = p;  // equal contents, another object
+    EXPECT_FALSE(ev.matches(copy));
+  }
+  p.costs.clear();
+  EXPECT_TRUE(state.expired());  // the evaluator released its share
 }
 
 }  // namespace

@@ -353,4 +353,22 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
   }
 }
 
+void add_point_mass(RobotDescription& d, const std::string& frame, double mass) {
+  if (!(mass >= 0.0) || !std::isfinite(mass))
+    throw ModelError(d.source + ": a payload mass must be finite and >= 0, got " + std::to_string(mass));
+  const auto it = std::find_if(d.frames.begin(), d.frames.end(), [&](const FrameDescription& f) { return f.name == frame; });
+  if (it == d.frames.end()) throw ModelError(d.source + ": no frame '" + frame + "' to attach a payload to");
+  if (mass == 0.0) return;
+  InertiaDescription& in = d.bodies.at(static_cast<std::size_t>(it->body)).inertia;
+  const Vector3d p = it->placement.p;  // the point mass, in the body's link frame
+  const double total = in.mass + mass;
+  const Vector3d com = (in.mass * in.com + mass * p) / total;
+  const auto shift = [](double m, const Vector3d& r) {  // inertia of m at r about the origin
+    return Eigen::Matrix3d(m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
+  };
+  in.rotational += shift(in.mass, in.com - com) + shift(mass, p - com);
+  in.com = com;
+  in.mass = total;
+}
+
 }  // namespace osprey::multibody

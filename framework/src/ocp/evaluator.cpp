@@ -4,7 +4,8 @@
 // (terms that use u are left out at the terminal stage N) and, for every (stage, active term), its
 // own ResidualData. Stage k's residual is the stack of its active terms' residuals in the order the
 // terms appear in problem.costs. Everything is sized in the constructor; the per-stage calls only
-// write into these buffers and the caller's outputs.
+// write into these buffers and the caller's outputs. The evaluator holds the residuals (shared
+// with the problem's CostTerms), so they live as long as it does, whatever happens to the problem.
 #include "osprey/ocp/evaluator.hpp"
 
 #include <cmath>
@@ -37,18 +38,30 @@ void require_matrix(const Eigen::Ref<Eigen::MatrixXd>& m, Eigen::Index rows, Eig
                                 std::to_string(rows) + " x " + std::to_string(cols));
 }
 
+/// Copies the lower triangle onto the upper one.
+void symmetrize_from_lower(Eigen::Ref<Eigen::MatrixXd> M) {
+  for (Eigen::Index j = 1; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < j; ++i) M(i, j) = M(j, i);
+}
+
 }  // namespace
 
 struct ProblemEvaluator::Impl {
   struct Active {
-    const Residual* residual = nullptr;
+    std::shared_ptr<const Residual> residual;  ///< shared with the problem's CostTerm: kept alive
     std::unique_ptr<ResidualData> data;
-    int offset = 0;  ///< first row in the stage's stacked residual
+    int offset = 0;             ///< first row in the stage's stacked residual
+    bool with_control = false;  ///< the term uses u and k < N
   };
 
   const OptimalControlProblem* problem = nullptr;
   const DynamicsModel* model = nullptr;
   int N = 0, nx = 0, ndx = 0, nu = 0;
+  double dt = 0.0;
+  /// The problem's cost terms as given (residuals owned with the problem), its own bounds and
+  /// guess as given: what matches() compares.
+  std::vector<CostTerm> costs;
+  Eigen::VectorXd given_u_min, given_u_max, given_u_guess;
   Eigen::VectorXd u_min, u_max, u_guess;
   std::unique_ptr<DynamicsData> model_data;
   std::vector<std::vector<Active>> stages;  ///< N + 1 lists
@@ -159,7 +172,8 @@ ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::
       if (k < t.first_stage || k > t.last_stage) continue;
       if (k == s.N && t.residual->uses_control()) continue;
       Impl::Active a;
-      a.residual = t.residual.get();
+      a.residual = t.residual;
+      a.with_control = k < s.N && t.residual->uses_control();
       a.data = t.residual->create_data(m);
       const int nr = t.residual->size();
       if (a.data->r.size() != nr || a.data->Rx.rows() != nr || a.data->Rx.cols() != s.ndx ||
@@ -173,6 +187,26 @@ ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::
   }
   s.model_data = m.create_data();
   s.no_control.resize(0);
+  s.dt = p.dt;
+  s.costs = p.costs;
+  s.given_u_min = p.u_min;
+  s.given_u_max = p.u_max;
+  s.given_u_guess = p.u_guess;
+}
+
+bool ProblemEvaluator::matches(const OptimalControlProblem& p) const {
+  const Impl& s = *impl_;
+  if (&p != s.problem || p.model != s.model || p.horizon != s.N || p.dt != s.dt) return false;
+  if (p.costs.size() != s.costs.size()) return false;
+  for (std::size_t i = 0; i < s.costs.size(); ++i) {
+    // The evaluator holds its residuals, so equal pointers are the same residual object.
+    const CostTerm &a = p.costs[i], &b = s.costs[i];
+    if (a.residual != b.residual || a.first_stage != b.first_stage || a.last_stage != b.last_stage) return false;
+  }
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() && (a.array() == b.array()).all();
+  };
+  return same(p.u_min, s.given_u_min) && same(p.u_max, s.given_u_max) && same(p.u_guess, s.given_u_guess);
 }
 
 ProblemEvaluator::~ProblemEvaluator() = default;
@@ -218,20 +252,18 @@ double ProblemEvaluator::stage_derivatives(int k, const Eigen::Ref<const Eigen::
   luu.setZero();
   lux.setZero();
   const Eigen::Ref<const Eigen::VectorXd> uk = s.control(k, u);
+  GaussNewtonTerms out{lx, lu, lxx, luu, lux};
   double cost = 0.0;
   for (auto& a : s.stages[static_cast<std::size_t>(k)]) {
     ResidualData& d = *a.data;
     a.residual->calc_diff(*s.model, *s.model_data, x, uk, d);
     cost += 0.5 * d.r.squaredNorm();
-    // Paper (17)-(18): gradient Rx^T r, Gauss-Newton Hessian Rx^T Rx (and the u / ux blocks).
-    lx.noalias() += d.Rx.transpose() * d.r;
-    lxx.noalias() += d.Rx.transpose() * d.Rx;
-    if (k < s.N && a.residual->uses_control()) {
-      lu.noalias() += d.Ru.transpose() * d.r;
-      luu.noalias() += d.Ru.transpose() * d.Ru;
-      lux.noalias() += d.Ru.transpose() * d.Rx;
-    }
+    // Paper (17)-(18): gradient Rx^T r, Gauss-Newton Hessian Rx^T Rx (and the u / ux blocks),
+    // each term adding its share with the structure of its Jacobians (lower triangles).
+    a.residual->add_gauss_newton(d, a.with_control, out);
   }
+  symmetrize_from_lower(lxx);
+  symmetrize_from_lower(luu);
   return cost;
 }
 
@@ -257,7 +289,7 @@ void ProblemEvaluator::stage_residual(int k, const Eigen::Ref<const Eigen::Vecto
     const int n = static_cast<int>(d.r.size());
     r.segment(a.offset, n) = d.r;
     Rx.middleRows(a.offset, n) = d.Rx;
-    if (k < s.N && a.residual->uses_control()) Ru.middleRows(a.offset, n) = d.Ru;
+    if (a.with_control) Ru.middleRows(a.offset, n) = d.Ru;
     else Ru.middleRows(a.offset, n).setZero();
   }
 }

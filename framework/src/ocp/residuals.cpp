@@ -2,8 +2,14 @@
 // residual is sqrt(w) e; Jacobians are in trivialized coordinates, dx = (dg_omega, dg_nu, dr, dv)
 // with x (+) dx = (g cay(dg), r + dr, v + dv) (paper (14), §III-D). calc / calc_diff write only into
 // the ResidualData created by create_data() and fixed-size temporaries: they never allocate.
+//
+// add_gauss_newton (Residual's dense Rx^T Rx by default) is specialized for every residual here:
+// the sums are the same, restricted to the entries of Rx and Ru that can be non-zero (the state
+// residual's Rx is diag(sqrt w) blkdiag(dcay^-1, I), the control residual's Ru is diagonal, the
+// soft constraints have a few non-zero rows and columns). Only lower triangles are written.
 #include "osprey/ocp/residuals.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -49,6 +55,43 @@ void require_frame(const DynamicsModel& model, int frame, const std::string& wha
                      std::to_string(model.frame_names().size()) + " frames");
 }
 
+// ---- Gauss-Newton products ---------------------------------------------------------------------
+
+using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+
+/// lx += Rx^T r and the lower triangle of lxx += Rx^T Rx, over the rows of Rx that are not zero
+/// and its columns [first, last) outside of which Rx is zero: the dense sums without the
+/// products that are exactly 0. For residuals with few rows and a few non-zero columns (frame
+/// positions, penalties that are mostly inactive).
+void add_sparse_rows(const Eigen::MatrixXd& Rx, const Eigen::VectorXd& r, VectorRef lx, MatrixRef lxx) {
+  const Eigen::Index nr = Rx.rows(), n = Rx.cols();
+  for (Eigen::Index i = 0; i < nr; ++i) {
+    Eigen::Index first = 0, last = n;
+    while (first < n && Rx(i, first) == 0.0) ++first;
+    if (first == n) continue;  // a zero row adds nothing
+    while (Rx(i, last - 1) == 0.0) --last;
+    const double ri = r[i];
+    for (Eigen::Index j = first; j < last; ++j) {
+      const double a = Rx(i, j);
+      lx[j] += a * ri;
+      for (Eigen::Index c = j; c < last; ++c) lxx(c, j) += Rx(i, c) * a;
+    }
+  }
+}
+
+/// Block size p such that Rx = blkdiag(P (p x p), D diagonal), or -1. Rx is square.
+Eigen::Index block_diagonal_size(const Eigen::MatrixXd& Rx, Eigen::Index p) {
+  const Eigen::Index n = Rx.cols();
+  if (Rx.rows() != n || p > n) return -1;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (i == j || (i < p && j < p)) continue;
+      if (Rx(i, j) != 0.0) return -1;
+    }
+  return p;
+}
+
 // ---- state -------------------------------------------------------------------------------------
 
 class StateResidual final : public Residual {
@@ -59,6 +102,11 @@ class StateResidual final : public Residual {
     require_size(weights.size(), model.ndx(), "state residual: the weights (one per tangent component)");
     if (!target_.allFinite()) throw InputError("state residual: the target is not finite");
     sw_ = sqrt_weights(weights, "state residual");
+    // The paper's velocity-only Q_k: no weight on the pose. Then r and Rx need only the
+    // Euclidean part of the lift, x = (p, quaternion, r, v) -> (r - r_t, v - v_t) (the layout of
+    // dynamics_model.hpp), and Rx is the constant diag(sqrt w).
+    skip_pose_ = model.floating_base() && model.ndx() >= 6 && model.nx() == model.ndx() + 1 &&
+                 (sw_.head(6).array() == 0.0).all();
   }
   int size() const override { return static_cast<int>(sw_.size()); }
   bool uses_control() const override { return false; }
@@ -66,19 +114,72 @@ class StateResidual final : public Residual {
   void calc(const DynamicsModel& model, DynamicsData&, const ConstVec& x, const ConstVec&,
             ResidualData& d) const override {
     // r = sqrt(w) .* (x (-) x_target), the lift (13) at the target.
+    if (skip_pose_) {
+      const Eigen::Index n = sw_.size() - 6;
+      d.r.head<6>().setZero();
+      d.r.tail(n) = sw_.tail(n).cwiseProduct(x.tail(n) - target_.tail(n));
+      return;
+    }
     model.difference(target_, x, d.r);
     d.r.array() *= sw_.array();
   }
+  std::unique_ptr<ResidualData> create_data(const DynamicsModel& model) const override {
+    auto d = std::make_unique<StateData>();
+    d->r.setZero(size());
+    d->Rx.setZero(size(), model.ndx());
+    d->Ru.setZero(size(), model.nu());
+    d->pose_block = model.floating_base() ? std::min<Eigen::Index>(6, model.ndx()) : 0;
+    if (skip_pose_) {
+      d->Rx.diagonal() = sw_;  // constant; zero on the pose rows
+      d->block = 0;
+    }
+    return d;
+  }
   void calc_diff(const DynamicsModel& model, DynamicsData& md, const ConstVec& x, const ConstVec& u,
-                 ResidualData& d) const override {
+                 ResidualData& data) const override {
+    auto& d = static_cast<StateData&>(data);
     calc(model, md, x, u, d);
+    if (skip_pose_) return;  // Rx was set by create_data
     // Rx = diag(sqrt w) d(x (-) x_target)/dx: dcay^-1(-Delta) on the pose block (paper (17)).
     model.difference_jacobian(target_, x, d.Rx, md);
-    for (Eigen::Index i = 0; i < d.Rx.rows(); ++i) d.Rx.row(i) *= sw_[i];
+    for (Eigen::Index j = 0; j < d.Rx.cols(); ++j) d.Rx.col(j).array() *= sw_.array();
+    // The lift's Jacobian is the identity outside the pose block (dynamics_model.hpp); checked
+    // here, so that a model whose difference_jacobian is only approximately that (finite
+    // differences) takes the dense products.
+    d.block = block_diagonal_size(d.Rx, d.pose_block);
+  }
+  void add_gauss_newton(const ResidualData& data, bool with_control, GaussNewtonTerms& out) const override {
+    const auto& d = static_cast<const StateData&>(data);
+    if (d.block < 0) {
+      Residual::add_gauss_newton(data, with_control, out);
+      return;
+    }
+    // Rx = blkdiag(P, D): lxx = blkdiag(P^T P, D^2), lx = (P^T r_P, D r_D); Ru = 0.
+    const Eigen::Index p = d.block, n = d.Rx.cols();
+    for (Eigen::Index j = 0; j < p; ++j) {
+      for (Eigen::Index i = 0; i < p; ++i) out.lx[j] += d.Rx(i, j) * d.r[i];
+      for (Eigen::Index c = j; c < p; ++c) {
+        double sum = 0.0;
+        for (Eigen::Index i = 0; i < p; ++i) sum += d.Rx(i, c) * d.Rx(i, j);
+        out.lxx(c, j) += sum;
+      }
+    }
+    for (Eigen::Index i = p; i < n; ++i) {
+      const double a = d.Rx(i, i);
+      out.lx[i] += a * d.r[i];
+      out.lxx(i, i) += a * a;
+    }
   }
 
  private:
+  class StateData final : public ResidualData {
+   public:
+    Eigen::Index pose_block = 0;  ///< 6 for floating-base models, else 0
+    Eigen::Index block = -1;      ///< after calc_diff: Rx = blkdiag(P (block x block), diagonal), or -1
+  };
+
   Eigen::VectorXd target_, sw_;
+  bool skip_pose_ = false;
 };
 
 // ---- control -----------------------------------------------------------------------------------
@@ -107,6 +208,14 @@ class ControlResidual final : public Residual {
                  ResidualData& d) const override {
     calc(model, md, x, u, d);
     // Rx = 0 and Ru = diag(sqrt w) were set once by create_data.
+  }
+  void add_gauss_newton(const ResidualData& d, bool with_control, GaussNewtonTerms& out) const override {
+    // Rx = 0, Ru = diag(sqrt w): only lu and the diagonal of luu.
+    if (!with_control) return;
+    for (Eigen::Index j = 0; j < sw_.size(); ++j) {
+      out.lu[j] += sw_[j] * d.r[j];
+      out.luu(j, j) += sw_[j] * sw_[j];
+    }
   }
 
  private:
@@ -140,6 +249,10 @@ class FramePositionResidual final : public Residual {
     // Rx = diag(sqrt w) J_p with delta p = J_p dx, the frame's positional Jacobian.
     model.frame_position_jacobian(x, frame_, d.Rx, md);
     for (int i = 0; i < 3; ++i) d.Rx.row(i) *= sw_[i];
+  }
+  void add_gauss_newton(const ResidualData& d, bool, GaussNewtonTerms& out) const override {
+    // Velocities do not move a frame: the columns past the configuration are zero.
+    add_sparse_rows(d.Rx, d.r, out.lx, out.lxx);
   }
 
  private:
@@ -187,6 +300,14 @@ class JointLimitResidual final : public Residual {
       if (lower_[i] + margin_ - q > 0) g -= 1.0;
       if (q - upper_[i] + margin_ > 0) g += 1.0;
       d.Rx(i, 6 + i) = sw_ * g;
+    }
+  }
+  void add_gauss_newton(const ResidualData& d, bool, GaussNewtonTerms& out) const override {
+    // Row i of Rx has its only entry in column 6 + i.
+    for (int i = 0; i < n_; ++i) {
+      const double a = d.Rx(i, 6 + i);
+      out.lx[6 + i] += a * d.r[i];
+      out.lxx(6 + i, 6 + i) += a * a;
     }
   }
 
@@ -253,6 +374,10 @@ class GroundClearanceResidual final : public Residual {
       }
     }
   }
+  void add_gauss_newton(const ResidualData& d, bool, GaussNewtonTerms& out) const override {
+    // Inactive frames have zero rows; active ones a row of a positional Jacobian.
+    add_sparse_rows(d.Rx, d.r, out.lx, out.lxx);
+  }
 
  private:
   std::vector<int> frames_;
@@ -292,6 +417,15 @@ class TiltResidual final : public Residual {
       d.Rx(0, 0) = sw_ * R(2, 1);
       d.Rx(0, 1) = -sw_ * R(2, 0);
     }
+  }
+  void add_gauss_newton(const ResidualData& d, bool, GaussNewtonTerms& out) const override {
+    // The one row of Rx is non-zero in columns 0 and 1 at most.
+    const double a = d.Rx(0, 0), b = d.Rx(0, 1), r = d.r[0];
+    out.lx[0] += a * r;
+    out.lx[1] += b * r;
+    out.lxx(0, 0) += a * a;
+    out.lxx(1, 0) += b * a;
+    out.lxx(1, 1) += b * b;
   }
 
  private:

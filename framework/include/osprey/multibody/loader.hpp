@@ -40,6 +40,11 @@ RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::st
 /// @throws ModelError on any problem in either file.
 RobotDescription load_model(const std::filesystem::path& yaml_file);
 
+/// Adds a point mass `mass` [kg] at the origin of frame `frame` to the body that frame is fixed to
+/// (a held payload at the gripper tip): mass, centre of mass and rotational inertia are combined
+/// by the parallel-axis theorem. Throws ModelError for an unknown frame or a negative mass.
+void add_point_mass(RobotDescription& description, const std::string& frame, double mass);
+
 /// The candidate closest to `name` by edit distance (empty if there are no candidates); used for
 /// "did you mean" suggestions.
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);

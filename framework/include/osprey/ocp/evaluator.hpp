@@ -15,11 +15,21 @@ class ProblemEvaluator {
  public:
   /// Checks the problem (model set, N >= 1, dt > 0, x0 finite with nx entries, cost stage ranges
   /// within [0, N], bound sizes, u_min <= u_max) and throws InputError naming what is wrong.
-  /// Allocates every workspace; `problem` (and its model) must outlive the evaluator.
+  /// Allocates every workspace. The evaluator shares ownership of the problem's residuals (a
+  /// copy of its CostTerms), so they outlive it whatever the caller does with the problem's cost
+  /// list. `problem` itself (x0 is read from it at every rollout, so MPC may move it between
+  /// calls) and its model (a plain pointer in the problem) must outlive the evaluator.
   explicit ProblemEvaluator(const OptimalControlProblem& problem);
   ~ProblemEvaluator();
   ProblemEvaluator(const ProblemEvaluator&) = delete;
   ProblemEvaluator& operator=(const ProblemEvaluator&) = delete;
+
+  /// True if this evaluator was built for `problem` as it is now: the same object, model,
+  /// horizon, dt, cost terms (the same residual objects on the same stages) and given bounds and
+  /// guess; only x0 may differ (it is read at every rollout). Solvers use it to keep one
+  /// evaluator across solve() calls. Residual pointers compare safely: the evaluator holds its
+  /// residuals, so none of them can be destroyed and another made at its address meanwhile.
+  bool matches(const OptimalControlProblem& problem) const;
 
   const OptimalControlProblem& problem() const;
   const DynamicsModel& model() const;
@@ -37,7 +47,9 @@ class ProblemEvaluator {
   double stage_cost(int k, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u);
   /// Cost of stage k and its derivatives: gradient lx (ndx), lu (nu) and Gauss-Newton Hessian
   /// lxx = Rx^T Rx (ndx x ndx), luu (nu x nu), lux = Ru^T Rx (nu x ndx). At k == N, lu, luu, lux
-  /// are set to zero. Allocation-free.
+  /// are set to zero. lxx and luu are exactly symmetric. Each term adds its share through
+  /// Residual::add_gauss_newton (structured Jacobians are not multiplied out densely).
+  /// Allocation-free.
   double stage_derivatives(int k, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
                            Eigen::Ref<Eigen::VectorXd> lx, Eigen::Ref<Eigen::VectorXd> lu, Eigen::Ref<Eigen::MatrixXd> lxx,
                            Eigen::Ref<Eigen::MatrixXd> luu, Eigen::Ref<Eigen::MatrixXd> lux);

@@ -50,7 +50,11 @@ struct SolverStatistics {
   SolverStatus status = SolverStatus::InvalidProblem;
   int iterations = 0;
   std::vector<double> cost;            ///< after each iteration (index 0: the initial guess)
-  std::vector<double> gradient_norm;   ///< per iteration
+  /// First-order optimality measure per iteration, 0 at a KKT point of the box-constrained
+  /// problem. Its scaling is the solver's (see its README): stagewise_newton reports the scaled
+  /// norm sqrt(sum Qu_j^2 / Quu_jj) over the free controls (invariant to control units, in
+  /// sqrt(cost)); gradient_tolerance parameters are on the same quantity the solver reports here.
+  std::vector<double> gradient_norm;
   std::vector<double> regularization;  ///< per iteration
   std::vector<int> line_search_steps;  ///< per iteration (backtracking halvings)
   double solve_time_s = 0.0;
