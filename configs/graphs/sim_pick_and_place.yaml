@@ -9,13 +9,13 @@ include:
 nodes:
   - name: planner
     plugin: nmpc
-    rate: 50
+    rate: 100                 # receding horizon replanning at 100 Hz
     params:
       problem: ../problems/nmpc_reach.yaml
       solver: {plugin: stagewise_newton}
       mode: receding
       first_iterations: 100
-      replan_iterations: 3
+      replan_iterations: 1    # one warm-started Newton step per replan (real-time iteration)
       min_dt: 0.02
       payload_mass: 0.1       # the object (plant.object_mass)
 summary:
