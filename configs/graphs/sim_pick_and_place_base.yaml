@@ -31,7 +31,8 @@ nodes:
     rate: 250
     params:
       model: ../models/quadrotor_arm.yaml
-      ki_position: [1.0, 1.0, 2.0]   # the payload and the model mismatch are not in the model
+      ki_position: [2.0, 2.0, 6.0]   # model mismatch (mass, centre of mass) and wind are not in the model
+      integral_limit: [4.0, 4.0, 4.0]
   - name: arm
     plugin: joint_pid
     rate: 250
@@ -44,6 +45,7 @@ nodes:
     params:
       model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
       cruise_height: 1.0
+      grasp_tolerance_m: 0.015       # inside the gripper's own 2 cm (plant.grasp_tolerance)
       place_position: [1.2, 0.0, 0.9]
       land_position: [0.6, 0.0, 0.6]
 summary:

@@ -72,6 +72,10 @@ class PickAndPlace final : public osprey::Component {
             "time after a planned arrival to get within tolerance before the phase fails [s]"),
         ParamSpec::real("carry_tolerance_m", 0.08).range(1e-4, 1).describe(
             "tip error that counts as arrived while carrying (retrieve, place) [m]: the payload loads the arm"),
+        ParamSpec::integer("max_corrections", 2).range(0, 20).describe(
+            "after a planned arrival outside tolerance, replan to the same target from where the vehicle is, up to "
+            "this many times per phase (model mismatch, wind)"),
+        ParamSpec::real("correction_duration_s", 1.5).range(0.1, 60).describe("planned time of a correction [s]"),
         ParamSpec::real("close_timeout_s", 1.0).range(0.01, 60).describe("time for the gripper to report held [s]"),
         ParamSpec::real("lift_height", 0.3).range(0.0, 10).describe("retrieve: lift the tip this much [m]"),
         ParamSpec::real("retrieve_duration_s", 1.5).range(0.1, 60).describe("planned lift time [s]"),
@@ -120,6 +124,8 @@ class PickAndPlace final : public osprey::Component {
     settle_s_ = p.get_double("settle_timeout_s");
     close_s_ = p.get_double("close_timeout_s");
     carry_tol_ = p.get_double("carry_tolerance_m");
+    max_corrections_ = static_cast<int>(p.get_int("max_corrections"));
+    correction_s_ = p.get_double("correction_duration_s");
     lift_ = p.get_double("lift_height");
     retrieve_s_ = p.get_double("retrieve_duration_s");
     place_ = vec3(p, "place_position");
@@ -174,6 +180,7 @@ class PickAndPlace final : public osprey::Component {
     c.report("max_tilt_deg", osprey::Value::from_double(max_tilt_seen_));
     c.report("mission_time_s", osprey::Value::from_double(mission_start_ >= 0 ? to_seconds(now_ - mission_start_) : 0.0));
     c.report("abort_reason", osprey::Value::from_string(abort_reason_));
+    c.report("corrections", osprey::Value::from_int(corrections_total_));
     if (phase_ == kAbort) c.report("aborted_in", osprey::Value::from_string(phase_name(aborted_in_)));
   }
 
@@ -226,6 +233,7 @@ class PickAndPlace final : public osprey::Component {
                             fmt(to_seconds(t)) + " s");
     phase_ = phase;
     phase_start_ = t;
+    corrections_ = 0;
   }
 
   void abort(Time t, const std::string& reason) {
@@ -269,6 +277,18 @@ class PickAndPlace final : public osprey::Component {
     return to_seconds(t - arrived_at_);
   }
 
+  /// Arrived outside tolerance and settled for a moment: plan again from here to the same target
+  /// (kind and target of the current goal). False when the corrections are used up.
+  bool correct(Time t, double arrived, int kind) {
+    if (arrived < 0.5 || corrections_ >= max_corrections_) return false;
+    ++corrections_;
+    ++corrections_total_;
+    context().logger().info(std::string(phase_name(phase_)) + ": correction " + std::to_string(corrections_) + " to the same target");
+    send_goal(t, kind, goal_target_, correction_s_);
+    arrived_at_ = -1;
+    return true;
+  }
+
   void wait(Time t) {
     if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
     mission_start_ = t;
@@ -282,6 +302,7 @@ class PickAndPlace final : public osprey::Component {
     const double arrived = since_arrival(t);
     const double err = (x_.head<3>() - goal_target_).norm();
     if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) return start_approach(t);
+    if (correct(t, arrived, ManipulationGoal::kBase)) return;
     if (arrived > settle_s_) abort(t, "take-off: base " + fmt(err) + " m from the target after the planned arrival");
   }
 
@@ -310,6 +331,7 @@ class PickAndPlace final : public osprey::Component {
       gripper(t, true);
       return enter(kGrasp, t);
     }
+    if (err >= grasp_tol_ && correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_)
       abort(t, "approach: tip " + fmt(err) + " m from the grasp point " + fmt(settle_s_) + " s after the planned arrival");
   }
@@ -335,6 +357,7 @@ class PickAndPlace final : public osprey::Component {
       send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_, place_s_);
       return enter(kPlace, t);
     }
+    if (correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_) abort(t, "retrieve: tip " + fmt(tip_error_) + " m from the lift point after the planned arrival");
   }
 
@@ -345,6 +368,7 @@ class PickAndPlace final : public osprey::Component {
       gripper(t, false);
       return enter(kRelease, t);
     }
+    if (correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_) abort(t, "place: tip " + fmt(tip_error_) + " m from the drop-off point after the planned arrival");
   }
 
@@ -369,6 +393,7 @@ class PickAndPlace final : public osprey::Component {
       }
       return;
     }
+    if (correct(t, arrived, ManipulationGoal::kBase)) return;
     if (arrived > settle_s_) abort(t, "land: base " + fmt(err) + " m from the landing point after the planned arrival");
   }
 
@@ -418,6 +443,9 @@ class PickAndPlace final : public osprey::Component {
   PlannerStatus planner_;
   std::int64_t goal_sequence_ = 0;
   bool stop_sent_ = false;
+  int max_corrections_ = 2, corrections_ = 0;
+  std::int64_t corrections_total_ = 0;
+  double correction_s_ = 1.5;
 
   bool grasped_ = false, placed_ = false;
   double time_to_grasp_s_ = 0, tip_error_at_grasp_ = 0, placement_error_ = 0;

@@ -137,8 +137,12 @@ class Nmpc final : public osprey::Component {
       const double to_go = osprey::to_seconds(arrival_ - t);
       if (goal_.kind != ManipulationGoal::kHold && to_go / horizon_ >= min_dt_) replan(t, to_go);
     }
-    if (active_ && have_reference_ && state_code_ == PlannerStatus::kTracking && t >= arrival_)
+    if (active_ && have_reference_ && state_code_ == PlannerStatus::kTracking && t >= arrival_) {
       state_code_ = PlannerStatus::kArrived;
+      // The plan's last control need not hold its final state (it may still be braking); what
+      // follows the plan is a hover at that state with the controls that hold it.
+      hold_at(solution_.x.back(), t);
+    }
     if (mode_ == Mode::Direct && have_reference_) send_direct(t);
     publish_status(t);
   }
@@ -243,14 +247,21 @@ class Nmpc final : public osprey::Component {
   }
 
   /// A hold goal: the current pose at rest, hover controls (no solve).
-  void hold(Time t) {
-    Eigen::VectorXd x = x_;
+  void hold(Time t) { hold_at(x_, t); }
+
+  /// Publishes a constant reference: `state` level at its heading, at rest, with the controls that
+  /// hold it (the template's hover if none do).
+  void hold_at(const Eigen::VectorXd& state, Time t) {
+    Eigen::VectorXd x = state;
     const int nv = loaded_->model->nv();
     x.tail(nv).setZero();
     const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
     const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
     const double yaw = std::atan2(fwd.y(), fwd.x());
-    x.segment(3, 4) << std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2);
+    x[3] = std::cos(yaw / 2);
+    x[4] = 0.0;
+    x[5] = 0.0;
+    x[6] = std::sin(yaw / 2);
     Eigen::VectorXd u;
     try {
       u = osprey::ocp::hover_controls(*loaded_->model, x, loaded_->problem.dt);
