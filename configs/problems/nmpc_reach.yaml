@@ -60,6 +60,14 @@ costs:
     height: 0.3
     weight_unit: per_second
     weight: 10000.0
+  # The base stays above the target (the nmpc component sets the height per goal: target z +
+  # base_above_target_m), so the arm reaches down to the object and never under the stand's top.
+  - name: above_target
+    type: ground_clearance
+    frames: [base_link]
+    height: 0.95
+    weight_unit: per_second
+    weight: 10000.0
   - name: tilt
     type: tilt
     max_tilt_deg: 25

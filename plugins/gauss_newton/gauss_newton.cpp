@@ -180,7 +180,7 @@ class GaussNewton final : public osprey::Solver {
       }
       for (std::size_t k = 0; k < trial_.u.size(); ++k) trial_.u[k] = traj_.u[k];
       reference_ = trial_;
-      shooting_.linearize(ev, param_, reference_, true);
+      shooting_.linearize(ev, param_, reference_, true, true);
       const double stabilized = shooting_.rollout_stabilized(ev, xi_, reference_, trial_);
       if (std::isfinite(stabilized) && !(stabilized >= cost)) {
         std::swap(traj_, trial_);

@@ -146,7 +146,7 @@ class ShootingLeastSquares {
   /// controls parametrization only) J is the Jacobian with respect to v of the stabilized rollout
   /// around `traj`, and the gains for rollout_stabilized() are computed. Allocation-free.
   void linearize(ocp::ProblemEvaluator& evaluator, const ControlParametrization& param, const Trajectory& traj,
-                 bool stabilize = false) {
+                 bool stabilize = false, bool hold_free_modes = false) {
     const DynamicsModel& model = evaluator.model();
     const double dt = evaluator.problem().dt;
     for (int k = 0; k <= N_; ++k) {
@@ -155,7 +155,7 @@ class ShootingLeastSquares {
         model.linearize(traj.x[static_cast<std::size_t>(k)], traj.u[static_cast<std::size_t>(k)], dt,
                         A_[static_cast<std::size_t>(k)], B_[static_cast<std::size_t>(k)], evaluator.model_data());
     }
-    if (stabilize) compute_gains(evaluator, traj);
+    if (stabilize) compute_gains(evaluator, traj, hold_free_modes);
 
     const int support = param.support();
     int active = 0;  // leading columns of dX_k that can be nonzero: nu * blocks_through(k - 1)
@@ -242,30 +242,33 @@ class ShootingLeastSquares {
   /// recursion). Quu is regularized relative to its diagonal (rotor inputs are speeds squared,
   /// joint torques ~1); a stage whose Quu cannot be factored gets K = 0. Controls at a bound get
   /// a zero gain row. Allocation-free.
-  /// Weights added to the cost's Gauss-Newton model for the gains only: a unit weight on every
+  /// Weights added to the cost's Gauss-Newton model for the gains of the initial rollout (the
+  /// `hold_free_modes` linearization; the iterations use the cost's own model): a unit weight on every
   /// tangent component of the state and a full control range costing as much, so that the
   /// feedback also holds modes the cost leaves free (the arm held up against gravity, the attitude)
   /// without driving the controls to their bounds.
   static constexpr double kStateWeight = 1.0;
   static constexpr double kControlWeight = 1.0;
 
-  void compute_gains(ocp::ProblemEvaluator& evaluator, const Trajectory& traj) {
+  void compute_gains(ocp::ProblemEvaluator& evaluator, const Trajectory& traj, bool hold_free_modes) {
+    const double state_weight = hold_free_modes ? kStateWeight : 0.0;
+    const double control_weight = hold_free_modes ? kControlWeight : 0.0;
     const Eigen::VectorXd& lo = evaluator.u_min();
     const Eigen::VectorXd& hi = evaluator.u_max();
     const auto N = static_cast<std::size_t>(N_);
     P_.noalias() = Rx_[N].transpose() * Rx_[N];
-    P_.diagonal().array() += kStateWeight;
+    P_.diagonal().array() += state_weight;
     for (int k = N_ - 1; k >= 0; --k) {
       const auto i = static_cast<std::size_t>(k);
       PA_.noalias() = P_ * A_[i];
       PB_.noalias() = P_ * B_[i];
       Qxx_.noalias() = Rx_[i].transpose() * Rx_[i];
-      Qxx_.diagonal().array() += kStateWeight;
+      Qxx_.diagonal().array() += state_weight;
       Qxx_.noalias() += A_[i].transpose() * PA_;
       Quu_.noalias() = Ru_[i].transpose() * Ru_[i];
       for (int c = 0; c < nu_; ++c) {
         const double range = hi[c] - lo[c];
-        Quu_(c, c) += std::isfinite(range) && range > 0 ? kControlWeight / (range * range) : 0.0;
+        Quu_(c, c) += std::isfinite(range) && range > 0 ? control_weight / (range * range) : 0.0;
       }
       Quu_.noalias() += B_[i].transpose() * PB_;
       Qux_.noalias() = Ru_[i].transpose() * Rx_[i];

@@ -171,7 +171,7 @@ class PickAndPlace final : public osprey::Component {
   void DoDeactivate() override {
     auto& c = context();
     c.report("phase", osprey::Value::from_string(phase_name(phase_)));
-    c.report("success", osprey::Value::from_bool(phase_ == kDone));
+    c.report("success", osprey::Value::from_bool(phase_ == kDone && placed_));
     c.report("grasped", osprey::Value::from_bool(grasped_));
     c.report("time_to_grasp_s", osprey::Value::from_double(time_to_grasp_s_));
     c.report("tip_error_at_grasp_m", osprey::Value::from_double(tip_error_at_grasp_));

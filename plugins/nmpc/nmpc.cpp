@@ -76,6 +76,11 @@ class Nmpc final : public osprey::Component {
             .describe("open_loop: one solve per goal; receding: replan every period; direct: receding and send u_0 "
                       "to the plant"),
         ParamSpec::string("reach_term", "reach").describe("name of the template's tip_position cost the goals retarget"),
+        ParamSpec::string("above_term", "above_target").describe(
+            "name of the template's ground_clearance cost on the base that tip goals raise to the target's height plus "
+            "base_above_target_m (empty: none)"),
+        ParamSpec::real("base_above_target_m", 0.05).range(-10, 10).describe(
+            "tip goals: keep the base at least this far above the target [m] (approach from above, clear of the stand)"),
         ParamSpec::string("base_frame", "base_link").describe("frame that base goals bring to the target"),
         ParamSpec::integer("first_iterations", 100).range(1, 100000).describe(
             "iteration budget of the first solve of a goal (cold start)"),
@@ -108,6 +113,8 @@ class Nmpc final : public osprey::Component {
     mode_ = mode == "open_loop" ? Mode::OpenLoop : mode == "direct" ? Mode::Direct : Mode::Receding;
     reach_term_ = p.get_string("reach_term");
     base_frame_ = p.get_string("base_frame");
+    above_term_ = p.get_string("above_term");
+    above_m_ = p.get_double("base_above_target_m");
     first_iterations_ = static_cast<int>(p.get_int("first_iterations"));
     replan_iterations_ = static_cast<int>(p.get_int("replan_iterations"));
     min_dt_ = p.get_double("min_dt");
@@ -179,6 +186,11 @@ class Nmpc final : public osprey::Component {
         const double m[1] = {payload_mass_};
         overrides.push_back("model.params.payload_mass=" + list(m, 1).substr(1, list(m, 1).size() - 2));
       }
+      if (!above_term_.empty()) {
+        // Approaching an object: above it; carrying and base goals: the ground term alone.
+        const double h[1] = {g.kind == ManipulationGoal::kTip && !g.holding ? g.target.z() + above_m_ : 0.0};
+        overrides.push_back("costs." + above_term_ + ".height=" + list(h, 1).substr(1, list(h, 1).size() - 2));
+      }
       if (g.kind == ManipulationGoal::kBase) {
         overrides.push_back("costs." + reach_term_ + ".type=frame_position");
         overrides.push_back("costs." + reach_term_ + ".frame=" + base_frame_);
@@ -202,6 +214,10 @@ class Nmpc final : public osprey::Component {
       for (const std::string& name : next->cost_names) found = found || name == reach_term_;
       if (!found)
         throw osprey::InputError(problem_file_ + ": no cost named '" + reach_term_ + "' (param reach_term)");
+      found = above_term_.empty();
+      for (const std::string& name : next->cost_names) found = found || name == above_term_;
+      if (!found)
+        throw osprey::InputError(problem_file_ + ": no cost named '" + above_term_ + "' (param above_term)");
       if (next->model->frame_index(base_frame_) < 0)
         throw osprey::InputError(problem_file_ + ": the model has no frame '" + base_frame_ + "' (param base_frame)");
     }
@@ -422,7 +438,8 @@ class Nmpc final : public osprey::Component {
   osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
   osprey::OutputPort<osprey::msg::JointCommand> joints_{*this, "joints"};
 
-  std::string problem_file_, reach_term_, base_frame_;
+  std::string problem_file_, reach_term_, base_frame_, above_term_;
+  double above_m_ = 0.05;
   Mode mode_ = Mode::Receding;
   int first_iterations_ = 100, replan_iterations_ = 3;
   double min_dt_ = 0.01, max_solve_time_s_ = 0.0, payload_mass_ = 0.0;
