@@ -76,6 +76,7 @@ if(TARGET osprey_solver_conformance)
   add_test(NAME sdk.third_party_solver
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/third_party_solver
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sdk_solver_work -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   "-DEXAMPLE_CXX_FLAGS=$<$<BOOL:${OSPREY_SANITIZE}>:-fsanitize=address,undefined -fno-omit-frame-pointer>"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party_solver.cmake)
   set_tests_properties(sdk.third_party_solver PROPERTIES LABELS integration TIMEOUT 600)
 endif()

@@ -27,7 +27,9 @@ set(launcher "")
 if(LAUNCHER)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
-run(${CMAKE_COMMAND} -S ${EXAMPLE} -B ${build} -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} ${launcher})
+# A sanitized SDK build is consumed by a sanitized example (same instrumentation on both sides).
+run(${CMAKE_COMMAND} -S ${EXAMPLE} -B ${build} -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} ${launcher}
+    "-DCMAKE_CXX_FLAGS=${EXAMPLE_CXX_FLAGS}")
 run(${CMAKE_COMMAND} --build ${build})
 
 # The conformance suite and tp_ilqr's own tests, linked against the installed osprey::solver_conformance.

@@ -18,6 +18,10 @@ target_compile_definitions(osprey_solver_conformance INTERFACE
   "$<BUILD_INTERFACE:OSPREY_SOLVER_CONFORMANCE_CONFIG_DIR=\"${PROJECT_SOURCE_DIR}/configs\">"
   "$<INSTALL_INTERFACE:OSPREY_SOLVER_CONFORMANCE_PLUGIN_DIR=\"$<INSTALL_PREFIX>/${OSPREY_INSTALL_PLUGINDIR}\">"
   "$<INSTALL_INTERFACE:OSPREY_SOLVER_CONFORMANCE_CONFIG_DIR=\"$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/osprey/configs\">")
+# A sanitized build installs an instrumented static library: whoever links it needs the runtime.
+if(OSPREY_SANITIZE)
+  target_link_options(osprey_solver_conformance INTERFACE -fsanitize=address,undefined)
+endif()
 # The suite loads plugins: make sure the ones it uses are built with it.
 add_dependencies(osprey_solver_conformance osprey_plugin_mock_dynamics osprey_plugin_quadrotor_arm)
 
