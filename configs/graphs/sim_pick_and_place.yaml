@@ -6,6 +6,9 @@ osprey: 1
 name: sim_pick_and_place
 include:
   - file: sim_pick_and_place_base.yaml
+    # Attitude integral: a centre-of-mass offset the NMPC's model does not have. (The manual
+    # baseline's large scripted tilts wind it up: it runs without.)
+    set: {controller.ki_attitude: [300.0, 300.0, 20.0]}
 nodes:
   - name: planner
     plugin: nmpc

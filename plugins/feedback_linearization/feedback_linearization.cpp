@@ -67,6 +67,11 @@ class FeedbackLinearization final : public osprey::Controller {
             .describe("integral gains on the position error (world x, y, z) [1/s^3]"),
         ParamSpec::reals("integral_limit", std::vector<double>{2.0, 2.0, 2.0}).length(3).range(0, 100)
             .describe("bound of each integral term [m/s^2]"),
+        ParamSpec::reals("ki_attitude", std::vector<double>{0.0, 0.0, 0.0}).length(3).range(0, 1e6)
+            .describe("integral gains on the attitude error (body x, y, z) [1/s^3]: a centre-of-mass offset or a "
+                      "steady torque the model lacks"),
+        ParamSpec::real("attitude_integral_limit", 6.0).range(0, 1e4)
+            .describe("bound of each attitude integral term [rad/s^2]"),
         ParamSpec::reals("kp_attitude", std::vector<double>{150.0, 150.0, 40.0}).length(3).range(0, 1e6)
             .describe("attitude gains (body x, y, z) [1/s^2]"),
         ParamSpec::reals("kd_rate", std::vector<double>{24.0, 24.0, 12.0}).length(3).range(0, 1e5)
@@ -116,6 +121,8 @@ class FeedbackLinearization final : public osprey::Controller {
     ki_ = vector3(p.get_doubles("ki_position"));
     integral_limit_ = vector3(p.get_doubles("integral_limit"));
     kR_ = vector3(p.get_doubles("kp_attitude"));
+    kiR_ = vector3(p.get_doubles("ki_attitude"));
+    attitude_integral_limit_ = p.get_double("attitude_integral_limit");
     kw_ = vector3(p.get_doubles("kd_rate"));
     tan_max_tilt_ = std::tan(p.get_double("max_tilt_rad"));
     use_controls_ = p.get_bool("use_reference_controls");
@@ -243,7 +250,13 @@ class FeedbackLinearization final : public osprey::Controller {
     R_d.col(2) = b3;
     const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
     const Vector3d e_w = omega - R.transpose() * R_ref * omega_ref;
-    const Vector3d alpha = -kR_.cwiseProduct(e_R) - kw_.cwiseProduct(e_w);
+    // Attitude integral, its term bounded by attitude_integral_limit (no windup behind a saturated
+    // allocation or a large commanded tilt).
+    for (int i = 0; i < 3; ++i) {
+      const double bound = kiR_[i] > 0 ? attitude_integral_limit_ / kiR_[i] : 0.0;
+      attitude_integral_[i] = std::clamp(attitude_integral_[i] + e_R[i] * dt, -bound, bound);
+    }
+    const Vector3d alpha = -kR_.cwiseProduct(e_R) - kw_.cwiseProduct(e_w) - kiR_.cwiseProduct(attitude_integral_);
 
     // ---- feedback linearization through the locked spatial inertia at the current r ----
     m.compute_mass_matrix(data, r_);
@@ -363,6 +376,8 @@ class FeedbackLinearization final : public osprey::Controller {
   Eigen::MatrixXd rotor_block_;
   Vector3d kp_, kd_, ki_, integral_limit_, kR_, kw_;
   Vector3d integral_ = Vector3d::Zero();
+  Vector3d kiR_ = Vector3d::Zero(), attitude_integral_ = Vector3d::Zero();
+  double attitude_integral_limit_ = 6.0;
   double tan_max_tilt_ = 1.0;
   bool use_controls_ = true;
   osprey::Time state_timeout_ = 0, stale_hold_ = 0;
