@@ -45,7 +45,7 @@ nodes:
     params:
       model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
       cruise_height: 1.0
-      grasp_tolerance_m: 0.018       # inside the gripper's own 2 cm (plant.grasp_tolerance)
+      grasp_tolerance_m: 0.015       # inside the gripper's own 2 cm (plant.grasp_tolerance)
       phase_timeout_s: 30.0
       place_position: [1.2, 0.0, 0.9]
       land_position: [0.6, 0.0, 0.6]
