@@ -35,15 +35,24 @@ using osprey::msg::PlannerStatus;
 
 enum class Mode { OpenLoop, Receding, Direct };
 
+/// Override values: a number that reads back exactly, and a flow list of them.
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 std::string list(const double* v, int n) {
   std::string s = "[";
-  char buf[32];
-  for (int i = 0; i < n; ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g", v[i]);
-    if (i) s += ", ";
-    s += buf;
-  }
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + number(v[i]);
   return s + "]";
+}
+
+/// The level attitude (w, x, y, z) with the heading of the flat state x's base quaternion.
+Eigen::Vector4d level_quaternion(const Eigen::VectorXd& x) {
+  const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
+  const Eigen::Vector3d forward = q.normalized() * Eigen::Vector3d::UnitX();
+  const double yaw = std::atan2(forward.y(), forward.x());
+  return {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -180,16 +189,13 @@ class Nmpc final : public osprey::Component {
     std::vector<std::string> overrides;
     if (x != nullptr) {
       const Eigen::VectorXd& s = *x;
-      overrides.push_back("duration=" + std::to_string(g.duration_s));
+      overrides.push_back("duration=" + number(g.duration_s));
       overrides.push_back("costs." + reach_term_ + ".target=" + list(g.target.data(), 3));
-      if (g.holding && payload_mass_ > 0.0) {
-        const double m[1] = {payload_mass_};
-        overrides.push_back("model.params.payload_mass=" + list(m, 1).substr(1, list(m, 1).size() - 2));
-      }
+      if (g.holding && payload_mass_ > 0.0) overrides.push_back("model.params.payload_mass=" + number(payload_mass_));
       if (!above_term_.empty()) {
         // Approaching an object: above it; carrying and base goals: the ground term alone.
-        const double h[1] = {g.kind == ManipulationGoal::kTip && !g.holding ? g.target.z() + above_m_ : 0.0};
-        overrides.push_back("costs." + above_term_ + ".height=" + list(h, 1).substr(1, list(h, 1).size() - 2));
+        const double height = g.kind == ManipulationGoal::kTip && !g.holding ? g.target.z() + above_m_ : 0.0;
+        overrides.push_back("costs." + above_term_ + ".height=" + number(height));
       }
       if (g.kind == ManipulationGoal::kBase) {
         overrides.push_back("costs." + reach_term_ + ".type=frame_position");
@@ -198,11 +204,8 @@ class Nmpc final : public osprey::Component {
       // The template's start (and so its hover guess): the estimated position and joints, level,
       // with the estimated heading. problem.x0 gets the full estimate afterwards.
       overrides.push_back("initial_state.position=" + list(s.data(), 3));
-      const Eigen::Quaterniond q(s[3], s[4], s[5], s[6]);
-      const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
-      const double yaw = std::atan2(fwd.y(), fwd.x());
-      const double level[4] = {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
-      overrides.push_back("initial_state.quaternion=" + list(level, 4));
+      const Eigen::Vector4d level = level_quaternion(s);
+      overrides.push_back("initial_state.quaternion=" + list(level.data(), 4));
       const int n = loaded_ ? loaded_->model->nv() - 6 : 0;
       if (n > 0) overrides.push_back("initial_state.joints=" + list(s.data() + 7, n));
     }
@@ -271,13 +274,7 @@ class Nmpc final : public osprey::Component {
     Eigen::VectorXd x = state;
     const int nv = loaded_->model->nv();
     x.tail(nv).setZero();
-    const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
-    const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
-    const double yaw = std::atan2(fwd.y(), fwd.x());
-    x[3] = std::cos(yaw / 2);
-    x[4] = 0.0;
-    x[5] = 0.0;
-    x[6] = std::sin(yaw / 2);
+    x.segment<4>(3) = level_quaternion(state);
     Eigen::VectorXd u;
     try {
       u = osprey::ocp::hover_controls(*loaded_->model, x, loaded_->problem.dt);
