@@ -15,6 +15,7 @@
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/ocp/problem_file.hpp"
@@ -79,14 +80,10 @@ class ManualReference final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    model_context_ = context().child("model");
-    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
-    data_ = model_->create_data();
-    tip_ = model_->frame_index(p.get_string("tip_frame"));
-    if (tip_ < 0) throw osprey::InputError(p.where("tip_frame"), "the model has no frame '" + p.get_string("tip_frame") + "'");
-    if (!model_->floating_base())
+    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
+    if (!kin_.model->floating_base())
       throw osprey::InputError(p.where("model"), "manual_reference needs a floating-base model");
-    n_ = model_->nv() - 6;
+    n_ = kin_.model->nv() - 6;
     const std::vector<double> ext = p.get_doubles("extended_joints");
     if (static_cast<int>(ext.size()) != n_)
       throw osprey::InputError(p.where("extended_joints"), "expected " + std::to_string(n_) + " joint angles, got " +
@@ -102,7 +99,7 @@ class ManualReference final : public osprey::Component {
   }
 
   void DoStep(Time t) override {
-    if (auto s = state_.latest(); s && s->valid && s->x.size() == model_->nx()) {
+    if (auto s = state_.latest(); s && s->valid && s->x.size() == kin_.model->nx()) {
       x_ = s->x;
       have_state_ = true;
     }
@@ -134,12 +131,12 @@ class ManualReference final : public osprey::Component {
  private:
   /// World vector from the base origin to the tip at heading `yaw` with joints r, level.
   Eigen::Vector3d tip_offset(double yaw, const Eigen::VectorXd& r) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(model_->nx());
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(kin_.model->nx());
     set_level(x, yaw);
     x.segment(7, n_) = r;
     Eigen::Vector3d p;
     Eigen::Matrix3d R;
-    model_->frame_pose(x, tip_, p, R, *data_);
+    kin_.model->frame_pose(x, kin_.frame, p, R, *kin_.data);
     return p;
   }
 
@@ -189,7 +186,7 @@ class ManualReference final : public osprey::Component {
     double total = 0.0;
     for (const Segment& s : segs) total += s.duration + pause_s_;
     const int N = std::max(1, static_cast<int>(std::ceil(total / dt_)));
-    const int nx = model_->nx(), nu = model_->nu();
+    const int nx = kin_.model->nx(), nu = kin_.model->nu();
     auto m = std::make_shared<osprey::msg::ReferenceTrajectory>();
     m->stamp = t;
     m->start = t;
@@ -227,12 +224,12 @@ class ManualReference final : public osprey::Component {
       m->states.segment(static_cast<Eigen::Index>(k) * nx, nx) = x;
       if (k < N) {
         rest = x;
-        rest.tail(model_->nv()).setZero();
-        m->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = osprey::ocp::hover_controls(*model_, rest, dt_);
+        rest.tail(kin_.model->nv()).setZero();
+        m->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = osprey::ocp::hover_controls(*kin_.model, rest, dt_);
       }
     }
     Eigen::Matrix3d Rt;
-    model_->frame_pose(x, tip_, planned_tip_, Rt, *data_);
+    kin_.model->frame_pose(x, kin_.frame, planned_tip_, Rt, *kin_.data);
     end_ = t + osprey::from_seconds(N * dt_);
     reference_.publish(std::move(m));
   }
@@ -242,10 +239,8 @@ class ManualReference final : public osprey::Component {
   osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
   osprey::OutputPort<PlannerStatus> status_{*this, "status"};
 
-  std::unique_ptr<osprey::Context> model_context_;
-  osprey::PluginPtr<osprey::DynamicsModel> model_;
-  std::unique_ptr<osprey::DynamicsData> data_;
-  int tip_ = -1, n_ = 0;
+  osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
+  int n_ = 0;
   Eigen::VectorXd extended_, x_;
   double dt_ = 0.05, standoff_ = 0.3, cruise_ = 0.5, approach_ = 0.1, arm_s_ = 2, pause_s_ = 0.5, min_s_ = 1;
   bool have_state_ = false;

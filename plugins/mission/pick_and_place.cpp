@@ -13,6 +13,7 @@
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/planning.hpp"
@@ -111,11 +112,7 @@ class PickAndPlace final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    model_context_ = context().child("model");
-    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
-    data_ = model_->create_data();
-    tip_ = model_->frame_index(p.get_string("tip_frame"));
-    if (tip_ < 0) throw osprey::InputError(p.where("tip_frame"), "the model has no frame '" + p.get_string("tip_frame") + "'");
+    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
     grasp_offset_ = vec3(p, "grasp_offset");
     cruise_height_ = p.get_double("cruise_height");
     takeoff_s_ = p.get_double("takeoff_duration_s");
@@ -186,18 +183,18 @@ class PickAndPlace final : public osprey::Component {
 
  private:
   void read_inputs(Time t) {
-    if (auto s = state_in_.latest(); s && static_cast<int>(s->x.size()) == model_->nx()) {
+    if (auto s = state_in_.latest(); s && static_cast<int>(s->x.size()) == kin_.model->nx()) {
       state_valid_ = s->valid && s->x.allFinite();
       if (state_valid_) {
         x_ = s->x;
         have_state_ = true;
         last_valid_state_ = t;
         Eigen::Matrix3d R;
-        model_->frame_pose(x_, tip_, tip_pos_, R, *data_);
+        kin_.model->frame_pose(x_, kin_.frame, tip_pos_, R, *kin_.data);
         const Eigen::Quaterniond q(x_[3], x_[4], x_[5], x_[6]);
         const double c = std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
         tilt_deg_ = std::acos(c) * 180.0 / M_PI;
-        speed_ = x_.segment(7 + model_->nv() - 6 + 3, 3).norm();  // |nu|, the base's linear speed
+        speed_ = x_.segment(7 + kin_.model->nv() - 6 + 3, 3).norm();  // |nu|, the base's linear speed
       }
     }
     if (auto o = object_in_.latest()) {
@@ -419,10 +416,7 @@ class PickAndPlace final : public osprey::Component {
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command"};
   osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status"};
 
-  std::unique_ptr<osprey::Context> model_context_;
-  osprey::PluginPtr<osprey::DynamicsModel> model_;
-  std::unique_ptr<osprey::DynamicsData> data_;
-  int tip_ = -1;
+  osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
 
   Eigen::Vector3d grasp_offset_, place_, land_;
   double carry_tol_ = 0.08, cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2, close_s_ = 1;

@@ -12,6 +12,7 @@
 
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/hardware_driver.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
@@ -59,17 +60,13 @@ class MockManipulator final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    model_context_ = context().child("model");
-    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
-    data_ = model_->create_data();
-    tip_ = model_->frame_index(p.get_string("tip_frame"));
-    if (tip_ < 0) throw osprey::InputError(p.where("tip_frame"), "the model has no frame '" + p.get_string("tip_frame") + "'");
-    x_.resize(model_->nx());
-    model_->neutral(x_);
+    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
+    x_.resize(kin_.model->nx());
+    kin_.model->neutral(x_);
     const auto v = p.get_doubles("initial_position");
     x_.head<3>() = Eigen::Vector3d(v[0], v[1], v[2]);
     const auto r = p.get_doubles("initial_joints");
-    const int n = model_->nv() - 6;
+    const int n = kin_.model->nv() - 6;
     if (!r.empty() && static_cast<int>(r.size()) != n)
       throw osprey::InputError(p.where("initial_joints"), "expected " + std::to_string(n) + " joint angles, got " +
                                                               std::to_string(r.size()));
@@ -88,10 +85,10 @@ class MockManipulator final : public osprey::HardwareDriver {
 
   void DoStep(Time t) override {
     const double ts = osprey::to_seconds(t);
-    if (auto r = reference_.latest(); r && r->nx == model_->nx() && r->horizon() > 0) sample(*r, t);
+    if (auto r = reference_.latest(); r && r->nx == kin_.model->nx() && r->horizon() > 0) sample(*r, t);
     Eigen::Vector3d tip;
     Eigen::Matrix3d R;
-    model_->frame_pose(x_, tip_, tip, R, *data_);
+    kin_.model->frame_pose(x_, kin_.frame, tip, R, *kin_.data);
     if (auto c = command_.latest()) {
       if (c->close && !closed_ && !never_hold_ && (tip - (object_ + offset_)).norm() < tolerance_) held_ = true;
       if (!c->close) held_ = false;
@@ -151,10 +148,7 @@ class MockManipulator final : public osprey::HardwareDriver {
   osprey::OutputPort<osprey::msg::Pose> object_out_{*this, "object"};
   osprey::OutputPort<osprey::msg::GripperState> gripper_{*this, "gripper"};
 
-  std::unique_ptr<osprey::Context> model_context_;
-  osprey::PluginPtr<osprey::DynamicsModel> model_;
-  std::unique_ptr<osprey::DynamicsData> data_;
-  int tip_ = -1;
+  osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
   Eigen::VectorXd x_;
   Eigen::Vector3d object_ = Eigen::Vector3d::Zero(), offset_ = Eigen::Vector3d::Zero();
   double tolerance_ = 0.05, knock_at_ = -1, drop_at_ = -1, tilt_at_ = -1, stale_at_ = -1;
