@@ -33,7 +33,8 @@ struct MultibodyState {
 /// A reference trajectory over the multibody state: states x_0..x_N (each nx values in the flat
 /// layout above, stacked) and controls u_0..u_{N-1} (each nu values, u = (rotor speeds squared
 /// ..., joint torques ...)), stage k valid at start + k dt. A new reference replaces the previous
-/// one from its start on; after the last state a consumer holds x_N (at rest) with u_{N-1}.
+/// one from its start on; after the last state a consumer holds x_N (at rest) with u_{N-1}. A
+/// plan may end still braking, so planners follow it with a hover reference (nmpc does).
 struct ReferenceTrajectory {
   static constexpr std::string_view kTypeName = "osprey.msg.ReferenceTrajectory";
   Time stamp = 0;
