@@ -31,6 +31,10 @@ nodes:
     rate: 250
     params:
       model: ../models/quadrotor_arm.yaml
+      # Stiffer than the defaults (2.5 rad/s): gusts of 0.3 N would push the tip out of the 1.5 cm
+      # grasp tolerance. 4 rad/s, critically damped, stays well inside the attitude loop (12 rad/s).
+      kp_position: [16.0, 16.0, 16.0]
+      kd_velocity: [8.0, 8.0, 8.0]
       ki_position: [2.0, 2.0, 6.0]   # model mismatch (mass, centre of mass) and wind are not in the model
       integral_limit: [4.0, 4.0, 4.0]
   - name: arm

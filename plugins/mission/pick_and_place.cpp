@@ -72,16 +72,24 @@ class PickAndPlace final : public osprey::Component {
         ParamSpec::real("settle_timeout_s", 2.0).range(0, 60).describe(
             "time after a planned arrival to get within tolerance before the phase fails [s]"),
         ParamSpec::real("carry_tolerance_m", 0.08).range(1e-4, 1).describe(
-            "tip error that counts as arrived while carrying (retrieve, place) [m]: the payload loads the arm"),
+            "tip error that counts as arrived at the lift point while carrying [m]: the payload loads the arm"),
         ParamSpec::integer("max_corrections", 2).range(0, 20).describe(
             "after a planned arrival outside tolerance, replan to the same target from where the vehicle is, up to "
             "this many times per phase (model mismatch, wind)"),
         ParamSpec::real("correction_duration_s", 1.5).range(0.1, 60).describe("planned time of a correction [s]"),
         ParamSpec::real("close_timeout_s", 1.0).range(0.01, 60).describe("time for the gripper to report held [s]"),
+        ParamSpec::integer("grasp_attempts", 3).range(1, 20).describe(
+            "closings before a grasp fails: a gripper that closes without holding (a gust moved the tip during the "
+            "stroke) reopens and the tip goes back to the grasp point"),
         ParamSpec::real("lift_height", 0.3).range(0.0, 10).describe("retrieve: lift the tip this much [m]"),
         ParamSpec::real("retrieve_duration_s", 1.5).range(0.1, 60).describe("planned lift time [s]"),
         ParamSpec::reals("place_position").length(3).describe("where the object's origin is to be placed, world [m]"),
         ParamSpec::real("place_duration_s", 3.0).range(0.1, 60).describe("planned transfer time [s]"),
+        ParamSpec::real("release_height_m", 0.02).range(0.0, 1.0).describe(
+            "place: the object is brought this far above place_position and dropped [m] (set down on the "
+            "drop-off while still held, its friction on the stand would hold the tip off target)"),
+        ParamSpec::real("release_tolerance_m", 0.02).range(1e-4, 1).describe(
+            "place: tip error below which the gripper opens over the drop-off point [m]"),
         ParamSpec::real("place_tolerance_m", 0.05).range(1e-4, 10).describe(
             "placed: the released object rests within this distance of place_position [m]"),
         ParamSpec::real("release_wait_s", 1.0).range(0.0, 60).describe("wait after opening before measuring [s]"),
@@ -120,6 +128,9 @@ class PickAndPlace final : public osprey::Component {
     grasp_tol_ = p.get_double("grasp_tolerance_m");
     settle_s_ = p.get_double("settle_timeout_s");
     close_s_ = p.get_double("close_timeout_s");
+    grasp_attempts_ = static_cast<int>(p.get_int("grasp_attempts"));
+    release_tol_ = p.get_double("release_tolerance_m");
+    release_height_ = p.get_double("release_height_m");
     carry_tol_ = p.get_double("carry_tolerance_m");
     max_corrections_ = static_cast<int>(p.get_int("max_corrections"));
     correction_s_ = p.get_double("correction_duration_s");
@@ -178,6 +189,7 @@ class PickAndPlace final : public osprey::Component {
     c.report("mission_time_s", osprey::Value::from_double(mission_start_ >= 0 ? to_seconds(now_ - mission_start_) : 0.0));
     c.report("abort_reason", osprey::Value::from_string(abort_reason_));
     c.report("corrections", osprey::Value::from_int(corrections_total_));
+    c.report("grasp_attempts", osprey::Value::from_int(attempts_));
     if (phase_ == kAbort) c.report("aborted_in", osprey::Value::from_string(phase_name(aborted_in_)));
   }
 
@@ -325,6 +337,7 @@ class PickAndPlace final : public osprey::Component {
     const double arrived = since_arrival(t);
     if (arrived >= 0 && err < grasp_tol_) {
       tip_error_at_grasp_ = err;
+      ++attempts_;
       gripper(t, true);
       return enter(kGrasp, t);
     }
@@ -341,7 +354,18 @@ class PickAndPlace final : public osprey::Component {
       send_goal(t, ManipulationGoal::kTip, tip_pos_ + Eigen::Vector3d(0, 0, lift_), retrieve_s_);
       return enter(kRetrieve, t);
     }
-    if (to_seconds(t - phase_start_) > close_s_) abort(t, "the gripper closed but does not hold the object");
+    if (to_seconds(t - phase_start_) <= close_s_) return;
+    if (attempts_ >= grasp_attempts_)
+      return abort(t, "the gripper closed but does not hold the object (" + std::to_string(attempts_) + " attempts)");
+    // Reopen and bring the tip back to the grasp point; the time to grasp still counts from the
+    // first approach.
+    context().logger().info("grasp attempt " + std::to_string(attempts_) + ": the gripper closed without the object; reopening");
+    gripper(t, false);
+    grasp_point_ = object_ + grasp_offset_;
+    send_goal(t, ManipulationGoal::kTip, grasp_point_, correction_s_);
+    arrival_time_ = t + osprey::from_seconds(correction_s_);
+    arrived_at_ = -1;
+    enter(kApproach, t);
   }
 
   void retrieve(Time t) {
@@ -351,7 +375,7 @@ class PickAndPlace final : public osprey::Component {
     if (held_ && object_.z() > object_at_grasp_.z() + 0.5 * lift_) grasped_ = true;
     if (arrived >= 0 && tip_error_ < carry_tol_) {
       if (!grasped_) return abort(t, "retrieve: the object did not rise with the gripper");
-      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_, place_s_);
+      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_ + Eigen::Vector3d(0, 0, release_height_), place_s_);
       return enter(kPlace, t);
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;
@@ -361,7 +385,7 @@ class PickAndPlace final : public osprey::Component {
   void place(Time t) {
     tip_error_ = (tip_pos_ - goal_target_).norm();
     const double arrived = since_arrival(t);
-    if (arrived >= 0 && tip_error_ < carry_tol_) {
+    if (arrived >= 0 && tip_error_ < release_tol_) {
       gripper(t, false);
       return enter(kRelease, t);
     }
@@ -439,7 +463,8 @@ class PickAndPlace final : public osprey::Component {
   bool stop_sent_ = false;
   int max_corrections_ = 2, corrections_ = 0;
   std::int64_t corrections_total_ = 0;
-  double correction_s_ = 1.5;
+  double correction_s_ = 1.5, release_tol_ = 0.02, release_height_ = 0.02;
+  int grasp_attempts_ = 3, attempts_ = 0;
 
   bool grasped_ = false, placed_ = false;
   double time_to_grasp_s_ = 0, tip_error_at_grasp_ = 0, placement_error_ = 0;

@@ -4,8 +4,10 @@
 // plugin. For every goal from the mission it builds the problem (target, duration, the estimated
 // start), solves it, and publishes the whole reference trajectory (states and controls). Modes:
 //   open_loop  solve once per goal (the paper's: the object pose is frozen when the approach starts);
-//   receding   replan every period from the estimated state, shrinking the horizon towards the fixed
-//              arrival time (dt = time to go / N), warm-started from the previous solution;
+//   receding   replan every period, shrinking the horizon towards the fixed arrival time
+//              (dt = time to go / N), warm-started from the previous solution. Each replan starts from
+//              the current plan's own state at t while the estimate stays inside a tube around it
+//              (replan_from: reference), else from the estimate (see DoConfigure's note);
 //   direct     receding, and the first control goes straight to the plant (rotor speeds squared and
 //              joint torques), bypassing the tracking controllers.
 #include <Eigen/Core>
@@ -97,6 +99,14 @@ class Nmpc final : public osprey::Component {
             "iteration budget of every replan (warm-started; receding and direct)"),
         ParamSpec::real("min_dt", 0.01).range(1e-4, 1.0).describe(
             "receding: stop replanning once time to go / N falls below this [s]; the reference then runs out"),
+        ParamSpec::string("replan_from", "reference")
+            .one_of({"reference", "estimate"})
+            .describe("receding/direct: start every replan from the current plan's state at t while the estimate "
+                      "stays within replan_tube_m of it (the tracking controller's feedback and integrators then "
+                      "remove model mismatch), or always from the estimate"),
+        ParamSpec::real("replan_tube_m", 0.08).range(0.0, 100.0).describe(
+            "replan_from reference: largest distance of the estimated base position (or of the estimated joints, "
+            "in rad) from the plan before a replan restarts from the estimate"),
         ParamSpec::real("payload_mass", 0.0).range(0.0, 100.0).describe(
             "mass of the object [kg]: while a goal says the gripper holds it, the model carries it at the tip "
             "(the template's model plugin must take 'payload_mass', as quadrotor_arm does)"),
@@ -129,6 +139,14 @@ class Nmpc final : public osprey::Component {
     min_dt_ = p.get_double("min_dt");
     max_solve_time_s_ = p.get_double("max_solve_time_s");
     payload_mass_ = p.get_double("payload_mass");
+    // Why replan from the plan: a replan from the estimate starts the new reference at the
+    // measured state, so the tracking controller never sees an error and its integrators never
+    // learn a disturbance the model lacks (mass mismatch, a centre-of-mass offset): the vehicle then
+    // settles where the NMPC's wrong prediction balances, centimetres off (measured in the sweep).
+    // Starting from the plan's own state at t keeps the reference continuous and leaves the offset
+    // to the controller; the tube sends the replan back to the estimate after a real deviation.
+    replan_from_reference_ = p.get_string("replan_from") == "reference";
+    replan_tube_m_ = p.get_double("replan_tube_m");
 
     solver_context_ = context().child("solver");
     solver_ = context().plugins().create<osprey::Solver>(p.at("solver"), *solver_context_);
@@ -175,6 +193,7 @@ class Nmpc final : public osprey::Component {
     c.report("solve_ms_max", osprey::Value::from_double(
                                  solve_ms_.empty() ? 0.0 : *std::max_element(solve_ms_.begin(), solve_ms_.end())));
     c.report("overruns", osprey::Value::from_int(overruns_));
+    c.report("replans_from_plan", osprey::Value::from_int(replans_from_plan_));
   }
 
  private:
@@ -295,6 +314,10 @@ class Nmpc final : public osprey::Component {
   void replan(Time t, double to_go) {
     osprey::OptimalControlProblem& problem = loaded_->problem;
     problem.x0 = x_;
+    if (replan_from_reference_ && plan_state_at(t, planned_x_) && within_tube(planned_x_)) {
+      problem.x0 = planned_x_;
+      ++replans_from_plan_;
+    }
     const double dt = to_go / horizon_;
     // Warm start: the previous solution resampled on the new (shorter) grid.
     resample(t, dt, warm_);
@@ -308,6 +331,28 @@ class Nmpc final : public osprey::Component {
     last_replan_ = t;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (context().rate_hz() > 0 && ms * 1e-3 > 1.0 / context().rate_hz()) ++overruns_;
+  }
+
+  /// The current solution's state at t: between its stages along the model's manifold.
+  bool plan_state_at(Time t, Eigen::VectorXd& out) {
+    const int N = static_cast<int>(solution_.u.size());
+    if (N == 0 || solution_.x.size() != static_cast<std::size_t>(N) + 1 || !(solution_dt_ > 0.0)) return false;
+    const double f = std::clamp(osprey::to_seconds(t - solution_start_) / solution_dt_, 0.0, static_cast<double>(N));
+    const int k = std::min(static_cast<int>(std::floor(f)), N - 1);
+    const osprey::DynamicsModel& m = *loaded_->model;
+    tangent_.resize(m.ndx());
+    out.resize(nx_);
+    m.difference(solution_.x[static_cast<std::size_t>(k)], solution_.x[static_cast<std::size_t>(k) + 1], tangent_);
+    tangent_ *= f - k;
+    m.integrate(solution_.x[static_cast<std::size_t>(k)], tangent_, out);
+    return out.allFinite();
+  }
+
+  /// Whether the estimate is close enough to the plan's state to continue the plan.
+  bool within_tube(const Eigen::VectorXd& planned) const {
+    if ((x_.head<3>() - planned.head<3>()).norm() > replan_tube_m_) return false;
+    const int n = loaded_->model->nv() - 6;
+    return n <= 0 || (x_.segment(7, n) - planned.segment(7, n)).cwiseAbs().maxCoeff() <= replan_tube_m_;
   }
 
   /// Solves the current problem; publishes and keeps the result if it is usable.
@@ -439,7 +484,8 @@ class Nmpc final : public osprey::Component {
   double above_m_ = 0.05;
   Mode mode_ = Mode::Receding;
   int first_iterations_ = 100, replan_iterations_ = 3;
-  double min_dt_ = 0.01, max_solve_time_s_ = 0.0, payload_mass_ = 0.0;
+  double min_dt_ = 0.01, max_solve_time_s_ = 0.0, payload_mass_ = 0.0, replan_tube_m_ = 0.08;
+  bool replan_from_reference_ = true;
 
   std::unique_ptr<osprey::Context> solver_context_;
   osprey::PluginPtr<osprey::Solver> solver_;
@@ -457,7 +503,8 @@ class Nmpc final : public osprey::Component {
   Eigen::Vector3d planned_tip_ = Eigen::Vector3d::Zero();
   int state_code_ = PlannerStatus::kIdle, last_status_ = 0;
   std::int64_t last_iterations_ = 0, solves_this_goal_ = 0, reference_sequence_ = 0;
-  std::int64_t goals_ = 0, failures_ = 0, replans_ = 0, overruns_ = 0;
+  std::int64_t goals_ = 0, failures_ = 0, replans_ = 0, overruns_ = 0, replans_from_plan_ = 0;
+  Eigen::VectorXd planned_x_, tangent_;
   std::vector<double> solve_ms_;
 };
 
