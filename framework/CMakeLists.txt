@@ -2,7 +2,8 @@
 # plugin shares (geometry, multibody). A shared library, so the host and all plugins use one copy.
 file(GLOB OSPREY_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp)
 add_library(osprey_framework SHARED ${OSPREY_FRAMEWORK_SOURCES})
 add_library(osprey::framework ALIAS osprey_framework)
 set_target_properties(osprey_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME osprey_framework
@@ -14,6 +15,19 @@ target_link_libraries(osprey_framework
   PUBLIC osprey::interfaces
   PRIVATE osprey_compile_options yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
           Boost::filesystem urdfdom::urdfdom_model ${CMAKE_DL_LIBS} Threads::Threads)
+# DDS transport (docs/dds.md): the Cyclone DDS C API, and the C types idlc generates from
+# interfaces/idl/osprey/*.idl in a static library of their own (generated code is built with
+# Cyclone's warning level, not the project's). Targets that include osprey/framework/dds/ link
+# CycloneDDS::ddsc themselves; the installed SDK does not depend on Cyclone.
+find_package(CycloneDDS 0.10 REQUIRED)
+set_target_properties(CycloneDDS::ddsc PROPERTIES IMPORTED_GLOBAL TRUE)
+file(GLOB OSPREY_IDL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/interfaces/idl/osprey/*.idl)
+idlc_generate(TARGET osprey_idl_generated FILES ${OSPREY_IDL_FILES} BASE_DIR ${PROJECT_SOURCE_DIR}/interfaces
+              DEFAULT_EXTENSIBILITY final)
+add_library(osprey_dds_types STATIC)
+target_link_libraries(osprey_dds_types PUBLIC CycloneDDS::ddsc PRIVATE osprey_idl_generated)
+target_include_directories(osprey_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(osprey_framework PRIVATE osprey_dds_types CycloneDDS::ddsc)
 target_compile_definitions(osprey_framework PRIVATE
   OSPREY_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${OSPREY_INSTALL_PLUGINDIR}")
 install(TARGETS osprey_framework EXPORT ospreyTargets
@@ -25,6 +39,11 @@ file(GLOB OSPREY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(osprey ${OSPREY_CLI_SOURCES})
 target_link_libraries(osprey PRIVATE osprey_framework osprey_compile_options CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog fmt::fmt)
+target_link_libraries(osprey PRIVATE CycloneDDS::ddsc)  # cli/dds_commands.cpp
+# cli/vision_commands.cpp: images (OpenCV core + imgcodecs); only the CLI, not the framework library.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+target_include_directories(osprey SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(osprey PRIVATE opencv_core opencv_imgcodecs)
 install(TARGETS osprey RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The solver conformance suite (osprey::solver_conformance), built where GoogleTest is available.

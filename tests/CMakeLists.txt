@@ -13,6 +13,7 @@ add_executable(osprey_unit_tests ${OSPREY_UNIT_TEST_SOURCES})
 target_link_libraries(osprey_unit_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       yaml-cpp urdfdom::urdfdom_model)
 target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Not under the sanitizers: ASan owns operator new there.
@@ -31,6 +32,8 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
 endforeach()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+# Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.
+list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/(vision|led_markers)_[^/]*_test\\.cpp$")
 add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
 target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       nlohmann_json::nlohmann_json)
@@ -40,6 +43,7 @@ target_compile_definitions(osprey_integration_tests PRIVATE
   OSPREY_CLI="$<TARGET_FILE:osprey>"
   OSPREY_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(osprey_integration_tests osprey osprey_test_plugins)
+target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 
@@ -80,3 +84,19 @@ if(TARGET osprey_solver_conformance)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party_solver.cmake)
   set_tests_properties(sdk.third_party_solver PROPERTIES LABELS integration TIMEOUT 600)
 endif()
+
+# Vision (issue 7): led_markers, the cameras and `osprey vision` on synthetic images rendered by
+# osprey_led_model (plugins/led_markers/model).
+file(GLOB OSPREY_VISION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/vision_*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/integration/led_markers_*_test.cpp)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+add_executable(osprey_vision_tests ${OSPREY_VISION_TEST_SOURCES})
+target_link_libraries(osprey_vision_tests PRIVATE osprey_led_model osprey_framework osprey_compile_options
+                      GTest::gtest_main nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_compile_definitions(osprey_vision_tests PRIVATE
+  OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  OSPREY_CLI="$<TARGET_FILE:osprey>")
+add_dependencies(osprey_vision_tests osprey osprey_plugin_led_markers)
+gtest_discover_tests(osprey_vision_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")

@@ -7,8 +7,9 @@ name: sim_pick_and_place
 include:
   - file: sim_pick_and_place_base.yaml
     # Attitude integral: a centre-of-mass offset the NMPC's model does not have. (The manual
-    # baseline's large scripted tilts wind it up: it runs without.)
-    set: {controller.ki_attitude: [300.0, 300.0, 20.0]}
+    # baseline's large scripted tilts wind it up: it runs without.) 300 on roll and pitch set up
+    # a 1.5 Hz limit cycle on a 10 % lighter vehicle with the stiffer position loop (sweep run 9).
+    set: {controller.ki_attitude: [100.0, 100.0, 20.0]}
 nodes:
   - name: planner
     plugin: nmpc

@@ -3,8 +3,9 @@
 #   MuJoCo plant (500 Hz node, 1 kHz physics) -> mocap 120 Hz + IMU -> mocap_ekf (250 Hz)
 #   -> planner (reference) -> feedback_linearization (rotors, 250 Hz) + joint_pid (servos, 250 Hz)
 #   mission (50 Hz): take off, approach, grasp, retrieve, place, release, land.
-# The object sits on a stand at (0, 0, 0.87) (its centre at 0.9 m); the drop-off pad is at
-# (1.2, 0, 0.87).
+# The object, a bottle-sized box (5 x 5 x 16 cm, 0.1 kg), stands on a stand whose top is at
+# (0, 0, 0.87); it is grasped at its centre, 8 cm above the stand top (at its 3 cm a gripper tip
+# undershooting by 2 cm would hit the stand). The drop-off pad's top is at (1.2, 0, 0.87).
 osprey: 1
 name: sim_pick_and_place_base
 seed: 1
@@ -21,6 +22,7 @@ nodes:
       stand_position: [0.0, 0.0, 0.87]
       place_position: [1.2, 0.0, 0.87]
       object_mass: 0.1
+      object_size: [0.05, 0.05, 0.16]
   - name: estimator
     plugin: mocap_ekf
     rate: 250
@@ -51,8 +53,10 @@ nodes:
       cruise_height: 1.0
       grasp_tolerance_m: 0.015       # inside the gripper's own 2 cm (plant.grasp_tolerance)
       phase_timeout_s: 30.0
-      place_position: [1.2, 0.0, 0.9]
-      land_position: [0.6, 0.0, 0.6]
+      place_position: [1.2, 0.0, 0.95]   # the object's centre resting on the pad
+      # Beside the pad, not in front of it: the extended arm (tip 0.5 m ahead of the base) must not
+      # come down on the pad while the base descends.
+      land_position: [0.6, -0.8, 0.6]
 summary:
   success: mission.success
   grasped: mission.grasped

@@ -32,5 +32,7 @@ void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
 void add_model_commands(CLI::App& app, Action& selected);   // model info / eval / simulate
 void add_solve_commands(CLI::App& app, Action& selected);   // solve
 void add_scenario_commands(CLI::App& app, Action& selected);  // scenario
+void add_vision_commands(CLI::App& app, Action& selected);    // vision detect
+void add_dds_commands(CLI::App& app, Action& selected);       // topics, echo (DDS introspection)
 
 }  // namespace osprey::cli

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   osprey::cli::add_model_commands(app, selected);
   osprey::cli::add_solve_commands(app, selected);
   osprey::cli::add_scenario_commands(app, selected);
+  osprey::cli::add_vision_commands(app, selected);
+  osprey::cli::add_dds_commands(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -26,6 +26,30 @@ struct Loaded {
   ValidatedGraph graph;
 };
 
+/// The part of a deployed graph that `process` runs, with the bridges that touch it.
+ValidatedGraph select_process(const ValidatedGraph& full, const std::string& process, PluginLoader& loader) {
+  ValidatedGraph g = validate_graph(process_spec(full, process), loader);
+  for (const Bridge& b : full.bridges)
+    if (b.from_process == process || b.to_process == process) g.bridges.push_back(b);
+  return g;
+}
+
+/// "deployment: domain 0, vehicle 'uav1'; process 'air': a, b; ...; 2 DDS topics: ..."
+std::string deployment_text(const ValidatedGraph& g) {
+  const DeploySpec& d = *g.spec.deploy;
+  std::string out = "deployment: domain " + std::to_string(d.domain) + ", vehicle '" + d.vehicle_id + "'\n";
+  for (const auto& [process, nodes] : d.processes) {
+    out += "  process '" + process + "':";
+    for (const auto& n : nodes) out += " " + n.first;
+    out += "\n";
+  }
+  out += "  " + std::to_string(g.bridges.size()) + " connection(s) between processes over DDS\n";
+  for (const Bridge& b : g.bridges)
+    out += "    " + b.connection.from.str() + " (" + b.from_process + ") -> " + b.connection.to.str() + " (" +
+           b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
+  return out;
+}
+
 Loaded load(const GraphOptions& o) {
   GraphSpec spec = parse_graph(o.graph, o.overrides);
   std::vector<fs::path> path(o.plugin_path.begin(), o.plugin_path.end());
@@ -44,12 +68,23 @@ struct RunArgs {
   std::string summary;
   bool real_time = false;
   std::vector<std::string> log_levels;
+  std::string process;
+  std::string dds_config;
 };
 
 int run(const RunArgs& a) {
   Loaded l = load(a.graph);
   RunOptions options;
   options.real_time = a.real_time;
+  if (!a.dds_config.empty() && a.process.empty()) throw InputError("--dds-config needs --process");
+  if (!a.process.empty()) {
+    l.graph = select_process(l.graph, a.process, *l.loader);
+    options.process = a.process;
+    options.dds_config = a.dds_config;
+    // Processes of a deployment meet on the wall clock: each runs in real time.
+    if (!options.real_time) std::cerr << "process '" << a.process << "' runs in real time (deployed processes share the wall clock)\n";
+    options.real_time = true;
+  }
   if (a.duration > 0) options.duration_s = a.duration;
   options.output_dir = a.out;
   for (const std::string& level : a.log_levels) {
@@ -112,12 +147,16 @@ void add_run_commands(CLI::App& app, Action& selected) {
   run_cmd->add_option("--summary", run_args.summary, "Write the run summary JSON here");
   run_cmd->add_flag("--real-time", run_args.real_time, "Run on the real-time clock (default: sim time, lockstep)");
   run_cmd->add_option("--log-level", run_args.log_levels, "LEVEL for all nodes, or NODE=LEVEL (repeatable)");
+  run_cmd->add_option("--process", run_args.process, "Run only this process of the graph's 'deploy:' (docs/dds.md)");
+  run_cmd->add_option("--dds-config", run_args.dds_config, "DDS network config for --process (configs/dds/); default loopback")
+      ->check(CLI::ExistingFile);
 
   static GraphOptions check_args;
   CLI::App* check_cmd = add_command(app, "check", "Validate a graph without running it", selected, [] {
     Loaded l = load(check_args);
     std::cout << "graph '" << l.graph.spec.name << "' is valid: " << l.graph.nodes.size() << " nodes, "
               << l.graph.spec.connections.size() << " connections\n";
+    if (l.graph.spec.deploy) std::cout << deployment_text(l.graph);
     return 0;
   });
   add_graph_options(*check_cmd, check_args);

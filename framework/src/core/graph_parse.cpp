@@ -12,9 +12,10 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
-                                           "include", "nodes", "connections", "record", "summary"};
+                                           "include", "nodes", "connections", "record", "summary", "deploy"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
-const std::vector<std::string> kConnectionKeys = {"from", "to", "depth"};
+const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos"};
+const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
 const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin"};
 // Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
@@ -143,6 +144,7 @@ class Parser {
       if (!conns->is_list()) throw InputError(conns->where(), "'connections' must be a list of {from: NODE.PORT, to: NODE.PORT}");
       for (const Value& c : conns->as_list()) spec.connections.push_back(parse_connection(c));
     }
+    if (const Value* d = root.find("deploy")) spec.deploy = parse_deploy(*d);
     if (const Value* rec = root.find("record")) {
       if (rec->is_string() && rec->as_string() == "all") {
         spec.record_all = true;
@@ -227,7 +229,43 @@ class Parser {
         throw InputError(d->where(), "'depth' must be an integer in [1, 100000]");
       conn.depth = static_cast<std::size_t>(d->as_int());
     }
+    conn.qos.history_depth = static_cast<std::int32_t>(conn.depth);
+    if (const Value* q = c.find("qos")) {
+      conn.qos = dds::parse_qos(*q, conn.qos);
+      conn.qos_given = true;
+      conn.qos_where = q->where();
+    }
     return conn;
+  }
+
+  static DeploySpec parse_deploy(const Value& d) {
+    if (!d.is_map()) throw InputError(d.where(), "'deploy' must be a map {domain, vehicle_id, processes: {NAME: [NODE, ...]}}");
+    check_keys(d, kDeployKeys, "'deploy'");
+    DeploySpec deploy;
+    deploy.where = d.where();
+    if (const Value* v = d.find("domain")) {
+      if (!v->is_int() || v->as_int() < 0 || v->as_int() > 230)
+        throw InputError(v->where(), "deploy 'domain' must be a DDS domain id in [0, 230]");
+      deploy.domain = static_cast<std::uint32_t>(v->as_int());
+    }
+    if (const Value* v = d.find("vehicle_id")) {
+      deploy.vehicle_id = require_string(*v, "deploy 'vehicle_id'");
+      if (deploy.vehicle_id.empty() || deploy.vehicle_id.find_first_not_of(
+              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+        throw InputError(v->where(), "deploy 'vehicle_id' '" + deploy.vehicle_id + "' must be letters, digits and '_' (it is part of DDS topic names)");
+    }
+    const Value& processes = require_key(d, "processes", "'deploy'");
+    if (!processes.is_map() || processes.as_map().empty())
+      throw InputError(processes.where(), "deploy 'processes' must be a map {PROCESS: [NODE, ...]} with at least one process");
+    for (const auto& [name, nodes] : processes.as_map()) {
+      if (name.empty() || name.find_first_of(". /=") != std::string::npos)
+        throw InputError(nodes.key_where(), "process name '" + name + "' must be non-empty without '.', ' ', '/', '='");
+      if (!nodes.is_list()) throw InputError(nodes.where(), "process '" + name + "' must list its nodes: [NODE, ...]");
+      std::vector<std::pair<std::string, SourceLocation>> list;
+      for (const Value& n : nodes.as_list()) list.emplace_back(require_string(n, "a node of process '" + name + "'"), n.where());
+      deploy.processes.emplace_back(name, std::move(list));
+    }
+    return deploy;
   }
 
   NodeSpec* find_node(const std::string& name) {

@@ -4,6 +4,8 @@
 #include <queue>
 #include <set>
 
+#include "osprey/framework/dds/codec.hpp"
+#include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/text.hpp"
@@ -282,6 +284,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
     return p;
   };
+  std::vector<std::string> connection_types(g.spec.connections.size());
   for (const ConnectionSpec& c : g.spec.connections) {
     int from_index = -1, to_index = -1;
     const PortSpec* out = port_of(c.from, PortDirection::Output, c.from_where.known() ? c.from_where : c.where, from_index,
@@ -302,11 +305,58 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
     writer_of[key] = &c;
     successors[static_cast<std::size_t>(from_index)].push_back(to_index);
+    connection_types[static_cast<std::size_t>(&c - g.spec.connections.data())] = out->type;
+  }
+  std::set<std::string> external;
+  for (const PortRef& ref : g.spec.external_inputs) external.insert(ref.str());
+
+  // Deployment: every node in exactly one process; every connection between processes carries a
+  // type with an IDL type (docs/dds.md).
+  if (g.spec.deploy) {
+    const DeploySpec& d = *g.spec.deploy;
+    std::map<std::string, SourceLocation> assigned_at;
+    for (const auto& [process, members] : d.processes) {
+      for (const auto& [node, where] : members) {
+        if (!index.count(node)) {
+          errors.push_back(where.str() + ": process '" + process + "' names unknown node '" + node + "'" +
+                           text::did_you_mean(node, node_names));
+        } else if (auto it = g.process_of.find(node); it != g.process_of.end()) {
+          errors.push_back(where.str() + ": node '" + node + "' is in two processes ('" + it->second + "' at " +
+                           assigned_at[node].str() + ", and '" + process + "'); a node runs in exactly one");
+        } else {
+          g.process_of[node] = process;
+          assigned_at[node] = where;
+        }
+      }
+    }
+    std::vector<std::string> unassigned;
+    for (const std::string& n : node_names)
+      if (!g.process_of.count(n)) unassigned.push_back(n);
+    if (!unassigned.empty())
+      errors.push_back(d.where.str() + ": deploy assigns no process to node(s) " + text::quoted_list(unassigned) +
+                       "; list every node under one of the processes");
+    for (std::size_t i = 0; i < g.spec.connections.size(); ++i) {
+      const ConnectionSpec& c = g.spec.connections[i];
+      auto from = g.process_of.find(c.from.node), to = g.process_of.find(c.to.node);
+      if (from == g.process_of.end() || to == g.process_of.end() || from->second == to->second) continue;
+      const std::string& type = connection_types[i];
+      if (type.empty()) continue;  // already reported
+      if (!dds::find_codec(type)) {
+        errors.push_back(c.where.str() + ": connection " + c.from.str() + " -> " + c.to.str() + " crosses processes ('" +
+                         from->second + "' -> '" + to->second + "') but its message type " + type +
+                         " has no IDL type, so it cannot go over DDS; keep both nodes in one process or add an IDL "
+                         "type (interfaces/idl/osprey/, docs/dds.md)");
+        continue;
+      }
+      g.bridges.push_back(Bridge{c, type, dds::connection_topic(g.spec.name, d.vehicle_id, c.from.node, c.from.port),
+                                 from->second, to->second});
+    }
   }
   for (const ResolvedNode& r : g.nodes) {
     if (!r.plugin) continue;
     for (const PortSpec& p : r.plugin->descriptor->ports)
-      if (p.direction == PortDirection::Input && p.required && !writer_of.count(r.spec->name + "." + p.name))
+      if (p.direction == PortDirection::Input && p.required && !writer_of.count(r.spec->name + "." + p.name) &&
+          !external.count(r.spec->name + "." + p.name))
         errors.push_back(r.spec->where.str() + ": required input '" + r.spec->name + "." + p.name + "' (" + p.type +
                          ") is not connected" + (p.doc.empty() ? "" : ": " + p.doc));
   }
@@ -365,6 +415,30 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
       if (!done[static_cast<std::size_t>(s)] && --indegree[static_cast<std::size_t>(s)] == 0) ready.push(s);
   }
   return g;
+}
+
+GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
+  if (!g.spec.deploy) throw InputError(g.spec.file.string() + ": --process needs a 'deploy:' section in the graph");
+  std::vector<std::string> names;
+  for (const auto& [name, nodes] : g.spec.deploy->processes) names.push_back(name);
+  if (std::find(names.begin(), names.end(), process) == names.end())
+    throw InputError(g.spec.file.string() + ": the deployment has no process '" + process + "'" +
+                     text::did_you_mean(process, names) + "; its processes are " + text::quoted_list(names));
+  const auto local = [&](const std::string& node) {
+    auto it = g.process_of.find(node);
+    return it != g.process_of.end() && it->second == process;
+  };
+  GraphSpec s = g.spec;
+  std::erase_if(s.nodes, [&](const NodeSpec& n) { return !local(n.name); });
+  std::erase_if(s.connections, [&](const ConnectionSpec& c) { return !local(c.from.node) || !local(c.to.node); });
+  std::erase_if(s.record, [&](const auto& r) { return !local(r.first.node); });
+  std::erase_if(s.summary, [&](const auto& e) { return !local(e.second.first.node); });
+  for (const Bridge& b : g.bridges)
+    if (b.to_process == process) s.external_inputs.push_back(b.connection.to);
+  // The process's own deploy section names only its nodes, so that validation passes.
+  for (auto& [name, nodes] : s.deploy->processes)
+    if (name != process) nodes.clear();
+  return s;
 }
 
 std::string graph_to_dot(const ValidatedGraph& g) {

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "../dds/bridge_set.hpp"
 #include "osprey/component.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
@@ -184,6 +185,7 @@ struct Runtime::Impl {
   Shared shared;
   std::vector<Node> nodes;  // declaration order
   std::unique_ptr<Recorder> recorder;
+  std::unique_ptr<dds::BridgeSet> bridges;  // before the nodes go: its readers deliver into inputs
   bool activated = false;
 
   RunResult run_sim(Time end);
@@ -247,6 +249,31 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
     in->set_depth(c.depth);
     out->connect(*in);
   }
+  if (!m.options.process.empty() && m.graph.spec.deploy) {
+    auto logger = std::make_shared<spdlog::logger>("dds", m.shared.sinks.begin(), m.shared.sinks.end());
+    const dds::NetworkConfig config =
+        m.options.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(m.options.dds_config);
+    Shared* shared = &m.shared;
+    m.bridges = std::make_unique<dds::BridgeSet>(
+        m.graph.spec.deploy->domain, config, [logger](const std::string& w) { logger->warn("{}", w); },
+        [logger, shared](const std::string& e) {
+          logger->error("{}", e);
+          shared->request_stop(false, "dds: " + e);
+        });
+    for (const Bridge& b : m.graph.bridges) {
+      if (b.from_process == m.options.process) {
+        auto* out = dynamic_cast<OutputBase*>(find(b.connection.from.node).component->find_port(b.connection.from.port));
+        if (!out || out->type().name != b.type) throw std::logic_error("bridge without its output: " + b.connection.from.str());
+        m.bridges->add_output(b, *out);
+        logger->info("{} -> DDS topic {} ({}, {})", b.connection.from.str(), b.topic, b.type, dds::to_string(b.connection.qos));
+      } else if (b.to_process == m.options.process) {
+        auto* in = dynamic_cast<InputBase*>(find(b.connection.to.node).component->find_port(b.connection.to.port));
+        if (!in || in->type().name != b.type) throw std::logic_error("bridge without its input: " + b.connection.to.str());
+        m.bridges->add_input(b, *in);
+        logger->info("DDS topic {} -> {} ({}, {})", b.topic, b.connection.to.str(), b.type, dds::to_string(b.connection.qos));
+      }
+    }
+  }
   if (!m.options.output_dir.empty() && !m.graph.recorded.empty()) {
     m.recorder = std::make_unique<Recorder>(m.options.output_dir / "log");
     for (const PortRef& r : m.graph.recorded) {
@@ -260,6 +287,7 @@ Runtime::~Runtime() {
   Impl& m = *impl_;
   RunResult ignored;
   m.deactivate_all(ignored);
+  m.bridges.reset();
   m.recorder.reset();
   // Messages are destroyed by code of the library that created them: drop every held message
   // while all libraries are still loaded, then the nodes in reverse order.
@@ -337,6 +365,7 @@ RunResult Runtime::run() {
     std::lock_guard lock(m.shared.mutex);
     result.reports = m.shared.reports;
   }
+  if (m.bridges) result.reports.set("dds", m.bridges->report());
   return result;
 }
 

@@ -5,12 +5,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <list>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
+#include "osprey/framework/dds/qos_spec.hpp"
 #include "osprey/time.hpp"
 #include "osprey/value.hpp"
 
@@ -37,7 +39,21 @@ struct PortRef {
 struct ConnectionSpec {
   PortRef from, to;
   std::size_t depth = 1;  ///< queue depth of the reading input
-  SourceLocation where, from_where, to_where;
+  /// DDS QoS when the connection crosses processes (`qos:`; docs/dds.md). Default: reliable,
+  /// history = depth, volatile, no deadline or lifespan.
+  dds::QosSpec qos;
+  bool qos_given = false;
+  SourceLocation where, from_where, to_where, qos_where;
+};
+
+/// `deploy:` — which process runs which node (docs/dds.md). Connections between processes become
+/// DDS topics osprey/<graph>/<vehicle_id>/<node>/<port>.
+struct DeploySpec {
+  std::uint32_t domain = 0;          ///< DDS domain id, 0..230
+  std::string vehicle_id = "vehicle";
+  /// Process name -> its nodes, in file order.
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, SourceLocation>>>> processes;
+  SourceLocation where;
 };
 
 struct GraphSpec {
@@ -53,6 +69,9 @@ struct GraphSpec {
   /// `summary:` {KEY: NODE.REPORT, ...}: what the run's summary.json shows, from Context::report
   /// (PortRef::port holds the report key). In file order.
   std::vector<std::pair<std::string, std::pair<PortRef, SourceLocation>>> summary;
+  std::optional<DeploySpec> deploy;
+  /// Inputs fed from outside the graph (DDS bridges of one deployed process): count as connected.
+  std::vector<PortRef> external_inputs;
 };
 
 /// Parses `file` and its includes and applies `overrides` ("node.param[.sub]=value", or
@@ -71,11 +90,21 @@ struct ResolvedNode {
   int order = 0;      ///< position in the step order
 };
 
+/// One connection between two processes of a deployment: a DDS topic.
+struct Bridge {
+  ConnectionSpec connection;
+  std::string type;         ///< message type name
+  std::string topic;        ///< osprey/<graph>/<vehicle_id>/<node>/<port>
+  std::string from_process, to_process;
+};
+
 struct ValidatedGraph {
   GraphSpec spec;
   std::vector<ResolvedNode> nodes;       ///< in declaration order
   std::vector<int> step_order;           ///< node indices in the documented step order
   std::vector<PortRef> recorded;         ///< outputs to record
+  std::map<std::string, std::string> process_of;  ///< node -> process (with `deploy:` only)
+  std::vector<Bridge> bridges;           ///< connections between processes, in file order
 };
 
 /// Validates every node, parameter and connection; collects all errors and throws one
@@ -93,6 +122,11 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
 /// Throws InputError listing every problem.
 RawPluginObject create_validated_plugin(PluginLoader& loader, const Value& spec, std::string_view interface_name,
                                         std::uint32_t interface_version, std::list<Value>& store);
+
+/// The part of a deployed graph that process `process` runs: its nodes, the connections between
+/// them, its records and summary entries; inputs fed by bridges listed in external_inputs.
+/// Throws InputError if the graph has no `deploy:` or no such process.
+GraphSpec process_spec(const ValidatedGraph& graph, const std::string& process);
 
 /// Graphviz text of nodes, ports and connections.
 std::string graph_to_dot(const ValidatedGraph& graph);

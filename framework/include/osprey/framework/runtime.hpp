@@ -33,6 +33,11 @@ struct RunOptions {
   std::string log_level = "info";        ///< default level of every node's logger
   std::map<std::string, std::string> node_log_levels;  ///< from the CLI, override the graph's
   bool log_to_stderr = true;
+  /// The deployed process this runtime is (graph `deploy:`, docs/dds.md): the graph holds only its
+  /// nodes, and its bridges become DDS writers and readers. Empty: no DDS at all.
+  std::string process;
+  /// DDS network config (configs/dds/*.yaml); empty: the built-in loopback-only config.
+  std::filesystem::path dds_config;
 };
 
 struct NodeStats {

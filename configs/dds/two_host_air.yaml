@@ -1,0 +1,10 @@
+# DDS network config of the vehicle ('air') in a two-host deployment (docs/dds.md):
+#   osprey run GRAPH --process air --dds-config configs/dds/two_host_air.yaml
+# The vehicle's interface and the ground station's address, both in 198.18.0.0/15 (the range
+# reserved for network tests, RFC 2544): replace them with the real hosts' addresses. Multicast
+# stays off; discovery goes by unicast to the listed peers only.
+osprey_dds: 1
+interfaces: [198.18.0.1]
+peers: [198.18.0.2]
+allow_multicast: false
+max_auto_participant_index: 32

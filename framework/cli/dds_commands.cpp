@@ -1,0 +1,244 @@
+// osprey topics / echo (introspection of a running deployment), and the hidden dds-echo (the
+// far end of round-trip tests and benchmarks). All on the loopback config unless --dds-config.
+#include <csignal>
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "command.hpp"
+#include "osprey/framework/dds/codec.hpp"
+#include "osprey/framework/dds/introspection.hpp"
+#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/framework/dds/topic_name.hpp"
+#include "osprey/framework/text.hpp"
+#include "osprey/value.hpp"
+
+namespace osprey::cli {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+struct DomainArgs {
+  std::uint32_t domain = 0;
+  std::string dds_config;
+};
+
+void add_domain_options(CLI::App& sub, DomainArgs& a) {
+  sub.add_option("--domain", a.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 230));
+  sub.add_option("--dds-config", a.dds_config, "DDS network config (configs/dds/*.yaml); default: loopback only")
+      ->check(CLI::ExistingFile);
+}
+
+dds::NetworkConfig network_config(const DomainArgs& a) {
+  return a.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(a.dds_config);
+}
+
+std::string qos_text(const std::vector<dds::EndpointInfo>& endpoints) {
+  std::string out;
+  for (const auto& e : endpoints) {
+    const std::string q = dds::to_string(e.qos);
+    if (out.find(q) == std::string::npos) out += (out.empty() ? "" : " | ") + q;
+  }
+  return out;
+}
+
+// ---- osprey topics ----
+struct TopicsArgs {
+  DomainArgs domain;
+  double wait_s = 1.0;
+  std::string prefix;
+  bool json = false;
+};
+
+int topics(const TopicsArgs& a) {
+  const dds::Participant participant(a.domain.domain, network_config(a.domain));
+  auto found = dds::discover_topics(participant, std::chrono::nanoseconds(static_cast<std::int64_t>(a.wait_s * 1e9)));
+  std::erase_if(found, [&](const dds::TopicInfo& t) { return t.name.rfind(a.prefix, 0) != 0; });
+  if (a.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& t : found) {
+      nlohmann::ordered_json j;
+      j["topic"] = t.name;
+      j["dds_type"] = t.dds_type;
+      j["type"] = t.message_type;
+      const auto endpoints = [](const std::vector<dds::EndpointInfo>& es) {
+        nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+        for (const auto& e : es) arr.push_back({{"participant", e.participant}, {"qos", dds::to_string(e.qos)}});
+        return arr;
+      };
+      j["writers"] = endpoints(t.writers);
+      j["readers"] = endpoints(t.readers);
+      list.push_back(j);
+    }
+    std::cout << list.dump(2) << "\n";
+    return 0;
+  }
+  if (found.empty()) {
+    std::cout << "no topics on domain " << a.domain.domain << "\n";
+    return 0;
+  }
+  for (const auto& t : found) {
+    std::cout << t.name << "\n  type: " << (t.message_type.empty() ? t.dds_type : t.message_type)
+              << "\n  writers: " << t.writers.size() << (t.writers.empty() ? "" : " (" + qos_text(t.writers) + ")")
+              << "\n  readers: " << t.readers.size() << (t.readers.empty() ? "" : " (" + qos_text(t.readers) + ")")
+              << "\n";
+  }
+  return 0;
+}
+
+// ---- osprey echo ----
+struct EchoArgs {
+  DomainArgs domain;
+  std::string topic;
+  std::string type;
+  std::size_t count = 0;
+  double duration_s = 0;
+  double wait_s = 5.0;
+};
+
+/// The message type of `topic` from its writers (osprey topics carry osprey types).
+std::string type_of_topic(const dds::Participant& participant, const std::string& topic, double wait_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  std::vector<std::string> names;
+  while (true) {
+    const auto found = dds::discover_topics(participant, 200ms);
+    names.clear();
+    for (const auto& t : found) {
+      if (t.name == topic) {
+        if (t.message_type.empty())
+          throw InputError("topic '" + topic + "' carries '" + t.dds_type + "', not an osprey message type");
+        return t.message_type;
+      }
+      names.push_back(t.name);
+    }
+    if (std::chrono::steady_clock::now() >= deadline || g_stop.load()) break;
+  }
+  throw InputError("no writer of topic '" + topic + "' found on the domain within " + std::to_string(wait_s) + " s" +
+                   text::did_you_mean(topic, names) + "; give --type to wait for one");
+}
+
+int echo(const EchoArgs& a) {
+  install_stop_handlers();
+  if (!dds::valid_topic_name(a.topic)) throw InputError("'" + a.topic + "' is not a DDS topic name ([A-Za-z0-9_/])");
+  const dds::Participant participant(a.domain.domain, network_config(a.domain));
+  const std::string type = a.type.empty() ? type_of_topic(participant, a.topic, a.wait_s) : a.type;
+  // Requests the least (best effort, volatile, no deadline): matches any writer.
+  dds::QosSpec qos;
+  qos.reliability = dds::QosSpec::Reliability::kBestEffort;
+  qos.history_depth = 100;
+  dds::MessageReader reader(participant, a.topic, type, qos);
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t printed = 0;
+  while (!g_stop.load() && (a.count == 0 || printed < a.count)) {
+    if (a.duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(a.duration_s)) break;
+    reader.wait(100ms);
+    reader.take([&](std::shared_ptr<const void> m) {
+      if (a.count != 0 && printed >= a.count) return;
+      std::cout << reader.codec().to_json(m.get()) << "\n";
+      ++printed;
+    });
+    std::cout.flush();
+  }
+  if (reader.rejected() > 0)
+    std::cerr << "echo: rejected " << reader.rejected() << " invalid sample(s): " << reader.last_rejection() << "\n";
+  return 0;
+}
+
+// ---- osprey dds-echo (hidden) ----
+struct DdsEchoArgs {
+  DomainArgs domain;
+  std::string in;
+  std::string out;
+  std::string type;
+  double idle_timeout_s = 30.0;
+  std::int32_t history = 1;
+};
+
+int dds_echo(const DdsEchoArgs& a) {
+  install_stop_handlers();
+  const dds::Participant participant(a.domain.domain, network_config(a.domain));
+  dds::QosSpec qos;  // reliable; keep last 1 suits a ping-pong (one message in flight)
+  qos.history_depth = a.history;
+  dds::MessageWriter writer(participant, a.out, a.type, qos);
+  const auto reply = [&](std::shared_ptr<const void> m) { writer.write(m.get()); };
+  std::atomic<std::int64_t> last_ns{std::chrono::steady_clock::now().time_since_epoch().count()};
+  const auto idle = [&] {
+    const auto since = std::chrono::steady_clock::now().time_since_epoch() - std::chrono::nanoseconds(last_ns.load());
+    if (since <= std::chrono::duration<double>(a.idle_timeout_s)) return false;
+    std::cerr << "dds-echo: no message for " << a.idle_timeout_s << " s, exiting\n";
+    return true;
+  };
+  const auto touch = [&] { last_ns.store(std::chrono::steady_clock::now().time_since_epoch().count()); };
+  if (a.history > 0) {
+    // Keep-last (ping-pong): reply from Cyclone's receive thread, no thread handoff (as ddsperf's
+    // pong). A keep-last writer never waits for acknowledgements, so this cannot block receiving.
+    std::unique_ptr<dds::MessageReader> reader;
+    std::atomic<bool> ready{false};
+    reader = std::make_unique<dds::MessageReader>(participant, a.in, a.type, qos, dds::IncompatibleQosHandler{}, [&] {
+      if (!ready.load()) return;
+      reader->take(reply);
+      touch();
+    });
+    ready.store(true);
+    reader->take(reply);  // what arrived before `ready`
+    std::cout << "ready" << std::endl;
+    while (!g_stop.load() && !idle()) std::this_thread::sleep_for(50ms);
+  } else {
+    // Keep-all: a reliable writer may wait for acknowledgements, which the receive thread brings;
+    // reply from this thread.
+    dds::MessageReader reader(participant, a.in, a.type, qos);
+    std::cout << "ready" << std::endl;
+    while (!g_stop.load() && !idle())
+      if (reader.wait(100ms) && reader.take(reply) > 0) touch();
+  }
+  return g_stop.load() ? 0 : 1;
+}
+
+}  // namespace
+
+void add_dds_commands(CLI::App& app, Action& selected) {
+  static TopicsArgs topics_args;
+  CLI::App* topics_cmd = add_command(app, "topics", "List the DDS topics of a running deployment (types, QoS, writers, readers)",
+                                     selected, [] { return topics(topics_args); });
+  add_domain_options(*topics_cmd, topics_args.domain);
+  topics_cmd->add_option("--wait", topics_args.wait_s, "Seconds to discover the domain first (default 1)")
+      ->check(CLI::Range(0.0, 60.0));
+  topics_cmd->add_option("--prefix", topics_args.prefix, "Only topics whose name starts with this (e.g. osprey/GRAPH/)");
+  topics_cmd->add_flag("--json", topics_args.json, "Print JSON");
+
+  static EchoArgs echo_args;
+  CLI::App* echo_cmd = add_command(app, "echo", "Print the samples of a DDS topic as JSON lines", selected,
+                                   [] { return echo(echo_args); });
+  echo_cmd->add_option("topic", echo_args.topic, "Topic name, e.g. osprey/GRAPH/VEHICLE/NODE/PORT")->required();
+  add_domain_options(*echo_cmd, echo_args.domain);
+  echo_cmd->add_option("--type", echo_args.type, "Message type (default: from the topic's writers)");
+  echo_cmd->add_option("--count", echo_args.count, "Exit after this many samples");
+  echo_cmd->add_option("--duration", echo_args.duration_s, "Exit after this many seconds")->check(CLI::PositiveNumber);
+  echo_cmd->add_option("--wait", echo_args.wait_s, "Seconds to wait for a writer when --type is not given (default 5)")
+      ->check(CLI::PositiveNumber);
+
+  static DdsEchoArgs dds_echo_args;
+  CLI::App* dds_echo_cmd = add_command(app, "dds-echo", "", selected, [] { return dds_echo(dds_echo_args); });
+  dds_echo_cmd->group("");  // hidden: the far end of round-trip tests and benchmarks
+  add_domain_options(*dds_echo_cmd, dds_echo_args.domain);
+  dds_echo_cmd->add_option("--in", dds_echo_args.in, "Topic to read")->required();
+  dds_echo_cmd->add_option("--out", dds_echo_args.out, "Topic to write every message back to")->required();
+  dds_echo_cmd->add_option("--type", dds_echo_args.type, "Message type, e.g. osprey.msg.MultibodyState")->required();
+  dds_echo_cmd->add_option("--idle-timeout", dds_echo_args.idle_timeout_s, "Exit 1 after this long without a message")
+      ->check(CLI::PositiveNumber);
+  dds_echo_cmd->add_option("--history", dds_echo_args.history, "History depth of both ends, 0: keep all (default 1)")
+      ->check(CLI::Range(0, 100000));
+}
+
+}  // namespace osprey::cli

@@ -1,0 +1,140 @@
+// RAII ownership of Cyclone DDS entities (C API): participant, topic, writer, reader, waitset,
+// and the QoS object. Every entity deletes itself when its owner goes away, children before their
+// parents (a child keeps its parent alive). Every failing call throws DdsError (error.hpp).
+//
+// A Participant always joins a domain that osprey created with an explicit network config
+// (network_config.hpp, default loopback only); it never lets Cyclone create a domain implicitly
+// from its defaults or CYCLONEDDS_URI.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "osprey/framework/dds/network_config.hpp"
+#include "osprey/framework/dds/qos_spec.hpp"
+
+namespace osprey::dds {
+
+namespace detail {
+struct Handle;
+}
+
+/// Owns a dds_qos_t.
+class Qos {
+ public:
+  Qos();  ///< sets no policy (Cyclone's defaults for the entity kind)
+  explicit Qos(const QosSpec& spec);
+  Qos(const Qos& other);
+  Qos& operator=(const Qos& other);
+  Qos(Qos&& other) noexcept;
+  Qos& operator=(Qos&& other) noexcept;
+  ~Qos();
+  dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+/// Reads the policies osprey sets back from a dds_qos_t (e.g. a discovered endpoint's).
+QosSpec to_qos_spec(const dds_qos_t* qos);
+/// "reliability", "deadline", ... for a policy id in an incompatible-QoS status.
+std::string qos_policy_name(dds_qos_policy_id_t id);
+
+/// Called from Cyclone's listener thread when a writer and a reader of the same topic were not
+/// matched because of their QoS (requested/offered incompatible QoS status). The message names
+/// the topic, the entity's side and the policy.
+using IncompatibleQosHandler = std::function<void(const std::string& message)>;
+
+/// Called from Cyclone's receive thread when a reader has new data (no thread handoff: the
+/// lowest latency). It may take from the reader and write to other writers; it must not block.
+using DataAvailableHandler = std::function<void()>;
+
+class Participant {
+ public:
+  /// Joins domain `domain_id` (0..230). The first participant of a domain in this process
+  /// creates the domain with `config`; later ones must pass the same config (DdsError otherwise).
+  explicit Participant(std::uint32_t domain_id, const NetworkConfig& config = loopback_config());
+  dds_entity_t handle() const;
+  std::uint32_t domain_id() const { return domain_id_; }
+  /// The Cyclone XML the domain runs with.
+  const std::string& config_xml() const;
+
+ private:
+  friend class Topic;
+  friend class Writer;
+  friend class Reader;
+  friend class WaitSet;
+  std::shared_ptr<detail::Handle> handle_;
+  std::uint32_t domain_id_;
+};
+
+class Topic {
+ public:
+  Topic(const Participant& participant, const dds_topic_descriptor_t& type, const std::string& name,
+        const Qos& qos = Qos());
+  dds_entity_t handle() const;
+  const std::string& name() const { return name_; }
+
+ private:
+  friend class Writer;
+  friend class Reader;
+  std::shared_ptr<detail::Handle> handle_;
+  std::string name_;
+};
+
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic& topic, const Qos& qos,
+         IncompatibleQosHandler on_incompatible_qos = {});
+  dds_entity_t handle() const;
+  /// Writes a sample of the topic's C type.
+  void write(const void* sample) const;
+  std::uint32_t matched_readers() const;
+  /// Readers seen so far that were not matched because of their QoS.
+  std::uint32_t incompatible_qos_count() const;
+  /// Polls until at least `count` readers are matched; false on timeout.
+  bool wait_for_readers(std::uint32_t count, std::chrono::nanoseconds timeout) const;
+
+ private:
+  std::shared_ptr<detail::Handle> handle_;
+};
+
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic& topic, const Qos& qos,
+         IncompatibleQosHandler on_incompatible_qos = {}, DataAvailableHandler on_data = {});
+  dds_entity_t handle() const;
+  std::uint32_t matched_writers() const;
+  /// Writers seen so far that were not matched because of their QoS.
+  std::uint32_t incompatible_qos_count() const;
+  bool wait_for_writers(std::uint32_t count, std::chrono::nanoseconds timeout) const;
+
+ private:
+  friend class WaitSet;
+  std::shared_ptr<detail::Handle> handle_;
+};
+
+/// A waitset with one read condition per attached reader (any unread data wakes it).
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  /// Wakes `wait` when `reader` has data; the condition lives as long as the waitset.
+  void attach(const Reader& reader);
+  /// Blocks until an attached reader has data, trigger() is called, or the timeout passes.
+  /// Returns the number of triggered conditions (0: timeout).
+  int wait(std::chrono::nanoseconds timeout) const;
+  /// Wakes a waiting thread (e.g. at shutdown); stays set, so later waits return at once.
+  void trigger() const;
+
+ private:
+  std::shared_ptr<detail::Handle> handle_;
+  std::vector<std::shared_ptr<detail::Handle>> conditions_;
+};
+
+}  // namespace osprey::dds

@@ -1,0 +1,30 @@
+// Liveliness message between the processes of one deployment (IDL: interfaces/idl/osprey/heartbeat.idl).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "osprey/time.hpp"
+
+namespace osprey::dds {
+
+/// Sent periodically by every process of a deployment, both ways (vehicle <-> ground).
+struct Heartbeat {
+  static constexpr std::string_view kTypeName = "osprey.msg.Heartbeat";
+  static constexpr std::int32_t kNormal = 0;
+  static constexpr std::int32_t kHold = 1;  ///< the sender holds on board (failsafe)
+  Time stamp = 0;
+  std::string process;     ///< the deploy process that sent it
+  std::uint64_t count = 0; ///< increments with every heartbeat of one sender
+  std::int32_t mode = kNormal;
+
+  template <class Self, class V>
+  static void fields(Self& m, V&& v) {
+    v("process", m.process);
+    v("count", m.count);
+    v("mode", m.mode);
+  }
+};
+
+}  // namespace osprey::dds

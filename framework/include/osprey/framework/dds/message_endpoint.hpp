@@ -1,0 +1,65 @@
+// Writers and readers of osprey messages (C++ structs) on a DDS topic: a Topic, a Writer or
+// Reader and the message's codec together.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "osprey/framework/dds/codec.hpp"
+#include "osprey/framework/dds/entities.hpp"
+
+namespace osprey::dds {
+
+class MessageWriter {
+ public:
+  /// Throws InputError if `type_name` has no codec.
+  MessageWriter(const Participant& participant, const std::string& topic, std::string_view type_name,
+                const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos = {});
+  /// Publishes a C++ message of the writer's type.
+  void write(const void* message) const;
+  const Writer& writer() const { return writer_; }
+  const Topic& topic() const { return topic_; }
+  const MessageCodec& codec() const { return *codec_; }
+
+ private:
+  const MessageCodec* codec_;
+  Topic topic_;
+  Writer writer_;
+};
+
+class MessageReader {
+ public:
+  /// Throws InputError if `type_name` has no codec. With `on_data`, Cyclone's receive thread
+  /// calls it when data arrives (it typically calls take()); otherwise use wait() and take().
+  MessageReader(const Participant& participant, const std::string& topic, std::string_view type_name,
+                const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos = {}, DataAvailableHandler on_data = {});
+  /// Takes every available sample and hands each, converted, to `sink`. Samples that fail
+  /// conversion are counted in rejected() and skipped. Returns the number delivered.
+  std::size_t take(const std::function<void(std::shared_ptr<const void> message)>& sink);
+  /// Blocks until data is available or the timeout passes; true if data is available.
+  bool wait(std::chrono::nanoseconds timeout) const;
+  /// Wakes a thread blocked in wait().
+  void interrupt() const { waitset_.trigger(); }
+  std::uint64_t rejected() const { return rejected_.load(); }
+  /// Why the last rejected sample was rejected.
+  std::string last_rejection() const;
+  const Reader& reader() const { return reader_; }
+  const Topic& topic() const { return topic_; }
+  const MessageCodec& codec() const { return *codec_; }
+
+ private:
+  const MessageCodec* codec_;
+  Topic topic_;
+  Reader reader_;
+  WaitSet waitset_;
+  std::atomic<std::uint64_t> rejected_{0};
+  mutable std::mutex mutex_;
+  std::string last_rejection_;
+};
+
+}  // namespace osprey::dds

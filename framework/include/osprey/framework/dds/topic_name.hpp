@@ -1,0 +1,22 @@
+// DDS topic names of a deployment. Cyclone accepts only [A-Za-z0-9_/] in topic names, so a
+// connection's topic is osprey/<graph>/<vehicle_id>/<node>/<port>, each part with every other
+// character replaced by '_'. Several vehicles share one domain without crosstalk because the
+// vehicle id is part of every name.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace osprey::dds {
+
+/// `part` with every character outside [A-Za-z0-9_] replaced by '_' ("" becomes "_").
+std::string topic_component(std::string_view part);
+
+/// "osprey/<graph>/<vehicle_id>/<node>/<port>".
+std::string connection_topic(std::string_view graph, std::string_view vehicle_id, std::string_view node,
+                             std::string_view port);
+
+/// Whether Cyclone accepts `name` as a topic name.
+bool valid_topic_name(std::string_view name);
+
+}  // namespace osprey::dds

@@ -1,0 +1,85 @@
+#include "bridge_set.hpp"
+
+#include "osprey/framework/dds/error.hpp"
+
+namespace osprey::dds {
+
+struct BridgeSet::Outgoing final : OutputTap {
+  std::unique_ptr<MessageWriter> writer;
+  std::atomic<std::uint64_t> written{0};
+  std::atomic<std::uint64_t> failures{0};
+  std::function<void(const std::string&)> warn;
+
+  void on_message(const OutputBase&, const std::shared_ptr<const void>& message) override {
+    try {
+      writer->write(message.get());
+      ++written;
+    } catch (const std::exception& e) {
+      // A reliable writer gives up after its blocking time when readers do not acknowledge:
+      // counted, reported once, and the run goes on (the next message replaces this one).
+      if (failures++ == 0) warn("DDS write on '" + writer->topic().name() + "' failed: " + e.what());
+    }
+  }
+};
+
+struct BridgeSet::Incoming {
+  std::unique_ptr<MessageReader> reader;
+  std::atomic<std::uint64_t> received{0};
+  std::atomic<bool> ready{false};
+};
+
+BridgeSet::BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::function<void(const std::string&)> warn,
+                     std::function<void(const std::string&)> fail)
+    : participant_(domain, config), warn_(std::move(warn)), fail_(std::move(fail)) {}
+
+BridgeSet::~BridgeSet() {
+  // Readers first: their listeners deliver into inputs that the runtime clears next.
+  incoming_.clear();
+  outgoing_.clear();
+}
+
+void BridgeSet::add_output(const Bridge& bridge, OutputBase& output) {
+  auto it = outgoing_.find(bridge.topic);
+  if (it == outgoing_.end()) {
+    auto out = std::make_unique<Outgoing>();
+    out->warn = warn_;
+    out->writer = std::make_unique<MessageWriter>(participant_, bridge.topic, bridge.type, bridge.connection.qos, fail_);
+    output.add_tap(*out);
+    it = outgoing_.emplace(bridge.topic, std::move(out)).first;
+  }
+}
+
+void BridgeSet::add_input(const Bridge& bridge, InputBase& input) {
+  auto in = std::make_unique<Incoming>();
+  Incoming* raw = in.get();
+  input.set_depth(bridge.connection.depth);
+  input.mark_connected();
+  in->reader = std::make_unique<MessageReader>(participant_, bridge.topic, bridge.type, bridge.connection.qos, fail_,
+                                               [raw, &input] {
+                                                 if (!raw->ready.load()) return;
+                                                 raw->received += raw->reader->take(
+                                                     [&](std::shared_ptr<const void> m) { input.deliver(std::move(m)); });
+                                               });
+  raw->ready.store(true);
+  raw->received += raw->reader->take([&](std::shared_ptr<const void> m) { input.deliver(std::move(m)); });
+  incoming_.push_back(std::move(in));
+}
+
+Value BridgeSet::report() const {
+  Value r = Value::make_map();
+  for (const auto& [topic, out] : outgoing_) {
+    Value e = Value::make_map();
+    e.set("written", Value::from_int(static_cast<std::int64_t>(out->written.load())));
+    e.set("write_failures", Value::from_int(static_cast<std::int64_t>(out->failures.load())));
+    r.set(topic, std::move(e));
+  }
+  for (const auto& in : incoming_) {
+    Value e = Value::make_map();
+    e.set("received", Value::from_int(static_cast<std::int64_t>(in->received.load())));
+    e.set("rejected", Value::from_int(static_cast<std::int64_t>(in->reader->rejected())));
+    r.set(in->reader->topic().name(), std::move(e));
+  }
+  return r;
+}
+
+}  // namespace osprey::dds

@@ -1,0 +1,45 @@
+// The DDS side of one deployed process (docs/dds.md): for every connection that leaves the
+// process a writer that taps the local output, for every connection that enters it a reader that
+// delivers into the local input from Cyclone's receive thread. Private to the framework.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/framework/graph.hpp"
+#include "osprey/port.hpp"
+#include "osprey/value.hpp"
+
+namespace osprey::dds {
+
+class BridgeSet {
+ public:
+  /// `warn` logs; `fail` logs an error and stops the run (QoS mismatch).
+  BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::function<void(const std::string&)> warn,
+            std::function<void(const std::string&)> fail);
+  ~BridgeSet();
+  BridgeSet(const BridgeSet&) = delete;
+  BridgeSet& operator=(const BridgeSet&) = delete;
+
+  /// Publishes everything `output` publishes on the bridge's topic (one writer per topic).
+  void add_output(const Bridge& bridge, OutputBase& output);
+  /// Delivers the bridge's topic into `input`.
+  void add_input(const Bridge& bridge, InputBase& input);
+  /// {topic: {written, write_failures} | {received, rejected}} for the run's reports.
+  Value report() const;
+
+ private:
+  struct Outgoing;
+  struct Incoming;
+  Participant participant_;
+  std::function<void(const std::string&)> warn_, fail_;
+  std::map<std::string, std::unique_ptr<Outgoing>> outgoing_;
+  std::vector<std::unique_ptr<Incoming>> incoming_;
+};
+
+}  // namespace osprey::dds

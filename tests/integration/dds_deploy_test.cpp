@@ -1,0 +1,141 @@
+// A graph deployed over two processes on the loopback config (tests/dds/graphs/two_process.yaml):
+// `osprey run --process air` and `--process ground` exchange messages over DDS, two vehicles
+// share one domain without crosstalk, a QoS mismatch fails the run loudly, and `osprey check`
+// validates the split.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "../dds/child_process.hpp"
+#include "test_support.hpp"
+
+namespace osprey {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::string kGraph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/two_process.yaml";
+
+std::string vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
+
+struct Process {
+  test::TempDir dir;
+  std::unique_ptr<test::ChildProcess> child;
+  Process(const std::string& process, const std::string& vehicle_id, const std::string& reliability,
+          const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv = {OSPREY_CLI, "run", kGraph, "--process", process, "--summary",
+                                     (dir.path() / "run.json").string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    child = std::make_unique<test::ChildProcess>(
+        argv, std::vector<std::string>{"OSPREY_DDS_TEST_VEHICLE=" + vehicle_id, "OSPREY_DDS_TEST_RELIABILITY=" + reliability},
+        (dir.path() / "stderr.txt").string());
+  }
+  int wait() { return child->wait(30s).value_or(-100); }
+  std::string log() const { return test::read_file(dir.path() / "stderr.txt"); }
+  nlohmann::json result() const { return nlohmann::json::parse(test::read_file(dir.path() / "run.json")); }
+};
+
+TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
+  const std::string v = vehicle("pair");
+  Process air("air", v, "reliable");
+  Process ground("ground", v, "reliable");
+  ASSERT_EQ(air.wait(), 0) << air.log();
+  ASSERT_EQ(ground.wait(), 0) << ground.log();
+  const std::string topic = "osprey/dds_two_process/" + v + "/source/out";
+  const auto a = air.result(), g = ground.result();
+  EXPECT_GE(a["reports"]["sink"]["received"].get<int>(), 20) << a.dump(2);
+  EXPECT_EQ(a["reports"]["sink"]["last"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
+  EXPECT_GE(a["reports"]["dds"][topic]["received"].get<int>(), 20) << a.dump(2);
+  EXPECT_EQ(a["reports"]["dds"][topic]["rejected"].get<int>(), 0);
+  EXPECT_GE(g["reports"]["dds"][topic]["written"].get<int>(), 90) << g.dump(2);
+  EXPECT_EQ(g["reports"]["dds"][topic]["write_failures"].get<int>(), 0);
+  // Each process ran only its own nodes.
+  ASSERT_EQ(a["nodes"].size(), 1u);
+  EXPECT_EQ(a["nodes"][0]["name"], "sink");
+  ASSERT_EQ(g["nodes"].size(), 1u);
+  EXPECT_EQ(g["nodes"][0]["name"], "source");
+}
+
+TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {
+  const std::string v1 = vehicle("one"), v2 = vehicle("two");
+  Process air1("air", v1, "reliable", {"--set", "sink.expect_max_messages=105"});
+  Process air2("air", v2, "reliable", {"--set", "sink.expect_last=[2.0, 2.0, 2.0]", "--set", "sink.expect_max_messages=105"});
+  Process ground1("ground", v1, "reliable");
+  Process ground2("ground", v2, "reliable", {"--set", "source.offset=2.0"});
+  ASSERT_EQ(air1.wait(), 0) << air1.log();
+  ASSERT_EQ(air2.wait(), 0) << air2.log();
+  ASSERT_EQ(ground1.wait(), 0) << ground1.log();
+  ASSERT_EQ(ground2.wait(), 0) << ground2.log();
+  EXPECT_EQ(air1.result()["reports"]["sink"]["last"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
+  EXPECT_EQ(air2.result()["reports"]["sink"]["last"], nlohmann::json::parse("[2.0, 2.0, 2.0]"));
+}
+
+TEST(DdsDeploy, QosMismatchFailsTheRunLoudly) {
+  const std::string v = vehicle("mismatch");
+  Process air("air", v, "reliable");
+  Process ground("ground", v, "best_effort");  // a ground built from another version of the graph
+  EXPECT_EQ(air.wait(), 1) << air.log();
+  EXPECT_EQ(ground.wait(), 1) << ground.log();
+  const std::string topic = "osprey/dds_two_process/" + v + "/source/out";
+  EXPECT_NE(air.log().find("[error] [dds] QoS mismatch on topic '" + topic +
+                           "': a writer does not offer what this reader requests (reliability;"),
+            std::string::npos)
+      << air.log();
+  EXPECT_NE(air.log().find("run FAILED: dds: QoS mismatch"), std::string::npos) << air.log();
+  EXPECT_NE(ground.log().find("a reader requests what this writer does not offer (reliability;"), std::string::npos)
+      << ground.log();
+}
+
+TEST(DdsDeploy, CheckShowsTheSplitAndItsTopics) {
+  const auto r = test::run_cli("check " + kGraph);
+  // ${OSPREY_DDS_TEST_*} are not set here: check must name the missing variable.
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  setenv("OSPREY_DDS_TEST_VEHICLE", "uav7", 1);
+  setenv("OSPREY_DDS_TEST_RELIABILITY", "best_effort", 1);
+  const auto ok = test::run_cli("check " + kGraph);
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("deployment: domain 122, vehicle 'uav7'\n  process 'ground': source\n  process 'air': sink\n"
+                           "  1 connection(s) between processes over DDS\n    source.out (ground) -> sink.in (air): "
+                           "osprey/dds_two_process/uav7/source/out [osprey.msg.Vector; best_effort, keep_last 10"),
+            std::string::npos)
+      << ok.output;
+  const auto bad = test::run_cli("run " + kGraph + " --process airr");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("the deployment has no process 'airr' (did you mean 'air'?)"), std::string::npos) << bad.output;
+}
+
+std::string check_error(const std::string& deploy) {
+  test::TempDir dir;
+  const auto graph = dir.write("g.yaml", R"(osprey: 1
+nodes:
+  - {name: source, plugin: mock_source, rate: 10}
+  - {name: sink, plugin: mock_sink, rate: 10}
+connections:
+  - {from: source.out, to: sink.in, qos: {reliability: reliable}}
+)" + deploy);
+  const auto r = test::run_cli("check " + graph.string());
+  return std::to_string(r.exit_code) + ": " + r.output;
+}
+
+TEST(DdsDeploy, CheckRejectsABadSplit) {
+  EXPECT_NE(check_error("deploy: {processes: {air: [sink], ground: [sorce]}}\n")
+                .find("process 'ground' names unknown node 'sorce' (did you mean 'source'?)"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {processes: {air: [sink]}}\n").find("deploy assigns no process to node(s) 'source'"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {processes: {air: [sink, source], ground: [source]}}\n")
+                .find("node 'source' is in two processes"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {domain: 300, processes: {air: [sink, source]}}\n")
+                .find("deploy 'domain' must be a DDS domain id in [0, 230]"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {vehicle: x, processes: {air: [sink, source]}}\n")
+                .find("unknown key 'vehicle' in 'deploy' (did you mean 'vehicle_id'?)"),
+            std::string::npos);
+  EXPECT_EQ(check_error("deploy: {processes: {air: [sink], ground: [source]}}\n").substr(0, 3), "0: ");
+}
+
+}  // namespace
+}  // namespace osprey
