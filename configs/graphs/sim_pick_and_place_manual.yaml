@@ -2,6 +2,8 @@
 # (manual_reference: fly to a pre-grasp point, extend the arm, close in, one after the other).
 osprey: 1
 name: sim_pick_and_place_manual
+# Longer than the base graph's 40 s: a scripted approach that misses replays its close-in segments.
+duration: 60.0
 include:
   - file: sim_pick_and_place_base.yaml
 nodes:

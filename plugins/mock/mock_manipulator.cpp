@@ -43,6 +43,7 @@ class MockManipulator final : public osprey::HardwareDriver {
             "grasp point relative to the object origin [m]"),
         ParamSpec::real("grasp_tolerance_m", 0.05).range(1e-4, 10).describe("closing within this of the grasp point holds"),
         ParamSpec::boolean("never_hold", false).describe("fault: the gripper never holds"),
+        ParamSpec::integer("miss_closings", 0).range(0, 1000).describe("fault: the first this many closings do not hold"),
         ParamSpec::real("knock_object_at_s", -1).describe("fault: at this time the object falls off its stand (<0: off)"),
         ParamSpec::real("drop_at_s", -1).describe("fault: at this time a held object drops (<0: off)"),
         ParamSpec::real("tilt_at_s", -1).describe("fault: from this time the base is tilted by 60 deg (<0: off)"),
@@ -77,6 +78,7 @@ class MockManipulator final : public osprey::HardwareDriver {
     offset_ = Eigen::Vector3d(g[0], g[1], g[2]);
     tolerance_ = p.get_double("grasp_tolerance_m");
     never_hold_ = p.get_bool("never_hold");
+    miss_closings_ = p.get_int("miss_closings");
     knock_at_ = p.get_double("knock_object_at_s");
     drop_at_ = p.get_double("drop_at_s");
     tilt_at_ = p.get_double("tilt_at_s");
@@ -90,7 +92,9 @@ class MockManipulator final : public osprey::HardwareDriver {
     Eigen::Matrix3d R;
     kin_.model->frame_pose(x_, kin_.frame, tip, R, *kin_.data);
     if (auto c = command_.latest()) {
-      if (c->close && !closed_ && !never_hold_ && (tip - (object_ + offset_)).norm() < tolerance_) held_ = true;
+      if (c->close && !closed_ && !never_hold_ && (tip - (object_ + offset_)).norm() < tolerance_) {
+        if (closings_++ >= miss_closings_) held_ = true;
+      }
       if (!c->close) held_ = false;
       closed_ = c->close;
     }
@@ -152,6 +156,7 @@ class MockManipulator final : public osprey::HardwareDriver {
   Eigen::VectorXd x_;
   Eigen::Vector3d object_ = Eigen::Vector3d::Zero(), offset_ = Eigen::Vector3d::Zero();
   double tolerance_ = 0.05, knock_at_ = -1, drop_at_ = -1, tilt_at_ = -1, stale_at_ = -1;
+  std::int64_t miss_closings_ = 0, closings_ = 0;
   bool never_hold_ = false, held_ = false, closed_ = false, knocked_ = false, dropped_ = false;
 };
 

@@ -19,6 +19,7 @@ struct Mission {
   int exit_code = -1;
   std::string output;
   nlohmann::json summary;
+  nlohmann::json reports;  ///< the mission node's reports (run.json)
 };
 
 Mission run_mission(const std::string& graph, const std::string& sets = "") {
@@ -29,6 +30,8 @@ Mission run_mission(const std::string& graph, const std::string& sets = "") {
   m.output = r.output;
   const std::string text = read_file(dir.path() / "summary.json");
   if (!text.empty()) m.summary = nlohmann::json::parse(text);
+  const std::string run = read_file(dir.path() / "run.json");
+  if (!run.empty()) m.reports = nlohmann::json::parse(run)["reports"]["mission"];
   return m;
 }
 
@@ -59,8 +62,18 @@ void expect_abort(const Mission& m, const std::string& phase, const std::string&
 
 TEST(Mission, AGripperThatNeverHoldsAborts) {
   const Mission m = run_mission(kManual, "--set plant.never_hold=true");
-  expect_abort(m, "grasp", "does not hold the object");
+  expect_abort(m, "grasp", "does not hold the object (3 attempts)");
   EXPECT_EQ(m.summary["grasped"], false);
+}
+
+TEST(Mission, AClosingThatMissesReopensAndTriesAgain) {
+  const Mission m = run_mission(kManual, "--set plant.miss_closings=2");
+  EXPECT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(m.summary["success"], true);
+  EXPECT_EQ(m.reports["grasp_attempts"], 3);
+  // Out of attempts: the same two misses with only two attempts abort.
+  const Mission two = run_mission(kManual, "--set plant.miss_closings=2 --set mission.grasp_attempts=2");
+  expect_abort(two, "grasp", "does not hold the object (2 attempts)");
 }
 
 TEST(Mission, AnObjectKnockedOffItsStandIsAFailedGraspNotASuccess) {
