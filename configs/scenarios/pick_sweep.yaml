@@ -1,7 +1,9 @@
 # Issue 5's sweep: 50 seeded randomized starts of the simulated pick-and-place, NMPC vs the manual
 # baseline on the same draws: start pose, object position on its stand, 10% mass mismatch (either
-# way), centre-of-mass offset, wind gusts, rotor noise, and the plant's sensor noise (its defaults:
-# mocap 0.5 mm / IMU noise and biases). docs/scenarios.md.
+# way), centre-of-mass offset, wind gusts (0.3 N per axis, 1 s correlation), rotor noise, and the
+# plant's sensor noise (its defaults: mocap 0.5 mm / IMU noise and biases). Harder than the issue's
+# target conditions (sensor noise and mass mismatch), which pick_sweep_no_wind.yaml runs alone.
+# docs/scenarios.md.
 #   osprey scenario configs/scenarios/pick_sweep.yaml
 osprey_scenario: 1
 name: pick_sweep
