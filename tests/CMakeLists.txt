@@ -97,6 +97,7 @@ target_compile_definitions(osprey_vision_tests PRIVATE
   OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"
   OSPREY_CLI="$<TARGET_FILE:osprey>")
-add_dependencies(osprey_vision_tests osprey osprey_plugin_led_markers)
+add_dependencies(osprey_vision_tests osprey osprey_plugin_led_markers osprey_plugin_camera_synthetic
+                 osprey_plugin_camera_folder osprey_plugin_camera_v4l2)
 gtest_discover_tests(osprey_vision_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
