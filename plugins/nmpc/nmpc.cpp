@@ -17,10 +17,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "osprey/component.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
 #include "osprey/messages/actuators.hpp"
@@ -158,6 +160,14 @@ class Nmpc final : public osprey::Component {
     if (loaded_->tip_frame < 0)
       throw osprey::InputError(p.where("problem"), problem_file_ + ": the NMPC template needs a 'tip_frame'");
     solve_ms_.reserve(1 << 16);
+    // Published messages come from pools (no allocation per replan once the readers' queues are
+    // full); a reference's arrays keep their capacity across reuse.
+    osprey::msg::ReferenceTrajectory prototype;
+    const int N = loaded_->problem.horizon;
+    prototype.states.resize(static_cast<Eigen::Index>(N + 1) * nx_);
+    prototype.controls.resize(static_cast<Eigen::Index>(N) * nu_);
+    reference_pool_.emplace(prototype);
+    status_pool_.emplace(PlannerStatus{});
   }
 
   void DoStep(Time t) override {
@@ -412,7 +422,7 @@ class Nmpc final : public osprey::Component {
   }
 
   void publish_reference(Time t) {
-    auto m = std::make_shared<osprey::msg::ReferenceTrajectory>();
+    std::shared_ptr<osprey::msg::ReferenceTrajectory> m = reference_pool_->acquire();
     m->stamp = t;
     m->start = solution_start_;
     m->dt = solution_dt_;
@@ -460,7 +470,7 @@ class Nmpc final : public osprey::Component {
   }
 
   void publish_status(Time t) {
-    auto s = std::make_shared<PlannerStatus>();
+    std::shared_ptr<PlannerStatus> s = status_pool_->acquire();
     s->stamp = t;
     s->goal_sequence = goal_.sequence;
     s->state = state_code_;
@@ -506,6 +516,8 @@ class Nmpc final : public osprey::Component {
   std::int64_t goals_ = 0, failures_ = 0, replans_ = 0, overruns_ = 0, replans_from_plan_ = 0;
   Eigen::VectorXd planned_x_, tangent_;
   std::vector<double> solve_ms_;
+  std::optional<osprey::MessagePool<osprey::msg::ReferenceTrajectory>> reference_pool_;
+  std::optional<osprey::MessagePool<PlannerStatus>> status_pool_;
 };
 
 }  // namespace
