@@ -34,6 +34,8 @@ endforeach()
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 # Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.
 list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/(vision|led_markers)_[^/]*_test\\.cpp$")
+# The multi-process missions (dds_mission_*) run in real time: their own executable, run serially.
+list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/dds_mission_[^/]*_test\\.cpp$")
 add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
 target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       nlohmann_json::nlohmann_json)
@@ -45,6 +47,19 @@ target_compile_definitions(osprey_integration_tests PRIVATE
 add_dependencies(osprey_integration_tests osprey osprey_test_plugins)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
+
+# The split pick-and-place over DDS (issue 6): two or three `osprey run --process` children in real
+# time, 15-40 s each; serial, so that the real-time processes get the CPUs.
+file(GLOB OSPREY_DDS_MISSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_mission_*_test.cpp)
+add_executable(osprey_dds_mission_tests ${OSPREY_DDS_MISSION_TEST_SOURCES})
+target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_compile_options GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           OSPREY_CLI="$<TARGET_FILE:osprey>")
+target_include_directories(osprey_dds_mission_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/include ${PROJECT_SOURCE_DIR}/interfaces/include)
+add_dependencies(osprey_dds_mission_tests osprey osprey_plugin_link_failsafe osprey_plugin_nmpc osprey_plugin_pick_and_place
+                 osprey_plugin_sim_mujoco)
+gtest_discover_tests(osprey_dds_mission_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 
 # The solver conformance suite (osprey::solver_conformance) against the built-in solvers.

@@ -13,6 +13,8 @@
 #include "osprey/framework/dds/introspection.hpp"
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/framework/dds/topic_name.hpp"
+#include "osprey/framework/graph.hpp"
+#include "osprey/messages/vector.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/value.hpp"
 
@@ -205,9 +207,69 @@ int dds_echo(const DdsEchoArgs& a) {
   return g_stop.load() ? 0 : 1;
 }
 
+// ---- osprey mission resume ----
+struct ResumeArgs {
+  std::string graph;
+  std::string vehicle;
+  std::optional<std::uint32_t> domain;
+  std::string dds_config;
+  double wait_s = 10.0;
+};
+
+/// Publishes one resume command (msg::Scalar 1) on osprey/<graph>/<vehicle>/_mission/command, the
+/// topic the deployed process feeds into `deploy.failsafe.command`; waits for its reader and for
+/// the acknowledgement.
+int mission_resume(const ResumeArgs& a) {
+  const GraphSpec spec = parse_graph(a.graph);
+  if (!spec.deploy) throw InputError(a.graph + ": 'mission resume' needs a graph with a 'deploy:' section");
+  if (!spec.deploy->failsafe.command)
+    throw InputError(a.graph + ": its deploy section names no 'failsafe: {command: NODE.PORT}' input to resume");
+  const std::string vehicle = a.vehicle.empty() ? spec.deploy->vehicle_id : a.vehicle;
+  const std::uint32_t domain = a.domain ? *a.domain : spec.deploy->domain;
+  const std::string topic = dds::connection_topic(spec.name, vehicle, "_mission", "command");
+  const dds::Participant participant(domain, a.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(a.dds_config));
+  dds::QosSpec qos;
+  qos.history_depth = 8;
+  const dds::MessageWriter writer(participant, topic, msg::Scalar::kTypeName, qos);
+  const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(a.wait_s * 1e9));
+  if (!writer.writer().wait_for_readers(1, wait)) {
+    std::cerr << "error: no process reads " << topic << " (domain " << domain << ") within " << a.wait_s
+              << " s: is the process with " << spec.deploy->failsafe.command->str() << " running for vehicle '" << vehicle
+              << "'?\n";
+    return 1;
+  }
+  msg::Scalar command;
+  command.value = 1.0;
+  command.stamp = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  writer.write(&command);
+  if (dds_wait_for_acks(writer.writer().handle(), static_cast<dds_duration_t>(wait.count())) != DDS_RETCODE_OK) {
+    std::cerr << "error: the resume command on " << topic << " was not acknowledged within " << a.wait_s << " s\n";
+    return 1;
+  }
+  std::cout << "resume sent to " << topic << " (" << spec.deploy->failsafe.command->str() << ")\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_dds_commands(CLI::App& app, Action& selected) {
+  static ResumeArgs resume_args;
+  CLI::App* mission_cmd = app.add_subcommand("mission", "Commands to a deployed mission (docs/dds.md)");
+  mission_cmd->require_subcommand(1);
+  CLI::App* resume_cmd = add_command(*mission_cmd, "resume",
+                                     "Resume a mission whose vehicle holds on board after a lost link (deploy failsafe)",
+                                     selected, [] { return mission_resume(resume_args); });
+  resume_cmd->add_option("graph", resume_args.graph, "The deployed graph (its name, domain and vehicle_id)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  resume_cmd->add_option("--vehicle", resume_args.vehicle, "Vehicle id (default: the graph's deploy vehicle_id)");
+  resume_cmd->add_option("--domain", resume_args.domain, "DDS domain id (default: the graph's deploy domain)")
+      ->check(CLI::Range(0, 230));
+  resume_cmd->add_option("--dds-config", resume_args.dds_config, "DDS network config (configs/dds/*.yaml); default: loopback only")
+      ->check(CLI::ExistingFile);
+  resume_cmd->add_option("--wait", resume_args.wait_s, "Seconds to wait for the mission's reader (default 10)")
+      ->check(CLI::PositiveNumber);
+
   static TopicsArgs topics_args;
   CLI::App* topics_cmd = add_command(app, "topics", "List the DDS topics of a running deployment (types, QoS, writers, readers)",
                                      selected, [] { return topics(topics_args); });

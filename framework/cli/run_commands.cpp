@@ -1,10 +1,12 @@
 // osprey run / check / graph dot.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "command.hpp"
+#include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/runtime.hpp"
@@ -47,6 +49,15 @@ std::string deployment_text(const ValidatedGraph& g) {
   for (const Bridge& b : g.bridges)
     out += "    " + b.connection.from.str() + " (" + b.from_process + ") -> " + b.connection.to.str() + " (" +
            b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  heartbeats every %g s on %s, a peer is lost after %g s\n", d.failsafe.heartbeat_period_s,
+                dds::connection_topic(g.spec.name, d.vehicle_id, "_link", "heartbeat").c_str(), d.failsafe.timeout_s);
+  out += buf;
+  if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
+  if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
+  if (d.failsafe.command)
+    out += "  resume: osprey mission resume -> " + dds::connection_topic(g.spec.name, d.vehicle_id, "_mission", "command") +
+           " -> " + d.failsafe.command->str() + "\n";
   return out;
 }
 

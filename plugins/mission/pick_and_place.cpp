@@ -19,6 +19,7 @@
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
+#include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {
@@ -111,9 +112,14 @@ class PickAndPlace final : public osprey::Component {
         osprey::input_spec<osprey::msg::Pose>("object", "object pose (ground truth or vision)", true),
         osprey::input_spec<osprey::msg::GripperState>("gripper", "gripper state: held only when physically held", true),
         osprey::input_spec<PlannerStatus>("planner", "status of the planner answering the goals", true),
+        osprey::input_spec<osprey::msg::Vector>(
+            "vehicle", "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 hold, 3 land): pause, and "
+                       "wait for a resume command"),
+        osprey::input_spec<osprey::msg::Scalar>("command", "value >= 1: resume from the vehicle's state (osprey mission resume)"),
         osprey::output_spec<ManipulationGoal>("goal", "goals for the planner"),
         osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
         osprey::output_spec<osprey::msg::MissionStatus>("status", "phase and live checks, every step"),
+        osprey::output_spec<osprey::msg::Scalar>("vehicle_command", "1 on a resume: the on-board failsafe passes references again"),
     };
     return d;
   }
@@ -155,6 +161,24 @@ class PickAndPlace final : public osprey::Component {
   void DoStep(Time t) override {
     now_ = t;
     read_inputs(t);
+    if (vehicle_holds()) {
+      // The vehicle holds on board (a lost link, or a ground restart): the mission pauses until a
+      // resume command, then continues from the vehicle's state.
+      if (!paused_) {
+        paused_ = true;
+        paused_in_ = phase_;
+        context().logger().warn(std::string("the vehicle holds on board (failsafe) in ") + phase_name(phase_) +
+                                ": paused; waiting for a resume command (osprey mission resume)");
+      }
+      if (resume_requested_ && have_state_ && state_valid_ && have_object_ && have_gripper_) resume_from_state(t);
+      resume_requested_ = false;
+      publish_status(t);
+      return;
+    }
+    if (resume_requested_) {
+      context().logger().info("resume command ignored: the vehicle does not hold");
+      resume_requested_ = false;
+    }
     if (phase_ != kWait && phase_ != kDone && phase_ != kAbort) safety_checks(t);
     switch (phase_) {
       case kWait: wait(t); break;
@@ -165,9 +189,14 @@ class PickAndPlace final : public osprey::Component {
       case kPlace: place(t); break;
       case kRelease: release(t); break;
       case kLand: land(t); break;
-      case kDone: break;
+      case kDone:
+        if (stop_when_done_ && !stop_sent_ && finish_vehicle(t)) {
+          stop_sent_ = true;
+          context().request_stop(placed_, placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
+        }
+        break;
       case kAbort:
-        if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_) {
+        if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_ && finish_vehicle(t)) {
           stop_sent_ = true;
           context().request_stop(false, "mission aborted in " + std::string(phase_name(aborted_in_)) + ": " + abort_reason_);
         }
@@ -190,6 +219,7 @@ class PickAndPlace final : public osprey::Component {
     c.report("abort_reason", osprey::Value::from_string(abort_reason_));
     c.report("corrections", osprey::Value::from_int(corrections_total_));
     c.report("grasp_attempts", osprey::Value::from_int(attempts_));
+    c.report("resumes", osprey::Value::from_int(resumes_));
     if (phase_ == kAbort) c.report("aborted_in", osprey::Value::from_string(phase_name(aborted_in_)));
   }
 
@@ -218,6 +248,63 @@ class PickAndPlace final : public osprey::Component {
       have_gripper_ = true;
     }
     if (auto pl = planner_in_.latest()) planner_ = *pl;
+    if (auto v = vehicle_in_.latest(); v && !v->data.empty()) vehicle_status_ = static_cast<int>(v->data[0]);
+    while (auto c = command_in_.take())
+      if (c->value >= 1.0) resume_requested_ = true;
+  }
+
+  /// True when the run may end. A deployed mission (its `vehicle` input fed by the vehicle) first
+  /// tells the vehicle's process for kFinishLinger_s that the mission ended (vehicle_command 2).
+  bool finish_vehicle(Time t) {
+    if (!vehicle_in_.connected()) return true;
+    if (finish_from_ < 0) {
+      finish_from_ = t;
+      context().logger().info("mission ended: telling the vehicle's process (vehicle_command 2)");
+    }
+    auto c = std::make_shared<osprey::msg::Scalar>();
+    c->stamp = t;
+    c->value = 2.0;
+    vehicle_command_.publish(std::move(c));
+    return to_seconds(t - finish_from_) >= kFinishLinger_s;
+  }
+
+  /// link_failsafe reports hold (2) or land (3). Once resumed, until the vehicle reports pass again
+  /// (the resume crosses the link), an old hold status is not a new hold.
+  bool vehicle_holds() {
+    const bool holds = vehicle_status_ == 2 || vehicle_status_ == 3;
+    if (!holds) {
+      resume_sent_ = false;
+      return false;
+    }
+    return !resume_sent_;
+  }
+
+  /// Resumes after an on-board hold from what the vehicle reports: holding the object, place it;
+  /// the object on the drop-off, land; otherwise approach it (again).
+  void resume_from_state(Time t) {
+    paused_ = false;
+    resume_sent_ = true;
+    ++resumes_;
+    auto c = std::make_shared<osprey::msg::Scalar>();
+    c->stamp = t;
+    c->value = 1.0;
+    vehicle_command_.publish(std::move(c));
+    if (mission_start_ < 0) mission_start_ = t;
+    const bool on_pad = (object_ - place_).norm() <= place_tol_;
+    context().logger().info(std::string("resume commanded (paused in ") + phase_name(paused_in_) + "): " +
+                            (held_ ? "the gripper holds the object: place" : on_pad ? "the object is placed: land" : "approach"));
+    if (held_) {
+      grasped_ = true;
+      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_ + Eigen::Vector3d(0, 0, release_height_), place_s_);
+      return enter(kPlace, t);
+    }
+    if (on_pad) {
+      placed_ = true;
+      placement_error_ = (object_ - place_).norm();
+      send_goal(t, ManipulationGoal::kBase, land_, land_s_);
+      return enter(kLand, t);
+    }
+    start_approach(t);
   }
 
   void safety_checks(Time t) {
@@ -408,7 +495,7 @@ class PickAndPlace final : public osprey::Component {
     tip_error_ = err;
     if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) {
       enter(kDone, t);
-      if (stop_when_done_ && !stop_sent_) {
+      if (stop_when_done_ && !stop_sent_ && finish_vehicle(t)) {
         stop_sent_ = true;
         context().request_stop(placed_, placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
       }
@@ -439,6 +526,9 @@ class PickAndPlace final : public osprey::Component {
   osprey::OutputPort<ManipulationGoal> goal_{*this, "goal"};
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command"};
   osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status"};
+  osprey::OutputPort<osprey::msg::Scalar> vehicle_command_{*this, "vehicle_command"};
+  osprey::InputPort<osprey::msg::Vector> vehicle_in_{*this, "vehicle"};
+  osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
 
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
 
@@ -467,6 +557,11 @@ class PickAndPlace final : public osprey::Component {
   int grasp_attempts_ = 3, attempts_ = 0;
 
   bool grasped_ = false, placed_ = false;
+  int vehicle_status_ = -1, paused_in_ = kWait;
+  bool paused_ = false, resume_requested_ = false, resume_sent_ = false;
+  std::int64_t resumes_ = 0;
+  Time finish_from_ = -1;
+  static constexpr double kFinishLinger_s = 0.3;
   double time_to_grasp_s_ = 0, tip_error_at_grasp_ = 0, placement_error_ = 0;
   std::string abort_reason_;
 };

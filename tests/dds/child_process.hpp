@@ -102,6 +102,13 @@ class ChildProcess {
     return all;
   }
 
+  /// SIGKILL now (a crash: no shutdown code runs) and reaps the child.
+  void kill_hard() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    wait(std::chrono::milliseconds(5000));
+  }
+
   /// SIGTERM, then SIGKILL after 5 s; returns the exit code (-1 if killed by a signal).
   int stop() {
     if (pid_ <= 0) return exit_code_;

@@ -19,6 +19,9 @@ inline constexpr std::uint32_t kDomainPubSub = 103;
 inline constexpr std::uint32_t kDomainConfig = 104;
 inline constexpr std::uint32_t kDomainIntegration = 121;
 inline constexpr std::uint32_t kDomainDeploy = 122;
+inline constexpr std::uint32_t kDomainMissionSplit = 123;
+inline constexpr std::uint32_t kDomainMissionFailsafe = 124;
+inline constexpr std::uint32_t kDomainMissionNetns = 125;
 
 /// "osprey_test/<pid>/<n>/<name>": unique per process and call (name sanitized for Cyclone).
 inline std::string unique_topic(const std::string& name) {

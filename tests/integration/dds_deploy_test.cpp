@@ -6,9 +6,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <thread>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "../dds/child_process.hpp"
+#include "../dds/dds_test_support.hpp"
+#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/messages/vector.hpp"
 #include "test_support.hpp"
 
 namespace osprey {
@@ -70,6 +75,46 @@ TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {
   ASSERT_EQ(ground2.wait(), 0) << ground2.log();
   EXPECT_EQ(air1.result()["reports"]["sink"]["last"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
   EXPECT_EQ(air2.result()["reports"]["sink"]["last"], nlohmann::json::parse("[2.0, 2.0, 2.0]"));
+  // Heartbeats stay per vehicle too: both grounds are called 'ground', so crosstalk would double
+  // the count (10 Hz over a 2 s run: about 20 from one ground).
+  for (Process* air : {&air1, &air2}) {
+    const auto link = air->result()["reports"]["dds"]["link"];
+    ASSERT_EQ(link.size(), 1u) << link.dump(2);
+    EXPECT_GE(link["ground"]["heartbeats"].get<int>(), 10) << link.dump(2);
+    EXPECT_LE(link["ground"]["heartbeats"].get<int>(), 26) << link.dump(2);
+  }
+}
+
+TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
+  // `osprey mission resume --vehicle V` writes on V's command topic; a reader of another vehicle's
+  // command topic on the same domain sees nothing. Reliable readers with the deployed process's
+  // QoS (the command waits for their acknowledgement).
+  const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sim_pick_and_place_split.yaml";
+  const std::string v1 = vehicle("cmd_one"), v2 = vehicle("cmd_two");
+  const std::string domain = std::to_string(test::kDomainDeploy);
+  const auto topic = [](const std::string& v) { return "osprey/sim_pick_and_place_split/" + v + "/_mission/command"; };
+  const dds::Participant participant(test::kDomainDeploy);
+  dds::QosSpec qos;
+  qos.history_depth = 8;
+  dds::MessageReader reader1(participant, topic(v1), msg::Scalar::kTypeName, qos);
+  dds::MessageReader reader2(participant, topic(v2), msg::Scalar::kTypeName, qos);
+  const auto resume = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + v1);
+  ASSERT_EQ(resume.exit_code, 0) << resume.output;
+  EXPECT_NE(resume.output.find("resume sent to " + topic(v1) + " (mission.command)"), std::string::npos) << resume.output;
+  std::vector<double> got1, got2;
+  const auto sink = [](std::vector<double>& into) {
+    return [&into](std::shared_ptr<const void> m) { into.push_back(static_cast<const msg::Scalar*>(m.get())->value); };
+  };
+  reader1.wait(5s);
+  reader1.take(sink(got1));
+  std::this_thread::sleep_for(500ms);
+  reader2.take(sink(got2));
+  EXPECT_EQ(got1, std::vector<double>{1.0});
+  EXPECT_TRUE(got2.empty());
+  // Nobody reads a third vehicle's commands: the command fails loudly instead of vanishing.
+  const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + vehicle("none") + " --wait 1");
+  EXPECT_EQ(nobody.exit_code, 1);
+  EXPECT_NE(nobody.output.find("no process reads"), std::string::npos) << nobody.output;
 }
 
 TEST(DdsDeploy, QosMismatchFailsTheRunLoudly) {
@@ -135,6 +180,55 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
                 .find("unknown key 'vehicle' in 'deploy' (did you mean 'vehicle_id'?)"),
             std::string::npos);
   EXPECT_EQ(check_error("deploy: {processes: {air: [sink], ground: [source]}}\n").substr(0, 3), "0: ");
+  // Clock and failsafe (docs/dds.md).
+  EXPECT_NE(check_error("deploy: {clock: ari, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy 'clock' names unknown process 'ari' (did you mean 'air'?)"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {action: hover}, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy failsafe 'action' must be hold or land, got 'hover'"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {timeout_s: 0.1, heartbeat_period_s: 0.08}, processes: {air: [sink], ground: [source]}}\n")
+                .find("'heartbeat_period_s' must be at most half of 'timeout_s'"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {node: snk}, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy failsafe 'node' names unknown node 'snk' (did you mean 'sink'?)"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {timeout: 1}, processes: {air: [sink], ground: [source]}}\n")
+                .find("unknown key 'timeout' in deploy 'failsafe' (did you mean 'timeout_s'?)"),
+            std::string::npos);
+  EXPECT_EQ(check_error("deploy: {clock: air, failsafe: {timeout_s: 0.5, action: land}, processes: {air: [sink], ground: [source]}}\n")
+                .substr(0, 3),
+            "0: ");
+}
+
+TEST(DdsDeploy, AReplacingConnectionTakesTheIncludedOnesPlace) {
+  test::TempDir dir;
+  dir.write("base.yaml", R"(osprey: 1
+nodes:
+  - {name: source, plugin: mock_source, rate: 10}
+  - {name: sink, plugin: mock_sink, rate: 10}
+connections:
+  - {from: source.out, to: sink.in}
+)");
+  const auto ok = dir.write("g.yaml", R"(osprey: 1
+include: [base.yaml]
+nodes:
+  - {name: other, plugin: mock_source, rate: 10}
+connections:
+  - {from: other.out, to: sink.in, replace: true}
+)");
+  const auto r = test::run_cli("check " + ok.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto bad = dir.write("bad.yaml", R"(osprey: 1
+include: [base.yaml]
+nodes:
+  - {name: other, plugin: mock_sink, rate: 10}
+connections:
+  - {from: source.out, to: other.in, replace: true}
+)");
+  const auto b = test::run_cli("check " + bad.string());
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.output.find("has 'replace: true' but no earlier connection goes into other.in"), std::string::npos) << b.output;
 }
 
 }  // namespace

@@ -163,6 +163,7 @@ dds::Heartbeat heartbeat() {
   m.process = "air \"1\"";
   m.count = 99;
   m.mode = dds::Heartbeat::kHold;
+  m.epoch = 1765000000123456789;
   return m;
 }
 
@@ -235,7 +236,7 @@ TEST(DdsCodec, JsonListsStampAndEveryField) {
             R"({"stamp":123456789012,"position":[1.5,-2.25,1e-300],"orientation":[0.5,-0.5,0.5,0.5]})");
   const dds::Heartbeat h = heartbeat();
   EXPECT_EQ(dds::find_codec(dds::Heartbeat::kTypeName)->to_json(&h),
-            R"({"stamp":15,"process":"air \"1\"","count":99,"mode":1})");
+            R"({"stamp":15,"process":"air \"1\"","count":99,"mode":1,"epoch":1765000000123456789})");
   msg::Scalar s;
   s.value = std::nan("");
   EXPECT_EQ(dds::find_codec(msg::Scalar::kTypeName)->to_json(&s), R"({"stamp":0,"value":null})");

@@ -14,8 +14,9 @@ namespace {
 const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
                                            "include", "nodes", "connections", "record", "summary", "deploy"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
-const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos"};
-const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes"};
+const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos", "replace"};
+const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe"};
+const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action", "heartbeat_period_s", "node", "command"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
 const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin"};
 // Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
@@ -142,7 +143,21 @@ class Parser {
     }
     if (const Value* conns = root.find("connections")) {
       if (!conns->is_list()) throw InputError(conns->where(), "'connections' must be a list of {from: NODE.PORT, to: NODE.PORT}");
-      for (const Value& c : conns->as_list()) spec.connections.push_back(parse_connection(c));
+      for (const Value& c : conns->as_list()) {
+        ConnectionSpec conn = parse_connection(c);
+        // `replace: true`: this connection takes the place of an included one into the same input
+        // (e.g. a node inserted between two nodes of an included graph).
+        if (const Value* r = c.find("replace")) {
+          if (!r->is_bool()) throw InputError(r->where(), "connection 'replace' must be true or false");
+          if (r->as_bool()) {
+            const auto before = spec.connections.size();
+            std::erase_if(spec.connections, [&](const ConnectionSpec& e) { return e.to.str() == conn.to.str(); });
+            if (spec.connections.size() == before)
+              throw InputError(r->where(), "connection into " + conn.to.str() + " has 'replace: true' but no earlier connection goes into " + conn.to.str());
+          }
+        }
+        spec.connections.push_back(std::move(conn));
+      }
     }
     if (const Value* d = root.find("deploy")) spec.deploy = parse_deploy(*d);
     if (const Value* rec = root.find("record")) {
@@ -265,6 +280,28 @@ class Parser {
       for (const Value& n : nodes.as_list()) list.emplace_back(require_string(n, "a node of process '" + name + "'"), n.where());
       deploy.processes.emplace_back(name, std::move(list));
     }
+    if (const Value* v = d.find("clock")) deploy.clock = require_string(*v, "deploy 'clock'");
+    if (const Value* f = d.find("failsafe")) {
+      if (!f->is_map())
+        throw InputError(f->where(), "deploy 'failsafe' must be a map {timeout_s, action: hold|land, heartbeat_period_s, node, command}");
+      check_keys(*f, kFailsafeKeys, "deploy 'failsafe'");
+      DeploySpec::Failsafe& fo = deploy.failsafe;
+      deploy.failsafe_given = true;
+      fo.where = f->where();
+      if (const Value* v = f->find("timeout_s")) fo.timeout_s = positive_number(*v, "deploy failsafe 'timeout_s'");
+      if (const Value* v = f->find("heartbeat_period_s")) fo.heartbeat_period_s = positive_number(*v, "deploy failsafe 'heartbeat_period_s'");
+      else fo.heartbeat_period_s = std::min(0.1, fo.timeout_s / 5.0);
+      if (fo.heartbeat_period_s * 2.0 > fo.timeout_s)
+        throw InputError(f->where(), "deploy failsafe 'heartbeat_period_s' must be at most half of 'timeout_s' (one lost heartbeat must not trip the failsafe)");
+      if (const Value* v = f->find("action")) {
+        fo.action = require_string(*v, "deploy failsafe 'action'");
+        if (fo.action != "hold" && fo.action != "land")
+          throw InputError(v->where(), "deploy failsafe 'action' must be hold or land, got '" + fo.action + "'" +
+                                           text::did_you_mean(fo.action, {"hold", "land"}));
+      }
+      if (const Value* v = f->find("node")) fo.node = require_string(*v, "deploy failsafe 'node'");
+      if (const Value* v = f->find("command")) fo.command = parse_port_ref(*v, "deploy failsafe 'command'");
+    }
     return deploy;
   }
 
@@ -342,6 +379,14 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
     Value v = parse_yaml_scalar(text, where.file);
     parser.apply_override(path, std::move(v), where);
   }
+  // The failsafe node takes its timeout and action from the deploy section (one place for both).
+  if (auto& d = parser.spec.deploy; d && d->failsafe_given && !d->failsafe.node.empty())
+    for (NodeSpec& n : parser.spec.nodes)
+      if (n.name == d->failsafe.node) {
+        if (!n.params.is_map()) n.params = Value::make_map();
+        n.params.set("timeout_s", Value::from_double(d->failsafe.timeout_s));
+        n.params.set("action", Value::from_string(d->failsafe.action));
+      }
   return std::move(parser.spec);
 }
 

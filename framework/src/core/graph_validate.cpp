@@ -335,6 +335,17 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!unassigned.empty())
       errors.push_back(d.where.str() + ": deploy assigns no process to node(s) " + text::quoted_list(unassigned) +
                        "; list every node under one of the processes");
+    std::vector<std::string> process_names;
+    for (const auto& [process, members] : d.processes) process_names.push_back(process);
+    if (!d.clock.empty() && std::find(process_names.begin(), process_names.end(), d.clock) == process_names.end())
+      errors.push_back(d.where.str() + ": deploy 'clock' names unknown process '" + d.clock + "'" +
+                       text::did_you_mean(d.clock, process_names));
+    if (!d.failsafe.node.empty() && !index.count(d.failsafe.node))
+      errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'node' names unknown node '" + d.failsafe.node + "'" +
+                       text::did_you_mean(d.failsafe.node, node_names));
+    if (d.failsafe.command && !index.count(d.failsafe.command->node))
+      errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'command' names unknown node '" + d.failsafe.command->node +
+                       "'" + text::did_you_mean(d.failsafe.command->node, node_names));
     for (std::size_t i = 0; i < g.spec.connections.size(); ++i) {
       const ConnectionSpec& c = g.spec.connections[i];
       auto from = g.process_of.find(c.from.node), to = g.process_of.find(c.to.node);
@@ -438,6 +449,8 @@ GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
   // The process's own deploy section names only its nodes, so that validation passes.
   for (auto& [name, nodes] : s.deploy->processes)
     if (name != process) nodes.clear();
+  if (!local(s.deploy->failsafe.node)) s.deploy->failsafe.node.clear();
+  if (s.deploy->failsafe.command && !local(s.deploy->failsafe.command->node)) s.deploy->failsafe.command.reset();
   return s;
 }
 

@@ -17,6 +17,8 @@
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
 #include "osprey/message.hpp"
+#include "osprey/messages/vector.hpp"
+#include "osprey/framework/dds/topic_name.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
@@ -186,6 +188,7 @@ struct Runtime::Impl {
   std::vector<Node> nodes;  // declaration order
   std::unique_ptr<Recorder> recorder;
   std::unique_ptr<dds::BridgeSet> bridges;  // before the nodes go: its readers deliver into inputs
+  std::shared_ptr<spdlog::logger> dds_logger;
   bool activated = false;
 
   RunResult run_sim(Time end);
@@ -251,6 +254,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
   }
   if (!m.options.process.empty() && m.graph.spec.deploy) {
     auto logger = std::make_shared<spdlog::logger>("dds", m.shared.sinks.begin(), m.shared.sinks.end());
+    m.dds_logger = logger;
     const dds::NetworkConfig config =
         m.options.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(m.options.dds_config);
     Shared* shared = &m.shared;
@@ -260,6 +264,38 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
           logger->error("{}", e);
           shared->request_stop(false, "dds: " + e);
         });
+    const DeploySpec& deploy = *m.graph.spec.deploy;
+    {
+      dds::LinkMonitor::Options link;
+      link.topic = dds::connection_topic(m.graph.spec.name, deploy.vehicle_id, "_link", "heartbeat");
+      link.process = m.options.process;
+      link.timeout_s = deploy.failsafe.timeout_s;
+      link.period_s = deploy.failsafe.heartbeat_period_s;
+      dds::LinkMonitor& monitor = m.bridges->add_link_monitor(link, [logger](const std::string& i) { logger->info("{}", i); });
+      logger->info("heartbeats on DDS topic {} every {} s, peers lost after {} s", link.topic, link.period_s, link.timeout_s);
+      if (!deploy.failsafe.node.empty()) {
+        auto* in = dynamic_cast<InputBase*>(find(deploy.failsafe.node).component->find_port("link"));
+        if (!in || in->type().name != msg::Scalar::kTypeName)
+          throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'node' '" + deploy.failsafe.node +
+                           "' has no input 'link' (osprey.msg.Scalar) for the peers' heartbeats");
+        monitor.add_link_input(*in);
+      }
+    }
+    if (deploy.failsafe.command) {
+      const PortRef& ref = *deploy.failsafe.command;
+      auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
+      if (!in || in->type().name != msg::Scalar::kTypeName)
+        throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'command' " + ref.str() +
+                         " is not an input of type osprey.msg.Scalar");
+      Bridge b;
+      b.connection.to = ref;
+      b.connection.depth = 8;
+      b.connection.qos.history_depth = 8;
+      b.type = std::string(msg::Scalar::kTypeName);
+      b.topic = dds::connection_topic(m.graph.spec.name, deploy.vehicle_id, "_mission", "command");
+      m.bridges->add_input(b, *in);
+      logger->info("DDS topic {} (osprey mission resume) -> {}", b.topic, ref.str());
+    }
     for (const Bridge& b : m.graph.bridges) {
       if (b.from_process == m.options.process) {
         auto* out = dynamic_cast<OutputBase*>(find(b.connection.from.node).component->find_port(b.connection.from.port));
@@ -350,6 +386,30 @@ RunResult Runtime::run() {
   }
   m.activated = true;
   m.shared.start = SteadyClock::now();
+  if (m.bridges && m.bridges->link_monitor()) {
+    // A process that adopts another's clock starts its executor time at that process's epoch
+    // (system clock), so that message times (a reference's start) mean the same in both.
+    const DeploySpec& deploy = *m.graph.spec.deploy;
+    const auto system_now = [] {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    };
+    if (!deploy.clock.empty() && deploy.clock != m.options.process) {
+      m.dds_logger->info("waiting for the clock of process '{}' (its heartbeats)", deploy.clock);
+      const auto epoch = m.bridges->link_monitor()->wait_for_epoch(deploy.clock, std::chrono::seconds(60), m.shared.stop);
+      if (!epoch) {
+        result.success = false;
+        result.stop_reason = "dds: no heartbeat from process '" + deploy.clock + "' (deploy 'clock') within 60 s";
+        m.deactivate_all(result);
+        return result;
+      }
+      const auto steady = SteadyClock::now();
+      m.shared.start = steady - std::chrono::nanoseconds(system_now() - *epoch);
+      m.dds_logger->info("adopted the clock of process '{}': t = {:.3f} s", deploy.clock, to_seconds(m.shared.now()));
+    }
+    const std::int64_t epoch = system_now() - m.shared.now();
+    Shared* shared = &m.shared;
+    m.bridges->link_monitor()->start([shared] { return shared->now(); }, epoch);
+  }
   RunResult r = m.options.real_time ? m.run_real_time(end) : m.run_sim(end);
   result.success = r.success;
   result.failed_node = r.failed_node;
@@ -450,11 +510,14 @@ RunResult Runtime::Impl::run_real_time(Time end) {
   std::mutex failure_mutex;
   std::vector<std::thread> threads;
   const auto start = shared.start;
+  const Time start_now = shared.now();
   for (int index : graph.step_order) {
     Node& n = nodes[static_cast<std::size_t>(index)];
     threads.emplace_back([&, start] {
       const Time period = n.resolved->period;
-      std::uint64_t k = 0;
+      // The first release at or after the clock's current time (a process that adopted another's
+      // clock starts late).
+      std::uint64_t k = start_now > period ? static_cast<std::uint64_t>(start_now / period) : 0;
       while (!shared.stop.load()) {
         const Time release = n.resolved->release_time(k);
         if (release >= end) break;
@@ -569,6 +632,13 @@ std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::
     const Value* value = node && node->is_map() ? node->find(ref.port) : nullptr;
     j[key] = value ? to_json(*value) : nlohmann::ordered_json();
   }
+  // A deployed process's link to the others (docs/dds.md): "ground: up, 1 loss(es)".
+  if (const Value* d = r.reports.is_map() ? r.reports.find("dds") : nullptr; d && d->is_map())
+    if (const Value* link = d->find("link"); link && link->is_map()) {
+      nlohmann::ordered_json l = nlohmann::ordered_json::object();
+      for (const auto& [peer, e] : link->as_map()) l[peer] = to_json(e);
+      j["link"] = l;
+    }
   if (text) {
     for (const auto& [key, value] : j.items()) {
       if (key == "graph") continue;

@@ -34,6 +34,7 @@ BridgeSet::BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::fun
 
 BridgeSet::~BridgeSet() {
   // Readers first: their listeners deliver into inputs that the runtime clears next.
+  link_.reset();
   incoming_.clear();
   outgoing_.clear();
 }
@@ -65,8 +66,14 @@ void BridgeSet::add_input(const Bridge& bridge, InputBase& input) {
   incoming_.push_back(std::move(in));
 }
 
+LinkMonitor& BridgeSet::add_link_monitor(LinkMonitor::Options options, LinkMonitor::Log info) {
+  link_ = std::make_unique<LinkMonitor>(participant_, std::move(options), std::move(info), warn_);
+  return *link_;
+}
+
 Value BridgeSet::report() const {
   Value r = Value::make_map();
+  if (link_) r.set("link", link_->report());
   for (const auto& [topic, out] : outgoing_) {
     Value e = Value::make_map();
     e.set("written", Value::from_int(static_cast<std::int64_t>(out->written.load())));

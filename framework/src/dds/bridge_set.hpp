@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "link_monitor.hpp"
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/port.hpp"
@@ -30,7 +31,10 @@ class BridgeSet {
   void add_output(const Bridge& bridge, OutputBase& output);
   /// Delivers the bridge's topic into `input`.
   void add_input(const Bridge& bridge, InputBase& input);
-  /// {topic: {written, write_failures} | {received, rejected}} for the run's reports.
+  /// Starts watching the other processes' heartbeats (LinkMonitor). At most once, before start_link().
+  LinkMonitor& add_link_monitor(LinkMonitor::Options options, LinkMonitor::Log info);
+  LinkMonitor* link_monitor() const { return link_.get(); }
+  /// {topic: {written, write_failures} | {received, rejected}, link: {...}} for the run's reports.
   Value report() const;
 
  private:
@@ -40,6 +44,7 @@ class BridgeSet {
   std::function<void(const std::string&)> warn_, fail_;
   std::map<std::string, std::unique_ptr<Outgoing>> outgoing_;
   std::vector<std::unique_ptr<Incoming>> incoming_;
+  std::unique_ptr<LinkMonitor> link_;
 };
 
 }  // namespace osprey::dds

@@ -293,12 +293,14 @@ void to_c(const Heartbeat& m, osprey_msg_Heartbeat& c) {
   c.process = const_cast<char*>(m.process.c_str());  // read only: Cyclone serializes from it
   c.count = m.count;
   c.mode = m.mode;
+  c.epoch = m.epoch;
 }
 void from_c(const osprey_msg_Heartbeat& c, Heartbeat& m) {
   m.stamp = c.stamp;
   m.process = c.process ? c.process : "";
   m.count = c.count;
   m.mode = checked_choice(c.mode, Heartbeat::kNormal, Heartbeat::kHold, "Heartbeat", "mode");
+  m.epoch = c.epoch;
 }
 
 // ---- JSON through the messages' field lists. ----

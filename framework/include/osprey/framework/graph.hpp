@@ -53,6 +53,22 @@ struct DeploySpec {
   std::string vehicle_id = "vehicle";
   /// Process name -> its nodes, in file order.
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, SourceLocation>>>> processes;
+  /// `clock: PROCESS`: the process whose executor clock the others adopt (from its heartbeats)
+  /// before they start stepping, so that message times mean the same in every process. Empty:
+  /// each process counts from its own start.
+  std::string clock;
+  /// `failsafe:` liveliness between the processes (docs/dds.md). Every deployed process sends a
+  /// heartbeat every `heartbeat_period_s` and reports a peer lost after `timeout_s` without one.
+  struct Failsafe {
+    double timeout_s = 1.0;
+    std::string action = "hold";  ///< hold | land: what `node` does on loss
+    double heartbeat_period_s = 0.1;
+    std::string node;             ///< the on-board failsafe node: gets timeout_s, action; its `link` input the peers' heartbeats
+    std::optional<PortRef> command;  ///< input fed by `osprey mission resume` (msg::Scalar, value 1 = resume)
+    SourceLocation where;
+  };
+  Failsafe failsafe;
+  bool failsafe_given = false;
   SourceLocation where;
 };
 

@@ -18,12 +18,16 @@ struct Heartbeat {
   std::string process;     ///< the deploy process that sent it
   std::uint64_t count = 0; ///< increments with every heartbeat of one sender
   std::int32_t mode = kNormal;
+  /// The system clock (CLOCK_REALTIME, ns since 1970) at the sender's executor time 0: a process
+  /// that adopts the deployment's clock (`deploy: {clock: PROCESS}`) starts its clock there.
+  std::int64_t epoch = 0;
 
   template <class Self, class V>
   static void fields(Self& m, V&& v) {
     v("process", m.process);
     v("count", m.count);
     v("mode", m.mode);
+    v("epoch", m.epoch);
   }
 };
 

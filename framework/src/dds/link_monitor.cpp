@@ -1,0 +1,158 @@
+#include "link_monitor.hpp"
+
+#include <cstdio>
+
+#include "osprey/framework/dds/heartbeat.hpp"
+#include "osprey/messages/vector.hpp"
+
+namespace osprey::dds {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+QosSpec heartbeat_qos() {
+  // Best effort, latest only: a heartbeat is stale once the next one is due, and a best-effort
+  // reader matches any writer.
+  QosSpec q;
+  q.reliability = QosSpec::Reliability::kBestEffort;
+  q.history_depth = 1;
+  return q;
+}
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", s);
+  return buf;
+}
+
+}  // namespace
+
+LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log info, Log warn)
+    : options_(std::move(options)),
+      info_(std::move(info)),
+      warn_(std::move(warn)),
+      writer_(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos()) {
+  reader_ = std::make_unique<MessageReader>(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos(),
+                                            IncompatibleQosHandler{}, [this] { on_heartbeats(); });
+  ready_.store(true);
+  on_heartbeats();
+}
+
+LinkMonitor::~LinkMonitor() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  ready_.store(false);
+  reader_.reset();  // no listener calls after this
+}
+
+void LinkMonitor::add_link_input(InputBase& input) {
+  input.mark_connected();
+  link_inputs_.push_back(&input);
+}
+
+void LinkMonitor::on_heartbeats() {
+  if (!ready_.load()) return;
+  std::vector<Heartbeat> received;
+  reader_->take([&](std::shared_ptr<const void> m) { received.push_back(*static_cast<const Heartbeat*>(m.get())); });
+  const auto now = SteadyClock::now();
+  for (const Heartbeat& h : received) {
+    if (h.process == options_.process) continue;
+    bool came_up = false;
+    {
+      std::lock_guard lock(mutex_);
+      auto [it, fresh] = peers_.try_emplace(h.process);
+      Peer& p = it->second;
+      const double gap = fresh ? 0.0 : std::chrono::duration<double>(now - p.last_seen).count();
+      p.last_seen = now;
+      ++p.heartbeats;
+      p.epoch = h.epoch;
+      p.mode = h.mode;
+      if (!p.up) {
+        p.up = true;
+        came_up = true;
+        if (info_) info_("link to process '" + h.process + "' up" + (fresh ? "" : " again after " + seconds(gap) + " s"));
+      }
+    }
+    if (came_up) changed_.notify_all();
+    if (started_.load()) {
+      for (InputBase* in : link_inputs_) {
+        auto s = std::make_shared<msg::Scalar>();
+        s->stamp = now_();
+        s->value = h.mode;
+        in->deliver(std::move(s));
+      }
+    }
+  }
+}
+
+std::optional<std::int64_t> LinkMonitor::wait_for_epoch(const std::string& process, std::chrono::nanoseconds timeout,
+                                                        const std::atomic<bool>& stop) {
+  const auto deadline = SteadyClock::now() + timeout;
+  std::unique_lock lock(mutex_);
+  while (true) {
+    if (auto it = peers_.find(process); it != peers_.end() && it->second.up) return it->second.epoch;
+    if (stop.load() || stopping_ || SteadyClock::now() >= deadline) return std::nullopt;
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
+void LinkMonitor::start(std::function<Time()> now, std::int64_t epoch) {
+  now_ = std::move(now);
+  epoch_ = epoch;
+  started_.store(true);
+  thread_ = std::thread([this] { run(); });
+}
+
+void LinkMonitor::run() {
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(options_.period_s * 1e9));
+  auto next = SteadyClock::now();
+  Heartbeat h;
+  h.process = options_.process;
+  h.epoch = epoch_;
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    lock.unlock();
+    h.stamp = now_();
+    try {
+      writer_.write(&h);
+    } catch (const std::exception& e) {
+      if (h.count == 0 && warn_) warn_("heartbeat write failed: " + std::string(e.what()));
+    }
+    ++h.count;
+    lock.lock();
+    const auto t = SteadyClock::now();
+    for (auto& [name, p] : peers_) {
+      const double age = std::chrono::duration<double>(t - p.last_seen).count();
+      if (p.up && age > options_.timeout_s) {
+        p.up = false;
+        ++p.losses;
+        if (warn_)
+          warn_("link to process '" + name + "' LOST: no heartbeat for " + seconds(age) + " s (timeout " +
+                seconds(options_.timeout_s) + " s)");
+      }
+    }
+    next += period;
+    changed_.wait_until(lock, next, [this] { return stopping_; });
+  }
+}
+
+Value LinkMonitor::report() const {
+  std::lock_guard lock(mutex_);
+  Value r = Value::make_map();
+  const auto t = SteadyClock::now();
+  for (const auto& [name, p] : peers_) {
+    Value e = Value::make_map();
+    e.set("state", Value::from_string(p.up ? "up" : "lost"));
+    e.set("heartbeats", Value::from_int(static_cast<std::int64_t>(p.heartbeats)));
+    e.set("losses", Value::from_int(static_cast<std::int64_t>(p.losses)));
+    e.set("last_heartbeat_age_s", Value::from_double(std::chrono::duration<double>(t - p.last_seen).count()));
+    r.set(name, std::move(e));
+  }
+  return r;
+}
+
+}  // namespace osprey::dds

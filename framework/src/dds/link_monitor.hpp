@@ -1,0 +1,81 @@
+// Liveliness between the processes of one deployment (docs/dds.md, "Failsafe"): every process
+// writes a Heartbeat every period on one topic per vehicle and watches the others' heartbeats.
+// A peer is lost after `timeout_s` without one and up again with the next. The peers' heartbeats
+// are also handed to local inputs (msg::Scalar: stamp = arrival on this process's clock, value =
+// the sender's mode), so that an on-board failsafe node can time out on them itself. The
+// heartbeat carries the sender's clock epoch, which `deploy: {clock: PROCESS}` adopts.
+// Private to the framework.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/port.hpp"
+#include "osprey/value.hpp"
+
+namespace osprey::dds {
+
+class LinkMonitor {
+ public:
+  struct Options {
+    std::string topic;      ///< osprey/<graph>/<vehicle_id>/_link/heartbeat
+    std::string process;    ///< this process's deploy name
+    double timeout_s = 1.0;
+    double period_s = 0.1;
+  };
+  using Log = std::function<void(const std::string&)>;
+
+  LinkMonitor(const Participant& participant, Options options, Log info, Log warn);
+  ~LinkMonitor();
+  LinkMonitor(const LinkMonitor&) = delete;
+  LinkMonitor& operator=(const LinkMonitor&) = delete;
+
+  /// Hands every peer heartbeat to `input` (msg::Scalar) once started. Before start().
+  void add_link_input(InputBase& input);
+  /// Blocks until a heartbeat of `process` arrives (its epoch), `stop` is set or the timeout passes.
+  std::optional<std::int64_t> wait_for_epoch(const std::string& process, std::chrono::nanoseconds timeout,
+                                             const std::atomic<bool>& stop);
+  /// Starts heartbeats (stamped by `now`, carrying `epoch`) and the loss watchdog.
+  void start(std::function<Time()> now, std::int64_t epoch);
+  /// {peer: {state: up | lost, heartbeats, losses, last_heartbeat_age_s}}.
+  Value report() const;
+
+ private:
+  struct Peer {
+    std::chrono::steady_clock::time_point last_seen;
+    std::uint64_t heartbeats = 0, losses = 0;
+    std::int64_t epoch = 0;
+    std::int32_t mode = 0;
+    bool up = false;
+  };
+  void on_heartbeats();
+  void run();
+
+  Options options_;
+  Log info_, warn_;
+  MessageWriter writer_;
+  std::unique_ptr<MessageReader> reader_;
+  std::vector<InputBase*> link_inputs_;
+  std::function<Time()> now_;
+  std::int64_t epoch_ = 0;
+  std::atomic<bool> started_{false};
+  std::atomic<bool> ready_{false};  // reader_ is set: the listener may take
+
+  mutable std::mutex mutex_;  // guards peers_, stopping_
+  std::condition_variable changed_;
+  std::map<std::string, Peer> peers_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace osprey::dds

@@ -1,0 +1,1 @@
+osprey_add_plugin(link_failsafe SOURCES link_failsafe.cpp)

@@ -1,0 +1,72 @@
+// The split pick-and-place (configs/graphs/sim_pick_and_place_split.yaml) as child processes for
+// the multi-process mission tests: one `osprey run --process P` each, its stderr in a file, its
+// --out directory (summary.json, log/*.csv) in a temp dir, optionally inside a network namespace.
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../integration/test_support.hpp"
+#include "child_process.hpp"
+
+namespace osprey::test {
+
+inline const std::string kSplitGraph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sim_pick_and_place_split.yaml";
+
+/// Environment that selects the deployment's domain and vehicle id (the split graph reads them).
+inline std::vector<std::string> deploy_env(std::uint32_t domain, const std::string& vehicle) {
+  return {"OSPREY_DEPLOY_DOMAIN=" + std::to_string(domain), "OSPREY_VEHICLE_ID=" + vehicle};
+}
+
+/// `prefix` (e.g. {"/usr/sbin/ip", "netns", "exec", NS}) runs the CLI inside a namespace.
+struct DeployedProcess {
+  TempDir dir;
+  std::unique_ptr<ChildProcess> child;
+  DeployedProcess(const std::string& process, const std::vector<std::string>& env,
+                  const std::vector<std::string>& extra = {}, const std::vector<std::string>& prefix = {}) {
+    std::vector<std::string> argv = prefix;
+    for (const std::string& a : {std::string(OSPREY_CLI), std::string("run"), kSplitGraph, std::string("--process"), process,
+                                 std::string("--out"), (dir.path() / "out").string()})
+      argv.push_back(a);
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    child = std::make_unique<ChildProcess>(argv, env, (dir.path() / "stderr.txt").string());
+  }
+  int wait(std::chrono::seconds timeout) { return child->wait(timeout).value_or(-100); }
+  std::string log() const { return read_file(dir.path() / "stderr.txt"); }
+  /// Polls the log until it contains `text`.
+  bool wait_for_log(const std::string& text, std::chrono::seconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (log().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  nlohmann::json summary() const {
+    const std::string text = read_file(dir.path() / "out" / "summary.json");
+    return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+  }
+  /// Rows of a recorded CSV (header skipped), each as numbers.
+  std::vector<std::vector<double>> csv(const std::string& topic) const {
+    std::vector<std::vector<double>> rows;
+    std::ifstream in(dir.path() / "out" / "log" / (topic + ".csv"));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<double> row;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) row.push_back(cell.empty() ? 0.0 : std::stod(cell));
+      rows.push_back(std::move(row));
+    }
+    return rows;
+  }
+};
+
+}  // namespace osprey::test

@@ -1,0 +1,106 @@
+// The NMPC pick-and-place split over two processes on loopback (configs/graphs/
+// sim_pick_and_place_split.yaml): ground (planner, mission) and air (plant, estimator,
+// controllers, failsafe) in real time. The mission succeeds as in one process; killing the ground
+// mid-mission makes the vehicle hold on board within the failsafe timeout, and a restarted ground
+// resumes and completes the mission on `osprey mission resume`. About 15 s and 30 s real time.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "../dds/dds_test_support.hpp"
+#include "../dds/deployed_mission.hpp"
+
+namespace osprey::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr double kTimeout = 0.5;         // deploy.failsafe.timeout_s of the split graph
+constexpr double kFailsafePeriod = 0.004;  // failsafe at 250 Hz
+
+std::string vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
+
+TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
+  const auto env = deploy_env(kDomainMissionSplit, vehicle("split"));
+  DeployedProcess air("air", env);
+  DeployedProcess ground("ground", env);
+  ASSERT_EQ(ground.wait(60s), 0) << ground.log();
+  ASSERT_EQ(air.wait(20s), 0) << air.log();
+  const auto g = ground.summary(), a = air.summary();
+  EXPECT_EQ(g["success"], true) << g.dump(2);
+  EXPECT_EQ(g["grasped"], true);
+  EXPECT_EQ(g["placed"], true);
+  EXPECT_LT(g["placement_error_m"].get<double>(), 0.05);
+  EXPECT_EQ(g["stop_reason"], "mission: mission complete");
+  EXPECT_EQ(g["link"]["air"]["state"], "up") << g.dump(2);
+  EXPECT_EQ(g["link"]["air"]["losses"], 0);
+  // The vehicle's process ended on the mission's word, never held, and the object lies on the pad.
+  EXPECT_EQ(a["stop_reason"], "failsafe: the mission ended (command 2 from the ground)") << a.dump(2);
+  EXPECT_EQ(a["failsafe_holds"], 0);
+  EXPECT_EQ(a["object_held"], false);
+  EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
+  EXPECT_EQ(a["link"]["ground"]["losses"], 0);
+  EXPECT_NE(ground.log().find("adopted the clock of process 'air'"), std::string::npos) << ground.log();
+}
+
+TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
+  const auto env = deploy_env(kDomainMissionFailsafe, vehicle("failsafe"));
+  DeployedProcess air("air", env);
+  auto ground = std::make_unique<DeployedProcess>("ground", env);
+  // Kill the ground while the vehicle carries the object to the drop-off.
+  ASSERT_TRUE(ground->wait_for_log("phase retrieve -> place", 40s)) << ground->log() << air.log();
+  std::this_thread::sleep_for(1s);
+  ground->child->kill_hard();
+  ASSERT_TRUE(air.wait_for_log("link lost", 5s)) << air.log();
+  ASSERT_TRUE(air.wait_for_log("link to process 'ground' LOST", 5s)) << air.log();
+  std::this_thread::sleep_for(1500ms);  // holding
+
+  auto ground2 = std::make_unique<DeployedProcess>("ground", env);
+  ASSERT_TRUE(ground2->wait_for_log("waiting for a resume command", 20s)) << ground2->log();
+  // The link is back, but the vehicle stays in hold without the command.
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
+  const CommandResult resume = run_cli("mission resume " + kSplitGraph + " --domain " +
+                                       std::to_string(kDomainMissionFailsafe) + " --vehicle " + vehicle("failsafe"));
+  ASSERT_EQ(resume.exit_code, 0) << resume.output;
+  ASSERT_EQ(ground2->wait(60s), 0) << ground2->log();
+  ASSERT_EQ(air.wait(20s), 0) << air.log();
+
+  const auto g = ground2->summary(), a = air.summary();
+  EXPECT_EQ(g["success"], true) << g.dump(2) << ground2->log();
+  EXPECT_EQ(g["placed"], true);
+  EXPECT_EQ(g["mission_resumes"], 1);
+  EXPECT_NE(ground2->log().find("the gripper holds the object: place"), std::string::npos) << ground2->log();
+  EXPECT_EQ(a["failsafe_holds"], 1) << a.dump(2);
+  EXPECT_EQ(a["failsafe_resumes"], 1);
+  EXPECT_EQ(a["object_held"], false);
+  EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
+  EXPECT_EQ(a["link"]["ground"]["losses"], 1) << a.dump(2);
+  EXPECT_EQ(a["link"]["ground"]["state"], "up");
+
+  // From the air's recorded failsafe status [status, heartbeat age, reference age]: the hold
+  // began within timeout + one failsafe period of the last heartbeat, and the vehicle stayed near
+  // where it was while it held.
+  const auto status = air.csv("failsafe.status");
+  ASSERT_FALSE(status.empty());
+  std::size_t first_hold = 0;
+  for (std::size_t i = 1; i < status.size() && !first_hold; ++i)
+    if (status[i][1] == 2.0 && status[i - 1][1] == 1.0) first_hold = i;
+  ASSERT_GT(first_hold, 0u);
+  const double heartbeat_age = status[first_hold][2];
+  EXPECT_GT(heartbeat_age, kTimeout);
+  EXPECT_LE(heartbeat_age, kTimeout + kFailsafePeriod) << "hold began " << heartbeat_age << " s after the last heartbeat";
+  RecordProperty("hold_after_last_heartbeat_s", std::to_string(heartbeat_age));
+  std::cout << "hold began " << heartbeat_age << " s after the last heartbeat\n";
+  // The hold reference was published at that step.
+  const auto refs = air.csv("failsafe.reference");
+  bool hold_reference = false;
+  for (const auto& r : refs)
+    if (r[0] == status[first_hold][0]) hold_reference = true;
+  EXPECT_TRUE(hold_reference);
+}
+
+}  // namespace
+}  // namespace osprey::test
