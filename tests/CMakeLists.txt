@@ -44,7 +44,7 @@ target_compile_definitions(osprey_integration_tests PRIVATE
   OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"
   OSPREY_CLI="$<TARGET_FILE:osprey>"
   OSPREY_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
-add_dependencies(osprey_integration_tests osprey osprey_test_plugins)
+add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plugin_camera_synthetic osprey_plugin_led_markers)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")

@@ -2,9 +2,10 @@
 // set) as the camera sees them (osprey_led_model: pinhole + distortion, exposure, motion blur,
 // sensor noise, reflections, background lights, occlusion by the arm's links) at each step.
 //
-// Scene: the vehicle's base pose (input vehicle_pose, e.g. sim ground truth) and the object's
-// pose (input object_pose), each extrapolated at its latest velocity across the exposure for the
-// motion blur; without a connection, the fixed poses of the parameters. The arm: with `model`
+// Scene: the vehicle's base pose (input vehicle_pose, or vehicle_state: sim_mujoco's truth_state,
+// whose body-fixed velocity is used as is) and the object's pose (input object_pose), each
+// extrapolated at its latest velocity across the exposure for the motion blur; without a
+// connection, the fixed poses of the parameters. The arm: with `model`
 // set and joint states on joint_state, one capsule per link (from each moving body's origin to
 // the next, the last to the gripper tip), radius arm_link_radius. Frame stamp: the step time,
 // which is the middle of the exposure.
@@ -25,6 +26,7 @@
 #include "osprey/messages/camera.hpp"
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/pose.hpp"
+#include "osprey/messages/state.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/plugin.hpp"
@@ -65,6 +67,21 @@ struct Track {
     valid = true;
     stamp = m.stamp;
     pose = g;
+  }
+  /// A multibody state x = (p, quat wxyz, r, omega, nu, r_dot) with V = (omega, nu) body-fixed at
+  /// the base link: the pose and its velocity in world axes, no differencing.
+  void add(const msg::MultibodyState& m) {
+    if (!m.valid || m.x.size() < 13 || (m.x.size() - 13) % 2 != 0 || !m.x.allFinite()) return;
+    if (valid && m.stamp <= stamp) return;
+    const Eigen::Index n = (m.x.size() - 13) / 2;
+    const Eigen::Vector4d q = m.x.segment<4>(3);
+    if (q.norm() < 0.5) return;
+    const Eigen::Vector4d u = q.normalized();
+    pose = Pose{geometry::rotation_from_wxyz(u[0], u[1], u[2], u[3]), m.x.head<3>()};
+    omega = pose.R * m.x.segment<3>(7 + n);
+    velocity = pose.R * m.x.segment<3>(10 + n);
+    valid = true;
+    stamp = m.stamp;
   }
   Pose at(Time t) const {
     const double dt = to_seconds(t - stamp);
@@ -116,6 +133,8 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     };
     d.ports = {
         osprey::input_spec<osprey::msg::Pose>("vehicle_pose", "base link pose in the world (ground truth)"),
+        osprey::input_spec<osprey::msg::MultibodyState>(
+            "vehicle_state", "instead of vehicle_pose: the base link's state (ground truth, e.g. sim_mujoco's truth_state)"),
         osprey::input_spec<osprey::msg::Pose>("object_pose", "object body frame pose in the world (ground truth)"),
         osprey::input_spec<osprey::msg::JointState>("joint_state", "arm joint angles, for the arm's occlusion"),
         osprey::output_spec<osprey::msg::CameraFrame>("frame", "8-bit mono frames with the camera model; stamp = mid-exposure"),
@@ -168,16 +187,18 @@ class CameraSynthetic final : public osprey::HardwareDriver {
 
   void DoStep(Time t) override {
     while (auto m = vehicle_in_.take()) vehicle_.add(*m);
+    while (auto m = vehicle_state_in_.take()) vehicle_.add(*m);
     while (auto m = object_in_.take()) object_.add(*m);
     while (auto m = joints_in_.take()) joints_ = m;
-    if (vehicle_in_.connected() && !vehicle_.valid) return;  // no scene yet
+    const bool vehicle_connected = vehicle_in_.connected() || vehicle_state_in_.connected();
+    if (vehicle_connected && !vehicle_.valid) return;  // no scene yet
     if (object_in_.connected() && !object_.valid) return;
 
     std::vector<lm::SceneSample> samples;
     for (int s = 0; s < blur_samples_; ++s) {
       const double offset = blur_samples_ == 1 ? 0.0 : (static_cast<double>(s) / (blur_samples_ - 1) - 0.5);
       const Time ts = t + from_seconds(offset * options_.exposure_s);
-      const Pose vehicle = vehicle_in_.connected() ? vehicle_.at(ts) : fixed_vehicle_;
+      const Pose vehicle = vehicle_connected ? vehicle_.at(ts) : fixed_vehicle_;
       const Pose object = object_in_.connected() ? object_.at(ts) : fixed_object_;
       const Pose world_to_camera = (vehicle * camera_in_base_).inverse();
       lm::SceneSample sample;
@@ -211,6 +232,7 @@ class CameraSynthetic final : public osprey::HardwareDriver {
   }
 
   osprey::InputPort<osprey::msg::Pose> vehicle_in_{*this, "vehicle_pose"};
+  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_in_{*this, "vehicle_state"};
   osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object_pose"};
   osprey::InputPort<osprey::msg::JointState> joints_in_{*this, "joint_state"};
   osprey::OutputPort<osprey::msg::CameraFrame> frame_out_{*this, "frame"};

@@ -4,9 +4,10 @@
 // Per frame: bright blobs (blob_detector.hpp), undistorted with the frame's camera model; which
 // blob is which LED and the pose (pattern_pose.hpp); the reprojection-error gate; the covariance
 // from the PnP Jacobian. In a graph the node then tracks the pose (pose_tracker.hpp) in the world
-// frame, g_wo = g_wb g_bc g_co with the vehicle's base pose g_wb (input vehicle_pose, interpolated
-// to the frame's stamp) and the camera's extrinsics g_bc (parameters); without a vehicle pose it
-// tracks in the camera frame. Vision::detect() runs the single-frame part only.
+// frame, g_wo = g_wb g_bc g_co with the vehicle's base pose g_wb (input vehicle_pose, or the pose
+// part of vehicle_state, e.g. mocap_ekf's estimate; interpolated to the frame's stamp) and the
+// camera's extrinsics g_bc (parameters); without a vehicle pose it tracks in the camera frame.
+// Vision::detect() runs the single-frame part only.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -24,6 +25,7 @@
 #include "osprey/messages/camera.hpp"
 #include "osprey/messages/detection.hpp"
 #include "osprey/messages/pose.hpp"
+#include "osprey/messages/state.hpp"
 #include "osprey/plugin.hpp"
 #include "pattern_pose.hpp"
 #include "pose_tracker.hpp"
@@ -102,6 +104,8 @@ class LedMarkers final : public osprey::Vision {
     d.ports = {
         osprey::input_spec<osprey::msg::CameraFrame>("frame", "camera frames with their camera model", true),
         osprey::input_spec<osprey::msg::Pose>("vehicle_pose", "base link pose in the world (motion capture or estimate)"),
+        osprey::input_spec<osprey::msg::MultibodyState>(
+            "vehicle_state", "instead of vehicle_pose: the base link's state estimate (its pose part; invalid states are skipped)"),
         osprey::output_spec<osprey::msg::Pose>("object_pose", "tracked object pose in the world frame (needs vehicle_pose); stamp = frame's"),
         osprey::output_spec<osprey::msg::Pose>("object_pose_camera", "object pose in the camera frame (not the world: the port's frame); stamp = frame's"),
         osprey::output_spec<osprey::msg::Detection>("detection", "per frame: status, poses, covariances, reprojection error, LEDs used"),
@@ -204,12 +208,9 @@ class LedMarkers final : public osprey::Vision {
   }
 
   void DoStep(osprey::Time) override {
-    while (auto v = vehicle_.take()) {
-      if (!v->position.allFinite() || !v->orientation.allFinite() || std::abs(v->orientation.norm() - 1.0) > 1e-3) continue;
-      if (!vehicle_poses_.empty() && v->stamp <= vehicle_poses_.back().first) continue;
-      const Eigen::Vector4d q = v->orientation.normalized();
-      vehicle_poses_.emplace_back(v->stamp, Pose{geometry::rotation_from_wxyz(q[0], q[1], q[2], q[3]), v->position});
-      if (vehicle_poses_.size() > 256) vehicle_poses_.pop_front();
+    while (auto v = vehicle_.take()) add_vehicle_pose(v->stamp, v->position, v->orientation);
+    while (auto s = vehicle_state_.take()) {
+      if (s->valid && s->x.size() >= 13) add_vehicle_pose(s->stamp, s->x.head<3>(), s->x.segment<4>(3));
     }
     while (auto f = frame_.take()) process(*f);
   }
@@ -229,6 +230,14 @@ class LedMarkers final : public osprey::Vision {
   }
 
  private:
+  void add_vehicle_pose(osprey::Time stamp, const Eigen::Vector3d& position, const Eigen::Vector4d& orientation) {
+    if (!position.allFinite() || !orientation.allFinite() || std::abs(orientation.norm() - 1.0) > 1e-3) return;
+    if (!vehicle_poses_.empty() && stamp <= vehicle_poses_.back().first) return;
+    const Eigen::Vector4d q = orientation.normalized();
+    vehicle_poses_.emplace_back(stamp, Pose{geometry::rotation_from_wxyz(q[0], q[1], q[2], q[3]), position});
+    if (vehicle_poses_.size() > 256) vehicle_poses_.pop_front();
+  }
+
   std::optional<Pose> vehicle_at(osprey::Time t) const {
     if (vehicle_poses_.empty()) return std::nullopt;
     if (t >= vehicle_poses_.back().first) {
@@ -255,7 +264,7 @@ class LedMarkers final : public osprey::Vision {
     }
     if (last_ambiguous_) ++ambiguous_;
     const osprey::Time t = frame.stamp;
-    const bool world_mode = vehicle_.connected();
+    const bool world_mode = vehicle_.connected() || vehicle_state_.connected();
     std::optional<Pose> camera_in_world;
     if (world_mode) {
       if (const auto g = vehicle_at(t)) camera_in_world = *g * camera_in_base_;
@@ -339,6 +348,7 @@ class LedMarkers final : public osprey::Vision {
 
   osprey::InputPort<osprey::msg::CameraFrame> frame_{*this, "frame"};
   osprey::InputPort<osprey::msg::Pose> vehicle_{*this, "vehicle_pose"};
+  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_{*this, "vehicle_state"};
   osprey::OutputPort<osprey::msg::Pose> object_pose_{*this, "object_pose"};
   osprey::OutputPort<osprey::msg::Pose> object_pose_camera_{*this, "object_pose_camera"};
   osprey::OutputPort<osprey::msg::Detection> detection_{*this, "detection"};
