@@ -2,10 +2,14 @@
 // only: each step grabs the newest frame (the capture buffer is one frame deep, so a slow reader
 // gets fresh frames, not a backlog) and stamps it with the executor's clock at the grab minus half
 // the exposure (the middle of the exposure, as msg::CameraFrame requires).
+#include <dlfcn.h>
+
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <string>
 
 #include "osprey/families/hardware_driver.hpp"
@@ -14,6 +18,21 @@
 
 namespace osprey::camera_v4l2 {
 namespace {
+
+/// OpenCV's videoio keeps its backend registry in static storage it never frees. When this
+/// plugin is unloaded, libopencv_videoio would be unmapped with it and LeakSanitizer would report
+/// that storage as leaked (19 allocations, 12.6 kB, at every `osprey plugins`). Keeping the
+/// library mapped for the life of the process (RTLD_NODELETE on the already loaded library)
+/// leaves it reachable. Hand-written: no packaged library offers this.
+const bool kVideoioPinned = [] {
+  Dl_info info{};
+  const auto symbol = &cv::videoio_registry::getBackendName;
+  void* address = nullptr;
+  static_assert(sizeof(address) == sizeof(symbol));
+  std::memcpy(&address, &symbol, sizeof(address));
+  if (dladdr(address, &info) == 0 || info.dli_fname == nullptr) return false;
+  return dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE) != nullptr;
+}();
 
 class CameraV4l2 final : public osprey::HardwareDriver {
  public:
