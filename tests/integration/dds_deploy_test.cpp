@@ -119,8 +119,10 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
 
 TEST(DdsDeploy, QosMismatchFailsTheRunLoudly) {
   const std::string v = vehicle("mismatch");
-  Process air("air", v, "reliable");
-  Process ground("ground", v, "best_effort");  // a ground built from another version of the graph
+  // The mismatch stops both runs as soon as discovery reports it; the long duration only gives a
+  // slow (loaded or sanitized) machine time to get there (at 2 s, one ASan run ended first).
+  Process air("air", v, "reliable", {"--duration", "8"});
+  Process ground("ground", v, "best_effort", {"--duration", "8"});  // a ground from another version of the graph
   EXPECT_EQ(air.wait(), 1) << air.log();
   EXPECT_EQ(ground.wait(), 1) << ground.log();
   const std::string topic = "osprey/dds_two_process/" + v + "/source/out";
