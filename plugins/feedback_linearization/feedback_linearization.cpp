@@ -32,7 +32,7 @@
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/plugin.hpp"
-#include "reference_sampler.hpp"
+#include "osprey/reference_sampler.hpp"
 #include "rotor_allocation.hpp"
 
 namespace osprey::feedback_linearization {
@@ -182,7 +182,7 @@ class FeedbackLinearization final : public osprey::Controller {
     last_r_ = r_;
 
     // ---- reference at t (or hover at the first state's position, level, with its heading) ----
-    const osprey::msg::ReferenceTrajectory* ref = current_ ? current_.get() : next_.get();
+    const osprey::msg::ReferenceTrajectory* ref = references_.active();
     if (ref) {
       sample_reference(*ref, t, n_, sample_);
     } else {
@@ -296,18 +296,9 @@ class FeedbackLinearization final : public osprey::Controller {
         if (references_rejected_++ == 0) log().warn("ignoring a reference trajectory: " + problem);
         continue;
       }
-      // A new reference replaces the previous one from its start on.
-      if (m->start <= t) {
-        current_ = std::move(m);
-        next_.reset();
-      } else {
-        next_ = std::move(m);
-      }
+      references_.push(std::move(m), t);
     }
-    if (next_ && t >= next_->start) {
-      current_ = std::move(next_);
-      next_.reset();
-    }
+    references_.advance(t);
   }
 
   /// The state is missing, invalid or old: repeat the last command for stale_hold_s, then the
@@ -383,8 +374,8 @@ class FeedbackLinearization final : public osprey::Controller {
   osprey::Time state_timeout_ = 0, stale_hold_ = 0;
   double failsafe_ratio_ = 0.9;
 
-  std::shared_ptr<const osprey::msg::ReferenceTrajectory> current_, next_;
-  ReferenceSample sample_;
+  osprey::ReferenceQueue references_;
+  osprey::ReferenceSample sample_;
   VectorXd r_, v_, r_ref_, v_ref_, zero_v_, last_r_;
   VectorXd u_, last_u_, failsafe_u_;
   Eigen::Vector4d failsafe_w_ = Eigen::Vector4d::Zero();

@@ -38,6 +38,7 @@
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/reference_sampler.hpp"
 
 namespace osprey::joint_pid {
 namespace {
@@ -131,7 +132,7 @@ class JointPid final : public osprey::Controller {
     last_step_ = t;
     while (auto m = joints_.take()) read_joints(*m);
     read_references(t);
-    const osprey::msg::ReferenceTrajectory* ref = current_ ? current_.get() : next_.get();
+    const osprey::msg::ReferenceTrajectory* ref = references_.active();
     if (ref) {
       sample(*ref, t);
     } else if (have_measurement_) {
@@ -235,49 +236,20 @@ class JointPid final : public osprey::Controller {
   void read_references(osprey::Time t) {
     while (auto m = reference_.take()) {
       ++references_received_;
-      const std::string problem = check(*m);
+      const std::string problem = check_reference(*m, nx_, nu_);
       if (!problem.empty()) {
         if (references_rejected_++ == 0) log().warn("ignoring a reference trajectory: " + problem);
         continue;
       }
-      if (m->start <= t) {  // a new reference replaces the previous one from its start on
-        current_ = std::move(m);
-        next_.reset();
-      } else {
-        next_ = std::move(m);
-      }
+      references_.push(std::move(m), t);
     }
-    if (next_ && t >= next_->start) {
-      current_ = std::move(next_);
-      next_.reset();
-    }
-  }
-
-  /// Empty when `ref` fits the model (nu the model's, N >= 1: ReferenceTrajectory::horizon()).
-  std::string check(const osprey::msg::ReferenceTrajectory& ref) const {
-    if (ref.nx != nx_) return "nx is " + std::to_string(ref.nx) + ", the model has nx = " + std::to_string(nx_);
-    if (ref.nu != nu_) return "nu is " + std::to_string(ref.nu) + ", the model has nu = " + std::to_string(nu_);
-    if (ref.horizon() < 1)
-      return "inconsistent sizes: " + std::to_string(ref.states.size()) + " state values and " +
-             std::to_string(ref.controls.size()) + " control values are not (N + 1) nx and N nu with N >= 1";
-    if (!(ref.dt > 0 && std::isfinite(ref.dt))) return "dt must be positive";
-    if (!ref.states.allFinite() || !ref.controls.allFinite()) return "states or controls are not finite";
-    return {};
+    references_.advance(t);
   }
 
   void sample(const osprey::msg::ReferenceTrajectory& ref, osprey::Time t) {
     const Eigen::Index nx = nx_;
     const Eigen::Index N = static_cast<Eigen::Index>(ref.horizon());
-    const double s = osprey::to_seconds(t - ref.start) / ref.dt;
-    Eigen::Index k = 0;
-    double alpha = 0.0;
-    if (s >= static_cast<double>(N)) {
-      k = N;
-    } else if (s > 0) {
-      // A time within 1e-9 stage of a stage boundary is on it (t - start is in integer ns, dt not).
-      k = static_cast<Eigen::Index>(std::floor(s + 1e-9));
-      alpha = std::max(0.0, s - static_cast<double>(k));
-    }
+    const auto [k, alpha] = osprey::locate(ref, t);
     const Eigen::Index b = std::min(k + 1, N);
     r_ref_ = (1 - alpha) * ref.states.segment(k * nx + 7, n_) + alpha * ref.states.segment(b * nx + 7, n_);
     if (k < N) {
@@ -299,7 +271,7 @@ class JointPid final : public osprey::Controller {
   bool torque_mode_ = false;
   VectorXd kp_, ki_, kd_, integral_limit_, torque_limit_, lower_, upper_;
   osprey::Time measurement_timeout_ = 0;
-  std::shared_ptr<const osprey::msg::ReferenceTrajectory> current_, next_;
+  osprey::ReferenceQueue references_;
   VectorXd r_ref_, rd_ref_, tau_ref_, r_, rd_, integral_, hold_;
   bool have_step_ = false, have_measurement_ = false, hold_set_ = false, fallback_ = false;
   osprey::Time last_step_ = 0, last_measurement_ = 0;

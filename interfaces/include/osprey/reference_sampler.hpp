@@ -1,4 +1,7 @@
-// Sampling a msg::ReferenceTrajectory at a time t (flat floating-base layout of DynamicsModel).
+// Following a msg::ReferenceTrajectory (flat floating-base layout of DynamicsModel): checking it
+// against a model's sizes, switching to a newer one at its start, and sampling it at a time t.
+// Part of the SDK: every tracking controller (feedback_linearization, joint_pid, third-party
+// ones) consumes references the same way.
 //
 // Stage k is valid at start + k dt. Between stages: positions, joint angles and velocities are
 // linear, the quaternion is slerped (shortest arc); the controls are u_k (zero-order hold, as the
@@ -12,12 +15,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "osprey/messages/state.hpp"
 #include "osprey/time.hpp"
 
-namespace osprey::feedback_linearization {
+namespace osprey {
 
 /// Checks a reference against the model's sizes (nu must be the model's, N >= 1, see
 /// ReferenceTrajectory::horizon()); returns an empty string when it is usable, else what is wrong.
@@ -35,6 +39,53 @@ inline std::string check_reference(const msg::ReferenceTrajectory& ref, int nx, 
     if (!(ref.states.segment<4>(k * nx + 3).squaredNorm() > 1e-18)) return "stage " + std::to_string(k) + " has a zero quaternion";
   return {};
 }
+
+/// Where t falls on a reference's grid: stage k and the fraction alpha in [0, 1) towards k + 1.
+/// Before the start: stage 0; from the end on: stage N with alpha 0.
+struct ReferenceStage {
+  Eigen::Index k = 0;
+  double alpha = 0.0;
+};
+
+inline ReferenceStage locate(const msg::ReferenceTrajectory& ref, Time t) {
+  const auto N = static_cast<Eigen::Index>(ref.horizon());
+  const double s = to_seconds(t - ref.start) / ref.dt;
+  ReferenceStage st;
+  if (s >= static_cast<double>(N)) {
+    st.k = N;
+  } else if (s > 0) {
+    // A time within 1e-9 stage of a stage boundary is on it (t - start is in integer ns, dt not).
+    st.k = static_cast<Eigen::Index>(std::floor(s + 1e-9));
+    st.alpha = std::max(0.0, s - static_cast<double>(st.k));
+  }
+  return st;
+}
+
+/// The reference in force: a newer one replaces the current one from its start on (until then
+/// the current one stays in force), one that has started replaces it at once.
+class ReferenceQueue {
+ public:
+  void push(std::shared_ptr<const msg::ReferenceTrajectory> m, Time t) {
+    if (m->start <= t) {
+      current_ = std::move(m);
+      next_.reset();
+    } else {
+      next_ = std::move(m);
+    }
+  }
+  /// Promotes a pending reference whose start has come.
+  void advance(Time t) {
+    if (next_ && t >= next_->start) {
+      current_ = std::move(next_);
+      next_.reset();
+    }
+  }
+  /// The current reference, else the pending one (before the first has started), else null.
+  const msg::ReferenceTrajectory* active() const { return current_ ? current_.get() : next_.get(); }
+
+ private:
+  std::shared_ptr<const msg::ReferenceTrajectory> current_, next_;
+};
 
 /// The reference at one instant. Vectors are sized once by resize().
 struct ReferenceSample {
@@ -54,18 +105,8 @@ inline void sample_reference(const msg::ReferenceTrajectory& ref, Time t, int n,
   const Eigen::Index nx = static_cast<Eigen::Index>(ref.nx);
   const Eigen::Index nv = 6 + n;
   const Eigen::Index N = static_cast<Eigen::Index>(ref.horizon());
-  const double s = to_seconds(t - ref.start) / ref.dt;
-  Eigen::Index k = 0;
-  double alpha = 0.0;
-  bool between = false;
-  if (s >= static_cast<double>(N)) {
-    k = N;
-  } else if (s > 0) {
-    // A time within 1e-9 stage of a stage boundary is on it (t - start is in integer ns, dt not).
-    k = static_cast<Eigen::Index>(std::floor(s + 1e-9));
-    alpha = std::max(0.0, s - static_cast<double>(k));
-    between = alpha > 0.0;
-  }
+  const auto [k, alpha] = locate(ref, t);
+  const bool between = alpha > 0.0;
   const auto xa = ref.states.segment(k * nx, nx);
   if (!between) {
     out.x = xa;
@@ -91,4 +132,4 @@ inline void sample_reference(const msg::ReferenceTrajectory& ref, Time t, int n,
   out.u = ref.controls.segment(std::min(k, N - 1) * ref.nu, static_cast<Eigen::Index>(ref.nu));
 }
 
-}  // namespace osprey::feedback_linearization
+}  // namespace osprey
