@@ -32,14 +32,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-/// `x`'s orientation with roll and pitch removed: (w, x, y, z) of its heading.
-Eigen::Vector4d level_quaternion(const Eigen::VectorXd& x) {
-  const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
-  const Eigen::Vector3d forward = q.normalized() * Eigen::Vector3d::UnitX();
-  const double yaw = std::atan2(forward.y(), forward.x());
-  return {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
-}
-
 class LinkFailsafe final : public osprey::Component {
  public:
   static osprey::PluginDescriptor describe() {
@@ -173,10 +165,7 @@ class LinkFailsafe final : public osprey::Component {
       context().logger().warn("link lost and no valid state: the controllers hold the last reference's end");
       return;
     }
-    Eigen::VectorXd x = state_->x;
-    const int nv = model_->nv();
-    x.tail(nv).setZero();
-    x.segment<4>(3) = level_quaternion(state_->x);
+    const Eigen::VectorXd x = osprey::ocp::level_at_rest(*model_, state_->x);
     const int nu = model_->nu();
     Eigen::VectorXd u;
     const double dt = 0.1;

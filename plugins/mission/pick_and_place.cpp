@@ -295,7 +295,7 @@ class PickAndPlace final : public osprey::Component {
                             (held_ ? "the gripper holds the object: place" : on_pad ? "the object is placed: land" : "approach"));
     if (held_) {
       grasped_ = true;
-      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_ + Eigen::Vector3d(0, 0, release_height_), place_s_);
+      send_goal(t, ManipulationGoal::kTip, drop_off_point(), place_s_);
       return enter(kPlace, t);
     }
     if (on_pad) {
@@ -405,11 +405,19 @@ class PickAndPlace final : public osprey::Component {
   void start_approach(Time t) {
     approach_start_ = t;
     object_on_stand_ = object_;
-    grasp_point_ = object_ + grasp_offset_;
-    send_goal(t, ManipulationGoal::kTip, grasp_point_, approach_s_);
-    arrival_time_ = t + osprey::from_seconds(approach_s_);
+    aim_at_grasp_point(t, approach_s_);
     enter(kApproach, t);
   }
+
+  /// A tip goal to the object's current grasp point, planned to arrive in `duration` seconds.
+  void aim_at_grasp_point(Time t, double duration) {
+    grasp_point_ = object_ + grasp_offset_;
+    send_goal(t, ManipulationGoal::kTip, grasp_point_, duration);
+    arrival_time_ = t + osprey::from_seconds(duration);
+  }
+
+  /// Where the tip releases the object: over place_position by release_height_m.
+  Eigen::Vector3d drop_off_point() const { return place_ + grasp_offset_ + Eigen::Vector3d(0, 0, release_height_); }
 
   void approach(Time t) {
     // A moving object estimate (vision) retargets the planner with the remaining time.
@@ -448,9 +456,7 @@ class PickAndPlace final : public osprey::Component {
     // first approach.
     context().logger().info("grasp attempt " + std::to_string(attempts_) + ": the gripper closed without the object; reopening");
     gripper(t, false);
-    grasp_point_ = object_ + grasp_offset_;
-    send_goal(t, ManipulationGoal::kTip, grasp_point_, correction_s_);
-    arrival_time_ = t + osprey::from_seconds(correction_s_);
+    aim_at_grasp_point(t, correction_s_);
     arrived_at_ = -1;
     enter(kApproach, t);
   }
@@ -462,7 +468,7 @@ class PickAndPlace final : public osprey::Component {
     if (held_ && object_.z() > object_at_grasp_.z() + 0.5 * lift_) grasped_ = true;
     if (arrived >= 0 && tip_error_ < carry_tol_) {
       if (!grasped_) return abort(t, "retrieve: the object did not rise with the gripper");
-      send_goal(t, ManipulationGoal::kTip, place_ + grasp_offset_ + Eigen::Vector3d(0, 0, release_height_), place_s_);
+      send_goal(t, ManipulationGoal::kTip, drop_off_point(), place_s_);
       return enter(kPlace, t);
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;

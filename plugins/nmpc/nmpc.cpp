@@ -51,14 +51,6 @@ std::string list(const double* v, int n) {
   return s + "]";
 }
 
-/// The level attitude (w, x, y, z) with the heading of the flat state x's base quaternion.
-Eigen::Vector4d level_quaternion(const Eigen::VectorXd& x) {
-  const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
-  const Eigen::Vector3d forward = q.normalized() * Eigen::Vector3d::UnitX();
-  const double yaw = std::atan2(forward.y(), forward.x());
-  return {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
-}
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -233,7 +225,7 @@ class Nmpc final : public osprey::Component {
       // The template's start (and so its hover guess): the estimated position and joints, level,
       // with the estimated heading. problem.x0 gets the full estimate afterwards.
       overrides.push_back("initial_state.position=" + list(s.data(), 3));
-      const Eigen::Vector4d level = level_quaternion(s);
+      const Eigen::Vector4d level = osprey::ocp::level_quaternion(s);
       overrides.push_back("initial_state.quaternion=" + list(level.data(), 4));
       const int n = loaded_ ? loaded_->model->nv() - 6 : 0;
       if (n > 0) overrides.push_back("initial_state.joints=" + list(s.data() + 7, n));
@@ -300,10 +292,7 @@ class Nmpc final : public osprey::Component {
   /// Publishes a constant reference: `state` level at its heading, at rest, with the controls that
   /// hold it (the template's hover if none do).
   void hold_at(const Eigen::VectorXd& state, Time t) {
-    Eigen::VectorXd x = state;
-    const int nv = loaded_->model->nv();
-    x.tail(nv).setZero();
-    x.segment<4>(3) = level_quaternion(state);
+    const Eigen::VectorXd x = osprey::ocp::level_at_rest(*loaded_->model, state);
     Eigen::VectorXd u;
     try {
       u = osprey::ocp::hover_controls(*loaded_->model, x, loaded_->problem.dt);

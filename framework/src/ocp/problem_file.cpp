@@ -5,6 +5,7 @@
 #include "osprey/ocp/problem_file.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -569,6 +570,20 @@ CostTerm parse_cost(const Value& c, std::size_t index, Builder& b, std::string& 
 }
 
 }  // namespace
+
+Eigen::Vector4d level_quaternion(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
+  const Eigen::Vector3d forward = q.normalized() * Eigen::Vector3d::UnitX();
+  const double yaw = std::atan2(forward.y(), forward.x());
+  return {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
+}
+
+Eigen::VectorXd level_at_rest(const DynamicsModel& model, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  Eigen::VectorXd out = x;
+  out.tail(model.nv()).setZero();
+  out.segment<4>(3) = level_quaternion(x);
+  return out;
+}
 
 Eigen::VectorXd hover_controls(const DynamicsModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double dt) {
   if (x.size() != model.nx())
