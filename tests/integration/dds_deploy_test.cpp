@@ -121,6 +121,7 @@ TEST(DdsDeploy, QosMismatchFailsTheRunLoudly) {
   const std::string v = vehicle("mismatch");
   // The mismatch stops both runs as soon as discovery reports it; the long duration only gives a
   // slow (loaded or sanitized) machine time to get there (at 2 s, one ASan run ended first).
+  // Both sides fail because the first to notice keeps its endpoints for BridgeSet's linger.
   Process air("air", v, "reliable", {"--duration", "8"});
   Process ground("ground", v, "best_effort", {"--duration", "8"});  // a ground from another version of the graph
   EXPECT_EQ(air.wait(), 1) << air.log();

@@ -1,5 +1,8 @@
 #include "bridge_set.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "osprey/framework/dds/error.hpp"
 
 namespace osprey::dds {
@@ -30,9 +33,15 @@ struct BridgeSet::Incoming {
 
 BridgeSet::BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::function<void(const std::string&)> warn,
                      std::function<void(const std::string&)> fail)
-    : participant_(domain, config), warn_(std::move(warn)), fail_(std::move(fail)) {}
+    : participant_(domain, config), warn_(std::move(warn)) {
+  fail_ = [this, fail = std::move(fail)](const std::string& e) {
+    failed_.store(true);
+    fail(e);
+  };
+}
 
 BridgeSet::~BridgeSet() {
+  if (failed_.load()) std::this_thread::sleep_for(std::chrono::duration<double>(kFailureLingerS));
   // Readers first: their listeners deliver into inputs that the runtime clears next.
   link_.reset();
   incoming_.clear();

@@ -20,7 +20,11 @@ namespace osprey::dds {
 
 class BridgeSet {
  public:
-  /// `warn` logs; `fail` logs an error and stops the run (QoS mismatch).
+  /// `warn` logs; `fail` logs an error and stops the run (QoS mismatch). After a failure the
+  /// destructor keeps the endpoints for kFailureLinger, so that the peer's discovery sees the
+  /// offending endpoint and fails its run too (otherwise the first side to notice could leave
+  /// before the other side matched it).
+  static constexpr double kFailureLingerS = 1.0;
   BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::function<void(const std::string&)> warn,
             std::function<void(const std::string&)> fail);
   ~BridgeSet();
@@ -45,6 +49,7 @@ class BridgeSet {
   std::map<std::string, std::unique_ptr<Outgoing>> outgoing_;
   std::vector<std::unique_ptr<Incoming>> incoming_;
   std::unique_ptr<LinkMonitor> link_;
+  std::atomic<bool> failed_{false};
 };
 
 }  // namespace osprey::dds
