@@ -49,15 +49,19 @@ target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # inte
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 
+# A user-space lossy link between two namespaces (TUN devices), for kernels without sch_netem.
+add_executable(osprey_link_emulator ${CMAKE_CURRENT_SOURCE_DIR}/tools/link_emulator.cpp)
+target_link_libraries(osprey_link_emulator PRIVATE osprey_compile_options)
+
 # The split pick-and-place over DDS (issue 6): two or three `osprey run --process` children in real
 # time, 15-40 s each; serial, so that the real-time processes get the CPUs.
 file(GLOB OSPREY_DDS_MISSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_mission_*_test.cpp)
 add_executable(osprey_dds_mission_tests ${OSPREY_DDS_MISSION_TEST_SOURCES})
 target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_compile_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           OSPREY_CLI="$<TARGET_FILE:osprey>")
+                           OSPREY_CLI="$<TARGET_FILE:osprey>" OSPREY_LINK_EMULATOR="$<TARGET_FILE:osprey_link_emulator>")
 target_include_directories(osprey_dds_mission_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/include ${PROJECT_SOURCE_DIR}/interfaces/include)
-add_dependencies(osprey_dds_mission_tests osprey osprey_plugin_link_failsafe osprey_plugin_nmpc osprey_plugin_pick_and_place
+add_dependencies(osprey_dds_mission_tests osprey osprey_link_emulator osprey_plugin_link_failsafe osprey_plugin_nmpc osprey_plugin_pick_and_place
                  osprey_plugin_sim_mujoco)
 gtest_discover_tests(osprey_dds_mission_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")

@@ -1,6 +1,8 @@
-// Two network namespaces joined by a veth pair in 198.18.0.0/15 (RFC 2544 test range), created
-// by a test for itself: air 198.18.0.1/30, ground 198.18.0.2/30 (the addresses of
-// configs/dds/two_host_*.yaml), optionally with tc netem on both ends. Removed by the destructor
+// Two network namespaces joined by a link in 198.18.0.0/15 (RFC 2544 test range), created by a
+// test for itself: air 198.18.0.1, ground 198.18.0.2 (the addresses of configs/dds/two_host_*.yaml),
+// multicast off. The link is a veth pair (/30), optionally with tc netem on both ends, or, where
+// the kernel has no sch_netem, two TUN devices joined by osprey_link_emulator (tests/tools/), which
+// delays and drops in user space what netem would in the kernel. Removed by the destructor
 // (RAII), by a SIGINT/SIGTERM/SIGABRT handler (the trap), and namespaces left by a killed earlier
 // run (their pid is gone) are removed before new ones are made.
 #pragma once
@@ -10,12 +12,18 @@
 #include <unistd.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <vector>
+
+#include "child_process.hpp"
 
 namespace osprey::test {
 
@@ -52,21 +60,38 @@ class NetnsPair {
     return std::nullopt;
   }
 
+  /// Whether `tc netem` works in a namespace here (the kernel has sch_netem); why not, or nullopt.
+  static std::optional<std::string> netem_unavailable() {
+    const std::string probe = "osprobe" + std::to_string(::getpid());
+    std::string out;
+    if (shell(ip_tool() + " netns add " + probe, &out) != 0) return "cannot create a namespace: " + out;
+    const int rc = shell("tc -n " + probe + " qdisc add dev lo root netem delay 1ms", &out);
+    shell(ip_tool() + " netns del " + probe);
+    while (!out.empty() && std::isspace(static_cast<unsigned char>(out.back()))) out.pop_back();
+    if (rc != 0) return "tc netem does not work here (kernel module sch_netem): " + out;
+    return std::nullopt;
+  }
+
+  /// The user-space link: osprey_link_emulator at `program`, `delay_ms` and `loss` each way.
+  struct EmulatedLink {
+    std::string program;
+    double delay_ms = 0.0;
+    double loss = 0.0;
+    std::uint64_t seed = 1;
+  };
+
   /// Throws std::runtime_error naming the failing command. `netem` e.g. "delay 50ms loss 5%".
   explicit NetnsPair(const std::string& netem = "") {
-    remove_stale();
-    const std::string id = std::to_string(::getpid());
-    air_ = "ospa" + id;
-    ground_ = "ospg" + id;
-    register_trap(air_, ground_);
-    try {
-      create(netem, id);
-    } catch (...) {
-      remove(air_, ground_);  // the destructor does not run for a constructor that throws
-      throw;
-    }
+    init([&](const std::string& id) { create_veth(netem, id); });
   }
-  ~NetnsPair() { remove(air_, ground_); }
+  explicit NetnsPair(const EmulatedLink& link) {
+    init([&](const std::string& id) { create_emulated(link, id); });
+  }
+  ~NetnsPair() {
+    emulator_.reset();  // SIGTERM: its TUN devices go with it
+    remove(air_, ground_);
+    if (!emulator_log_.empty()) std::filesystem::remove(emulator_log_);
+  }
   NetnsPair(const NetnsPair&) = delete;
   NetnsPair& operator=(const NetnsPair&) = delete;
 
@@ -75,8 +100,60 @@ class NetnsPair {
   /// argv prefix that runs a command inside `ns`.
   static std::vector<std::string> exec_in(const std::string& ns) { return {ip_tool(), "netns", "exec", ns}; }
 
+  /// Stops the emulator (if the link is emulated) and returns its report: per direction the
+  /// packets forwarded, dropped and over the limit.
+  std::string stop_emulator() {
+    if (!emulator_) return "";
+    emulator_->stop();
+    emulator_.reset();
+    std::string text;
+    shell("cat " + emulator_log_.string(), &text);
+    return text;
+  }
+
  private:
-  void create(const std::string& netem, const std::string& id) {
+  template <typename Create>
+  void init(Create create) {
+    remove_stale();
+    const std::string id = std::to_string(::getpid());
+    air_ = "ospa" + id;
+    ground_ = "ospg" + id;
+    register_trap(air_, ground_);
+    try {
+      create(id);
+    } catch (...) {
+      emulator_.reset();
+      remove(air_, ground_);  // the destructor does not run for a constructor that throws
+      throw;
+    }
+  }
+  void create_emulated(const EmulatedLink& link, const std::string& id) {
+    const std::string ip = ip_tool();
+    const std::string ta = "ta" + id, tg = "tg" + id;
+    run(ip + " netns add " + air_);
+    run(ip + " netns add " + ground_);
+    emulator_log_ = std::filesystem::temp_directory_path() / ("osprey_link_emulator_" + id + ".txt");
+    emulator_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{link.program, "--a", air_ + ":" + ta, "--b", ground_ + ":" + tg, "--delay-ms",
+                                 std::to_string(link.delay_ms), "--loss", std::to_string(link.loss), "--seed",
+                                 std::to_string(link.seed), "--max-seconds", "600"},
+        std::vector<std::string>{}, emulator_log_.string());
+    const auto ready = emulator_->read_line(std::chrono::milliseconds(5000));
+    if (!ready || *ready != "ready") {
+      std::string err;
+      shell("cat " + emulator_log_.string(), &err);
+      throw std::runtime_error("osprey_link_emulator did not start: " + err);
+    }
+    for (const auto& [ns, dev, self, peer] :
+         {std::tuple{air_, ta, "198.18.0.1", "198.18.0.2"}, std::tuple{ground_, tg, "198.18.0.2", "198.18.0.1"}}) {
+      run(ip + " -n " + ns + " link set dev lo up");
+      // No IPv6 link-local address: nothing but the test's own traffic crosses the link.
+      run(ip + " -n " + ns + " link set dev " + dev + " addrgenmode none");
+      run(ip + " -n " + ns + " addr add " + self + " peer " + peer + " dev " + dev);
+      run(ip + " -n " + ns + " link set dev " + dev + " multicast off up");
+    }
+  }
+  void create_veth(const std::string& netem, const std::string& id) {
     const std::string ip = ip_tool();
     const std::string va = "va" + id, vg = "vg" + id;
     run(ip + " netns add " + air_);
@@ -128,6 +205,8 @@ class NetnsPair {
   }
 
   std::string air_, ground_;
+  std::unique_ptr<ChildProcess> emulator_;
+  std::filesystem::path emulator_log_;
 };
 
 }  // namespace osprey::test
