@@ -5,6 +5,8 @@
 # stays off; discovery goes by unicast to the listed peers only.
 osprey_dds: 1
 interfaces: [198.18.0.1]
-peers: [198.18.0.2]
+# The other host, and this host's own address: osprey mission resume / topics / echo on this host
+# reach the process running here only through it.
+peers: [198.18.0.2, 198.18.0.1]
 allow_multicast: false
 max_auto_participant_index: 32

@@ -32,7 +32,8 @@ deploy:
   domain: ${OSPREY_DEPLOY_DOMAIN:-0}
   vehicle_id: ${OSPREY_VEHICLE_ID:-uav1}
   clock: air            # the ground adopts the vehicle's clock: a reference's start means the same on both
-  failsafe: {timeout_s: 0.5, action: hold, node: failsafe, command: mission.command}
+  # node: the vehicle's hold; link_inputs: the ground's mission pauses when it loses the vehicle.
+  failsafe: {timeout_s: 0.5, action: hold, node: failsafe, command: mission.command, link_inputs: [mission.link]}
   processes:
     ground: [planner, mission]
     air: [plant, estimator, controller, arm, failsafe]

@@ -106,6 +106,9 @@ class PickAndPlace final : public osprey::Component {
         ParamSpec::real("stale_timeout_s", 0.2).range(0.0, 60).describe("abort when the state is invalid this long [s]"),
         ParamSpec::real("abort_hold_s", 2.0).range(0.0, 60).describe("hover this long after an abort, then end the run [s]"),
         ParamSpec::boolean("stop_when_done", true).describe("end the run when the mission finishes or aborts"),
+        ParamSpec::real("link_timeout_s", 1.0).range(1e-3, 60).describe(
+            "the link to the vehicle is lost when its last heartbeat (input `link`) is older than this [s]; set from "
+            "deploy.failsafe.timeout_s when `link` is in deploy.failsafe.link_inputs"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated vehicle and arm state", true),
@@ -116,6 +119,9 @@ class PickAndPlace final : public osprey::Component {
             "vehicle", "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 hold, 3 land): pause, and "
                        "wait for a resume command"),
         osprey::input_spec<osprey::msg::Scalar>("command", "value >= 1: resume from the vehicle's state (osprey mission resume)"),
+        osprey::input_spec<osprey::msg::Scalar>(
+            "link", "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for "
+                    "link_timeout_s pauses the mission until the link is back and a resume command arrives"),
         osprey::output_spec<ManipulationGoal>("goal", "goals for the planner"),
         osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
         osprey::output_spec<osprey::msg::MissionStatus>("status", "phase and live checks, every step"),
@@ -156,12 +162,25 @@ class PickAndPlace final : public osprey::Component {
     stale_s_ = p.get_double("stale_timeout_s");
     abort_hold_s_ = p.get_double("abort_hold_s");
     stop_when_done_ = p.get_bool("stop_when_done");
+    link_timeout_ = osprey::from_seconds(p.get_double("link_timeout_s"));
   }
 
   void DoStep(Time t) override {
     now_ = t;
     read_inputs(t);
-    if (vehicle_holds()) {
+    const bool link_down = link_lost(t);
+    if (link_down && !link_paused_ && phase_ != kDone && phase_ != kAbort) {
+      // This side lost the vehicle (it holds on board after its own timeout): what arrives from it
+      // is stale, so pause rather than judge the mission on it.
+      link_paused_ = true;
+      if (!paused_) {
+        paused_ = true;
+        paused_in_ = phase_;
+      }
+      context().logger().warn(std::string("link to the vehicle lost in ") + phase_name(paused_in_) + " (no heartbeat for " +
+                              fmt(to_seconds(t - last_link_)) + " s): paused; waiting for the link and a resume command");
+    }
+    if (vehicle_holds() || link_paused_) {
       // The vehicle holds on board (a lost link, or a ground restart): the mission pauses until a
       // resume command, then continues from the vehicle's state.
       if (!paused_) {
@@ -170,7 +189,11 @@ class PickAndPlace final : public osprey::Component {
         context().logger().warn(std::string("the vehicle holds on board (failsafe) in ") + phase_name(phase_) +
                                 ": paused; waiting for a resume command (osprey mission resume)");
       }
-      if (resume_requested_ && have_state_ && state_valid_ && have_object_ && have_gripper_) resume_from_state(t);
+      if (resume_requested_ && link_down) {
+        context().logger().warn("resume command ignored: the link to the vehicle is down");
+      } else if (resume_requested_ && have_state_ && state_valid_ && have_object_ && have_gripper_) {
+        resume_from_state(t);
+      }
       resume_requested_ = false;
       publish_status(t);
       return;
@@ -251,7 +274,12 @@ class PickAndPlace final : public osprey::Component {
     if (auto v = vehicle_in_.latest(); v && !v->data.empty()) vehicle_status_ = static_cast<int>(v->data[0]);
     while (auto c = command_in_.take())
       if (c->value >= 1.0) resume_requested_ = true;
+    while (link_in_.take()) last_link_ = t;
   }
+
+  /// The deployed process feeds `link` with the vehicle's heartbeats: lost when the last is older
+  /// than link_timeout_s (not before the first: the run starts once the vehicle is there).
+  bool link_lost(Time t) const { return link_in_.connected() && last_link_ >= 0 && t - last_link_ > link_timeout_; }
 
   /// True when the run may end. A deployed mission (its `vehicle` input fed by the vehicle) first
   /// tells the vehicle's process for kFinishLinger_s that the mission ended (vehicle_command 2).
@@ -283,6 +311,7 @@ class PickAndPlace final : public osprey::Component {
   /// the object on the drop-off, land; otherwise approach it (again).
   void resume_from_state(Time t) {
     paused_ = false;
+    link_paused_ = false;
     resume_sent_ = true;
     ++resumes_;
     auto c = std::make_shared<osprey::msg::Scalar>();
@@ -535,6 +564,7 @@ class PickAndPlace final : public osprey::Component {
   osprey::OutputPort<osprey::msg::Scalar> vehicle_command_{*this, "vehicle_command"};
   osprey::InputPort<osprey::msg::Vector> vehicle_in_{*this, "vehicle"};
   osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
+  osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link"};
 
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
 
@@ -564,7 +594,8 @@ class PickAndPlace final : public osprey::Component {
 
   bool grasped_ = false, placed_ = false;
   int vehicle_status_ = -1, paused_in_ = kWait;
-  bool paused_ = false, resume_requested_ = false, resume_sent_ = false;
+  bool paused_ = false, resume_requested_ = false, resume_sent_ = false, link_paused_ = false;
+  Time last_link_ = -1, link_timeout_ = 0;
   std::int64_t resumes_ = 0;
   Time finish_from_ = -1;
   static constexpr double kFinishLinger_s = 0.3;

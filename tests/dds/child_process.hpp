@@ -102,6 +102,11 @@ class ChildProcess {
     return all;
   }
 
+  /// Sends `sig` to the child (no-op once it has exited).
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+  }
+
   /// SIGKILL now (a crash: no shutdown code runs) and reaps the child.
   void kill_hard() {
     if (pid_ <= 0) return;

@@ -100,6 +100,12 @@ class NetnsPair {
   /// argv prefix that runs a command inside `ns`.
   static std::vector<std::string> exec_in(const std::string& ns) { return {ip_tool(), "netns", "exec", ns}; }
 
+  /// Cuts the emulated link (every packet dropped) or restores it.
+  void cut_link(bool cut) {
+    if (!emulator_) throw std::logic_error("cut_link needs an emulated link");
+    emulator_->signal(cut ? SIGUSR1 : SIGUSR2);
+  }
+
   /// Stops the emulator (if the link is emulated) and returns its report: per direction the
   /// packets forwarded, dropped and over the limit.
   std::string stop_emulator() {

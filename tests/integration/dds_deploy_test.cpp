@@ -196,6 +196,12 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
   EXPECT_NE(check_error("deploy: {failsafe: {node: snk}, processes: {air: [sink], ground: [source]}}\n")
                 .find("deploy failsafe 'node' names unknown node 'snk' (did you mean 'sink'?)"),
             std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: [sorce.link]}, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy failsafe 'link_inputs' names unknown node 'sorce' (did you mean 'source'?)"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: source.link}, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy failsafe 'link_inputs' must be a list of inputs: [NODE.PORT, ...]"),
+            std::string::npos);
   EXPECT_NE(check_error("deploy: {failsafe: {timeout: 1}, processes: {air: [sink], ground: [source]}}\n")
                 .find("unknown key 'timeout' in deploy 'failsafe' (did you mean 'timeout_s'?)"),
             std::string::npos);

@@ -26,6 +26,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
+std::string shell_join(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const std::string& a : argv) out += (out.empty() ? "" : " ") + a;
+  return out;
+}
+
 /// Packets forwarded and dropped per direction, from osprey_link_emulator's report.
 struct LinkCounts {
   long forwarded = 0, dropped = 0;
@@ -113,6 +119,52 @@ TEST(DdsMissionNetns, PickAndPlaceSucceedsOverADelayedLossyLinkBetweenNamespaces
 
 // The same without delay and loss: the namespaces, the veth and the deploy configs alone.
 TEST(DdsMissionNetns, PickAndPlaceSucceedsBetweenNamespaces) { run_between_namespaces(0.0, 0.0, "netns"); }
+
+// The link is cut while the vehicle carries the object, and the ground process stays up: the
+// vehicle holds on board within the timeout, the ground's mission pauses instead of judging the
+// mission on stale data, and when the link is back both wait for an explicit resume command, after
+// which the mission completes.
+TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
+  if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
+  NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
+  const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
+  const std::string vehicle = "cut_" + std::to_string(::getpid());
+  const auto env = deploy_env(kDomainMissionNetns, vehicle);
+  DeployedProcess air("air", env, {"--dds-config", configs + "two_host_air.yaml"}, NetnsPair::exec_in(net.air()));
+  DeployedProcess ground("ground", env, {"--dds-config", configs + "two_host_ground.yaml"}, NetnsPair::exec_in(net.ground()));
+  ASSERT_TRUE(ground.wait_for_log("phase retrieve -> place", 40s)) << ground.log() << air.log();
+  std::this_thread::sleep_for(500ms);
+  net.cut_link(true);
+  ASSERT_TRUE(air.wait_for_log("link lost", 5s)) << air.log();
+  ASSERT_TRUE(ground.wait_for_log("link to the vehicle lost in place", 5s)) << ground.log();
+  std::this_thread::sleep_for(1500ms);
+  net.cut_link(false);
+  ASSERT_TRUE(ground.wait_for_log("link to process 'air' up again", 5s)) << ground.log();
+  ASSERT_TRUE(air.wait_for_log("link to process 'ground' up again", 5s)) << air.log();
+  // The link is back, but neither side goes on without the command.
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
+  EXPECT_EQ(ground.log().find("resume commanded"), std::string::npos) << ground.log();
+  std::string out;
+  const std::string resume = shell_join(NetnsPair::exec_in(net.ground())) + " " + OSPREY_CLI + " mission resume " +
+                             kSplitGraph + " --domain " + std::to_string(kDomainMissionNetns) + " --vehicle " + vehicle +
+                             " --dds-config " + configs + "two_host_ground.yaml";
+  ASSERT_EQ(shell(resume, &out), 0) << out;
+  ASSERT_EQ(ground.wait(60s), 0) << ground.log();
+  ASSERT_EQ(air.wait(20s), 0) << air.log();
+  const auto g = ground.summary(), a = air.summary();
+  EXPECT_EQ(g["success"], true) << g.dump(2) << ground.log();
+  EXPECT_EQ(g["placed"], true);
+  EXPECT_EQ(g["mission_resumes"], 1);
+  EXPECT_EQ(g["link"]["air"]["losses"], 1) << g.dump(2);
+  EXPECT_NE(ground.log().find("the gripper holds the object: place"), std::string::npos) << ground.log();
+  EXPECT_EQ(a["failsafe_holds"], 1) << a.dump(2);
+  EXPECT_EQ(a["failsafe_resumes"], 1);
+  EXPECT_EQ(a["link"]["ground"]["losses"], 1) << a.dump(2);
+  EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
+  const auto counts = parse_emulator_report(net.stop_emulator());
+  ASSERT_EQ(counts.size(), 2u);
+}
 
 /// A UDP socket bound to `address`:`port` inside the namespace `ns` (the calling thread enters it
 /// for the socket() call only: a socket stays in the namespace it was made in).

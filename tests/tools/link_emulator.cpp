@@ -9,8 +9,9 @@
 // TUN device to the other side's device, after `delay` and unless dropped (independently, with
 // probability `loss`, like netem's "delay D loss P"). The caller addresses the devices
 // (ip addr add 198.18.0.1 peer 198.18.0.2 dev DEV) and brings them up. Like netem, at most
-// `limit` packets wait per direction; more are dropped. It stops on SIGTERM/SIGINT, when its parent
-// dies, or after max-seconds, and prints what it forwarded and dropped on stderr.
+// `limit` packets wait per direction; more are dropped. SIGUSR1 cuts the link (every packet is
+// dropped, as over a radio out of range) and SIGUSR2 restores it. It stops on SIGTERM/SIGINT, when
+// its parent dies, or after max-seconds, and prints what it forwarded and dropped on stderr.
 //
 // Written by hand: the kernel's netem is the packaged way to do this, and this tool exists for
 // kernels built without it; no Debian package emulates a lossy link in user space.
@@ -41,8 +42,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-volatile sig_atomic_t g_stop = 0;
+volatile sig_atomic_t g_stop = 0, g_cut = 0;
 void on_signal(int) { g_stop = 1; }
+void on_cut(int sig) { g_cut = sig == SIGUSR1 ? 1 : 0; }
 
 struct Options {
   std::string ns[2], dev[2];
@@ -135,7 +137,7 @@ struct Packet {
 struct Direction {
   int from = -1, to = -1;
   std::deque<Packet> queue;  // constant delay: FIFO is delivery order
-  std::uint64_t forwarded = 0, dropped = 0, overflow = 0;
+  std::uint64_t forwarded = 0, dropped = 0, overflow = 0, cut = 0;
 };
 
 }  // namespace
@@ -147,6 +149,10 @@ int main(int argc, char** argv) {
   sa.sa_handler = &on_signal;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
+  struct sigaction cut {};
+  cut.sa_handler = &on_cut;
+  sigaction(SIGUSR1, &cut, nullptr);
+  sigaction(SIGUSR2, &cut, nullptr);
   int fd[2];
   try {
     fd[0] = open_tun(o.ns[0], o.dev[0]);
@@ -190,7 +196,9 @@ int main(int argc, char** argv) {
       while (true) {
         const ssize_t n = read(d.from, buffer.data(), buffer.size());
         if (n <= 0) break;
-        if (drop(rng)) {
+        if (g_cut) {
+          ++d.cut;
+        } else if (drop(rng)) {
           ++d.dropped;
         } else if (d.queue.size() >= o.limit) {
           ++d.overflow;
@@ -208,9 +216,10 @@ int main(int argc, char** argv) {
       }
   }
   for (std::size_t k = 0; k < 2; ++k)
-    std::fprintf(stderr, "osprey_link_emulator: %s -> %s: %llu forwarded, %llu dropped, %llu over the limit\n",
+    std::fprintf(stderr, "osprey_link_emulator: %s -> %s: %llu forwarded, %llu dropped, %llu over the limit, %llu cut\n",
                  o.ns[k].c_str(), o.ns[1 - k].c_str(), static_cast<unsigned long long>(dir[k].forwarded),
-                 static_cast<unsigned long long>(dir[k].dropped), static_cast<unsigned long long>(dir[k].overflow));
+                 static_cast<unsigned long long>(dir[k].dropped), static_cast<unsigned long long>(dir[k].overflow),
+                 static_cast<unsigned long long>(dir[k].cut));
   close(fd[0]);
   close(fd[1]);
   return 0;

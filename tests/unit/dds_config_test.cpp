@@ -66,12 +66,15 @@ TEST(DdsConfig, ShippedTwoHostConfigNamesInterfacesAndPeers) {
   const dds::NetworkConfig c = dds::load_network_config(std::string(OSPREY_SOURCE_DIR) + "/configs/dds/two_host_air.yaml");
   ASSERT_EQ(c.interfaces.size(), 1u);
   EXPECT_EQ(c.interfaces[0], "198.18.0.1");
-  ASSERT_EQ(c.peers.size(), 1u);
+  // The ground, and the vehicle itself (for osprey mission resume / topics / echo on the vehicle).
+  ASSERT_EQ(c.peers.size(), 2u);
   EXPECT_EQ(c.peers[0], "198.18.0.2");
+  EXPECT_EQ(c.peers[1], "198.18.0.1");
   EXPECT_FALSE(c.allow_multicast);
   const std::string xml = dds::to_cyclone_xml(c);
   EXPECT_TRUE(contains(xml, "<NetworkInterface address=\"198.18.0.1\"/>"));
   EXPECT_TRUE(contains(xml, "<Peer Address=\"198.18.0.2\"/>"));
+  EXPECT_TRUE(contains(xml, "<Peer Address=\"198.18.0.1\"/>"));
   EXPECT_NO_THROW(dds::load_network_config(std::string(OSPREY_SOURCE_DIR) + "/configs/dds/two_host_ground.yaml"));
 }
 

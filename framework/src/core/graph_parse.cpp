@@ -16,7 +16,7 @@ const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "see
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
 const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos", "replace"};
 const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe"};
-const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action", "heartbeat_period_s", "node", "command"};
+const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action", "heartbeat_period_s", "node", "command", "link_inputs"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
 const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin"};
 // Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
@@ -301,6 +301,10 @@ class Parser {
       }
       if (const Value* v = f->find("node")) fo.node = require_string(*v, "deploy failsafe 'node'");
       if (const Value* v = f->find("command")) fo.command = parse_port_ref(*v, "deploy failsafe 'command'");
+      if (const Value* v = f->find("link_inputs")) {
+        if (!v->is_list()) throw InputError(v->where(), "deploy failsafe 'link_inputs' must be a list of inputs: [NODE.PORT, ...]");
+        for (const Value& r : v->as_list()) fo.link_inputs.push_back(parse_port_ref(r, "a deploy failsafe 'link_inputs' entry"));
+      }
     }
     return deploy;
   }
@@ -387,6 +391,13 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
         n.params.set("timeout_s", Value::from_double(d->failsafe.timeout_s));
         n.params.set("action", Value::from_string(d->failsafe.action));
       }
+  if (auto& d = parser.spec.deploy; d && d->failsafe_given)
+    for (const PortRef& r : d->failsafe.link_inputs)
+      for (NodeSpec& n : parser.spec.nodes)
+        if (n.name == r.node) {
+          if (!n.params.is_map()) n.params = Value::make_map();
+          n.params.set("link_timeout_s", Value::from_double(d->failsafe.timeout_s));
+        }
   return std::move(parser.spec);
 }
 

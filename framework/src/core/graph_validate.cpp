@@ -346,6 +346,10 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (d.failsafe.command && !index.count(d.failsafe.command->node))
       errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'command' names unknown node '" + d.failsafe.command->node +
                        "'" + text::did_you_mean(d.failsafe.command->node, node_names));
+    for (const PortRef& r : d.failsafe.link_inputs)
+      if (!index.count(r.node))
+        errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'link_inputs' names unknown node '" + r.node + "'" +
+                         text::did_you_mean(r.node, node_names));
     for (std::size_t i = 0; i < g.spec.connections.size(); ++i) {
       const ConnectionSpec& c = g.spec.connections[i];
       auto from = g.process_of.find(c.from.node), to = g.process_of.find(c.to.node);
@@ -451,6 +455,7 @@ GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
     if (name != process) nodes.clear();
   if (!local(s.deploy->failsafe.node)) s.deploy->failsafe.node.clear();
   if (s.deploy->failsafe.command && !local(s.deploy->failsafe.command->node)) s.deploy->failsafe.command.reset();
+  std::erase_if(s.deploy->failsafe.link_inputs, [&](const PortRef& r) { return !local(r.node); });
   return s;
 }
 

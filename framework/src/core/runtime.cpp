@@ -280,6 +280,14 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
                            "' has no input 'link' (osprey.msg.Scalar) for the peers' heartbeats");
         monitor.add_link_input(*in);
       }
+      for (const PortRef& ref : deploy.failsafe.link_inputs) {
+        auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
+        if (!in || in->type().name != msg::Scalar::kTypeName)
+          throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'link_inputs' entry " + ref.str() +
+                           " is not an input of type osprey.msg.Scalar");
+        monitor.add_link_input(*in);
+        logger->info("the peers' heartbeats -> {}", ref.str());
+      }
     }
     if (deploy.failsafe.command) {
       const PortRef& ref = *deploy.failsafe.command;
