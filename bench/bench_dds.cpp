@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <chrono>
@@ -39,7 +42,7 @@ double percentile(std::vector<double> v, double q) {
 
 /// This process and an `osprey dds-echo` that writes every message of `type` back. With
 /// `listener`, replies are taken and timestamped on Cyclone's receive thread (as ddsperf's ping
-/// does) and receive_listened() waits for that; otherwise receive() waits on a waitset.
+/// does) and handed to on_reply_at; otherwise receive() waits on a waitset.
 struct EchoPair {
   std::unique_ptr<ChildProcess> echo;
   osprey::dds::Participant participant{kBenchDomain};
@@ -47,7 +50,6 @@ struct EchoPair {
   std::unique_ptr<osprey::dds::MessageReader> reader;
   std::atomic<bool> listening{false};
   std::atomic<std::uint64_t> replies{0};
-  std::atomic<std::int64_t> last_reply_ns{0};
 
   EchoPair(const std::string& name, std::string_view type, std::int32_t history, bool listener = false) {
     const std::string ping = topic(name + "_ping"), pong = topic(name + "_pong");
@@ -68,23 +70,16 @@ struct EchoPair {
     if (!writer->writer().wait_for_readers(1, 10s) || !reader->reader().wait_for_writers(1, 10s))
       throw std::runtime_error("osprey dds-echo was not discovered");
   }
+  /// Set before replies are expected: called on the receive thread with the time each reply was
+  /// taken. Whoever sets it stops the listener (listening, reader.reset()) before it goes.
+  std::function<void(SteadyClock::time_point)> on_reply_at;
   void on_reply() {
     if (!listening.load(std::memory_order_acquire)) return;
     const std::size_t n = reader->take([](std::shared_ptr<const void>) {});
     if (n == 0) return;
-    last_reply_ns.store(SteadyClock::now().time_since_epoch().count(), std::memory_order_relaxed);
+    const auto t1 = SteadyClock::now();
     replies.fetch_add(n, std::memory_order_release);
-  }
-  /// Waits until the listener has taken more than `seen` replies; the receive time, or nullopt.
-  std::optional<SteadyClock::time_point> receive_listened(std::uint64_t seen, std::chrono::milliseconds timeout) {
-    // Spins with yield: a sleeping thread lets the cores idle, and their wake-up adds to the
-    // receive path (measured here: p50 26 us blocking on a condition variable against 21 us).
-    const auto until = SteadyClock::now() + timeout;
-    while (replies.load(std::memory_order_acquire) <= seen) {
-      if (SteadyClock::now() >= until) return std::nullopt;
-      std::this_thread::yield();
-    }
-    return SteadyClock::time_point(SteadyClock::duration(last_reply_ns.load(std::memory_order_relaxed)));
+    if (on_reply_at) on_reply_at(t1);
   }
   ~EchoPair() {
     listening.store(false);
@@ -102,38 +97,89 @@ struct EchoPair {
   }
 };
 
-// A state message of the paper's vehicle with a 2-joint arm: x has 13 + 2 * 2 = 17 values.
+/// Ping-pong driven from the reply listener, as ddsperf's ping does: Cyclone's receive thread
+/// takes the reply, timestamps it, and writes the next ping itself, so a round trip involves only
+/// the two processes' receive threads (no wake-up of another thread on the path). The benchmark
+/// thread asks for a batch of round trips and sleeps until the listener has done them.
+struct ListenerPing {
+  EchoPair& pair;
+  osprey::msg::MultibodyState message;
+  std::mutex mutex;
+  std::condition_variable done;
+  std::vector<double> rtt_us;  // written by the listener while a batch runs
+  std::size_t wanted = 0;
+  SteadyClock::time_point t0;
+
+  explicit ListenerPing(EchoPair& p) : pair(p) {
+    message.x = Eigen::VectorXd::LinSpaced(17, 0.0, 1.0);
+    rtt_us.reserve(1 << 20);
+  }
+  /// Called on the reply listener after each reply (EchoPair::on_reply).
+  void on_reply(SteadyClock::time_point t1) {
+    std::unique_lock lock(mutex);
+    if (rtt_us.size() >= wanted) return;  // a late duplicate, or a warm-up reply
+    rtt_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (rtt_us.size() < wanted) {
+      send_locked();
+    } else {
+      lock.unlock();
+      done.notify_one();
+    }
+  }
+  void send_locked() {
+    ++message.stamp;
+    t0 = SteadyClock::now();
+    pair.writer->write(&message);
+  }
+  /// Runs `n` more round trips; false if a reply did not come within `timeout`.
+  bool run(std::size_t n, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex);
+    wanted = rtt_us.size() + n;
+    send_locked();
+    return done.wait_for(lock, timeout, [&] { return rtt_us.size() >= wanted; });
+  }
+};
+
+// A state message of the paper's vehicle with a 2-joint arm: x has 13 + 2 * 2 = 17 values. One
+// iteration is a batch of 100 round trips (its time is theirs: divide by 100), and the counters
+// are the percentiles over every round trip.
 void BM_DdsRoundTrip_state(benchmark::State& state) {
   try {
-    // The reply is timestamped on the receive thread that takes it (ddsperf's ping measures the
-    // same way: write, then its listener's time of the pong), not after a waitset wake-up.
     EchoPair pair("state", osprey::msg::MultibodyState::kTypeName, 1, true);
-    osprey::msg::MultibodyState m;
-    m.x = Eigen::VectorXd::LinSpaced(17, 0.0, 1.0);
-    for (int i = 0; i < 100; ++i) {  // warm up
-      const std::uint64_t seen = pair.replies.load();
-      pair.writer->write(&m);
-      pair.receive_listened(seen, 1000ms);
+    ListenerPing ping(pair);
+    pair.on_reply_at = [&ping](SteadyClock::time_point t1) { ping.on_reply(t1); };
+    constexpr std::size_t kBatch = 100;
+    // Warm-up: the echo's writer may match this reader a little after discovery said ready (a
+    // reply to nobody is gone: volatile), so retry single pings until one comes back.
+    int tries = 0;
+    while (!ping.run(1, 200ms))
+      if (++tries == 50) throw std::runtime_error("no reply to 50 pings (warm-up)");
+    if (!ping.run(kBatch, 2000ms)) throw std::runtime_error("no reply within 2 s (warm-up)");
+    std::size_t from = 0;
+    {
+      std::lock_guard lock(ping.mutex);
+      ping.rtt_us.clear();
+      ping.wanted = 0;
     }
-    std::vector<double> rtt_us;
-    rtt_us.reserve(1 << 20);
     for (auto _ : state) {
-      ++m.stamp;
-      const std::uint64_t seen = pair.replies.load();
-      const auto t0 = SteadyClock::now();
-      pair.writer->write(&m);
-      const auto t1 = pair.receive_listened(seen, 1000ms);
-      if (!t1) {
-        state.SkipWithError("no reply within 1 s");
+      if (!ping.run(kBatch, 2000ms)) {
+        state.SkipWithError("no reply within 2 s");
         break;
       }
-      const double s = std::chrono::duration<double>(*t1 - t0).count();
-      state.SetIterationTime(s);
-      rtt_us.push_back(s * 1e6);
+      std::lock_guard lock(ping.mutex);
+      double sum = 0;
+      for (std::size_t i = from; i < ping.rtt_us.size(); ++i) sum += ping.rtt_us[i];
+      state.SetIterationTime(1e-6 * sum);
+      from = ping.rtt_us.size();
     }
-    state.counters["rtt_p50_us"] = percentile(rtt_us, 0.5);
-    state.counters["rtt_p90_us"] = percentile(rtt_us, 0.9);
-    state.counters["rtt_p99_us"] = percentile(rtt_us, 0.99);
+    // No listener call after this (deleting the reader waits for one in progress): `ping` may go.
+    pair.listening.store(false);
+    pair.reader.reset();
+    std::lock_guard lock(ping.mutex);
+    state.counters["rtt_p50_us"] = percentile(ping.rtt_us, 0.5);
+    state.counters["rtt_p90_us"] = percentile(ping.rtt_us, 0.9);
+    state.counters["rtt_p99_us"] = percentile(ping.rtt_us, 0.99);
+    state.counters["round_trips"] = static_cast<double>(ping.rtt_us.size());
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
   }
