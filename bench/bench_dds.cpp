@@ -231,7 +231,9 @@ void BM_DdsThroughput_reference_N100(benchmark::State& state) {
 BENCHMARK(BM_DdsThroughput_reference_N100)->Name("BM_DdsThroughput/reference_N100")->Unit(benchmark::kMicrosecond)
     ->MinTime(2.0)->UseRealTime();
 
-/// Median of the "50%" figures of ddsperf ping's per-second lines ("... 50% 16.074us ...").
+/// Median of the "50%" figures of ddsperf ping's per-second lines ("... 50% 16.074us ..."). These
+/// are half round trips: ddsperf's ping records (time the pong was taken - its ping's source
+/// timestamp) / 2 (process_pong in its ddsperf.c).
 double ddsperf_median_us(const std::string& output) {
   std::vector<double> p50;
   std::size_t at = 0;
@@ -243,8 +245,9 @@ double ddsperf_median_us(const std::string& output) {
 }
 
 // ddsperf ping-pong between two ddsperf processes, given osprey's loopback config through
-// CYCLONEDDS_URI, payload 152 bytes (about the CDR size of the state message above). The time is
-// ddsperf's own median round trip; one iteration runs ddsperf for 4 s.
+// CYCLONEDDS_URI, payload 152 bytes (about the CDR size of the state message above). ddsperf
+// prints half round trips; the time and ddsperf_rtt_p50_us are twice its median "50%" figure, the
+// round trip. One iteration runs ddsperf for 4 s.
 void BM_DdsperfRoundTrip_size152(benchmark::State& state) {
   const std::string uri = "CYCLONEDDS_URI=" + osprey::dds::to_cyclone_xml(osprey::dds::loopback_config());
   const std::string domain = std::to_string(kDdsperfDomain);
@@ -257,13 +260,14 @@ void BM_DdsperfRoundTrip_size152(benchmark::State& state) {
     std::this_thread::sleep_for(300ms);
     ChildProcess ping({"/usr/bin/ddsperf", "-i", domain, "-D", "4", "ping", "size", "152"}, {uri});
     const std::string out = ping.read_all(20s);
-    const double median = ddsperf_median_us(out);
-    if (median <= 0) {
+    const double half = ddsperf_median_us(out);
+    if (half <= 0) {
       state.SkipWithError("no round trip figures from ddsperf");
       break;
     }
-    state.SetIterationTime(median * 1e-6);
-    state.counters["ddsperf_rtt_p50_us"] = median;
+    state.SetIterationTime(2.0 * half * 1e-6);
+    state.counters["ddsperf_rtt_p50_us"] = 2.0 * half;   // the round trip, as BM_DdsRoundTrip's rtt_p50_us
+    state.counters["ddsperf_printed_p50_us"] = half;     // what ddsperf prints: half of it
   }
 }
 BENCHMARK(BM_DdsperfRoundTrip_size152)->Name("BM_DdsperfRoundTrip/size152")->UseManualTime()->Iterations(1)
