@@ -50,257 +50,201 @@ dds_sequence_double borrow(const V& v, const char* field) {
   return s;
 }
 
-const double* sequence_data(const dds_sequence_double& s, const char* type, const char* field) {
+const double* sequence_data(const dds_sequence_double& s, std::string_view type, const char* field) {
   if (s._length > 0 && !s._buffer)
     throw InputError(std::string(type) + "." + field + ": sequence of " + std::to_string(s._length) + " without data");
   return s._buffer;
 }
 
-void read_sequence(const dds_sequence_double& s, Eigen::VectorXd& out, const char* type, const char* field) {
+void read_sequence(const dds_sequence_double& s, Eigen::VectorXd& out, std::string_view type, const char* field) {
   const double* data = sequence_data(s, type, field);
   out.resize(static_cast<Eigen::Index>(s._length));
   if (s._length > 0) std::memcpy(out.data(), data, s._length * sizeof(double));
 }
 
-void read_sequence(const dds_sequence_double& s, std::vector<double>& out, const char* type, const char* field) {
+void read_sequence(const dds_sequence_double& s, std::vector<double>& out, std::string_view type, const char* field) {
   const double* data = sequence_data(s, type, field);
   out.assign(data, data + s._length);
 }
 
-template <int N, class Eigen>
-void write_array(const Eigen& v, double (&out)[N]) {
-  for (int i = 0; i < N; ++i) out[i] = v[i];
-}
-template <int N, class Eigen>
-void read_array(const double (&in)[N], Eigen& v) {
-  for (int i = 0; i < N; ++i) v[i] = in[i];
-}
-
-int checked_choice(std::int32_t value, std::int32_t lo, std::int32_t hi, const char* type, const char* field) {
+int checked_choice(std::int32_t value, std::int32_t lo, std::int32_t hi, std::string_view type, const char* field) {
   if (value < lo || value > hi)
     throw InputError(std::string(type) + "." + field + " = " + std::to_string(value) + " is not in [" +
                      std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return value;
 }
 
-// ---- Conversions, one pair per IDL struct. Field order as in the IDL. ----
+// ---- One field map per IDL struct, walked in both directions. ----
+//
+// bind(b, m, c) names each field of the C++ message m next to its C field in c, in IDL order;
+// ToC copies (or borrows) m's fields into c, FromC reads c's into m and checks them. ToC never
+// writes m and FromC never writes c, so the codec may pass a const message or sample through the
+// non-const references (the const_casts in Codec below).
 
-void to_c(const msg::Pose& m, osprey_msg_Pose& c) {
-  c.stamp = m.stamp;
-  write_array(m.position, c.position);
-  write_array(m.orientation, c.orientation);
-}
-void from_c(const osprey_msg_Pose& c, msg::Pose& m) {
-  m.stamp = c.stamp;
-  read_array(c.position, m.position);
-  read_array(c.orientation, m.orientation);
-}
+/// C++ message -> C sample: scalars copied, arrays and strings borrowed (no copy).
+struct ToC {
+  template <class M, class C>
+  void value(const M& m, C& c) const { c = static_cast<C>(m); }
+  template <class V>
+  void sequence(const V& m, dds_sequence_double& c, const char* field) const { c = borrow(m, field); }
+  template <int N, class E>
+  void array(const E& m, double (&c)[N]) const {
+    for (int i = 0; i < N; ++i) c[i] = m[i];
+  }
+  template <class E>
+  void choice(const E& m, std::int32_t& c, std::int32_t, std::int32_t, const char*) const { c = static_cast<std::int32_t>(m); }
+  void string(const std::string& m, char*& c) const { c = const_cast<char*>(m.c_str()); }  // read only: Cyclone serializes it
+};
 
-void to_c(const msg::Imu& m, osprey_msg_Imu& c) {
-  c.stamp = m.stamp;
-  write_array(m.angular_velocity, c.angular_velocity);
-  write_array(m.linear_acceleration, c.linear_acceleration);
-}
-void from_c(const osprey_msg_Imu& c, msg::Imu& m) {
-  m.stamp = c.stamp;
-  read_array(c.angular_velocity, m.angular_velocity);
-  read_array(c.linear_acceleration, m.linear_acceleration);
-}
+/// C sample (from the network) -> C++ message; throws InputError naming the field if it is invalid.
+struct FromC {
+  std::string_view type;  ///< "JointCommand", for the errors
+  template <class M, class C>
+  void value(M& m, const C& c) const { m = static_cast<M>(c); }
+  template <class V>
+  void sequence(V& m, const dds_sequence_double& c, const char* field) const { read_sequence(c, m, type, field); }
+  template <int N, class E>
+  void array(E& m, const double (&c)[N]) const {
+    for (int i = 0; i < N; ++i) m[i] = c[i];
+  }
+  template <class E>
+  void choice(E& m, const std::int32_t& c, std::int32_t lo, std::int32_t hi, const char* field) const {
+    m = static_cast<E>(checked_choice(c, lo, hi, type, field));
+  }
+  void string(std::string& m, const char* c) const { m = c ? c : ""; }
+};
 
-void to_c(const msg::RotorCommand& m, osprey_msg_RotorCommand& c) {
-  c.stamp = m.stamp;
-  c.speeds_squared = borrow(m.speeds_squared, "speeds_squared");
-}
-void from_c(const osprey_msg_RotorCommand& c, msg::RotorCommand& m) {
-  m.stamp = c.stamp;
-  read_sequence(c.speeds_squared, m.speeds_squared, "RotorCommand", "speeds_squared");
-}
-
-void to_c(const msg::RotorState& m, osprey_msg_RotorState& c) {
-  c.stamp = m.stamp;
-  c.speeds = borrow(m.speeds, "speeds");
-}
-void from_c(const osprey_msg_RotorState& c, msg::RotorState& m) {
-  m.stamp = c.stamp;
-  read_sequence(c.speeds, m.speeds, "RotorState", "speeds");
-}
-
-void to_c(const msg::JointCommand& m, osprey_msg_JointCommand& c) {
-  c.stamp = m.stamp;
-  c.mode = static_cast<std::int32_t>(m.mode);
-  c.position = borrow(m.position, "position");
-  c.velocity = borrow(m.velocity, "velocity");
-  c.torque = borrow(m.torque, "torque");
-}
-void from_c(const osprey_msg_JointCommand& c, msg::JointCommand& m) {
-  m.stamp = c.stamp;
-  m.mode = static_cast<msg::JointControlMode>(checked_choice(c.mode, 0, 1, "JointCommand", "mode"));
-  read_sequence(c.position, m.position, "JointCommand", "position");
-  read_sequence(c.velocity, m.velocity, "JointCommand", "velocity");
-  read_sequence(c.torque, m.torque, "JointCommand", "torque");
+template <class B>
+void bind(const B& b, msg::Pose& m, osprey_msg_Pose& c) {
+  b.value(m.stamp, c.stamp);
+  b.array(m.position, c.position);
+  b.array(m.orientation, c.orientation);
 }
 
-void to_c(const msg::JointState& m, osprey_msg_JointState& c) {
-  c.stamp = m.stamp;
-  c.position = borrow(m.position, "position");
-  c.velocity = borrow(m.velocity, "velocity");
-  c.torque = borrow(m.torque, "torque");
-}
-void from_c(const osprey_msg_JointState& c, msg::JointState& m) {
-  m.stamp = c.stamp;
-  read_sequence(c.position, m.position, "JointState", "position");
-  read_sequence(c.velocity, m.velocity, "JointState", "velocity");
-  read_sequence(c.torque, m.torque, "JointState", "torque");
+template <class B>
+void bind(const B& b, msg::Imu& m, osprey_msg_Imu& c) {
+  b.value(m.stamp, c.stamp);
+  b.array(m.angular_velocity, c.angular_velocity);
+  b.array(m.linear_acceleration, c.linear_acceleration);
 }
 
-void to_c(const msg::GripperCommand& m, osprey_msg_GripperCommand& c) {
-  c.stamp = m.stamp;
-  c.close = m.close;
-}
-void from_c(const osprey_msg_GripperCommand& c, msg::GripperCommand& m) {
-  m.stamp = c.stamp;
-  m.close = c.close;
+template <class B>
+void bind(const B& b, msg::RotorCommand& m, osprey_msg_RotorCommand& c) {
+  b.value(m.stamp, c.stamp);
+  b.sequence(m.speeds_squared, c.speeds_squared, "speeds_squared");
 }
 
-void to_c(const msg::GripperState& m, osprey_msg_GripperState& c) {
-  c.stamp = m.stamp;
-  c.closed = m.closed;
-  c.held = m.held;
-  c.opening = m.opening;
-}
-void from_c(const osprey_msg_GripperState& c, msg::GripperState& m) {
-  m.stamp = c.stamp;
-  m.closed = c.closed;
-  m.held = c.held;
-  m.opening = c.opening;
+template <class B>
+void bind(const B& b, msg::RotorState& m, osprey_msg_RotorState& c) {
+  b.value(m.stamp, c.stamp);
+  b.sequence(m.speeds, c.speeds, "speeds");
 }
 
-void to_c(const msg::MultibodyState& m, osprey_msg_MultibodyState& c) {
-  c.stamp = m.stamp;
-  c.x = borrow(m.x, "x");
-  c.valid = m.valid;
-}
-void from_c(const osprey_msg_MultibodyState& c, msg::MultibodyState& m) {
-  m.stamp = c.stamp;
-  read_sequence(c.x, m.x, "MultibodyState", "x");
-  m.valid = c.valid;
+template <class B>
+void bind(const B& b, msg::JointCommand& m, osprey_msg_JointCommand& c) {
+  b.value(m.stamp, c.stamp);
+  b.choice(m.mode, c.mode, 0, 1, "mode");
+  b.sequence(m.position, c.position, "position");
+  b.sequence(m.velocity, c.velocity, "velocity");
+  b.sequence(m.torque, c.torque, "torque");
 }
 
-void to_c(const msg::ReferenceTrajectory& m, osprey_msg_ReferenceTrajectory& c) {
-  c.stamp = m.stamp;
-  c.start = m.start;
-  c.dt = m.dt;
-  c.nx = m.nx;
-  c.nu = m.nu;
-  c.sequence_number = m.sequence;
-  c.states = borrow(m.states, "states");
-  c.controls = borrow(m.controls, "controls");
-}
-void from_c(const osprey_msg_ReferenceTrajectory& c, msg::ReferenceTrajectory& m) {
-  m.stamp = c.stamp;
-  m.start = c.start;
-  m.dt = c.dt;
-  m.nx = c.nx;
-  m.nu = c.nu;
-  m.sequence = c.sequence_number;
-  read_sequence(c.states, m.states, "ReferenceTrajectory", "states");
-  read_sequence(c.controls, m.controls, "ReferenceTrajectory", "controls");
+template <class B>
+void bind(const B& b, msg::JointState& m, osprey_msg_JointState& c) {
+  b.value(m.stamp, c.stamp);
+  b.sequence(m.position, c.position, "position");
+  b.sequence(m.velocity, c.velocity, "velocity");
+  b.sequence(m.torque, c.torque, "torque");
 }
 
-void to_c(const msg::ManipulationGoal& m, osprey_msg_ManipulationGoal& c) {
-  c.stamp = m.stamp;
-  c.sequence_number = m.sequence;
-  c.kind = m.kind;
-  write_array(m.target, c.target);
-  c.duration_s = m.duration_s;
-  c.holding = m.holding;
-}
-void from_c(const osprey_msg_ManipulationGoal& c, msg::ManipulationGoal& m) {
-  m.stamp = c.stamp;
-  m.sequence = c.sequence_number;
-  m.kind = checked_choice(c.kind, msg::ManipulationGoal::kTip, msg::ManipulationGoal::kHold, "ManipulationGoal", "kind");
-  read_array(c.target, m.target);
-  m.duration_s = c.duration_s;
-  m.holding = c.holding;
+template <class B>
+void bind(const B& b, msg::GripperCommand& m, osprey_msg_GripperCommand& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.close, c.close);
 }
 
-void to_c(const msg::PlannerStatus& m, osprey_msg_PlannerStatus& c) {
-  c.stamp = m.stamp;
-  c.goal_sequence = m.goal_sequence;
-  c.state = m.state;
-  c.time_to_go_s = m.time_to_go_s;
-  c.solves = m.solves;
-  c.iterations = m.iterations;
-  c.solver_status = m.solver_status;
-  c.cost = m.cost;
-  write_array(m.planned_tip, c.planned_tip);
-}
-void from_c(const osprey_msg_PlannerStatus& c, msg::PlannerStatus& m) {
-  m.stamp = c.stamp;
-  m.goal_sequence = c.goal_sequence;
-  m.state = checked_choice(c.state, msg::PlannerStatus::kIdle, msg::PlannerStatus::kFailed, "PlannerStatus", "state");
-  m.time_to_go_s = c.time_to_go_s;
-  m.solves = c.solves;
-  m.iterations = c.iterations;
-  m.solver_status = c.solver_status;
-  m.cost = c.cost;
-  read_array(c.planned_tip, m.planned_tip);
+template <class B>
+void bind(const B& b, msg::GripperState& m, osprey_msg_GripperState& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.closed, c.closed);
+  b.value(m.held, c.held);
+  b.value(m.opening, c.opening);
 }
 
-void to_c(const msg::MissionStatus& m, osprey_msg_MissionStatus& c) {
-  c.stamp = m.stamp;
-  c.phase = m.phase;
-  c.phase_time_s = m.phase_time_s;
-  c.tip_error_m = m.tip_error_m;
-  c.tilt_deg = m.tilt_deg;
-  write_array(m.tip, c.tip);
-  write_array(m.object, c.object);
-  c.holding = m.holding;
-  c.aborted = m.aborted;
-}
-void from_c(const osprey_msg_MissionStatus& c, msg::MissionStatus& m) {
-  m.stamp = c.stamp;
-  m.phase = c.phase;
-  m.phase_time_s = c.phase_time_s;
-  m.tip_error_m = c.tip_error_m;
-  m.tilt_deg = c.tilt_deg;
-  read_array(c.tip, m.tip);
-  read_array(c.object, m.object);
-  m.holding = c.holding;
-  m.aborted = c.aborted;
+template <class B>
+void bind(const B& b, msg::MultibodyState& m, osprey_msg_MultibodyState& c) {
+  b.value(m.stamp, c.stamp);
+  b.sequence(m.x, c.x, "x");
+  b.value(m.valid, c.valid);
 }
 
-void to_c(const msg::Vector& m, osprey_msg_Vector& c) {
-  c.stamp = m.stamp;
-  c.data = borrow(m.data, "data");
-}
-void from_c(const osprey_msg_Vector& c, msg::Vector& m) {
-  m.stamp = c.stamp;
-  read_sequence(c.data, m.data, "Vector", "data");
-}
-
-void to_c(const msg::Scalar& m, osprey_msg_Scalar& c) {
-  c.stamp = m.stamp;
-  c.value = m.value;
-}
-void from_c(const osprey_msg_Scalar& c, msg::Scalar& m) {
-  m.stamp = c.stamp;
-  m.value = c.value;
+template <class B>
+void bind(const B& b, msg::ReferenceTrajectory& m, osprey_msg_ReferenceTrajectory& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.start, c.start);
+  b.value(m.dt, c.dt);
+  b.value(m.nx, c.nx);
+  b.value(m.nu, c.nu);
+  b.value(m.sequence, c.sequence_number);
+  b.sequence(m.states, c.states, "states");
+  b.sequence(m.controls, c.controls, "controls");
 }
 
-void to_c(const Heartbeat& m, osprey_msg_Heartbeat& c) {
-  c.stamp = m.stamp;
-  c.process = const_cast<char*>(m.process.c_str());  // read only: Cyclone serializes from it
-  c.count = m.count;
-  c.mode = m.mode;
-  c.epoch = m.epoch;
+template <class B>
+void bind(const B& b, msg::ManipulationGoal& m, osprey_msg_ManipulationGoal& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.sequence, c.sequence_number);
+  b.choice(m.kind, c.kind, msg::ManipulationGoal::kTip, msg::ManipulationGoal::kHold, "kind");
+  b.array(m.target, c.target);
+  b.value(m.duration_s, c.duration_s);
+  b.value(m.holding, c.holding);
 }
-void from_c(const osprey_msg_Heartbeat& c, Heartbeat& m) {
-  m.stamp = c.stamp;
-  m.process = c.process ? c.process : "";
-  m.count = c.count;
-  m.mode = checked_choice(c.mode, Heartbeat::kNormal, Heartbeat::kHold, "Heartbeat", "mode");
-  m.epoch = c.epoch;
+
+template <class B>
+void bind(const B& b, msg::PlannerStatus& m, osprey_msg_PlannerStatus& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.goal_sequence, c.goal_sequence);
+  b.choice(m.state, c.state, msg::PlannerStatus::kIdle, msg::PlannerStatus::kFailed, "state");
+  b.value(m.time_to_go_s, c.time_to_go_s);
+  b.value(m.solves, c.solves);
+  b.value(m.iterations, c.iterations);
+  b.value(m.solver_status, c.solver_status);
+  b.value(m.cost, c.cost);
+  b.array(m.planned_tip, c.planned_tip);
+}
+
+template <class B>
+void bind(const B& b, msg::MissionStatus& m, osprey_msg_MissionStatus& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.phase, c.phase);
+  b.value(m.phase_time_s, c.phase_time_s);
+  b.value(m.tip_error_m, c.tip_error_m);
+  b.value(m.tilt_deg, c.tilt_deg);
+  b.array(m.tip, c.tip);
+  b.array(m.object, c.object);
+  b.value(m.holding, c.holding);
+  b.value(m.aborted, c.aborted);
+}
+
+template <class B>
+void bind(const B& b, msg::Vector& m, osprey_msg_Vector& c) {
+  b.value(m.stamp, c.stamp);
+  b.sequence(m.data, c.data, "data");
+}
+
+template <class B>
+void bind(const B& b, msg::Scalar& m, osprey_msg_Scalar& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.value, c.value);
+}
+
+template <class B>
+void bind(const B& b, Heartbeat& m, osprey_msg_Heartbeat& c) {
+  b.value(m.stamp, c.stamp);
+  b.string(m.process, c.process);
+  b.value(m.count, c.count);
+  b.choice(m.mode, c.mode, Heartbeat::kNormal, Heartbeat::kHold, "mode");
+  b.value(m.epoch, c.epoch);
 }
 
 // ---- JSON through the messages' field lists. ----
@@ -374,14 +318,16 @@ class Codec final : public MessageCodec {
   explicit Codec(const dds_topic_descriptor_t& descriptor) : descriptor_(descriptor) {}
   std::string_view type_name() const override { return T::kTypeName; }
   const dds_topic_descriptor_t& descriptor() const override { return descriptor_; }
+  /// "osprey.msg.JointCommand" -> "JointCommand".
+  static constexpr std::string_view short_name() { return T::kTypeName.substr(T::kTypeName.rfind('.') + 1); }
   void with_sample(const void* message, const std::function<void(const void*)>& use) const override {
     C c{};
-    to_c(*static_cast<const T*>(message), c);
+    bind(ToC{}, const_cast<T&>(*static_cast<const T*>(message)), c);  // ToC only reads the message
     use(&c);
   }
   std::shared_ptr<const void> from_sample(const void* sample) const override {
     auto m = std::make_shared<T>();
-    from_c(*static_cast<const C*>(sample), *m);
+    bind(FromC{short_name()}, *m, const_cast<C&>(*static_cast<const C*>(sample)));  // FromC only reads the sample
     return m;
   }
   std::string to_json(const void* message) const override {
