@@ -126,7 +126,13 @@ TEST(DdsMissionNetns, PickAndPlaceSucceedsBetweenNamespaces) { run_between_names
 // which the mission completes.
 TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
-  NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
+  std::unique_ptr<NetnsPair> pair;
+  try {
+    pair = std::make_unique<NetnsPair>(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "cannot set up the emulated link here (needs /dev/net/tun): " << e.what();
+  }
+  NetnsPair& net = *pair;
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
   const std::string vehicle = "cut_" + std::to_string(::getpid());
   const auto env = deploy_env(kDomainMissionNetns, vehicle);
@@ -189,7 +195,13 @@ int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
 // namespace no sooner than 50 ms later, and about 5 % never arrive.
 TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
   if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
-  NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11});
+  std::unique_ptr<NetnsPair> pair;
+  try {
+    pair = std::make_unique<NetnsPair>(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "cannot set up the emulated link here (needs /dev/net/tun): " << e.what();
+  }
+  NetnsPair& net = *pair;
   const int tx = socket_in(net.air(), "198.18.0.1", 0);
   const int rx = socket_in(net.ground(), "198.18.0.2", 9000);
   sockaddr_in to{};
