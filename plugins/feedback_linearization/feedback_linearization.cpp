@@ -275,8 +275,8 @@ class FeedbackLinearization final : public osprey::Controller {
 
   void DoDeactivate() override {
     auto report = [&](const char* key, std::int64_t value) { context().report(key, osprey::Value::from_int(value)); };
-    report("references_received", references_received_);
-    report("references_rejected", references_rejected_);
+    report("references_received", references_.received());
+    report("references_rejected", references_.rejected());
     report("saturated_steps", saturated_steps_);
     report("stale_steps", stale_steps_);
     report("failsafe_steps", failsafe_steps_);
@@ -289,16 +289,8 @@ class FeedbackLinearization final : public osprey::Controller {
   }
 
   void read_references(osprey::Time t) {
-    while (auto m = reference_.take()) {
-      ++references_received_;
-      const std::string problem = check_reference(*m, nx_, nu_);
-      if (!problem.empty()) {
-        if (references_rejected_++ == 0) log().warn("ignoring a reference trajectory: " + problem);
-        continue;
-      }
-      references_.push(std::move(m), t);
-    }
-    references_.advance(t);
+    references_.take_all(reference_, nx_, nu_, t,
+                         [this](const std::string& problem) { log().warn("ignoring a reference trajectory: " + problem); });
   }
 
   /// The state is missing, invalid or old: repeat the last command for stale_hold_s, then the
@@ -384,7 +376,7 @@ class FeedbackLinearization final : public osprey::Controller {
   double hold_yaw_ = 0.0;
   bool have_step_ = false, have_command_ = false, invalid_ = false, in_failsafe_ = false;
   osprey::Time last_step_ = 0, invalid_since_ = 0;
-  std::int64_t references_received_ = 0, references_rejected_ = 0, saturated_steps_ = 0, stale_steps_ = 0,
+  std::int64_t saturated_steps_ = 0, stale_steps_ = 0,
                failsafe_steps_ = 0;
 };
 

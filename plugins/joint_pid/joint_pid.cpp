@@ -190,8 +190,8 @@ class JointPid final : public osprey::Controller {
 
   void DoDeactivate() override {
     auto report = [&](const char* key, std::int64_t value) { context().report(key, osprey::Value::from_int(value)); };
-    report("references_received", references_received_);
-    report("references_rejected", references_rejected_);
+    report("references_received", references_.received());
+    report("references_rejected", references_.rejected());
     report("joints_rejected", joints_rejected_);
     report("saturated_steps", saturated_steps_);
     report("fallback_steps", fallback_steps_);
@@ -234,16 +234,8 @@ class JointPid final : public osprey::Controller {
   }
 
   void read_references(osprey::Time t) {
-    while (auto m = reference_.take()) {
-      ++references_received_;
-      const std::string problem = check_reference(*m, nx_, nu_);
-      if (!problem.empty()) {
-        if (references_rejected_++ == 0) log().warn("ignoring a reference trajectory: " + problem);
-        continue;
-      }
-      references_.push(std::move(m), t);
-    }
-    references_.advance(t);
+    references_.take_all(reference_, nx_, nu_, t,
+                         [this](const std::string& problem) { log().warn("ignoring a reference trajectory: " + problem); });
   }
 
   void sample(const osprey::msg::ReferenceTrajectory& ref, osprey::Time t) {
@@ -275,7 +267,7 @@ class JointPid final : public osprey::Controller {
   VectorXd r_ref_, rd_ref_, tau_ref_, r_, rd_, integral_, hold_;
   bool have_step_ = false, have_measurement_ = false, hold_set_ = false, fallback_ = false;
   osprey::Time last_step_ = 0, last_measurement_ = 0;
-  std::int64_t references_received_ = 0, references_rejected_ = 0, joints_rejected_ = 0, saturated_steps_ = 0,
+  std::int64_t joints_rejected_ = 0, saturated_steps_ = 0,
                fallback_steps_ = 0;
 };
 

@@ -26,6 +26,20 @@ namespace {
 
 using namespace std::chrono_literals;
 
+/// Namespaces joined by an emulated link, or null with the reason they cannot be made here.
+std::unique_ptr<NetnsPair> emulated_pair(const NetnsPair::EmulatedLink& link, std::string& why) {
+  if (auto no = NetnsPair::unavailable()) {
+    why = *no;
+    return nullptr;
+  }
+  try {
+    return std::make_unique<NetnsPair>(link);
+  } catch (const std::exception& e) {
+    why = std::string("cannot set up the emulated link here (needs /dev/net/tun): ") + e.what();
+    return nullptr;
+  }
+}
+
 std::string shell_join(const std::vector<std::string>& argv) {
   std::string out;
   for (const std::string& a : argv) out += (out.empty() ? "" : " ") + a;
@@ -125,13 +139,9 @@ TEST(DdsMissionNetns, PickAndPlaceSucceedsBetweenNamespaces) { run_between_names
 // mission on stale data, and when the link is back both wait for an explicit resume command, after
 // which the mission completes.
 TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
-  if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
-  std::unique_ptr<NetnsPair> pair;
-  try {
-    pair = std::make_unique<NetnsPair>(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "cannot set up the emulated link here (needs /dev/net/tun): " << e.what();
-  }
+  std::string why;
+  const auto pair = emulated_pair(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3}, why);
+  if (!pair) GTEST_SKIP() << why;
   NetnsPair& net = *pair;
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
   const std::string vehicle = "cut_" + std::to_string(::getpid());
@@ -194,13 +204,9 @@ int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
 // The emulator does what netem would: every datagram from the air namespace arrives in the ground
 // namespace no sooner than 50 ms later, and about 5 % never arrive.
 TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
-  if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
-  std::unique_ptr<NetnsPair> pair;
-  try {
-    pair = std::make_unique<NetnsPair>(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11});
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "cannot set up the emulated link here (needs /dev/net/tun): " << e.what();
-  }
+  std::string why;
+  const auto pair = emulated_pair(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11}, why);
+  if (!pair) GTEST_SKIP() << why;
   NetnsPair& net = *pair;
   const int tx = socket_in(net.air(), "198.18.0.1", 0);
   const int rx = socket_in(net.ground(), "198.18.0.2", 9000);

@@ -83,8 +83,28 @@ class ReferenceQueue {
   /// The current reference, else the pending one (before the first has started), else null.
   const msg::ReferenceTrajectory* active() const { return current_ ? current_.get() : next_.get(); }
 
+  /// Takes every reference waiting on `input` (an InputPort<msg::ReferenceTrajectory>), queues
+  /// those that pass check_reference(nx, nu) and then advances to t. `warn` gets the reason of the
+  /// first rejected one (later ones are only counted).
+  template <class Input, class Warn>
+  void take_all(Input& input, int nx, int nu, Time t, Warn&& warn) {
+    while (auto m = input.take()) {
+      ++received_;
+      const std::string problem = check_reference(*m, nx, nu);
+      if (!problem.empty()) {
+        if (rejected_++ == 0) warn(problem);
+        continue;
+      }
+      push(std::move(m), t);
+    }
+    advance(t);
+  }
+  std::int64_t received() const { return received_; }
+  std::int64_t rejected() const { return rejected_; }
+
  private:
   std::shared_ptr<const msg::ReferenceTrajectory> current_, next_;
+  std::int64_t received_ = 0, rejected_ = 0;
 };
 
 /// The reference at one instant. Vectors are sized once by resize().
