@@ -157,6 +157,8 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   net.cut_link(false);
   ASSERT_TRUE(ground.wait_for_log("link to process 'air' up again", 5s)) << ground.log();
   ASSERT_TRUE(air.wait_for_log("link to process 'ground' up again", 5s)) << air.log();
+  // The ground station sees the vehicle's hold in its heartbeats.
+  ASSERT_TRUE(ground.wait_for_log("process 'air' reports hold (its on-board failsafe holds)", 5s)) << ground.log();
   // The link is back, but neither side goes on without the command.
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
@@ -173,6 +175,8 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   EXPECT_EQ(g["placed"], true);
   EXPECT_EQ(g["mission_resumes"], 1);
   EXPECT_EQ(g["link"]["air"]["losses"], 1) << g.dump(2);
+  EXPECT_EQ(g["link"]["air"]["mode"], "normal") << g.dump(2);
+  EXPECT_NE(ground.log().find("process 'air' reports normal"), std::string::npos) << ground.log();
   EXPECT_NE(ground.log().find("the gripper holds the object: place"), std::string::npos) << ground.log();
   EXPECT_EQ(a["failsafe_holds"], 1) << a.dump(2);
   EXPECT_EQ(a["failsafe_resumes"], 1);

@@ -59,6 +59,7 @@ TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
 
   auto ground2 = std::make_unique<DeployedProcess>("ground", env);
   ASSERT_TRUE(ground2->wait_for_log("waiting for a resume command", 20s)) << ground2->log();
+  EXPECT_TRUE(ground2->wait_for_log("process 'air' reports hold (its on-board failsafe holds)", 5s)) << ground2->log();
   // The link is back, but the vehicle stays in hold without the command.
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();

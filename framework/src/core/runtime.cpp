@@ -279,6 +279,9 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
           throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'node' '" + deploy.failsafe.node +
                            "' has no input 'link' (osprey.msg.Scalar) for the peers' heartbeats");
         monitor.add_link_input(*in);
+        if (auto* status = dynamic_cast<OutputBase*>(find(deploy.failsafe.node).component->find_port("status"));
+            status && status->type().name == msg::Vector::kTypeName)
+          monitor.follow_status(*status);
       }
       for (const PortRef& ref : deploy.failsafe.link_inputs) {
         auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));

@@ -19,6 +19,8 @@ QosSpec heartbeat_qos() {
   return q;
 }
 
+const char* mode_name(std::int32_t mode) { return mode == Heartbeat::kHold ? "hold" : "normal"; }
+
 std::string seconds(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", s);
@@ -26,6 +28,16 @@ std::string seconds(double s) {
 }
 
 }  // namespace
+
+struct LinkMonitor::StatusTap final : OutputTap {
+  std::atomic<std::int32_t>& mode;
+  explicit StatusTap(std::atomic<std::int32_t>& m) : mode(m) {}
+  void on_message(const OutputBase&, const std::shared_ptr<const void>& message) override {
+    const auto& v = *static_cast<const msg::Vector*>(message.get());
+    const bool holds = !v.data.empty() && (v.data[0] == 2.0 || v.data[0] == 3.0);
+    mode.store(holds ? Heartbeat::kHold : Heartbeat::kNormal, std::memory_order_relaxed);
+  }
+};
 
 LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log info, Log warn)
     : options_(std::move(options)),
@@ -54,6 +66,11 @@ void LinkMonitor::add_link_input(InputBase& input) {
   link_inputs_.push_back(&input);
 }
 
+void LinkMonitor::follow_status(OutputBase& status) {
+  status_tap_ = std::make_unique<StatusTap>(mode_);
+  status.add_tap(*status_tap_);
+}
+
 void LinkMonitor::on_heartbeats() {
   if (!ready_.load()) return;
   std::vector<Heartbeat> received;
@@ -70,6 +87,11 @@ void LinkMonitor::on_heartbeats() {
       p.last_seen = now;
       ++p.heartbeats;
       p.epoch = h.epoch;
+      if (!fresh && h.mode != p.mode && info_)
+        info_("process '" + h.process + "' reports " + mode_name(h.mode) +
+              (h.mode == Heartbeat::kHold ? " (its on-board failsafe holds)" : ""));
+      else if (fresh && h.mode == Heartbeat::kHold && info_)
+        info_("process '" + h.process + "' reports hold (its on-board failsafe holds)");
       p.mode = h.mode;
       if (!p.up) {
         p.up = true;
@@ -117,6 +139,7 @@ void LinkMonitor::run() {
   while (!stopping_) {
     lock.unlock();
     h.stamp = now_();
+    h.mode = mode_.load(std::memory_order_relaxed);
     try {
       writer_.write(&h);
     } catch (const std::exception& e) {
@@ -147,6 +170,7 @@ Value LinkMonitor::report() const {
   for (const auto& [name, p] : peers_) {
     Value e = Value::make_map();
     e.set("state", Value::from_string(p.up ? "up" : "lost"));
+    e.set("mode", Value::from_string(mode_name(p.mode)));
     e.set("heartbeats", Value::from_int(static_cast<std::int64_t>(p.heartbeats)));
     e.set("losses", Value::from_int(static_cast<std::int64_t>(p.losses)));
     e.set("last_heartbeat_age_s", Value::from_double(std::chrono::duration<double>(t - p.last_seen).count()));

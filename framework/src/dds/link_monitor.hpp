@@ -3,7 +3,9 @@
 // A peer is lost after `timeout_s` without one and up again with the next. The peers' heartbeats
 // are also handed to local inputs (msg::Scalar: stamp = arrival on this process's clock, value =
 // the sender's mode), so that an on-board failsafe node can time out on them itself. The
-// heartbeat carries the sender's clock epoch, which `deploy: {clock: PROCESS}` adopts.
+// heartbeat carries the sender's clock epoch, which `deploy: {clock: PROCESS}` adopts, and its
+// mode: hold while the sender's on-board failsafe holds (follow_status), so that the other side
+// (the ground station) sees the vehicle's state in its link report and log.
 // Private to the framework.
 #pragma once
 
@@ -42,12 +44,15 @@ class LinkMonitor {
 
   /// Hands every peer heartbeat to `input` (msg::Scalar) once started. Before start().
   void add_link_input(InputBase& input);
+  /// Sends mode hold while the failsafe's `status` output (msg::Vector, data[0]: 2 hold, 3 land)
+  /// reports a hold, normal otherwise. Before start().
+  void follow_status(OutputBase& status);
   /// Blocks until a heartbeat of `process` arrives (its epoch), `stop` is set or the timeout passes.
   std::optional<std::int64_t> wait_for_epoch(const std::string& process, std::chrono::nanoseconds timeout,
                                              const std::atomic<bool>& stop);
   /// Starts heartbeats (stamped by `now`, carrying `epoch`) and the loss watchdog.
   void start(std::function<Time()> now, std::int64_t epoch);
-  /// {peer: {state: up | lost, heartbeats, losses, last_heartbeat_age_s}}.
+  /// {peer: {state: up | lost, mode: normal | hold, heartbeats, losses, last_heartbeat_age_s}}.
   Value report() const;
 
  private:
@@ -58,6 +63,7 @@ class LinkMonitor {
     std::int32_t mode = 0;
     bool up = false;
   };
+  struct StatusTap;
   void on_heartbeats();
   void run();
 
@@ -66,6 +72,8 @@ class LinkMonitor {
   MessageWriter writer_;
   std::unique_ptr<MessageReader> reader_;
   std::vector<InputBase*> link_inputs_;
+  std::unique_ptr<StatusTap> status_tap_;
+  std::atomic<std::int32_t> mode_{0};  // Heartbeat::kNormal
   std::function<Time()> now_;
   std::int64_t epoch_ = 0;
   std::atomic<bool> started_{false};
