@@ -70,21 +70,25 @@ struct EchoPair {
     if (!writer->writer().wait_for_readers(1, 10s) || !reader->reader().wait_for_writers(1, 10s))
       throw std::runtime_error("osprey dds-echo was not discovered");
   }
-  /// Set before replies are expected: called on the receive thread with the time each reply was
-  /// taken. Whoever sets it stops the listener (listening, reader.reset()) before it goes.
-  std::function<void(SteadyClock::time_point)> on_reply_at;
+  /// Set before replies are expected: called on the receive thread with the time the replies
+  /// were taken and the last of them (a message of `type`). Whoever sets it stops the listener
+  /// (stop_listening()) before it goes.
+  std::function<void(SteadyClock::time_point, const void* reply)> on_reply_at;
   void on_reply() {
     if (!listening.load(std::memory_order_acquire)) return;
-    const std::size_t n = reader->take([](std::shared_ptr<const void>) {});
+    std::shared_ptr<const void> last;
+    const std::size_t n = reader->take([&last](std::shared_ptr<const void> m) { last = std::move(m); });
     if (n == 0) return;
     const auto t1 = SteadyClock::now();
     replies.fetch_add(n, std::memory_order_release);
-    if (on_reply_at) on_reply_at(t1);
+    if (on_reply_at) on_reply_at(t1, last.get());
   }
-  ~EchoPair() {
+  /// No listener call after this returns (deleting the reader waits for one in progress).
+  void stop_listening() {
     listening.store(false);
     reader.reset();
   }
+  ~EchoPair() { stop_listening(); }
   /// Waits for the next echoed message; false on timeout.
   std::size_t receive(std::chrono::milliseconds timeout) {
     std::size_t n = 0;
@@ -114,10 +118,12 @@ struct ListenerPing {
     message.x = Eigen::VectorXd::LinSpaced(17, 0.0, 1.0);
     rtt_us.reserve(1 << 20);
   }
-  /// Called on the reply listener after each reply (EchoPair::on_reply).
-  void on_reply(SteadyClock::time_point t1) {
+  /// Called on the reply listener after each reply (EchoPair::on_reply). Only the reply to the
+  /// ping in flight counts: a late reply to an earlier (timed-out) ping must not start a second
+  /// chain of pings, which would measure from the other chain's send time.
+  void on_reply(SteadyClock::time_point t1, osprey::Time stamp) {
     std::unique_lock lock(mutex);
-    if (rtt_us.size() >= wanted) return;  // a late duplicate, or a warm-up reply
+    if (stamp != message.stamp || rtt_us.size() >= wanted) return;
     rtt_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     if (rtt_us.size() < wanted) {
       send_locked();
@@ -147,7 +153,14 @@ void BM_DdsRoundTrip_state(benchmark::State& state) {
   try {
     EchoPair pair("state", osprey::msg::MultibodyState::kTypeName, 1, true);
     ListenerPing ping(pair);
-    pair.on_reply_at = [&ping](SteadyClock::time_point t1) { ping.on_reply(t1); };
+    // Stops the listener before `ping` goes, on every exit path (it calls into `ping`).
+    struct StopListening {
+      EchoPair& pair;
+      ~StopListening() { pair.stop_listening(); }
+    } stop_listening{pair};
+    pair.on_reply_at = [&ping](SteadyClock::time_point t1, const void* reply) {
+      ping.on_reply(t1, static_cast<const osprey::msg::MultibodyState*>(reply)->stamp);
+    };
     constexpr std::size_t kBatch = 100;
     // Warm-up: the echo's writer may match this reader a little after discovery said ready (a
     // reply to nobody is gone: volatile), so retry single pings until one comes back.
@@ -172,9 +185,7 @@ void BM_DdsRoundTrip_state(benchmark::State& state) {
       state.SetIterationTime(1e-6 * sum);
       from = ping.rtt_us.size();
     }
-    // No listener call after this (deleting the reader waits for one in progress): `ping` may go.
-    pair.listening.store(false);
-    pair.reader.reset();
+    pair.stop_listening();  // the percentiles below read rtt_us without a writer
     std::lock_guard lock(ping.mutex);
     state.counters["rtt_p50_us"] = percentile(ping.rtt_us, 0.5);
     state.counters["rtt_p90_us"] = percentile(ping.rtt_us, 0.9);

@@ -51,6 +51,7 @@ class ChildProcess {
   }
 
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
 
   /// The next line of the child's stdout, or nullopt on timeout or end of output.
   std::optional<std::string> read_line(std::chrono::milliseconds timeout) {

@@ -39,11 +39,11 @@ struct DeployedProcess {
   }
   int wait(std::chrono::seconds timeout) { return child->wait(timeout).value_or(-100); }
   std::string log() const { return read_file(dir.path() / "stderr.txt"); }
-  /// Polls the log until it contains `text`.
-  bool wait_for_log(const std::string& text, std::chrono::seconds timeout) const {
+  /// Polls the log until it contains `text` at or after character `from`.
+  bool wait_for_log(const std::string& text, std::chrono::seconds timeout, std::size_t from = 0) const {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      if (log().find(text) != std::string::npos) return true;
+      if (log().find(text, from) != std::string::npos) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;

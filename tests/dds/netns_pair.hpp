@@ -7,12 +7,14 @@
 // run (their pid is gone) are removed before new ones are made.
 #pragma once
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -72,6 +74,14 @@ class NetnsPair {
     return std::nullopt;
   }
 
+  /// Why TUN devices cannot be made here (no /dev/net/tun), or nullopt: the emulated link needs them.
+  static std::optional<std::string> tun_unavailable() {
+    const int fd = ::open("/dev/net/tun", O_RDWR | O_CLOEXEC);
+    if (fd < 0) return std::string("cannot open /dev/net/tun (TUN devices): ") + std::strerror(errno);
+    ::close(fd);
+    return std::nullopt;
+  }
+
   /// The user-space link: osprey_link_emulator at `program`, `delay_ms` and `loss` each way.
   struct EmulatedLink {
     std::string program;
@@ -88,6 +98,7 @@ class NetnsPair {
     init([&](const std::string& id) { create_emulated(link, id); });
   }
   ~NetnsPair() {
+    trap_emulator_ = 0;
     emulator_.reset();  // SIGTERM: its TUN devices go with it
     remove(air_, ground_);
     if (!emulator_log_.empty()) std::filesystem::remove(emulator_log_);
@@ -110,6 +121,7 @@ class NetnsPair {
   /// packets forwarded, dropped and over the limit.
   std::string stop_emulator() {
     if (!emulator_) return "";
+    trap_emulator_ = 0;
     emulator_->stop();
     emulator_.reset();
     std::string text;
@@ -130,6 +142,7 @@ class NetnsPair {
     } catch (...) {
       emulator_.reset();
       remove(air_, ground_);  // the destructor does not run for a constructor that throws
+      if (!emulator_log_.empty()) std::filesystem::remove(emulator_log_);
       throw;
     }
   }
@@ -142,7 +155,8 @@ class NetnsPair {
     emulator_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{link.program, "--a", air_ + ":" + ta, "--b", ground_ + ":" + tg, "--delay-ms",
                                  std::to_string(link.delay_ms), "--loss", std::to_string(link.loss), "--seed",
-                                 std::to_string(link.seed), "--max-seconds", "600"},
+                                 std::to_string(link.seed), "--max-seconds", "600", "--parent",
+                                 std::to_string(::getpid())},
         std::vector<std::string>{}, emulator_log_.string());
     const auto ready = emulator_->read_line(std::chrono::milliseconds(5000));
     if (!ready || *ready != "ready") {
@@ -150,6 +164,7 @@ class NetnsPair {
       shell("cat " + emulator_log_.string(), &err);
       throw std::runtime_error("osprey_link_emulator did not start: " + err);
     }
+    trap_emulator_ = emulator_->pid();
     for (const auto& [ns, dev, self, peer] :
          {std::tuple{air_, ta, "198.18.0.1", "198.18.0.2"}, std::tuple{ground_, tg, "198.18.0.2", "198.18.0.1"}}) {
       run(ip + " -n " + ns + " link set dev lo up");
@@ -195,6 +210,7 @@ class NetnsPair {
   }
   // The trap: a fatal signal removes the namespaces before the process dies.
   static inline char trap_air_[32] = {}, trap_ground_[32] = {};
+  static inline volatile pid_t trap_emulator_ = 0;
   static void register_trap(const std::string& a, const std::string& g) {
     std::snprintf(trap_air_, sizeof trap_air_, "%s", a.c_str());
     std::snprintf(trap_ground_, sizeof trap_ground_, "%s", g.c_str());
@@ -206,6 +222,7 @@ class NetnsPair {
     }
   }
   static void on_signal(int sig) {
+    if (trap_emulator_ > 0) kill(trap_emulator_, SIGKILL);  // its TUN fds would keep the namespaces alive
     remove(trap_air_, trap_ground_);
     raise(sig);
   }

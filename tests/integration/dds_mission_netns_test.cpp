@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <arpa/inet.h>
 #include <cstring>
+#include <optional>
 #include <regex>
 
 #include "../dds/dds_test_support.hpp"
@@ -26,18 +27,11 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// Namespaces joined by an emulated link, or null with the reason they cannot be made here.
-std::unique_ptr<NetnsPair> emulated_pair(const NetnsPair::EmulatedLink& link, std::string& why) {
-  if (auto no = NetnsPair::unavailable()) {
-    why = *no;
-    return nullptr;
-  }
-  try {
-    return std::make_unique<NetnsPair>(link);
-  } catch (const std::exception& e) {
-    why = std::string("cannot set up the emulated link here (needs /dev/net/tun): ") + e.what();
-    return nullptr;
-  }
+/// Why an emulated link cannot be made here (no namespaces, no TUN devices), or nullopt. Past
+/// this probe, a failure to set one up fails the test.
+std::optional<std::string> emulated_link_unavailable() {
+  if (auto why = NetnsPair::unavailable()) return why;
+  return NetnsPair::tun_unavailable();
 }
 
 std::string shell_join(const std::vector<std::string>& argv) {
@@ -59,7 +53,7 @@ std::vector<LinkCounts> parse_emulator_report(const std::string& report) {
 }
 
 /// The namespaces for a link with `delay_ms` and `loss` each way (netem or the emulator), or
-/// without impairment when both are zero; `how` says which was made.
+/// without impairment when both are zero; `how` says which was made. Throws if it cannot be made.
 std::unique_ptr<NetnsPair> make_pair(double delay_ms, double loss, std::string& how) {
   if (delay_ms == 0.0 && loss == 0.0) {
     how = "veth";
@@ -67,6 +61,7 @@ std::unique_ptr<NetnsPair> make_pair(double delay_ms, double loss, std::string& 
   }
   if (auto why = NetnsPair::netem_unavailable()) {
     how = "osprey_link_emulator (" + *why + ")";
+    if (auto no_tun = NetnsPair::tun_unavailable()) throw std::runtime_error(*why + "; and " + *no_tun);
     return std::make_unique<NetnsPair>(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, delay_ms, loss, 7});
   }
   how = "tc netem";
@@ -78,13 +73,11 @@ std::unique_ptr<NetnsPair> make_pair(double delay_ms, double loss, std::string& 
 /// Runs the split mission between two fresh namespaces joined by a link with `delay_ms` and `loss`.
 void run_between_namespaces(double delay_ms, double loss, const std::string& vehicle_id) {
   if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
-  std::unique_ptr<NetnsPair> net;
+  if (delay_ms > 0.0 || loss > 0.0)
+    if (auto no_netem = NetnsPair::netem_unavailable())
+      if (auto no_tun = NetnsPair::tun_unavailable()) GTEST_SKIP() << *no_netem << "; and " << *no_tun;
   std::string how;
-  try {
-    net = make_pair(delay_ms, loss, how);
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "cannot set up the namespaces here: " << e.what();
-  }
+  std::unique_ptr<NetnsPair> net = make_pair(delay_ms, loss, how);  // throws (fails) past the probes
   std::printf("link: %s\n", how.c_str());
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
   // The namespaces isolate the network: the domain id need not differ from other tests, but does.
@@ -110,8 +103,9 @@ void run_between_namespaces(double delay_ms, double loss, const std::string& veh
     // DDS went over the link: the processes were bound to 198.18.0.x by the deploy configs.
     EXPECT_NE(ground.log().find("adopted the clock of process 'air'"), std::string::npos) << ground.log();
   }
-  if (const std::string report = net->stop_emulator(); !report.empty()) {
+  if (how.rfind("osprey_link_emulator", 0) == 0) {
     // The mission's traffic went through the emulator both ways, and it dropped some of it.
+    const std::string report = net->stop_emulator();
     std::printf("%s", report.c_str());
     const auto counts = parse_emulator_report(report);
     ASSERT_EQ(counts.size(), 2u) << report;
@@ -139,26 +133,28 @@ TEST(DdsMissionNetns, PickAndPlaceSucceedsBetweenNamespaces) { run_between_names
 // mission on stale data, and when the link is back both wait for an explicit resume command, after
 // which the mission completes.
 TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
-  std::string why;
-  const auto pair = emulated_pair(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3}, why);
-  if (!pair) GTEST_SKIP() << why;
-  NetnsPair& net = *pair;
+  if (auto why = emulated_link_unavailable()) GTEST_SKIP() << *why;
+  NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
   const std::string vehicle = "cut_" + std::to_string(::getpid());
   const auto env = deploy_env(kDomainMissionNetns, vehicle);
   DeployedProcess air("air", env, {"--dds-config", configs + "two_host_air.yaml"}, NetnsPair::exec_in(net.air()));
   DeployedProcess ground("ground", env, {"--dds-config", configs + "two_host_ground.yaml"}, NetnsPair::exec_in(net.ground()));
   ASSERT_TRUE(ground.wait_for_log("phase retrieve -> place", 40s)) << ground.log() << air.log();
-  std::this_thread::sleep_for(500ms);
+  // Cut at the start of the 3 s place phase; only what the logs say after the cut counts.
+  std::size_t air_from = air.log().size(), ground_from = ground.log().size();
   net.cut_link(true);
-  ASSERT_TRUE(air.wait_for_log("link lost", 5s)) << air.log();
-  ASSERT_TRUE(ground.wait_for_log("link to the vehicle lost in place", 5s)) << ground.log();
+  ASSERT_TRUE(air.wait_for_log("link lost", 5s, air_from)) << air.log();
+  ASSERT_TRUE(ground.wait_for_log("link to the vehicle lost in place", 5s, ground_from)) << ground.log();
   std::this_thread::sleep_for(1500ms);
+  air_from = air.log().size();
+  ground_from = ground.log().size();
   net.cut_link(false);
-  ASSERT_TRUE(ground.wait_for_log("link to process 'air' up again", 5s)) << ground.log();
-  ASSERT_TRUE(air.wait_for_log("link to process 'ground' up again", 5s)) << air.log();
+  ASSERT_TRUE(ground.wait_for_log("link to process 'air' up again", 5s, ground_from)) << ground.log();
+  ASSERT_TRUE(air.wait_for_log("link to process 'ground' up again", 5s, air_from)) << air.log();
   // The ground station sees the vehicle's hold in its heartbeats.
-  ASSERT_TRUE(ground.wait_for_log("process 'air' reports hold (its on-board failsafe holds)", 5s)) << ground.log();
+  ASSERT_TRUE(ground.wait_for_log("process 'air' reports hold (its on-board failsafe holds)", 5s, ground_from))
+      << ground.log();
   // The link is back, but neither side goes on without the command.
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
@@ -191,7 +187,11 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
 int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
   const int self = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
   const int target = open(("/var/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
-  if (self < 0 || target < 0 || setns(target, CLONE_NEWNET) != 0) throw std::runtime_error("cannot enter " + ns);
+  if (self < 0 || target < 0 || setns(target, CLONE_NEWNET) != 0) {
+    if (self >= 0) close(self);
+    if (target >= 0) close(target);
+    throw std::runtime_error("cannot enter " + ns);
+  }
   const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -201,6 +201,7 @@ int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
   const bool back = setns(self, CLONE_NEWNET) == 0;
   close(self);
   close(target);
+  if (fd >= 0 && (bound != 0 || !back)) close(fd);
   if (fd < 0 || bound != 0 || !back) throw std::runtime_error("cannot bind a UDP socket to " + std::string(address) + " in " + ns);
   return fd;
 }
@@ -208,10 +209,8 @@ int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
 // The emulator does what netem would: every datagram from the air namespace arrives in the ground
 // namespace no sooner than 50 ms later, and about 5 % never arrive.
 TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
-  std::string why;
-  const auto pair = emulated_pair(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11}, why);
-  if (!pair) GTEST_SKIP() << why;
-  NetnsPair& net = *pair;
+  if (auto why = emulated_link_unavailable()) GTEST_SKIP() << *why;
+  NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 50.0, 0.05, 11});
   const int tx = socket_in(net.air(), "198.18.0.1", 0);
   const int rx = socket_in(net.ground(), "198.18.0.2", 9000);
   sockaddr_in to{};
@@ -229,9 +228,11 @@ TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
       timeout_ms = 0;
     }
   };
+  int send_failures = 0;
   for (int i = 0; i < kSent; ++i) {
     const std::int64_t t = now_ns();
-    ASSERT_EQ(sendto(tx, &t, sizeof t, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to), static_cast<ssize_t>(sizeof t));
+    if (sendto(tx, &t, sizeof t, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) != static_cast<ssize_t>(sizeof t))
+      ++send_failures;
     std::this_thread::sleep_for(1ms);
     drain(0);
   }
@@ -239,6 +240,7 @@ TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
   while (std::chrono::steady_clock::now() < deadline) drain(50);
   close(tx);
   close(rx);
+  ASSERT_EQ(send_failures, 0);
   const auto counts = parse_emulator_report(net.stop_emulator());
   ASSERT_EQ(counts.size(), 2u);
   // Seeded: the same datagrams are dropped on every run (the link carries nothing else).
@@ -249,7 +251,7 @@ TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
   ASSERT_FALSE(delays_ms.empty());
   std::sort(delays_ms.begin(), delays_ms.end());
   EXPECT_GE(delays_ms.front(), 50.0);
-  EXPECT_LT(delays_ms[delays_ms.size() / 2], 60.0);
+  EXPECT_LT(delays_ms[delays_ms.size() / 2], 70.0);  // about 51 ms here; the margin is for a loaded machine
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // one-way delay and random loss, for the DDS tests on kernels without sch_netem (tc netem).
 //
 //   osprey_link_emulator --a NS:DEV --b NS:DEV [--delay-ms 50] [--loss 0.05] [--seed 1]
-//                        [--limit 1000] [--max-seconds 600]
+//                        [--limit 1000] [--max-seconds 600] [--parent PID]
 //
 // It creates a TUN device DEV inside each namespace NS (it exists while the emulator runs), prints
 // "ready" on stdout, and from then on moves every IP packet that one side's kernel sends into its
@@ -11,7 +11,8 @@
 // (ip addr add 198.18.0.1 peer 198.18.0.2 dev DEV) and brings them up. Like netem, at most
 // `limit` packets wait per direction; more are dropped. SIGUSR1 cuts the link (every packet is
 // dropped, as over a radio out of range) and SIGUSR2 restores it. It stops on SIGTERM/SIGINT, when
-// its parent dies, or after max-seconds, and prints what it forwarded and dropped on stderr.
+// its parent dies (with --parent: also if that parent was already gone when it started), when a
+// device fails, or after max-seconds, and prints what it forwarded and dropped on stderr.
 //
 // Written by hand: the kernel's netem is the packaged way to do this, and this tool exists for
 // kernels built without it; no Debian package emulates a lossy link in user space.
@@ -53,13 +54,14 @@ struct Options {
   std::uint64_t seed = 1;
   std::size_t limit = 1000;
   double max_seconds = 600.0;
+  long parent = 0;  ///< exit at once unless this is the parent (it died before PR_SET_PDEATHSIG)
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "osprey_link_emulator: %s\n"
                "usage: osprey_link_emulator --a NS:DEV --b NS:DEV [--delay-ms MS] [--loss P] [--seed N] [--limit N] "
-               "[--max-seconds S]\n",
+               "[--max-seconds S] [--parent PID]\n",
                why.c_str());
   std::exit(2);
 }
@@ -98,6 +100,8 @@ Options parse(int argc, char** argv) {
       o.limit = static_cast<std::size_t>(number(flag, value, 1.0, 1e6));
     } else if (flag == "--max-seconds") {
       o.max_seconds = number(flag, value, 0.0, 86400.0);
+    } else if (flag == "--parent") {
+      o.parent = static_cast<long>(number(flag, value, 1.0, 4194304.0));
     } else {
       usage("unknown option '" + flag + "'");
     }
@@ -145,6 +149,10 @@ struct Direction {
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (o.parent != 0 && static_cast<long>(getppid()) != o.parent) {
+    std::fprintf(stderr, "osprey_link_emulator: parent %ld is gone\n", o.parent);
+    return 1;
+  }
   struct sigaction sa {};
   sa.sa_handler = &on_signal;
   sigaction(SIGTERM, &sa, nullptr);
@@ -191,6 +199,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     for (std::size_t k = 0; k < 2 && ready > 0; ++k) {
+      if (p[k].revents & (POLLERR | POLLHUP | POLLNVAL)) {
+        std::fprintf(stderr, "osprey_link_emulator: device %s in %s failed (poll events %#x)\n", o.dev[k].c_str(),
+                     o.ns[k].c_str(), static_cast<unsigned>(p[k].revents));
+        g_stop = 1;
+        break;
+      }
       if (!(p[k].revents & POLLIN)) continue;
       Direction& d = dir[k];
       while (true) {
