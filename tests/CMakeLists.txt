@@ -59,7 +59,8 @@ file(GLOB OSPREY_DDS_MISSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 add_executable(osprey_dds_mission_tests ${OSPREY_DDS_MISSION_TEST_SOURCES})
 target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_compile_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           OSPREY_CLI="$<TARGET_FILE:osprey>" OSPREY_LINK_EMULATOR="$<TARGET_FILE:osprey_link_emulator>")
+                           OSPREY_CLI="$<TARGET_FILE:osprey>" OSPREY_LINK_EMULATOR="$<TARGET_FILE:osprey_link_emulator>"
+                           $<$<BOOL:${OSPREY_SANITIZE}>:OSPREY_SANITIZE_BUILD>)
 target_include_directories(osprey_dds_mission_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/include ${PROJECT_SOURCE_DIR}/interfaces/include)
 add_dependencies(osprey_dds_mission_tests osprey osprey_link_emulator osprey_plugin_link_failsafe osprey_plugin_nmpc osprey_plugin_pick_and_place
                  osprey_plugin_sim_mujoco)

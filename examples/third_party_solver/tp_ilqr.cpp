@@ -93,7 +93,9 @@ struct Workspace {
     Quu_reg.setZero(nu, nu);
     Qux.setZero(nu, ndx);
     Quu_K.setZero(nu, ndx);
-    llt = Eigen::LLT<MatrixXd>(nu);
+    // Sized by factorizing the identity: assigning a fresh Eigen::LLT(nu) would copy its
+    // never-set ComputationInfo (UBSan: "not a valid value for type 'ComputationInfo'").
+    llt.compute(MatrixXd::Identity(nu, nu));
   }
 };
 

@@ -17,6 +17,18 @@
 
 namespace osprey::test {
 
+/// The split mission runs in real time: under ASan and UBSan (OSPREY_SANITIZE) the NMPC and the
+/// 500 Hz plant miss their deadlines (measured: all 5 mission tests failed, 3 on a tilt abort and
+/// 2 off the drop-off), so the mission tests skip there. They ran under the sanitizers once (session 4, no
+/// sanitizer report); the DDS layer itself is covered there by the unit and DdsDeploy tests.
+#ifdef OSPREY_SANITIZE_BUILD
+inline constexpr bool kSanitizedBuild = true;
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+inline constexpr const char* kRealTimeUnderSanitizers =
+    "a real-time mission needs the optimized build's speed; under the sanitizers the NMPC misses its deadlines";
+
 inline const std::string kSplitGraph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sim_pick_and_place_split.yaml";
 
 /// Environment that selects the deployment's domain and vehicle id (the split graph reads them).

@@ -72,6 +72,7 @@ std::unique_ptr<NetnsPair> make_pair(double delay_ms, double loss, std::string& 
 
 /// Runs the split mission between two fresh namespaces joined by a link with `delay_ms` and `loss`.
 void run_between_namespaces(double delay_ms, double loss, const std::string& vehicle_id) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
   if (auto why = NetnsPair::unavailable()) GTEST_SKIP() << *why;
   if (delay_ms > 0.0 || loss > 0.0)
     if (auto no_netem = NetnsPair::netem_unavailable())
@@ -133,6 +134,7 @@ TEST(DdsMissionNetns, PickAndPlaceSucceedsBetweenNamespaces) { run_between_names
 // mission on stale data, and when the link is back both wait for an explicit resume command, after
 // which the mission completes.
 TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
   if (auto why = emulated_link_unavailable()) GTEST_SKIP() << *why;
   NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";

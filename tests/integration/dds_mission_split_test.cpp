@@ -23,6 +23,7 @@ constexpr double kFailsafePeriod = 0.004;  // failsafe at 250 Hz
 std::string vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
 
 TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
   const auto env = deploy_env(kDomainMissionSplit, vehicle("split"));
   DeployedProcess air("air", env);
   DeployedProcess ground("ground", env);
@@ -46,6 +47,7 @@ TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
 }
 
 TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
   const auto env = deploy_env(kDomainMissionFailsafe, vehicle("failsafe"));
   DeployedProcess air("air", env);
   auto ground = std::make_unique<DeployedProcess>("ground", env);
