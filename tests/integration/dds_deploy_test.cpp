@@ -199,6 +199,12 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
   EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: [sorce.link]}, processes: {air: [sink], ground: [source]}}\n")
                 .find("deploy failsafe 'link_inputs' names unknown node 'sorce' (did you mean 'source'?)"),
             std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: [sink.in]}, processes: {air: [sink], ground: [source]}}\n")
+                .find("deploy failsafe 'link_inputs' sink.in takes osprey.msg.Vector; it must be an input of type osprey.msg.Scalar"),
+            std::string::npos);
+  EXPECT_NE(check_error("deploy: {failsafe: {command: sink.resume}, processes: {air: [sink], ground: [source]}}\n")
+                .find("node 'sink' (plugin 'mock_sink') has no input port 'resume'"),
+            std::string::npos);
   EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: source.link}, processes: {air: [sink], ground: [source]}}\n")
                 .find("deploy failsafe 'link_inputs' must be a list of inputs: [NODE.PORT, ...]"),
             std::string::npos);

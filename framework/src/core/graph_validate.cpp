@@ -11,6 +11,7 @@
 #include "osprey/framework/text.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/message.hpp"
+#include "osprey/messages/vector.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
@@ -340,16 +341,22 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!d.clock.empty() && std::find(process_names.begin(), process_names.end(), d.clock) == process_names.end())
       errors.push_back(d.where.str() + ": deploy 'clock' names unknown process '" + d.clock + "'" +
                        text::did_you_mean(d.clock, process_names));
-    if (!d.failsafe.node.empty() && !index.count(d.failsafe.node))
-      errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'node' names unknown node '" + d.failsafe.node + "'" +
-                       text::did_you_mean(d.failsafe.node, node_names));
-    if (d.failsafe.command && !index.count(d.failsafe.command->node))
-      errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'command' names unknown node '" + d.failsafe.command->node +
-                       "'" + text::did_you_mean(d.failsafe.command->node, node_names));
-    for (const PortRef& r : d.failsafe.link_inputs)
-      if (!index.count(r.node))
-        errors.push_back(d.failsafe.where.str() + ": deploy failsafe 'link_inputs' names unknown node '" + r.node + "'" +
-                         text::did_you_mean(r.node, node_names));
+    // The inputs the deployment feeds itself (heartbeats, resume commands): msg::Scalar inputs.
+    const auto scalar_input = [&](const PortRef& ref, const std::string& role) {
+      if (!index.count(ref.node)) {
+        errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " names unknown node '" + ref.node + "'" +
+                         text::did_you_mean(ref.node, node_names));
+        return;
+      }
+      int node_index = -1;
+      const PortSpec* p = port_of(ref, PortDirection::Input, d.failsafe.where, node_index, "deploy failsafe " + role);
+      if (p && p->type != msg::Scalar::kTypeName)
+        errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " " + ref.str() + " takes " + p->type +
+                         "; it must be an input of type " + std::string(msg::Scalar::kTypeName));
+    };
+    if (!d.failsafe.node.empty()) scalar_input(PortRef{d.failsafe.node, "link"}, "'node'");
+    if (d.failsafe.command) scalar_input(*d.failsafe.command, "'command'");
+    for (const PortRef& r : d.failsafe.link_inputs) scalar_input(r, "'link_inputs'");
     for (std::size_t i = 0; i < g.spec.connections.size(); ++i) {
       const ConnectionSpec& c = g.spec.connections[i];
       auto from = g.process_of.find(c.from.node), to = g.process_of.find(c.to.node);
