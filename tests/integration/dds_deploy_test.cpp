@@ -13,6 +13,8 @@
 #include "../dds/child_process.hpp"
 #include "../dds/dds_test_support.hpp"
 #include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/framework/graph.hpp"
+#include "osprey/framework/plugin_loader.hpp"
 #include "osprey/messages/vector.hpp"
 #include "test_support.hpp"
 
@@ -165,6 +167,29 @@ connections:
 )" + deploy);
   const auto r = test::run_cli("check " + graph.string());
   return std::to_string(r.exit_code) + ": " + r.output;
+}
+
+// A link input hears only the processes its node exchanges messages with: in three processes, the
+// sink (air) hears the ground that feeds it, not the logbook.
+TEST(DdsDeploy, BridgePeersAreTheOtherEndsOfANodesConnections) {
+  test::TempDir dir;
+  const auto file = dir.write("g.yaml", R"(osprey: 1
+nodes:
+  - {name: source, plugin: mock_source, rate: 10}
+  - {name: sink, plugin: mock_sink, rate: 10}
+  - {name: log, plugin: mock_sink, rate: 10}
+  - {name: alone, plugin: mock_source, rate: 10}
+connections:
+  - {from: source.out, to: sink.in}
+  - {from: source.out, to: log.in}
+deploy: {processes: {air: [sink], ground: [source, alone], logbook: [log]}}
+)");
+  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  const ValidatedGraph g = validate_graph(parse_graph(file), loader);
+  EXPECT_EQ(bridge_peers(g, "sink"), std::vector<std::string>{"ground"});
+  EXPECT_EQ(bridge_peers(g, "log"), std::vector<std::string>{"ground"});
+  EXPECT_EQ(bridge_peers(g, "source"), (std::vector<std::string>{"air", "logbook"}));
+  EXPECT_TRUE(bridge_peers(g, "alone").empty());
 }
 
 TEST(DdsDeploy, CheckRejectsABadSplit) {

@@ -439,6 +439,15 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   return g;
 }
 
+std::vector<std::string> bridge_peers(const ValidatedGraph& g, const std::string& node) {
+  std::set<std::string> peers;
+  for (const Bridge& b : g.bridges) {
+    if (b.connection.from.node == node) peers.insert(b.to_process);
+    if (b.connection.to.node == node) peers.insert(b.from_process);
+  }
+  return {peers.begin(), peers.end()};
+}
+
 GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
   if (!g.spec.deploy) throw InputError(g.spec.file.string() + ": --process needs a 'deploy:' section in the graph");
   std::vector<std::string> names;

@@ -16,6 +16,7 @@
 #include "osprey/component.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
+#include "osprey/framework/text.hpp"
 #include "osprey/message.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/framework/dds/topic_name.hpp"
@@ -273,12 +274,19 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
       link.period_s = deploy.failsafe.heartbeat_period_s;
       dds::LinkMonitor& monitor = m.bridges->add_link_monitor(link, [logger](const std::string& i) { logger->info("{}", i); });
       logger->info("heartbeats on DDS topic {} every {} s, peers lost after {} s", link.topic, link.period_s, link.timeout_s);
+      // A link input gets the heartbeats of the processes its node exchanges messages with (all
+      // others if it exchanges none): a third process must not keep a lost vehicle's link fresh.
+      const auto watch = [&](InputBase& in, const std::string& node, const std::string& what) {
+        std::vector<std::string> peers = bridge_peers(m.graph, node);
+        logger->info("heartbeats of {} -> {}", peers.empty() ? std::string("every other process") : text::quoted_list(peers), what);
+        monitor.add_link_input(in, std::move(peers));
+      };
       if (!deploy.failsafe.node.empty()) {
         auto* in = dynamic_cast<InputBase*>(find(deploy.failsafe.node).component->find_port("link"));
         if (!in || in->type().name != msg::Scalar::kTypeName)
           throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'node' '" + deploy.failsafe.node +
                            "' has no input 'link' (osprey.msg.Scalar) for the peers' heartbeats");
-        monitor.add_link_input(*in);
+        watch(*in, deploy.failsafe.node, deploy.failsafe.node + ".link");
         if (auto* status = dynamic_cast<OutputBase*>(find(deploy.failsafe.node).component->find_port("status"));
             status && status->type().name == msg::Vector::kTypeName)
           monitor.follow_status(*status);
@@ -288,8 +296,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
         if (!in || in->type().name != msg::Scalar::kTypeName)
           throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'link_inputs' entry " + ref.str() +
                            " is not an input of type osprey.msg.Scalar");
-        monitor.add_link_input(*in);
-        logger->info("the peers' heartbeats -> {}", ref.str());
+        watch(*in, ref.node, ref.str());
       }
     }
     if (deploy.failsafe.command) {

@@ -1,5 +1,6 @@
 #include "link_monitor.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "osprey/framework/dds/heartbeat.hpp"
@@ -61,9 +62,9 @@ LinkMonitor::~LinkMonitor() {
   reader_.reset();  // no listener calls after this
 }
 
-void LinkMonitor::add_link_input(InputBase& input) {
+void LinkMonitor::add_link_input(InputBase& input, std::vector<std::string> peers) {
   input.mark_connected();
-  link_inputs_.push_back(&input);
+  link_inputs_.push_back(LinkInput{&input, std::move(peers)});
 }
 
 void LinkMonitor::follow_status(OutputBase& status) {
@@ -101,11 +102,12 @@ void LinkMonitor::on_heartbeats() {
     }
     if (came_up) changed_.notify_all();
     if (started_.load()) {
-      for (InputBase* in : link_inputs_) {
+      for (const LinkInput& in : link_inputs_) {
+        if (!in.peers.empty() && std::find(in.peers.begin(), in.peers.end(), h.process) == in.peers.end()) continue;
         auto s = std::make_shared<msg::Scalar>();
         s->stamp = now_();
         s->value = h.mode;
-        in->deliver(std::move(s));
+        in.input->deliver(std::move(s));
       }
     }
   }

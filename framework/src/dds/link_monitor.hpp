@@ -42,8 +42,9 @@ class LinkMonitor {
   LinkMonitor(const LinkMonitor&) = delete;
   LinkMonitor& operator=(const LinkMonitor&) = delete;
 
-  /// Hands every peer heartbeat to `input` (msg::Scalar) once started. Before start().
-  void add_link_input(InputBase& input);
+  /// Hands the heartbeats of the processes in `peers` (all other processes when empty) to `input`
+  /// (msg::Scalar) once started. Before start().
+  void add_link_input(InputBase& input, std::vector<std::string> peers = {});
   /// Sends mode hold while the failsafe's `status` output (msg::Vector, data[0]: 2 hold, 3 land)
   /// reports a hold, normal otherwise. Before start().
   void follow_status(OutputBase& status);
@@ -71,7 +72,11 @@ class LinkMonitor {
   Log info_, warn_;
   MessageWriter writer_;
   std::unique_ptr<MessageReader> reader_;
-  std::vector<InputBase*> link_inputs_;
+  struct LinkInput {
+    InputBase* input;
+    std::vector<std::string> peers;  // empty: every other process
+  };
+  std::vector<LinkInput> link_inputs_;
   std::unique_ptr<StatusTap> status_tap_;
   std::atomic<std::int32_t> mode_{0};  // Heartbeat::kNormal
   std::function<Time()> now_;

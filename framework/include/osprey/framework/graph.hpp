@@ -147,6 +147,10 @@ RawPluginObject create_validated_plugin(PluginLoader& loader, const Value& spec,
 /// Throws InputError if the graph has no `deploy:` or no such process.
 GraphSpec process_spec(const ValidatedGraph& graph, const std::string& process);
 
+/// The processes that `node` exchanges messages with over DDS (the other ends of the bridges to
+/// and from it), sorted and unique; empty when none does.
+std::vector<std::string> bridge_peers(const ValidatedGraph& graph, const std::string& node);
+
 /// Graphviz text of nodes, ports and connections.
 std::string graph_to_dot(const ValidatedGraph& graph);
 
