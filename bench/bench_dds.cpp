@@ -62,7 +62,7 @@ struct EchoPair {
     writer = std::make_unique<osprey::dds::MessageWriter>(participant, ping, type, qos);
     if (listener) {
       reader = std::make_unique<osprey::dds::MessageReader>(participant, pong, type, qos, osprey::dds::IncompatibleQosHandler{},
-                                                            [this] { on_reply(); });
+                                                            [this](std::shared_ptr<const void> m) { on_reply(m.get()); });
       listening.store(true);
     } else {
       reader = std::make_unique<osprey::dds::MessageReader>(participant, pong, type, qos);
@@ -70,18 +70,15 @@ struct EchoPair {
     if (!writer->writer().wait_for_readers(1, 10s) || !reader->reader().wait_for_writers(1, 10s))
       throw std::runtime_error("osprey dds-echo was not discovered");
   }
-  /// Set before replies are expected: called on the receive thread with the time the replies
-  /// were taken and the last of them (a message of `type`). Whoever sets it stops the listener
+  /// Set before replies are expected: called on the receive thread with the time each reply was
+  /// taken and the reply (a message of `type`). Whoever sets it stops the listener
   /// (stop_listening()) before it goes.
   std::function<void(SteadyClock::time_point, const void* reply)> on_reply_at;
-  void on_reply() {
+  void on_reply(const void* reply) {
     if (!listening.load(std::memory_order_acquire)) return;
-    std::shared_ptr<const void> last;
-    const std::size_t n = reader->take([&last](std::shared_ptr<const void> m) { last = std::move(m); });
-    if (n == 0) return;
     const auto t1 = SteadyClock::now();
-    replies.fetch_add(n, std::memory_order_release);
-    if (on_reply_at) on_reply_at(t1, last.get());
+    replies.fetch_add(1, std::memory_order_release);
+    if (on_reply_at) on_reply_at(t1, reply);
   }
   /// No listener call after this returns (deleting the reader waits for one in progress).
   void stop_listening() {

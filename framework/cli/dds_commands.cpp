@@ -185,15 +185,11 @@ int dds_echo(const DdsEchoArgs& a) {
   if (a.history > 0) {
     // Keep-last (ping-pong): reply from Cyclone's receive thread, no thread handoff (as ddsperf's
     // pong). A keep-last writer never waits for acknowledgements, so this cannot block receiving.
-    std::unique_ptr<dds::MessageReader> reader;
-    std::atomic<bool> ready{false};
-    reader = std::make_unique<dds::MessageReader>(participant, a.in, a.type, qos, dds::IncompatibleQosHandler{}, [&] {
-      if (!ready.load()) return;
-      reader->take(reply);
-      touch();
-    });
-    ready.store(true);
-    reader->take(reply);  // what arrived before `ready`
+    const dds::MessageReader reader(participant, a.in, a.type, qos, dds::IncompatibleQosHandler{},
+                                    [&](std::shared_ptr<const void> m) {
+                                      reply(std::move(m));
+                                      touch();
+                                    });
     std::cout << "ready" << std::endl;
     while (!g_stop.load() && !idle()) std::this_thread::sleep_for(50ms);
   } else {

@@ -28,7 +28,6 @@ struct BridgeSet::Outgoing final : OutputTap {
 struct BridgeSet::Incoming {
   std::unique_ptr<MessageReader> reader;
   std::atomic<std::uint64_t> received{0};
-  std::atomic<bool> ready{false};
 };
 
 BridgeSet::BridgeSet(std::uint32_t domain, const NetworkConfig& config, std::function<void(const std::string&)> warn,
@@ -65,13 +64,10 @@ void BridgeSet::add_input(const Bridge& bridge, InputBase& input) {
   input.set_depth(bridge.connection.depth);
   input.mark_connected();
   in->reader = std::make_unique<MessageReader>(participant_, bridge.topic, bridge.type, bridge.connection.qos, fail_,
-                                               [raw, &input] {
-                                                 if (!raw->ready.load()) return;
-                                                 raw->received += raw->reader->take(
-                                                     [&](std::shared_ptr<const void> m) { input.deliver(std::move(m)); });
+                                               [raw, &input](std::shared_ptr<const void> m) {
+                                                 input.deliver(std::move(m));
+                                                 ++raw->received;
                                                });
-  raw->ready.store(true);
-  raw->received += raw->reader->take([&](std::shared_ptr<const void> m) { input.deliver(std::move(m)); });
   incoming_.push_back(std::move(in));
 }
 

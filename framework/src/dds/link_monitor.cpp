@@ -45,10 +45,9 @@ LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log in
       info_(std::move(info)),
       warn_(std::move(warn)),
       writer_(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos()) {
-  reader_ = std::make_unique<MessageReader>(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos(),
-                                            IncompatibleQosHandler{}, [this] { on_heartbeats(); });
-  ready_.store(true);
-  on_heartbeats();
+  reader_ = std::make_unique<MessageReader>(
+      participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos(), IncompatibleQosHandler{},
+      [this](std::shared_ptr<const void> m) { on_heartbeat(*static_cast<const Heartbeat*>(m.get())); });
 }
 
 LinkMonitor::~LinkMonitor() {
@@ -58,7 +57,6 @@ LinkMonitor::~LinkMonitor() {
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
-  ready_.store(false);
   reader_.reset();  // no listener calls after this
 }
 
@@ -72,44 +70,41 @@ void LinkMonitor::follow_status(OutputBase& status) {
   status.add_tap(*status_tap_);
 }
 
-void LinkMonitor::on_heartbeats() {
-  if (!ready_.load()) return;
-  std::vector<Heartbeat> received;
-  reader_->take([&](std::shared_ptr<const void> m) { received.push_back(*static_cast<const Heartbeat*>(m.get())); });
+void LinkMonitor::on_heartbeat(const Heartbeat& h) {
+  if (h.process == options_.process) return;
   const auto now = SteadyClock::now();
-  for (const Heartbeat& h : received) {
-    if (h.process == options_.process) continue;
-    bool came_up = false;
-    {
-      std::lock_guard lock(mutex_);
-      auto [it, fresh] = peers_.try_emplace(h.process);
-      Peer& p = it->second;
-      const double gap = fresh ? 0.0 : std::chrono::duration<double>(now - p.last_seen).count();
-      p.last_seen = now;
-      ++p.heartbeats;
-      p.epoch = h.epoch;
-      if (!fresh && h.mode != p.mode && info_)
-        info_("process '" + h.process + "' reports " + mode_name(h.mode) +
-              (h.mode == Heartbeat::kHold ? " (its on-board failsafe holds)" : ""));
-      else if (fresh && h.mode == Heartbeat::kHold && info_)
-        info_("process '" + h.process + "' reports hold (its on-board failsafe holds)");
-      p.mode = h.mode;
-      if (!p.up) {
-        p.up = true;
-        came_up = true;
-        if (info_) info_("link to process '" + h.process + "' up" + (fresh ? "" : " again after " + seconds(gap) + " s"));
-      }
+  bool came_up = false;
+  {
+    std::lock_guard lock(mutex_);
+    auto [it, fresh] = peers_.try_emplace(h.process);
+    Peer& p = it->second;
+    const double gap = fresh ? 0.0 : std::chrono::duration<double>(now - p.last_seen).count();
+    p.last_seen = now;
+    ++p.heartbeats;
+    p.epoch = h.epoch;
+    if (!fresh && h.mode != p.mode && info_)
+      info_("process '" + h.process + "' reports " + mode_name(h.mode) +
+            (h.mode == Heartbeat::kHold ? " (its on-board failsafe holds)" : ""));
+    else if (fresh && h.mode == Heartbeat::kHold && info_)
+      info_("process '" + h.process + "' reports hold (its on-board failsafe holds)");
+    p.mode = h.mode;
+    if (!p.up) {
+      p.up = true;
+      came_up = true;
+      if (info_) info_("link to process '" + h.process + "' up" + (fresh ? "" : " again after " + seconds(gap) + " s"));
     }
-    if (came_up) changed_.notify_all();
-    if (started_.load()) {
-      for (const LinkInput& in : link_inputs_) {
-        if (!in.peers.empty() && std::find(in.peers.begin(), in.peers.end(), h.process) == in.peers.end()) continue;
-        auto s = std::make_shared<msg::Scalar>();
-        s->stamp = now_();
-        s->value = h.mode;
-        in.input->deliver(std::move(s));
-      }
+  }
+  if (came_up) changed_.notify_all();
+  if (!started_.load()) return;
+  std::shared_ptr<msg::Scalar> s;  // one message for every input that hears this peer
+  for (const LinkInput& in : link_inputs_) {
+    if (!in.peers.empty() && std::find(in.peers.begin(), in.peers.end(), h.process) == in.peers.end()) continue;
+    if (!s) {
+      s = std::make_shared<msg::Scalar>();
+      s->stamp = now_();
+      s->value = h.mode;
     }
+    in.input->deliver(s);
   }
 }
 

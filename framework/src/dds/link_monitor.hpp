@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "osprey/framework/dds/heartbeat.hpp"
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/port.hpp"
 #include "osprey/value.hpp"
@@ -65,7 +66,7 @@ class LinkMonitor {
     bool up = false;
   };
   struct StatusTap;
-  void on_heartbeats();
+  void on_heartbeat(const Heartbeat& h);
   void run();
 
   Options options_;
@@ -82,7 +83,6 @@ class LinkMonitor {
   std::function<Time()> now_;
   std::int64_t epoch_ = 0;
   std::atomic<bool> started_{false};
-  std::atomic<bool> ready_{false};  // reader_ is set: the listener may take
 
   mutable std::mutex mutex_;  // guards peers_, stopping_
   std::condition_variable changed_;

@@ -31,16 +31,24 @@ void MessageWriter::write(const void* message) const {
 }
 
 MessageReader::MessageReader(const Participant& participant, const std::string& topic, std::string_view type_name,
-                             const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos,
-                             DataAvailableHandler on_data)
+                             const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos, MessageSink sink)
     : codec_(&require_codec(type_name, topic)),
+      sink_(std::move(sink)),
       topic_(participant, codec_->descriptor(), topic),
-      reader_(participant, topic_, Qos(qos), std::move(on_incompatible_qos), std::move(on_data)),
+      reader_(participant, topic_, Qos(qos), std::move(on_incompatible_qos),
+              sink_ ? DataAvailableHandler([this] {
+                if (ready_.load()) take(sink_);
+              })
+                    : DataAvailableHandler{}),
       waitset_(participant) {
   waitset_.attach(reader_);
+  if (sink_) {
+    ready_.store(true);
+    take(sink_);  // what arrived before `ready_`
+  }
 }
 
-std::size_t MessageReader::take(const std::function<void(std::shared_ptr<const void>)>& sink) {
+std::size_t MessageReader::take(const MessageSink& sink) {
   std::size_t delivered = 0;
   while (true) {
     void* samples[kTakeBatch] = {};

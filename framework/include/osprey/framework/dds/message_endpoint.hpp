@@ -32,19 +32,21 @@ class MessageWriter {
   Writer writer_;
 };
 
+using MessageSink = std::function<void(std::shared_ptr<const void> message)>;
+
 class MessageReader {
  public:
-  /// Throws InputError if `type_name` has no codec. With `on_data`, Cyclone's receive thread
-  /// calls it when data arrives (it typically calls take()); otherwise use wait() and take().
+  /// Throws InputError if `type_name` has no codec. With `sink`, every message is handed to it,
+  /// converted, on Cyclone's receive thread as it arrives (and, once the reader is made, what
+  /// arrived while it was being made: no sample is missed and none comes before the constructor
+  /// is done with the reader); otherwise use wait() and take().
   MessageReader(const Participant& participant, const std::string& topic, std::string_view type_name,
-                const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos = {}, DataAvailableHandler on_data = {});
+                const QosSpec& qos, IncompatibleQosHandler on_incompatible_qos = {}, MessageSink sink = {});
   /// Takes every available sample and hands each, converted, to `sink`. Samples that fail
   /// conversion are counted in rejected() and skipped. Returns the number delivered.
-  std::size_t take(const std::function<void(std::shared_ptr<const void> message)>& sink);
+  std::size_t take(const MessageSink& sink);
   /// Blocks until data is available or the timeout passes; true if data is available.
   bool wait(std::chrono::nanoseconds timeout) const;
-  /// Wakes a thread blocked in wait().
-  void interrupt() const { waitset_.trigger(); }
   std::uint64_t rejected() const { return rejected_.load(); }
   /// Why the last rejected sample was rejected.
   std::string last_rejection() const;
@@ -54,6 +56,8 @@ class MessageReader {
 
  private:
   const MessageCodec* codec_;
+  MessageSink sink_;
+  std::atomic<bool> ready_{false};  // the constructor is done: the listener may take into sink_
   Topic topic_;
   Reader reader_;
   WaitSet waitset_;
