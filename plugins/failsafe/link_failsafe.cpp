@@ -9,10 +9,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/ocp/problem_file.hpp"
@@ -80,6 +82,9 @@ class LinkFailsafe final : public osprey::Component {
     reference_timeout_ = osprey::from_seconds(p.get_double("reference_timeout_s"));
     land_speed_ = p.get_double("land_speed_mps");
     land_height_ = p.get_double("land_height_m");
+    osprey::msg::Vector status;
+    status.data.resize(3);
+    status_pool_.emplace(status);
   }
 
   void DoStep(Time t) override {
@@ -123,10 +128,11 @@ class LinkFailsafe final : public osprey::Component {
         }
         break;
     }
-    auto st = std::make_shared<osprey::msg::Vector>();
+    std::shared_ptr<osprey::msg::Vector> st = status_pool_->acquire();  // no allocation per step
     st->stamp = t;
-    st->data = {static_cast<double>(status_), last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0,
-                last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0};
+    st->data[0] = static_cast<double>(status_);
+    st->data[1] = last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0;
+    st->data[2] = last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0;
     status_out_.publish(std::move(st));
   }
 
@@ -209,6 +215,7 @@ class LinkFailsafe final : public osprey::Component {
   osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
   osprey::OutputPort<ReferenceTrajectory> reference_out_{*this, "reference"};
   osprey::OutputPort<osprey::msg::Vector> status_out_{*this, "status"};
+  std::optional<osprey::MessagePool<osprey::msg::Vector>> status_pool_;
 
   std::unique_ptr<osprey::Context> model_context_;  // outlives the model
   osprey::PluginPtr<osprey::DynamicsModel> model_;

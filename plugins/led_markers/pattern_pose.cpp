@@ -157,8 +157,10 @@ bool PatternPoseSolver::verify(const Candidate& c, const std::vector<Eigen::Vect
   }
   // Final matches at the refined pose must be the ones it was refined on.
   std::vector<int> final_match;
-  if (match(pose, pixels, K, final_match, options_.match_radius_px) != count || final_match != blob_of_led) {
-    count = match(pose, pixels, K, blob_of_led, options_.match_radius_px);
+  if (const int final_count = match(pose, pixels, K, final_match, options_.match_radius_px);
+      final_count != count || final_match != blob_of_led) {
+    count = final_count;  // the same match at the same pose: keep it rather than run it again
+    blob_of_led.swap(final_match);
     if (count < std::max(4, options_.min_markers)) return false;
   }
   // Outliers: a blob merged with another light, or a smeared pair, is matched but biased, and

@@ -63,7 +63,6 @@ class PatternPoseSolver {
   /// `width` x `height`: the image, for which LEDs a pose predicts visible.
   PoseResult solve(const std::vector<Eigen::Vector2d>& pixels, const Eigen::Matrix3d& K, int width, int height);
 
-  const PoseOptions& options() const { return options_; }
   /// True when every LED lies in one plane (IPPE applies).
   bool coplanar() const { return coplanar_; }
 

@@ -46,10 +46,7 @@ class PoseTracker {
   const geometry::Pose& pose() const { return pose_; }
   /// Covariance of (d_theta, d_p).
   Matrix6 pose_covariance() const { return P_.topLeftCorner<6, 6>(); }
-  Eigen::Vector3d angular_velocity() const { return omega_; }
-  Eigen::Vector3d linear_velocity() const { return velocity_; }
   double age_s(Time t) const { return to_seconds(t - last_update_); }
-  void reset() { active_ = lost_ = false; rejected_in_row_ = 0; }
 
  private:
   void start(Time t, const geometry::Pose& measured, const Matrix6& covariance);

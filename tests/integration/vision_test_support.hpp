@@ -69,30 +69,11 @@ inline msg::CameraFrame make_frame(const cv::Mat& image, const CameraModel& cam,
 /// The led_markers plugin, configured through the loader as `osprey vision detect` does.
 class LedMarkersPlugin {
  public:
-  explicit LedMarkersPlugin(const std::string& params_yaml = "")
-      : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_, "vision") {
+  LedMarkersPlugin() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_, "vision") {
     Value spec = Value::make_map();
     spec.set("plugin", Value::from_string("led_markers"));
     Value params = Value::make_map();
     params.set("markers", Value::from_string(default_markers_file().string()));
-    if (!params_yaml.empty()) {
-      // key: value pairs, numbers only: enough for the tests' overrides.
-      std::size_t start = 0;
-      while (start < params_yaml.size()) {
-        std::size_t end = params_yaml.find(',', start);
-        if (end == std::string::npos) end = params_yaml.size();
-        const std::string item = params_yaml.substr(start, end - start);
-        const std::size_t colon = item.find(':');
-        const std::string key = item.substr(0, colon), value = item.substr(colon + 1);
-        if (value.find_first_not_of("0123456789-") == std::string::npos)
-          params.set(key, Value::from_int(std::stoll(value)));
-        else if (value.find_first_not_of("0123456789.-e") == std::string::npos)
-          params.set(key, Value::from_double(std::stod(value)));
-        else
-          params.set(key, Value::from_string(value));
-        start = end + 1;
-      }
-    }
     spec.set("params", params);
     vision_ = context_.create<Vision>(spec);
   }

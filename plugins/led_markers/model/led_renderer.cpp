@@ -80,32 +80,6 @@ double segment_distance_squared(const Eigen::Vector3d& p0, const Eigen::Vector3d
   return (p0 + s * d1 - (q0 + t * d2)).squaredNorm();
 }
 
-std::vector<LedProjection> project_leds(const MarkerSet& markers, const CameraModel& camera, const SceneSample& sample) {
-  std::vector<LedProjection> out;
-  out.reserve(markers.leds.size());
-  const double cos_limit = std::cos(markers.view_half_angle_rad);
-  for (std::size_t i = 0; i < markers.leds.size(); ++i) {
-    const Led& led = markers.leds[i];
-    LedProjection p;
-    p.led = static_cast<int>(i);
-    const Eigen::Vector3d pc = sample.object_in_camera * led.position;
-    p.depth = pc.z();
-    if (pc.z() < 0.02) {
-      out.push_back(p);
-      continue;
-    }
-    p.pixel = project(camera, pc);
-    const Eigen::Vector3d n = sample.object_in_camera.R * led.normal;
-    const bool facing = n.dot(-pc.normalized()) > cos_limit;
-    p.occluded = occluded_by(sample.occluders, pc);
-    const bool inside = p.pixel.x() >= 0 && p.pixel.y() >= 0 && p.pixel.x() <= camera.width - 1 &&
-                        p.pixel.y() <= camera.height - 1;
-    p.visible = facing && !p.occluded && inside;
-    out.push_back(p);
-  }
-  return out;
-}
-
 cv::Mat render_frame(const MarkerSet& markers, const CameraModel& camera, const std::vector<SceneSample>& samples,
                      const RenderOptions& o, std::mt19937_64& rng) {
   cv::Mat acc(camera.height, camera.width, CV_32F, cv::Scalar(0));

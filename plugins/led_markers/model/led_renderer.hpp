@@ -62,18 +62,6 @@ struct RenderOptions {
   double reflection_blur_px = 1.5;
 };
 
-/// An LED's projection in one sample, before noise.
-struct LedProjection {
-  int led = 0;          ///< index in the marker set
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  ///< distorted pixel coordinates
-  double depth = 0.0;   ///< z in the camera frame [m]
-  bool visible = false; ///< in front, within the view angle, not occluded, inside the image
-  bool occluded = false;
-};
-
-/// Projects every LED of `markers` for one sample (visibility as described above).
-std::vector<LedProjection> project_leds(const MarkerSet& markers, const CameraModel& camera, const SceneSample& sample);
-
 /// Renders one 8-bit mono frame (CV_8UC1, camera.width x camera.height) from `samples` spread
 /// evenly over the exposure (one sample: no motion blur). `rng` draws the noise.
 cv::Mat render_frame(const MarkerSet& markers, const CameraModel& camera, const std::vector<SceneSample>& samples,
