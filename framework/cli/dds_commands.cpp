@@ -43,7 +43,7 @@ void add_domain_options(CLI::App& sub, DomainArgs& a) {
 }
 
 dds::NetworkConfig network_config(const DomainArgs& a) {
-  return a.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(a.dds_config);
+  return dds::network_config_or_loopback(a.dds_config);
 }
 
 std::string qos_text(const std::vector<dds::EndpointInfo>& endpoints) {
@@ -222,10 +222,10 @@ int mission_resume(const ResumeArgs& a) {
     throw InputError(a.graph + ": its deploy section names no 'failsafe: {command: NODE.PORT}' input to resume");
   const std::string vehicle = a.vehicle.empty() ? spec.deploy->vehicle_id : a.vehicle;
   const std::uint32_t domain = a.domain ? *a.domain : spec.deploy->domain;
-  const std::string topic = dds::connection_topic(spec.name, vehicle, "_mission", "command");
-  const dds::Participant participant(domain, a.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(a.dds_config));
+  const std::string topic = dds::mission_command_topic(spec.name, vehicle);
+  const dds::Participant participant(domain, dds::network_config_or_loopback(a.dds_config));
   dds::QosSpec qos;
-  qos.history_depth = 8;
+  qos.history_depth = dds::kMissionCommandDepth;
   const dds::MessageWriter writer(participant, topic, msg::Scalar::kTypeName, qos);
   const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(a.wait_s * 1e9));
   if (!writer.writer().wait_for_readers(1, wait)) {

@@ -51,12 +51,12 @@ std::string deployment_text(const ValidatedGraph& g) {
            b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
   char buf[160];
   std::snprintf(buf, sizeof buf, "  heartbeats every %g s on %s, a peer is lost after %g s\n", d.failsafe.heartbeat_period_s,
-                dds::connection_topic(g.spec.name, d.vehicle_id, "_link", "heartbeat").c_str(), d.failsafe.timeout_s);
+                dds::link_topic(g.spec.name, d.vehicle_id).c_str(), d.failsafe.timeout_s);
   out += buf;
   if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
   if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
   if (d.failsafe.command)
-    out += "  resume: osprey mission resume -> " + dds::connection_topic(g.spec.name, d.vehicle_id, "_mission", "command") +
+    out += "  resume: osprey mission resume -> " + dds::mission_command_topic(g.spec.name, d.vehicle_id) +
            " -> " + d.failsafe.command->str() + "\n";
   return out;
 }

@@ -246,18 +246,28 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
       if (n.resolved->spec->name == name) return n;
     throw std::logic_error("validated graph names unknown node " + name);
   };
+  // Ports the validated graph names (check_ports made the components match their descriptors):
+  // a missing one, or one of another type, is a bug here, not bad input.
+  const auto input = [&](const PortRef& ref, std::string_view type = {}) -> InputBase& {
+    auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
+    if (!in || (!type.empty() && in->type().name != type)) throw std::logic_error("validated graph names no input " + ref.str());
+    return *in;
+  };
+  const auto output = [&](const PortRef& ref, std::string_view type = {}) -> OutputBase& {
+    auto* out = dynamic_cast<OutputBase*>(find(ref.node).component->find_port(ref.port));
+    if (!out || (!type.empty() && out->type().name != type)) throw std::logic_error("validated graph names no output " + ref.str());
+    return *out;
+  };
   for (const ConnectionSpec& c : m.graph.spec.connections) {
-    auto* out = dynamic_cast<OutputBase*>(find(c.from.node).component->find_port(c.from.port));
-    auto* in = dynamic_cast<InputBase*>(find(c.to.node).component->find_port(c.to.port));
-    if (!out || !in) throw std::logic_error("validated connection has no ports: " + c.from.str() + " -> " + c.to.str());
-    in->set_depth(c.depth);
-    out->connect(*in);
+    InputBase& in = input(c.to);
+    in.set_depth(c.depth);
+    output(c.from).connect(in);
   }
   if (!m.options.process.empty() && m.graph.spec.deploy) {
     auto logger = std::make_shared<spdlog::logger>("dds", m.shared.sinks.begin(), m.shared.sinks.end());
     m.dds_logger = logger;
     const dds::NetworkConfig config =
-        m.options.dds_config.empty() ? dds::loopback_config() : dds::load_network_config(m.options.dds_config);
+        dds::network_config_or_loopback(m.options.dds_config);
     Shared* shared = &m.shared;
     m.bridges = std::make_unique<dds::BridgeSet>(
         m.graph.spec.deploy->domain, config, [logger](const std::string& w) { logger->warn("{}", w); },
@@ -268,7 +278,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
     const DeploySpec& deploy = *m.graph.spec.deploy;
     {
       dds::LinkMonitor::Options link;
-      link.topic = dds::connection_topic(m.graph.spec.name, deploy.vehicle_id, "_link", "heartbeat");
+      link.topic = dds::link_topic(m.graph.spec.name, deploy.vehicle_id);
       link.process = m.options.process;
       link.timeout_s = deploy.failsafe.timeout_s;
       link.period_s = deploy.failsafe.heartbeat_period_s;
@@ -281,49 +291,33 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
         logger->info("heartbeats of {} -> {}", peers.empty() ? std::string("every other process") : text::quoted_list(peers), what);
         monitor.add_link_input(in, std::move(peers));
       };
+      // validate_graph checked that these are msg::Scalar inputs.
       if (!deploy.failsafe.node.empty()) {
-        auto* in = dynamic_cast<InputBase*>(find(deploy.failsafe.node).component->find_port("link"));
-        if (!in || in->type().name != msg::Scalar::kTypeName)
-          throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'node' '" + deploy.failsafe.node +
-                           "' has no input 'link' (osprey.msg.Scalar) for the peers' heartbeats");
-        watch(*in, deploy.failsafe.node, deploy.failsafe.node + ".link");
+        const PortRef link_in{deploy.failsafe.node, "link"};
+        watch(input(link_in, msg::Scalar::kTypeName), link_in.node, link_in.str());
         if (auto* status = dynamic_cast<OutputBase*>(find(deploy.failsafe.node).component->find_port("status"));
             status && status->type().name == msg::Vector::kTypeName)
           monitor.follow_status(*status);
       }
-      for (const PortRef& ref : deploy.failsafe.link_inputs) {
-        auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
-        if (!in || in->type().name != msg::Scalar::kTypeName)
-          throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'link_inputs' entry " + ref.str() +
-                           " is not an input of type osprey.msg.Scalar");
-        watch(*in, ref.node, ref.str());
-      }
+      for (const PortRef& ref : deploy.failsafe.link_inputs) watch(input(ref, msg::Scalar::kTypeName), ref.node, ref.str());
     }
     if (deploy.failsafe.command) {
       const PortRef& ref = *deploy.failsafe.command;
-      auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
-      if (!in || in->type().name != msg::Scalar::kTypeName)
-        throw InputError(m.graph.spec.file.string() + ": deploy failsafe 'command' " + ref.str() +
-                         " is not an input of type osprey.msg.Scalar");
       Bridge b;
       b.connection.to = ref;
-      b.connection.depth = 8;
-      b.connection.qos.history_depth = 8;
+      b.connection.depth = dds::kMissionCommandDepth;
+      b.connection.qos.history_depth = dds::kMissionCommandDepth;
       b.type = std::string(msg::Scalar::kTypeName);
-      b.topic = dds::connection_topic(m.graph.spec.name, deploy.vehicle_id, "_mission", "command");
-      m.bridges->add_input(b, *in);
+      b.topic = dds::mission_command_topic(m.graph.spec.name, deploy.vehicle_id);
+      m.bridges->add_input(b, input(ref, msg::Scalar::kTypeName));
       logger->info("DDS topic {} (osprey mission resume) -> {}", b.topic, ref.str());
     }
     for (const Bridge& b : m.graph.bridges) {
       if (b.from_process == m.options.process) {
-        auto* out = dynamic_cast<OutputBase*>(find(b.connection.from.node).component->find_port(b.connection.from.port));
-        if (!out || out->type().name != b.type) throw std::logic_error("bridge without its output: " + b.connection.from.str());
-        m.bridges->add_output(b, *out);
+        m.bridges->add_output(b, output(b.connection.from, b.type));
         logger->info("{} -> DDS topic {} ({}, {})", b.connection.from.str(), b.topic, b.type, dds::to_string(b.connection.qos));
       } else if (b.to_process == m.options.process) {
-        auto* in = dynamic_cast<InputBase*>(find(b.connection.to.node).component->find_port(b.connection.to.port));
-        if (!in || in->type().name != b.type) throw std::logic_error("bridge without its input: " + b.connection.to.str());
-        m.bridges->add_input(b, *in);
+        m.bridges->add_input(b, input(b.connection.to, b.type));
         logger->info("DDS topic {} -> {} ({}, {})", b.topic, b.connection.to.str(), b.type, dds::to_string(b.connection.qos));
       }
     }

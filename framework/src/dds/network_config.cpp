@@ -54,6 +54,10 @@ std::vector<std::string> string_list(const Value& v, const std::string& what) {
 
 NetworkConfig loopback_config() { return NetworkConfig{}; }
 
+NetworkConfig network_config_or_loopback(const std::filesystem::path& file) {
+  return file.empty() ? loopback_config() : load_network_config(file);
+}
+
 NetworkConfig load_network_config(const std::filesystem::path& file) {
   const Value root = load_yaml_file(file);
   if (!root.is_map())

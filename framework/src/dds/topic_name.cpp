@@ -21,6 +21,14 @@ std::string connection_topic(std::string_view graph, std::string_view vehicle_id
          topic_component(port);
 }
 
+std::string link_topic(std::string_view graph, std::string_view vehicle_id) {
+  return connection_topic(graph, vehicle_id, "_link", "heartbeat");
+}
+
+std::string mission_command_topic(std::string_view graph, std::string_view vehicle_id) {
+  return connection_topic(graph, vehicle_id, "_mission", "command");
+}
+
 bool valid_topic_name(std::string_view name) {
   return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return allowed(c) || c == '/'; });
 }

@@ -33,6 +33,9 @@ NetworkConfig loopback_config();
 /// max_auto_participant_index). Throws InputError naming the file, line and field.
 NetworkConfig load_network_config(const std::filesystem::path& file);
 
+/// `file`'s config (load_network_config), or loopback_config() when `file` is empty.
+NetworkConfig network_config_or_loopback(const std::filesystem::path& file);
+
 /// The Cyclone XML configuration for `config` (<CycloneDDS><Domain Id="any">...). Validates every
 /// address and name first (no XML metacharacters can reach Cyclone); throws InputError.
 std::string to_cyclone_xml(const NetworkConfig& config);

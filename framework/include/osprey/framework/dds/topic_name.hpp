@@ -16,6 +16,13 @@ std::string topic_component(std::string_view part);
 std::string connection_topic(std::string_view graph, std::string_view vehicle_id, std::string_view node,
                              std::string_view port);
 
+/// The deployment's own topics: heartbeats ("osprey/<graph>/<vehicle_id>/_link/heartbeat") and
+/// the mission commands of `osprey mission resume` (".../_mission/command", reliable, keep last
+/// kMissionCommandDepth).
+std::string link_topic(std::string_view graph, std::string_view vehicle_id);
+std::string mission_command_topic(std::string_view graph, std::string_view vehicle_id);
+inline constexpr int kMissionCommandDepth = 8;
+
 /// Whether Cyclone accepts `name` as a topic name.
 bool valid_topic_name(std::string_view name);
 
