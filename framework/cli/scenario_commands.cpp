@@ -94,14 +94,6 @@ std::vector<double> numbers(const Value& v, const std::string& what) {
   return out;
 }
 
-void check_keys(const Value& m, const std::vector<std::string>& allowed, const std::string& what) {
-  for (const auto& [k, e] : m.as_map())
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(e.where(), "unknown key '" + k + "' in " + what + "; expected one of " + list);
-    }
-}
 
 Scenario load_scenario(const fs::path& file) {
   const Value root = load_yaml_file(file);

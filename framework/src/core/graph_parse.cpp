@@ -24,13 +24,6 @@ constexpr double kMinRateHz = 1e-3;
 constexpr double kMaxRateHz = 1e9;
 constexpr int kMaxIncludeDepth = 16;
 
-void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) {
-  for (const auto& [k, v] : map.as_map())
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      throw InputError(v.key_where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
-                                      "; expected one of " + text::quoted_list(allowed));
-}
-
 const Value& require_key(const Value& map, const std::string& key, const std::string& what) {
   const Value* v = map.find(key);
   if (!v || v->is_null()) throw InputError(map.where(), what + " is missing required key '" + key + "'");

@@ -2,12 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "osprey/framework/text.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey {
@@ -209,6 +211,13 @@ std::string to_display_string(const Value& v) {
   std::string out;
   append_display(out, v);
   return out;
+}
+
+void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) {
+  for (const auto& [k, v] : map.as_map())
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      throw InputError(v.key_where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
+                                      "; expected one of " + text::quoted_list(allowed));
 }
 
 }  // namespace osprey

@@ -65,10 +65,7 @@ NetworkConfig load_network_config(const std::filesystem::path& file) {
                      "a DDS deploy config must be a map with 'interfaces' and 'peers'");
   static const std::vector<std::string> keys = {"osprey_dds", "description", "interfaces", "peers", "allow_multicast",
                                                 "max_auto_participant_index"};
-  for (const auto& [k, v] : root.as_map())
-    if (std::find(keys.begin(), keys.end(), k) == keys.end())
-      throw InputError(v.key_where(), "unknown key '" + k + "' in a DDS deploy config" + text::did_you_mean(k, keys) +
-                                          "; expected one of " + text::quoted_list(keys));
+  check_keys(root, keys, "a DDS deploy config");
   NetworkConfig c;
   c.source = file.string();
   const Value* interfaces = root.find("interfaces");

@@ -52,10 +52,7 @@ QosSpec parse_qos(const Value& v, const QosSpec& defaults) {
   if (!v.is_map())
     throw InputError(v.where(), "'qos' must be a map {reliability, history, deadline, lifespan, durability}, got " +
                                     to_display_string(v));
-  for (const auto& [k, e] : v.as_map())
-    if (std::find(kQosKeys.begin(), kQosKeys.end(), k) == kQosKeys.end())
-      throw InputError(e.key_where(), "unknown key '" + k + "' in 'qos'" + text::did_you_mean(k, kQosKeys) +
-                                          "; expected one of " + text::quoted_list(kQosKeys));
+  check_keys(v, kQosKeys, "'qos'");
   if (const Value* r = v.find("reliability"))
     q.reliability = choice(*r, kReliability, "reliability") == "reliable" ? QosSpec::Reliability::kReliable
                                                                           : QosSpec::Reliability::kBestEffort;

@@ -54,13 +54,6 @@ std::vector<std::string> cost_keys(const std::string& type) {
 
 // ---- value helpers -------------------------------------------------------------------------------
 
-void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) {
-  for (const auto& [k, v] : map.as_map())
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      throw InputError(v.key_where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
-                                          "; expected one of " + text::quoted_list(allowed));
-}
-
 const Value* find_set(const Value& map, const std::string& key) {
   const Value* v = map.find(key);
   return v && !v->is_null() ? v : nullptr;

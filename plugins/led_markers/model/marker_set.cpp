@@ -17,7 +17,7 @@ namespace {
   throw InputError(at.where(), "marker set field '" + field + "': " + what);
 }
 
-void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& where) {
+void check_fields(const Value& map, const std::vector<std::string>& allowed, const std::string& where) {
   for (const auto& [key, value] : map.as_map()) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       throw InputError(value.key_where(), "unknown marker set field '" + where + key + "'" +
@@ -71,7 +71,7 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) throw InputError(file.string() + ": marker set file not found");
   const Value root = load_yaml_file(file);
   if (!root.is_map()) throw InputError(root.where(), "a marker set file must be a map (name, leds, grasp_point, ...)");
-  check_keys(root, {"name", "description", "led_diameter", "view_half_angle_deg", "default_normal", "leds", "grasp_point"}, "");
+  check_fields(root, {"name", "description", "led_diameter", "view_half_angle_deg", "default_normal", "leds", "grasp_point"}, "");
   MarkerSet m;
   m.file = file;
   if (const Value* n = root.find("name")) {
@@ -103,7 +103,7 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
     const Value& e = leds.as_list()[i];
     const std::string field = "leds[" + std::to_string(i) + "]";
     if (!e.is_map()) fail(e, field, "expected a map {name, position[, normal]}");
-    check_keys(e, {"name", "position", "normal"}, field + ".");
+    check_fields(e, {"name", "position", "normal"}, field + ".");
     Led led;
     if (const Value* n = e.find("name")) {
       if (!n->is_string()) fail(*n, field + ".name", "expected a string");
@@ -136,7 +136,7 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
 
   const Value& grasp = required(root, "grasp_point", "grasp_point");
   if (!grasp.is_map()) fail(grasp, "grasp_point", "expected a map {position[, orientation]}");
-  check_keys(grasp, {"position", "orientation"}, "grasp_point.");
+  check_fields(grasp, {"position", "orientation"}, "grasp_point.");
   m.grasp.p = fixed_vector<3>(required(grasp, "position", "grasp_point.position"), "grasp_point.position");
   if (const Value* q = grasp.find("orientation")) {
     const Eigen::Vector4d wxyz = fixed_vector<4>(*q, "grasp_point.orientation");

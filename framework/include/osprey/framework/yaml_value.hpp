@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "osprey/value.hpp"
 
@@ -18,6 +19,10 @@ Value load_yaml_file(const std::filesystem::path& file);
 Value load_yaml_string(std::string_view text, const std::string& origin);
 /// A YAML scalar or flow value given on the command line (--set k=v).
 Value parse_yaml_scalar(std::string_view text, const std::string& origin);
+
+/// Throws InputError at the first key of map `map` not in `allowed`: "unknown key 'K' in WHAT
+/// (did you mean ...?); expected one of ...".
+void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what);
 
 /// Writes a Value as YAML flow / JSON-like text (for messages and `osprey plugins`).
 std::string to_display_string(const Value& v);
