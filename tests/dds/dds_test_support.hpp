@@ -24,6 +24,9 @@ inline constexpr std::uint32_t kDomainMissionFailsafe = 124;
 inline constexpr std::uint32_t kDomainMissionNetns = 125;
 
 /// "osprey_test/<pid>/<n>/<name>": unique per process and call (name sanitized for Cyclone).
+/// A vehicle id of this test process: parallel runs share a domain without crosstalk.
+inline std::string unique_vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
+
 inline std::string unique_topic(const std::string& name) {
   static std::atomic<int> counter{0};
   return "osprey_test/" + std::to_string(::getpid()) + "/" + std::to_string(counter++) + "/" +

@@ -25,6 +25,7 @@
 #include <tuple>
 #include <vector>
 
+#include "../integration/test_support.hpp"
 #include "child_process.hpp"
 
 namespace osprey::test {
@@ -124,9 +125,7 @@ class NetnsPair {
     trap_emulator_ = 0;
     emulator_->stop();
     emulator_.reset();
-    std::string text;
-    shell("cat " + emulator_log_.string(), &text);
-    return text;
+    return read_file(emulator_log_);
   }
 
  private:
@@ -160,9 +159,7 @@ class NetnsPair {
         std::vector<std::string>{}, emulator_log_.string());
     const auto ready = emulator_->read_line(std::chrono::milliseconds(5000));
     if (!ready || *ready != "ready") {
-      std::string err;
-      shell("cat " + emulator_log_.string(), &err);
-      throw std::runtime_error("osprey_link_emulator did not start: " + err);
+      throw std::runtime_error("osprey_link_emulator did not start: " + read_file(emulator_log_));
     }
     trap_emulator_ = emulator_->pid();
     for (const auto& [ns, dev, self, peer] :

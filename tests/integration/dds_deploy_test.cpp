@@ -25,7 +25,6 @@ using namespace std::chrono_literals;
 
 const std::string kGraph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/two_process.yaml";
 
-std::string vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
 
 struct Process {
   test::TempDir dir;
@@ -45,7 +44,7 @@ struct Process {
 };
 
 TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
-  const std::string v = vehicle("pair");
+  const std::string v = test::unique_vehicle("pair");
   Process air("air", v, "reliable");
   Process ground("ground", v, "reliable");
   ASSERT_EQ(air.wait(), 0) << air.log();
@@ -66,7 +65,7 @@ TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
 }
 
 TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {
-  const std::string v1 = vehicle("one"), v2 = vehicle("two");
+  const std::string v1 = test::unique_vehicle("one"), v2 = test::unique_vehicle("two");
   Process air1("air", v1, "reliable", {"--set", "sink.expect_max_messages=105"});
   Process air2("air", v2, "reliable", {"--set", "sink.expect_last=[2.0, 2.0, 2.0]", "--set", "sink.expect_max_messages=105"});
   Process ground1("ground", v1, "reliable");
@@ -92,7 +91,7 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
   // command topic on the same domain sees nothing. Reliable readers with the deployed process's
   // QoS (the command waits for their acknowledgement).
   const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sim_pick_and_place_split.yaml";
-  const std::string v1 = vehicle("cmd_one"), v2 = vehicle("cmd_two");
+  const std::string v1 = test::unique_vehicle("cmd_one"), v2 = test::unique_vehicle("cmd_two");
   const std::string domain = std::to_string(test::kDomainDeploy);
   const auto topic = [](const std::string& v) { return "osprey/sim_pick_and_place_split/" + v + "/_mission/command"; };
   const dds::Participant participant(test::kDomainDeploy);
@@ -114,13 +113,13 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
   EXPECT_EQ(got1, std::vector<double>{1.0});
   EXPECT_TRUE(got2.empty());
   // Nobody reads a third vehicle's commands: the command fails loudly instead of vanishing.
-  const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + vehicle("none") + " --wait 1");
+  const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + test::unique_vehicle("none") + " --wait 1");
   EXPECT_EQ(nobody.exit_code, 1);
   EXPECT_NE(nobody.output.find("no process reads"), std::string::npos) << nobody.output;
 }
 
 TEST(DdsDeploy, QosMismatchFailsTheRunLoudly) {
-  const std::string v = vehicle("mismatch");
+  const std::string v = test::unique_vehicle("mismatch");
   // The mismatch stops both runs as soon as discovery reports it; the long duration only gives a
   // slow (loaded or sanitized) machine time to get there (at 2 s, one ASan run ended first).
   // Both sides fail because the first to notice keeps its endpoints for BridgeSet's linger.

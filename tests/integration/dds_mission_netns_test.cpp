@@ -82,7 +82,7 @@ void run_between_namespaces(double delay_ms, double loss, const std::string& veh
   std::printf("link: %s\n", how.c_str());
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
   // The namespaces isolate the network: the domain id need not differ from other tests, but does.
-  const auto env = deploy_env(kDomainMissionNetns, vehicle_id + "_" + std::to_string(::getpid()));
+  const auto env = deploy_env(kDomainMissionNetns, unique_vehicle(vehicle_id));
   std::string addr;
   ASSERT_EQ(shell(ip_tool() + " -n " + net->ground() + " -4 addr show", &addr), 0) << addr;
   ASSERT_NE(addr.find("198.18.0.2"), std::string::npos) << addr;
@@ -138,7 +138,7 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   if (auto why = emulated_link_unavailable()) GTEST_SKIP() << *why;
   NetnsPair net(NetnsPair::EmulatedLink{OSPREY_LINK_EMULATOR, 1.0, 0.0, 3});
   const std::string configs = std::string(OSPREY_SOURCE_DIR) + "/configs/dds/";
-  const std::string vehicle = "cut_" + std::to_string(::getpid());
+  const std::string vehicle = unique_vehicle("cut");
   const auto env = deploy_env(kDomainMissionNetns, vehicle);
   DeployedProcess air("air", env, {"--dds-config", configs + "two_host_air.yaml"}, NetnsPair::exec_in(net.air()));
   DeployedProcess ground("ground", env, {"--dds-config", configs + "two_host_ground.yaml"}, NetnsPair::exec_in(net.ground()));

@@ -20,11 +20,9 @@ using namespace std::chrono_literals;
 constexpr double kTimeout = 0.5;         // deploy.failsafe.timeout_s of the split graph
 constexpr double kFailsafePeriod = 0.004;  // failsafe at 250 Hz
 
-std::string vehicle(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
-
 TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  const auto env = deploy_env(kDomainMissionSplit, vehicle("split"));
+  const auto env = deploy_env(kDomainMissionSplit, unique_vehicle("split"));
   DeployedProcess air("air", env);
   DeployedProcess ground("ground", env);
   ASSERT_EQ(ground.wait(60s), 0) << ground.log();
@@ -48,7 +46,7 @@ TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
 
 TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  const auto env = deploy_env(kDomainMissionFailsafe, vehicle("failsafe"));
+  const auto env = deploy_env(kDomainMissionFailsafe, unique_vehicle("failsafe"));
   DeployedProcess air("air", env);
   auto ground = std::make_unique<DeployedProcess>("ground", env);
   // Kill the ground while the vehicle carries the object to the drop-off.
@@ -66,7 +64,7 @@ TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
   const CommandResult resume = run_cli("mission resume " + kSplitGraph + " --domain " +
-                                       std::to_string(kDomainMissionFailsafe) + " --vehicle " + vehicle("failsafe"));
+                                       std::to_string(kDomainMissionFailsafe) + " --vehicle " + unique_vehicle("failsafe"));
   ASSERT_EQ(resume.exit_code, 0) << resume.output;
   ASSERT_EQ(ground2->wait(60s), 0) << ground2->log();
   ASSERT_EQ(air.wait(20s), 0) << air.log();

@@ -240,8 +240,6 @@ class Parser {
     conn.qos.history_depth = static_cast<std::int32_t>(conn.depth);
     if (const Value* q = c.find("qos")) {
       conn.qos = dds::parse_qos(*q, conn.qos);
-      conn.qos_given = true;
-      conn.qos_where = q->where();
     }
     return conn;
   }
@@ -279,7 +277,6 @@ class Parser {
         throw InputError(f->where(), "deploy 'failsafe' must be a map {timeout_s, action: hold|land, heartbeat_period_s, node, command}");
       check_keys(*f, kFailsafeKeys, "deploy 'failsafe'");
       DeploySpec::Failsafe& fo = deploy.failsafe;
-      deploy.failsafe_given = true;
       fo.where = f->where();
       if (const Value* v = f->find("timeout_s")) fo.timeout_s = positive_number(*v, "deploy failsafe 'timeout_s'");
       if (const Value* v = f->find("heartbeat_period_s")) fo.heartbeat_period_s = positive_number(*v, "deploy failsafe 'heartbeat_period_s'");
@@ -376,21 +373,21 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
     Value v = parse_yaml_scalar(text, where.file);
     parser.apply_override(path, std::move(v), where);
   }
-  // The failsafe node takes its timeout and action from the deploy section (one place for both).
-  if (auto& d = parser.spec.deploy; d && d->failsafe_given && !d->failsafe.node.empty())
-    for (NodeSpec& n : parser.spec.nodes)
-      if (n.name == d->failsafe.node) {
-        if (!n.params.is_map()) n.params = Value::make_map();
-        n.params.set("timeout_s", Value::from_double(d->failsafe.timeout_s));
-        n.params.set("action", Value::from_string(d->failsafe.action));
+  // The failsafe node takes its timeout and action from the deploy section (one place for both),
+  // and the nodes of link_inputs the timeout as link_timeout_s.
+  if (const auto& d = parser.spec.deploy) {
+    const auto set_param = [&](const std::string& node, const std::string& key, Value v) {
+      if (NodeSpec* n = parser.find_node(node)) {
+        if (!n->params.is_map()) n->params = Value::make_map();
+        n->params.set(key, std::move(v));
       }
-  if (auto& d = parser.spec.deploy; d && d->failsafe_given)
-    for (const PortRef& r : d->failsafe.link_inputs)
-      for (NodeSpec& n : parser.spec.nodes)
-        if (n.name == r.node) {
-          if (!n.params.is_map()) n.params = Value::make_map();
-          n.params.set("link_timeout_s", Value::from_double(d->failsafe.timeout_s));
-        }
+    };
+    if (!d->failsafe.node.empty()) {
+      set_param(d->failsafe.node, "timeout_s", Value::from_double(d->failsafe.timeout_s));
+      set_param(d->failsafe.node, "action", Value::from_string(d->failsafe.action));
+    }
+    for (const PortRef& r : d->failsafe.link_inputs) set_param(r.node, "link_timeout_s", Value::from_double(d->failsafe.timeout_s));
+  }
   return std::move(parser.spec);
 }
 

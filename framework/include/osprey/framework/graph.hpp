@@ -42,8 +42,7 @@ struct ConnectionSpec {
   /// DDS QoS when the connection crosses processes (`qos:`; docs/dds.md). Default: reliable,
   /// history = depth, volatile, no deadline or lifespan.
   dds::QosSpec qos;
-  bool qos_given = false;
-  SourceLocation where, from_where, to_where, qos_where;
+  SourceLocation where, from_where, to_where;
 };
 
 /// `deploy:` — which process runs which node (docs/dds.md). Connections between processes become
@@ -71,7 +70,6 @@ struct DeploySpec {
     SourceLocation where;
   };
   Failsafe failsafe;
-  bool failsafe_given = false;
   SourceLocation where;
 };
 
