@@ -70,7 +70,8 @@ std::string source_sink_pairs_yaml(int pairs, double rate_hz, double duration_s)
 
 /// `count` unconnected nodes of `plugin`, each at `rate_hz`.
 std::string independent_nodes_yaml(const std::string& plugin, int count, double rate_hz, double duration_s) {
-  std::string y = "osprey: 1\nname: bench_" + plugin + "\nseed: 1\nduration: " + std::to_string(duration_s) + "\nnodes:\n";
+  std::string y =
+      "osprey: 1\nname: bench_" + plugin + "\nseed: 1\nduration: " + std::to_string(duration_s) + "\nnodes:\n";
   for (int i = 0; i < count; ++i)
     y += "  - {name: n" + std::to_string(i) + ", plugin: " + plugin + ", rate: " + std::to_string(rate_hz) + "}\n";
   return y;
@@ -237,10 +238,12 @@ void BM_ExecutorTick(benchmark::State& state) {
 [[maybe_unused]] const bool kRegistered = [] {
   for (int nodes : {50}) {
     const std::string base = "BM_GraphLoad/" + std::to_string(nodes);
-    benchmark::RegisterBenchmark(base.c_str(), [nodes](benchmark::State& s) { graph_load(s, nodes, false); })
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((base + "/cold").c_str(), [nodes](benchmark::State& s) { graph_load(s, nodes, true); })
-        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(base.c_str(), [nodes](benchmark::State& s) {
+      graph_load(s, nodes, false);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((base + "/cold").c_str(), [nodes](benchmark::State& s) {
+      graph_load(s, nodes, true);
+    })->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("BM_PortDelivery", BM_PortDelivery)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("BM_PortDelivery/with_alloc", BM_PortDeliveryWithAlloc)->Unit(benchmark::kNanosecond);

@@ -6,16 +6,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
-#include <chrono>
-#include <cstdio>
-#include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../tests/dds/child_process.hpp"
@@ -61,8 +61,9 @@ struct EchoPair {
     qos.history_depth = history;
     writer = std::make_unique<osprey::dds::MessageWriter>(participant, ping, type, qos);
     if (listener) {
-      reader = std::make_unique<osprey::dds::MessageReader>(participant, pong, type, qos, osprey::dds::IncompatibleQosHandler{},
-                                                            [this](std::shared_ptr<const void> m) { on_reply(m.get()); });
+      reader = std::make_unique<osprey::dds::MessageReader>(
+          participant, pong, type, qos, osprey::dds::IncompatibleQosHandler{},
+          [this](std::shared_ptr<const void> m) { on_reply(m.get()); });
       listening.store(true);
     } else {
       reader = std::make_unique<osprey::dds::MessageReader>(participant, pong, type, qos);
@@ -192,7 +193,10 @@ void BM_DdsRoundTrip_state(benchmark::State& state) {
     state.SkipWithError(e.what());
   }
 }
-BENCHMARK(BM_DdsRoundTrip_state)->Name("BM_DdsRoundTrip/state")->UseManualTime()->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_DdsRoundTrip_state)
+    ->Name("BM_DdsRoundTrip/state")
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
     ->MinTime(2.0);
 
 // Reference trajectories (N = 100 stages of the 17-value state, 6 controls: 1717 + 600 doubles,
@@ -231,13 +235,17 @@ void BM_DdsThroughput_reference_N100(benchmark::State& state) {
     const auto bytes = static_cast<std::int64_t>((r.states.size() + r.controls.size()) * sizeof(double));
     state.SetItemsProcessed(static_cast<std::int64_t>(received));
     state.SetBytesProcessed(static_cast<std::int64_t>(received) * bytes);
-    state.counters["states_per_s"] = benchmark::Counter(static_cast<double>(received) * 101, benchmark::Counter::kIsRate);
+    state.counters["states_per_s"] =
+        benchmark::Counter(static_cast<double>(received) * 101, benchmark::Counter::kIsRate);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
   }
 }
-BENCHMARK(BM_DdsThroughput_reference_N100)->Name("BM_DdsThroughput/reference_N100")->Unit(benchmark::kMicrosecond)
-    ->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_DdsThroughput_reference_N100)
+    ->Name("BM_DdsThroughput/reference_N100")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 /// Median of the "50%" figures of ddsperf ping's per-second lines ("... 50% 16.074us ..."). These
 /// are half round trips: ddsperf's ping records (time the pong was taken - its ping's source
@@ -274,11 +282,14 @@ void BM_DdsperfRoundTrip_size152(benchmark::State& state) {
       break;
     }
     state.SetIterationTime(2.0 * half * 1e-6);
-    state.counters["ddsperf_rtt_p50_us"] = 2.0 * half;   // the round trip, as BM_DdsRoundTrip's rtt_p50_us
-    state.counters["ddsperf_printed_p50_us"] = half;     // what ddsperf prints: half of it
+    state.counters["ddsperf_rtt_p50_us"] = 2.0 * half;  // the round trip, as BM_DdsRoundTrip's rtt_p50_us
+    state.counters["ddsperf_printed_p50_us"] = half;    // what ddsperf prints: half of it
   }
 }
-BENCHMARK(BM_DdsperfRoundTrip_size152)->Name("BM_DdsperfRoundTrip/size152")->UseManualTime()->Iterations(1)
+BENCHMARK(BM_DdsperfRoundTrip_size152)
+    ->Name("BM_DdsperfRoundTrip/size152")
+    ->UseManualTime()
+    ->Iterations(1)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -25,8 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace mb = osprey::multibody;
 
-constexpr double kDt = 0.01;        // [s], the NMPC step of the paper's experiments
-constexpr int kStates = 64;         // distinct states cycled through, so no branch pattern is learnt
+constexpr double kDt = 0.01;  // [s], the NMPC step of the paper's experiments
+constexpr int kStates = 64;   // distinct states cycled through, so no branch pattern is learnt
 constexpr unsigned kSeed = 20240607;
 
 fs::path source_dir() {
@@ -34,9 +34,7 @@ fs::path source_dir() {
   return OSPREY_SOURCE_DIR;
 }
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 /// A model and a fixed set of random states near hover (small tilt and rates, joints anywhere in
 /// their limits) with the hover controls of each joint configuration plus a small perturbation.
@@ -47,8 +45,8 @@ struct Workload {
     const int n = model.num_joints(), nrot = model.num_rotors();
     for (int s = 0; s < kStates; ++s) {
       mb::State x = model.neutral_state();
-      x.g.R = osprey::geometry::so3_exp(Eigen::Vector3d(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2),
-                                                        uniform(rng, -3.1, 3.1)));
+      x.g.R = osprey::geometry::so3_exp(
+          Eigen::Vector3d(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -3.1, 3.1)));
       x.g.p = Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, 0.5, 2));
       for (int j = 0; j < n; ++j) {
         const double lo = std::max(model.joint_lower_limit()[j], -3.0);
@@ -117,18 +115,18 @@ void linearize(benchmark::State& state, const std::string& name, bool exact) {
 [[maybe_unused]] const bool kRegistered = [] {
   const std::vector<std::string> models = {"quadrotor_arm", "quadrotor", "hexarotor_arm"};
   for (const std::string& name : models) {
-    benchmark::RegisterBenchmark(("BM_DynamicsStep/" + name).c_str(),
-                                 [name](benchmark::State& s) { dynamics_step(s, name); })
-        ->Unit(benchmark::kNanosecond);
+    benchmark::RegisterBenchmark(("BM_DynamicsStep/" + name).c_str(), [name](benchmark::State& s) {
+      dynamics_step(s, name);
+    })->Unit(benchmark::kNanosecond);
   }
   for (const std::string& name : models) {
-    benchmark::RegisterBenchmark(("BM_Linearize/exact/" + name).c_str(),
-                                 [name](benchmark::State& s) { linearize(s, name, true); })
-        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_Linearize/exact/" + name).c_str(), [name](benchmark::State& s) {
+      linearize(s, name, true);
+    })->Unit(benchmark::kMicrosecond);
   }
-  benchmark::RegisterBenchmark("BM_Linearize/finite_difference/quadrotor_arm",
-                               [](benchmark::State& s) { linearize(s, "quadrotor_arm", false); })
-      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Linearize/finite_difference/quadrotor_arm", [](benchmark::State& s) {
+    linearize(s, "quadrotor_arm", false);
+  })->Unit(benchmark::kMicrosecond);
   return true;
 }();
 

@@ -211,7 +211,7 @@ void BM_NmpcUpdate(benchmark::State& state) {
     }
     if (updates == 0) return;
     state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(updates);  // per update
-    state.counters["halvings"] = static_cast<double>(halvings) / static_cast<double>(updates);     // per update
+    state.counters["halvings"] = static_cast<double>(halvings) / static_cast<double>(updates);      // per update
     state.counters["mean_cost"] = cost_sum / static_cast<double>(updates);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());

@@ -68,7 +68,8 @@ void BM_LedDetect(benchmark::State& state) {
     found += d.found ? 1 : 0;
     i = (i + 1) % frames.size();
   }
-  state.counters["found_fraction"] = benchmark::Counter(static_cast<double>(found) / static_cast<double>(state.iterations()));
+  state.counters["found_fraction"] =
+      benchmark::Counter(static_cast<double>(found) / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_LedDetect)->Name("BM_LedDetect/640x480")->Unit(benchmark::kMicrosecond);
 

@@ -12,8 +12,8 @@ namespace osprey::cli {
 using Action = std::function<int()>;
 
 /// Adds a subcommand whose callback stores its action in `selected`, run by main after parsing.
-inline CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& help,
-                             Action& selected, Action action) {
+inline CLI::App* add_command(CLI::App& parent, const std::string& name, const std::string& help, Action& selected,
+                             Action action) {
   CLI::App* sub = parent.add_subcommand(name, help);
   sub->callback([&selected, action = std::move(action)] { selected = action; });
   return sub;
@@ -27,10 +27,10 @@ struct GraphOptions {
 };
 void add_graph_options(CLI::App& sub, GraphOptions& options);
 
-void add_run_commands(CLI::App& app, Action& selected);     // run, check, graph dot
-void add_plugin_commands(CLI::App& app, Action& selected);  // plugins, version
-void add_model_commands(CLI::App& app, Action& selected);   // model info / eval / simulate
-void add_solve_commands(CLI::App& app, Action& selected);   // solve
+void add_run_commands(CLI::App& app, Action& selected);       // run, check, graph dot
+void add_plugin_commands(CLI::App& app, Action& selected);    // plugins, version
+void add_model_commands(CLI::App& app, Action& selected);     // model info / eval / simulate
+void add_solve_commands(CLI::App& app, Action& selected);     // solve
 void add_scenario_commands(CLI::App& app, Action& selected);  // scenario
 void add_vision_commands(CLI::App& app, Action& selected);    // vision detect
 void add_dds_commands(CLI::App& app, Action& selected);       // topics, echo (DDS introspection)

@@ -1,8 +1,8 @@
 // osprey topics / echo (introspection of a running deployment), and the hidden dds-echo (the
 // far end of round-trip tests and benchmarks). All on the loopback config unless --dds-config.
-#include <csignal>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,8 +14,8 @@
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/graph.hpp"
-#include "osprey/messages/vector.hpp"
 #include "osprey/framework/text.hpp"
+#include "osprey/messages/vector.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::cli {
@@ -42,9 +42,7 @@ void add_domain_options(CLI::App& sub, DomainArgs& a) {
       ->check(CLI::ExistingFile);
 }
 
-dds::NetworkConfig network_config(const DomainArgs& a) {
-  return dds::network_config_or_loopback(a.dds_config);
-}
+dds::NetworkConfig network_config(const DomainArgs& a) { return dds::network_config_or_loopback(a.dds_config); }
 
 std::string qos_text(const std::vector<dds::EndpointInfo>& endpoints) {
   std::string out;
@@ -143,7 +141,8 @@ int echo(const EchoArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   std::size_t printed = 0;
   while (!g_stop.load() && (a.count == 0 || printed < a.count)) {
-    if (a.duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(a.duration_s)) break;
+    if (a.duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(a.duration_s))
+      break;
     reader.wait(100ms);
     reader.take([&](std::shared_ptr<const void> m) {
       if (a.count != 0 && printed >= a.count) return;
@@ -230,13 +229,14 @@ int mission_resume(const ResumeArgs& a) {
   const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(a.wait_s * 1e9));
   if (!writer.writer().wait_for_readers(1, wait)) {
     std::cerr << "error: no process reads " << topic << " (domain " << domain << ") within " << a.wait_s
-              << " s: is the process with " << spec.deploy->failsafe.command->str() << " running for vehicle '" << vehicle
-              << "'?\n";
+              << " s: is the process with " << spec.deploy->failsafe.command->str() << " running for vehicle '"
+              << vehicle << "'?\n";
     return 1;
   }
   msg::Scalar command;
   command.value = 1.0;
-  command.stamp = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  command.stamp =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   writer.write(&command);
   if (dds_wait_for_acks(writer.writer().handle(), static_cast<dds_duration_t>(wait.count())) != DDS_RETCODE_OK) {
     std::cerr << "error: the resume command on " << topic << " was not acknowledged within " << a.wait_s << " s\n";
@@ -252,27 +252,31 @@ void add_dds_commands(CLI::App& app, Action& selected) {
   static ResumeArgs resume_args;
   CLI::App* mission_cmd = app.add_subcommand("mission", "Commands to a deployed mission (docs/dds.md)");
   mission_cmd->require_subcommand(1);
-  CLI::App* resume_cmd = add_command(*mission_cmd, "resume",
-                                     "Resume a mission whose vehicle holds on board after a lost link (deploy failsafe)",
-                                     selected, [] { return mission_resume(resume_args); });
+  CLI::App* resume_cmd = add_command(
+      *mission_cmd, "resume", "Resume a mission whose vehicle holds on board after a lost link (deploy failsafe)",
+      selected, [] { return mission_resume(resume_args); });
   resume_cmd->add_option("graph", resume_args.graph, "The deployed graph (its name, domain and vehicle_id)")
       ->required()
       ->check(CLI::ExistingFile);
   resume_cmd->add_option("--vehicle", resume_args.vehicle, "Vehicle id (default: the graph's deploy vehicle_id)");
   resume_cmd->add_option("--domain", resume_args.domain, "DDS domain id (default: the graph's deploy domain)")
       ->check(CLI::Range(0, 230));
-  resume_cmd->add_option("--dds-config", resume_args.dds_config, "DDS network config (configs/dds/*.yaml); default: loopback only")
+  resume_cmd
+      ->add_option("--dds-config", resume_args.dds_config,
+                   "DDS network config (configs/dds/*.yaml); default: loopback only")
       ->check(CLI::ExistingFile);
   resume_cmd->add_option("--wait", resume_args.wait_s, "Seconds to wait for the mission's reader (default 10)")
       ->check(CLI::PositiveNumber);
 
   static TopicsArgs topics_args;
-  CLI::App* topics_cmd = add_command(app, "topics", "List the DDS topics of a running deployment (types, QoS, writers, readers)",
-                                     selected, [] { return topics(topics_args); });
+  CLI::App* topics_cmd =
+      add_command(app, "topics", "List the DDS topics of a running deployment (types, QoS, writers, readers)", selected,
+                  [] { return topics(topics_args); });
   add_domain_options(*topics_cmd, topics_args.domain);
   topics_cmd->add_option("--wait", topics_args.wait_s, "Seconds to discover the domain first (default 1)")
       ->check(CLI::Range(0.0, 60.0));
-  topics_cmd->add_option("--prefix", topics_args.prefix, "Only topics whose name starts with this (e.g. osprey/GRAPH/)");
+  topics_cmd->add_option("--prefix", topics_args.prefix,
+                         "Only topics whose name starts with this (e.g. osprey/GRAPH/)");
   topics_cmd->add_flag("--json", topics_args.json, "Print JSON");
 
   static EchoArgs echo_args;

@@ -114,16 +114,17 @@ int info(const ModelArgs& a) {
   j["tip_frame"] = d.tip_frame;
   Json bodies = Json::array();
   for (const auto& b : d.bodies) {
-    Json e{{"name", b.name}, {"mass", b.inertia.mass}, {"com", vec(b.inertia.com)}, {"inertia", rows(b.inertia.rotational)}};
+    Json e{{"name", b.name},
+           {"mass", b.inertia.mass},
+           {"com", vec(b.inertia.com)},
+           {"inertia", rows(b.inertia.rotational)}};
     if (b.parent >= 0) {
       e["parent"] = d.bodies[static_cast<std::size_t>(b.parent)].name;
-      e["joint"] = {{"name", b.joint_name},
-                    {"type", b.joint_type == mb::JointType::kRevolute ? "revolute" : "prismatic"},
-                    {"axis", vec(b.joint_axis)},
-                    {"origin_xyz", vec(b.joint_origin.p)},
-                    {"lower", b.position_lower},
-                    {"upper", b.position_upper},
-                    {"effort", b.effort_limit}};
+      e["joint"] = {
+          {"name", b.joint_name},      {"type", b.joint_type == mb::JointType::kRevolute ? "revolute" : "prismatic"},
+          {"axis", vec(b.joint_axis)}, {"origin_xyz", vec(b.joint_origin.p)},
+          {"lower", b.position_lower}, {"upper", b.position_upper},
+          {"effort", b.effort_limit}};
     }
     bodies.push_back(e);
   }
@@ -133,8 +134,13 @@ int info(const ModelArgs& a) {
   j["frames"] = frames;
   Json rotors = Json::array();
   for (const auto& r : d.rotors)
-    rotors.push_back({{"name", r.name}, {"position", vec(r.position)}, {"axis", vec(r.axis)}, {"spin", r.spin},
-                      {"k_t", r.thrust_constant}, {"k_m", r.moment_constant}, {"min_speed", r.min_speed},
+    rotors.push_back({{"name", r.name},
+                      {"position", vec(r.position)},
+                      {"axis", vec(r.axis)},
+                      {"spin", r.spin},
+                      {"k_t", r.thrust_constant},
+                      {"k_m", r.moment_constant},
+                      {"min_speed", r.min_speed},
                       {"max_speed", r.max_speed}});
   j["rotors"] = rotors;
   j["B"] = rows(m.control_matrix());
@@ -227,9 +233,11 @@ void add_model_commands(CLI::App& app, Action& selected) {
   const auto add_model_option = [](CLI::App* sub) {
     sub->add_option("--model", args.model, "Model YAML (URDF + rotors)")->required()->check(CLI::ExistingFile);
   };
-  CLI::App* info_cmd = add_command(*model, "info", "Sizes, masses, links, actuators, B", selected, [] { return info(args); });
+  CLI::App* info_cmd =
+      add_command(*model, "info", "Sizes, masses, links, actuators, B", selected, [] { return info(args); });
   add_model_option(info_cmd);
-  CLI::App* eval_cmd = add_command(*model, "eval", "M, b, B, vdot, tip pose, COM at a state", selected, [] { return eval(args); });
+  CLI::App* eval_cmd =
+      add_command(*model, "eval", "M, b, B, vdot, tip pose, COM at a state", selected, [] { return eval(args); });
   add_model_option(eval_cmd);
   eval_cmd->add_option("--q", args.q, "px py pz qw qx qy qz r1 .. rn (base link pose in world, joints)")->required();
   eval_cmd->add_option("--v", args.v, "wx wy wz vx vy vz rd1 .. rdn (body-fixed at the base link)")->required();

@@ -71,8 +71,8 @@ int list_plugins(const PluginsArgs& a) {
       continue;
     }
     std::cout << d.name << "  " << d.version << "  [" << family_name(d.family) << "]  " << d.interface_name << " v"
-              << d.interface_version << "  abi " << d.abi_version << "\n    " << d.description << "\n    " << p->path.string()
-              << "\n";
+              << d.interface_version << "  abi " << d.abi_version << "\n    " << d.description << "\n    "
+              << p->path.string() << "\n";
     for (const auto& s : d.ports)
       std::cout << "    " << (s.direction == PortDirection::Input ? "in  " : "out ") << s.name << " : " << s.type
                 << (s.required ? " (required)" : "") << (s.doc.empty() ? "" : "  — " + s.doc) << "\n";
@@ -85,9 +85,12 @@ int list_plugins(const PluginsArgs& a) {
         append_number(out, x);
         return out;
       };
-      if (s.min && s.max) std::cout << " in [" << number(*s.min) << ", " << number(*s.max) << "]";
-      else if (s.min) std::cout << " >= " << number(*s.min);
-      else if (s.max) std::cout << " <= " << number(*s.max);
+      if (s.min && s.max)
+        std::cout << " in [" << number(*s.min) << ", " << number(*s.max) << "]";
+      else if (s.min)
+        std::cout << " >= " << number(*s.min);
+      else if (s.max)
+        std::cout << " <= " << number(*s.max);
       if (!s.choices.empty()) {
         std::cout << " one of {";
         for (std::size_t i = 0; i < s.choices.size(); ++i) std::cout << (i ? ", " : "") << s.choices[i];

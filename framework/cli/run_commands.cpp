@@ -50,14 +50,15 @@ std::string deployment_text(const ValidatedGraph& g) {
     out += "    " + b.connection.from.str() + " (" + b.from_process + ") -> " + b.connection.to.str() + " (" +
            b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
   char buf[160];
-  std::snprintf(buf, sizeof buf, "  heartbeats every %g s on %s, a peer is lost after %g s\n", d.failsafe.heartbeat_period_s,
-                dds::link_topic(g.spec.name, d.vehicle_id).c_str(), d.failsafe.timeout_s);
+  std::snprintf(buf, sizeof buf, "  heartbeats every %g s on %s, a peer is lost after %g s\n",
+                d.failsafe.heartbeat_period_s, dds::link_topic(g.spec.name, d.vehicle_id).c_str(),
+                d.failsafe.timeout_s);
   out += buf;
   if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
   if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
   if (d.failsafe.command)
-    out += "  resume: osprey mission resume -> " + dds::mission_command_topic(g.spec.name, d.vehicle_id) +
-           " -> " + d.failsafe.command->str() + "\n";
+    out += "  resume: osprey mission resume -> " + dds::mission_command_topic(g.spec.name, d.vehicle_id) + " -> " +
+           d.failsafe.command->str() + "\n";
   return out;
 }
 
@@ -93,20 +94,24 @@ int run(const RunArgs& a) {
     options.process = a.process;
     options.dds_config = a.dds_config;
     // Processes of a deployment meet on the wall clock: each runs in real time.
-    if (!options.real_time) std::cerr << "process '" << a.process << "' runs in real time (deployed processes share the wall clock)\n";
+    if (!options.real_time)
+      std::cerr << "process '" << a.process << "' runs in real time (deployed processes share the wall clock)\n";
     options.real_time = true;
   }
   if (a.duration > 0) options.duration_s = a.duration;
   options.output_dir = a.out;
   for (const std::string& level : a.log_levels) {
     const auto eq = level.find('=');
-    if (eq == std::string::npos) options.log_level = level;
-    else options.node_log_levels[level.substr(0, eq)] = level.substr(eq + 1);
+    if (eq == std::string::npos)
+      options.log_level = level;
+    else
+      options.node_log_levels[level.substr(0, eq)] = level.substr(eq + 1);
   }
   static const std::vector<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
   const auto check_level = [&](const std::string& lv) {
     if (std::find(levels.begin(), levels.end(), lv) == levels.end())
-      throw InputError("--log-level: '" + lv + "' is not a level; expected one of trace, debug, info, warn, error, off");
+      throw InputError("--log-level: '" + lv +
+                       "' is not a level; expected one of trace, debug, info, warn, error, off");
   };
   check_level(options.log_level);
   for (const auto& [node, lv] : options.node_log_levels) {
@@ -159,7 +164,9 @@ void add_run_commands(CLI::App& app, Action& selected) {
   run_cmd->add_flag("--real-time", run_args.real_time, "Run on the real-time clock (default: sim time, lockstep)");
   run_cmd->add_option("--log-level", run_args.log_levels, "LEVEL for all nodes, or NODE=LEVEL (repeatable)");
   run_cmd->add_option("--process", run_args.process, "Run only this process of the graph's 'deploy:' (docs/dds.md)");
-  run_cmd->add_option("--dds-config", run_args.dds_config, "DDS network config for --process (configs/dds/); default loopback")
+  run_cmd
+      ->add_option("--dds-config", run_args.dds_config,
+                   "DDS network config for --process (configs/dds/); default loopback")
       ->check(CLI::ExistingFile);
 
   static GraphOptions check_args;

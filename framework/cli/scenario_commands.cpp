@@ -94,12 +94,12 @@ std::vector<double> numbers(const Value& v, const std::string& what) {
   return out;
 }
 
-
 Scenario load_scenario(const fs::path& file) {
   const Value root = load_yaml_file(file);
   if (!root.is_map()) throw InputError(root.where(), "a scenario file must be a map");
-  check_keys(root, {"osprey_scenario", "name", "runs", "seed", "parallel", "duration", "variants", "randomize", "set",
-                    "metrics", "success"},
+  check_keys(root,
+             {"osprey_scenario", "name", "runs", "seed", "parallel", "duration", "variants", "randomize", "set",
+              "metrics", "success"},
              "the scenario");
   Scenario s;
   s.name = file.stem().string();
@@ -115,7 +115,8 @@ Scenario load_scenario(const fs::path& file) {
   if (const Value* v = root.find("duration")) s.duration = v->as_double();
   const Value* variants = root.find("variants");
   if (!variants || !variants->is_list() || variants->as_list().empty())
-    throw InputError(variants ? variants->where() : root.where(), "'variants' must be a non-empty list of {name, graph, set}");
+    throw InputError(variants ? variants->where() : root.where(),
+                     "'variants' must be a non-empty list of {name, graph, set}");
   for (const Value& e : variants->as_list()) {
     if (!e.is_map()) throw InputError(e.where(), "a variant must be a map {name, graph, set}");
     check_keys(e, {"name", "graph", "set"}, "a variant");
@@ -123,7 +124,8 @@ Scenario load_scenario(const fs::path& file) {
     const Value* name = e.find("name");
     const Value* graph = e.find("graph");
     if (!name || !name->is_string()) throw InputError(e.where(), "a variant needs a 'name'");
-    if (!graph || !graph->is_string()) throw InputError(e.where(), "variant '" + name->as_string() + "' needs a 'graph'");
+    if (!graph || !graph->is_string())
+      throw InputError(e.where(), "variant '" + name->as_string() + "' needs a 'graph'");
     var.name = name->as_string();
     var.graph = fs::absolute(dir / graph->as_string());
     if (!fs::exists(var.graph))
@@ -132,13 +134,16 @@ Scenario load_scenario(const fs::path& file) {
     s.variants.push_back(std::move(var));
   }
   if (const Value* r = root.find("randomize")) {
-    if (!r->is_map()) throw InputError(r->where(), "'randomize' must be a map {KEY: {uniform: [LO, HI]} | {normal: [MEAN, STD]}}");
+    if (!r->is_map())
+      throw InputError(r->where(), "'randomize' must be a map {KEY: {uniform: [LO, HI]} | {normal: [MEAN, STD]}}");
     for (const auto& [key, spec] : r->as_map()) {
       if (!spec.is_map() || spec.as_map().size() != 1)
-        throw InputError(spec.where(), "randomize '" + key + "': expected {uniform: [LO, HI]} or {normal: [MEAN, STD]}");
+        throw InputError(spec.where(),
+                         "randomize '" + key + "': expected {uniform: [LO, HI]} or {normal: [MEAN, STD]}");
       const auto& [kind, range] = spec.as_map().front();
       if (kind != "uniform" && kind != "normal")
-        throw InputError(spec.where(), "randomize '" + key + "': unknown distribution '" + kind + "' (uniform or normal)");
+        throw InputError(spec.where(),
+                         "randomize '" + key + "': unknown distribution '" + kind + "' (uniform or normal)");
       if (!range.is_list() || range.as_list().size() != 2)
         throw InputError(range.where(), "randomize '" + key + "': expected two entries [" +
                                             (kind == "uniform" ? "LO, HI" : "MEAN, STD") + "]");
@@ -220,8 +225,10 @@ int scenario(const Args& a) {
       std::string text = d.list ? "[" : "";
       for (std::size_t c = 0; c < d.a.size(); ++c) {
         double v;
-        if (d.normal) v = std::normal_distribution<double>(d.a[c], d.b[c])(rng);
-        else v = std::uniform_real_distribution<double>(d.a[c], d.b[c])(rng);
+        if (d.normal)
+          v = std::normal_distribution<double>(d.a[c], d.b[c])(rng);
+        else
+          v = std::uniform_real_distribution<double>(d.a[c], d.b[c])(rng);
         text += (c ? ", " : "") + yaml_number(v);
       }
       if (d.list) text += "]";
@@ -236,8 +243,9 @@ int scenario(const Args& a) {
       j.drawn = drawn;
       j.out = out / "runs" / v.name / std::to_string(i);
       fs::create_directories(j.out);
-      j.args = {self, "run", v.graph.string(), "--out", j.out.string(), "--log-level", "warn", "--set",
-                "seed=" + std::to_string(seed)};
+      j.args = {self,    "run",          v.graph.string(),
+                "--out", j.out.string(), "--log-level",
+                "warn",  "--set",        "seed=" + std::to_string(seed)};
       if (s.duration > 0) {
         j.args.push_back("--duration");
         j.args.push_back(yaml_number(s.duration));
@@ -361,8 +369,8 @@ int scenario(const Args& a) {
     const double factor = st.wall > 0 ? st.sim / st.wall : 0.0;
     csv << "," << yaml_number(factor) << "\n";
     md << " " << cell(factor, 1) << " |\n";
-    std::cout << ", sim/wall " << cell(factor, 1) << (st.invalid ? ", " + std::to_string(st.invalid) + " runs without a summary" : "")
-              << "\n";
+    std::cout << ", sim/wall " << cell(factor, 1)
+              << (st.invalid ? ", " + std::to_string(st.invalid) + " runs without a summary" : "") << "\n";
   }
   std::cout << "tables: " << (out / "table.md").string() << ", " << (out / "table.csv").string() << "\n";
   int failed = 0;

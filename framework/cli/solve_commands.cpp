@@ -103,12 +103,15 @@ int solve(const SolveArgs& a) {
     violation = std::max(0.0, violation);
     if (finite) final_cost = evaluator.total_cost(solution);
   }
-  if (!shaped) failure = "the solver returned a trajectory of the wrong shape";
-  else if (!finite) failure = "the solver returned a non-finite trajectory";
+  if (!shaped)
+    failure = "the solver returned a trajectory of the wrong shape";
+  else if (!finite)
+    failure = "the solver returned a non-finite trajectory";
   else if (stats.status == SolverStatus::Diverged || stats.status == SolverStatus::InvalidProblem)
     failure = std::string("solver status '") + status_name(stats.status) + "'" +
               (stats.message.empty() ? "" : ": " + stats.message);
-  else if (violation > 1e-9 * (1.0 + std::max(evaluator.u_max().cwiseAbs().maxCoeff(), evaluator.u_min().cwiseAbs().maxCoeff())))
+  else if (violation >
+           1e-9 * (1.0 + std::max(evaluator.u_max().cwiseAbs().maxCoeff(), evaluator.u_min().cwiseAbs().maxCoeff())))
     failure = "the solver returned controls outside the bounds (by " + std::to_string(violation) + ")";
 
   Json j;
@@ -193,9 +196,12 @@ void add_solve_commands(CLI::App& app, Action& selected) {
   static SolveArgs args;
   CLI::App* sub = add_command(app, "solve", "Solve an optimal control problem file once; JSON statistics to stdout",
                               selected, [] { return solve(args); });
-  sub->add_option("problem", args.problem, "Problem file (YAML, docs/problems.md)")->required()->check(CLI::ExistingFile);
+  sub->add_option("problem", args.problem, "Problem file (YAML, docs/problems.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--solver", args.solver, "Solver plugin (replaces the file's solver and its params)");
-  sub->add_option("--set", args.overrides, "Override: KEY[.SUB]=VALUE, e.g. horizon=100, solver.params.X=V")->take_all();
+  sub->add_option("--set", args.overrides, "Override: KEY[.SUB]=VALUE, e.g. horizon=100, solver.params.X=V")
+      ->take_all();
   sub->add_option("--csv", args.csv, "Write the trajectory here (t, x..., u..., tip position)");
   sub->add_option("--max-iterations", args.max_iterations, "Iteration budget (budget.max_iterations)")
       ->check(CLI::NonNegativeNumber);

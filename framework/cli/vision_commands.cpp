@@ -44,7 +44,8 @@ cv::Mat read_image(const std::string& file) {
   } catch (const cv::Exception& e) {
     throw InputError(file + ": cannot decode the image (" + e.err + ")");
   }
-  if (image.empty()) throw InputError(file + ": cannot decode the image (corrupt, truncated or not an image format OpenCV reads)");
+  if (image.empty())
+    throw InputError(file + ": cannot decode the image (corrupt, truncated or not an image format OpenCV reads)");
   if (image.depth() != CV_8U) {
     // 16-bit sensors: scale to 8 bits as the detector's thresholds are 8-bit.
     cv::Mat scaled;
@@ -67,7 +68,8 @@ int detect(const DetectArgs& a) {
   params.set("markers", Value::from_string(fs::absolute(a.markers).string()));
   for (const std::string& o : a.overrides) {
     const std::size_t eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--set '" + o + "': expected KEY=VALUE (a parameter of " + a.plugin + ")");
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set '" + o + "': expected KEY=VALUE (a parameter of " + a.plugin + ")");
     params.set(o.substr(0, eq), parse_yaml_scalar(o.substr(eq + 1), "--set " + o.substr(0, eq)));
   }
   spec.set("params", params);
@@ -85,9 +87,9 @@ int detect(const DetectArgs& a) {
     frame.image = read_image(file);
     frame.camera = camera;
     if (frame.image.cols != camera.width || frame.image.rows != camera.height)
-      throw InputError(file + ": the image is " + std::to_string(frame.image.cols) + "x" + std::to_string(frame.image.rows) +
-                       " but " + a.camera + " (image_width, image_height) is for " + std::to_string(camera.width) + "x" +
-                       std::to_string(camera.height));
+      throw InputError(file + ": the image is " + std::to_string(frame.image.cols) + "x" +
+                       std::to_string(frame.image.rows) + " but " + a.camera + " (image_width, image_height) is for " +
+                       std::to_string(camera.width) + "x" + std::to_string(camera.height));
     msg::Detection d;
     try {
       d = vision->detect(frame);
@@ -127,7 +129,8 @@ void add_vision_commands(CLI::App& app, Action& selected) {
                               "Detect the marker object in images; one JSON line per image: found, position [m] and "
                               "orientation (w, x, y, z) in the camera frame, reprojection error, LEDs used",
                               selected, [] { return detect(args); });
-  sub->add_option("--camera", args.camera, "Camera calibration (OpenCV YAML: camera_matrix, distortion_coefficients, image_width, image_height)")
+  sub->add_option("--camera", args.camera,
+                  "Camera calibration (OpenCV YAML: camera_matrix, distortion_coefficients, image_width, image_height)")
       ->required();
   sub->add_option("--markers", args.markers, "Marker-set YAML (configs/markers/, docs/vision.md)")->required();
   sub->add_option("images", args.images, "Image files (PNG, JPEG, ... as OpenCV reads them)")->required();

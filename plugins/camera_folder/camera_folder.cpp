@@ -42,7 +42,8 @@ class CameraFolder final : public osprey::HardwareDriver {
         ParamSpec::boolean("stop_at_end", false).describe("end the run after the last frame (when not looping)"),
         ParamSpec::real("exposure_s", 0.0).range(0, 1).describe("exposure time of the recording [s] (0: unknown)"),
     };
-    d.ports = {osprey::output_spec<osprey::msg::CameraFrame>("frame", "recorded frames; stamp = first step + recorded offset")};
+    d.ports = {osprey::output_spec<osprey::msg::CameraFrame>("frame",
+                                                             "recorded frames; stamp = first step + recorded offset")};
     return d;
   }
 
@@ -50,16 +51,19 @@ class CameraFolder final : public osprey::HardwareDriver {
   void DoConfigure(const osprey::Params& p) override {
     camera_ = load_camera_model(p.get_string("camera"));
     const fs::path folder = p.get_string("folder");
-    if (!fs::is_directory(folder)) throw InputError(p.where("folder"), "parameter 'folder': '" + folder.string() + "' is not a folder");
+    if (!fs::is_directory(folder))
+      throw InputError(p.where("folder"), "parameter 'folder': '" + folder.string() + "' is not a folder");
     static const std::vector<std::string> kExtensions{".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm"};
     for (const auto& e : fs::directory_iterator(folder)) {
       std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
       if (e.is_regular_file() && std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end())
         files_.push_back(e.path());
     }
     std::sort(files_.begin(), files_.end());
-    if (files_.empty()) throw InputError(p.where("folder"), "parameter 'folder': no image files in '" + folder.string() + "'");
+    if (files_.empty())
+      throw InputError(p.where("folder"), "parameter 'folder': no image files in '" + folder.string() + "'");
     const fs::path stamps = folder / "timestamps.csv";
     if (fs::exists(stamps)) read_stamps(stamps);
     loop_ = p.get_bool("loop");
@@ -95,7 +99,8 @@ class CameraFolder final : public osprey::HardwareDriver {
     f->image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     if (f->image.empty() || f->image.cols != camera_.width || f->image.rows != camera_.height) {
       if (bad_++ == 0)
-        log().warn(file.string() + ": " + (f->image.empty() ? "cannot decode the image" : "the image size differs from the calibration") +
+        log().warn(file.string() + ": " +
+                   (f->image.empty() ? "cannot decode the image" : "the image size differs from the calibration") +
                    "; skipped");
       return;
     }

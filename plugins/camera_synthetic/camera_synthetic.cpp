@@ -42,7 +42,8 @@ Pose pose_param(const Params& p, const char* position, const char* orientation) 
   const std::vector<double> x = p.get_doubles(position), q = p.get_doubles(orientation);
   const Eigen::Vector4d w(q[0], q[1], q[2], q[3]);
   if (std::abs(w.norm() - 1.0) > 1e-3)
-    throw InputError(p.where(orientation), std::string("parameter '") + orientation + "' must be a unit quaternion (w, x, y, z)");
+    throw InputError(p.where(orientation),
+                     std::string("parameter '") + orientation + "' must be a unit quaternion (w, x, y, z)");
   const Eigen::Vector4d u = w.normalized();
   return Pose{geometry::rotation_from_wxyz(u[0], u[1], u[2], u[3]), Eigen::Vector3d(x[0], x[1], x[2])};
 }
@@ -96,35 +97,55 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     osprey::PluginDescriptor d;
     d.name = "camera_synthetic";
     d.version = "1.0.0";
-    d.description = "Simulated vehicle camera: renders the object's LED markers with distortion, exposure, motion blur, "
-                    "noise, reflections, background lights and arm occlusion";
+    d.description =
+        "Simulated vehicle camera: renders the object's LED markers with distortion, exposure, motion blur, "
+        "noise, reflections, background lights and arm occlusion";
     d.default_rate_hz = 30.0;
     d.params = {
         ParamSpec::path("camera").describe("camera calibration (OpenCV YAML, configs/cameras/)"),
         ParamSpec::path("markers").describe("marker-set YAML of the object (configs/markers/)"),
-        ParamSpec::reals("camera_position", std::vector<double>{0.12, 0.0, -0.03}).length(3).range(-10, 10)
+        ParamSpec::reals("camera_position", std::vector<double>{0.12, 0.0, -0.03})
+            .length(3)
+            .range(-10, 10)
             .describe("camera origin in the base link frame [m]"),
-        ParamSpec::reals("camera_orientation", std::vector<double>{0.5, -0.5, 0.5, -0.5}).length(4).range(-1, 1)
+        ParamSpec::reals("camera_orientation", std::vector<double>{0.5, -0.5, 0.5, -0.5})
+            .length(4)
+            .range(-1, 1)
             .describe("quaternion (w, x, y, z): camera axes (x right, y down, z forward) into base link axes"),
-        ParamSpec::reals("vehicle_position", std::vector<double>{-1.0, 0.0, 0.9}).length(3).range(-1e4, 1e4)
+        ParamSpec::reals("vehicle_position", std::vector<double>{-1.0, 0.0, 0.9})
+            .length(3)
+            .range(-1e4, 1e4)
             .describe("base link position when vehicle_pose is not connected [m]"),
-        ParamSpec::reals("vehicle_orientation", std::vector<double>{1, 0, 0, 0}).length(4).range(-1, 1)
+        ParamSpec::reals("vehicle_orientation", std::vector<double>{1, 0, 0, 0})
+            .length(4)
+            .range(-1, 1)
             .describe("base link orientation (w, x, y, z) when vehicle_pose is not connected"),
-        ParamSpec::reals("object_position", std::vector<double>{0.0, 0.0, 0.9}).length(3).range(-1e4, 1e4)
+        ParamSpec::reals("object_position", std::vector<double>{0.0, 0.0, 0.9})
+            .length(3)
+            .range(-1e4, 1e4)
             .describe("object position when object_pose is not connected [m]"),
-        ParamSpec::reals("object_orientation", std::vector<double>{0, 0, 0, 1}).length(4).range(-1, 1)
-            .describe("object orientation (w, x, y, z) when object_pose is not connected; the default turns its LEDs (+x) to face -x"),
+        ParamSpec::reals("object_orientation", std::vector<double>{0, 0, 0, 1})
+            .length(4)
+            .range(-1, 1)
+            .describe("object orientation (w, x, y, z) when object_pose is not connected; the default turns its LEDs "
+                      "(+x) to face -x"),
         ParamSpec::real("exposure_s", 0.002).range(1e-6, 0.1).describe("exposure time [s]"),
-        ParamSpec::integer("blur_samples", 5).range(1, 64).describe("scene samples across the exposure (1: no motion blur)"),
-        ParamSpec::real("led_flux", 2.0e6).range(0, 1e12)
+        ParamSpec::integer("blur_samples", 5)
+            .range(1, 64)
+            .describe("scene samples across the exposure (1: no motion blur)"),
+        ParamSpec::real("led_flux", 2.0e6)
+            .range(0, 1e12)
             .describe("image flux of an LED face-on at 1 m per second of exposure [DN px^2/s]"),
         ParamSpec::real("psf_sigma_px", 0.9).range(0.05, 50).describe("optics blur [px]"),
         ParamSpec::real("background", 12.0).range(0, 255).describe("ambient level [DN]"),
         ParamSpec::real("read_noise", 1.5).range(0, 100).describe("read noise [DN]"),
         ParamSpec::real("electrons_per_dn", 4.0).range(0, 1e4).describe("shot noise: photo-electrons per DN (0: none)"),
-        ParamSpec::real("reflection_gain", 0.0).range(0, 1).describe("flux of the LEDs' mirror images in the stand's top (0: none)"),
+        ParamSpec::real("reflection_gain", 0.0)
+            .range(0, 1)
+            .describe("flux of the LEDs' mirror images in the stand's top (0: none)"),
         ParamSpec::real("reflection_height", -0.12).range(-10, 10).describe("mirror plane z = this, object frame [m]"),
-        ParamSpec::reals("lights", std::vector<double>{}).range(-1e4, 1e4)
+        ParamSpec::reals("lights", std::vector<double>{})
+            .range(-1e4, 1e4)
             .describe("background lights: x, y, z world positions [m], three numbers per light"),
         ParamSpec::real("light_radius", 0.01).range(1e-4, 10).describe("radius of the background lights [m]"),
         ParamSpec::real("light_relative_flux", 1.0).range(0, 1e6).describe("their flux per area relative to an LED's"),
@@ -134,10 +155,12 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     d.ports = {
         osprey::input_spec<osprey::msg::Pose>("vehicle_pose", "base link pose in the world (ground truth)"),
         osprey::input_spec<osprey::msg::MultibodyState>(
-            "vehicle_state", "instead of vehicle_pose: the base link's state (ground truth, e.g. sim_mujoco's truth_state)"),
+            "vehicle_state",
+            "instead of vehicle_pose: the base link's state (ground truth, e.g. sim_mujoco's truth_state)"),
         osprey::input_spec<osprey::msg::Pose>("object_pose", "object body frame pose in the world (ground truth)"),
         osprey::input_spec<osprey::msg::JointState>("joint_state", "arm joint angles, for the arm's occlusion"),
-        osprey::output_spec<osprey::msg::CameraFrame>("frame", "8-bit mono frames with the camera model; stamp = mid-exposure"),
+        osprey::output_spec<osprey::msg::CameraFrame>("frame",
+                                                      "8-bit mono frames with the camera model; stamp = mid-exposure"),
     };
     return d;
   }
@@ -169,7 +192,8 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     if (!model.empty()) {
       std::filesystem::path file = model;
       const SourceLocation& where = p.where("model");
-      if (file.is_relative() && where.known() && where.line > 0) file = std::filesystem::path(where.file).parent_path() / file;
+      if (file.is_relative() && where.known() && where.line > 0)
+        file = std::filesystem::path(where.file).parent_path() / file;
       try {
         model_.emplace(mb::load_model(file.string()));
       } catch (const mb::ModelError& e) {

@@ -47,10 +47,13 @@ class CameraV4l2 final : public osprey::HardwareDriver {
         ParamSpec::string("device", "/dev/video0").describe("V4L2 device path, or a camera index such as '0'"),
         ParamSpec::path("camera").describe("calibration of this camera (OpenCV YAML); sets the capture size"),
         ParamSpec::real("fps", 30.0).range(1, 1000).describe("requested frame rate [Hz]"),
-        ParamSpec::real("exposure_s", 0.0).range(0, 1).describe("manual exposure [s] (0: the camera's automatic exposure)"),
+        ParamSpec::real("exposure_s", 0.0)
+            .range(0, 1)
+            .describe("manual exposure [s] (0: the camera's automatic exposure)"),
         ParamSpec::boolean("mono", true).describe("convert colour frames to 8-bit grey"),
     };
-    d.ports = {osprey::output_spec<osprey::msg::CameraFrame>("frame", "camera frames; stamp = grab time - exposure / 2")};
+    d.ports = {
+        osprey::output_spec<osprey::msg::CameraFrame>("frame", "camera frames; stamp = grab time - exposure / 2")};
     return d;
   }
 
@@ -74,15 +77,15 @@ class CameraV4l2 final : public osprey::HardwareDriver {
     capture_.set(cv::CAP_PROP_FPS, fps_);
     capture_.set(cv::CAP_PROP_BUFFERSIZE, 1);
     if (exposure_ > 0) {
-      capture_.set(cv::CAP_PROP_AUTO_EXPOSURE, 1);                 // V4L2: 1 = manual
-      capture_.set(cv::CAP_PROP_EXPOSURE, exposure_ * 1e4);         // V4L2 units of 100 us
+      capture_.set(cv::CAP_PROP_AUTO_EXPOSURE, 1);           // V4L2: 1 = manual
+      capture_.set(cv::CAP_PROP_EXPOSURE, exposure_ * 1e4);  // V4L2 units of 100 us
     }
     const int w = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
     const int h = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
     if (w != camera_.width || h != camera_.height)
-      throw std::runtime_error("camera_v4l2: '" + device_ + "' delivers " + std::to_string(w) + "x" + std::to_string(h) +
-                               " but the calibration is for " + std::to_string(camera_.width) + "x" +
-                               std::to_string(camera_.height));
+      throw std::runtime_error("camera_v4l2: '" + device_ + "' delivers " + std::to_string(w) + "x" +
+                               std::to_string(h) + " but the calibration is for " + std::to_string(camera_.width) +
+                               "x" + std::to_string(camera_.height));
   }
 
   void DoStep(Time) override {
@@ -97,8 +100,10 @@ class CameraV4l2 final : public osprey::HardwareDriver {
       ++failures_;
       return;
     }
-    if (mono_ && raw.channels() == 3) cv::cvtColor(raw, f->image, cv::COLOR_BGR2GRAY);
-    else f->image = raw;
+    if (mono_ && raw.channels() == 3)
+      cv::cvtColor(raw, f->image, cv::COLOR_BGR2GRAY);
+    else
+      f->image = raw;
     f->stamp = grabbed - from_seconds(0.5 * exposure_);
     f->sequence = sequence_++;
     f->camera = camera_;

@@ -48,12 +48,17 @@ class LinkFailsafe final : public osprey::Component {
     d.params = {
         ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
             .describe("dynamics model for the hover controls of the hold (the plant's URDF)"),
-        ParamSpec::real("timeout_s", 0.5).range(1e-3, 60).describe(
-            "link lost when the last reference or heartbeat is older than this [s] (set from deploy.failsafe)"),
-        ParamSpec::string("action", "hold").describe("on loss: hold (hover in place) or land (set from deploy.failsafe)"),
-        ParamSpec::real("reference_timeout_s", 0.0).range(0, 600).describe(
-            "also lost when the last reference is older than this [s]; 0: heartbeats only (planners that publish "
-            "only on a new plan, like nmpc at an arrival, go quiet for seconds)"),
+        ParamSpec::real("timeout_s", 0.5)
+            .range(1e-3, 60)
+            .describe(
+                "link lost when the last reference or heartbeat is older than this [s] (set from deploy.failsafe)"),
+        ParamSpec::string("action", "hold")
+            .describe("on loss: hold (hover in place) or land (set from deploy.failsafe)"),
+        ParamSpec::real("reference_timeout_s", 0.0)
+            .range(0, 600)
+            .describe(
+                "also lost when the last reference is older than this [s]; 0: heartbeats only (planners that publish "
+                "only on a new plan, like nmpc at an arrival, go quiet for seconds)"),
         ParamSpec::real("hold_duration_s", 2.0).range(0.1, 600).describe("length of the hold reference [s]"),
         ParamSpec::real("land_speed_mps", 0.3).range(0.01, 5).describe("land: descent speed [m/s]"),
         ParamSpec::real("land_height_m", 0.3).range(-100, 100).describe("land: base height to descend to, world z [m]"),
@@ -62,9 +67,11 @@ class LinkFailsafe final : public osprey::Component {
         osprey::input_spec<ReferenceTrajectory>("ground_reference", "references from the ground planner", true),
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (the hold's pose)", true),
         osprey::input_spec<osprey::msg::Scalar>("link", "peers' heartbeats (fed by the deployed process)"),
-        osprey::input_spec<osprey::msg::Scalar>("command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"),
+        osprey::input_spec<osprey::msg::Scalar>(
+            "command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"),
         osprey::output_spec<ReferenceTrajectory>("reference", "to the tracking controllers"),
-        osprey::output_spec<osprey::msg::Vector>("status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"),
+        osprey::output_spec<osprey::msg::Vector>(
+            "status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"),
     };
     return d;
   }
@@ -93,8 +100,10 @@ class LinkFailsafe final : public osprey::Component {
     bool resume = false;
     bool finished = false;
     while (auto c = command_in_.take()) {
-      if (c->value >= 2.0) finished = true;
-      else if (c->value >= 1.0) resume = true;
+      if (c->value >= 2.0)
+        finished = true;
+      else if (c->value >= 1.0)
+        resume = true;
     }
     if (finished && !stop_sent_) {
       stop_sent_ = true;
@@ -179,8 +188,9 @@ class LinkFailsafe final : public osprey::Component {
       u = osprey::ocp::hover_controls(*model_, x, dt);
     } catch (const std::exception&) {
       // No exact hover (the model's bounds): the last reference's final controls.
-      u = last_reference_ && last_reference_->controls.size() >= nu ? Eigen::VectorXd(last_reference_->controls.tail(nu))
-                                                                    : Eigen::VectorXd::Zero(nu);
+      u = last_reference_ && last_reference_->controls.size() >= nu
+              ? Eigen::VectorXd(last_reference_->controls.tail(nu))
+              : Eigen::VectorXd::Zero(nu);
     }
     const double z0 = x[2];
     const double descent = land_ ? std::max(0.0, z0 - land_height_) : 0.0;
@@ -203,10 +213,11 @@ class LinkFailsafe final : public osprey::Component {
       if (k < N) ref->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = u;
     }
     reference_out_.publish(std::move(ref));
-    context().logger().warn(std::string("link lost (last heartbeat ") + (hb_age >= 0 ? fmt(hb_age) + " s ago" : "never") +
-                            ", last reference " + (ref_age >= 0 ? fmt(ref_age) + " s ago" : "never") +
-                            "): " + (land_ ? "landing from" : "holding at") +
-                            " (" + fmt(x[0]) + ", " + fmt(x[1]) + ", " + fmt(x[2]) + ") until a resume command");
+    context().logger().warn(std::string("link lost (last heartbeat ") +
+                            (hb_age >= 0 ? fmt(hb_age) + " s ago" : "never") + ", last reference " +
+                            (ref_age >= 0 ? fmt(ref_age) + " s ago" : "never") +
+                            "): " + (land_ ? "landing from" : "holding at") + " (" + fmt(x[0]) + ", " + fmt(x[1]) +
+                            ", " + fmt(x[2]) + ") until a resume command");
   }
 
   osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference"};

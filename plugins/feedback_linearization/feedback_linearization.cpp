@@ -22,9 +22,9 @@
 #include <optional>
 #include <string>
 
-#include "osprey/message_pool.hpp"
 #include "osprey/families/controller.hpp"
 #include "osprey/geometry/lie.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
@@ -59,31 +59,54 @@ class FeedbackLinearization final : public osprey::Controller {
     d.params = {
         ParamSpec::path("model").describe("model YAML (URDF + rotors): mass, inertia, centre of mass, rotor geometry"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity magnitude along -z [m/s^2]"),
-        ParamSpec::reals("kp_position", std::vector<double>{6.25, 6.25, 9.0}).length(3).range(0, 1e4)
+        ParamSpec::reals("kp_position", std::vector<double>{6.25, 6.25, 9.0})
+            .length(3)
+            .range(0, 1e4)
             .describe("position gains (world x, y, z) [1/s^2]"),
-        ParamSpec::reals("kd_velocity", std::vector<double>{5.0, 5.0, 6.0}).length(3).range(0, 1e4)
+        ParamSpec::reals("kd_velocity", std::vector<double>{5.0, 5.0, 6.0})
+            .length(3)
+            .range(0, 1e4)
             .describe("velocity gains (world x, y, z) [1/s]"),
-        ParamSpec::reals("ki_position", std::vector<double>{0.0, 0.0, 0.0}).length(3).range(0, 1e4)
+        ParamSpec::reals("ki_position", std::vector<double>{0.0, 0.0, 0.0})
+            .length(3)
+            .range(0, 1e4)
             .describe("integral gains on the position error (world x, y, z) [1/s^3]"),
-        ParamSpec::reals("integral_limit", std::vector<double>{2.0, 2.0, 2.0}).length(3).range(0, 100)
+        ParamSpec::reals("integral_limit", std::vector<double>{2.0, 2.0, 2.0})
+            .length(3)
+            .range(0, 100)
             .describe("bound of each integral term [m/s^2]"),
-        ParamSpec::reals("ki_attitude", std::vector<double>{0.0, 0.0, 0.0}).length(3).range(0, 1e6)
+        ParamSpec::reals("ki_attitude", std::vector<double>{0.0, 0.0, 0.0})
+            .length(3)
+            .range(0, 1e6)
             .describe("integral gains on the attitude error (body x, y, z) [1/s^3]: a centre-of-mass offset or a "
                       "steady torque the model lacks"),
-        ParamSpec::real("attitude_integral_limit", 6.0).range(0, 1e4)
+        ParamSpec::real("attitude_integral_limit", 6.0)
+            .range(0, 1e4)
             .describe("bound of each attitude integral term [rad/s^2]"),
-        ParamSpec::reals("kp_attitude", std::vector<double>{150.0, 150.0, 40.0}).length(3).range(0, 1e6)
+        ParamSpec::reals("kp_attitude", std::vector<double>{150.0, 150.0, 40.0})
+            .length(3)
+            .range(0, 1e6)
             .describe("attitude gains (body x, y, z) [1/s^2]"),
-        ParamSpec::reals("kd_rate", std::vector<double>{24.0, 24.0, 12.0}).length(3).range(0, 1e5)
+        ParamSpec::reals("kd_rate", std::vector<double>{24.0, 24.0, 12.0})
+            .length(3)
+            .range(0, 1e5)
             .describe("angular rate gains (body x, y, z) [1/s]"),
-        ParamSpec::real("max_tilt_rad", 0.7).range(0.05, 1.5).describe("largest tilt of the desired force from vertical [rad]"),
+        ParamSpec::real("max_tilt_rad", 0.7)
+            .range(0.05, 1.5)
+            .describe("largest tilt of the desired force from vertical [rad]"),
         ParamSpec::boolean("use_reference_controls", true)
-            .describe("feed-forward from the reference's rotor inputs; false: inverse dynamics of the reference states"),
-        ParamSpec::real("state_timeout_s", 0.1).range(1e-3, 10).describe("a state older than this counts as invalid [s]"),
-        ParamSpec::real("stale_hold_s", 0.5).range(0, 10)
+            .describe(
+                "feed-forward from the reference's rotor inputs; false: inverse dynamics of the reference states"),
+        ParamSpec::real("state_timeout_s", 0.1)
+            .range(1e-3, 10)
+            .describe("a state older than this counts as invalid [s]"),
+        ParamSpec::real("stale_hold_s", 0.5)
+            .range(0, 10)
             .describe("on an invalid state, repeat the last command this long before the failsafe [s]"),
-        ParamSpec::real("failsafe_thrust_ratio", 0.9).range(0, 1.5)
-            .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors at minimum)"),
+        ParamSpec::real("failsafe_thrust_ratio", 0.9)
+            .range(0, 1.5)
+            .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors "
+                      "at minimum)"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state x", true),
@@ -289,8 +312,9 @@ class FeedbackLinearization final : public osprey::Controller {
   }
 
   void read_references(osprey::Time t) {
-    references_.take_all(reference_, nx_, nu_, t,
-                         [this](const std::string& problem) { log().warn("ignoring a reference trajectory: " + problem); });
+    references_.take_all(reference_, nx_, nu_, t, [this](const std::string& problem) {
+      log().warn("ignoring a reference trajectory: " + problem);
+    });
   }
 
   /// The state is missing, invalid or old: repeat the last command for stale_hold_s, then the
@@ -376,8 +400,7 @@ class FeedbackLinearization final : public osprey::Controller {
   double hold_yaw_ = 0.0;
   bool have_step_ = false, have_command_ = false, invalid_ = false, in_failsafe_ = false;
   osprey::Time last_step_ = 0, invalid_since_ = 0;
-  std::int64_t saturated_steps_ = 0, stale_steps_ = 0,
-               failsafe_steps_ = 0;
+  std::int64_t saturated_steps_ = 0, stale_steps_ = 0, failsafe_steps_ = 0;
 };
 
 }  // namespace

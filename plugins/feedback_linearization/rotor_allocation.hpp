@@ -49,8 +49,10 @@ class RotorAllocation {
     const Eigen::Matrix4d AAt = A_ * A_.transpose();
     const Eigen::Vector4d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(AAt).eigenvalues();
     if (n < 4 || !(eigenvalues[0] > 1e-18 * eigenvalues[3]))
-      throw std::invalid_argument("the rotors cannot produce a thrust along the base z axis and three independent torques "
-                                  "(the 4 x " + std::to_string(n) + " allocation matrix has rank < 4)");
+      throw std::invalid_argument(
+          "the rotors cannot produce a thrust along the base z axis and three independent torques "
+          "(the 4 x " +
+          std::to_string(n) + " allocation matrix has rank < 4)");
     pinv_ = A_.transpose() * AAt.inverse();
     a_ = pinv_.col(0);
     b_.setZero(n);
@@ -83,7 +85,10 @@ class RotorAllocation {
         for (int it = 0; it < 50; ++it) {
           const double mid = 0.5 * (ok + bad);
           double l = 0, h = 0;
-          if (thrust_interval(mid, l, h)) ok = mid; else bad = mid;
+          if (thrust_interval(mid, l, h))
+            ok = mid;
+          else
+            bad = mid;
         }
         beta = ok;
         thrust_interval(beta, lo, hi);
@@ -95,8 +100,10 @@ class RotorAllocation {
     u0_ = T * a_ + beta * b_;
     double lambda = 1.0;
     for (Eigen::Index i = 0; i < u0_.size(); ++i) {
-      if (c_[i] > eps_) lambda = std::min(lambda, (hi_[i] - u0_[i]) / c_[i]);
-      else if (c_[i] < -eps_) lambda = std::min(lambda, (lo_[i] - u0_[i]) / c_[i]);
+      if (c_[i] > eps_)
+        lambda = std::min(lambda, (hi_[i] - u0_[i]) / c_[i]);
+      else if (c_[i] < -eps_)
+        lambda = std::min(lambda, (lo_[i] - u0_[i]) / c_[i]);
     }
     lambda = std::clamp(lambda, 0.0, 1.0);
     u = (u0_ + lambda * c_).cwiseMax(lo_).cwiseMin(hi_);

@@ -62,8 +62,10 @@ class ControlParametrization {
     std::vector<double> knots(static_cast<std::size_t>(l + p + 1));
     for (int i = 0; i <= l + p; ++i) {
       double t = 0.0;
-      if (i > p && i < l) t = static_cast<double>(i - p) / (l - p);
-      else if (i >= l) t = 1.0;
+      if (i > p && i < l)
+        t = static_cast<double>(i - p) / (l - p);
+      else if (i >= l)
+        t = 1.0;
       knots[static_cast<std::size_t>(i)] = t;
     }
     first_.resize(static_cast<std::size_t>(horizon));

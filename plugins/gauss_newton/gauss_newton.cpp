@@ -66,27 +66,39 @@ class GaussNewton final : public osprey::Solver {
             .describe("decision vector: the controls u_0..u_{N-1}, or the knots of a clamped uniform B-spline"),
         ParamSpec::string("stabilization", "auto")
             .one_of({"auto", "lqr", "none"})
-            .describe("trial rollouts: 'lqr' closes a feedback loop around the current trajectory (LQR gains of the cost's "
-                      "Gauss-Newton model; controls parametrization only), 'none' is open-loop single shooting, 'auto' = "
-                      "lqr for controls, none for bspline"),
+            .describe(
+                "trial rollouts: 'lqr' closes a feedback loop around the current trajectory (LQR gains of the cost's "
+                "Gauss-Newton model; controls parametrization only), 'none' is open-loop single shooting, 'auto' = "
+                "lqr for controls, none for bspline"),
         ParamSpec::integer("degree", 3).range(1, 7).describe("B-spline degree p (bspline only)"),
-        ParamSpec::integer("knots", 10).range(2, 10000).describe(
-            "number l of B-spline knots (control points), p + 1 <= l <= N (bspline only)"),
-        ParamSpec::integer("max_decision_size", 600).range(1, 100000).describe(
-            "largest decision vector (N nu or l nu) accepted; the dense Cholesky costs O(size^3) per iteration"),
-        ParamSpec::real("initial_damping", 1e-4).range(0, 1e12).describe(
-            "initial Levenberg-Marquardt damping mu, relative to diag(J^T J)"),
+        ParamSpec::integer("knots", 10)
+            .range(2, 10000)
+            .describe("number l of B-spline knots (control points), p + 1 <= l <= N (bspline only)"),
+        ParamSpec::integer("max_decision_size", 600)
+            .range(1, 100000)
+            .describe(
+                "largest decision vector (N nu or l nu) accepted; the dense Cholesky costs O(size^3) per iteration"),
+        ParamSpec::real("initial_damping", 1e-4)
+            .range(0, 1e12)
+            .describe("initial Levenberg-Marquardt damping mu, relative to diag(J^T J)"),
         ParamSpec::real("min_damping", 1e-12).range(0, 1e12).describe("lower limit of mu after a successful step"),
-        ParamSpec::real("max_damping", 1e12).range(1e-6, 1e300).describe(
-            "upper limit of mu: no decrease found below it ends the solve"),
-        ParamSpec::integer("max_line_search_steps", 10).range(0, 60).describe(
-            "backtracking halvings of the projected step before the damping is raised"),
-        ParamSpec::real("armijo", 1e-4).range(0, 0.5).describe(
-            "sufficient decrease: accept when the actual decrease >= armijo * the Gauss-Newton predicted decrease"),
-        ParamSpec::real("gradient_tolerance", 1e-9).range(0, 1e300).describe(
-            "converged when the max-norm of the projected gradient J^T h is at most this"),
-        ParamSpec::real("cost_tolerance", 1e-10).range(0, 1).describe(
-            "converged when an accepted full step changes the cost by at most this fraction (actual and predicted)"),
+        ParamSpec::real("max_damping", 1e12)
+            .range(1e-6, 1e300)
+            .describe("upper limit of mu: no decrease found below it ends the solve"),
+        ParamSpec::integer("max_line_search_steps", 10)
+            .range(0, 60)
+            .describe("backtracking halvings of the projected step before the damping is raised"),
+        ParamSpec::real("armijo", 1e-4)
+            .range(0, 0.5)
+            .describe(
+                "sufficient decrease: accept when the actual decrease >= armijo * the Gauss-Newton predicted decrease"),
+        ParamSpec::real("gradient_tolerance", 1e-9)
+            .range(0, 1e300)
+            .describe("converged when the max-norm of the projected gradient J^T h is at most this"),
+        ParamSpec::real("cost_tolerance", 1e-10)
+            .range(0, 1)
+            .describe("converged when an accepted full step changes the cost by at most this fraction (actual and "
+                      "predicted)"),
     };
     return d;
   }
@@ -121,7 +133,7 @@ class GaussNewton final : public osprey::Solver {
   }
 
   osprey::SolverStatistics DoSolve(const osprey::OptimalControlProblem& problem, const osprey::Trajectory& warm_start,
-                                    const osprey::SolverBudget& budget, osprey::Trajectory& solution) override {
+                                   const osprey::SolverBudget& budget, osprey::Trajectory& solution) override {
     const auto start = std::chrono::steady_clock::now();
     osprey::SolverStatistics stats;
     const auto finish = [&](SolverStatus status, std::string message) {
@@ -319,9 +331,9 @@ class GaussNewton final : public osprey::Solver {
     if (size > s_.max_decision_size)
       return "the decision vector would have " + std::to_string(size) + " entries (" +
              (s_.parametrization == ControlParametrization::Kind::BSpline ? std::to_string(s_.knots) + " knots"
-                                                                           : "N = " + std::to_string(N)) +
-             " x nu = " + std::to_string(nu) + "), more than max_decision_size = " +
-             std::to_string(s_.max_decision_size);
+                                                                          : "N = " + std::to_string(N)) +
+             " x nu = " + std::to_string(nu) +
+             "), more than max_decision_size = " + std::to_string(s_.max_decision_size);
     if (param_.kind() != s_.parametrization || param_.horizon() != N || param_.nu() != nu) {
       try {
         if (s_.parametrization == ControlParametrization::Kind::BSpline)
@@ -362,8 +374,8 @@ class GaussNewton final : public osprey::Solver {
 
   static std::string check_warm_start(const osprey::ocp::ProblemEvaluator& ev, const osprey::Trajectory& warm) {
     if (warm.u.size() != static_cast<std::size_t>(ev.horizon()))
-      return "the warm start has " + std::to_string(warm.u.size()) + " controls, the horizon is N = " +
-             std::to_string(ev.horizon());
+      return "the warm start has " + std::to_string(warm.u.size()) +
+             " controls, the horizon is N = " + std::to_string(ev.horizon());
     for (std::size_t k = 0; k < warm.u.size(); ++k) {
       if (warm.u[k].size() != ev.nu())
         return "warm start control " + std::to_string(k) + " has " + std::to_string(warm.u[k].size()) +

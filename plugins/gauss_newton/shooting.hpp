@@ -176,8 +176,10 @@ class ShootingLeastSquares {
       if (nr > 0) {
         auto Jk = J_.block(offset(k), 0, nr, cols);
         if (active > 0) {
-          if (stabilize && k < N_) Jk.leftCols(active).noalias() = Rcl_.topRows(nr) * dX_.leftCols(active);
-          else Jk.leftCols(active).noalias() = *Rx * dX_.leftCols(active);
+          if (stabilize && k < N_)
+            Jk.leftCols(active).noalias() = Rcl_.topRows(nr) * dX_.leftCols(active);
+          else
+            Jk.leftCols(active).noalias() = *Rx * dX_.leftCols(active);
         }
         Jk.rightCols(cols - active).setZero();
         if (k < N_)

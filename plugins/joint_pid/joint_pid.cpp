@@ -29,8 +29,8 @@
 #include <string>
 #include <vector>
 
-#include "osprey/message_pool.hpp"
 #include "osprey/families/controller.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/state.hpp"
@@ -59,19 +59,27 @@ class JointPid final : public osprey::Controller {
     d.default_rate_hz = 250.0;
     d.params = {
         ParamSpec::path("model").describe("model YAML (URDF + rotors): joint count, joint limits, joint_torque_limits"),
-        ParamSpec::string("output", "position").one_of({"position", "torque"})
+        ParamSpec::string("output", "position")
+            .one_of({"position", "torque"})
             .describe("position: the servos track the forwarded references; torque: PID here, torques out"),
-        ParamSpec::reals("kp", std::vector<double>{}).range(0, 1e4)
-            .describe("proportional gains [N m/rad]: one for every joint, one per joint, or empty: from the model (natural_frequency)"),
-        ParamSpec::reals("ki", std::vector<double>{}).range(0, 1e4)
+        ParamSpec::reals("kp", std::vector<double>{})
+            .range(0, 1e4)
+            .describe("proportional gains [N m/rad]: one for every joint, one per joint, or empty: from the model "
+                      "(natural_frequency)"),
+        ParamSpec::reals("ki", std::vector<double>{})
+            .range(0, 1e4)
             .describe("integral gains [N m/(rad s)]: one, one per joint, or empty: from the model"),
-        ParamSpec::reals("kd", std::vector<double>{}).range(0, 1e4)
+        ParamSpec::reals("kd", std::vector<double>{})
+            .range(0, 1e4)
             .describe("derivative gains [N m s/rad]: one, one per joint, or empty: from the model"),
-        ParamSpec::real("natural_frequency", 20.0).range(0.1, 500)
+        ParamSpec::real("natural_frequency", 20.0)
+            .range(0.1, 500)
             .describe("closed-loop natural frequency of the gains taken from the model [rad/s]"),
-        ParamSpec::reals("integral_limit", std::vector<double>{}).range(0, 1e3)
+        ParamSpec::reals("integral_limit", std::vector<double>{})
+            .range(0, 1e3)
             .describe("bound of each integral term [N m]: one, one per joint, or empty: half the joint's torque limit"),
-        ParamSpec::real("measurement_timeout_s", 0.1).range(1e-3, 10)
+        ParamSpec::real("measurement_timeout_s", 0.1)
+            .range(1e-3, 10)
             .describe("torque mode: a joint state older than this is stale and the servos hold the reference [s]"),
     };
     d.ports = {
@@ -177,7 +185,8 @@ class JointPid final : public osprey::Controller {
       if (torque_mode_) {
         ++fallback_steps_;
         if (!fallback_) {
-          log().warn("no fresh joint state within measurement_timeout_s: position command, the servos hold the reference");
+          log().warn(
+              "no fresh joint state within measurement_timeout_s: position command, the servos hold the reference");
           fallback_ = true;
         }
         // The integral is frozen, not reset: it still holds the load when the loop closes again.
@@ -225,8 +234,10 @@ class JointPid final : public osprey::Controller {
     const double dt = have_measurement_ ? osprey::to_seconds(m.stamp - last_measurement_) : 0.0;
     for (int j = 0; j < n_; ++j) {
       const double position = m.position[j];
-      if (has_velocity) rd_[j] = m.velocity[j];
-      else rd_[j] = dt > 0 ? (position - r_[j]) / dt : 0.0;  // differentiate when no rates are measured
+      if (has_velocity)
+        rd_[j] = m.velocity[j];
+      else
+        rd_[j] = dt > 0 ? (position - r_[j]) / dt : 0.0;  // differentiate when no rates are measured
       r_[j] = position;
     }
     have_measurement_ = true;
@@ -234,8 +245,9 @@ class JointPid final : public osprey::Controller {
   }
 
   void read_references(osprey::Time t) {
-    references_.take_all(reference_, nx_, nu_, t,
-                         [this](const std::string& problem) { log().warn("ignoring a reference trajectory: " + problem); });
+    references_.take_all(reference_, nx_, nu_, t, [this](const std::string& problem) {
+      log().warn("ignoring a reference trajectory: " + problem);
+    });
   }
 
   void sample(const osprey::msg::ReferenceTrajectory& ref, osprey::Time t) {
@@ -267,8 +279,7 @@ class JointPid final : public osprey::Controller {
   VectorXd r_ref_, rd_ref_, tau_ref_, r_, rd_, integral_, hold_;
   bool have_step_ = false, have_measurement_ = false, hold_set_ = false, fallback_ = false;
   osprey::Time last_step_ = 0, last_measurement_ = 0;
-  std::int64_t joints_rejected_ = 0, saturated_steps_ = 0,
-               fallback_steps_ = 0;
+  std::int64_t joints_rejected_ = 0, saturated_steps_ = 0, fallback_steps_ = 0;
 };
 
 }  // namespace

@@ -69,46 +69,72 @@ class LedMarkers final : public osprey::Vision {
         "reprojection gating and covariance, constant-velocity SE(3) tracking; camera and world frame";
     d.default_rate_hz = 60.0;
     d.params = {
-        ParamSpec::path("markers").describe("marker-set YAML file (docs/vision.md): LED positions in the object frame, grasp point"),
-        ParamSpec::reals("camera_position", std::vector<double>{0.12, 0.0, -0.03}).length(3).range(-10, 10)
+        ParamSpec::path("markers").describe(
+            "marker-set YAML file (docs/vision.md): LED positions in the object frame, grasp point"),
+        ParamSpec::reals("camera_position", std::vector<double>{0.12, 0.0, -0.03})
+            .length(3)
+            .range(-10, 10)
             .describe("camera origin in the vehicle's base link frame [m]"),
-        ParamSpec::reals("camera_orientation", std::vector<double>{0.5, -0.5, 0.5, -0.5}).length(4).range(-1, 1)
+        ParamSpec::reals("camera_orientation", std::vector<double>{0.5, -0.5, 0.5, -0.5})
+            .length(4)
+            .range(-1, 1)
             .describe("unit quaternion (w, x, y, z) rotating camera coordinates (x right, y down, z forward) into base "
                       "link coordinates; the default looks along the base's +x"),
         ParamSpec::integer("threshold", 40).range(1, 254).describe("blob threshold [DN, 8-bit]"),
         ParamSpec::integer("min_blob_area", 2).range(1, 1e6).describe("smallest blob [px]"),
         ParamSpec::integer("max_blob_area", 1500).range(1, 1e7).describe("largest blob [px]"),
-        ParamSpec::real("max_elongation", 6.0).range(1, 100)
+        ParamSpec::real("max_elongation", 6.0)
+            .range(1, 100)
             .describe("largest ratio of a blob's principal axes (motion blur elongates blobs)"),
         ParamSpec::real("min_fill", 0.25).range(0, 1).describe("smallest blob area / bounding-box area"),
         ParamSpec::integer("max_blobs", 12).range(4, 40).describe("brightest blobs considered"),
-        ParamSpec::real("affine_tolerance", 0.4).range(0.01, 1)
+        ParamSpec::real("affine_tolerance", 0.4)
+            .range(0.01, 1)
             .describe("correspondence hypotheses: vote radius as a fraction of the pattern's image radius"),
         ParamSpec::real("match_radius_px", 3.0).range(0.1, 100).describe("an LED projects this close to its blob [px]"),
         ParamSpec::real("max_reprojection_error_px", 1.0).range(0.01, 100).describe("RMS reprojection gate [px]"),
-        ParamSpec::integer("max_missing_markers", 1).range(0, 100)
+        ParamSpec::integer("max_missing_markers", 1)
+            .range(0, 100)
             .describe("LEDs a pose predicts visible without a blob (occlusion) that still allow it"),
         ParamSpec::integer("min_markers", 4).range(4, 100).describe("fewest LEDs for a pose"),
-        ParamSpec::integer("max_hypotheses", 20).range(1, 1000).describe("correspondence hypotheses verified per frame"),
-        ParamSpec::real("pixel_noise_px", 0.1).range(1e-4, 10).describe("floor of the centroid noise in the covariance [px]"),
-        ParamSpec::string("pnp_method", "sqpnp").one_of({"sqpnp", "epnp", "ippe", "iterative"})
-            .describe("initial PnP of a hypothesis (cv::solvePnP); Levenberg-Marquardt refines it. ippe needs coplanar LEDs"),
+        ParamSpec::integer("max_hypotheses", 20)
+            .range(1, 1000)
+            .describe("correspondence hypotheses verified per frame"),
+        ParamSpec::real("pixel_noise_px", 0.1)
+            .range(1e-4, 10)
+            .describe("floor of the centroid noise in the covariance [px]"),
+        ParamSpec::string("pnp_method", "sqpnp")
+            .one_of({"sqpnp", "epnp", "ippe", "iterative"})
+            .describe(
+                "initial PnP of a hypothesis (cv::solvePnP); Levenberg-Marquardt refines it. ippe needs coplanar LEDs"),
         ParamSpec::real("angular_acceleration_std", 2.0).range(1e-6, 1e4).describe("tracker process noise [rad/s^2]"),
         ParamSpec::real("linear_acceleration_std", 2.0).range(1e-6, 1e4).describe("tracker process noise [m/s^2]"),
-        ParamSpec::real("gate_chi2", 22.46).range(0.1, 1e6).describe("tracker outlier gate on the squared Mahalanobis distance (6 dof)"),
-        ParamSpec::integer("reacquire_after", 3).range(1, 1000).describe("rejected measurements in a row that restart the track"),
-        ParamSpec::real("lost_timeout_s", 0.5).range(0.0, 60).describe("the track is lost after this long without a measurement [s]"),
-        ParamSpec::real("vehicle_pose_max_age_s", 0.1).range(0.0, 10)
+        ParamSpec::real("gate_chi2", 22.46)
+            .range(0.1, 1e6)
+            .describe("tracker outlier gate on the squared Mahalanobis distance (6 dof)"),
+        ParamSpec::integer("reacquire_after", 3)
+            .range(1, 1000)
+            .describe("rejected measurements in a row that restart the track"),
+        ParamSpec::real("lost_timeout_s", 0.5)
+            .range(0.0, 60)
+            .describe("the track is lost after this long without a measurement [s]"),
+        ParamSpec::real("vehicle_pose_max_age_s", 0.1)
+            .range(0.0, 10)
             .describe("a vehicle pose this much older than a frame still places it in the world [s]"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::CameraFrame>("frame", "camera frames with their camera model", true),
-        osprey::input_spec<osprey::msg::Pose>("vehicle_pose", "base link pose in the world (motion capture or estimate)"),
+        osprey::input_spec<osprey::msg::Pose>("vehicle_pose",
+                                              "base link pose in the world (motion capture or estimate)"),
         osprey::input_spec<osprey::msg::MultibodyState>(
-            "vehicle_state", "instead of vehicle_pose: the base link's state estimate (its pose part; invalid states are skipped)"),
-        osprey::output_spec<osprey::msg::Pose>("object_pose", "tracked object pose in the world frame (needs vehicle_pose); stamp = frame's"),
-        osprey::output_spec<osprey::msg::Pose>("object_pose_camera", "object pose in the camera frame (not the world: the port's frame); stamp = frame's"),
-        osprey::output_spec<osprey::msg::Detection>("detection", "per frame: status, poses, covariances, reprojection error, LEDs used"),
+            "vehicle_state",
+            "instead of vehicle_pose: the base link's state estimate (its pose part; invalid states are skipped)"),
+        osprey::output_spec<osprey::msg::Pose>(
+            "object_pose", "tracked object pose in the world frame (needs vehicle_pose); stamp = frame's"),
+        osprey::output_spec<osprey::msg::Pose>(
+            "object_pose_camera", "object pose in the camera frame (not the world: the port's frame); stamp = frame's"),
+        osprey::output_spec<osprey::msg::Detection>(
+            "detection", "per frame: status, poses, covariances, reprojection error, LEDs used"),
     };
     return d;
   }
@@ -119,7 +145,8 @@ class LedMarkers final : public osprey::Vision {
     const std::vector<double> cp = p.get_doubles("camera_position"), cq = p.get_doubles("camera_orientation");
     const Eigen::Vector4d q(cq[0], cq[1], cq[2], cq[3]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
-      throw osprey::InputError(p.where("camera_orientation"), "parameter 'camera_orientation' must be a unit quaternion (w, x, y, z)");
+      throw osprey::InputError(p.where("camera_orientation"),
+                               "parameter 'camera_orientation' must be a unit quaternion (w, x, y, z)");
     const Eigen::Vector4d u = q.normalized();
     camera_in_base_.R = geometry::rotation_from_wxyz(u[0], u[1], u[2], u[3]);
     camera_in_base_.p = Eigen::Vector3d(cp[0], cp[1], cp[2]);
@@ -142,8 +169,8 @@ class LedMarkers final : public osprey::Vision {
     po.max_candidates = static_cast<int>(p.get_int("max_hypotheses"));
     po.pixel_noise_px = p.get_double("pixel_noise_px");
     const std::string& method = p.get_string("pnp_method");
-    po.method = method == "epnp" ? PnpMethod::kEpnp
-                : method == "ippe" ? PnpMethod::kIppe
+    po.method = method == "epnp"        ? PnpMethod::kEpnp
+                : method == "ippe"      ? PnpMethod::kIppe
                 : method == "iterative" ? PnpMethod::kIterative
                                         : PnpMethod::kSqpnp;
     if (po.min_markers > static_cast<int>(markers_.leds.size()))
@@ -153,7 +180,8 @@ class LedMarkers final : public osprey::Vision {
     solver_.emplace(markers_, po);
     if (po.method == PnpMethod::kIppe && !solver_->coplanar())
       throw osprey::InputError(p.where("pnp_method"), "parameter 'pnp_method' = 'ippe' needs coplanar LEDs; " +
-                                                          markers_.file.string() + " has LEDs off one plane (use 'sqpnp')");
+                                                          markers_.file.string() +
+                                                          " has LEDs off one plane (use 'sqpnp')");
 
     TrackerOptions to;
     to.angular_acceleration_std = p.get_double("angular_acceleration_std");
@@ -167,17 +195,20 @@ class LedMarkers final : public osprey::Vision {
 
   osprey::msg::Detection DoDetect(const osprey::msg::CameraFrame& frame) override {
     const cv::Mat& image = frame.image;
-    if (image.empty()) throw osprey::InputError("camera frame " + std::to_string(frame.sequence) + ": the image is empty");
+    if (image.empty())
+      throw osprey::InputError("camera frame " + std::to_string(frame.sequence) + ": the image is empty");
     if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
       throw osprey::InputError("camera frame " + std::to_string(frame.sequence) +
                                ": expected an 8-bit mono or BGR image");
     const CameraModel& cam = frame.camera;
     if (cam.width <= 0 || cam.height <= 0)
-      throw osprey::InputError("camera frame " + std::to_string(frame.sequence) + ": the frame carries no camera model");
+      throw osprey::InputError("camera frame " + std::to_string(frame.sequence) +
+                               ": the frame carries no camera model");
     if (cam.width != image.cols || cam.height != image.rows)
       throw osprey::InputError("camera frame " + std::to_string(frame.sequence) + ": the image is " +
-                               std::to_string(image.cols) + "x" + std::to_string(image.rows) + " but the calibration is for " +
-                               std::to_string(cam.width) + "x" + std::to_string(cam.height));
+                               std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                               " but the calibration is for " + std::to_string(cam.width) + "x" +
+                               std::to_string(cam.height));
     osprey::msg::Detection d;
     d.stamp = frame.stamp;
     detect_blobs(image, blob_options_, blob_ws_, blobs_);
@@ -267,13 +298,15 @@ class LedMarkers final : public osprey::Vision {
     const bool world_mode = vehicle_.connected() || vehicle_state_.connected();
     std::optional<Pose> camera_in_world;
     if (world_mode) {
-      if (const auto g = vehicle_at(t)) camera_in_world = *g * camera_in_base_;
-      else ++no_vehicle_;
+      if (const auto g = vehicle_at(t))
+        camera_in_world = *g * camera_in_base_;
+      else
+        ++no_vehicle_;
     }
     Pose measured;
     measured.p = d.position_camera;
     measured.R = geometry::rotation_from_wxyz(d.orientation_camera[0], d.orientation_camera[1], d.orientation_camera[2],
-                                             d.orientation_camera[3]);
+                                              d.orientation_camera[3]);
     // The tracking frame: world when the node has a vehicle pose input, else the camera.
     const bool can_track = !world_mode || camera_in_world.has_value();
     const Pose to_track = world_mode && camera_in_world ? *camera_in_world : Pose::Identity();

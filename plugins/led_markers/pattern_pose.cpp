@@ -11,7 +11,6 @@ namespace {
 
 using geometry::Pose;
 
-
 cv::Matx33d to_cv(const Eigen::Matrix3d& K) {
   cv::Matx33d k;
   for (int r = 0; r < 3; ++r)
@@ -172,7 +171,8 @@ bool PatternPoseSolver::verify(const Candidate& c, const std::vector<Eigen::Vect
     int n = 0;
     for (std::size_t i = 0; i < assignment.size(); ++i) {
       if (assignment[i] < 0 || static_cast<int>(i) == skip) continue;
-      sum += (project(K, g * markers_.leds[i].position) - pixels[static_cast<std::size_t>(assignment[i])]).squaredNorm();
+      sum +=
+          (project(K, g * markers_.leds[i].position) - pixels[static_cast<std::size_t>(assignment[i])]).squaredNorm();
       ++n;
     }
     return n > 0 ? std::sqrt(sum / n) : 0.0;

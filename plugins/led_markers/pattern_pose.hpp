@@ -28,15 +28,15 @@ namespace osprey::led_markers {
 enum class PnpMethod { kSqpnp, kEpnp, kIppe, kIterative };
 
 struct PoseOptions {
-  double affine_tolerance = 0.4;          ///< hypothesis vote radius, fraction of the pattern's image radius
-  double match_radius_px = 3.0;           ///< verification: a projected LED matches a blob this close
-  double max_reprojection_error_px = 1.0; ///< RMS gate
+  double affine_tolerance = 0.4;           ///< hypothesis vote radius, fraction of the pattern's image radius
+  double match_radius_px = 3.0;            ///< verification: a projected LED matches a blob this close
+  double max_reprojection_error_px = 1.0;  ///< RMS gate
   int min_markers = 4;
   /// LEDs the pose says are visible (facing the camera, inside the image) but no blob matches:
   /// occlusion explains a few, a wrong pose many.
   int max_missing_markers = 1;
-  int max_candidates = 10;                ///< hypotheses verified per frame
-  double pixel_noise_px = 0.1;            ///< floor of the centroid noise in the covariance
+  int max_candidates = 10;      ///< hypotheses verified per frame
+  double pixel_noise_px = 0.1;  ///< floor of the centroid noise in the covariance
   PnpMethod method = PnpMethod::kSqpnp;
   /// Two accepted poses further apart than this are distinct (ambiguity check).
   double distinct_angle_rad = 0.05;
@@ -74,8 +74,8 @@ class PatternPoseSolver {
   };
   struct Candidate {
     std::vector<std::pair<int, int>> pairs;  ///< (led, blob), sorted by led
-    int votes = 0;        ///< LEDs predicted within the tolerance of a blob
-    int tight_votes = 0;  ///< within a third of it
+    int votes = 0;                           ///< LEDs predicted within the tolerance of a blob
+    int tight_votes = 0;                     ///< within a third of it
     double residual = 0.0;
   };
   struct Verified {

@@ -12,8 +12,7 @@ void PoseTracker::start(Time t, const geometry::Pose& measured, const Matrix6& c
   velocity_.setZero();
   P_.setZero();
   P_.topLeftCorner<6, 6>() = covariance;
-  P_.bottomRightCorner<6, 6>() =
-      Matrix6::Identity() * (options_.initial_velocity_std * options_.initial_velocity_std);
+  P_.bottomRightCorner<6, 6>() = Matrix6::Identity() * (options_.initial_velocity_std * options_.initial_velocity_std);
   time_ = last_update_ = t;
   rejected_in_row_ = 0;
 }

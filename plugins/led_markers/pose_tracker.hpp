@@ -24,7 +24,7 @@ struct TrackerOptions {
   double gate_chi2 = 22.46;               ///< chi-square 6 dof, p = 0.999
   int reacquire_after = 3;
   double lost_timeout_s = 0.5;
-  double initial_velocity_std = 0.5;      ///< [m/s] and [rad/s]
+  double initial_velocity_std = 0.5;  ///< [m/s] and [rad/s]
 };
 
 class PoseTracker {

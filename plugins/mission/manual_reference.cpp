@@ -15,9 +15,9 @@
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/nested_model.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
 
@@ -59,10 +59,11 @@ class ManualReference final : public osprey::Component {
             .describe("dynamics model: kinematics of the tip and the hover controls of the reference"),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
         ParamSpec::real("dt", 0.05).range(1e-3, 1.0).describe("stage spacing of the published reference [s]"),
-        ParamSpec::reals("extended_joints", std::vector<double>{1.5707963267948966, 0.0}).describe(
-            "arm configuration for the grasp [rad] (joint 1 at pi/2: link 1 forward, joint 2 straight)"),
-        ParamSpec::real("standoff_m", 0.3).range(0.0, 10).describe(
-            "pre-grasp point: this far back from the grasp position along the heading [m]"),
+        ParamSpec::reals("extended_joints", std::vector<double>{1.5707963267948966, 0.0})
+            .describe("arm configuration for the grasp [rad] (joint 1 at pi/2: link 1 forward, joint 2 straight)"),
+        ParamSpec::real("standoff_m", 0.3)
+            .range(0.0, 10)
+            .describe("pre-grasp point: this far back from the grasp position along the heading [m]"),
         ParamSpec::real("cruise_speed", 0.5).range(0.01, 20).describe("average speed of the far segments [m/s]"),
         ParamSpec::real("approach_speed", 0.1).range(0.005, 20).describe("average speed of the close-in segment [m/s]"),
         ParamSpec::real("arm_duration_s", 2.0).range(0.05, 60).describe("time to extend the arm [s]"),
@@ -86,8 +87,8 @@ class ManualReference final : public osprey::Component {
     n_ = kin_.model->nv() - 6;
     const std::vector<double> ext = p.get_doubles("extended_joints");
     if (static_cast<int>(ext.size()) != n_)
-      throw osprey::InputError(p.where("extended_joints"), "expected " + std::to_string(n_) + " joint angles, got " +
-                                                               std::to_string(ext.size()));
+      throw osprey::InputError(p.where("extended_joints"),
+                               "expected " + std::to_string(n_) + " joint angles, got " + std::to_string(ext.size()));
     extended_ = Eigen::Map<const Eigen::VectorXd>(ext.data(), n_);
     dt_ = p.get_double("dt");
     standoff_ = p.get_double("standoff_m");
@@ -225,7 +226,8 @@ class ManualReference final : public osprey::Component {
       if (k < N) {
         rest = x;
         rest.tail(kin_.model->nv()).setZero();
-        m->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = osprey::ocp::hover_controls(*kin_.model, rest, dt_);
+        m->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) =
+            osprey::ocp::hover_controls(*kin_.model, rest, dt_);
       }
     }
     Eigen::Matrix3d Rt;

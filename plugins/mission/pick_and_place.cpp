@@ -13,13 +13,13 @@
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/nested_model.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {
@@ -63,52 +63,76 @@ class PickAndPlace final : public osprey::Component {
         ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
             .describe("dynamics model for the kinematics (tip position): the same URDF as the plant"),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
-        ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0}).length(3).describe(
-            "grasp point relative to the object's origin, world axes [m]: the tip goes there"),
+        ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0})
+            .length(3)
+            .describe("grasp point relative to the object's origin, world axes [m]: the tip goes there"),
         ParamSpec::real("cruise_height", 1.2).range(0.1, 100).describe("take-off target height of the base [m]"),
         ParamSpec::real("takeoff_duration_s", 2.0).range(0.1, 60).describe("planned take-off time [s]"),
-        ParamSpec::real("approach_duration_s", 3.0).range(0.1, 60).describe(
-            "planned time from the approach start to the tip at the grasp point [s] (paper: 2-5 s)"),
-        ParamSpec::real("grasp_tolerance_m", 0.03).range(1e-4, 1).describe("tip error below which the gripper closes [m]"),
-        ParamSpec::real("settle_timeout_s", 2.0).range(0, 60).describe(
-            "time after a planned arrival to get within tolerance before the phase fails [s]"),
-        ParamSpec::real("carry_tolerance_m", 0.08).range(1e-4, 1).describe(
-            "tip error that counts as arrived at the lift point while carrying [m]: the payload loads the arm"),
-        ParamSpec::integer("max_corrections", 2).range(0, 20).describe(
-            "after a planned arrival outside tolerance, replan to the same target from where the vehicle is, up to "
-            "this many times per phase (model mismatch, wind)"),
+        ParamSpec::real("approach_duration_s", 3.0)
+            .range(0.1, 60)
+            .describe("planned time from the approach start to the tip at the grasp point [s] (paper: 2-5 s)"),
+        ParamSpec::real("grasp_tolerance_m", 0.03)
+            .range(1e-4, 1)
+            .describe("tip error below which the gripper closes [m]"),
+        ParamSpec::real("settle_timeout_s", 2.0)
+            .range(0, 60)
+            .describe("time after a planned arrival to get within tolerance before the phase fails [s]"),
+        ParamSpec::real("carry_tolerance_m", 0.08)
+            .range(1e-4, 1)
+            .describe(
+                "tip error that counts as arrived at the lift point while carrying [m]: the payload loads the arm"),
+        ParamSpec::integer("max_corrections", 2)
+            .range(0, 20)
+            .describe(
+                "after a planned arrival outside tolerance, replan to the same target from where the vehicle is, up to "
+                "this many times per phase (model mismatch, wind)"),
         ParamSpec::real("correction_duration_s", 1.5).range(0.1, 60).describe("planned time of a correction [s]"),
         ParamSpec::real("close_timeout_s", 1.0).range(0.01, 60).describe("time for the gripper to report held [s]"),
-        ParamSpec::integer("grasp_attempts", 3).range(1, 20).describe(
-            "closings before a grasp fails: a gripper that closes without holding (a gust moved the tip during the "
-            "stroke) reopens and the tip goes back to the grasp point"),
+        ParamSpec::integer("grasp_attempts", 3)
+            .range(1, 20)
+            .describe(
+                "closings before a grasp fails: a gripper that closes without holding (a gust moved the tip during the "
+                "stroke) reopens and the tip goes back to the grasp point"),
         ParamSpec::real("lift_height", 0.3).range(0.0, 10).describe("retrieve: lift the tip this much [m]"),
         ParamSpec::real("retrieve_duration_s", 1.5).range(0.1, 60).describe("planned lift time [s]"),
         ParamSpec::reals("place_position").length(3).describe("where the object's origin is to be placed, world [m]"),
         ParamSpec::real("place_duration_s", 3.0).range(0.1, 60).describe("planned transfer time [s]"),
-        ParamSpec::real("release_height_m", 0.02).range(0.0, 1.0).describe(
-            "place: the object is brought this far above place_position and dropped [m] (set down on the "
-            "drop-off while still held, its friction on the stand would hold the tip off target)"),
-        ParamSpec::real("release_tolerance_m", 0.02).range(1e-4, 1).describe(
-            "place: tip error below which the gripper opens over the drop-off point [m]"),
-        ParamSpec::real("place_tolerance_m", 0.05).range(1e-4, 10).describe(
-            "placed: the released object rests within this distance of place_position [m]"),
+        ParamSpec::real("release_height_m", 0.02)
+            .range(0.0, 1.0)
+            .describe("place: the object is brought this far above place_position and dropped [m] (set down on the "
+                      "drop-off while still held, its friction on the stand would hold the tip off target)"),
+        ParamSpec::real("release_tolerance_m", 0.02)
+            .range(1e-4, 1)
+            .describe("place: tip error below which the gripper opens over the drop-off point [m]"),
+        ParamSpec::real("place_tolerance_m", 0.05)
+            .range(1e-4, 10)
+            .describe("placed: the released object rests within this distance of place_position [m]"),
         ParamSpec::real("release_wait_s", 1.0).range(0.0, 60).describe("wait after opening before measuring [s]"),
         ParamSpec::reals("land_position").length(3).describe("base target of the landing phase, world [m]"),
         ParamSpec::real("land_duration_s", 3.0).range(0.1, 60).describe("planned landing time [s]"),
-        ParamSpec::real("base_tolerance_m", 0.1).range(1e-4, 10).describe("base position tolerance of take-off and landing [m]"),
+        ParamSpec::real("base_tolerance_m", 0.1)
+            .range(1e-4, 10)
+            .describe("base position tolerance of take-off and landing [m]"),
         ParamSpec::real("max_tilt_deg", 45.0).range(1, 90).describe("abort above this tilt [deg]"),
-        ParamSpec::real("object_lost_m", 0.1).range(1e-3, 10).describe(
-            "abort when a held object is farther than this from the grasp point [m]"),
-        ParamSpec::real("retarget_m", 0.03).range(1e-4, 10).describe(
-            "approach: send a new goal when the object estimate moves more than this [m]"),
+        ParamSpec::real("object_lost_m", 0.1)
+            .range(1e-3, 10)
+            .describe("abort when a held object is farther than this from the grasp point [m]"),
+        ParamSpec::real("retarget_m", 0.03)
+            .range(1e-4, 10)
+            .describe("approach: send a new goal when the object estimate moves more than this [m]"),
         ParamSpec::real("phase_timeout_s", 15.0).range(0.1, 600).describe("abort when a phase lasts longer [s]"),
-        ParamSpec::real("stale_timeout_s", 0.2).range(0.0, 60).describe("abort when the state is invalid this long [s]"),
-        ParamSpec::real("abort_hold_s", 2.0).range(0.0, 60).describe("hover this long after an abort, then end the run [s]"),
+        ParamSpec::real("stale_timeout_s", 0.2)
+            .range(0.0, 60)
+            .describe("abort when the state is invalid this long [s]"),
+        ParamSpec::real("abort_hold_s", 2.0)
+            .range(0.0, 60)
+            .describe("hover this long after an abort, then end the run [s]"),
         ParamSpec::boolean("stop_when_done", true).describe("end the run when the mission finishes or aborts"),
-        ParamSpec::real("link_timeout_s", 1.0).range(1e-3, 60).describe(
-            "the link to the vehicle is lost when its last heartbeat (input `link`) is older than this [s]; set from "
-            "deploy.failsafe.timeout_s when `link` is in deploy.failsafe.link_inputs"),
+        ParamSpec::real("link_timeout_s", 1.0)
+            .range(1e-3, 60)
+            .describe("the link to the vehicle is lost when its last heartbeat (input `link`) is older than this [s]; "
+                      "set from "
+                      "deploy.failsafe.timeout_s when `link` is in deploy.failsafe.link_inputs"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated vehicle and arm state", true),
@@ -116,16 +140,20 @@ class PickAndPlace final : public osprey::Component {
         osprey::input_spec<osprey::msg::GripperState>("gripper", "gripper state: held only when physically held", true),
         osprey::input_spec<PlannerStatus>("planner", "status of the planner answering the goals", true),
         osprey::input_spec<osprey::msg::Vector>(
-            "vehicle", "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 hold, 3 land): pause, and "
-                       "wait for a resume command"),
-        osprey::input_spec<osprey::msg::Scalar>("command", "value >= 1: resume from the vehicle's state (osprey mission resume)"),
+            "vehicle",
+            "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 hold, 3 land): pause, and "
+            "wait for a resume command"),
+        osprey::input_spec<osprey::msg::Scalar>("command",
+                                                "value >= 1: resume from the vehicle's state (osprey mission resume)"),
         osprey::input_spec<osprey::msg::Scalar>(
-            "link", "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for "
-                    "link_timeout_s pauses the mission until the link is back and a resume command arrives"),
+            "link",
+            "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for "
+            "link_timeout_s pauses the mission until the link is back and a resume command arrives"),
         osprey::output_spec<ManipulationGoal>("goal", "goals for the planner"),
         osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
         osprey::output_spec<osprey::msg::MissionStatus>("status", "phase and live checks, every step"),
-        osprey::output_spec<osprey::msg::Scalar>("vehicle_command", "1 on a resume: the on-board failsafe passes references again"),
+        osprey::output_spec<osprey::msg::Scalar>("vehicle_command",
+                                                 "1 on a resume: the on-board failsafe passes references again"),
     };
     return d;
   }
@@ -177,8 +205,9 @@ class PickAndPlace final : public osprey::Component {
         paused_ = true;
         paused_in_ = phase_;
       }
-      context().logger().warn(std::string("link to the vehicle lost in ") + phase_name(paused_in_) + " (no heartbeat for " +
-                              fmt(to_seconds(t - last_link_)) + " s): paused; waiting for the link and a resume command");
+      context().logger().warn(std::string("link to the vehicle lost in ") + phase_name(paused_in_) +
+                              " (no heartbeat for " + fmt(to_seconds(t - last_link_)) +
+                              " s): paused; waiting for the link and a resume command");
     }
     if (vehicle_holds() || link_paused_) {
       // The vehicle holds on board (a lost link, or a ground restart): the mission pauses until a
@@ -215,13 +244,15 @@ class PickAndPlace final : public osprey::Component {
       case kDone:
         if (stop_when_done_ && !stop_sent_ && finish_vehicle(t)) {
           stop_sent_ = true;
-          context().request_stop(placed_, placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
+          context().request_stop(placed_,
+                                 placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
         }
         break;
       case kAbort:
         if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_ && finish_vehicle(t)) {
           stop_sent_ = true;
-          context().request_stop(false, "mission aborted in " + std::string(phase_name(aborted_in_)) + ": " + abort_reason_);
+          context().request_stop(false,
+                                 "mission aborted in " + std::string(phase_name(aborted_in_)) + ": " + abort_reason_);
         }
         break;
     }
@@ -238,7 +269,8 @@ class PickAndPlace final : public osprey::Component {
     c.report("placed", osprey::Value::from_bool(placed_));
     c.report("placement_error_m", osprey::Value::from_double(placement_error_));
     c.report("max_tilt_deg", osprey::Value::from_double(max_tilt_seen_));
-    c.report("mission_time_s", osprey::Value::from_double(mission_start_ >= 0 ? to_seconds(now_ - mission_start_) : 0.0));
+    c.report("mission_time_s",
+             osprey::Value::from_double(mission_start_ >= 0 ? to_seconds(now_ - mission_start_) : 0.0));
     c.report("abort_reason", osprey::Value::from_string(abort_reason_));
     c.report("corrections", osprey::Value::from_int(corrections_total_));
     c.report("grasp_attempts", osprey::Value::from_int(attempts_));
@@ -321,7 +353,9 @@ class PickAndPlace final : public osprey::Component {
     if (mission_start_ < 0) mission_start_ = t;
     const bool on_pad = (object_ - place_).norm() <= place_tol_;
     context().logger().info(std::string("resume commanded (paused in ") + phase_name(paused_in_) + "): " +
-                            (held_ ? "the gripper holds the object: place" : on_pad ? "the object is placed: land" : "approach"));
+                            (held_    ? "the gripper holds the object: place"
+                             : on_pad ? "the object is placed: land"
+                                      : "approach"));
     if (held_) {
       grasped_ = true;
       send_goal(t, ManipulationGoal::kTip, drop_off_point(), place_s_);
@@ -338,8 +372,10 @@ class PickAndPlace final : public osprey::Component {
 
   void safety_checks(Time t) {
     max_tilt_seen_ = std::max(max_tilt_seen_, tilt_deg_);
-    if (tilt_deg_ > max_tilt_deg_) return abort(t, "tilt " + fmt(tilt_deg_) + " deg > max_tilt_deg " + fmt(max_tilt_deg_));
-    if (to_seconds(t - last_valid_state_) > stale_s_) return abort(t, "no valid state for " + fmt(to_seconds(t - last_valid_state_)) + " s");
+    if (tilt_deg_ > max_tilt_deg_)
+      return abort(t, "tilt " + fmt(tilt_deg_) + " deg > max_tilt_deg " + fmt(max_tilt_deg_));
+    if (to_seconds(t - last_valid_state_) > stale_s_)
+      return abort(t, "no valid state for " + fmt(to_seconds(t - last_valid_state_)) + " s");
     if (to_seconds(t - phase_start_) > phase_timeout_s_)
       return abort(t, std::string(phase_name(phase_)) + " timed out after " + fmt(phase_timeout_s_) + " s");
     if (goal_sequence_ > 0 && planner_.goal_sequence == goal_sequence_ && planner_.state == PlannerStatus::kFailed)
@@ -348,14 +384,16 @@ class PickAndPlace final : public osprey::Component {
     // An object that drops off its stand before it is held is a failed grasp, not a target to chase.
     if ((phase_ == kApproach || phase_ == kGrasp) && !held_ && object_.z() < object_on_stand_.z() - lost_m_)
       return abort(t, "the object fell off its stand (" + fmt(object_on_stand_.z() - object_.z()) + " m down)");
-    if ((phase_ == kRetrieve || phase_ == kPlace) && (!held_ || (object_ - (tip_pos_ - grasp_offset_)).norm() > lost_m_))
-      return abort(t, held_ ? "the object is " + fmt((object_ - (tip_pos_ - grasp_offset_)).norm()) + " m from the gripper"
-                            : "the gripper lost the object");
+    if ((phase_ == kRetrieve || phase_ == kPlace) &&
+        (!held_ || (object_ - (tip_pos_ - grasp_offset_)).norm() > lost_m_))
+      return abort(t,
+                   held_ ? "the object is " + fmt((object_ - (tip_pos_ - grasp_offset_)).norm()) + " m from the gripper"
+                         : "the gripper lost the object");
   }
 
   void enter(int phase, Time t) {
-    context().logger().info(std::string("phase ") + phase_name(phase_) + " -> " + phase_name(phase) + " at t = " +
-                            fmt(to_seconds(t)) + " s");
+    context().logger().info(std::string("phase ") + phase_name(phase_) + " -> " + phase_name(phase) +
+                            " at t = " + fmt(to_seconds(t)) + " s");
     phase_ = phase;
     phase_start_ = t;
     corrections_ = 0;
@@ -408,7 +446,8 @@ class PickAndPlace final : public osprey::Component {
     if (arrived < 0.5 || corrections_ >= max_corrections_) return false;
     ++corrections_;
     ++corrections_total_;
-    context().logger().info(std::string(phase_name(phase_)) + ": correction " + std::to_string(corrections_) + " to the same target");
+    context().logger().info(std::string(phase_name(phase_)) + ": correction " + std::to_string(corrections_) +
+                            " to the same target");
     send_goal(t, kind, goal_target_, correction_s_);
     arrived_at_ = -1;
     return true;
@@ -467,7 +506,8 @@ class PickAndPlace final : public osprey::Component {
     }
     if (err >= grasp_tol_ && correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_)
-      abort(t, "approach: tip " + fmt(err) + " m from the grasp point " + fmt(settle_s_) + " s after the planned arrival");
+      abort(t,
+            "approach: tip " + fmt(err) + " m from the grasp point " + fmt(settle_s_) + " s after the planned arrival");
   }
 
   void grasp(Time t) {
@@ -483,7 +523,8 @@ class PickAndPlace final : public osprey::Component {
       return abort(t, "the gripper closed but does not hold the object (" + std::to_string(attempts_) + " attempts)");
     // Reopen and bring the tip back to the grasp point; the time to grasp still counts from the
     // first approach.
-    context().logger().info("grasp attempt " + std::to_string(attempts_) + ": the gripper closed without the object; reopening");
+    context().logger().info("grasp attempt " + std::to_string(attempts_) +
+                            ": the gripper closed without the object; reopening");
     gripper(t, false);
     aim_at_grasp_point(t, correction_s_);
     arrived_at_ = -1;
@@ -501,7 +542,8 @@ class PickAndPlace final : public osprey::Component {
       return enter(kPlace, t);
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;
-    if (arrived > settle_s_) abort(t, "retrieve: tip " + fmt(tip_error_) + " m from the lift point after the planned arrival");
+    if (arrived > settle_s_)
+      abort(t, "retrieve: tip " + fmt(tip_error_) + " m from the lift point after the planned arrival");
   }
 
   void place(Time t) {
@@ -512,7 +554,8 @@ class PickAndPlace final : public osprey::Component {
       return enter(kRelease, t);
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;
-    if (arrived > settle_s_) abort(t, "place: tip " + fmt(tip_error_) + " m from the drop-off point after the planned arrival");
+    if (arrived > settle_s_)
+      abort(t, "place: tip " + fmt(tip_error_) + " m from the drop-off point after the planned arrival");
   }
 
   void release(Time t) {
@@ -532,7 +575,8 @@ class PickAndPlace final : public osprey::Component {
       enter(kDone, t);
       if (stop_when_done_ && !stop_sent_ && finish_vehicle(t)) {
         stop_sent_ = true;
-        context().request_stop(placed_, placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
+        context().request_stop(placed_,
+                               placed_ ? "mission complete" : "mission complete, object not placed within tolerance");
       }
       return;
     }
@@ -569,7 +613,8 @@ class PickAndPlace final : public osprey::Component {
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
 
   Eigen::Vector3d grasp_offset_, place_, land_;
-  double carry_tol_ = 0.08, cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2, close_s_ = 1;
+  double carry_tol_ = 0.08, cruise_height_ = 1.2, takeoff_s_ = 2, approach_s_ = 3, grasp_tol_ = 0.03, settle_s_ = 2,
+         close_s_ = 1;
   double lift_ = 0.3, retrieve_s_ = 1.5, place_s_ = 3, place_tol_ = 0.05, release_s_ = 1, land_s_ = 3;
   double base_tol_ = 0.1, max_tilt_deg_ = 45, lost_m_ = 0.1, retarget_m_ = 0.03, phase_timeout_s_ = 15;
   double stale_s_ = 0.2, abort_hold_s_ = 2;
@@ -579,7 +624,8 @@ class PickAndPlace final : public osprey::Component {
   Time now_ = 0, phase_start_ = 0, mission_start_ = -1, approach_start_ = 0, arrival_time_ = 0;
   Time last_valid_state_ = 0, arrived_at_ = -1;
   Eigen::VectorXd x_;
-  Eigen::Vector3d tip_pos_ = Eigen::Vector3d::Zero(), object_ = Eigen::Vector3d::Zero(), home_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tip_pos_ = Eigen::Vector3d::Zero(), object_ = Eigen::Vector3d::Zero(),
+                  home_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d grasp_point_ = Eigen::Vector3d::Zero(), goal_target_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_at_grasp_ = Eigen::Vector3d::Zero(), object_on_stand_ = Eigen::Vector3d::Zero();
   bool have_state_ = false, state_valid_ = false, have_object_ = false, have_gripper_ = false, held_ = false;

@@ -20,9 +20,7 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
-Matrix3 orthonormalized(const Matrix3& R) {
-  return Eigen::Quaterniond(R).normalized().toRotationMatrix();
-}
+Matrix3 orthonormalized(const Matrix3& R) { return Eigen::Quaterniond(R).normalized().toRotationMatrix(); }
 
 }  // namespace
 
@@ -197,13 +195,10 @@ void ErrorStateEkf::replay(std::size_t from) {
         innovation(e, residual, S);
         fuse(e, residual, S);
         break;
-      case Kind::PoseReinitialize:
-        initialize_at(e, true);
-        break;
+      case Kind::PoseReinitialize: initialize_at(e, true); break;
       case Kind::Imu:
       case Kind::PoseRejected:
-      case Kind::PoseInitialize:
-        break;
+      case Kind::PoseInitialize: break;
     }
   }
 }

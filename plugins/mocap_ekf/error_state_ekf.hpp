@@ -49,20 +49,20 @@ inline constexpr int kAccelBias = 12;
 
 /// Noise model and tuning, SI units. Densities are continuous-time (per sqrt(Hz)).
 struct FilterParameters {
-  double gravity = 9.81;                  ///< [m/s^2], along -z of the world
-  double gyro_noise_density = 3e-4;       ///< [rad/s/sqrt(Hz)]
-  double accel_noise_density = 2e-3;      ///< [m/s^2/sqrt(Hz)]
-  double gyro_bias_random_walk = 2e-5;    ///< [rad/s^2/sqrt(Hz)]
-  double accel_bias_random_walk = 3e-4;   ///< [m/s^3/sqrt(Hz)]
-  double mocap_position_std = 1e-3;       ///< [m]
-  double mocap_attitude_std = 5e-3;       ///< [rad]
-  double initial_velocity_std = 0.5;      ///< [m/s]
-  double initial_gyro_bias_std = 0.05;    ///< [rad/s]
-  double initial_accel_bias_std = 0.3;    ///< [m/s^2]
-  double gate_chi2 = 33.1;                ///< chi-square threshold on the 6-DoF innovation
-  int reinit_after_rejections = 20;       ///< consecutive rejections that re-initialize the pose
-  int history_length = 1024;              ///< timeline entries (IMU samples + poses) kept
-  int max_pending = 64;                   ///< poses waiting for IMU coverage
+  double gravity = 9.81;                 ///< [m/s^2], along -z of the world
+  double gyro_noise_density = 3e-4;      ///< [rad/s/sqrt(Hz)]
+  double accel_noise_density = 2e-3;     ///< [m/s^2/sqrt(Hz)]
+  double gyro_bias_random_walk = 2e-5;   ///< [rad/s^2/sqrt(Hz)]
+  double accel_bias_random_walk = 3e-4;  ///< [m/s^3/sqrt(Hz)]
+  double mocap_position_std = 1e-3;      ///< [m]
+  double mocap_attitude_std = 5e-3;      ///< [rad]
+  double initial_velocity_std = 0.5;     ///< [m/s]
+  double initial_gyro_bias_std = 0.05;   ///< [rad/s]
+  double initial_accel_bias_std = 0.3;   ///< [m/s^2]
+  double gate_chi2 = 33.1;               ///< chi-square threshold on the 6-DoF innovation
+  int reinit_after_rejections = 20;      ///< consecutive rejections that re-initialize the pose
+  int history_length = 1024;             ///< timeline entries (IMU samples + poses) kept
+  int max_pending = 64;                  ///< poses waiting for IMU coverage
 };
 
 struct NominalState {
@@ -76,7 +76,7 @@ struct NominalState {
 /// Counters for the run summary.
 struct FilterCounters {
   std::int64_t imu_received = 0;
-  std::int64_t imu_rejected = 0;       ///< out of order or not finite
+  std::int64_t imu_rejected = 0;  ///< out of order or not finite
   std::int64_t mocap_received = 0;
   std::int64_t mocap_fused = 0;        ///< accepted by the gate (initializations included)
   std::int64_t mocap_outliers = 0;     ///< rejected by the gate
@@ -116,8 +116,8 @@ class ErrorStateEkf {
   const FilterCounters& counters() const { return counters_; }
 
   /// Nominal-only propagation (no covariance) of `x` over dt with constant measurements.
-  void extrapolate(const NominalState& x, const Vector3& angular_velocity, const Vector3& specific_force,
-                   double dt, NominalState& out) const;
+  void extrapolate(const NominalState& x, const Vector3& angular_velocity, const Vector3& specific_force, double dt,
+                   NominalState& out) const;
 
  private:
   enum class Kind : std::uint8_t { Imu, PosePending, PoseAccepted, PoseRejected, PoseReinitialize, PoseInitialize };
@@ -126,7 +126,7 @@ class ErrorStateEkf {
     Time t = 0;
     Kind kind = Kind::Imu;
     bool has_state = false;
-    Vector3 gyro = Vector3::Zero();   ///< IMU measurement at t (measured or interpolated)
+    Vector3 gyro = Vector3::Zero();  ///< IMU measurement at t (measured or interpolated)
     Vector3 accel = Vector3::Zero();
     Vector3 pose_p = Vector3::Zero();  ///< the pose measurement, for pose entries
     Matrix3 pose_R = Matrix3::Identity();

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "error_state_ekf.hpp"
-#include "osprey/message_pool.hpp"
 #include "osprey/families/estimator.hpp"
 #include "osprey/geometry/lie.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/pose.hpp"
@@ -45,32 +45,52 @@ class MocapEkf final : public osprey::Estimator {
         ParamSpec::path("model").describe("model YAML (URDF + rotors): gives the joint count and neutral joint angles"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity magnitude along -z [m/s^2]"),
         ParamSpec::real("gyro_noise_density", 3e-4).range(1e-8, 1).describe("gyro white noise [rad/s/sqrt(Hz)]"),
-        ParamSpec::real("accel_noise_density", 2e-3).range(1e-7, 10).describe("accelerometer white noise [m/s^2/sqrt(Hz)]"),
+        ParamSpec::real("accel_noise_density", 2e-3)
+            .range(1e-7, 10)
+            .describe("accelerometer white noise [m/s^2/sqrt(Hz)]"),
         ParamSpec::real("gyro_bias_random_walk", 2e-5).range(0, 1).describe("gyro bias random walk [rad/s^2/sqrt(Hz)]"),
-        ParamSpec::real("accel_bias_random_walk", 3e-4).range(0, 10).describe("accelerometer bias random walk [m/s^3/sqrt(Hz)]"),
+        ParamSpec::real("accel_bias_random_walk", 3e-4)
+            .range(0, 10)
+            .describe("accelerometer bias random walk [m/s^3/sqrt(Hz)]"),
         ParamSpec::real("mocap_position_std", 1e-3).range(1e-7, 1).describe("motion-capture position noise [m]"),
         ParamSpec::real("mocap_attitude_std", 5e-3).range(1e-7, 1).describe("motion-capture attitude noise [rad]"),
-        ParamSpec::real("initial_velocity_std", 0.5).range(1e-6, 100).describe("velocity uncertainty at initialization [m/s]"),
-        ParamSpec::real("initial_gyro_bias_std", 0.05).range(1e-8, 10).describe("gyro bias uncertainty at initialization [rad/s]"),
-        ParamSpec::real("initial_accel_bias_std", 0.3).range(1e-8, 100).describe("accelerometer bias uncertainty at initialization [m/s^2]"),
-        ParamSpec::real("gate_chi2", 33.1).range(1, 1e12)
-            .describe("outlier gate on the pose innovation's chi-square, 6 DoF (33.1: 1e-5 of good poses rejected; 22.46: 1e-3)"),
-        ParamSpec::integer("reinit_after_rejections", 20).range(1, 1e6)
+        ParamSpec::real("initial_velocity_std", 0.5)
+            .range(1e-6, 100)
+            .describe("velocity uncertainty at initialization [m/s]"),
+        ParamSpec::real("initial_gyro_bias_std", 0.05)
+            .range(1e-8, 10)
+            .describe("gyro bias uncertainty at initialization [rad/s]"),
+        ParamSpec::real("initial_accel_bias_std", 0.3)
+            .range(1e-8, 100)
+            .describe("accelerometer bias uncertainty at initialization [m/s^2]"),
+        ParamSpec::real("gate_chi2", 33.1)
+            .range(1, 1e12)
+            .describe("outlier gate on the pose innovation's chi-square, 6 DoF (33.1: 1e-5 of good poses rejected; "
+                      "22.46: 1e-3)"),
+        ParamSpec::integer("reinit_after_rejections", 20)
+            .range(1, 1e6)
             .describe("consecutive gate rejections after which the pose is re-initialized from motion capture"),
-        ParamSpec::real("stale_timeout_s", 0.25).range(1e-3, 60)
+        ParamSpec::real("stale_timeout_s", 0.25)
+            .range(1e-3, 60)
             .describe("output valid=false when no pose was fused (or no IMU / joint sample came) for this long [s]"),
-        ParamSpec::integer("history_length", 1024).range(16, 1e6)
-            .describe("timeline entries (IMU samples + poses) kept for delayed poses; must cover latency x (IMU + mocap rate)"),
-        ParamSpec::real("joint_lowpass_hz", 0.0).range(0, 1e4)
+        ParamSpec::integer("history_length", 1024)
+            .range(16, 1e6)
+            .describe("timeline entries (IMU samples + poses) kept for delayed poses; must cover latency x (IMU + "
+                      "mocap rate)"),
+        ParamSpec::real("joint_lowpass_hz", 0.0)
+            .range(0, 1e4)
             .describe("first-order low-pass cutoff on joint positions and velocities [Hz]; 0 passes them through"),
     };
     d.ports = {
-        osprey::input_spec<osprey::msg::Pose>("mocap", "motion-capture pose of the base link, stamped at measurement time", true),
+        osprey::input_spec<osprey::msg::Pose>(
+            "mocap", "motion-capture pose of the base link, stamped at measurement time", true),
         osprey::input_spec<osprey::msg::Imu>("imu", "body-frame angular velocity and specific force", true),
         osprey::input_spec<osprey::msg::JointState>("joints", "measured joint positions and velocities (model order)"),
-        osprey::output_spec<osprey::msg::MultibodyState>("state", "x = (p, quat wxyz, r, omega, nu, r_dot); valid=false when stale"),
-        osprey::output_spec<osprey::msg::Vector>(
-            "diagnostics", "std devs of (dtheta, dp, dv, db_g, db_a) [15], b_g [3], b_a [3], last NIS, time since last fused pose [s]"),
+        osprey::output_spec<osprey::msg::MultibodyState>(
+            "state", "x = (p, quat wxyz, r, omega, nu, r_dot); valid=false when stale"),
+        osprey::output_spec<osprey::msg::Vector>("diagnostics",
+                                                 "std devs of (dtheta, dp, dv, db_g, db_a) [15], b_g [3], b_a [3], "
+                                                 "last NIS, time since last fused pose [s]"),
     };
     return d;
   }
@@ -119,9 +139,10 @@ class MocapEkf final : public osprey::Estimator {
     // Every IMU sample matters (they are integrated); a queue of one drops all but the newest
     // sample of each step when the IMU is faster than the node.
     if (imu_.depth() < 4)
-      log().warn("input 'imu' has queue depth " + std::to_string(imu_.depth()) +
-                 ": IMU samples beyond it per step are dropped (reported as imu_dropped); give the connection a depth of "
-                 "at least IMU rate / node rate + 1");
+      log().warn(
+          "input 'imu' has queue depth " + std::to_string(imu_.depth()) +
+          ": IMU samples beyond it per step are dropped (reported as imu_dropped); give the connection a depth of "
+          "at least IMU rate / node rate + 1");
   }
 
   void DoStep(osprey::Time t) override {
@@ -136,7 +157,8 @@ class MocapEkf final : public osprey::Estimator {
 
     const bool pose_fresh = t - ekf.last_fused_mocap_time() <= stale_timeout_;
     const bool imu_fresh = t - ekf.latest_imu_time() <= stale_timeout_;
-    const bool joints_fresh = n_ == 0 || !joints_.connected() || (have_joints_ && t - last_joint_stamp_ <= stale_timeout_);
+    const bool joints_fresh =
+        n_ == 0 || !joints_.connected() || (have_joints_ && t - last_joint_stamp_ <= stale_timeout_);
     const bool valid = pose_fresh && imu_fresh && joints_fresh;
     if (!valid) ++stale_steps_;
     if (valid != was_valid_) {
@@ -144,7 +166,8 @@ class MocapEkf final : public osprey::Estimator {
         log().info("state valid");
       } else {
         log().warn(std::string("state stale: ") + (pose_fresh ? "" : "no motion-capture pose fused; ") +
-                   (imu_fresh ? "" : "no IMU sample; ") + (joints_fresh ? "" : "no joint state; ") + "within stale_timeout_s");
+                   (imu_fresh ? "" : "no IMU sample; ") + (joints_fresh ? "" : "no joint state; ") +
+                   "within stale_timeout_s");
       }
       was_valid_ = valid;
     }
@@ -203,7 +226,8 @@ class MocapEkf final : public osprey::Estimator {
     const Vector3& p = m.position;
     const Eigen::Vector4d& q = m.orientation;
     if (!p.allFinite() || !q.allFinite() || !(q.norm() > 1e-9)) {
-      if (mocap_malformed_++ == 0) log().warn("ignoring a motion-capture pose with a non-finite position or a zero quaternion");
+      if (mocap_malformed_++ == 0)
+        log().warn("ignoring a motion-capture pose with a non-finite position or a zero quaternion");
       return;
     }
     ekf_->add_mocap(m.stamp, p, osprey::geometry::rotation_from_wxyz(q[0], q[1], q[2], q[3]));

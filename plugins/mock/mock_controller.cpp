@@ -42,7 +42,8 @@ class MockController final : public osprey::Controller {
     if (ref && state) {
       const std::size_t n = std::min(ref->data.size(), state->data.size());
       cmd->data.resize(n);
-      for (std::size_t i = 0; i < n; ++i) cmd->data[i] = std::clamp(kp_ * (ref->data[i] - state->data[i]), -limit_, limit_);
+      for (std::size_t i = 0; i < n; ++i)
+        cmd->data[i] = std::clamp(kp_ * (ref->data[i] - state->data[i]), -limit_, limit_);
     }
     command_.publish(std::move(cmd));
   }

@@ -25,7 +25,9 @@ class MockDynamics final : public osprey::DynamicsModel {
         ParamSpec::integer("size", 1).range(1, 1000).describe("number of axes n: nx = ndx = 2n, nu = n"),
         ParamSpec::real("damping", 0.0).at_least(0).describe("c"),
         ParamSpec::real("u_limit", 1e9).at_least(0).describe("|u_i| <= u_limit"),
-        ParamSpec::integer("nan_after_steps", -1).at_least(-1).describe("steps return NaN after this many calls per workspace (-1: never)"),
+        ParamSpec::integer("nan_after_steps", -1)
+            .at_least(-1)
+            .describe("steps return NaN after this many calls per workspace (-1: never)"),
     };
     return d;
   }
@@ -44,7 +46,8 @@ class MockDynamics final : public osprey::DynamicsModel {
   void DoNeutral(VectorRef x) const override { x.setZero(); }
   void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const override { out = x + dx; }
   void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const override { out = x1 - x0; }
-  void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, osprey::DynamicsData& data) const override {
+  void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next,
+              osprey::DynamicsData& data) const override {
     auto& d = static_cast<MockData&>(data);
     ++d.steps;
     x_next.tail(n_) = x.tail(n_) + dt * (u - c_ * x.tail(n_));

@@ -16,7 +16,9 @@ class MockEstimator final : public osprey::Estimator {
     d.default_rate_hz = 100.0;
     d.params = {
         ParamSpec::real("alpha", 1.0).range(0, 1).describe("filter weight of a new measurement"),
-        ParamSpec::real("stale_after_s", 0.5).at_least(0).describe("count stale steps when no measurement arrived for this long"),
+        ParamSpec::real("stale_after_s", 0.5)
+            .at_least(0)
+            .describe("count stale steps when no measurement arrived for this long"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::Vector>("measurement", "sensor data", true),

@@ -12,10 +12,10 @@
 
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/hardware_driver.hpp"
-#include "osprey/nested_model.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {
@@ -37,14 +37,21 @@ class MockManipulator final : public osprey::HardwareDriver {
         ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm").describe("kinematics"),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
         ParamSpec::reals("initial_position").length(3).describe("base position at start [m]"),
-        ParamSpec::reals("initial_joints", std::vector<double>{}).describe("joint angles at start (empty: neutral) [rad]"),
+        ParamSpec::reals("initial_joints", std::vector<double>{})
+            .describe("joint angles at start (empty: neutral) [rad]"),
         ParamSpec::reals("object_position").length(3).describe("object origin on its stand [m]"),
-        ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0}).length(3).describe(
-            "grasp point relative to the object origin [m]"),
-        ParamSpec::real("grasp_tolerance_m", 0.05).range(1e-4, 10).describe("closing within this of the grasp point holds"),
+        ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0})
+            .length(3)
+            .describe("grasp point relative to the object origin [m]"),
+        ParamSpec::real("grasp_tolerance_m", 0.05)
+            .range(1e-4, 10)
+            .describe("closing within this of the grasp point holds"),
         ParamSpec::boolean("never_hold", false).describe("fault: the gripper never holds"),
-        ParamSpec::integer("miss_closings", 0).range(0, 1000).describe("fault: the first this many closings do not hold"),
-        ParamSpec::real("knock_object_at_s", -1).describe("fault: at this time the object falls off its stand (<0: off)"),
+        ParamSpec::integer("miss_closings", 0)
+            .range(0, 1000)
+            .describe("fault: the first this many closings do not hold"),
+        ParamSpec::real("knock_object_at_s", -1)
+            .describe("fault: at this time the object falls off its stand (<0: off)"),
         ParamSpec::real("drop_at_s", -1).describe("fault: at this time a held object drops (<0: off)"),
         ParamSpec::real("tilt_at_s", -1).describe("fault: from this time the base is tilted by 60 deg (<0: off)"),
         ParamSpec::real("stale_at_s", -1).describe("fault: from this time the state is flagged invalid (<0: off)"),
@@ -69,8 +76,8 @@ class MockManipulator final : public osprey::HardwareDriver {
     const auto r = p.get_doubles("initial_joints");
     const int n = kin_.model->nv() - 6;
     if (!r.empty() && static_cast<int>(r.size()) != n)
-      throw osprey::InputError(p.where("initial_joints"), "expected " + std::to_string(n) + " joint angles, got " +
-                                                              std::to_string(r.size()));
+      throw osprey::InputError(p.where("initial_joints"),
+                               "expected " + std::to_string(n) + " joint angles, got " + std::to_string(r.size()));
     for (std::size_t i = 0; i < r.size(); ++i) x_[7 + static_cast<Eigen::Index>(i)] = r[i];
     const auto o = p.get_doubles("object_position");
     object_ = Eigen::Vector3d(o[0], o[1], o[2]);

@@ -54,8 +54,10 @@ class MockSink final : public osprey::Component {
     context().report("last", osprey::Value::from_doubles(last_));
     context().report("dropped", osprey::Value::from_int(static_cast<std::int64_t>(in_.dropped())));
     std::ostringstream why;
-    if (received_ < min_) why << "received " << received_ << " messages, expected at least " << min_;
-    else if (max_ >= 0 && received_ > max_) why << "received " << received_ << " messages, expected at most " << max_;
+    if (received_ < min_)
+      why << "received " << received_ << " messages, expected at least " << min_;
+    else if (max_ >= 0 && received_ > max_)
+      why << "received " << received_ << " messages, expected at most " << max_;
     else if (!expect_last_.empty()) {
       bool ok = last_.size() == expect_last_.size();
       for (std::size_t i = 0; ok && i < last_.size(); ++i) ok = std::abs(last_[i] - expect_last_[i]) <= tolerance_;

@@ -17,7 +17,9 @@ class MockSolver final : public osprey::Solver {
     d.description = "Rolls out u = u_constant (or the warm start) and reports a scripted status";
     d.params = {
         ParamSpec::real("u_constant", 0.0).describe("control applied at every stage when there is no warm start"),
-        ParamSpec::string("status", "converged").one_of({"converged", "budget_exhausted", "diverged"}).describe("reported status"),
+        ParamSpec::string("status", "converged")
+            .one_of({"converged", "budget_exhausted", "diverged"})
+            .describe("reported status"),
         ParamSpec::integer("iterations", 1).at_least(0).describe("reported iteration count"),
     };
     return d;
@@ -31,7 +33,7 @@ class MockSolver final : public osprey::Solver {
     iterations_ = static_cast<int>(p.get_int("iterations"));
   }
   osprey::SolverStatistics DoSolve(const osprey::OptimalControlProblem& problem, const osprey::Trajectory& warm,
-                                    const osprey::SolverBudget&, osprey::Trajectory& out) override {
+                                   const osprey::SolverBudget&, osprey::Trajectory& out) override {
     ++calls_;
     osprey::SolverStatistics stats;
     if (!problem.model || problem.horizon <= 0 || problem.x0.size() != problem.model->nx()) {
@@ -44,14 +46,16 @@ class MockSolver final : public osprey::Solver {
     out.x.assign(static_cast<std::size_t>(problem.horizon) + 1, problem.x0);
     out.u.assign(static_cast<std::size_t>(problem.horizon), Eigen::VectorXd::Constant(m.nu(), u_));
     if (warm.u.size() == out.u.size()) out.u = warm.u;
-    for (int k = 0; k < problem.horizon; ++k) m.step(out.x[static_cast<std::size_t>(k)], out.u[static_cast<std::size_t>(k)], problem.dt, out.x[static_cast<std::size_t>(k) + 1], *data);
+    for (int k = 0; k < problem.horizon; ++k)
+      m.step(out.x[static_cast<std::size_t>(k)], out.u[static_cast<std::size_t>(k)], problem.dt,
+             out.x[static_cast<std::size_t>(k) + 1], *data);
     bool finite = true;
     for (const auto& x : out.x) finite = finite && x.allFinite();
     stats.iterations = iterations_;
-    stats.status = !finite ? osprey::SolverStatus::Diverged
+    stats.status = !finite                  ? osprey::SolverStatus::Diverged
                    : status_ == "converged" ? osprey::SolverStatus::Converged
-                   : status_ == "diverged" ? osprey::SolverStatus::Diverged
-                                           : osprey::SolverStatus::BudgetExhausted;
+                   : status_ == "diverged"  ? osprey::SolverStatus::Diverged
+                                            : osprey::SolverStatus::BudgetExhausted;
     if (!finite) {  // never return NaN: fall back to the initial state held
       for (auto& x : out.x) x = problem.x0;
       stats.message = "rollout produced NaN; returned the initial state";

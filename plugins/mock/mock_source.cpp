@@ -21,14 +21,18 @@ class MockSource final : public osprey::Component {
     d.default_rate_hz = 100.0;
     d.params = {
         ParamSpec::integer("size", 1).range(1, 100000).describe("vector length"),
-        ParamSpec::string("waveform", "constant").one_of({"constant", "ramp", "sine", "script"}).describe("signal shape"),
+        ParamSpec::string("waveform", "constant")
+            .one_of({"constant", "ramp", "sine", "script"})
+            .describe("signal shape"),
         ParamSpec::real("offset", 0.0).describe("added to every element"),
         ParamSpec::real("amplitude", 1.0).describe("ramp slope [1/s] or sine amplitude"),
         ParamSpec::real("frequency_hz", 1.0).at_least(0).describe("sine frequency"),
         ParamSpec::reals("script", std::vector<double>{}).describe("values published in turn (waveform: script)"),
         ParamSpec::real("noise_std", 0.0).at_least(0).describe("Gaussian noise, seeded per node"),
         ParamSpec::real("fail_at_s", -1.0).describe("throw from step at this time (< 0: never)"),
-        ParamSpec::integer("stop_after_steps", 0).at_least(0).describe("request a successful stop after N steps (0: never)"),
+        ParamSpec::integer("stop_after_steps", 0)
+            .at_least(0)
+            .describe("request a successful stop after N steps (0: never)"),
     };
     d.ports = {osprey::output_spec<osprey::msg::Vector>("out", "the signal")};
     return d;
@@ -53,9 +57,12 @@ class MockSource final : public osprey::Component {
     const double s = osprey::to_seconds(t);
     if (fail_at_ >= 0 && s >= fail_at_) throw std::runtime_error("scripted failure (fail_at_s)");
     double value = offset_;
-    if (waveform_ == "ramp") value += amplitude_ * s;
-    else if (waveform_ == "sine") value += amplitude_ * std::sin(2 * std::numbers::pi * frequency_ * s);
-    else if (waveform_ == "script") value += script_[static_cast<std::size_t>(steps_) % script_.size()];
+    if (waveform_ == "ramp")
+      value += amplitude_ * s;
+    else if (waveform_ == "sine")
+      value += amplitude_ * std::sin(2 * std::numbers::pi * frequency_ * s);
+    else if (waveform_ == "script")
+      value += script_[static_cast<std::size_t>(steps_) % script_.size()];
     auto m = std::make_shared<osprey::msg::Vector>();
     m->stamp = t;
     m->data.assign(size_, value);

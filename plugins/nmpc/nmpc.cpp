@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "osprey/component.hpp"
-#include "osprey/message_pool.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
+#include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
@@ -80,33 +80,47 @@ class Nmpc final : public osprey::Component {
             .one_of({"open_loop", "receding", "direct"})
             .describe("open_loop: one solve per goal; receding: replan every period; direct: receding and send u_0 "
                       "to the plant"),
-        ParamSpec::string("reach_term", "reach").describe("name of the template's tip_position cost the goals retarget"),
-        ParamSpec::string("above_term", "above_target").describe(
-            "name of the template's ground_clearance cost on the base that tip goals raise to the target's height plus "
-            "base_above_target_m (empty: none)"),
-        ParamSpec::real("base_above_target_m", 0.05).range(-10, 10).describe(
-            "tip goals: keep the base at least this far above the target [m] (approach from above, clear of the stand)"),
+        ParamSpec::string("reach_term", "reach")
+            .describe("name of the template's tip_position cost the goals retarget"),
+        ParamSpec::string("above_term", "above_target")
+            .describe("name of the template's ground_clearance cost on the base that tip goals raise to the target's "
+                      "height plus "
+                      "base_above_target_m (empty: none)"),
+        ParamSpec::real("base_above_target_m", 0.05)
+            .range(-10, 10)
+            .describe("tip goals: keep the base at least this far above the target [m] (approach from above, clear of "
+                      "the stand)"),
         ParamSpec::string("base_frame", "base_link").describe("frame that base goals bring to the target"),
-        ParamSpec::integer("first_iterations", 100).range(1, 100000).describe(
-            "iteration budget of the first solve of a goal (cold start)"),
-        ParamSpec::integer("replan_iterations", 3).range(1, 100000).describe(
-            "iteration budget of every replan (warm-started; receding and direct)"),
-        ParamSpec::real("min_dt", 0.01).range(1e-4, 1.0).describe(
-            "receding: stop replanning once time to go / N falls below this [s]; the reference then runs out"),
+        ParamSpec::integer("first_iterations", 100)
+            .range(1, 100000)
+            .describe("iteration budget of the first solve of a goal (cold start)"),
+        ParamSpec::integer("replan_iterations", 3)
+            .range(1, 100000)
+            .describe("iteration budget of every replan (warm-started; receding and direct)"),
+        ParamSpec::real("min_dt", 0.01)
+            .range(1e-4, 1.0)
+            .describe(
+                "receding: stop replanning once time to go / N falls below this [s]; the reference then runs out"),
         ParamSpec::string("replan_from", "reference")
             .one_of({"reference", "estimate"})
             .describe("receding/direct: start every replan from the current plan's state at t while the estimate "
                       "stays within replan_tube_m of it (the tracking controller's feedback and integrators then "
                       "remove model mismatch), or always from the estimate"),
-        ParamSpec::real("replan_tube_m", 0.08).range(0.0, 100.0).describe(
-            "replan_from reference: largest distance of the estimated base position (or of the estimated joints, "
-            "in rad) from the plan before a replan restarts from the estimate"),
-        ParamSpec::real("payload_mass", 0.0).range(0.0, 100.0).describe(
-            "mass of the object [kg]: while a goal says the gripper holds it, the model carries it at the tip "
-            "(the template's model plugin must take 'payload_mass', as quadrotor_arm does)"),
-        ParamSpec::real("max_solve_time_s", 0.0).range(0.0, 60.0).describe(
-            "wall-time budget per solve in real-time runs (0: none). Never applied in sim time, where it would make "
-            "runs irreproducible"),
+        ParamSpec::real("replan_tube_m", 0.08)
+            .range(0.0, 100.0)
+            .describe(
+                "replan_from reference: largest distance of the estimated base position (or of the estimated joints, "
+                "in rad) from the plan before a replan restarts from the estimate"),
+        ParamSpec::real("payload_mass", 0.0)
+            .range(0.0, 100.0)
+            .describe(
+                "mass of the object [kg]: while a goal says the gripper holds it, the model carries it at the tip "
+                "(the template's model plugin must take 'payload_mass', as quadrotor_arm does)"),
+        ParamSpec::real("max_solve_time_s", 0.0)
+            .range(0.0, 60.0)
+            .describe("wall-time budget per solve in real-time runs (0: none). Never applied in sim time, where it "
+                      "would make "
+                      "runs irreproducible"),
     };
     d.ports = {
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (flat x of the model)"),
@@ -231,17 +245,15 @@ class Nmpc final : public osprey::Component {
       if (n > 0) overrides.push_back("initial_state.joints=" + list(s.data() + 7, n));
     }
     // model_context_ of the previous problem must outlive its model: keep both in the struct.
-    auto next = std::make_unique<osprey::ocp::LoadedProblem>(
-        osprey::ocp::load_problem(problem_file_, overrides, context()));
+    auto next =
+        std::make_unique<osprey::ocp::LoadedProblem>(osprey::ocp::load_problem(problem_file_, overrides, context()));
     if (x == nullptr) {
       bool found = false;
       for (const std::string& name : next->cost_names) found = found || name == reach_term_;
-      if (!found)
-        throw osprey::InputError(problem_file_ + ": no cost named '" + reach_term_ + "' (param reach_term)");
+      if (!found) throw osprey::InputError(problem_file_ + ": no cost named '" + reach_term_ + "' (param reach_term)");
       found = above_term_.empty();
       for (const std::string& name : next->cost_names) found = found || name == above_term_;
-      if (!found)
-        throw osprey::InputError(problem_file_ + ": no cost named '" + above_term_ + "' (param above_term)");
+      if (!found) throw osprey::InputError(problem_file_ + ": no cost named '" + above_term_ + "' (param above_term)");
       if (next->model->frame_index(base_frame_) < 0)
         throw osprey::InputError(problem_file_ + ": the model has no frame '" + base_frame_ + "' (param base_frame)");
     }
@@ -400,7 +412,8 @@ class Nmpc final : public osprey::Component {
     for (int k = 0; k <= N; ++k) {
       const double f = at(k * dt);
       const int i = std::min(static_cast<int>(std::floor(f)), N);
-      out.x[static_cast<std::size_t>(k)] = solution_.x[static_cast<std::size_t>(std::min(static_cast<int>(std::lround(f)), N))];
+      out.x[static_cast<std::size_t>(k)] =
+          solution_.x[static_cast<std::size_t>(std::min(static_cast<int>(std::lround(f)), N))];
       if (k == N) break;
       const int j = std::min(i, N - 1);
       const double w = std::clamp(f - j, 0.0, 1.0);
@@ -419,9 +432,11 @@ class Nmpc final : public osprey::Component {
     m->nu = nu_;
     m->sequence = ++reference_sequence_;
     m->states.resize(static_cast<Eigen::Index>(solution_.x.size()) * nx_);
-    for (std::size_t k = 0; k < solution_.x.size(); ++k) m->states.segment(static_cast<Eigen::Index>(k) * nx_, nx_) = solution_.x[k];
+    for (std::size_t k = 0; k < solution_.x.size(); ++k)
+      m->states.segment(static_cast<Eigen::Index>(k) * nx_, nx_) = solution_.x[k];
     m->controls.resize(static_cast<Eigen::Index>(solution_.u.size()) * nu_);
-    for (std::size_t k = 0; k < solution_.u.size(); ++k) m->controls.segment(static_cast<Eigen::Index>(k) * nu_, nu_) = solution_.u[k];
+    for (std::size_t k = 0; k < solution_.u.size(); ++k)
+      m->controls.segment(static_cast<Eigen::Index>(k) * nu_, nu_) = solution_.u[k];
     reference_.publish(std::move(m));
     // The planned tip position at the reference's end (for the mission's checks and the log).
     Eigen::Vector3d p;

@@ -16,7 +16,9 @@ namespace mb = osprey::multibody;
 class QuadrotorArmData final : public osprey::DynamicsData {
  public:
   QuadrotorArmData(const mb::Model& m)
-      : data(m.create_data()), x(m.neutral_state()), x_next(m.neutral_state()),
+      : data(m.create_data()),
+        x(m.neutral_state()),
+        x_next(m.neutral_state()),
         fk_q(Eigen::VectorXd::Zero(7 + m.num_joints())) {}
   mb::Data data;
   mb::State x, x_next;  // unpacked state buffers
@@ -34,15 +36,18 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     osprey::PluginDescriptor d;
     d.name = "quadrotor_arm";
     d.version = "1.0.0";
-    d.description = "Floating-base multirotor with an arm from URDF + rotor YAML; Cayley-map discrete dynamics, exact Jacobians";
+    d.description =
+        "Floating-base multirotor with an arm from URDF + rotor YAML; Cayley-map discrete dynamics, exact Jacobians";
     d.params = {
         ParamSpec::path("model").describe("model YAML (URDF, base and tip links, rotors, joint torque limits)"),
-        ParamSpec::string("linearization", "exact").one_of({"exact", "finite_difference"})
+        ParamSpec::string("linearization", "exact")
+            .one_of({"exact", "finite_difference"})
             .describe("exact (analytic + forward-mode AD) or the paper's central finite differences"),
         ParamSpec::real("fd_epsilon", 1e-6).range(1e-10, 1e-2).describe("finite-difference step"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity magnitude along -z [m/s^2]"),
-        ParamSpec::real("payload_mass", 0.0).range(0, 100).describe(
-            "a held object: point mass at the tip frame [kg] (the NMPC sets it while the gripper holds one)"),
+        ParamSpec::real("payload_mass", 0.0)
+            .range(0, 100)
+            .describe("a held object: point mass at the tip frame [kg] (the NMPC sets it while the gripper holds one)"),
     };
     return d;
   }
@@ -68,7 +73,9 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     set_frames(std::move(frames));
     set_total_mass(model_->total_mass());
   }
-  std::unique_ptr<osprey::DynamicsData> DoCreateData() const override { return std::make_unique<QuadrotorArmData>(*model_); }
+  std::unique_ptr<osprey::DynamicsData> DoCreateData() const override {
+    return std::make_unique<QuadrotorArmData>(*model_);
+  }
   void DoNeutral(VectorRef x) const override { mb::flat_from_state(model_->neutral_state(), x); }
   // integrate / difference / difference_jacobian work on the flat vector with fixed-size types:
   // they run inside solver line searches and costs, where nothing may allocate.
@@ -104,7 +111,8 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     const osprey::geometry::Vector6 delta = osprey::geometry::lift(pose_of(x1), pose_of(x0));
     J.topLeftCorner<6, 6>() = osprey::geometry::dcay_inv(-delta);
   }
-  void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, osprey::DynamicsData& data) const override {
+  void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next,
+              osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);
     mb::state_from_flat(x, d.x);
     model_->step(d.data, d.x, u, dt, d.x_next);
@@ -114,8 +122,10 @@ class QuadrotorArm final : public osprey::DynamicsModel {
                    osprey::DynamicsData& data) const override {
     auto& d = static_cast<QuadrotorArmData&>(data);
     mb::state_from_flat(x, d.x);
-    if (exact_) model_->linearize(d.data, d.x, u, dt, A, B);
-    else model_->linearize_finite_differences(d.data, d.x, u, dt, A, B, eps_);
+    if (exact_)
+      model_->linearize(d.data, d.x, u, dt, A, B);
+    else
+      model_->linearize_finite_differences(d.data, d.x, u, dt, A, B, eps_);
   }
   /// Forward kinematics at x into d.data, unless d.data already holds them for x's configuration
   /// (bit-for-bit the same numbers: forward kinematics depends on nothing else).

@@ -34,14 +34,20 @@ class ActuatorCommandSource final : public osprey::Component {
     d.params = {
         ParamSpec::path("model").describe("model YAML (sizes, and the hover controls of the 'hover' modes)"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity of the hover computation [m/s^2]"),
-        ParamSpec::string("rotors", "hover").one_of({"hover", "explicit"})
-            .describe("hover: the model's minimum-norm hover rotor inputs at joint_positions; explicit: rotor_speeds_squared"),
-        ParamSpec::reals("rotor_speeds_squared", std::vector<double>{}).at_least(0)
+        ParamSpec::string("rotors", "hover")
+            .one_of({"hover", "explicit"})
+            .describe("hover: the model's minimum-norm hover rotor inputs at joint_positions; explicit: "
+                      "rotor_speeds_squared"),
+        ParamSpec::reals("rotor_speeds_squared", std::vector<double>{})
+            .at_least(0)
             .describe("explicit rotor inputs [(rad/s)^2]: one for every rotor or one per rotor"),
         ParamSpec::real("thrust_scale", 1.0).range(0, 10).describe("multiplies the rotor speeds squared (the thrust)"),
-        ParamSpec::string("joint_mode", "position").one_of({"position", "torque"})
-            .describe("position: servo references joint_positions with joint_torques as feedforward; torque: joint_torques"),
-        ParamSpec::reals("joint_positions", std::vector<double>{}).describe("[rad], one per joint; empty: the model's neutral joints"),
+        ParamSpec::string("joint_mode", "position")
+            .one_of({"position", "torque"})
+            .describe(
+                "position: servo references joint_positions with joint_torques as feedforward; torque: joint_torques"),
+        ParamSpec::reals("joint_positions", std::vector<double>{})
+            .describe("[rad], one per joint; empty: the model's neutral joints"),
         ParamSpec::reals("joint_torques", std::vector<double>{})
             .describe("[N m], one per joint; empty: the model's holding torques at joint_positions"),
         ParamSpec::boolean("gripper_close", false).describe("the gripper command"),
@@ -67,7 +73,8 @@ class ActuatorCommandSource final : public osprey::Component {
     Eigen::VectorXd r = model->neutral_state().r;
     if (const auto v = p.get_doubles("joint_positions"); !v.empty()) {
       if (static_cast<int>(v.size()) != n)
-        reject(p, "joint_positions", "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(v.size()));
+        reject(p, "joint_positions",
+               "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(v.size()));
       r = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
     }
     const bool hover_rotors = p.get_string("rotors") == "hover";
@@ -88,18 +95,22 @@ class ActuatorCommandSource final : public osprey::Component {
       rotors_.speeds_squared = hover.head(nr);
     } else {
       const auto v = p.get_doubles("rotor_speeds_squared");
-      if (v.size() == 1) rotors_.speeds_squared = Eigen::VectorXd::Constant(nr, v[0]);
-      else if (static_cast<int>(v.size()) == nr) rotors_.speeds_squared = Eigen::Map<const Eigen::VectorXd>(v.data(), nr);
+      if (v.size() == 1)
+        rotors_.speeds_squared = Eigen::VectorXd::Constant(nr, v[0]);
+      else if (static_cast<int>(v.size()) == nr)
+        rotors_.speeds_squared = Eigen::Map<const Eigen::VectorXd>(v.data(), nr);
       else
-        reject(p, "rotor_speeds_squared", "rotors: explicit needs 1 value or " + std::to_string(nr) +
-                                                              " (one per rotor), got " + std::to_string(v.size()));
+        reject(p, "rotor_speeds_squared",
+               "rotors: explicit needs 1 value or " + std::to_string(nr) + " (one per rotor), got " +
+                   std::to_string(v.size()));
     }
     rotors_.speeds_squared *= p.get_double("thrust_scale");
 
     Eigen::VectorXd torque = hover.tail(n);
     if (const auto v = p.get_doubles("joint_torques"); !v.empty()) {
       if (static_cast<int>(v.size()) != n)
-        reject(p, "joint_torques", "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(v.size()));
+        reject(p, "joint_torques",
+               "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(v.size()));
       torque = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
     }
     joints_.mode = p.get_string("joint_mode") == "torque" ? osprey::msg::JointControlMode::kTorque

@@ -85,7 +85,8 @@ class Writer {
     x_ += "  <option timestep=\"" + number(o.timestep) + "\" gravity=\"0 0 " + number(-o.gravity) +
           "\" integrator=\"Euler\"/>\n";
     x_ += "  <worldbody>\n";
-    if (o.scene.ground) x_ += "    <geom name=\"osprey_ground\" type=\"plane\" size=\"0 0 1\" contype=\"0\" conaffinity=\"0\"/>\n";
+    if (o.scene.ground)
+      x_ += "    <geom name=\"osprey_ground\" type=\"plane\" size=\"0 0 1\" contype=\"0\" conaffinity=\"0\"/>\n";
     if (o.scene.object) {
       pad("osprey_stand", o.scene.stand_position);
       pad("osprey_place", o.scene.place_position);
@@ -108,12 +109,13 @@ class Writer {
 
  private:
   void check_names() const {
-    std::set<std::string> generated{kBaseJoint, kTipSite, kObjectBody, kObjectJoint, kGraspSite, kGraspWeld,
-                                    "osprey_ground", "osprey_stand", "osprey_place"};
+    std::set<std::string> generated{kBaseJoint, kTipSite,        kObjectBody,    kObjectJoint,  kGraspSite,
+                                    kGraspWeld, "osprey_ground", "osprey_stand", "osprey_place"};
     for (const mb::BodyDescription& b : robot_.bodies) {
       for (const std::string& name : {b.name, b.joint_name})
         if (generated.count(name) || name.rfind("osprey_", 0) == 0)
-          throw std::invalid_argument("robot name '" + name + "' uses the prefix 'osprey_' that the simulator reserves");
+          throw std::invalid_argument("robot name '" + name +
+                                      "' uses the prefix 'osprey_' that the simulator reserves");
     }
   }
 
@@ -164,11 +166,14 @@ class Writer {
             (b.joint_type == mb::JointType::kRevolute ? "hinge" : "slide") + "\" axis=\"" +
             numbers(b.joint_axis.normalized()) + "\" limited=\"" + (limited ? "true" : "false") + "\"";
       if (limited) x_ += " range=\"" + number(b.position_lower) + " " + number(b.position_upper) + "\"";
-      x_ += " damping=\"" + number(options_.joint_damping) + "\" armature=\"" + number(options_.joint_armature) + "\"/>\n";
+      x_ += " damping=\"" + number(options_.joint_damping) + "\" armature=\"" + number(options_.joint_armature) +
+            "\"/>\n";
     }
     inertial(i, in);
-    if (i == 0) base_geometry(in);
-    else link_geometry(i, in);
+    if (i == 0)
+      base_geometry(in);
+    else
+      link_geometry(i, in);
     if (tip_->body == static_cast<int>(i)) {
       x_ += in + "<site name=\"" + kTipSite + "\" pos=\"" + numbers(tip_->placement.p) + "\" quat=\"" +
             quat_attribute(tip_->placement.R) + "\" size=\"0.01\" rgba=\"1 0.2 0.2 1\"/>\n";
@@ -187,7 +192,8 @@ class Writer {
       const std::string quat = numbers(quat_z_to(r.axis));
       if (options_.propeller_radius > 0)
         geom(in, "type=\"cylinder\" pos=\"" + numbers(r.position) + "\" quat=\"" + quat + "\" size=\"" +
-                     number(options_.propeller_radius) + " " + number(kDiscHalfThickness) + "\" rgba=\"0.7 0.7 0.9 0.5\"");
+                     number(options_.propeller_radius) + " " + number(kDiscHalfThickness) +
+                     "\" rgba=\"0.7 0.7 0.9 0.5\"");
       x_ += in + "<site name=\"" + rotor_site(k) + "\" pos=\"" + numbers(r.position) + "\" quat=\"" + quat +
             "\" size=\"0.01\"/>\n";
     }
@@ -224,7 +230,8 @@ class Writer {
     x_ += "      <inertial pos=\"0 0 0\" mass=\"" + number(m) + "\" diaginertia=\"" + numbers(I) + "\"/>\n";
     x_ += "      <geom name=\"osprey_object_geom\" type=\"box\" size=\"" + numbers(0.5 * size) +
           "\" contype=\"0\" conaffinity=\"0\" rgba=\"0.2 0.7 0.3 1\"/>\n";
-    x_ += "      <site name=\"" + std::string(kGraspSite) + "\" pos=\"" + numbers(s.grasp_offset) + "\" size=\"0.01\"/>\n";
+    x_ += "      <site name=\"" + std::string(kGraspSite) + "\" pos=\"" + numbers(s.grasp_offset) +
+          "\" size=\"0.01\"/>\n";
     x_ += "    </body>\n";
   }
 

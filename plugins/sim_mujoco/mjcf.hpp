@@ -40,15 +40,15 @@ struct Mismatch {
   double mass_scale = 1.0;     ///< every robot body's mass (and, with it, its inertia tensor)
   double inertia_scale = 1.0;  ///< every robot body's rotational inertia, on top of mass_scale
   Eigen::Vector3d base_com_offset = Eigen::Vector3d::Zero();  ///< added to the base's COM [m]
-  double thrust_scale = 1.0;   ///< k_t of every rotor
-  double moment_scale = 1.0;   ///< k_m of every rotor
+  double thrust_scale = 1.0;                                  ///< k_t of every rotor
+  double moment_scale = 1.0;                                  ///< k_m of every rotor
 };
 
 /// The grasping scene around the robot.
 struct Scene {
-  bool ground = true;            ///< ground plane at z = 0
-  bool object = true;            ///< object, stand and drop-off pad
-  double object_mass = 0.1;      ///< [kg]
+  bool ground = true;                                               ///< ground plane at z = 0
+  bool object = true;                                               ///< object, stand and drop-off pad
+  double object_mass = 0.1;                                         ///< [kg]
   Eigen::Vector3d object_size = Eigen::Vector3d(0.05, 0.05, 0.06);  ///< box side lengths [m]
   Eigen::Vector3d grasp_offset = Eigen::Vector3d::Zero();  ///< grasp point from the object centre, object axes [m]
   /// Top-face centre of the stand the object starts on [m]; z = 0: no stand, on the ground.

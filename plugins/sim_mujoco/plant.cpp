@@ -94,7 +94,7 @@ struct Plant::Impl {
   Eigen::VectorXd rotor_min, rotor_max;
   Eigen::VectorXd rotor_speeds, servo_integral, applied_torque;
   std::vector<bool> servo_damped;  // per joint: the servo's damping acted in the last step
-  double rotor_alpha = 1.0;  // exact discretization of the first-order lag over one timestep
+  double rotor_alpha = 1.0;        // exact discretization of the first-order lag over one timestep
   double opening = 1.0;
   int grasps = 0;
   StepStart last;
@@ -260,8 +260,8 @@ struct Plant::Impl {
     }
     for (int i = 0; i < m->nv; ++i) {
       if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > config.max_velocity) {
-        error = when + "velocity of " + dof_name(i) + " is " + format_double(d->qvel[i]) +
-                " (max_velocity " + format_double(config.max_velocity) + ")";
+        error = when + "velocity of " + dof_name(i) + " is " + format_double(d->qvel[i]) + " (max_velocity " +
+                format_double(config.max_velocity) + ")";
         return false;
       }
     }
@@ -346,8 +346,9 @@ HoverSolution Plant::hover() const {
                        s.config.robot.rotors[static_cast<std::size_t>(k)].name + "'");
     out.rotor_speeds[k] = std::sqrt(thrust[k] / s.thrust_constant[k]);
     if (out.rotor_speeds[k] > s.rotor_max[k])
-      throw PlantError("holding the initial state still needs rotor '" + s.config.robot.rotors[static_cast<std::size_t>(k)].name +
-                       "' at " + format_double(out.rotor_speeds[k]) + " rad/s, above its max_speed " +
+      throw PlantError("holding the initial state still needs rotor '" +
+                       s.config.robot.rotors[static_cast<std::size_t>(k)].name + "' at " +
+                       format_double(out.rotor_speeds[k]) + " rad/s, above its max_speed " +
                        format_double(s.rotor_max[k]));
   }
   out.joint_torques.resize(s.n_joints);

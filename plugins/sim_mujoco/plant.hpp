@@ -35,9 +35,9 @@ struct PlantConfig {
   MjcfOptions mjcf;
   double motor_time_constant = 0.02;  ///< first-order lag of every rotor's speed [s]; 0: none
   ServoGains servos;
-  double grasp_tolerance = 0.02;      ///< tip to grasp point distance that grasps [m]
-  double gripper_travel_time = 0.2;   ///< full open <-> closed stroke [s]; 0: instantaneous
-  double max_velocity = 1e3;          ///< any |qvel| above this is divergence [m/s, rad/s]
+  double grasp_tolerance = 0.02;     ///< tip to grasp point distance that grasps [m]
+  double gripper_travel_time = 0.2;  ///< full open <-> closed stroke [s]; 0: instantaneous
+  double max_velocity = 1e3;         ///< any |qvel| above this is divergence [m/s, rad/s]
 };
 
 /// Inputs held constant over one physics step.
@@ -45,9 +45,9 @@ struct PlantInputs {
   Eigen::VectorXd rotor_speed_command;  ///< [rad/s], within each rotor's limits
   Eigen::VectorXd rotor_gain;           ///< multiplies each rotor's thrust and drag (noise); 1 = nominal
   msg::JointControlMode joint_mode = msg::JointControlMode::kPosition;
-  Eigen::VectorXd joint_position;       ///< references (position mode), size n
-  Eigen::VectorXd joint_velocity;       ///< references (position mode), size n
-  Eigen::VectorXd joint_torque;         ///< feedforward (position mode) or the torque (torque mode), size n
+  Eigen::VectorXd joint_position;  ///< references (position mode), size n
+  Eigen::VectorXd joint_velocity;  ///< references (position mode), size n
+  Eigen::VectorXd joint_torque;    ///< feedforward (position mode) or the torque (torque mode), size n
   bool gripper_close = false;
   Eigen::Vector3d base_force = Eigen::Vector3d::Zero();  ///< world frame, at the base's COM (wind) [N]
 };
@@ -88,8 +88,8 @@ class Plant {
   // ---- the current state (after the last step) ----------------------------------------------
   double time() const;  ///< physics time since set_state [s]
   geometry::Pose base_pose() const;
-  Eigen::Vector3d base_velocity_world() const;          ///< of the base link origin [m/s]
-  Eigen::Vector3d base_angular_velocity_body() const;   ///< [rad/s]
+  Eigen::Vector3d base_velocity_world() const;         ///< of the base link origin [m/s]
+  Eigen::Vector3d base_angular_velocity_body() const;  ///< [rad/s]
   /// x = (p, quat wxyz, r, omega, nu, r_dot), osprey's flat state (msg::MultibodyState).
   void flat_state(Eigen::Ref<Eigen::VectorXd> x) const;
   void joint_positions(Eigen::Ref<Eigen::VectorXd> r) const;

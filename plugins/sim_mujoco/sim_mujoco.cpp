@@ -94,74 +94,161 @@ class SimMujoco final : public osprey::HardwareDriver {
     d.version = "1.0.0";
     d.description =
         "MuJoCo plant of a multirotor with an arm from the model's URDF + rotor YAML: rotor lag, servo PID, a "
-        "gripper that holds the object by a weld, model mismatch, wind; mocap, IMU, joint, gripper, object and truth outputs";
+        "gripper that holds the object by a weld, model mismatch, wind; mocap, IMU, joint, gripper, object and truth "
+        "outputs";
     d.default_rate_hz = 500.0;
     d.params = {
-        ParamSpec::path("model").describe("model YAML (URDF, base and tip links, rotors, joint torque limits), as the dynamics models take it"),
-        ParamSpec::real("timestep", 1e-3).range(1e-5, 1e-2).describe("physics step [s]; the node's period must be a whole number of steps"),
+        ParamSpec::path("model").describe(
+            "model YAML (URDF, base and tip links, rotors, joint torque limits), as the dynamics models take it"),
+        ParamSpec::real("timestep", 1e-3)
+            .range(1e-5, 1e-2)
+            .describe("physics step [s]; the node's period must be a whole number of steps"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("gravity along -z [m/s^2]"),
         // initial state
-        ParamSpec::reals("initial_position", std::vector<double>{-1.5, 0.0, 1.0}).length(3).describe("base link origin in the world at t = 0 [m]"),
-        ParamSpec::reals("initial_orientation", std::vector<double>{1, 0, 0, 0}).length(4).describe("base link orientation at t = 0, quaternion (w, x, y, z); normalized"),
-        ParamSpec::reals("initial_joint_positions", std::vector<double>{}).describe("r at t = 0, one per joint [rad]; empty: 0 clamped into each joint's limits"),
-        ParamSpec::reals("initial_rotor_speeds", std::vector<double>{}).at_least(0).describe("rotor speeds at t = 0 [rad/s]: one for all or one per rotor; empty: each rotor's min_speed"),
-        ParamSpec::boolean("start_in_hover", false).describe("start the rotors at the speeds that hold the initial state still, solved on the simulated plant itself; until the first joint command the servos add the holding torques as feedforward"),
+        ParamSpec::reals("initial_position", std::vector<double>{-1.5, 0.0, 1.0})
+            .length(3)
+            .describe("base link origin in the world at t = 0 [m]"),
+        ParamSpec::reals("initial_orientation", std::vector<double>{1, 0, 0, 0})
+            .length(4)
+            .describe("base link orientation at t = 0, quaternion (w, x, y, z); normalized"),
+        ParamSpec::reals("initial_joint_positions", std::vector<double>{})
+            .describe("r at t = 0, one per joint [rad]; empty: 0 clamped into each joint's limits"),
+        ParamSpec::reals("initial_rotor_speeds", std::vector<double>{})
+            .at_least(0)
+            .describe("rotor speeds at t = 0 [rad/s]: one for all or one per rotor; empty: each rotor's min_speed"),
+        ParamSpec::boolean("start_in_hover", false)
+            .describe("start the rotors at the speeds that hold the initial state still, solved on the simulated plant "
+                      "itself; until the first joint command the servos add the holding torques as feedforward"),
         // rotors
-        ParamSpec::real("motor_time_constant", 0.02).range(0, 10).describe("first-order lag of the rotor speeds [s]; 0: none"),
-        ParamSpec::real("rotor_noise", 0.0).range(0, 1).describe("relative standard deviation of each rotor's thrust and drag, white, redrawn every physics step"),
-        ParamSpec::real("propeller_radius", 0.127).range(0, 2).describe("radius of the rotor discs (contact with the ground and pads only) [m]"),
+        ParamSpec::real("motor_time_constant", 0.02)
+            .range(0, 10)
+            .describe("first-order lag of the rotor speeds [s]; 0: none"),
+        ParamSpec::real("rotor_noise", 0.0)
+            .range(0, 1)
+            .describe("relative standard deviation of each rotor's thrust and drag, white, redrawn every physics step"),
+        ParamSpec::real("propeller_radius", 0.127)
+            .range(0, 2)
+            .describe("radius of the rotor discs (contact with the ground and pads only) [m]"),
         // servos
-        ParamSpec::reals("servo_kp", std::vector<double>{20.0}).at_least(0).describe("servo PID proportional gain [N m/rad]: one for all or one per joint"),
-        ParamSpec::reals("servo_ki", std::vector<double>{10.0}).at_least(0).describe("servo PID integral gain [N m/(rad s)]: one for all or one per joint"),
-        ParamSpec::reals("servo_kd", std::vector<double>{0.5}).at_least(0).describe("servo PID derivative gain [N m s/rad]: one for all or one per joint"),
-        ParamSpec::real("joint_damping", 0.0).range(0, 100).describe("viscous damping of every arm joint [N m s/rad] (mismatch: the models have none)"),
-        ParamSpec::real("joint_armature", 0.0).range(0, 10).describe("reflected rotor inertia of every servo [kg m^2] (mismatch: the models have none)"),
+        ParamSpec::reals("servo_kp", std::vector<double>{20.0})
+            .at_least(0)
+            .describe("servo PID proportional gain [N m/rad]: one for all or one per joint"),
+        ParamSpec::reals("servo_ki", std::vector<double>{10.0})
+            .at_least(0)
+            .describe("servo PID integral gain [N m/(rad s)]: one for all or one per joint"),
+        ParamSpec::reals("servo_kd", std::vector<double>{0.5})
+            .at_least(0)
+            .describe("servo PID derivative gain [N m s/rad]: one for all or one per joint"),
+        ParamSpec::real("joint_damping", 0.0)
+            .range(0, 100)
+            .describe("viscous damping of every arm joint [N m s/rad] (mismatch: the models have none)"),
+        ParamSpec::real("joint_armature", 0.0)
+            .range(0, 10)
+            .describe("reflected rotor inertia of every servo [kg m^2] (mismatch: the models have none)"),
         // model mismatch
-        ParamSpec::real("mass_scale", 1.0).range(0.1, 10).describe("scales every robot body's mass (and inertia tensor)"),
-        ParamSpec::real("inertia_scale", 1.0).range(0.1, 10).describe("scales every robot body's rotational inertia on top of mass_scale"),
-        ParamSpec::reals("base_com_offset", std::vector<double>{0, 0, 0}).length(3).range(-0.5, 0.5).describe("added to the base body's centre of mass, base link frame [m]"),
+        ParamSpec::real("mass_scale", 1.0)
+            .range(0.1, 10)
+            .describe("scales every robot body's mass (and inertia tensor)"),
+        ParamSpec::real("inertia_scale", 1.0)
+            .range(0.1, 10)
+            .describe("scales every robot body's rotational inertia on top of mass_scale"),
+        ParamSpec::reals("base_com_offset", std::vector<double>{0, 0, 0})
+            .length(3)
+            .range(-0.5, 0.5)
+            .describe("added to the base body's centre of mass, base link frame [m]"),
         ParamSpec::real("thrust_scale", 1.0).range(0.1, 10).describe("scales every rotor's thrust constant k_t"),
         ParamSpec::real("moment_scale", 1.0).range(0, 10).describe("scales every rotor's moment constant k_m"),
         // wind
-        ParamSpec::reals("wind_mean", std::vector<double>{0, 0, 0}).length(3).range(-100, 100).describe("steady wind force on the base, world frame [N]"),
-        ParamSpec::real("wind_gust_std", 0.0).range(0, 100).describe("standard deviation of the gust force per axis [N] (Ornstein-Uhlenbeck, seeded)"),
+        ParamSpec::reals("wind_mean", std::vector<double>{0, 0, 0})
+            .length(3)
+            .range(-100, 100)
+            .describe("steady wind force on the base, world frame [N]"),
+        ParamSpec::real("wind_gust_std", 0.0)
+            .range(0, 100)
+            .describe("standard deviation of the gust force per axis [N] (Ornstein-Uhlenbeck, seeded)"),
         ParamSpec::real("wind_gust_time_constant", 1.0).range(1e-3, 1e4).describe("correlation time of the gusts [s]"),
         // scene
         ParamSpec::boolean("ground", true).describe("a ground plane at z = 0"),
         ParamSpec::boolean("object", true).describe("the object, its stand and the drop-off pad"),
         ParamSpec::real("object_mass", 0.1).range(1e-3, 10).describe("[kg]"),
-        ParamSpec::reals("object_size", std::vector<double>{0.05, 0.05, 0.06}).length(3).range(5e-3, 2).describe("box side lengths (x, y, z) [m]"),
-        ParamSpec::reals("grasp_offset", std::vector<double>{0, 0, 0}).length(3).range(-1, 1).describe("grasp point from the object's centre, object axes [m]"),
-        ParamSpec::reals("stand_position", std::vector<double>{0.0, 0.0, 0.87}).length(3).range(-1e3, 1e3).describe("centre of the stand's top face [m]; the object starts on it; z = 0: on the ground"),
-        ParamSpec::reals("place_position", std::vector<double>{1.5, 0.0, 0.87}).length(3).range(-1e3, 1e3).describe("centre of the drop-off pad's top face [m]; z = 0: on the ground"),
-        ParamSpec::reals("stand_size", std::vector<double>{0.2, 0.2}).length(2).range(1e-3, 10).describe("top-face side lengths of the stand and the pad [m]"),
-        ParamSpec::real("grasp_tolerance", 0.02).range(1e-3, 0.5).describe("closing grasps when the tip is this close to the grasp point [m]"),
-        ParamSpec::real("gripper_travel_time", 0.2).range(0, 10).describe("time of a full open/close stroke [s]; 0: instantaneous"),
+        ParamSpec::reals("object_size", std::vector<double>{0.05, 0.05, 0.06})
+            .length(3)
+            .range(5e-3, 2)
+            .describe("box side lengths (x, y, z) [m]"),
+        ParamSpec::reals("grasp_offset", std::vector<double>{0, 0, 0})
+            .length(3)
+            .range(-1, 1)
+            .describe("grasp point from the object's centre, object axes [m]"),
+        ParamSpec::reals("stand_position", std::vector<double>{0.0, 0.0, 0.87})
+            .length(3)
+            .range(-1e3, 1e3)
+            .describe("centre of the stand's top face [m]; the object starts on it; z = 0: on the ground"),
+        ParamSpec::reals("place_position", std::vector<double>{1.5, 0.0, 0.87})
+            .length(3)
+            .range(-1e3, 1e3)
+            .describe("centre of the drop-off pad's top face [m]; z = 0: on the ground"),
+        ParamSpec::reals("stand_size", std::vector<double>{0.2, 0.2})
+            .length(2)
+            .range(1e-3, 10)
+            .describe("top-face side lengths of the stand and the pad [m]"),
+        ParamSpec::real("grasp_tolerance", 0.02)
+            .range(1e-3, 0.5)
+            .describe("closing grasps when the tip is this close to the grasp point [m]"),
+        ParamSpec::real("gripper_travel_time", 0.2)
+            .range(0, 10)
+            .describe("time of a full open/close stroke [s]; 0: instantaneous"),
         // sensors
         ParamSpec::real("mocap_rate", 120.0).range(1, 1e5).describe("motion capture rate [Hz], at most 1 / timestep"),
-        ParamSpec::real("mocap_latency", 0.005).range(0, 1).describe("delay from a mocap sample to its publication [s]"),
-        ParamSpec::real("mocap_position_noise", 5e-4).range(0, 1).describe("standard deviation of the mocap position per axis [m]"),
-        ParamSpec::real("mocap_orientation_noise", 2e-3).range(0, 1).describe("standard deviation of the mocap attitude per body axis [rad]"),
+        ParamSpec::real("mocap_latency", 0.005)
+            .range(0, 1)
+            .describe("delay from a mocap sample to its publication [s]"),
+        ParamSpec::real("mocap_position_noise", 5e-4)
+            .range(0, 1)
+            .describe("standard deviation of the mocap position per axis [m]"),
+        ParamSpec::real("mocap_orientation_noise", 2e-3)
+            .range(0, 1)
+            .describe("standard deviation of the mocap attitude per body axis [rad]"),
         ParamSpec::real("imu_rate", 500.0).range(1, 1e5).describe("IMU rate [Hz], at most 1 / timestep"),
         ParamSpec::real("imu_latency", 0.0).range(0, 1).describe("delay from an IMU sample to its publication [s]"),
         ParamSpec::real("gyro_noise", 5e-3).range(0, 10).describe("gyroscope white noise per axis [rad/s]"),
-        ParamSpec::real("gyro_bias", 2e-3).range(0, 10).describe("standard deviation of the gyroscope's constant bias per axis, drawn once from the seed [rad/s]"),
+        ParamSpec::real("gyro_bias", 2e-3)
+            .range(0, 10)
+            .describe("standard deviation of the gyroscope's constant bias per axis, drawn once from the seed [rad/s]"),
         ParamSpec::real("accel_noise", 5e-2).range(0, 100).describe("accelerometer white noise per axis [m/s^2]"),
-        ParamSpec::real("accel_bias", 5e-2).range(0, 100).describe("standard deviation of the accelerometer's constant bias per axis, drawn once from the seed [m/s^2]"),
-        ParamSpec::real("joint_position_noise", 0.0).range(0, 1).describe("encoder noise on joint_state positions [rad]"),
+        ParamSpec::real("accel_bias", 5e-2)
+            .range(0, 100)
+            .describe(
+                "standard deviation of the accelerometer's constant bias per axis, drawn once from the seed [m/s^2]"),
+        ParamSpec::real("joint_position_noise", 0.0)
+            .range(0, 1)
+            .describe("encoder noise on joint_state positions [rad]"),
         ParamSpec::real("joint_velocity_noise", 0.0).range(0, 10).describe("noise on joint_state velocities [rad/s]"),
-        ParamSpec::real("max_velocity", 1e3).range(1, 1e9).describe("any generalized velocity above this is divergence: the node reports an error and stops the run [m/s, rad/s]"),
+        ParamSpec::real("max_velocity", 1e3)
+            .range(1, 1e9)
+            .describe("any generalized velocity above this is divergence: the node reports an error and stops the run "
+                      "[m/s, rad/s]"),
     };
     d.ports = {
-        osprey::input_spec<osprey::msg::RotorCommand>("rotor_command", "rotor speeds squared, model order; held until the next command (before the first: the initial speeds)"),
-        osprey::input_spec<osprey::msg::JointCommand>("joint_command", "servo references (position mode) or torques (torque mode); before the first: hold the initial joint positions"),
+        osprey::input_spec<osprey::msg::RotorCommand>(
+            "rotor_command",
+            "rotor speeds squared, model order; held until the next command (before the first: the initial speeds)"),
+        osprey::input_spec<osprey::msg::JointCommand>("joint_command",
+                                                      "servo references (position mode) or torques (torque mode); "
+                                                      "before the first: hold the initial joint positions"),
         osprey::input_spec<osprey::msg::GripperCommand>("gripper_command", "close / open; before the first: open"),
-        osprey::output_spec<osprey::msg::Pose>("mocap_pose", "base link pose from motion capture: mocap_rate, noise, latency; stamp = sample time"),
-        osprey::output_spec<osprey::msg::Imu>("imu", "gyro and accelerometer in the base link frame, with noise and bias; stamp = sample time"),
-        osprey::output_spec<osprey::msg::JointState>("joint_state", "joint positions, velocities (with encoder noise) and applied torques, at the node rate"),
-        osprey::output_spec<osprey::msg::GripperState>("gripper_state", "opening, closed, held (weld active and object at the tip), at the node rate"),
-        osprey::output_spec<osprey::msg::Pose>("object_pose", "ground-truth pose of the object's body frame (its centre), at the node rate"),
-        osprey::output_spec<osprey::msg::MultibodyState>("truth_state", "ground-truth flat state x = (p, quat wxyz, r, omega, nu, r_dot) of the base link, at the node rate"),
+        osprey::output_spec<osprey::msg::Pose>(
+            "mocap_pose", "base link pose from motion capture: mocap_rate, noise, latency; stamp = sample time"),
+        osprey::output_spec<osprey::msg::Imu>(
+            "imu", "gyro and accelerometer in the base link frame, with noise and bias; stamp = sample time"),
+        osprey::output_spec<osprey::msg::JointState>(
+            "joint_state", "joint positions, velocities (with encoder noise) and applied torques, at the node rate"),
+        osprey::output_spec<osprey::msg::GripperState>(
+            "gripper_state", "opening, closed, held (weld active and object at the tip), at the node rate"),
+        osprey::output_spec<osprey::msg::Pose>(
+            "object_pose", "ground-truth pose of the object's body frame (its centre), at the node rate"),
+        osprey::output_spec<osprey::msg::MultibodyState>(
+            "truth_state",
+            "ground-truth flat state x = (p, quat wxyz, r, omega, nu, r_dot) of the base link, at the node rate"),
         osprey::output_spec<osprey::msg::RotorState>("rotor_state", "actual rotor speeds [rad/s], at the node rate"),
     };
     return d;
@@ -182,7 +269,9 @@ class SimMujoco final : public osprey::HardwareDriver {
     for (const auto& r : robot.rotors) rotor_names_.push_back(r.name);
     for (const auto& r : robot.rotors) {
       if (!(r.thrust_constant > 0))
-        reject(p, "model", "rotor '" + r.name + "' has thrust_constant " + fmt(r.thrust_constant) + "; the simulator needs k_t > 0");
+        reject(
+            p, "model",
+            "rotor '" + r.name + "' has thrust_constant " + fmt(r.thrust_constant) + "; the simulator needs k_t > 0");
       rotor_min_.push_back(r.min_speed);
       rotor_max_.push_back(r.max_speed);
     }
@@ -230,17 +319,19 @@ class SimMujoco final : public osprey::HardwareDriver {
       std::string xml;
       try {
         xml = sim::generate_mjcf(robot, mjcf_options).xml;
-      } catch (const std::invalid_argument&) {
-      }
+      } catch (const std::invalid_argument&) {}
       const std::string file = xml.empty() ? std::string() : write_mjcf(xml);
       std::string hint;
-      if (!file.empty()) hint = "; the generated MJCF is " + file;
-      else if (!xml.empty()) hint = "; run with an output folder (--out) to keep the generated MJCF";
+      if (!file.empty())
+        hint = "; the generated MJCF is " + file;
+      else if (!xml.empty())
+        hint = "; run with an output folder (--out) to keep the generated MJCF";
       reject(p, "model", e.what() + hint);
     }
     write_mjcf(plant_->mjcf());
     for (const auto& b : plant_->mjcf_info().massless_bodies)
-      log().warn("link '" + b + "' has no mass; MuJoCo needs some: simulated with " + fmt(sim::kMinimumBodyMass) + " kg");
+      log().warn("link '" + b + "' has no mass; MuJoCo needs some: simulated with " + fmt(sim::kMinimumBodyMass) +
+                 " kg");
 
     configure_initial_state(p, n, nr);
     configure_sensors(p);
@@ -312,8 +403,9 @@ class SimMujoco final : public osprey::HardwareDriver {
     const std::vector<double> v = p.get_doubles(name);
     if (v.size() == 1) return Eigen::VectorXd::Constant(n, v[0]);
     if (static_cast<int>(v.size()) != n)
-      reject(p, name, "expected 1 value (for every joint) or " + std::to_string(n) + " (one per joint: " +
-                                          join_names(joint_names_) + "), got " + std::to_string(v.size()));
+      reject(p, name,
+             "expected 1 value (for every joint) or " + std::to_string(n) +
+                 " (one per joint: " + join_names(joint_names_) + "), got " + std::to_string(v.size()));
     return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
   }
 
@@ -327,10 +419,10 @@ class SimMujoco final : public osprey::HardwareDriver {
     const double period = 1e9 / rate;
     period_ = static_cast<Time>(std::llround(period));
     if (std::abs(period - static_cast<double>(period_)) > 1e-6 || period_ % dt_ns_ != 0) {
-      reject(p, "timestep", "the node's rate " + fmt(rate) + " Hz (period " + fmt(period) +
-                                                " ns) is not a whole number of physics steps of " + fmt(timestep) +
-                                                " s; use a rate that divides " + fmt(1.0 / timestep) +
-                                                " Hz (e.g. 1000, 500, 250, 200, 100 Hz at 1 ms) or another timestep");
+      reject(p, "timestep",
+             "the node's rate " + fmt(rate) + " Hz (period " + fmt(period) +
+                 " ns) is not a whole number of physics steps of " + fmt(timestep) + " s; use a rate that divides " +
+                 fmt(1.0 / timestep) + " Hz (e.g. 1000, 500, 250, 200, 100 Hz at 1 ms) or another timestep");
     }
     for (const char* name : {"mocap_rate", "imu_rate"})
       if (p.get_double(name) > 1.0 / timestep + 1e-9)
@@ -349,14 +441,16 @@ class SimMujoco final : public osprey::HardwareDriver {
     const std::vector<double> r_param = p.get_doubles("initial_joint_positions");
     if (!r_param.empty()) {
       if (static_cast<int>(r_param.size()) != n)
-        reject(p, "initial_joint_positions", "expected " + std::to_string(n) + " values (" +
-                                                                 join_names(joint_names_) + "), got " + std::to_string(r_param.size()));
+        reject(p, "initial_joint_positions",
+               "expected " + std::to_string(n) + " values (" + join_names(joint_names_) + "), got " +
+                   std::to_string(r_param.size()));
       for (int j = 0; j < n; ++j) {
         const double lo = model_->joint_lower_limit()[j], hi = model_->joint_upper_limit()[j];
         if (r_param[static_cast<std::size_t>(j)] < lo || r_param[static_cast<std::size_t>(j)] > hi)
-          reject(p, "initial_joint_positions", "joint '" + joint_names_[static_cast<std::size_t>(j)] + "' at " +
-                                                                   fmt(r_param[static_cast<std::size_t>(j)]) + " is outside its limits [" +
-                                                                   fmt(lo) + ", " + fmt(hi) + "]");
+          reject(p, "initial_joint_positions",
+                 "joint '" + joint_names_[static_cast<std::size_t>(j)] + "' at " +
+                     fmt(r_param[static_cast<std::size_t>(j)]) + " is outside its limits [" + fmt(lo) + ", " + fmt(hi) +
+                     "]");
         r[j] = r_param[static_cast<std::size_t>(j)];
       }
     }
@@ -368,16 +462,16 @@ class SimMujoco final : public osprey::HardwareDriver {
       reject(p, "initial_rotor_speeds", "set either initial_rotor_speeds or start_in_hover, not both");
     if (!w.empty()) {
       if (w.size() != 1 && static_cast<int>(w.size()) != nr)
-        reject(p, "initial_rotor_speeds", "expected 1 value (for every rotor) or " + std::to_string(nr) +
-                                                              " (one per rotor: " + join_names(rotor_names_) + "), got " +
-                                                              std::to_string(w.size()));
+        reject(p, "initial_rotor_speeds",
+               "expected 1 value (for every rotor) or " + std::to_string(nr) +
+                   " (one per rotor: " + join_names(rotor_names_) + "), got " + std::to_string(w.size()));
       for (int k = 0; k < nr; ++k) {
         const double v = w.size() == 1 ? w[0] : w[static_cast<std::size_t>(k)];
         const std::size_t ku = static_cast<std::size_t>(k);
         if (v < rotor_min_[ku] || v > rotor_max_[ku])
-          reject(p, "initial_rotor_speeds", "rotor '" + rotor_names_[ku] + "' at " + fmt(v) +
-                                                                " rad/s is outside its speed range [" + fmt(rotor_min_[ku]) + ", " +
-                                                                fmt(rotor_max_[ku]) + "]");
+          reject(p, "initial_rotor_speeds",
+                 "rotor '" + rotor_names_[ku] + "' at " + fmt(v) + " rad/s is outside its speed range [" +
+                     fmt(rotor_min_[ku]) + ", " + fmt(rotor_max_[ku]) + "]");
         speeds[k] = v;
       }
     }
@@ -437,10 +531,12 @@ class SimMujoco final : public osprey::HardwareDriver {
       if (const auto c = rotor_command_.latest()) {
         if (c->speeds_squared.size() != nr)
           throw std::runtime_error("rotor_command: speeds_squared has " + std::to_string(c->speeds_squared.size()) +
-                                   " entries, the model has " + std::to_string(nr) + " rotors (" + join_names(rotor_names_) + ")");
+                                   " entries, the model has " + std::to_string(nr) + " rotors (" +
+                                   join_names(rotor_names_) + ")");
         for (int k = 0; k < nr; ++k) {
           const double s = c->speeds_squared[k];
-          if (!std::isfinite(s)) throw std::runtime_error("rotor_command: speeds_squared[" + std::to_string(k) + "] is not finite");
+          if (!std::isfinite(s))
+            throw std::runtime_error("rotor_command: speeds_squared[" + std::to_string(k) + "] is not finite");
           const std::size_t ku = static_cast<std::size_t>(k);
           inputs_.rotor_speed_command[k] = std::clamp(std::sqrt(std::max(0.0, s)), rotor_min_[ku], rotor_max_[ku]);
         }
@@ -462,10 +558,12 @@ class SimMujoco final : public osprey::HardwareDriver {
       if (v.size() == 0 && !required) return false;
       if (v.size() != n)
         throw std::runtime_error(std::string("joint_command: ") + field + " has " + std::to_string(v.size()) +
-                                 " entries, the model has " + std::to_string(n) + " joints (" + join_names(joint_names_) + ")" +
-                                 (required ? "" : "; leave it empty for zero"));
+                                 " entries, the model has " + std::to_string(n) + " joints (" +
+                                 join_names(joint_names_) + ")" + (required ? "" : "; leave it empty for zero"));
       for (int j = 0; j < n; ++j)
-        if (!std::isfinite(v[j])) throw std::runtime_error(std::string("joint_command: ") + field + "[" + std::to_string(j) + "] is not finite");
+        if (!std::isfinite(v[j]))
+          throw std::runtime_error(std::string("joint_command: ") + field + "[" + std::to_string(j) +
+                                   "] is not finite");
       return true;
     };
     if (c.mode == Mode::kTorque) {
@@ -476,10 +574,14 @@ class SimMujoco final : public osprey::HardwareDriver {
       check(c.position, "position", true);
       inputs_.joint_mode = Mode::kPosition;
       inputs_.joint_position = c.position;
-      if (check(c.velocity, "velocity", false)) inputs_.joint_velocity = c.velocity;
-      else inputs_.joint_velocity.setZero(n);
-      if (check(c.torque, "torque", false)) inputs_.joint_torque = c.torque;
-      else inputs_.joint_torque.setZero(n);
+      if (check(c.velocity, "velocity", false))
+        inputs_.joint_velocity = c.velocity;
+      else
+        inputs_.joint_velocity.setZero(n);
+      if (check(c.torque, "torque", false))
+        inputs_.joint_torque = c.torque;
+      else
+        inputs_.joint_torque.setZero(n);
     } else {
       throw std::runtime_error("joint_command: mode " + std::to_string(static_cast<std::int32_t>(c.mode)) +
                                " is neither position (0) nor torque (1)");

@@ -9,7 +9,7 @@ namespace {
 // Projected Newton settings, as in Tassa et al. 2014. The QP has nu (~6) variables and is
 // warm-started from the previous iteration's step, so a few iterations are the norm.
 constexpr int kMaxIterations = 50;
-constexpr double kArmijo = 0.1;        // accept a projected step decreasing >= 10% of the linear model
+constexpr double kArmijo = 0.1;  // accept a projected step decreasing >= 10% of the linear model
 constexpr double kBacktrack = 0.5;
 constexpr double kMinStep = 1e-20;
 constexpr double kMinRelativeImprovement = 1e-14;

@@ -79,7 +79,8 @@ __attribute__((target("avx2,fma"))) void multiply_avx2(Index m, Index n, Index k
     Index i = 0;
     for (; i + 4 <= m; i += 4) {
       __m256d x = _mm256_setzero_pd();
-      for (Index p = 0; p < k; ++p) x = _mm256_fmadd_pd(_mm256_loadu_pd(A + i + p * lda), _mm256_broadcast_sd(b + p), x);
+      for (Index p = 0; p < k; ++p)
+        x = _mm256_fmadd_pd(_mm256_loadu_pd(A + i + p * lda), _mm256_broadcast_sd(b + p), x);
       _mm256_storeu_pd(c + i, x);
     }
     for (; i < m; ++i) {
@@ -232,7 +233,8 @@ __attribute__((target("avx2,fma"))) void add_transpose_times_avx2(Index k, Index
 bool detect() {
   // OSPREY_DISABLE_AVX2 (any non-empty value but "0") forces the baseline products, e.g. to
   // reproduce the numbers of a machine without AVX2 or to test that path.
-  if (const char* off = std::getenv("OSPREY_DISABLE_AVX2"); off != nullptr && *off != '\0' && std::strcmp(off, "0") != 0)
+  if (const char* off = std::getenv("OSPREY_DISABLE_AVX2");
+      off != nullptr && *off != '\0' && std::strcmp(off, "0") != 0)
     return false;
 #ifdef OSPREY_STAGEWISE_AVX2
   return cpu_has_avx2_fma();
@@ -292,9 +294,12 @@ void add_lower_transpose_product(double alpha, const ConstMatrixRef& A, const Co
   }
 #endif
   (void)scratch;
-  if (alpha == 1.0) C.triangularView<Eigen::Lower>() += A.transpose() * B;
-  else if (alpha == -1.0) C.triangularView<Eigen::Lower>() -= A.transpose() * B;
-  else C.triangularView<Eigen::Lower>() += alpha * (A.transpose() * B);
+  if (alpha == 1.0)
+    C.triangularView<Eigen::Lower>() += A.transpose() * B;
+  else if (alpha == -1.0)
+    C.triangularView<Eigen::Lower>() -= A.transpose() * B;
+  else
+    C.triangularView<Eigen::Lower>() += alpha * (A.transpose() * B);
 }
 
 }  // namespace osprey::stagewise_newton::kernels

@@ -81,37 +81,46 @@ PluginDescriptor StagewiseNewton::describe() {
       "regularization and a backtracking line search on the expected decrease";
   const Settings s;
   d.params = {
-      ParamSpec::real("gradient_tolerance", s.gradient_tolerance).range(0, 1e10)
+      ParamSpec::real("gradient_tolerance", s.gradient_tolerance)
+          .range(0, 1e10)
           .describe("converged when the scaled gradient norm sqrt(sum over stages and free controls of "
                     "Qu_j^2 / Quu_jj) is at most this [sqrt(cost)]: the Q-function gradient of every control "
                     "divided by the square root of its curvature, so rotor speeds squared and joint torques "
                     "weigh alike; controls held at a bound by the gradient are left out"),
-      ParamSpec::real("cost_tolerance", s.cost_tolerance).range(0, 1)
+      ParamSpec::real("cost_tolerance", s.cost_tolerance)
+          .range(0, 1)
           .describe("converged when an accepted step (or, after a failed line search, the predicted step) "
                     "changes the cost by at most this fraction of it"),
-      ParamSpec::real("regularization_initial", s.regularization_initial).range(1e-20, 1e20)
+      ParamSpec::real("regularization_initial", s.regularization_initial)
+          .range(1e-20, 1e20)
           .describe("first Levenberg-Marquardt regularization mu: Quu + mu diag(Quu) (diagonal scaling keeps it "
                     "meaningful for rotor speeds squared and joint torques alike); later solves continue from the "
                     "last value"),
-      ParamSpec::real("regularization_min", s.regularization_min).range(1e-20, 1e20)
-          .describe("lower limit of mu"),
-      ParamSpec::real("regularization_max", s.regularization_max).range(1e-20, 1e20)
+      ParamSpec::real("regularization_min", s.regularization_min).range(1e-20, 1e20).describe("lower limit of mu"),
+      ParamSpec::real("regularization_max", s.regularization_max)
+          .range(1e-20, 1e20)
           .describe("mu beyond this ends the solve as diverged"),
-      ParamSpec::real("regularization_increase", s.regularization_increase).range(1.01, 1e6)
+      ParamSpec::real("regularization_increase", s.regularization_increase)
+          .range(1.01, 1e6)
           .describe("mu is multiplied by this when Quu is not positive definite or the line search fails"),
-      ParamSpec::real("regularization_decrease", s.regularization_decrease).range(1.01, 1e6)
+      ParamSpec::real("regularization_decrease", s.regularization_decrease)
+          .range(1.01, 1e6)
           .describe("mu is divided by this after an accepted step"),
-      ParamSpec::real("line_search_min_step", s.line_search_min_step).range(1e-16, 1)
+      ParamSpec::real("line_search_min_step", s.line_search_min_step)
+          .range(1e-16, 1)
           .describe("smallest step alpha tried by the backtracking line search (alpha = 1, 1/2, 1/4, ...)"),
-      ParamSpec::real("line_search_acceptance", s.line_search_acceptance).range(0, 0.99)
+      ParamSpec::real("line_search_acceptance", s.line_search_acceptance)
+          .range(0, 0.99)
           .describe("a step is accepted when the actual decrease is at least this fraction of the decrease "
                     "the quadratic model predicts (and the cost decreases)"),
-      ParamSpec::integer("line_search_max_steps", s.line_search_max_steps).range(0, 60)
+      ParamSpec::integer("line_search_max_steps", s.line_search_max_steps)
+          .range(0, 60)
           .describe("most halvings of alpha per iteration"),
       ParamSpec::boolean("stabilized_start", s.stabilized_start)
           .describe("roll the initial controls out through a stabilizing feedback around the warm start's states "
                     "(or x0 at rest) and keep it when it beats the open-loop rollout (MPC from a state off the plan)"),
-      ParamSpec::boolean("verbose", s.verbose).describe("log every iteration through the context logger at debug level"),
+      ParamSpec::boolean("verbose", s.verbose)
+          .describe("log every iteration through the context logger at debug level"),
   };
   return d;
 }
@@ -131,9 +140,9 @@ void StagewiseNewton::DoConfigure(const Params& p, Context& context) {
   settings_.verbose = p.get_bool("verbose");
   settings_.stabilized_start = p.get_bool("stabilized_start");
   if (settings_.regularization_min > settings_.regularization_max)
-    throw InputError(p.where("regularization_min"), "regularization_min (" + std::to_string(settings_.regularization_min) +
-                                                        ") must not exceed regularization_max (" +
-                                                        std::to_string(settings_.regularization_max) + ")");
+    throw InputError(p.where("regularization_min"),
+                     "regularization_min (" + std::to_string(settings_.regularization_min) +
+                         ") must not exceed regularization_max (" + std::to_string(settings_.regularization_max) + ")");
   if (settings_.regularization_initial < settings_.regularization_min ||
       settings_.regularization_initial > settings_.regularization_max)
     throw InputError(p.where("regularization_initial"),
@@ -338,7 +347,8 @@ double StagewiseNewton::stabilized_rollout(const Trajectory& warm_start) {
     }
   }
   BackwardResult result = backward_pass(regularization_);
-  for (double mu = std::max(regularization_, 1e-9); result == BackwardResult::NotPositiveDefinite && mu < 1e6; mu *= 100)
+  for (double mu = std::max(regularization_, 1e-9); result == BackwardResult::NotPositiveDefinite && mu < 1e6;
+       mu *= 100)
     result = backward_pass(mu);
   for (auto& kff : w.k) kff.setZero();
   if (result != BackwardResult::Ok) return kInfinity;
@@ -512,13 +522,15 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       regularization_ = std::max(regularization_ / decrease, settings_.regularization_min);
       if (log) {
         char line[200];
-        std::snprintf(line, sizeof line, "stagewise_newton it %d: cost %.9e gradient %.3e mu %.2e alpha %.4g (%d halvings)",
+        std::snprintf(line, sizeof line,
+                      "stagewise_newton it %d: cost %.9e gradient %.3e mu %.2e alpha %.4g (%d halvings)",
                       stats.iterations, cost, gradient, mu, alpha, halvings);
         log->debug(line);
       }
       if (change <= settings_.cost_tolerance * std::abs(previous)) {
         set_message(stats, "converged: relative cost change %.3e <= cost_tolerance %.3e",
-                    change / std::max(std::abs(previous), std::numeric_limits<double>::min()), settings_.cost_tolerance);
+                    change / std::max(std::abs(previous), std::numeric_limits<double>::min()),
+                    settings_.cost_tolerance);
         return finish(SolverStatus::Converged);
       }
       // The budget ends the solve at the loop's head, without a linearization nobody would use.
@@ -532,7 +544,8 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       const double predicted = -(w.expected_linear + w.expected_quadratic);
       if (log) {
         char line[200];
-        std::snprintf(line, sizeof line, "stagewise_newton it %d: line search failed, cost %.9e predicted decrease %.3e mu %.2e",
+        std::snprintf(line, sizeof line,
+                      "stagewise_newton it %d: line search failed, cost %.9e predicted decrease %.3e mu %.2e",
                       stats.iterations, cost, predicted, mu);
         log->debug(line);
       }

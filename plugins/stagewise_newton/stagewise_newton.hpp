@@ -18,7 +18,7 @@ struct Settings {
   /// On the scaled gradient norm sqrt(sum_k sum_j free Qu_kj^2 / Quu_kjj) (README: "Scaled
   /// gradient"), in units of sqrt(cost), the same for every control unit.
   double gradient_tolerance = 1e-6;
-  double cost_tolerance = 1e-9;      ///< on the relative cost change of an accepted step
+  double cost_tolerance = 1e-9;  ///< on the relative cost change of an accepted step
   double regularization_initial = 1e-9;
   double regularization_min = 1e-12;
   double regularization_max = 1e10;
@@ -45,12 +45,12 @@ struct Workspace {
   }
 
   int horizon_ = -1, nx_ = -1, ndx_ = -1, nu_ = -1;
-  Trajectory current, candidate;     // the accepted iterate and the line-search trial
-  std::vector<Eigen::MatrixXd> F;    // ndx x (ndx + nu), stages 0..N-1
-  std::vector<Eigen::VectorXd> l;    // ndx + nu, stages 0..N (lu = 0 at N)
-  std::vector<Eigen::MatrixXd> L;    // (ndx + nu)^2, stages 0..N, lower triangle
-  std::vector<Eigen::VectorXd> k;    // feed-forward steps
-  std::vector<Eigen::MatrixXd> K;    // feedback gains (free subspace)
+  Trajectory current, candidate;                           // the accepted iterate and the line-search trial
+  std::vector<Eigen::MatrixXd> F;                          // ndx x (ndx + nu), stages 0..N-1
+  std::vector<Eigen::VectorXd> l;                          // ndx + nu, stages 0..N (lu = 0 at N)
+  std::vector<Eigen::MatrixXd> L;                          // (ndx + nu)^2, stages 0..N, lower triangle
+  std::vector<Eigen::VectorXd> k;                          // feed-forward steps
+  std::vector<Eigen::MatrixXd> K;                          // feedback gains (free subspace)
   double expected_linear = 0.0, expected_quadratic = 0.0;  // sum k^T Qu, sum 1/2 k^T Quu k
   double gradient_norm = 0.0;  // the scaled gradient of the last backward pass (Settings::gradient_tolerance)
   Eigen::VectorXd Vx, q, lower, upper, dx, work_u, terminal_u;

@@ -43,8 +43,8 @@ struct DeployedProcess {
   DeployedProcess(const std::string& process, const std::vector<std::string>& env,
                   const std::vector<std::string>& extra = {}, const std::vector<std::string>& prefix = {}) {
     std::vector<std::string> argv = prefix;
-    for (const std::string& a : {std::string(OSPREY_CLI), std::string("run"), kSplitGraph, std::string("--process"), process,
-                                 std::string("--out"), (dir.path() / "out").string()})
+    for (const std::string& a : {std::string(OSPREY_CLI), std::string("run"), kSplitGraph, std::string("--process"),
+                                 process, std::string("--out"), (dir.path() / "out").string()})
       argv.push_back(a);
     argv.insert(argv.end(), extra.begin(), extra.end());
     child = std::make_unique<ChildProcess>(argv, env, (dir.path() / "stderr.txt").string());

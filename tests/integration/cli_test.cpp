@@ -24,7 +24,8 @@ TEST(Cli, HelpExitsZeroAndUnknownCommandExitsTwo) {
 TEST(Cli, PluginsListsAMockOfEveryFamily) {
   const auto r = run_cli("plugins");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* family : {"dynamics_model", "solver", "controller", "estimator", "vision", "hardware_driver", "component"})
+  for (const char* family :
+       {"dynamics_model", "solver", "controller", "estimator", "vision", "hardware_driver", "component"})
     EXPECT_NE(r.output.find(std::string("[") + family + "]"), std::string::npos) << family << "\n" << r.output;
   for (const char* name : {"mock_dynamics", "mock_solver", "mock_controller", "mock_estimator", "mock_vision",
                            "mock_hardware_driver", "mock_source", "mock_sink", "mock_planner"})

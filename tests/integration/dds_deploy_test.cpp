@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "../dds/child_process.hpp"
 #include "../dds/dds_test_support.hpp"
@@ -25,17 +25,17 @@ using namespace std::chrono_literals;
 
 const std::string kGraph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/two_process.yaml";
 
-
 struct Process {
   test::TempDir dir;
   std::unique_ptr<test::ChildProcess> child;
   Process(const std::string& process, const std::string& vehicle_id, const std::string& reliability,
           const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> argv = {OSPREY_CLI, "run", kGraph, "--process", process, "--summary",
-                                     (dir.path() / "run.json").string()};
+    std::vector<std::string> argv = {
+        OSPREY_CLI, "run", kGraph, "--process", process, "--summary", (dir.path() / "run.json").string()};
     argv.insert(argv.end(), extra.begin(), extra.end());
     child = std::make_unique<test::ChildProcess>(
-        argv, std::vector<std::string>{"OSPREY_DDS_TEST_VEHICLE=" + vehicle_id, "OSPREY_DDS_TEST_RELIABILITY=" + reliability},
+        argv,
+        std::vector<std::string>{"OSPREY_DDS_TEST_VEHICLE=" + vehicle_id, "OSPREY_DDS_TEST_RELIABILITY=" + reliability},
         (dir.path() / "stderr.txt").string());
   }
   int wait() { return child->wait(30s).value_or(-100); }
@@ -67,7 +67,8 @@ TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
 TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {
   const std::string v1 = test::unique_vehicle("one"), v2 = test::unique_vehicle("two");
   Process air1("air", v1, "reliable", {"--set", "sink.expect_max_messages=105"});
-  Process air2("air", v2, "reliable", {"--set", "sink.expect_last=[2.0, 2.0, 2.0]", "--set", "sink.expect_max_messages=105"});
+  Process air2("air", v2, "reliable",
+               {"--set", "sink.expect_last=[2.0, 2.0, 2.0]", "--set", "sink.expect_max_messages=105"});
   Process ground1("ground", v1, "reliable");
   Process ground2("ground", v2, "reliable", {"--set", "source.offset=2.0"});
   ASSERT_EQ(air1.wait(), 0) << air1.log();
@@ -101,7 +102,8 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
   dds::MessageReader reader2(participant, topic(v2), msg::Scalar::kTypeName, qos);
   const auto resume = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + v1);
   ASSERT_EQ(resume.exit_code, 0) << resume.output;
-  EXPECT_NE(resume.output.find("resume sent to " + topic(v1) + " (mission.command)"), std::string::npos) << resume.output;
+  EXPECT_NE(resume.output.find("resume sent to " + topic(v1) + " (mission.command)"), std::string::npos)
+      << resume.output;
   std::vector<double> got1, got2;
   const auto sink = [](std::vector<double>& into) {
     return [&into](std::shared_ptr<const void> m) { into.push_back(static_cast<const msg::Scalar*>(m.get())->value); };
@@ -113,7 +115,8 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
   EXPECT_EQ(got1, std::vector<double>{1.0});
   EXPECT_TRUE(got2.empty());
   // Nobody reads a third vehicle's commands: the command fails loudly instead of vanishing.
-  const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + test::unique_vehicle("none") + " --wait 1");
+  const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " +
+                                    test::unique_vehicle("none") + " --wait 1");
   EXPECT_EQ(nobody.exit_code, 1);
   EXPECT_NE(nobody.output.find("no process reads"), std::string::npos) << nobody.output;
 }
@@ -152,7 +155,8 @@ TEST(DdsDeploy, CheckShowsTheSplitAndItsTopics) {
       << ok.output;
   const auto bad = test::run_cli("run " + kGraph + " --process airr");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.output.find("the deployment has no process 'airr' (did you mean 'air'?)"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("the deployment has no process 'airr' (did you mean 'air'?)"), std::string::npos)
+      << bad.output;
 }
 
 std::string check_error(const std::string& deploy) {
@@ -214,7 +218,8 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
   EXPECT_NE(check_error("deploy: {failsafe: {action: hover}, processes: {air: [sink], ground: [source]}}\n")
                 .find("deploy failsafe 'action' must be hold or land, got 'hover'"),
             std::string::npos);
-  EXPECT_NE(check_error("deploy: {failsafe: {timeout_s: 0.1, heartbeat_period_s: 0.08}, processes: {air: [sink], ground: [source]}}\n")
+  EXPECT_NE(check_error("deploy: {failsafe: {timeout_s: 0.1, heartbeat_period_s: 0.08}, processes: {air: [sink], "
+                        "ground: [source]}}\n")
                 .find("'heartbeat_period_s' must be at most half of 'timeout_s'"),
             std::string::npos);
   EXPECT_NE(check_error("deploy: {failsafe: {node: snk}, processes: {air: [sink], ground: [source]}}\n")
@@ -224,7 +229,8 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
                 .find("deploy failsafe 'link_inputs' names unknown node 'sorce' (did you mean 'source'?)"),
             std::string::npos);
   EXPECT_NE(check_error("deploy: {failsafe: {link_inputs: [sink.in]}, processes: {air: [sink], ground: [source]}}\n")
-                .find("deploy failsafe 'link_inputs' sink.in takes osprey.msg.Vector; it must be an input of type osprey.msg.Scalar"),
+                .find("deploy failsafe 'link_inputs' sink.in takes osprey.msg.Vector; it must be an input of type "
+                      "osprey.msg.Scalar"),
             std::string::npos);
   EXPECT_NE(check_error("deploy: {failsafe: {command: sink.resume}, processes: {air: [sink], ground: [source]}}\n")
                 .find("node 'sink' (plugin 'mock_sink') has no input port 'resume'"),
@@ -235,7 +241,8 @@ TEST(DdsDeploy, CheckRejectsABadSplit) {
   EXPECT_NE(check_error("deploy: {failsafe: {timeout: 1}, processes: {air: [sink], ground: [source]}}\n")
                 .find("unknown key 'timeout' in deploy 'failsafe' (did you mean 'timeout_s'?)"),
             std::string::npos);
-  EXPECT_EQ(check_error("deploy: {clock: air, failsafe: {timeout_s: 0.5, action: land}, processes: {air: [sink], ground: [source]}}\n")
+  EXPECT_EQ(check_error("deploy: {clock: air, failsafe: {timeout_s: 0.5, action: land}, processes: {air: [sink], "
+                        "ground: [source]}}\n")
                 .substr(0, 3),
             "0: ");
 }
@@ -267,7 +274,8 @@ connections:
 )");
   const auto b = test::run_cli("check " + bad.string());
   EXPECT_EQ(b.exit_code, 2);
-  EXPECT_NE(b.output.find("has 'replace: true' but no earlier connection goes into other.in"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("has 'replace: true' but no earlier connection goes into other.in"), std::string::npos)
+      << b.output;
 }
 
 }  // namespace

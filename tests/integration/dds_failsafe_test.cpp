@@ -26,7 +26,8 @@ msg::MultibodyState tilted_moving_state() {
   s.x = Eigen::VectorXd::Zero(17);
   s.x.head<3>() << 0.1, -0.2, 1.1;
   const double roll = 0.1, yaw = 0.4;  // q = yaw about z, then roll about x
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  const Eigen::Quaterniond q =
+      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
   s.x.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
   s.x.segment<2>(7) << 0.3, -0.2;
   s.x.tail<8>().setConstant(0.25);  // moving
@@ -75,7 +76,9 @@ struct Failsafe {
       throw InputError(std::string(e.what()));
     }
     const auto input = [&](const char* name) -> InputBase& { return dynamic_cast<InputBase&>(*node->find_port(name)); };
-    const auto output = [&](const char* name) -> OutputBase& { return dynamic_cast<OutputBase&>(*node->find_port(name)); };
+    const auto output = [&](const char* name) -> OutputBase& {
+      return dynamic_cast<OutputBase&>(*node->find_port(name));
+    };
     input("ground_reference").set_depth(16);
     ground.connect(input("ground_reference"));
     state.connect(input("state"));
@@ -157,7 +160,7 @@ TEST(DdsFailsafe, HoldsLevelAtRestOnePeriodAfterTheTimeoutAndResumesOnlyOnComman
   EXPECT_TRUE(xN.isApprox(x0));
   const Eigen::VectorXd u = hold->controls.head(6);
   EXPECT_TRUE((u.head<4>().array() > 0).all()) << u.transpose();  // rotor speeds squared carrying the weight
-  EXPECT_NE(u[0], 100.0);                                          // not the planner's controls
+  EXPECT_NE(u[0], 100.0);                                         // not the planner's controls
   // Heartbeats and references return: still holding, nothing passes.
   for (int k = 0; k < 200; ++k, t += kPeriod) {
     if (k % 25 == 0) f.heartbeat(t);

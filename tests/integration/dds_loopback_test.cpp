@@ -37,7 +37,8 @@ TEST(DdsLoopback, StateRoundTripsThroughAnotherProcess) {
     const auto until = std::chrono::steady_clock::now() + 5s;
     while (!back && std::chrono::steady_clock::now() < until) {
       reader.wait(100ms);
-      reader.take([&](std::shared_ptr<const void> p) { back = std::static_pointer_cast<const msg::MultibodyState>(p); });
+      reader.take(
+          [&](std::shared_ptr<const void> p) { back = std::static_pointer_cast<const msg::MultibodyState>(p); });
     }
     ASSERT_NE(back, nullptr) << "round trip " << i;
     EXPECT_EQ(test::fields_text(*back), test::fields_text(m));
@@ -57,7 +58,8 @@ TEST(DdsLoopback, TopicsAndEchoSeeAnotherProcessesWriter) {
   test::ChildProcess topics({OSPREY_CLI, "topics", "--domain", domain, "--wait", "1.5", "--prefix", prefix});
   const std::string listing = topics.read_all(20s);
   EXPECT_EQ(topics.wait(5s).value_or(-1), 0);
-  EXPECT_NE(listing.find(topic + "\n  type: osprey.msg.Pose\n  writers: 1 (reliable, keep_last 1, volatile, deadline 0.5 s, lifespan inf)\n  readers: 0"),
+  EXPECT_NE(listing.find(topic + "\n  type: osprey.msg.Pose\n  writers: 1 (reliable, keep_last 1, volatile, deadline "
+                                 "0.5 s, lifespan inf)\n  readers: 0"),
             std::string::npos)
       << listing;
 

@@ -12,8 +12,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <arpa/inet.h>
+#include <algorithm>
 #include <cstring>
 #include <optional>
 #include <regex>
@@ -99,8 +99,8 @@ void run_between_namespaces(double delay_ms, double loss, const std::string& veh
     EXPECT_EQ(a["failsafe_holds"], 0) << a.dump(2);
     EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
     std::printf("mission: success %s, grasp at %.2f s, tip error %.1f mm, placement error %.1f mm\n",
-                g["success"].dump().c_str(), g.value("time_to_grasp_s", -1.0), 1e3 * g.value("tip_error_at_grasp_m", -1.0),
-                1e3 * g.value("placement_error_m", -1.0));
+                g["success"].dump().c_str(), g.value("time_to_grasp_s", -1.0),
+                1e3 * g.value("tip_error_at_grasp_m", -1.0), 1e3 * g.value("placement_error_m", -1.0));
     // DDS went over the link: the processes were bound to 198.18.0.x by the deploy configs.
     EXPECT_NE(ground.log().find("adopted the clock of process 'air'"), std::string::npos) << ground.log();
   }
@@ -141,7 +141,8 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   const std::string vehicle = unique_vehicle("cut");
   const auto env = deploy_env(kDomainMissionNetns, vehicle);
   DeployedProcess air("air", env, {"--dds-config", configs + "two_host_air.yaml"}, NetnsPair::exec_in(net.air()));
-  DeployedProcess ground("ground", env, {"--dds-config", configs + "two_host_ground.yaml"}, NetnsPair::exec_in(net.ground()));
+  DeployedProcess ground("ground", env, {"--dds-config", configs + "two_host_ground.yaml"},
+                         NetnsPair::exec_in(net.ground()));
   ASSERT_TRUE(ground.wait_for_log("phase retrieve -> place", 40s)) << ground.log() << air.log();
   // Cut at the start of the 3 s place phase; only what the logs say after the cut counts.
   std::size_t air_from = air.log().size(), ground_from = ground.log().size();
@@ -163,8 +164,8 @@ TEST(DdsMissionNetns, ACutLinkHoldsTheVehicleAndPausesTheGroundUntilAResume) {
   EXPECT_EQ(ground.log().find("resume commanded"), std::string::npos) << ground.log();
   std::string out;
   const std::string resume = shell_join(NetnsPair::exec_in(net.ground())) + " " + OSPREY_CLI + " mission resume " +
-                             kSplitGraph + " --domain " + std::to_string(kDomainMissionNetns) + " --vehicle " + vehicle +
-                             " --dds-config " + configs + "two_host_ground.yaml";
+                             kSplitGraph + " --domain " + std::to_string(kDomainMissionNetns) + " --vehicle " +
+                             vehicle + " --dds-config " + configs + "two_host_ground.yaml";
   ASSERT_EQ(shell(resume, &out), 0) << out;
   ASSERT_EQ(ground.wait(60s), 0) << ground.log();
   ASSERT_EQ(air.wait(20s), 0) << air.log();
@@ -204,7 +205,8 @@ int socket_in(const std::string& ns, const char* address, std::uint16_t port) {
   close(self);
   close(target);
   if (fd >= 0 && (bound != 0 || !back)) close(fd);
-  if (fd < 0 || bound != 0 || !back) throw std::runtime_error("cannot bind a UDP socket to " + std::string(address) + " in " + ns);
+  if (fd < 0 || bound != 0 || !back)
+    throw std::runtime_error("cannot bind a UDP socket to " + std::string(address) + " in " + ns);
   return fd;
 }
 
@@ -226,14 +228,16 @@ TEST(DdsLinkEmulator, DelaysAndDropsDatagramsBetweenNamespacesLikeNetem) {
     pollfd p{rx, POLLIN, 0};
     while (poll(&p, 1, timeout_ms) > 0) {
       std::int64_t sent = 0;
-      if (recv(rx, &sent, sizeof sent, 0) == sizeof sent) delays_ms.push_back(1e-6 * static_cast<double>(now_ns() - sent));
+      if (recv(rx, &sent, sizeof sent, 0) == sizeof sent)
+        delays_ms.push_back(1e-6 * static_cast<double>(now_ns() - sent));
       timeout_ms = 0;
     }
   };
   int send_failures = 0;
   for (int i = 0; i < kSent; ++i) {
     const std::int64_t t = now_ns();
-    if (sendto(tx, &t, sizeof t, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) != static_cast<ssize_t>(sizeof t))
+    if (sendto(tx, &t, sizeof t, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) !=
+        static_cast<ssize_t>(sizeof t))
       ++send_failures;
     std::this_thread::sleep_for(1ms);
     drain(0);

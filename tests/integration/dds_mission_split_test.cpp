@@ -17,7 +17,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr double kTimeout = 0.5;         // deploy.failsafe.timeout_s of the split graph
+constexpr double kTimeout = 0.5;           // deploy.failsafe.timeout_s of the split graph
 constexpr double kFailsafePeriod = 0.004;  // failsafe at 250 Hz
 
 TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
@@ -63,8 +63,9 @@ TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
   // The link is back, but the vehicle stays in hold without the command.
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(air.log().find("resume commanded"), std::string::npos) << air.log();
-  const CommandResult resume = run_cli("mission resume " + kSplitGraph + " --domain " +
-                                       std::to_string(kDomainMissionFailsafe) + " --vehicle " + unique_vehicle("failsafe"));
+  const CommandResult resume =
+      run_cli("mission resume " + kSplitGraph + " --domain " + std::to_string(kDomainMissionFailsafe) + " --vehicle " +
+              unique_vehicle("failsafe"));
   ASSERT_EQ(resume.exit_code, 0) << resume.output;
   ASSERT_EQ(ground2->wait(60s), 0) << ground2->log();
   ASSERT_EQ(air.wait(20s), 0) << air.log();
@@ -92,7 +93,8 @@ TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {
   ASSERT_GT(first_hold, 0u);
   const double heartbeat_age = status[first_hold][2];
   EXPECT_GT(heartbeat_age, kTimeout);
-  EXPECT_LE(heartbeat_age, kTimeout + kFailsafePeriod) << "hold began " << heartbeat_age << " s after the last heartbeat";
+  EXPECT_LE(heartbeat_age, kTimeout + kFailsafePeriod)
+      << "hold began " << heartbeat_age << " s after the last heartbeat";
   RecordProperty("hold_after_last_heartbeat_s", std::to_string(heartbeat_age));
   std::cout << "hold began " << heartbeat_age << " s after the last heartbeat\n";
   // The hold reference was published at that step.

@@ -37,15 +37,16 @@ std::string model_path(const std::string& name) { return source_path("configs/mo
 
 Matrix3d rotation(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Vector3d::UnitX())).toRotationMatrix();
+          Eigen::AngleAxisd(roll, Vector3d::UnitX()))
+      .toRotationMatrix();
 }
 double tilt(const Matrix3d& R) { return std::acos(std::clamp(R(2, 2), -1.0, 1.0)); }
 double yaw_of(const Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 /// The plant: the multibody model stepped at 1 ms with controls held in between.
 struct Plant {
-  explicit Plant(const std::string& name) : model(mb::load_model(model_path(name))), data(model.create_data()),
-                                             x(model.neutral_state()) {}
+  explicit Plant(const std::string& name)
+      : model(mb::load_model(model_path(name))), data(model.create_data()), x(model.neutral_state()) {}
   mb::Model model;
   mb::Data data;
   mb::State x;
@@ -121,7 +122,8 @@ struct ClosedLoop {
           last_command = cmd->speeds_squared;
           ++commands;
         }
-        if (auto w = wrench.take()) last_wrench = Eigen::Map<const VectorXd>(w->data.data(), static_cast<Eigen::Index>(w->data.size()));
+        if (auto w = wrench.take())
+          last_wrench = Eigen::Map<const VectorXd>(w->data.data(), static_cast<Eigen::Index>(w->data.size()));
         if (each_step) each_step(t);
       }
       if (joint_torques) u.tail(plant.n()) = joint_torques(t, plant.x);
@@ -155,7 +157,8 @@ VectorXd arm_feedback(Plant& plant, const mb::State& x, const VectorXd& r_ref, c
       M.bottomRightCorner(n, n) - M.bottomLeftCorner(n, 6) * M.topLeftCorner(6, 6).ldlt().solve(M.topRightCorner(6, n));
   const VectorXd inertia = effective.diagonal();
   const double w = 20.0;
-  return (w * w * inertia.array() * (r_ref - x.r).array() + 2 * w * inertia.array() * (r_dot_ref - x.v.tail(n)).array()).matrix();
+  return (w * w * inertia.array() * (r_ref - x.r).array() + 2 * w * inertia.array() * (r_dot_ref - x.v.tail(n)).array())
+      .matrix();
 }
 /// Joint torques: holding torques of the level hover at r plus the PD towards r_ref at rest.
 std::function<VectorXd(Time, const mb::State&)> arm_pd(Plant& plant, std::function<VectorXd(Time)> r_ref) {
@@ -224,7 +227,7 @@ TEST(FeedbackLinearization, PositionStepConvergesWithoutOvershoot) {
     worst_tilt = std::max(worst_tilt, tilt(loop.plant.x.g.R));
   });
   EXPECT_LT((loop.plant.x.g.p - target).norm(), 5e-3);
-  EXPECT_LT(overshoot, 0.02);       // 1.2 m step: < 2 % overshoot
+  EXPECT_LT(overshoot, 0.02);         // 1.2 m step: < 2 % overshoot
   EXPECT_LT(worst_tilt, 0.7 + 0.05);  // max_tilt_rad (default 0.7) respected, up to the attitude lag
   EXPECT_LT(loop.plant.x.v.norm(), 0.01);
 }
@@ -313,7 +316,9 @@ TEST(FeedbackLinearization, TracksAMovingReference) {
     exact.reference.publish(recorded);
     exact.joint_torques = [&](Time t, const mb::State&) { return VectorXd(controls[stage(t)].tail(n)); };
     double worst = 0;
-    exact.run(duration, [&](Time t) { worst = std::max(worst, (exact.plant.flat().head<3>() - states[stage(t)].head<3>()).norm()); });
+    exact.run(duration, [&](Time t) {
+      worst = std::max(worst, (exact.plant.flat().head<3>() - states[stage(t)].head<3>()).norm());
+    });
     EXPECT_LT(worst, 1e-6) << "replaying the feasible reference";
   }
   // Run 2b: from 0.36 m and 0.3 rad of yaw away: converges onto the moving reference.
@@ -329,10 +334,12 @@ TEST(FeedbackLinearization, TracksAMovingReference) {
     };
     double worst_late = 0;
     offset.run(duration, [&](Time t) {
-      if (to_seconds(t) > 4.0) worst_late = std::max(worst_late, (offset.plant.x.g.p - states[stage(t)].head<3>()).norm());
+      if (to_seconds(t) > 4.0)
+        worst_late = std::max(worst_late, (offset.plant.x.g.p - states[stage(t)].head<3>()).norm());
     });
     EXPECT_LT(worst_late, 5e-3) << "after converging onto the moving reference";
-    const Matrix3d R_ref = geometry::rotation_from_wxyz(states.back()[3], states.back()[4], states.back()[5], states.back()[6]);
+    const Matrix3d R_ref =
+        geometry::rotation_from_wxyz(states.back()[3], states.back()[4], states.back()[5], states.back()[6]);
     EXPECT_LT(geometry::so3_log(R_ref.transpose() * offset.plant.x.g.R).norm(), 5e-3);
   }
 }
@@ -408,7 +415,8 @@ TEST(FeedbackLinearization, AllocationReproducesTheCommandedWrenchExactly) {
     loop.reference.publish(hold_reference(rest_state(n, Vector3d(0, 0, 1), Matrix3d::Identity(), r0), hover, 0));
     loop.joint_torques = arm_pd(loop.plant, [&](Time) { return r0; });
     const Eigen::MatrixXd B = loop.plant.model.control_matrix().topLeftCorner(6, nr);
-    const VectorXd lo = loop.plant.model.control_lower_bound().head(nr), hi = loop.plant.model.control_upper_bound().head(nr);
+    const VectorXd lo = loop.plant.model.control_lower_bound().head(nr),
+                   hi = loop.plant.model.control_upper_bound().head(nr);
     int checked = 0;
     loop.run(1.0, [&](Time) {
       ASSERT_EQ(loop.last_wrench.size(), 12);
@@ -464,7 +472,8 @@ TEST(FeedbackLinearization, IgnoresAReferenceForAnotherModel) {
   loop.plant.x.g.p = Vector3d(0, 0, 1);
   loop.joint_torques = arm_pd(loop.plant, [&](Time) { return r0; });
   // A bare quadrotor's reference (nx 13, nu 4): rejected, the controller keeps holding.
-  loop.reference.publish(hold_reference(rest_state(0, Vector3d(2, 0, 1), Matrix3d::Identity(), VectorXd()), VectorXd::Zero(4), 0));
+  loop.reference.publish(
+      hold_reference(rest_state(0, Vector3d(2, 0, 1), Matrix3d::Identity(), VectorXd()), VectorXd::Zero(4), 0));
   loop.run(2.0);
   EXPECT_LT((loop.plant.x.g.p - Vector3d(0, 0, 1)).norm(), 1e-3);
   loop.node.deactivate();
@@ -475,10 +484,14 @@ TEST(FeedbackLinearization, IgnoresAReferenceForAnotherModel) {
 
 TEST(FeedbackLinearization, RejectsBadParametersNamingTheField) {
   const std::string model = "model: " + model_path("quadrotor_arm");
-  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", kp_position: [1, 2]}").find("kp_position"), std::string::npos);
-  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", kd_rate: [1, -2, 3]}").find("kd_rate"), std::string::npos);
-  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", max_tilt_rad: 2}").find("max_tilt_rad"), std::string::npos);
-  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", failsafe_thrust_ratio: -1}").find("failsafe_thrust_ratio"),
+  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", kp_position: [1, 2]}").find("kp_position"),
+            std::string::npos);
+  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", kd_rate: [1, -2, 3]}").find("kd_rate"),
+            std::string::npos);
+  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", max_tilt_rad: 2}").find("max_tilt_rad"),
+            std::string::npos);
+  EXPECT_NE(configure_error("feedback_linearization", "{" + model + ", failsafe_thrust_ratio: -1}")
+                .find("failsafe_thrust_ratio"),
             std::string::npos);
   EXPECT_NE(configure_error("feedback_linearization", "{model: /nonexistent.yaml}").find("model"), std::string::npos);
   EXPECT_EQ(configure_error("feedback_linearization", "{" + model + "}"), "");

@@ -32,7 +32,8 @@ class GaussNewtonTest : public ::testing::Test {
   GaussNewtonTest() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {}
 
   PluginPtr<DynamicsModel> model(const std::string& plugin, const std::string& params) {
-    return context_.create<DynamicsModel>(load_yaml_string("plugin: " + plugin + "\nparams: " + params + "\n", "model"));
+    return context_.create<DynamicsModel>(
+        load_yaml_string("plugin: " + plugin + "\nparams: " + params + "\n", "model"));
   }
   PluginPtr<DynamicsModel> arm() { return model("quadrotor_arm", "{model: " + source_path(kArmModel).string() + "}"); }
   PluginPtr<Solver> solver(const std::string& params = "{}") {
@@ -96,8 +97,8 @@ OptimalControlProblem reaching_problem(const DynamicsModel& m, int N, double dt)
   p.dt = dt;
   p.x0 = start.x;
   Eigen::VectorXd terminal(m.ndx()), running = Eigen::VectorXd::Zero(m.ndx()), wu(m.nu());
-  terminal << Eigen::VectorXd::Constant(3, 10.0), Eigen::VectorXd::Constant(3, 100.0), Eigen::VectorXd::Constant(n, 1.0),
-      Eigen::VectorXd::Constant(6 + n, 10.0);
+  terminal << Eigen::VectorXd::Constant(3, 10.0), Eigen::VectorXd::Constant(3, 100.0),
+      Eigen::VectorXd::Constant(n, 1.0), Eigen::VectorXd::Constant(6 + n, 10.0);
   running.tail(6 + n).setConstant(0.1);
   const int rotors = m.nu() - n;
   wu << Eigen::VectorXd::Constant(rotors, 1.0 / (start.u[0] * start.u[0])), Eigen::VectorXd::Constant(n, 0.1);
@@ -182,8 +183,8 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
   const int N = 5;
   OptimalControlProblem p = reaching_problem(*m, N, 0.05);
   // Tip position at the terminal stage and a moving, tilted start make every block nonzero.
-  p.costs.push_back({ocp::make_frame_position_residual(*m, m->frame_index("gripper_tip"), Eigen::Vector3d(0.8, 0.2, 0.6),
-                                                       Eigen::Vector3d(3, 3, 3)),
+  p.costs.push_back({ocp::make_frame_position_residual(*m, m->frame_index("gripper_tip"),
+                                                       Eigen::Vector3d(0.8, 0.2, 0.6), Eigen::Vector3d(3, 3, 3)),
                      N, N});
   Eigen::VectorXd dx = Eigen::VectorXd::Zero(m->ndx());
   dx << 0.1, -0.2, 0.3, 0.0, 0.0, 0.0, 0.2, -0.1, 0.3, -0.2, 0.1, 0.5, -0.3, 0.2, 0.4, -0.5;
@@ -198,8 +199,10 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
     const bool bspline = variant == 1, stabilized = variant == 2;
     SCOPED_TRACE(variant == 0 ? "controls" : bspline ? "bspline" : "stabilized");
     gauss_newton::ControlParametrization param;
-    if (bspline) param.configure_bspline(N, m->nu(), 2, 4);
-    else param.configure_controls(N, m->nu());
+    if (bspline)
+      param.configure_bspline(N, m->nu(), 2, 4);
+    else
+      param.configure_controls(N, m->nu());
     const int n = param.decision_size();
     Eigen::VectorXd xi(n);
     for (int i = 0; i < param.blocks(); ++i)
@@ -262,7 +265,7 @@ TEST(GaussNewtonBSpline, BasisIsAPartitionOfUnityAndTheFitReproducesSplines) {
   const Eigen::MatrixXd& B = param.basis();
   EXPECT_LT((B.rowwise().sum() - Eigen::VectorXd::Ones(40)).norm(), 1e-14);
   EXPECT_GE(B.minCoeff(), 0.0);
-  EXPECT_NEAR(B(0, 0), 1.0, 1e-15);    // clamped: the ends interpolate the end knots
+  EXPECT_NEAR(B(0, 0), 1.0, 1e-15);  // clamped: the ends interpolate the end knots
   EXPECT_NEAR(B(39, 8), 1.0, 1e-15);
   Eigen::VectorXd xi = Eigen::VectorXd::LinSpaced(18, -1.0, 2.0);
   std::vector<Eigen::VectorXd> u(40, Eigen::VectorXd::Zero(2));
@@ -291,7 +294,8 @@ TEST_F(GaussNewtonTest, BoundsAreNeverViolatedAndTheCostDecreasesMonotonically) 
     SolverBudget budget;
     budget.max_iterations = 40;
     const SolverStatistics stats = gn->solve(p, Trajectory{}, budget, solution);
-    EXPECT_TRUE(stats.status == SolverStatus::Converged || stats.status == SolverStatus::BudgetExhausted) << stats.message;
+    EXPECT_TRUE(stats.status == SolverStatus::Converged || stats.status == SolverStatus::BudgetExhausted)
+        << stats.message;
     EXPECT_TRUE(finite(solution));
     EXPECT_TRUE(within_bounds(solution, p.u_min, p.u_max));
     EXPECT_TRUE(nonincreasing(stats.cost));

@@ -32,7 +32,8 @@ constexpr int kNu = kRotors + kJoints;
 const Vector2d kLower(1.309, -std::numbers::pi / 2), kUpper(2.880, std::numbers::pi), kTorqueLimit(2.5, 1.5);
 
 std::string params(const std::string& extra = "") {
-  return "{model: " + source_path("configs/models/quadrotor_arm.yaml").string() + (extra.empty() ? "" : ", " + extra) + "}";
+  return "{model: " + source_path("configs/models/quadrotor_arm.yaml").string() + (extra.empty() ? "" : ", " + extra) +
+         "}";
 }
 
 /// Two decoupled joints: I r_ddot = tau - c r_dot - g sin(r).
@@ -112,8 +113,10 @@ struct Loop {
       }
       Vector2d tau = Vector2d::Zero();
       if (have_command) {
-        if (last.mode == msg::JointControlMode::kTorque) tau = Vector2d(last.torque);
-        else tau = servo.torque(last, arm);
+        if (last.mode == msg::JointControlMode::kTorque)
+          tau = Vector2d(last.torque);
+        else
+          tau = servo.torque(last, arm);
       }
       arm.step(tau, 1e-3);
     }
@@ -138,7 +141,9 @@ TEST(JointPid, PositionModeForwardsTheSampledReferenceWithinTheLimits) {
   // Stage 10's joint_1 angle (3.0) is beyond its limit, stage 9's joint_2 torque (-2.0) too.
   auto r = [](double t) { return Vector2d(2.0 + 0.1 * t / 0.05, -0.5 + 0.2 * t / 0.05); };
   auto rd = [](double t) { return Vector2d(0.01 * t / 0.05, -0.02 * t / 0.05); };
-  auto tau = [](double t) { return Vector2d(0.3 + 0.01 * t / 0.05, std::abs(t - 0.45) < 1e-9 ? -2.0 : -0.1 * t / 0.05); };
+  auto tau = [](double t) {
+    return Vector2d(0.3 + 0.01 * t / 0.05, std::abs(t - 0.45) < 1e-9 ? -2.0 : -0.1 * t / 0.05);
+  };
   loop.reference.publish(joint_reference(start, dt, N, r, rd, tau));
   std::vector<std::pair<Time, msg::JointCommand>> out;
   loop.run(1.5, [&](Time t, const msg::JointCommand& c) { out.emplace_back(t, c); });
@@ -203,8 +208,9 @@ TEST(JointPid, NothingIsCommandedBeforeAMeasurementOrAReference) {
 TEST(JointPid, TorqueModeIntegralActionRemovesTheGravityError) {
   Loop loop("output: torque, kp: [4, 2], ki: [4, 2], kd: [0.4, 0.1], integral_limit: [1.0, 0.5]");
   const Vector2d target(2.2, 0.8);
-  loop.reference.publish(joint_reference(0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
-                                         [](double) { return Vector2d::Zero(); }));
+  loop.reference.publish(joint_reference(
+      0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
+      [](double) { return Vector2d::Zero(); }));
   double worst_torque = 0;
   loop.run(8.0, [&](Time, const msg::JointCommand& c) {
     ASSERT_EQ(c.mode, msg::JointControlMode::kTorque);
@@ -248,8 +254,9 @@ TEST(JointPid, TorqueModeRespectsTheTorqueLimitsWithoutWindup) {
               (with_integral ? "[10, 5]" : "[0, 0]"));
     loop.arm.r = Vector2d(1.4, -1.2);
     const Vector2d target(2.6, 2.0);
-    loop.reference.publish(joint_reference(0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
-                                           [](double) { return Vector2d::Zero(); }));
+    loop.reference.publish(joint_reference(
+        0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
+        [](double) { return Vector2d::Zero(); }));
     loop.run(4.0, [&](Time, const msg::JointCommand& c) {
       for (int j = 0; j < kJoints; ++j) EXPECT_LE(std::abs(c.torque[j]), kTorqueLimit[j] + 1e-12);
       overshoot[with_integral] = std::max(overshoot[with_integral], (loop.arm.r - target).maxCoeff());
@@ -266,8 +273,9 @@ TEST(JointPid, TorqueModeRespectsTheTorqueLimitsWithoutWindup) {
 TEST(JointPid, TorqueModeFallsBackToPositionCommandsWhenMeasurementsStop) {
   Loop loop("output: torque, measurement_timeout_s: 0.05, kp: [4, 2], ki: [4, 2], kd: [0.4, 0.1]");
   const Vector2d target(1.8, 0.3);
-  loop.reference.publish(joint_reference(0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
-                                         [](double) { return Vector2d::Zero(); }));
+  loop.reference.publish(joint_reference(
+      0, 0.02, 5, [&](double) { return target; }, [](double) { return Vector2d::Zero(); },
+      [](double) { return Vector2d::Zero(); }));
   loop.measure = [](Time t) { return t < 1000 * kMs || t >= 2000 * kMs; };
   loop.run(3.0, [&](Time t, const msg::JointCommand& c) {
     const double s = to_seconds(t);
@@ -288,8 +296,9 @@ TEST(JointPid, TorqueModeFallsBackToPositionCommandsWhenMeasurementsStop) {
 TEST(JointPid, IgnoresAReferenceForAnotherModel) {
   Loop loop("output: position");
   loop.arm.r = Vector2d(1.7, 0.4);
-  msg::ReferenceTrajectory wrong = joint_reference(0, 0.02, 5, [](double) { return Vector2d(2.5, 1.0); },
-                                                   [](double) { return Vector2d::Zero(); }, [](double) { return Vector2d::Zero(); });
+  msg::ReferenceTrajectory wrong = joint_reference(
+      0, 0.02, 5, [](double) { return Vector2d(2.5, 1.0); }, [](double) { return Vector2d::Zero(); },
+      [](double) { return Vector2d::Zero(); });
   wrong.nu = kNu + 1;  // a hexarotor's controls
   wrong.controls.setZero(5 * wrong.nu);
   loop.reference.publish(wrong);
@@ -303,17 +312,21 @@ TEST(JointPid, IgnoresAReferenceForAnotherModel) {
 
 TEST(JointPid, RejectsBadParametersNamingTheField) {
   EXPECT_NE(configure_error("joint_pid", params("kp: [1, 2, 3]")).find("'kp'"), std::string::npos);
-  EXPECT_NE(configure_error("joint_pid", params("integral_limit: [1, 2, 3]")).find("integral_limit"), std::string::npos);
+  EXPECT_NE(configure_error("joint_pid", params("integral_limit: [1, 2, 3]")).find("integral_limit"),
+            std::string::npos);
   EXPECT_NE(configure_error("joint_pid", params("kd: [-1]")).find("kd"), std::string::npos);
   EXPECT_NE(configure_error("joint_pid", params("output: velocity")).find("output"), std::string::npos);
-  EXPECT_NE(configure_error("joint_pid", params("measurement_timeout_s: 0")).find("measurement_timeout_s"), std::string::npos);
+  EXPECT_NE(configure_error("joint_pid", params("measurement_timeout_s: 0")).find("measurement_timeout_s"),
+            std::string::npos);
   const std::string no_joints =
       configure_error("joint_pid", "{model: " + source_path("configs/models/quadrotor.yaml").string() + "}");
   EXPECT_NE(no_joints.find("model"), std::string::npos) << no_joints;
   EXPECT_NE(no_joints.find("no joints"), std::string::npos) << no_joints;
   EXPECT_EQ(configure_error("joint_pid", params("kp: [1, 2]")), "");
   // Gains from the model for any joint count (the hexarotor's three joints).
-  EXPECT_EQ(configure_error("joint_pid", "{model: " + source_path("configs/models/hexarotor_arm.yaml").string() + ", output: torque}"), "");
+  EXPECT_EQ(configure_error("joint_pid", "{model: " + source_path("configs/models/hexarotor_arm.yaml").string() +
+                                             ", output: torque}"),
+            "");
   EXPECT_EQ(configure_error("joint_pid", params("output: torque")), "");
 }
 

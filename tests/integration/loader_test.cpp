@@ -98,7 +98,8 @@ TEST(Loader, PortsThatDisagreeWithTheDescriptorAreReportedAtCreation) {
     Runtime runtime(std::move(graph), loader, options);
     FAIL() << "created a component whose ports disagree with its descriptor";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("inconsistent with its descriptor: port 'out'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inconsistent with its descriptor: port 'out'"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -101,7 +101,8 @@ TEST(Mission, AStaleStateAborts) {
 }
 
 TEST(Mission, ASolverFailureKeepsTheLastReferenceAndAborts) {
-  const Mission m = run_mission(kNmpc, "--set planner.solver.plugin=mock_solver --set planner.solver.params.status=diverged");
+  const Mission m =
+      run_mission(kNmpc, "--set planner.solver.plugin=mock_solver --set planner.solver.params.status=diverged");
   expect_abort(m, "take_off", "planner failed");
   EXPECT_NE(m.output.find("the last good reference stays in force"), std::string::npos) << m.output;
 }
@@ -129,9 +130,8 @@ namespace {
 
 TEST(Scenario, SweepRunsSeededRandomizedStartsInParallelAndTabulates) {
   TempDir dir;
-  const CommandResult r =
-      run_cli("scenario " + source_path("configs/scenarios/mock_pick_sweep.yaml").string() + " --runs 3 --parallel 2 --out " +
-              dir.path().string());
+  const CommandResult r = run_cli("scenario " + source_path("configs/scenarios/mock_pick_sweep.yaml").string() +
+                                  " --runs 3 --parallel 2 --out " + dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string table = read_file(dir.path() / "table.md");
   EXPECT_NE(table.find("| manual | 3 | 100.0% |"), std::string::npos) << table;
@@ -162,7 +162,8 @@ TEST(Scenario, BadScenarioFilesNameTheField) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.yaml:3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no graph file"), std::string::npos) << r.output;
-  const auto file2 = dir.write("bad2.yaml", "variants: [{name: a, graph: bad.yaml}]\nrandomize: {x: {uniform: [2, 1]}}\n");
+  const auto file2 =
+      dir.write("bad2.yaml", "variants: [{name: a, graph: bad.yaml}]\nrandomize: {x: {uniform: [2, 1]}}\n");
   r = run_cli("scenario " + file2.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("LO <= HI"), std::string::npos) << r.output;

@@ -38,7 +38,7 @@ std::string model_path() { return source_path("configs/models/quadrotor_arm.yaml
 struct Truth {
   Vector3d p, v, a;  // world
   Matrix3d R;
-  Vector3d omega;    // body
+  Vector3d omega;  // body
   Vector3d nu() const { return R.transpose() * v; }
   Vector3d specific_force() const { return R.transpose() * (a + Vector3d(0, 0, kG)); }
 };
@@ -52,7 +52,8 @@ Truth truth_at(double t) {
   const double th = 0.25 * std::sin(0.8 * t + 0.3), th_d = 0.25 * 0.8 * std::cos(0.8 * t + 0.3);
   const double ph = 0.2 * std::sin(1.0 * t + 1.0), ph_d = 0.2 * std::cos(1.0 * t + 1.0);
   s.R = (Eigen::AngleAxisd(psi, Vector3d::UnitZ()) * Eigen::AngleAxisd(th, Vector3d::UnitY()) *
-         Eigen::AngleAxisd(ph, Vector3d::UnitX())).toRotationMatrix();
+         Eigen::AngleAxisd(ph, Vector3d::UnitX()))
+            .toRotationMatrix();
   s.omega << ph_d - psi_d * std::sin(th), th_d * std::cos(ph) + psi_d * std::sin(ph) * std::cos(th),
       -th_d * std::sin(ph) + psi_d * std::cos(ph) * std::cos(th);
   return s;
@@ -62,7 +63,7 @@ struct Scenario {
   double duration = 8.0;
   Time latency = 25 * kMs;
   double mocap_rate = 120.0;
-  double gyro_std = 3e-3, accel_std = 3e-2;       // per sample at 1 kHz
+  double gyro_std = 3e-3, accel_std = 3e-2;  // per sample at 1 kHz
   double mocap_position_std = 5e-4, mocap_attitude_std = 2e-3;
   Vector3d gyro_bias{0.01, -0.02, 0.015};
   Vector3d accel_bias{0.1, -0.05, 0.08};
@@ -200,7 +201,9 @@ TEST(MocapEkf, ConvergesToTheTrueMotionWithDelayedMocap) {
   EXPECT_LT(worst(r, 3.0, 8.0, attitude_error), 6e-3);
   EXPECT_LT(rms(r, 3.0, 8.0, rate_error), 8e-3);  // the gyro noise floor: 3e-3 per axis (5.2e-3 norm), bias removed
   for (const Record& rec : r.records)
-    if (rec.t > 0.1) { EXPECT_TRUE(rec.valid) << "at " << rec.t; }
+    if (rec.t > 0.1) {
+      EXPECT_TRUE(rec.valid) << "at " << rec.t;
+    }
   // Biases estimated (diagnostics 15..17 gyro, 18..20 accelerometer).
   const Record& last = r.records.back();
   ASSERT_EQ(last.diagnostics.size(), 23u);
@@ -236,13 +239,17 @@ TEST(MocapEkf, DropoutPredictsThenFlagsStaleThenRecovers) {
   double sigma_before = 0, sigma_end = 0;
   bool published_during = false;
   for (const Record& rec : r.records) {
-    if (rec.t > 0.1 && rec.t < 4.2) { EXPECT_TRUE(rec.valid) << "at " << rec.t; }
+    if (rec.t > 0.1 && rec.t < 4.2) {
+      EXPECT_TRUE(rec.valid) << "at " << rec.t;
+    }
     // Last pose stamped < 4.0 s; stale_timeout_s 0.25 (default) counts from that stamp.
     if (rec.t > 4.26 && rec.t < 5.5) {
       EXPECT_FALSE(rec.valid) << "at " << rec.t;
       published_during = true;
     }
-    if (rec.t > 5.7) { EXPECT_TRUE(rec.valid) << "at " << rec.t; }
+    if (rec.t > 5.7) {
+      EXPECT_TRUE(rec.valid) << "at " << rec.t;
+    }
     if (std::abs(rec.t - 3.9) < 2e-3) sigma_before = rec.diagnostics[3];
     if (std::abs(rec.t - 5.5) < 2e-3) sigma_end = rec.diagnostics[3];
   }
@@ -280,7 +287,9 @@ TEST(MocapEkf, ReinitializesAfterConsecutiveRejections) {
   EXPECT_EQ(report(r, "reinitializations"), 1);
   EXPECT_EQ(report(r, "mocap_outliers"), 4);
   for (const Record& rec : r.records)
-    if (rec.t > 4.0) { EXPECT_LT((rec.x.head<3>() - rec.truth.p - Vector3d(0, 0.5, 0)).norm(), 5e-3) << rec.t; }
+    if (rec.t > 4.0) {
+      EXPECT_LT((rec.x.head<3>() - rec.truth.p - Vector3d(0, 0.5, 0)).norm(), 5e-3) << rec.t;
+    }
 }
 
 TEST(MocapEkf, IsDeterministic) {
@@ -387,10 +396,12 @@ TEST(MocapEkf, StaleWhileConnectedJointsAreMissingAndRejectsMalformedJointStates
 TEST(MocapEkf, RejectsBadParametersNamingTheField) {
   const std::string model = "model: " + model_path();
   EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", gate_chi2: 0.5}").find("gate_chi2"), std::string::npos);
-  EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", history_length: 2}").find("history_length"), std::string::npos);
+  EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", history_length: 2}").find("history_length"),
+            std::string::npos);
   EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", mocap_position_std: -1}").find("mocap_position_std"),
             std::string::npos);
-  EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", stale_timeout_s: 0}").find("stale_timeout_s"), std::string::npos);
+  EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", stale_timeout_s: 0}").find("stale_timeout_s"),
+            std::string::npos);
   EXPECT_NE(configure_error("mocap_ekf", "{" + model + ", gyro_noise_densty: 1e-3}").find("gyro_noise_densty"),
             std::string::npos);
   EXPECT_NE(configure_error("mocap_ekf", "{}").find("model"), std::string::npos);

@@ -1,8 +1,8 @@
 // osprey model info / eval / simulate, and the quadrotor_arm plugin through the real loader.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <list>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "osprey/families/dynamics_model.hpp"
@@ -95,12 +95,18 @@ TEST(ModelCli, BadInputIsAClearErrorWithExitTwo) {
        "link 'bad_link': rotational inertia must be symmetric positive definite"},
       {"model info --model " + source_path("tests/data/models/floating_joint.yaml").string(),
        "joint 'loose' (child link 'payload') has unsupported type 'floating'"},
-      {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5\" --v \"0 0 0 0 0 0 0 0\"", "--q: expected 9 numbers (px py pz qw qx qy qz r1 .. r2), got 8"},
-      {"model eval --model " + m + " --q \"0 0 nan 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\"", "--q: element 3 'nan' is not a finite number"},
-      {"model eval --model " + m + " --q \"0 0 1 0 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\"", "quaternion (qw qx qy qz) is zero"},
+      {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5\" --v \"0 0 0 0 0 0 0 0\"",
+       "--q: expected 9 numbers (px py pz qw qx qy qz r1 .. r2), got 8"},
+      {"model eval --model " + m + " --q \"0 0 nan 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\"",
+       "--q: element 3 'nan' is not a finite number"},
+      {"model eval --model " + m + " --q \"0 0 1 0 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\"",
+       "quaternion (qw qx qy qz) is zero"},
       {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 x\"", "--v: element 8 'x'"},
-      {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\" --u \"1 2\"", "--u: expected 6 numbers"},
-      {"model simulate --model " + m + " --q \"0 0 1 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\" --u \"0 0 0 0 0 0\" --dt -1 --steps 3", "--dt"},
+      {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\" --u \"1 2\"",
+       "--u: expected 6 numbers"},
+      {"model simulate --model " + m +
+           " --q \"0 0 1 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\" --u \"0 0 0 0 0 0\" --dt -1 --steps 3",
+       "--dt"},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args);
@@ -151,9 +157,9 @@ TEST(QuadrotorArmPlugin, LoadsEveryShippedModelAndItsJacobiansMatchFiniteDiffere
 TEST(QuadrotorArmPlugin, BadModelPathIsAnInputErrorNamingTheParameter) {
   PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
   StandaloneContext context(loader);
-  Value spec = load_yaml_string("plugin: quadrotor_arm\nparams: {model: " +
-                                    source_path("tests/data/models/malformed.yaml").string() + "}\n",
-                                "spec.yaml");
+  Value spec = load_yaml_string(
+      "plugin: quadrotor_arm\nparams: {model: " + source_path("tests/data/models/malformed.yaml").string() + "}\n",
+      "spec.yaml");
   try {
     context.plugins().create<DynamicsModel>(spec, context);
     FAIL();

@@ -32,7 +32,9 @@ class HarnessContext final : public Context {
   double rate_hz() const override { return rate_; }
   const std::string& output_dir() const override { return output_dir_; }
   PluginFactory& plugins() override { throw std::logic_error("no nested plugins in this harness"); }
-  std::unique_ptr<Context> child(std::string_view) override { throw std::logic_error("no nested plugins in this harness"); }
+  std::unique_ptr<Context> child(std::string_view) override {
+    throw std::logic_error("no nested plugins in this harness");
+  }
   void request_stop(bool, std::string_view) override {}
   void report(std::string_view key, Value value) override { reports.set(key, std::move(value)); }
 
@@ -69,7 +71,8 @@ class NodeHarness {
     const LoadedPlugin& loaded = loader_.load(plugin);
     const Value given = load_yaml_string(params_yaml, "params");
     std::vector<std::string> errors;
-    params_ = validate_params(given, loaded.descriptor->params, "node '" + plugin + "'", given.where(), loader_, errors);
+    params_ =
+        validate_params(given, loaded.descriptor->params, "node '" + plugin + "'", given.where(), loader_, errors);
     if (!errors.empty()) {
       std::string message = errors.front();
       for (std::size_t i = 1; i < errors.size(); ++i) message += "\n" + errors[i];
@@ -98,7 +101,8 @@ class NodeHarness {
   template <Message T>
   OutputPort<T>& writer(const std::string& input, std::size_t depth = 256) {
     auto* in = dynamic_cast<InputBase*>(node_->find_port(input));
-    if (!in || in->type().name != T::kTypeName) throw std::logic_error("node has no input '" + input + "' of that type");
+    if (!in || in->type().name != T::kTypeName)
+      throw std::logic_error("node has no input '" + input + "' of that type");
     auto& out = ports_.emplace_back(std::make_unique<OutputPort<T>>(owner_, "to_" + input));
     auto* typed = static_cast<OutputPort<T>*>(out.get());
     in->set_depth(depth);
@@ -109,7 +113,8 @@ class NodeHarness {
   template <Message T>
   InputPort<T>& reader(const std::string& output, std::size_t depth = 1024) {
     auto* out = dynamic_cast<OutputBase*>(node_->find_port(output));
-    if (!out || out->type().name != T::kTypeName) throw std::logic_error("node has no output '" + output + "' of that type");
+    if (!out || out->type().name != T::kTypeName)
+      throw std::logic_error("node has no output '" + output + "' of that type");
     auto& in = ports_.emplace_back(std::make_unique<InputPort<T>>(owner_, "from_" + output));
     auto* typed = static_cast<InputPort<T>*>(in.get());
     typed->set_depth(depth);

@@ -118,12 +118,14 @@ TEST_F(Ocp, QuadrotorArmResidualJacobiansMatchFiniteDifferences) {
     const VectorXd wu = VectorXd::NullaryExpr(m->nu(), [&] { return uni(rng); });
     check_jacobians(*m, *ocp::make_control_residual(*m, random_controls(*m, rng), wu), x, u, "control");
     for (int f = 0; f < static_cast<int>(m->frame_names().size()); ++f)
-      check_jacobians(*m, *ocp::make_frame_position_residual(*m, f, Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(1, 2, 3)),
-                      x, u, "frame " + m->frame_names()[static_cast<std::size_t>(f)]);
+      check_jacobians(
+          *m, *ocp::make_frame_position_residual(*m, f, Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(1, 2, 3)), x,
+          u, "frame " + m->frame_names()[static_cast<std::size_t>(f)]);
     // Limits around the sampled joints so that some are active.
     const VectorXd r = x.segment(7, n);
-    check_jacobians(*m, *ocp::make_joint_limit_residual(*m, r.array() - 0.1 + 0.2 * (trial % 2), r.array() + 0.3, 0.05, 50.0),
-                    x, u, "joint limits");
+    check_jacobians(
+        *m, *ocp::make_joint_limit_residual(*m, r.array() - 0.1 + 0.2 * (trial % 2), r.array() + 0.3, 0.05, 50.0), x, u,
+        "joint limits");
     const auto ground = ocp::make_ground_clearance_residual(*m, {0, tip}, x[2] + (trial % 2 ? 0.05 : -0.05), 100.0);
     check_jacobians(*m, *ground, x, u, "ground clearance");
     const auto tilt = ocp::make_tilt_residual(*m, 0.2, 30.0);
@@ -237,7 +239,8 @@ TEST_F(Ocp, EvaluatorGradientMatchesFiniteDifferencesOnTheGraspProblem) {
 }
 
 TEST_F(Ocp, RolloutEqualsRepeatedStepsAndWarmStartShifts) {
-  const ocp::LoadedProblem lp = load("configs/problems/grasp.yaml", {"horizon=10", "dt=0.06", "costs.grasp.at_time=0.6"});
+  const ocp::LoadedProblem lp =
+      load("configs/problems/grasp.yaml", {"horizon=10", "dt=0.06", "costs.grasp.at_time=0.6"});
   ocp::ProblemEvaluator ev(lp.problem);
   const DynamicsModel& m = *lp.model;
   Trajectory t;
@@ -280,7 +283,8 @@ TEST_F(Ocp, GraspProblemLoadsAndIsWellScaled) {
   EXPECT_EQ(lp.budget.max_iterations, 200);
   ASSERT_GE(lp.tip_frame, 0);
   EXPECT_EQ(lp.model->frame_names()[static_cast<std::size_t>(lp.tip_frame)], "gripper_tip");
-  EXPECT_EQ(lp.cost_names, (std::vector<std::string>{"velocity", "effort", "grasp", "arrive", "joint_limits", "ground", "tilt"}));
+  EXPECT_EQ(lp.cost_names,
+            (std::vector<std::string>{"velocity", "effort", "grasp", "arrive", "joint_limits", "ground", "tilt"}));
   const DynamicsModel& m = *lp.model;
   // x0: base at (-1.5, 0, 1), level, joints neutral (joint 1 at its lower limit), at rest.
   EXPECT_EQ(lp.problem.x0.head<3>(), Eigen::Vector3d(-1.5, 0, 1.0));
@@ -310,8 +314,8 @@ TEST_F(Ocp, GraspProblemLoadsAndIsWellScaled) {
   VectorXd lx(m.ndx()), lu(m.nu());
   MatrixXd lxx(m.ndx(), m.ndx()), luu(m.nu(), m.nu()), lux(m.nu(), m.ndx());
   for (int k = 0; k <= 50; ++k) {
-    ev.stage_derivatives(k, t.x[static_cast<std::size_t>(k)], k < 50 ? t.u[static_cast<std::size_t>(k)] : t.u[0], lx, lu,
-                         lxx, luu, lux);
+    ev.stage_derivatives(k, t.x[static_cast<std::size_t>(k)], k < 50 ? t.u[static_cast<std::size_t>(k)] : t.u[0], lx,
+                         lu, lxx, luu, lux);
     EXPECT_TRUE(lx.allFinite() && lu.allFinite() && lxx.allFinite() && luu.allFinite() && lux.allFinite()) << k;
     if (k < 50) {
       EXPECT_GT(luu.diagonal().minCoeff(), 0.0) << "every control is regularized at stage " << k;
@@ -336,9 +340,9 @@ TEST_F(Ocp, TheN100VariantIncludesGraspAndScalesRunningWeightsByDt) {
 }
 
 TEST_F(Ocp, OverridesChangeTheProblem) {
-  const ocp::LoadedProblem lp = load("configs/problems/grasp.yaml",
-                                     {"horizon=100", "budget.max_iterations=5", "costs.grasp.weights=10",
-                                      "initial_state.position=[-1, 0.5, 2]", "costs.2.at_time=1.5"});
+  const ocp::LoadedProblem lp =
+      load("configs/problems/grasp.yaml", {"horizon=100", "budget.max_iterations=5", "costs.grasp.weights=10",
+                                           "initial_state.position=[-1, 0.5, 2]", "costs.2.at_time=1.5"});
   EXPECT_EQ(lp.problem.horizon, 100);
   EXPECT_DOUBLE_EQ(lp.problem.dt, 0.03);  // duration stays 3 s
   EXPECT_EQ(lp.budget.max_iterations, 5);
@@ -358,8 +362,8 @@ TEST_F(Ocp, OverridesChangeTheProblem) {
   EXPECT_DOUBLE_EQ(d.problem.dt, 0.075);
   EXPECT_DOUBLE_EQ(d.duration_s, 3.75);
   EXPECT_EQ(d.problem.costs[2].first_stage, 40);  // at_time 3.0
-  const ocp::LoadedProblem s = load("configs/problems/grasp.yaml",
-                                    {"solver.params.gradient_tolerance=1e-3", "solver.plugin=gauss_newton"});
+  const ocp::LoadedProblem s =
+      load("configs/problems/grasp.yaml", {"solver.params.gradient_tolerance=1e-3", "solver.plugin=gauss_newton"});
   EXPECT_EQ(s.solver_spec.find("plugin")->as_string(), "gauss_newton");
   ASSERT_NE(s.solver_spec.find("params"), nullptr);  // set by an override: kept
   const ocp::LoadedProblem g = load("configs/problems/grasp.yaml", {"solver.plugin=mock_solver"});
@@ -448,7 +452,8 @@ costs: [{type: control, weights: 1}]
     ocp::load_problem(bad, {}, context_);
     ADD_FAILURE() << "loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:5:16: initial_state: model 'mock_dynamics' has no floating base; give the state as x: [4 numbers]"),
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:5:16: initial_state: model 'mock_dynamics' has no floating base; "
+                                         "give the state as x: [4 numbers]"),
               std::string::npos)
         << e.what();
   }
@@ -489,7 +494,8 @@ TEST(OcpSolveCli, ExitCodes) {
   const auto diverged = run_cli("solve " + grasp + " --solver mock_solver --set solver.params.status=diverged");
   EXPECT_EQ(diverged.exit_code, 1) << diverged.output;
   EXPECT_NE(diverged.output.find("solver status 'diverged'"), std::string::npos) << diverged.output;
-  const auto bad = run_cli("solve " + source_path("tests/data/problems/unknown_key.yaml").string() + " --solver mock_solver");
+  const auto bad =
+      run_cli("solve " + source_path("tests/data/problems/unknown_key.yaml").string() + " --solver mock_solver");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("did you mean 'horizon'"), std::string::npos) << bad.output;
   const auto unknown_solver = run_cli("solve " + grasp + " --solver mock_solvr");

@@ -102,10 +102,10 @@ PluginLoader& loader() {
 class Sim : public PortOwner {
  public:
   /// `params`: the node's parameters as a YAML flow map body ("model: ..., timestep: ...").
-  explicit Sim(const std::string& params, double rate_hz = 500, std::uint64_t seed = 1)
-      : context_(rate_hz, seed) {
-    const auto file = dir_.write("g.yaml", "nodes:\n  - name: plant\n    plugin: sim_mujoco\n    rate: " +
-                                               std::to_string(rate_hz) + "\n    params: {" + params + "}\n");
+  explicit Sim(const std::string& params, double rate_hz = 500, std::uint64_t seed = 1) : context_(rate_hz, seed) {
+    const auto file =
+        dir_.write("g.yaml", "nodes:\n  - name: plant\n    plugin: sim_mujoco\n    rate: " + std::to_string(rate_hz) +
+                                 "\n    params: {" + params + "}\n");
     graph_ = std::make_unique<ValidatedGraph>(validate_graph(parse_graph(file), loader()));
     RawPluginObject raw = loader().create("sim_mujoco", Component::kInterfaceName, Component::kInterfaceVersion);
     node_ = PluginPtr<Component>(static_cast<Component*>(raw.object), PluginDeleter<Component>{raw.library});
@@ -114,16 +114,16 @@ class Sim : public PortOwner {
     for (PortBase* mine : ports()) {
       PortBase* theirs = node_->find_port(mine->name());
       if (!theirs) throw std::logic_error("sim_mujoco has no port " + mine->name());
-      if (auto* out = dynamic_cast<OutputBase*>(mine)) out->connect(dynamic_cast<InputBase&>(*theirs));
-      else dynamic_cast<OutputBase&>(*theirs).connect(dynamic_cast<InputBase&>(*mine));
+      if (auto* out = dynamic_cast<OutputBase*>(mine))
+        out->connect(dynamic_cast<InputBase&>(*theirs));
+      else
+        dynamic_cast<OutputBase&>(*theirs).connect(dynamic_cast<InputBase&>(*mine));
     }
     mocap_pose.set_depth(100);
     imu.set_depth(100);
     node_->activate();
   }
-  ~Sim() override {
-    release();
-  }
+  ~Sim() override { release(); }
   Sim(const Sim&) = delete;
   Sim& operator=(const Sim&) = delete;
 
@@ -247,8 +247,8 @@ TEST(SimMujoco, ExactHoverSpeedsHoldAltitude) {
   // Bare quadrotor: Omega_h = sqrt(m g / (4 k_t)) from the model alone.
   const double w = uniform_hover_speed(quadrotor_yaml());
   EXPECT_NEAR(w, 495.0, 1.0);  // the model YAML's own derivation
-  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" +
-          std::to_string(w) + "], " + kBare);
+  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" + std::to_string(w) +
+          "], " + kBare);
   sim.rotors(Eigen::VectorXd::Constant(4, w * w));
   double worst = 0;
   sim.run_until(2.0, [&] { worst = std::max(worst, (sim.position() - Eigen::Vector3d(0, 0, 1)).norm()); });
@@ -289,8 +289,8 @@ TEST(SimMujoco, FrameworkHoverControlsHoldTheArmVehicle) {
 TEST(SimMujoco, ThrustStepGivesTheExpectedAcceleration) {
   const double w = uniform_hover_speed(quadrotor_yaml());
   const double m = total_mass(quadrotor_yaml());
-  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" +
-          std::to_string(w) + "], motor_time_constant: 0, " + kBare);
+  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" + std::to_string(w) +
+          "], motor_time_constant: 0, " + kBare);
   // 20 % more thrust: F = 1.2 m g up against m g, so a = 0.2 g (F = m a).
   sim.rotors(Eigen::VectorXd::Constant(4, 1.2 * w * w));
   sim.run_until(0.5);
@@ -399,9 +399,10 @@ struct GraspSetup {
   /// sim_mujoco params with the object's centre (its grasp point) `offset` from the tip.
   std::string params(const Eigen::Vector3d& offset) const {
     const Eigen::Vector3d stand = tip + offset - Eigen::Vector3d(0, 0, 0.03);
-    return "model: " + quadrotor_arm_yaml() + ", initial_position: " + list(base) + ", initial_joint_positions: " +
-           list(r) + ", start_in_hover: true, object_size: [0.05, 0.05, 0.06], object_mass: 0.1, stand_position: " +
-           list(stand) + ", gripper_travel_time: 0.1, grasp_tolerance: 0.02, " + kQuiet;
+    return "model: " + quadrotor_arm_yaml() + ", initial_position: " + list(base) +
+           ", initial_joint_positions: " + list(r) +
+           ", start_in_hover: true, object_size: [0.05, 0.05, 0.06], object_mass: 0.1, stand_position: " + list(stand) +
+           ", gripper_travel_time: 0.1, grasp_tolerance: 0.02, " + kQuiet;
   }
 };
 
@@ -523,8 +524,10 @@ TEST(SimMujoco, MassScalingChangesTheHoverThrustNeeded) {
 TEST(SimMujoco, TruthStateFollowsTheFlatConventionAndSensorsTheirRates) {
   // Rolled 90 deg about x, rotors off: free fall. nu = R^T v_world, the accelerometer reads 0.
   const double s = std::sqrt(0.5);
-  Sim sim("model: " + quadrotor_yaml() + ", ground: false, object: false, initial_position: [0, 0, 10], "
-          "initial_orientation: [" + std::to_string(s) + ", " + std::to_string(s) + ", 0, 0], " + kQuiet +
+  Sim sim("model: " + quadrotor_yaml() +
+          ", ground: false, object: false, initial_position: [0, 0, 10], "
+          "initial_orientation: [" +
+          std::to_string(s) + ", " + std::to_string(s) + ", 0, 0], " + kQuiet +
           ", mocap_rate: 120, mocap_latency: 0.01, imu_rate: 250");
   std::size_t mocap = 0, imu = 0;
   const Time period = from_seconds(0.002), latency = from_seconds(0.01);
@@ -559,8 +562,9 @@ TEST(SimMujoco, SensorNoiseAndBiasHaveTheirStatistics) {
   // truth plus a constant bias drawn once from the seed.
   const double w = uniform_hover_speed(quadrotor_yaml());
   const auto stats = [&](std::uint64_t seed) {
-    Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" + std::to_string(w) +
-                "], object: false", 500, seed);
+    Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: [" +
+                std::to_string(w) + "], object: false",
+            500, seed);
     std::vector<double> az, gx, px;
     sim.run_until(2.0, [&] {
       while (auto m = sim.imu.take()) {
@@ -569,7 +573,11 @@ TEST(SimMujoco, SensorNoiseAndBiasHaveTheirStatistics) {
       }
       while (auto m = sim.mocap_pose.take()) px.push_back(m->position.x());
     });
-    const auto mean = [](const std::vector<double>& v) { double s = 0; for (double x : v) s += x; return s / static_cast<double>(v.size()); };
+    const auto mean = [](const std::vector<double>& v) {
+      double s = 0;
+      for (double x : v) s += x;
+      return s / static_cast<double>(v.size());
+    };
     const auto stddev = [&](const std::vector<double>& v) {
       const double m = mean(v);
       double s = 0;
@@ -577,9 +585,9 @@ TEST(SimMujoco, SensorNoiseAndBiasHaveTheirStatistics) {
       return std::sqrt(s / static_cast<double>(v.size() - 1));
     };
     EXPECT_EQ(az.size(), 1000u);
-    EXPECT_NEAR(stddev(az), 0.05, 0.006);   // accel_noise
-    EXPECT_NEAR(stddev(gx), 0.005, 6e-4);   // gyro_noise
-    EXPECT_NEAR(stddev(px), 5e-4, 8e-5);    // mocap_position_noise
+    EXPECT_NEAR(stddev(az), 0.05, 0.006);  // accel_noise
+    EXPECT_NEAR(stddev(gx), 0.005, 6e-4);  // gyro_noise
+    EXPECT_NEAR(stddev(px), 5e-4, 8e-5);   // mocap_position_noise
     EXPECT_NEAR(mean(px), 0.0, 1e-4);
     EXPECT_LT(std::abs(mean(az) - kG), 4 * 0.05);  // within a few accel_bias deviations
     return std::array<double, 2>{mean(az) - kG, mean(gx)};
@@ -592,8 +600,8 @@ TEST(SimMujoco, SensorNoiseAndBiasHaveTheirStatistics) {
 TEST(SimMujoco, WindPushesTheVehicle) {
   const double w = uniform_hover_speed(quadrotor_yaml());
   const double m = total_mass(quadrotor_yaml());
-  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 2], initial_rotor_speeds: [" +
-          std::to_string(w) + "], wind_mean: [0.7, 0, 0], " + kBare);
+  Sim sim("model: " + quadrotor_yaml() + ", initial_position: [0, 0, 2], initial_rotor_speeds: [" + std::to_string(w) +
+          "], wind_mean: [0.7, 0, 0], " + kBare);
   sim.run_until(1.0);
   // A steady 0.7 N push on the level vehicle: x = F / (2 m) t^2.
   EXPECT_NEAR(sim.position().x(), 0.7 / (2 * m) * 0.998 * 0.998, 2e-3);
@@ -701,9 +709,13 @@ TEST(SimMujoco, BadParametersAreRejectedWithTheFieldNamed) {
       {model + ", servo_kp: [1, 2, 3]", 500, {"servo_kp", "expected 1 value", "joint_1, joint_2", "got 3"}},
       {model, 300, {"timestep", "300 Hz", "whole number of physics steps"}},
       {model + ", mocap_rate: 5000", 500, {"mocap_rate", "at most 1 / timestep"}},
-      {model + ", initial_joint_positions: [0.2, 0]", 500, {"initial_joint_positions", "joint_1", "outside its limits"}},
+      {model + ", initial_joint_positions: [0.2, 0]",
+       500,
+       {"initial_joint_positions", "joint_1", "outside its limits"}},
       {model + ", initial_joint_positions: [1.5]", 500, {"initial_joint_positions", "expected 2 values"}},
-      {model + ", initial_rotor_speeds: [100, 100]", 500, {"initial_rotor_speeds", "one per rotor: front, right, back, left"}},
+      {model + ", initial_rotor_speeds: [100, 100]",
+       500,
+       {"initial_rotor_speeds", "one per rotor: front, right, back, left"}},
       {model + ", initial_rotor_speeds: [2000]", 500, {"initial_rotor_speeds", "rotor 'front'", "speed range"}},
       {model + ", initial_rotor_speeds: [500], start_in_hover: true", 500, {"initial_rotor_speeds", "not both"}},
       {model + ", initial_orientation: [0, 0, 0, 0]", 500, {"initial_orientation", "non-zero quaternion"}},
@@ -712,7 +724,8 @@ TEST(SimMujoco, BadParametersAreRejectedWithTheFieldNamed) {
   };
   for (const Case& c : cases) {
     const std::string error = configure_error(c.params, c.rate);
-    for (const std::string& fragment : c.expect) EXPECT_NE(error.find(fragment), std::string::npos) << fragment << " in: " << error;
+    for (const std::string& fragment : c.expect)
+      EXPECT_NE(error.find(fragment), std::string::npos) << fragment << " in: " << error;
   }
   // Schema violations are caught before the plugin runs, with the field and the range.
   const std::string range = configure_error(model + ", mass_scale: 50");
@@ -722,10 +735,11 @@ TEST(SimMujoco, BadParametersAreRejectedWithTheFieldNamed) {
 
 TEST(SimMujoco, BadModelFilesAreRejectedWithTheirLocation) {
   TempDir dir;
-  const auto yaml = dir.write("bad.yaml", "urdf: " + source_path("configs/models/quadrotor_arm.urdf").string() +
-                                              "\nbase_link: base_lnk\ntip_link: gripper_tip\n"
-                                              "rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, "
-                                              "moment_constant: 1e-7, min_speed: 0, max_speed: 1000}]\n");
+  const auto yaml =
+      dir.write("bad.yaml", "urdf: " + source_path("configs/models/quadrotor_arm.urdf").string() +
+                                "\nbase_link: base_lnk\ntip_link: gripper_tip\n"
+                                "rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, "
+                                "moment_constant: 1e-7, min_speed: 0, max_speed: 1000}]\n");
   const std::string error = configure_error("model: " + yaml.string());
   EXPECT_NE(error.find("parameter 'model'"), std::string::npos) << error;
   EXPECT_NE(error.find("bad.yaml:"), std::string::npos) << error;

@@ -71,7 +71,8 @@ TEST(SimPickAndPlace, TheSameSeedGivesAByteIdenticalLog) {
     ++compared;
   }
   EXPECT_GT(compared, 10);
-  EXPECT_NE(read_file(a.path() / "log" / "plant.truth_state.csv"), read_file(c.path() / "log" / "plant.truth_state.csv"));
+  EXPECT_NE(read_file(a.path() / "log" / "plant.truth_state.csv"),
+            read_file(c.path() / "log" / "plant.truth_state.csv"));
 }
 
 }  // namespace

@@ -67,7 +67,8 @@ TEST(SimPickAndPlaceVision, NmpcPicksAndPlacesOnVisionAloneDeterministically) {
   const double t = status.rows[grasp][0];
   const Eigen::Vector3d used = vector_at(status, grasp, "object");
   const Eigen::Vector3d true_position = vector_at(truth, row_at(truth, t), "position");
-  EXPECT_LT((used - true_position).norm(), 0.01) << "used " << used.transpose() << ", true " << true_position.transpose();
+  EXPECT_LT((used - true_position).norm(), 0.01)
+      << "used " << used.transpose() << ", true " << true_position.transpose();
   // The detections the mission saw came from the camera, not from a pass-through of the truth.
   EXPECT_GT((used - true_position).norm(), 0.0);
 

@@ -58,7 +58,8 @@ class StagewiseNewtonTest : public ::testing::Test {
     return context_.create<DynamicsModel>(load_yaml_string(spec, "model spec"));
   }
   PluginPtr<Solver> solver(const std::string& params = "{}") {
-    return context_.create<Solver>(load_yaml_string("plugin: stagewise_newton\nparams: " + params + "\n", "solver spec"));
+    return context_.create<Solver>(
+        load_yaml_string("plugin: stagewise_newton\nparams: " + params + "\n", "solver spec"));
   }
 
   PluginLoader loader_;
@@ -251,14 +252,15 @@ TEST_F(StagewiseNewtonTest, WarmStartControlsAreRolledOutAndClampedAndRegulariza
   const OptimalControlProblem p = lq.problem(*m, 0.5);
   auto s = solver("{regularization_initial: 1e-6, regularization_min: 1e-9, regularization_decrease: 10}");
   Trajectory warm;
-  warm.u.assign(lq.N, VectorXd::Constant(2, 7.0));  // outside the box: clamped to 0.5
+  warm.u.assign(lq.N, VectorXd::Constant(2, 7.0));      // outside the box: clamped to 0.5
   warm.x.assign(lq.N + 1, VectorXd::Constant(4, 1e3));  // states are ignored
   SolverBudget one;
   one.max_iterations = 1;
   Trajectory out;
   const SolverStatistics a = s->solve(p, warm, one, out);
   EXPECT_EQ(a.status, SolverStatus::BudgetExhausted) << a.message;
-  EXPECT_NEAR(a.cost[0], lq.cost(lq.simulate(std::vector<VectorXd>(lq.N, VectorXd::Constant(2, 0.5)))), 1e-9 * a.cost[0]);
+  EXPECT_NEAR(a.cost[0], lq.cost(lq.simulate(std::vector<VectorXd>(lq.N, VectorXd::Constant(2, 0.5)))),
+              1e-9 * a.cost[0]);
   ASSERT_EQ(a.regularization.size(), 1u);
   EXPECT_DOUBLE_EQ(a.regularization[0], 1e-6);
   // The next solve (MPC) continues with the regularization where the last one left it.
@@ -371,7 +373,8 @@ TEST_F(StagewiseNewtonTest, NaNDynamicsEndDivergedWithTheBestTrajectory) {
     EXPECT_GT(stats.regularization[i], stats.regularization[i - 1]);
   EXPECT_GT(stats.regularization.back(), 1e2);
   // The initial guess u = 0 rolled out.
-  EXPECT_NEAR(stats.final_cost(), lq.cost(lq.simulate(std::vector<VectorXd>(lq.N, VectorXd::Zero(2)))), 1e-9 * stats.final_cost());
+  EXPECT_NEAR(stats.final_cost(), lq.cost(lq.simulate(std::vector<VectorXd>(lq.N, VectorXd::Zero(2)))),
+              1e-9 * stats.final_cost());
   // A NaN right away: the initial rollout fails.
   auto m0 = model(lq.spec(lq.N + 3));
   const OptimalControlProblem p0 = lq.problem(*m0, 1.0);
@@ -451,7 +454,8 @@ struct Reaching {
 Reaching make_reaching(StandaloneContext& context, int N, double dt) {
   Reaching r;
   const std::string yaml = source_path("configs/models/quadrotor_arm.yaml").string();
-  r.model = context.create<DynamicsModel>(load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + yaml + "}\n", "spec"));
+  r.model =
+      context.create<DynamicsModel>(load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + yaml + "}\n", "spec"));
   const DynamicsModel& m = *r.model;
   const multibody::Model mb(multibody::load_model(yaml));
   multibody::Data data = mb.create_data();
@@ -464,11 +468,11 @@ Reaching make_reaching(StandaloneContext& context, int N, double dt) {
   r.target[0] = 0.8;
   r.target[1] = 0.6;  // 1 m away, same height and attitude, at rest
   VectorXd running = VectorXd::Zero(m.ndx()), final = VectorXd::Zero(m.ndx()), control(m.nu());
-  running.tail(6 + n).setConstant(0.1);  // velocity-only stage cost (paper §III-A)
-  final.head(3).setConstant(10.0);        // attitude
-  final.segment(3, 3).setConstant(100.0); // position
-  final.segment(6, n).setConstant(10.0);  // joint angles
-  final.tail(6 + n).setConstant(10.0);    // velocities
+  running.tail(6 + n).setConstant(0.1);    // velocity-only stage cost (paper §III-A)
+  final.head(3).setConstant(10.0);         // attitude
+  final.segment(3, 3).setConstant(100.0);  // position
+  final.segment(6, n).setConstant(10.0);   // joint angles
+  final.tail(6 + n).setConstant(10.0);     // velocities
   for (int i = 0; i < m.nu(); ++i) control[i] = i < m.nu() - n ? 1e-10 : 1.0;  // rotors: speeds squared ~3e5
   r.problem.model = &m;
   r.problem.horizon = N;
@@ -564,8 +568,8 @@ TEST_F(StagewiseNewtonTest, QuadrotorArmBoundsHoldWhenTheyBind) {
     for (int i = 0; i < m.nu(); ++i) at_bound += u[i] == r.problem.u_min[i] || u[i] == r.problem.u_max[i];
   EXPECT_GT(at_bound, 0);
   EXPECT_LT(a.final_cost(), a.cost[0]);
-  std::cout << "[ bounded reaching ] " << a.iterations << " iterations, " << a.solve_time_s * 1e3 << " ms, "
-            << at_bound << " controls at a bound (" << a.message << ")\n";
+  std::cout << "[ bounded reaching ] " << a.iterations << " iterations, " << a.solve_time_s * 1e3 << " ms, " << at_bound
+            << " controls at a bound (" << a.message << ")\n";
 }
 
 TEST_F(StagewiseNewtonTest, GraspProblemFile) {

@@ -101,8 +101,8 @@ distortion_coefficients: !!opencv-matrix
 )");
   const cv::Mat dark(480, 640, CV_8UC1, cv::Scalar(8));
   ASSERT_TRUE(cv::imwrite((dir.path() / "dark.png").string(), dark));
-  const CommandResult r = run_cli("vision detect --camera " + quoted(calib) + " --markers " + quoted(default_markers_file()) +
-                                  " " + quoted(dir.path() / "dark.png"));
+  const CommandResult r = run_cli("vision detect --camera " + quoted(calib) + " --markers " +
+                                  quoted(default_markers_file()) + " " + quoted(dir.path() / "dark.png"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("calib.yaml: field 'camera_matrix' is missing"), std::string::npos) << r.output;
 }
@@ -118,8 +118,8 @@ grasp_point: {position: [0, 0, 0]}
 )");
   const cv::Mat dark(480, 640, CV_8UC1, cv::Scalar(8));
   ASSERT_TRUE(cv::imwrite((dir.path() / "dark.png").string(), dark));
-  const CommandResult r = run_cli("vision detect --camera " + quoted(default_camera_file()) + " --markers " + quoted(markers) +
-                                  " " + quoted(dir.path() / "dark.png"));
+  const CommandResult r = run_cli("vision detect --camera " + quoted(default_camera_file()) + " --markers " +
+                                  quoted(markers) + " " + quoted(dir.path() / "dark.png"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("three.yaml:3:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("field 'leds': has 3 LEDs"), std::string::npos) << r.output;

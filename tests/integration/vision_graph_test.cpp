@@ -37,9 +37,7 @@ std::int64_t report_int(const RunResult& r, const std::string& node, const std::
   return report(r, node, key).as_int();
 }
 
-geometry::Pose pose(const Eigen::Vector3d& p, const Eigen::Vector4d& q) {
-  return geometry::Pose{rotation_of(q), p};
-}
+geometry::Pose pose(const Eigen::Vector3d& p, const Eigen::Vector4d& q) { return geometry::Pose{rotation_of(q), p}; }
 
 // Default extrinsics of both nodes: camera 12 cm ahead, 3 cm below the base, looking along +x.
 geometry::Pose camera_in_base() { return pose({0.12, 0.0, -0.03}, {0.5, -0.5, 0.5, -0.5}); }
@@ -56,8 +54,10 @@ nodes:
     plugin: camera_synthetic
     rate: 30
     params:
-      camera: )" + path_yaml(default_camera_file()) + R"(
-      markers: )" + path_yaml(default_markers_file()) + R"(
+      camera: )" + path_yaml(default_camera_file()) +
+                                                  R"(
+      markers: )" + path_yaml(default_markers_file()) +
+                                                  R"(
       vehicle_position: [-1.1, 0.1, 1.0]
       vehicle_orientation: [0.9990482, 0.0, 0.0, 0.0436194]
       object_position: [0.0, 0.0, 0.9]
@@ -68,7 +68,8 @@ nodes:
     plugin: led_markers
     rate: 30
     params:
-      markers: )" + path_yaml(default_markers_file()) + R"(
+      markers: )" + path_yaml(default_markers_file()) +
+                                                  R"(
 connections:
   - {from: camera.frame, to: vision.frame}
 record: [vision.detection, vision.object_pose_camera]
@@ -122,11 +123,13 @@ nodes:
   - name: camera
     plugin: camera_folder
     rate: 100
-    params: {folder: )" + path_yaml(frames) + ", camera: " + path_yaml(default_camera_file()) + R"(}
+    params: {folder: )" + path_yaml(frames) +
+                                                  ", camera: " + path_yaml(default_camera_file()) + R"(}
   - name: vision
     plugin: led_markers
     rate: 100
-    params: {markers: )" + path_yaml(default_markers_file()) + R"(}
+    params: {markers: )" + path_yaml(default_markers_file()) +
+                                                  R"(}
 connections:
   - {from: camera.frame, to: vision.frame}
 record: [vision.detection]
@@ -196,7 +199,8 @@ TEST(VisionTracker, WorldPoseThenDropoutThenLost) {
   }
   for (int k = 0; k < 15; ++k) EXPECT_EQ(statuses[static_cast<std::size_t>(k)], msg::DetectionStatus::kDetected) << k;
   // 0.3 s of prediction at 30 Hz: frames 15..23 bridge the dropout (age <= 0.3 s), then lost.
-  for (int k = 15; k <= 23; ++k) EXPECT_EQ(statuses[static_cast<std::size_t>(k)], msg::DetectionStatus::kPredicted) << k;
+  for (int k = 15; k <= 23; ++k)
+    EXPECT_EQ(statuses[static_cast<std::size_t>(k)], msg::DetectionStatus::kPredicted) << k;
   for (int k = 24; k < 40; ++k) EXPECT_EQ(statuses[static_cast<std::size_t>(k)], msg::DetectionStatus::kLost) << k;
   // World poses while detected and predicted, none once lost; the static object's prediction stays put.
   std::size_t n = 0;

@@ -169,7 +169,8 @@ TEST(VisionLedMarkers, TwoDistractorLights) {
       const double r = f * 0.15 / c.z();
       const std::vector<BackgroundLight> lights{
           light_at(40 + 560 * u01(rng), 40 + 400 * u01(rng), 1 + 3 * u01(rng), 1.0, 0.0025),
-          light_at(cu + r * (2 * u01(rng) - 1), cv + r * (2 * u01(rng) - 1), range * (0.9 + 0.3 * u01(rng)), 1.0, 0.0025)};
+          light_at(cu + r * (2 * u01(rng) - 1), cv + r * (2 * u01(rng) - 1), range * (0.9 + 0.3 * u01(rng)), 1.0,
+                   0.0025)};
       const Outcome o = detect({SceneSample{truth, {}, lights}}, truth, rng);
       judge(o, range, t, "two distractors");
     }
@@ -182,16 +183,16 @@ TEST(VisionLedMarkers, OccludedLedAndDistractorsAndReflections) {
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   RenderOptions options = fixture().options;
-  options.reflection_gain = 0.35;       // a glossy stand top below the LEDs
-  options.reflection_offset = -0.12;    // z = -0.12 in the object frame
+  options.reflection_gain = 0.35;     // a glossy stand top below the LEDs
+  options.reflection_offset = -0.12;  // z = -0.12 in the object frame
   Tally t;
   for (double range : {0.8, 1.6, 2.4}) {
     for (int k = 0; k < 8; ++k) {
       const geometry::Pose truth = random_view(range, fixture().camera, rng);
       const std::vector<BackgroundLight> lights{light_at(40 + 560 * u01(rng), 40 + 400 * u01(rng), 2.0, 1.0, 0.003),
                                                 light_at(40 + 560 * u01(rng), 40 + 400 * u01(rng), 3.0, 1.0, 0.003)};
-      const Outcome o = detect({SceneSample{truth, {occluder_for(fixture().markers, truth, (k + 2) % 6)}, lights}}, truth,
-                               rng, &options);
+      const Outcome o = detect({SceneSample{truth, {occluder_for(fixture().markers, truth, (k + 2) % 6)}, lights}},
+                               truth, rng, &options);
       judge(o, range, t, "occlusion + distractors + reflections");
     }
   }
@@ -211,8 +212,8 @@ TEST(VisionLedMarkers, MotionBlur) {
   for (double range : {0.8, 1.5, 2.5}) {
     for (int k = 0; k < 8; ++k) {
       const geometry::Pose mid = random_view(range, fixture().camera, rng);
-      const Eigen::Vector3d velocity(1.0, 0.3, 0.0);      // camera frame [m/s]
-      const Eigen::Vector3d angular(0.0, 1.0, 0.2);       // [rad/s]
+      const Eigen::Vector3d velocity(1.0, 0.3, 0.0);  // camera frame [m/s]
+      const Eigen::Vector3d angular(0.0, 1.0, 0.2);   // [rad/s]
       std::vector<SceneSample> samples;
       const int n = 9;
       for (int s = 0; s < n; ++s) {
@@ -236,7 +237,8 @@ TEST(VisionLedMarkers, LightsWithoutTheObjectAreNotFound) {
   for (int k = 0; k < 20; ++k) {
     std::vector<BackgroundLight> lights;
     const int n = 4 + k % 8;
-    for (int i = 0; i < n; ++i) lights.push_back(light_at(30 + 580 * u01(rng), 30 + 420 * u01(rng), 1 + 2 * u01(rng), 1.0, 0.0025));
+    for (int i = 0; i < n; ++i)
+      lights.push_back(light_at(30 + 580 * u01(rng), 30 + 420 * u01(rng), 1 + 2 * u01(rng), 1.0, 0.0025));
     geometry::Pose away;
     away.p = Eigen::Vector3d(0, 0, -5);  // behind the camera
     const Outcome o = detect({SceneSample{away, {}, lights}}, away, rng);
@@ -251,8 +253,8 @@ TEST(VisionLedMarkers, TwoLedsMissingIsStillAPoseOrNothing) {
     const double range = 0.8 + 0.15 * k;
     const geometry::Pose truth = random_view(range, fixture().camera, rng);
     const MarkerSet& m = fixture().markers;
-    const Outcome o = detect({SceneSample{truth, {occluder_for(m, truth, k % 6), occluder_for(m, truth, (k + 3) % 6)}, {}}},
-                             truth, rng);
+    const Outcome o = detect(
+        {SceneSample{truth, {occluder_for(m, truth, k % 6), occluder_for(m, truth, (k + 3) % 6)}, {}}}, truth, rng);
     judge(o, range, t, "two LEDs occluded");
   }
   EXPECT_EQ(t.wrong, 0);
@@ -271,7 +273,8 @@ TEST(VisionLedMarkers, FrameErrorsAreInputErrors) {
   const CameraModel& cam = fixture().camera;
   EXPECT_THROW(fixture().plugin->detect(make_frame(cv::Mat(), cam)), InputError);
   EXPECT_THROW(fixture().plugin->detect(make_frame(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), cam)), InputError);
-  EXPECT_THROW(fixture().plugin->detect(make_frame(cv::Mat(cam.height, cam.width, CV_32F, cv::Scalar(0)), cam)), InputError);
+  EXPECT_THROW(fixture().plugin->detect(make_frame(cv::Mat(cam.height, cam.width, CV_32F, cv::Scalar(0)), cam)),
+               InputError);
 }
 
 // ---- Loaders ----------------------------------------------------------------------------------
@@ -296,15 +299,17 @@ TEST(VisionMarkerSet, DefaultFileLoads) {
 }
 
 TEST(VisionMarkerSet, Errors) {
-  const std::string three = "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
-                            "grasp_point: {position: [0, 0, 0]}\n";
+  const std::string three =
+      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
+      "grasp_point: {position: [0, 0, 0]}\n";
   const std::string e3 = load_markers_error(three);
   EXPECT_NE(e3.find("markers.yaml:2:"), std::string::npos) << e3;
   EXPECT_NE(e3.find("'leds'"), std::string::npos) << e3;
   EXPECT_NE(e3.find("has 3 LEDs"), std::string::npos) << e3;
 
-  const std::string no_grasp = "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
-                               "  - {position: [0, 1, 1]}\n";
+  const std::string no_grasp =
+      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
+      "  - {position: [0, 1, 1]}\n";
   EXPECT_NE(load_markers_error(no_grasp).find("'grasp_point' is missing"), std::string::npos);
 
   const std::string typo = "ledz: []\n";
@@ -313,10 +318,12 @@ TEST(VisionMarkerSet, Errors) {
   EXPECT_NE(et.find("did you mean 'leds'"), std::string::npos) << et;
 
   const std::string bad_position = "leds:\n  - {position: [0, 0]}\n";
-  EXPECT_NE(load_markers_error(bad_position).find("'leds[0].position': expected a list of 3 numbers"), std::string::npos);
+  EXPECT_NE(load_markers_error(bad_position).find("'leds[0].position': expected a list of 3 numbers"),
+            std::string::npos);
 
-  const std::string collinear = "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 2, 0]}\n"
-                                "  - {position: [0, 3, 0]}\ngrasp_point: {position: [0, 0, 0]}\n";
+  const std::string collinear =
+      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 2, 0]}\n"
+      "  - {position: [0, 3, 0]}\ngrasp_point: {position: [0, 0, 0]}\n";
   EXPECT_NE(load_markers_error(collinear).find("one line"), std::string::npos);
 }
 

@@ -46,7 +46,8 @@ inline geometry::Pose random_view(double d, const CameraModel& cam, std::mt19937
   const double deg = std::numbers::pi / 180.0;
   geometry::Pose g;
   g.R = facing_camera() * axis_rotation(Eigen::Vector3d::UnitZ(), 40 * deg * u(rng)) *
-        axis_rotation(Eigen::Vector3d::UnitY(), 20 * deg * u(rng)) * axis_rotation(Eigen::Vector3d::UnitX(), 15 * deg * u(rng));
+        axis_rotation(Eigen::Vector3d::UnitY(), 20 * deg * u(rng)) *
+        axis_rotation(Eigen::Vector3d::UnitX(), 15 * deg * u(rng));
   const double fx = cam.camera_matrix(0, 0), fy = cam.camera_matrix(1, 1);
   const double max_x = std::max(0.0, 0.6 * (0.5 * cam.width / fx * d - 0.16));
   const double max_y = std::max(0.0, 0.6 * (0.5 * cam.height / fy * d - 0.16));
@@ -90,6 +91,8 @@ inline double angle_deg(const geometry::Matrix3& a, const geometry::Matrix3& b) 
   return geometry::so3_angle(a.transpose() * b) * 180.0 / std::numbers::pi;
 }
 
-inline geometry::Matrix3 rotation_of(const Eigen::Vector4d& q) { return geometry::rotation_from_wxyz(q[0], q[1], q[2], q[3]); }
+inline geometry::Matrix3 rotation_of(const Eigen::Vector4d& q) {
+  return geometry::rotation_from_wxyz(q[0], q[1], q[2], q[3]);
+}
 
 }  // namespace osprey::test

@@ -115,8 +115,10 @@ Options parse(int argc, char** argv) {
 int open_tun(const std::string& ns, const std::string& dev) {
   const int self = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
   const int target = open(("/var/run/netns/" + ns).c_str(), O_RDONLY | O_CLOEXEC);
-  if (self < 0 || target < 0) throw std::runtime_error("cannot open network namespace '" + ns + "': " + std::strerror(errno));
-  if (setns(target, CLONE_NEWNET) != 0) throw std::runtime_error("cannot enter namespace '" + ns + "': " + std::strerror(errno));
+  if (self < 0 || target < 0)
+    throw std::runtime_error("cannot open network namespace '" + ns + "': " + std::strerror(errno));
+  if (setns(target, CLONE_NEWNET) != 0)
+    throw std::runtime_error("cannot enter namespace '" + ns + "': " + std::strerror(errno));
   const int fd = open("/dev/net/tun", O_RDWR | O_NONBLOCK | O_CLOEXEC);
   const int open_errno = errno;
   ifreq req{};
@@ -124,7 +126,8 @@ int open_tun(const std::string& ns, const std::string& dev) {
   std::snprintf(req.ifr_name, IFNAMSIZ, "%s", dev.c_str());
   const int made = fd >= 0 ? ioctl(fd, TUNSETIFF, &req) : -1;
   const int made_errno = errno;
-  if (setns(self, CLONE_NEWNET) != 0) throw std::runtime_error(std::string("cannot return to own namespace: ") + std::strerror(errno));
+  if (setns(self, CLONE_NEWNET) != 0)
+    throw std::runtime_error(std::string("cannot return to own namespace: ") + std::strerror(errno));
   close(self);
   close(target);
   if (fd < 0) throw std::runtime_error(std::string("cannot open /dev/net/tun: ") + std::strerror(open_errno));
@@ -180,7 +183,8 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   std::bernoulli_distribution drop(o.loss);
   const auto delay = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(o.delay_ms));
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.max_seconds));
+  const auto end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.max_seconds));
   std::vector<std::uint8_t> buffer(65536);
 
   while (!g_stop && Clock::now() < end) {
@@ -217,7 +221,8 @@ int main(int argc, char** argv) {
         } else if (d.queue.size() >= o.limit) {
           ++d.overflow;
         } else {
-          d.queue.push_back(Packet{Clock::now() + delay, std::vector<std::uint8_t>(buffer.begin(), buffer.begin() + n)});
+          d.queue.push_back(
+              Packet{Clock::now() + delay, std::vector<std::uint8_t>(buffer.begin(), buffer.begin() + n)});
         }
       }
     }
@@ -230,7 +235,8 @@ int main(int argc, char** argv) {
       }
   }
   for (std::size_t k = 0; k < 2; ++k)
-    std::fprintf(stderr, "osprey_link_emulator: %s -> %s: %llu forwarded, %llu dropped, %llu over the limit, %llu cut\n",
+    std::fprintf(stderr,
+                 "osprey_link_emulator: %s -> %s: %llu forwarded, %llu dropped, %llu over the limit, %llu cut\n",
                  o.ns[k].c_str(), o.ns[1 - k].c_str(), static_cast<unsigned long long>(dir[k].forwarded),
                  static_cast<unsigned long long>(dir[k].dropped), static_cast<unsigned long long>(dir[k].overflow),
                  static_cast<unsigned long long>(dir[k].cut));

@@ -57,7 +57,8 @@ TEST(Yaml, SyntaxErrorsAndDuplicateKeysNameTheLocation) {
 TEST(Yaml, EnvironmentSubstitution) {
   ::setenv("OSPREY_UT_X", "42", 1);
   ::unsetenv("OSPREY_UT_UNSET");
-  const Value v = load_yaml_string("a: ${OSPREY_UT_X}\nb: pre_${OSPREY_UT_X}\nc: ${OSPREY_UT_UNSET:-7.5}\nd: \"${OSPREY_UT_X}\"\n", "e.yaml");
+  const Value v = load_yaml_string(
+      "a: ${OSPREY_UT_X}\nb: pre_${OSPREY_UT_X}\nc: ${OSPREY_UT_UNSET:-7.5}\nd: \"${OSPREY_UT_X}\"\n", "e.yaml");
   EXPECT_EQ(get(v, "a").as_int(), 42);
   EXPECT_EQ(get(v, "b").as_string(), "pre_42");
   EXPECT_EQ(get(v, "c").as_double(), 7.5);
@@ -66,7 +67,8 @@ TEST(Yaml, EnvironmentSubstitution) {
     load_yaml_string("x:\n  y: ${OSPREY_UT_UNSET}\n", "e.yaml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("e.yaml:2:6: environment variable 'OSPREY_UT_UNSET' is not set"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("e.yaml:2:6: environment variable 'OSPREY_UT_UNSET' is not set"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -63,7 +63,8 @@ TEST(DdsConfig, DomainIsRecreatedAfterItsLastParticipant) {
 }
 
 TEST(DdsConfig, ShippedTwoHostConfigNamesInterfacesAndPeers) {
-  const dds::NetworkConfig c = dds::load_network_config(std::string(OSPREY_SOURCE_DIR) + "/configs/dds/two_host_air.yaml");
+  const dds::NetworkConfig c =
+      dds::load_network_config(std::string(OSPREY_SOURCE_DIR) + "/configs/dds/two_host_air.yaml");
   ASSERT_EQ(c.interfaces.size(), 1u);
   EXPECT_EQ(c.interfaces[0], "198.18.0.1");
   // The ground, and the vehicle itself (for osprey mission resume / topics / echo on the vehicle).
@@ -98,8 +99,10 @@ class DdsConfigFile : public ::testing::Test {
 
 TEST_F(DdsConfigFile, RejectsMissingPeersBadAddressesAndTypos) {
   EXPECT_TRUE(contains(error_of("interfaces: [lo]\n"), "must name its 'interfaces' and 'peers' explicitly"));
-  EXPECT_TRUE(contains(error_of("interfaces: [lo]\npeers: [198.18.0.300]\n"), "peer '198.18.0.300' must be an IPv4 address"));
-  EXPECT_TRUE(contains(error_of("interfaces: ['eth0\"/><x']\npeers: []\n"), "is neither an IPv4 address nor an interface name"));
+  EXPECT_TRUE(
+      contains(error_of("interfaces: [lo]\npeers: [198.18.0.300]\n"), "peer '198.18.0.300' must be an IPv4 address"));
+  EXPECT_TRUE(contains(error_of("interfaces: ['eth0\"/><x']\npeers: []\n"),
+                       "is neither an IPv4 address nor an interface name"));
   EXPECT_TRUE(contains(error_of("interfaces: [lo]\npeers: [127.0.0.1]\nallow_multicst: false\n"),
                        "(did you mean 'allow_multicast'?)"));
   EXPECT_EQ(error_of("interfaces: [lo]\npeers: [127.0.0.1]\n"), "");

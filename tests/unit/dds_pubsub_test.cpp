@@ -33,7 +33,8 @@ TEST(DdsPubSub, ReliableKeepAllDeliversEveryMessageInOrder) {
   const auto until = std::chrono::steady_clock::now() + 10s;
   while (got.size() < kCount && std::chrono::steady_clock::now() < until) {
     reader.wait(100ms);
-    reader.take([&](std::shared_ptr<const void> m) { got.push_back(std::static_pointer_cast<const msg::MultibodyState>(m)); });
+    reader.take(
+        [&](std::shared_ptr<const void> m) { got.push_back(std::static_pointer_cast<const msg::MultibodyState>(m)); });
   }
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kCount));
   for (int i = 0; i < kCount; ++i) {
@@ -68,7 +69,9 @@ TEST(DdsPubSub, KeepLastDropsTheOldestAndTopicsDoNotCrossTalk) {
   while (std::chrono::steady_clock::now() < until) {
     reader_a.wait(50ms);
     std::this_thread::sleep_for(50ms);
-    reader_a.take([&](std::shared_ptr<const void> p) { stamps.push_back(static_cast<const msg::MultibodyState*>(p.get())->stamp); });
+    reader_a.take([&](std::shared_ptr<const void> p) {
+      stamps.push_back(static_cast<const msg::MultibodyState*>(p.get())->stamp);
+    });
     if (!stamps.empty() && stamps.back() == 4) break;
   }
   ASSERT_FALSE(stamps.empty());

@@ -61,7 +61,8 @@ TEST(DdsQos, RejectsBadInputWithLocationAndSuggestion) {
   EXPECT_NE(error_of("{history: 0}").find("'history' must be a depth in [1, 100000] or 'all'"), std::string::npos);
   EXPECT_NE(error_of("{deadline: -1}").find("'deadline' must be a positive number of seconds"), std::string::npos);
   EXPECT_NE(error_of("{lifespan: .inf}").find("'lifespan' must be a positive number"), std::string::npos);
-  EXPECT_NE(error_of("{durability: persistent}").find("expected one of 'volatile', 'transient_local'"), std::string::npos);
+  EXPECT_NE(error_of("{durability: persistent}").find("expected one of 'volatile', 'transient_local'"),
+            std::string::npos);
   EXPECT_NE(error_of("[reliable]").find("'qos' must be a map"), std::string::npos);
   EXPECT_NE(error_of("{history: all}x").find("test.yaml"), std::string::npos);
 }
@@ -112,7 +113,8 @@ void expect_mismatch(const QosSpec& offered, const QosSpec& requested, const std
   dds::MessageReader reader(reader_side, topic, msg::MultibodyState::kTypeName, requested, reader_reports.handler());
   ASSERT_TRUE(reader_reports.wait_for(1));
   ASSERT_TRUE(writer_reports.wait_for(1));
-  EXPECT_NE(reader_reports.first().find("QoS mismatch on topic '" + topic + "'"), std::string::npos) << reader_reports.first();
+  EXPECT_NE(reader_reports.first().find("QoS mismatch on topic '" + topic + "'"), std::string::npos)
+      << reader_reports.first();
   EXPECT_NE(reader_reports.first().find("(" + policy + ";"), std::string::npos) << reader_reports.first();
   EXPECT_NE(writer_reports.first().find("(" + policy + ";"), std::string::npos) << writer_reports.first();
   EXPECT_EQ(reader.reader().incompatible_qos_count(), 1u);

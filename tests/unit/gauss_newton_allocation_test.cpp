@@ -7,8 +7,8 @@
 #include <new>
 #include <string>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
@@ -27,7 +27,6 @@
 #ifndef OSPREY_BINARY_DIR
 #error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
 #endif
-
 
 namespace osprey {
 namespace {
@@ -48,10 +47,10 @@ TEST_P(GaussNewtonAllocation, IterationsDoNotAllocate) {
   PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
   StandaloneContext context(loader);
   const std::string model_file = (source_dir() / "configs/models/quadrotor_arm.yaml").string();
-  PluginPtr<DynamicsModel> model =
-      context.create<DynamicsModel>(load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + model_file + "}\n", "m"));
-  PluginPtr<Solver> solver = context.create<Solver>(load_yaml_string(
-      "plugin: gauss_newton\nparams: " + GetParam().solver_params + "\n", "s"));
+  PluginPtr<DynamicsModel> model = context.create<DynamicsModel>(
+      load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + model_file + "}\n", "m"));
+  PluginPtr<Solver> solver =
+      context.create<Solver>(load_yaml_string("plugin: gauss_newton\nparams: " + GetParam().solver_params + "\n", "s"));
 
   const multibody::Model mb(multibody::load_model(model_file));
   multibody::Data mb_data = mb.create_data();

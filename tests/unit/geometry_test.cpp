@@ -74,13 +74,10 @@ Matrix4 reference_cayley(const Vector6& V) {
   return (I - 0.5 * X).partialPivLu().solve(I + 0.5 * X);
 }
 
-double pose_distance(const Pose& a, const Pose& b) {
-  return (a.R - b.R).norm() + (a.p - b.p).norm();
-}
+double pose_distance(const Pose& a, const Pose& b) { return (a.R - b.R).norm() + (a.p - b.p).norm(); }
 
 bool is_rotation(const Matrix3& R, double tol) {
-  return (R.transpose() * R - Matrix3::Identity()).norm() < tol &&
-         std::abs(R.determinant() - 1.0) < tol;
+  return (R.transpose() * R - Matrix3::Identity()).norm() < tol && std::abs(R.determinant() - 1.0) < tol;
 }
 
 // ---- hat / vee ----------------------------------------------------------------------------------
@@ -109,8 +106,7 @@ TEST(Geometry, So3ExpMatchesAngleAxis) {
     for (double scale : {1e-9, 1e-5, 3e-3, 1e-2, 2e-2, 0.5, 3.0}) {
       const Vector3 w = random_vector3(rng, scale);
       const Matrix3 ref =
-          Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Vector3::UnitX())
-              .toRotationMatrix();
+          Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Vector3::UnitX()).toRotationMatrix();
       EXPECT_LT((so3_exp(w) - ref).norm(), 1e-14) << "seed " << seed << " scale " << scale;
     }
   }
@@ -276,8 +272,7 @@ TEST(Geometry, CayIsTheMatrixCayleyTransform) {
       const Vector6 V = random_vector6(rng, scale);
       const Pose g = cay(V);
       const Matrix4 ref = reference_cayley(V);
-      EXPECT_LT((g.matrix() - ref).norm(), 1e-13 * (1.0 + scale))
-          << "seed " << seed << " scale " << scale;
+      EXPECT_LT((g.matrix() - ref).norm(), 1e-13 * (1.0 + scale)) << "seed " << seed << " scale " << scale;
       EXPECT_TRUE(is_rotation(g.R, 1e-14));
       EXPECT_TRUE(cay_so3(V.head<3>()) == g.R);
     }
@@ -298,10 +293,8 @@ TEST(Geometry, CayInvInvertsCay) {
     for (double scale : {0.0, 1e-9, 1e-3, 0.5, 2.0, 10.0}) {
       const Vector6 V = random_vector6(rng, scale);
       const Vector6 back = cay_inv(cay(V));
-      EXPECT_LT((back - V).norm(), 1e-14 + 1e-13 * scale * scale)
-          << "seed " << seed << " scale " << scale;
-      EXPECT_LT((cay_so3_inv(cay_so3(V.head<3>())) - V.head<3>()).norm(),
-                1e-14 + 1e-13 * scale * scale);
+      EXPECT_LT((back - V).norm(), 1e-14 + 1e-13 * scale * scale) << "seed " << seed << " scale " << scale;
+      EXPECT_LT((cay_so3_inv(cay_so3(V.head<3>())) - V.head<3>()).norm(), 1e-14 + 1e-13 * scale * scale);
     }
   }
 }

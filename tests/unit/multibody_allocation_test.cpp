@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
@@ -17,7 +17,6 @@
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
 #endif
-
 
 namespace osprey::multibody {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
@@ -22,10 +22,10 @@
 namespace osprey::multibody {
 namespace {
 
-using geometry::Pose;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
+using geometry::Pose;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
@@ -40,9 +40,7 @@ std::vector<std::filesystem::path> all_models() {
           dir / "configs/models/hexarotor_arm.yaml", dir / "tests/data/models/branching.yaml"};
 }
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 State random_state(const Model& model, std::mt19937& rng) {
   State x = model.neutral_state();
@@ -111,7 +109,9 @@ TEST(MultibodyDynamics, MassMatrixEqualsPaperEquation4) {
       }
       model.compute_mass_matrix(data, x.r);
       const MatrixXd& M_crba = data.mass_matrix();
-      EXPECT_LE((M_crba - M).cwiseAbs().maxCoeff(), 1e-8 * M.cwiseAbs().maxCoeff()) << file << "\n" << M_crba << "\n\n" << M;
+      EXPECT_LE((M_crba - M).cwiseAbs().maxCoeff(), 1e-8 * M.cwiseAbs().maxCoeff()) << file << "\n"
+                                                                                    << M_crba << "\n\n"
+                                                                                    << M;
       EXPECT_LE((M_crba - M_crba.transpose()).cwiseAbs().maxCoeff(), 0.0);
     }
   }
@@ -298,8 +298,8 @@ TEST(MultibodyDynamics, CenterOfMassAndFrames) {
   // Frame of a link merged through fixed joints: gripper_tip is 0.28 m along link_2's z.
   const Pose tip = model.frame_pose(data, model.tip_frame_id());
   EXPECT_TRUE(tip.p.isApprox(data.body_pose(2) * Vector3d(0, 0, 0.28), 1e-12));
-  EXPECT_TRUE((data.body_pose(2).inverse() * data.body_pose(0)).p.isApprox(
-      data.body_pose_in_base(2).inverse().p, 1e-12));
+  EXPECT_TRUE(
+      (data.body_pose(2).inverse() * data.body_pose(0)).p.isApprox(data.body_pose_in_base(2).inverse().p, 1e-12));
 }
 
 }  // namespace

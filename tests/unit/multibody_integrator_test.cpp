@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
@@ -30,9 +30,7 @@ std::filesystem::path source_dir() {
   return OSPREY_SOURCE_DIR;
 }
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 State random_state(const Model& model, std::mt19937& rng) {
   State x = model.neutral_state();

@@ -1,16 +1,16 @@
 // The evaluator's per-iteration calls do not allocate (the solvers' iterations rely on it): global
 // operator new is replaced by a counting one. Plugins (quadrotor_arm, mock_dynamics) are loaded
 // from the build tree.
+#include <unistd.h>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 #include <new>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/standalone_context.hpp"
@@ -25,7 +25,6 @@
 #ifndef OSPREY_BINARY_DIR
 #error "OSPREY_BINARY_DIR must be defined"
 #endif
-
 
 namespace osprey::ocp {
 namespace {

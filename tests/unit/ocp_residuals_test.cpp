@@ -100,7 +100,8 @@ class FloatingModel final : public DynamicsModel {
     const geometry::Pose g = pose(x);
     R = g.R;
     p = g.p;
-    if (frame == 1) p += g.R * (Eigen::Vector3d(0.1, 0, -0.05) + 0.4 * Eigen::Vector3d(std::cos(x[7]), 0, -std::sin(x[7])));
+    if (frame == 1)
+      p += g.R * (Eigen::Vector3d(0.1, 0, -0.05) + 0.4 * Eigen::Vector3d(std::cos(x[7]), 0, -std::sin(x[7])));
   }
 };
 
@@ -170,9 +171,10 @@ TEST(OcpResiduals, EuclideanModelJacobiansMatchFiniteDifferences) {
     const VectorXd u = VectorXd::NullaryExpr(2, [&] { return uni(rng); });
     const VectorXd w = VectorXd::NullaryExpr(3, [&] { return 1 + uni(rng); });
     check_jacobians(*m, *make_state_residual(*m, target, w), x, u, "state");
-    check_jacobians(*m, *make_control_residual(*m, VectorXd::Constant(2, 0.3), Eigen::Vector2d(2, 0.5)), x, u, "control");
-    check_jacobians(*m, *make_frame_position_residual(*m, 0, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(1, 4, 9)), x,
-                    u, "frame");
+    check_jacobians(*m, *make_control_residual(*m, VectorXd::Constant(2, 0.3), Eigen::Vector2d(2, 0.5)), x, u,
+                    "control");
+    check_jacobians(*m, *make_frame_position_residual(*m, 0, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(1, 4, 9)),
+                    x, u, "frame");
     check_jacobians(*m, *make_ground_clearance_residual(*m, {0}, 5.0, 3.0), x, u, "ground");
   }
 }
@@ -187,12 +189,13 @@ TEST(OcpResiduals, FloatingBaseJacobiansMatchFiniteDifferences) {
     const VectorXd u = VectorXd::NullaryExpr(2, [&] { return uni(rng); });
     const VectorXd w = VectorXd::NullaryExpr(14, [&] { return 1 + uni(rng); });
     check_jacobians(*m, *make_state_residual(*m, target, w), x, u, "state");
-    check_jacobians(*m, *make_frame_position_residual(*m, 1, Eigen::Vector3d(1, -1, 0.5), Eigen::Vector3d(1, 2, 3)), x, u,
-                    "tip");
+    check_jacobians(*m, *make_frame_position_residual(*m, 1, Eigen::Vector3d(1, -1, 0.5), Eigen::Vector3d(1, 2, 3)), x,
+                    u, "tip");
     check_jacobians(*m, *make_ground_clearance_residual(*m, {0, 1}, 0.2, 10.0), x, u, "ground");
     const auto tilt = make_tilt_residual(*m, 0.3, 7.0);
     check_jacobians(*m, *tilt, x, u, "tilt");
-    const auto limits = make_joint_limit_residual(*m, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0);
+    const auto limits =
+        make_joint_limit_residual(*m, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0);
     check_jacobians(*m, *limits, x, u, "joint limits");
     auto md = m->create_data();
     auto d = tilt->create_data(*m);
@@ -254,7 +257,9 @@ void check_gauss_newton(const DynamicsModel& m, const Residual& res, const Vecto
   const VectorXd ex = lx0 + d->Rx.transpose() * d->r;
   const MatrixXd exx = lxx0 + d->Rx.transpose() * d->Rx;
   EXPECT_LT((lx - ex).norm(), tol * (1 + ex.norm())) << what << ": lx";
-  EXPECT_LT((lower(lxx) - lower(exx)).norm(), tol * (1 + exx.norm())) << what << ": lxx\n" << lxx << "\nexpected\n" << exx;
+  EXPECT_LT((lower(lxx) - lower(exx)).norm(), tol * (1 + exx.norm())) << what << ": lxx\n"
+                                                                      << lxx << "\nexpected\n"
+                                                                      << exx;
   if (with_control) {
     const VectorXd eu = lu0 + d->Ru.transpose() * d->r;
     const MatrixXd euu = luu0 + d->Ru.transpose() * d->Ru, eux = lux0 + d->Ru.transpose() * d->Rx;
@@ -289,8 +294,9 @@ TEST(OcpResiduals, GaussNewtonTermsEqualTheDenseProducts) {
     check_gauss_newton(*f, *make_frame_position_residual(*f, 1, Eigen::Vector3d(1, -1, 0.5), Eigen::Vector3d(1, 2, 3)),
                        x, u, false, "tip");
     check_gauss_newton(*f, *make_tilt_residual(*f, 0.3, 7.0), x, u, false, "tilt");
-    check_gauss_newton(*f, *make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0),
-                       x, u, false, "joint limits");
+    check_gauss_newton(
+        *f, *make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0), x, u,
+        false, "joint limits");
     check_gauss_newton(*f, *make_ground_clearance_residual(*f, {0, 1}, 0.2, 10.0), x, u, false, "ground");
     // Velocity-only (the paper's Q_k): the pose part of the lift is skipped, the residual is the same.
     w.head(6).setZero();
@@ -318,7 +324,8 @@ TEST(OcpResiduals, GaussNewtonTermsEqualTheDenseProducts) {
       return d->r.cwiseAbs().maxCoeff() > 0 ? 1 : 0;
     };
     tilt_active += count(*make_tilt_residual(*f, 0.3, 7.0));
-    limits_active += count(*make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0));
+    limits_active +=
+        count(*make_joint_limit_residual(*f, VectorXd::Constant(1, -0.2), VectorXd::Constant(1, 0.3), 0.05, 4.0));
     ground_active += count(*make_ground_clearance_residual(*f, {0, 1}, 0.2, 10.0));
   }
   EXPECT_GT(tilt_active, 3);
@@ -375,12 +382,15 @@ TEST(OcpResiduals, ConstructorsRejectBadArguments) {
       EXPECT_NE(std::string(err.what()).find(fragment), std::string::npos) << err.what();
     }
   };
-  throws([&] { make_state_residual(*e, VectorXd::Zero(2), VectorXd::Ones(3)); }, "the target has 2 entries, expected 3");
+  throws([&] { make_state_residual(*e, VectorXd::Zero(2), VectorXd::Ones(3)); },
+         "the target has 2 entries, expected 3");
   throws([&] { make_state_residual(*e, VectorXd::Zero(3), VectorXd::Ones(4)); }, "weights");
   throws([&] { make_state_residual(*e, VectorXd::Zero(3), -VectorXd::Ones(3)); }, "expected a finite number >= 0");
   throws([&] { make_control_residual(*e, VectorXd::Zero(3), VectorXd::Ones(2)); }, "control residual: the target");
-  throws([&] { make_frame_position_residual(*e, 3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()); }, "frame index 3");
-  throws([&] { make_joint_limit_residual(*e, VectorXd::Zero(1), VectorXd::Ones(1), 0, 1); }, "needs a floating-base model");
+  throws([&] { make_frame_position_residual(*e, 3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()); },
+         "frame index 3");
+  throws([&] { make_joint_limit_residual(*e, VectorXd::Zero(1), VectorXd::Ones(1), 0, 1); },
+         "needs a floating-base model");
   throws([&] { make_tilt_residual(*e, 0.5, 1); }, "needs a floating-base model");
   throws([&] { make_tilt_residual(*f, -0.5, 1); }, "maximum tilt");
   throws([&] { make_joint_limit_residual(*f, VectorXd::Ones(1), VectorXd::Zero(1), 0, 1); }, "above its upper limit");
@@ -397,7 +407,8 @@ OptimalControlProblem euclid_problem(const DynamicsModel& m, int N = 6) {
   p.x0 = Eigen::Vector3d(0.2, -0.1, 0.3);
   p.costs.push_back({make_state_residual(m, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 2, 3)), 0, N});
   p.costs.push_back({make_control_residual(m, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0.5, 0.25)), 0, N});
-  p.costs.push_back({make_frame_position_residual(m, 0, Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1, 1, 1)), N - 2, N});
+  p.costs.push_back(
+      {make_frame_position_residual(m, 0, Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(1, 1, 1)), N - 2, N});
   return p;
 }
 
@@ -467,10 +478,14 @@ TEST(OcpEvaluator, GaussNewtonHessianIsTheExactHessianForLinearResiduals) {
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j) {
       VectorXd a = z, b = z, c = z, d = z;
-      a[i] += h; a[j] += h;
-      b[i] += h; b[j] -= h;
-      c[i] -= h; c[j] += h;
-      d[i] -= h; d[j] -= h;
+      a[i] += h;
+      a[j] += h;
+      b[i] += h;
+      b[j] -= h;
+      c[i] -= h;
+      c[j] += h;
+      d[i] -= h;
+      d[j] -= h;
       H(i, j) = (cost(a) - cost(b) - cost(c) + cost(d)) / (4 * h * h);
     }
   EXPECT_LT((H.topLeftCorner(3, 3) - lxx).norm(), 1e-6);
@@ -523,7 +538,8 @@ TEST(OcpEvaluator, RolloutInitialGuessAndWarmStart) {
   for (int k = 0; k < 6; ++k) t.u[static_cast<std::size_t>(k)] = Eigen::Vector2d(k, -k);
   const double c = ev.rollout(t);
   double sum = 0;
-  for (int k = 0; k < 6; ++k) sum += ev.stage_cost(k, t.x[static_cast<std::size_t>(k)], t.u[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 6; ++k)
+    sum += ev.stage_cost(k, t.x[static_cast<std::size_t>(k)], t.u[static_cast<std::size_t>(k)]);
   sum += ev.stage_cost(6, t.x[6], VectorXd());
   EXPECT_NEAR(c, sum, 1e-12);
   EXPECT_NEAR(ev.total_cost(t), sum, 1e-12);
@@ -569,18 +585,68 @@ TEST(OcpEvaluator, ValidationErrorsNameTheProblem) {
     }
   };
   OptimalControlProblem p = euclid_problem(*m);
-  { auto q = p; q.model = nullptr; expect_error(q, "no dynamics model"); }
-  { auto q = p; q.horizon = 0; expect_error(q, "horizon N must be at least 1"); }
-  { auto q = p; q.dt = -0.1; expect_error(q, "step dt must be a positive"); }
-  { auto q = p; q.x0 = VectorXd::Zero(4); expect_error(q, "x0 has 4 entries, the model's state has 3"); }
-  { auto q = p; q.x0[1] = std::nan(""); expect_error(q, "x0 is not finite"); }
-  { auto q = p; q.costs[0].last_stage = 7; expect_error(q, "cost term 0 ('state') has stages [0, 7]"); }
-  { auto q = p; q.costs[0].first_stage = 3; q.costs[0].last_stage = 2; expect_error(q, "has stages [3, 2]"); }
-  { auto q = p; q.costs[1].first_stage = 6; expect_error(q, "active only at the terminal stage"); }
-  { auto q = p; q.costs[1].residual = nullptr; expect_error(q, "cost term 1 has no residual"); }
-  { auto q = p; q.u_min = VectorXd::Zero(3); expect_error(q, "u_min has 3 entries"); }
-  { auto q = p; q.u_min = Eigen::Vector2d(0, 2); q.u_max = Eigen::Vector2d(1, 1); expect_error(q, "u_min[1] = 2"); }
-  { auto q = p; q.u_guess = VectorXd::Zero(1); expect_error(q, "u_guess has 1 entries"); }
+  {
+    auto q = p;
+    q.model = nullptr;
+    expect_error(q, "no dynamics model");
+  }
+  {
+    auto q = p;
+    q.horizon = 0;
+    expect_error(q, "horizon N must be at least 1");
+  }
+  {
+    auto q = p;
+    q.dt = -0.1;
+    expect_error(q, "step dt must be a positive");
+  }
+  {
+    auto q = p;
+    q.x0 = VectorXd::Zero(4);
+    expect_error(q, "x0 has 4 entries, the model's state has 3");
+  }
+  {
+    auto q = p;
+    q.x0[1] = std::nan("");
+    expect_error(q, "x0 is not finite");
+  }
+  {
+    auto q = p;
+    q.costs[0].last_stage = 7;
+    expect_error(q, "cost term 0 ('state') has stages [0, 7]");
+  }
+  {
+    auto q = p;
+    q.costs[0].first_stage = 3;
+    q.costs[0].last_stage = 2;
+    expect_error(q, "has stages [3, 2]");
+  }
+  {
+    auto q = p;
+    q.costs[1].first_stage = 6;
+    expect_error(q, "active only at the terminal stage");
+  }
+  {
+    auto q = p;
+    q.costs[1].residual = nullptr;
+    expect_error(q, "cost term 1 has no residual");
+  }
+  {
+    auto q = p;
+    q.u_min = VectorXd::Zero(3);
+    expect_error(q, "u_min has 3 entries");
+  }
+  {
+    auto q = p;
+    q.u_min = Eigen::Vector2d(0, 2);
+    q.u_max = Eigen::Vector2d(1, 1);
+    expect_error(q, "u_min[1] = 2");
+  }
+  {
+    auto q = p;
+    q.u_guess = VectorXd::Zero(1);
+    expect_error(q, "u_guess has 1 entries");
+  }
   OptimalControlProblem f;
   f.model = fm.get();
   f.horizon = 2;

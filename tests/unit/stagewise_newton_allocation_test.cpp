@@ -7,8 +7,8 @@
 #include <new>
 #include <string>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
@@ -28,7 +28,6 @@
 #error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
 #endif
 
-
 namespace osprey {
 namespace {
 
@@ -39,8 +38,7 @@ std::filesystem::path source_dir() {
 
 class StagewiseNewtonAllocation : public ::testing::Test {
  protected:
-  StagewiseNewtonAllocation()
-      : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {
+  StagewiseNewtonAllocation() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {
     solver_ = context_.create<Solver>(load_yaml_string("plugin: stagewise_newton\nparams: {}\n", "solver spec"));
   }
 

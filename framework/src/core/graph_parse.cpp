@@ -11,12 +11,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"osprey", "name", "description", "seed", "duration", "plugin_path",
-                                           "include", "nodes", "connections", "record", "summary", "deploy"};
+const std::vector<std::string> kTopKeys = {"osprey",  "name",  "description", "seed",   "duration", "plugin_path",
+                                           "include", "nodes", "connections", "record", "summary",  "deploy"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
 const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos", "replace"};
 const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe"};
-const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action", "heartbeat_period_s", "node", "command", "link_inputs"};
+const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action",  "heartbeat_period_s",
+                                                "node",      "command", "link_inputs"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
 const std::vector<std::string> kNodeFieldOverrides = {"rate", "log_level", "plugin"};
 // Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
@@ -106,7 +107,8 @@ class Parser {
         parse_file(target, depth + 1, stack, f.where());
         if (const Value* set = entry.find("set")) {
           if (!set->is_map()) throw InputError(set->where(), "'set' must be a map of KEY: VALUE overrides");
-          for (const auto& [k, v] : set->as_map()) apply_override(split_override(k + "=", v.where()).first, v, v.where());
+          for (const auto& [k, v] : set->as_map())
+            apply_override(split_override(k + "=", v.where()).first, v, v.where());
         }
       }
     }
@@ -121,7 +123,8 @@ class Parser {
       const auto add = [&](const Value& e) {
         fs::path p = require_string(e, "a plugin_path entry");
         if (p.is_relative()) p = dir / p;
-        if (!fs::is_directory(p)) throw InputError(e.where(), "plugin_path entry '" + p.string() + "' is not a directory");
+        if (!fs::is_directory(p))
+          throw InputError(e.where(), "plugin_path entry '" + p.string() + "' is not a directory");
         spec.plugin_path.push_back(p);
       };
       if (v->is_list()) {
@@ -135,7 +138,8 @@ class Parser {
       for (const Value& n : nodes->as_list()) spec.nodes.push_back(parse_node(n));
     }
     if (const Value* conns = root.find("connections")) {
-      if (!conns->is_list()) throw InputError(conns->where(), "'connections' must be a list of {from: NODE.PORT, to: NODE.PORT}");
+      if (!conns->is_list())
+        throw InputError(conns->where(), "'connections' must be a list of {from: NODE.PORT, to: NODE.PORT}");
       for (const Value& c : conns->as_list()) {
         ConnectionSpec conn = parse_connection(c);
         // `replace: true`: this connection takes the place of an included one into the same input
@@ -146,7 +150,9 @@ class Parser {
             const auto before = spec.connections.size();
             std::erase_if(spec.connections, [&](const ConnectionSpec& e) { return e.to.str() == conn.to.str(); });
             if (spec.connections.size() == before)
-              throw InputError(r->where(), "connection into " + conn.to.str() + " has 'replace: true' but no earlier connection goes into " + conn.to.str());
+              throw InputError(r->where(), "connection into " + conn.to.str() +
+                                               " has 'replace: true' but no earlier connection goes into " +
+                                               conn.to.str());
           }
         }
         spec.connections.push_back(std::move(conn));
@@ -196,7 +202,8 @@ class Parser {
     node.where = n.where();
     node.name = require_string(require_key(n, "name", "a node"), "a node's 'name'");
     if (node.name.empty() || node.name.find_first_of(". /=") != std::string::npos)
-      throw InputError(n.find("name")->where(), "node name '" + node.name + "' must be non-empty without '.', ' ', '/', '='");
+      throw InputError(n.find("name")->where(),
+                       "node name '" + node.name + "' must be non-empty without '.', ' ', '/', '='");
     const Value& plugin = require_key(n, "plugin", "node '" + node.name + "'");
     node.plugin = require_string(plugin, "a node's 'plugin'");
     node.plugin_where = plugin.where();
@@ -245,7 +252,8 @@ class Parser {
   }
 
   static DeploySpec parse_deploy(const Value& d) {
-    if (!d.is_map()) throw InputError(d.where(), "'deploy' must be a map {domain, vehicle_id, processes: {NAME: [NODE, ...]}}");
+    if (!d.is_map())
+      throw InputError(d.where(), "'deploy' must be a map {domain, vehicle_id, processes: {NAME: [NODE, ...]}}");
     check_keys(d, kDeployKeys, "'deploy'");
     DeploySpec deploy;
     deploy.where = d.where();
@@ -256,33 +264,43 @@ class Parser {
     }
     if (const Value* v = d.find("vehicle_id")) {
       deploy.vehicle_id = require_string(*v, "deploy 'vehicle_id'");
-      if (deploy.vehicle_id.empty() || deploy.vehicle_id.find_first_not_of(
-              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
-        throw InputError(v->where(), "deploy 'vehicle_id' '" + deploy.vehicle_id + "' must be letters, digits and '_' (it is part of DDS topic names)");
+      if (deploy.vehicle_id.empty() ||
+          deploy.vehicle_id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+              std::string::npos)
+        throw InputError(v->where(), "deploy 'vehicle_id' '" + deploy.vehicle_id +
+                                         "' must be letters, digits and '_' (it is part of DDS topic names)");
     }
     const Value& processes = require_key(d, "processes", "'deploy'");
     if (!processes.is_map() || processes.as_map().empty())
-      throw InputError(processes.where(), "deploy 'processes' must be a map {PROCESS: [NODE, ...]} with at least one process");
+      throw InputError(processes.where(),
+                       "deploy 'processes' must be a map {PROCESS: [NODE, ...]} with at least one process");
     for (const auto& [name, nodes] : processes.as_map()) {
       if (name.empty() || name.find_first_of(". /=") != std::string::npos)
         throw InputError(nodes.key_where(), "process name '" + name + "' must be non-empty without '.', ' ', '/', '='");
       if (!nodes.is_list()) throw InputError(nodes.where(), "process '" + name + "' must list its nodes: [NODE, ...]");
       std::vector<std::pair<std::string, SourceLocation>> list;
-      for (const Value& n : nodes.as_list()) list.emplace_back(require_string(n, "a node of process '" + name + "'"), n.where());
+      for (const Value& n : nodes.as_list())
+        list.emplace_back(require_string(n, "a node of process '" + name + "'"), n.where());
       deploy.processes.emplace_back(name, std::move(list));
     }
     if (const Value* v = d.find("clock")) deploy.clock = require_string(*v, "deploy 'clock'");
     if (const Value* f = d.find("failsafe")) {
       if (!f->is_map())
-        throw InputError(f->where(), "deploy 'failsafe' must be a map {timeout_s, action: hold|land, heartbeat_period_s, node, command}");
+        throw InputError(
+            f->where(),
+            "deploy 'failsafe' must be a map {timeout_s, action: hold|land, heartbeat_period_s, node, command}");
       check_keys(*f, kFailsafeKeys, "deploy 'failsafe'");
       DeploySpec::Failsafe& fo = deploy.failsafe;
       fo.where = f->where();
       if (const Value* v = f->find("timeout_s")) fo.timeout_s = positive_number(*v, "deploy failsafe 'timeout_s'");
-      if (const Value* v = f->find("heartbeat_period_s")) fo.heartbeat_period_s = positive_number(*v, "deploy failsafe 'heartbeat_period_s'");
-      else fo.heartbeat_period_s = std::min(0.1, fo.timeout_s / 5.0);
+      if (const Value* v = f->find("heartbeat_period_s"))
+        fo.heartbeat_period_s = positive_number(*v, "deploy failsafe 'heartbeat_period_s'");
+      else
+        fo.heartbeat_period_s = std::min(0.1, fo.timeout_s / 5.0);
       if (fo.heartbeat_period_s * 2.0 > fo.timeout_s)
-        throw InputError(f->where(), "deploy failsafe 'heartbeat_period_s' must be at most half of 'timeout_s' (one lost heartbeat must not trip the failsafe)");
+        throw InputError(f->where(),
+                         "deploy failsafe 'heartbeat_period_s' must be at most half of 'timeout_s' (one lost heartbeat "
+                         "must not trip the failsafe)");
       if (const Value* v = f->find("action")) {
         fo.action = require_string(*v, "deploy failsafe 'action'");
         if (fo.action != "hold" && fo.action != "land")
@@ -292,8 +310,10 @@ class Parser {
       if (const Value* v = f->find("node")) fo.node = require_string(*v, "deploy failsafe 'node'");
       if (const Value* v = f->find("command")) fo.command = parse_port_ref(*v, "deploy failsafe 'command'");
       if (const Value* v = f->find("link_inputs")) {
-        if (!v->is_list()) throw InputError(v->where(), "deploy failsafe 'link_inputs' must be a list of inputs: [NODE.PORT, ...]");
-        for (const Value& r : v->as_list()) fo.link_inputs.push_back(parse_port_ref(r, "a deploy failsafe 'link_inputs' entry"));
+        if (!v->is_list())
+          throw InputError(v->where(), "deploy failsafe 'link_inputs' must be a list of inputs: [NODE.PORT, ...]");
+        for (const Value& r : v->as_list())
+          fo.link_inputs.push_back(parse_port_ref(r, "a deploy failsafe 'link_inputs' entry"));
       }
     }
     return deploy;
@@ -324,7 +344,8 @@ class Parser {
       for (const auto& n : spec.nodes) names.push_back(n.name);
       throw InputError(where, "override names unknown node '" + path[0] + "'" + text::did_you_mean(path[0], names));
     }
-    if (path.size() == 2 && std::find(kNodeFieldOverrides.begin(), kNodeFieldOverrides.end(), path[1]) != kNodeFieldOverrides.end()) {
+    if (path.size() == 2 &&
+        std::find(kNodeFieldOverrides.begin(), kNodeFieldOverrides.end(), path[1]) != kNodeFieldOverrides.end()) {
       if (path[1] == "rate") {
         node->rate_hz = rate(value, "rate");
         node->rate_where = where;
@@ -386,7 +407,8 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
       set_param(d->failsafe.node, "timeout_s", Value::from_double(d->failsafe.timeout_s));
       set_param(d->failsafe.node, "action", Value::from_string(d->failsafe.action));
     }
-    for (const PortRef& r : d->failsafe.link_inputs) set_param(r.node, "link_timeout_s", Value::from_double(d->failsafe.timeout_s));
+    for (const PortRef& r : d->failsafe.link_inputs)
+      set_param(r.node, "link_timeout_s", Value::from_double(d->failsafe.timeout_s));
   }
   return std::move(parser.spec);
 }

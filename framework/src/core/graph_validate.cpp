@@ -54,8 +54,9 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
   }
   for (const auto& [key, v] : value.as_map()) {
     if (std::find(names.begin(), names.end(), key) == names.end())
-      errors.push_back((v.key_where().known() ? v.key_where() : owner_where).str() + ": unknown parameter '" + key + "' for " + owner +
-                       text::did_you_mean(key, names) + "; expected one of " + text::quoted_list(names));
+      errors.push_back((v.key_where().known() ? v.key_where() : owner_where).str() + ": unknown parameter '" + key +
+                       "' for " + owner + text::did_you_mean(key, names) + "; expected one of " +
+                       text::quoted_list(names));
   }
   for (const ParamSpec& s : schema) {
     const Value* given = value.find(s.name);
@@ -78,8 +79,10 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         if (!v.is_bool()) type_error("true or false");
         break;
       case ParamType::Int:
-        if (!v.is_int()) type_error("an integer");
-        else if (!in_range(s, static_cast<double>(v.as_int()))) errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
+        if (!v.is_int())
+          type_error("an integer");
+        else if (!in_range(s, static_cast<double>(v.as_int())))
+          errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
         break;
       case ParamType::Double:
         if (!v.is_number() || !std::isfinite(v.as_double())) {
@@ -87,15 +90,18 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         } else {
           result = Value::from_double(v.as_double());
           result.set_where(v.where());
-          if (!in_range(s, v.as_double())) errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
+          if (!in_range(s, v.as_double()))
+            errors.push_back(at + " = " + to_display_string(v) + " is out of range " + range_text(s));
         }
         break;
       case ParamType::String:
         if (!v.is_string()) {
           type_error("a string");
-        } else if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v.as_string()) == s.choices.end()) {
-          errors.push_back(at + " = '" + v.as_string() + "' is not allowed" + text::did_you_mean(v.as_string(), s.choices) +
-                           "; expected one of " + text::quoted_list(s.choices));
+        } else if (!s.choices.empty() &&
+                   std::find(s.choices.begin(), s.choices.end(), v.as_string()) == s.choices.end()) {
+          errors.push_back(at + " = '" + v.as_string() + "' is not allowed" +
+                           text::did_you_mean(v.as_string(), s.choices) + "; expected one of " +
+                           text::quoted_list(s.choices));
         }
         break;
       case ParamType::Path:
@@ -123,17 +129,20 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
           for (std::size_t i = 0; i < v.as_list().size(); ++i) {
             const Value& e = v.as_list()[i];
             if (!e.is_number()) {
-              errors.push_back(at + ": element " + std::to_string(i) + " must be a number, got " + to_display_string(e));
+              errors.push_back(at + ": element " + std::to_string(i) + " must be a number, got " +
+                               to_display_string(e));
             } else {
               if (!in_range(s, e.as_double()))
-                errors.push_back(at + ": element " + std::to_string(i) + " = " + to_display_string(e) + " is out of range " + range_text(s));
+                errors.push_back(at + ": element " + std::to_string(i) + " = " + to_display_string(e) +
+                                 " is out of range " + range_text(s));
               Value d = Value::from_double(e.as_double());
               d.set_where(e.where());
               list.push_back(std::move(d));
             }
           }
           if (s.size && v.as_list().size() != *s.size)
-            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " + std::to_string(v.as_list().size()));
+            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " +
+                             std::to_string(v.as_list().size()));
           result = std::move(list);
         }
         break;
@@ -144,7 +153,8 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
           for (const Value& e : v.as_list())
             if (!e.is_string()) errors.push_back(at + ": every element must be a string, got " + to_display_string(e));
           if (s.size && v.as_list().size() != *s.size)
-            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " + std::to_string(v.as_list().size()));
+            errors.push_back(at + " must have " + std::to_string(*s.size) + " elements, got " +
+                             std::to_string(v.as_list().size()));
         }
         break;
       case ParamType::Map:
@@ -160,8 +170,8 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         bool shape_ok = true;
         for (const auto& [k, e] : v.as_map())
           if (k != "plugin" && k != "params") {
-            errors.push_back((e.key_where().known() ? e.key_where() : owner_where).str() + ": unknown key '" + k + "' in nested plugin '" + s.name +
-                             "' of " + owner + "; expected 'plugin' and 'params'");
+            errors.push_back((e.key_where().known() ? e.key_where() : owner_where).str() + ": unknown key '" + k +
+                             "' in nested plugin '" + s.name + "' of " + owner + "; expected 'plugin' and 'params'");
             shape_ok = false;
           }
         const Value& name_value = *v.find("plugin");
@@ -174,16 +184,17 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
           break;
         }
         if (plugin->descriptor->family != s.plugin_family) {
-          errors.push_back(where_of(name_value, owner_where) + ": parameter '" + s.name + "' of " + owner + " needs a " +
-                           family + " plugin, but '" + name + "' is a " +
+          errors.push_back(where_of(name_value, owner_where) + ": parameter '" + s.name + "' of " + owner +
+                           " needs a " + family + " plugin, but '" + name + "' is a " +
                            std::string(family_name(plugin->descriptor->family)));
           break;
         }
         Value nested_params = Value::make_map();
         if (const Value* p = v.find("params"); p && !p->is_null()) nested_params = *p;
         nested_params.set_where(v.find("params") ? v.find("params")->where() : v.where());
-        Value filled = validate_params(nested_params, plugin->descriptor->params, owner + "'s " + s.name + " ('" + name + "')",
-                                       v.where().known() ? v.where() : owner_where, loader, errors);
+        Value filled =
+            validate_params(nested_params, plugin->descriptor->params, owner + "'s " + s.name + " ('" + name + "')",
+                            v.where().known() ? v.where() : owner_where, loader, errors);
         if (!shape_ok) break;
         result = Value::make_map();
         result.set_where(v.where());
@@ -228,13 +239,15 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!is_node_family(d.family)) {
       errors.push_back(n.plugin_where.str() + ": plugin '" + n.plugin + "' is a " + std::string(family_name(d.family)) +
                        " (an algorithm, not a graph node); give it to a component as a parameter, e.g. "
-                       "solver: {plugin: " + n.plugin + ", params: {...}}");
+                       "solver: {plugin: " +
+                       n.plugin + ", params: {...}}");
       r.plugin = nullptr;
       continue;
     }
     const double rate = n.rate_hz.value_or(d.default_rate_hz);
     if (rate <= 0) {
-      errors.push_back(n.where.str() + ": node '" + n.name + "' needs a 'rate' in Hz (plugin '" + n.plugin + "' has no default rate)");
+      errors.push_back(n.where.str() + ": node '" + n.name + "' needs a 'rate' in Hz (plugin '" + n.plugin +
+                       "' has no default rate)");
     } else {
       r.rate_hz = rate;
       r.period = static_cast<Time>(std::llround(1e9 / rate));
@@ -243,8 +256,9 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!n.log_level.empty()) {
       static const std::vector<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
       if (std::find(levels.begin(), levels.end(), n.log_level) == levels.end())
-        errors.push_back((n.log_level_where.known() ? n.log_level_where : n.where).str() + ": node '" + n.name + "' log_level '" + n.log_level + "' is not a level" +
-                         text::did_you_mean(n.log_level, levels) + "; expected one of " + text::quoted_list(levels));
+        errors.push_back((n.log_level_where.known() ? n.log_level_where : n.where).str() + ": node '" + n.name +
+                         "' log_level '" + n.log_level + "' is not a level" + text::did_you_mean(n.log_level, levels) +
+                         "; expected one of " + text::quoted_list(levels));
     }
     r.params = validate_params(n.params, d.params, "node '" + n.name + "' (plugin '" + n.plugin + "')",
                                n.params.where().known() ? n.params.where() : n.where, loader, errors);
@@ -253,8 +267,8 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   // Connections: ports exist, directions and types match, one writer per input.
   std::map<std::string, const ConnectionSpec*> writer_of;
   std::vector<std::vector<int>> successors(g.nodes.size());
-  const auto port_of = [&](const PortRef& ref, PortDirection dir, const SourceLocation& where,
-                           int& node_index, const std::string& role) -> const PortSpec* {
+  const auto port_of = [&](const PortRef& ref, PortDirection dir, const SourceLocation& where, int& node_index,
+                           const std::string& role) -> const PortSpec* {
     auto it = index.find(ref.node);
     if (it == index.end()) {
       errors.push_back(where.str() + ": unknown node '" + ref.node + "' in '" + ref.str() + "'" +
@@ -271,16 +285,18 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     const PortSpec* p = d.find_port(ref.port);
     const char* dir_name = dir == PortDirection::Output ? "output" : "input";
     if (!p) {
-      errors.push_back(where.str() + ": node '" + ref.node + "' (plugin '" + d.name + "') has no " + dir_name + " port '" +
-                       ref.port + "'" + text::did_you_mean(ref.port, same_direction) + "; its " + dir_name + "s are " +
-                       text::quoted_list(same_direction));
+      errors.push_back(where.str() + ": node '" + ref.node + "' (plugin '" + d.name + "') has no " + dir_name +
+                       " port '" + ref.port + "'" + text::did_you_mean(ref.port, same_direction) + "; its " + dir_name +
+                       "s are " + text::quoted_list(same_direction));
       return nullptr;
     }
     if (p->direction != dir) {
       errors.push_back(where.str() + ": '" + ref.str() + "' is an " +
-                       (dir == PortDirection::Output ? std::string("input") : std::string("output")) + " port, but " + role +
-                       " must be an " + dir_name +
-                       (same_direction.empty() ? "" : "; " + std::string(dir_name) + "s of '" + ref.node + "' are " + text::quoted_list(same_direction)));
+                       (dir == PortDirection::Output ? std::string("input") : std::string("output")) + " port, but " +
+                       role + " must be an " + dir_name +
+                       (same_direction.empty() ? ""
+                                               : "; " + std::string(dir_name) + "s of '" + ref.node + "' are " +
+                                                     text::quoted_list(same_direction)));
       return nullptr;
     }
     return p;
@@ -288,10 +304,10 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   std::vector<std::string> connection_types(g.spec.connections.size());
   for (const ConnectionSpec& c : g.spec.connections) {
     int from_index = -1, to_index = -1;
-    const PortSpec* out = port_of(c.from, PortDirection::Output, c.from_where.known() ? c.from_where : c.where, from_index,
-                                  "a connection's 'from'");
-    const PortSpec* in = port_of(c.to, PortDirection::Input, c.to_where.known() ? c.to_where : c.where, to_index,
-                                 "a connection's 'to'");
+    const PortSpec* out = port_of(c.from, PortDirection::Output, c.from_where.known() ? c.from_where : c.where,
+                                  from_index, "a connection's 'from'");
+    const PortSpec* in =
+        port_of(c.to, PortDirection::Input, c.to_where.known() ? c.to_where : c.where, to_index, "a connection's 'to'");
     if (!out || !in) continue;
     if (out->type != in->type) {
       errors.push_back(c.where.str() + ": port type mismatch: " + c.from.str() + " writes " + out->type + " but " +
@@ -300,7 +316,8 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     }
     const std::string key = c.to.str();
     if (auto it = writer_of.find(key); it != writer_of.end()) {
-      errors.push_back((c.to_where.known() ? c.to_where : c.where).str() + ": input " + key + " already has a writer (" + it->second->from.str() + ", connected at " +
+      errors.push_back((c.to_where.known() ? c.to_where : c.where).str() + ": input " + key +
+                       " already has a writer (" + it->second->from.str() + ", connected at " +
                        it->second->where.str() + "); an input takes exactly one writer");
       continue;
     }
@@ -344,8 +361,8 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     // The inputs the deployment feeds itself (heartbeats, resume commands): msg::Scalar inputs.
     const auto scalar_input = [&](const PortRef& ref, const std::string& role) {
       if (!index.count(ref.node)) {
-        errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " names unknown node '" + ref.node + "'" +
-                         text::did_you_mean(ref.node, node_names));
+        errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " names unknown node '" + ref.node +
+                         "'" + text::did_you_mean(ref.node, node_names));
         return;
       }
       int node_index = -1;
@@ -364,8 +381,9 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
       const std::string& type = connection_types[i];
       if (type.empty()) continue;  // already reported
       if (!dds::find_codec(type)) {
-        errors.push_back(c.where.str() + ": connection " + c.from.str() + " -> " + c.to.str() + " crosses processes ('" +
-                         from->second + "' -> '" + to->second + "') but its message type " + type +
+        errors.push_back(c.where.str() + ": connection " + c.from.str() + " -> " + c.to.str() +
+                         " crosses processes ('" + from->second + "' -> '" + to->second + "') but its message type " +
+                         type +
                          " has no IDL type, so it cannot go over DDS; keep both nodes in one process or add an IDL "
                          "type (interfaces/idl/osprey/, docs/dds.md)");
         continue;
@@ -425,7 +443,11 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   while (g.step_order.size() < n) {
     if (ready.empty()) {  // a cycle: release its first-declared node
       for (std::size_t i = 0; i < n; ++i)
-        if (!done[i]) { indegree[i] = 0; ready.push(static_cast<int>(i)); break; }
+        if (!done[i]) {
+          indegree[i] = 0;
+          ready.push(static_cast<int>(i));
+          break;
+        }
     }
     const int i = ready.top();
     ready.pop();
@@ -476,7 +498,8 @@ GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
 }
 
 std::string graph_to_dot(const ValidatedGraph& g) {
-  std::string out = "digraph \"" + g.spec.name + "\" {\n  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\"];\n";
+  std::string out =
+      "digraph \"" + g.spec.name + "\" {\n  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\"];\n";
   for (const ResolvedNode& r : g.nodes) {
     const PluginDescriptor& d = *r.plugin->descriptor;
     std::string inputs, outputs;
@@ -485,8 +508,8 @@ std::string graph_to_dot(const ValidatedGraph& g) {
       side += (side.empty() ? "" : "|") + std::string("<") + p.name + "> " + p.name;
     }
     out += "  \"" + r.spec->name + "\" [label=\"{{" + inputs + "}|" + r.spec->name + "\\n(" + d.name + ", " +
-           std::string(family_name(d.family)) + ", " + to_display_string(Value::from_double(1e9 / static_cast<double>(r.period))) +
-           " Hz)|{" + outputs + "}}\"];\n";
+           std::string(family_name(d.family)) + ", " +
+           to_display_string(Value::from_double(1e9 / static_cast<double>(r.period))) + " Hz)|{" + outputs + "}}\"];\n";
   }
   for (const ConnectionSpec& c : g.spec.connections) {
     std::string type;

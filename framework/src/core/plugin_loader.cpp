@@ -50,8 +50,7 @@ FamilyInterface expected_interface(PluginFamily family) {
     case PluginFamily::Controller: return {Controller::kInterfaceName, Controller::kInterfaceVersion};
     case PluginFamily::Estimator: return {Estimator::kInterfaceName, Estimator::kInterfaceVersion};
     case PluginFamily::Vision: return {Vision::kInterfaceName, Vision::kInterfaceVersion};
-    case PluginFamily::HardwareDriver:
-      return {HardwareDriver::kInterfaceName, HardwareDriver::kInterfaceVersion};
+    case PluginFamily::HardwareDriver: return {HardwareDriver::kInterfaceName, HardwareDriver::kInterfaceVersion};
     case PluginFamily::Component: return {Component::kInterfaceName, Component::kInterfaceVersion};
   }
   return {"?", 0};
@@ -167,12 +166,12 @@ RawPluginObject PluginLoader::create(std::string_view name, std::string_view int
   const PluginDescriptor& d = *p.descriptor;
   const bool wants_node = interface_name == Component::kInterfaceName;
   if (wants_node ? !is_node_family(d.family) : d.interface_name != interface_name)
-    throw InputError("plugin '" + d.name + "' is a " + std::string(family_name(d.family)) + " (" +
-                     d.interface_name + "), but " + std::string(interface_name) + " is required here");
+    throw InputError("plugin '" + d.name + "' is a " + std::string(family_name(d.family)) + " (" + d.interface_name +
+                     "), but " + std::string(interface_name) + " is required here");
   if (!wants_node && d.interface_version != interface_version)
     throw InputError("plugin '" + d.name + "' implements " + d.interface_name + " version " +
-                     std::to_string(d.interface_version) + ", but version " +
-                     std::to_string(interface_version) + " is required here");
+                     std::to_string(d.interface_version) + ", but version " + std::to_string(interface_version) +
+                     " is required here");
   RawPluginObject raw;
   raw.object = p.entry->create();
   raw.library = p.library;

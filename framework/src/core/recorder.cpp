@@ -27,7 +27,7 @@ struct Recorder::Impl {
     std::string line;
   };
   std::mutex mutex;
-  std::vector<Topic> topics;                    // in the order they were added
+  std::vector<Topic> topics;  // in the order they were added
   std::map<const OutputBase*, std::size_t> index;
   std::condition_variable wake;
   bool stopping = false;
@@ -124,9 +124,13 @@ TopicLog read_topic_log(const fs::path& file) {
     for (std::size_t i = 0; i < l.size(); ++i) {
       const char c = l[i];
       if (quoted) {
-        if (c == '"' && i + 1 < l.size() && l[i + 1] == '"') { cell += '"'; ++i; }
-        else if (c == '"') quoted = false;
-        else cell += c;
+        if (c == '"' && i + 1 < l.size() && l[i + 1] == '"') {
+          cell += '"';
+          ++i;
+        } else if (c == '"')
+          quoted = false;
+        else
+          cell += c;
       } else if (c == '"') {
         quoted = true;
       } else if (c == ',') {

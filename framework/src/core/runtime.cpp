@@ -4,22 +4,22 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <list>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <algorithm>
 #include <thread>
 
 #include "../dds/bridge_set.hpp"
 #include "osprey/component.hpp"
+#include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/message.hpp"
 #include "osprey/messages/vector.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
@@ -80,7 +80,8 @@ struct Shared {
 
 class SpdLogger final : public Logger {
  public:
-  SpdLogger(std::shared_ptr<spdlog::logger> logger, const Shared& shared) : logger_(std::move(logger)), shared_(shared) {}
+  SpdLogger(std::shared_ptr<spdlog::logger> logger, const Shared& shared)
+      : logger_(std::move(logger)), shared_(shared) {}
   void log(LogLevel level, std::string_view message) override {
     const auto l = static_cast<spdlog::level::level_enum>(static_cast<int>(level));
     if (!logger_->should_log(l)) return;
@@ -103,7 +104,8 @@ class Factory final : public PluginFactory {
  protected:
   // Specs from the graph were validated at load; specs a plugin builds itself (a problem file's
   // model) are validated here. Validation is idempotent.
-  RawPluginObject create_raw(const Value& spec, std::string_view interface_name, std::uint32_t interface_version) override {
+  RawPluginObject create_raw(const Value& spec, std::string_view interface_name,
+                             std::uint32_t interface_version) override {
     std::lock_guard lock(mutex_);
     return create_validated_plugin(loader_, spec, interface_name, interface_version, validated_);
   }
@@ -214,7 +216,8 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
     std::error_code ec;
     fs::create_directories(m.options.output_dir, ec);
     if (ec) throw InputError("cannot create output directory '" + m.options.output_dir.string() + "': " + ec.message());
-    auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((m.options.output_dir / "osprey.log").string(), true);
+    auto file_sink =
+        std::make_shared<spdlog::sinks::basic_file_sink_mt>((m.options.output_dir / "osprey.log").string(), true);
     file_sink->set_pattern("[%l] [%n] %v");
     m.shared.sinks.push_back(file_sink);
   }
@@ -250,12 +253,14 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
   // a missing one, or one of another type, is a bug here, not bad input.
   const auto input = [&](const PortRef& ref, std::string_view type = {}) -> InputBase& {
     auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
-    if (!in || (!type.empty() && in->type().name != type)) throw std::logic_error("validated graph names no input " + ref.str());
+    if (!in || (!type.empty() && in->type().name != type))
+      throw std::logic_error("validated graph names no input " + ref.str());
     return *in;
   };
   const auto output = [&](const PortRef& ref, std::string_view type = {}) -> OutputBase& {
     auto* out = dynamic_cast<OutputBase*>(find(ref.node).component->find_port(ref.port));
-    if (!out || (!type.empty() && out->type().name != type)) throw std::logic_error("validated graph names no output " + ref.str());
+    if (!out || (!type.empty() && out->type().name != type))
+      throw std::logic_error("validated graph names no output " + ref.str());
     return *out;
   };
   for (const ConnectionSpec& c : m.graph.spec.connections) {
@@ -266,8 +271,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
   if (!m.options.process.empty() && m.graph.spec.deploy) {
     auto logger = std::make_shared<spdlog::logger>("dds", m.shared.sinks.begin(), m.shared.sinks.end());
     m.dds_logger = logger;
-    const dds::NetworkConfig config =
-        dds::network_config_or_loopback(m.options.dds_config);
+    const dds::NetworkConfig config = dds::network_config_or_loopback(m.options.dds_config);
     Shared* shared = &m.shared;
     m.bridges = std::make_unique<dds::BridgeSet>(
         m.graph.spec.deploy->domain, config, [logger](const std::string& w) { logger->warn("{}", w); },
@@ -282,13 +286,16 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
       link.process = m.options.process;
       link.timeout_s = deploy.failsafe.timeout_s;
       link.period_s = deploy.failsafe.heartbeat_period_s;
-      dds::LinkMonitor& monitor = m.bridges->add_link_monitor(link, [logger](const std::string& i) { logger->info("{}", i); });
-      logger->info("heartbeats on DDS topic {} every {} s, peers lost after {} s", link.topic, link.period_s, link.timeout_s);
+      dds::LinkMonitor& monitor =
+          m.bridges->add_link_monitor(link, [logger](const std::string& i) { logger->info("{}", i); });
+      logger->info("heartbeats on DDS topic {} every {} s, peers lost after {} s", link.topic, link.period_s,
+                   link.timeout_s);
       // A link input gets the heartbeats of the processes its node exchanges messages with (all
       // others if it exchanges none): a third process must not keep a lost vehicle's link fresh.
       const auto watch = [&](InputBase& in, const std::string& node, const std::string& what) {
         std::vector<std::string> peers = bridge_peers(m.graph, node);
-        logger->info("heartbeats of {} -> {}", peers.empty() ? std::string("every other process") : text::quoted_list(peers), what);
+        logger->info("heartbeats of {} -> {}",
+                     peers.empty() ? std::string("every other process") : text::quoted_list(peers), what);
         monitor.add_link_input(in, std::move(peers));
       };
       // validate_graph checked that these are msg::Scalar inputs.
@@ -299,7 +306,8 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
             status && status->type().name == msg::Vector::kTypeName)
           monitor.follow_status(*status);
       }
-      for (const PortRef& ref : deploy.failsafe.link_inputs) watch(input(ref, msg::Scalar::kTypeName), ref.node, ref.str());
+      for (const PortRef& ref : deploy.failsafe.link_inputs)
+        watch(input(ref, msg::Scalar::kTypeName), ref.node, ref.str());
     }
     if (deploy.failsafe.command) {
       const PortRef& ref = *deploy.failsafe.command;
@@ -315,10 +323,12 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
     for (const Bridge& b : m.graph.bridges) {
       if (b.from_process == m.options.process) {
         m.bridges->add_output(b, output(b.connection.from, b.type));
-        logger->info("{} -> DDS topic {} ({}, {})", b.connection.from.str(), b.topic, b.type, dds::to_string(b.connection.qos));
+        logger->info("{} -> DDS topic {} ({}, {})", b.connection.from.str(), b.topic, b.type,
+                     dds::to_string(b.connection.qos));
       } else if (b.to_process == m.options.process) {
         m.bridges->add_input(b, input(b.connection.to, b.type));
-        logger->info("DDS topic {} -> {} ({}, {})", b.topic, b.connection.to.str(), b.type, dds::to_string(b.connection.qos));
+        logger->info("DDS topic {} -> {} ({}, {})", b.topic, b.connection.to.str(), b.type,
+                     dds::to_string(b.connection.qos));
       }
     }
   }
@@ -376,7 +386,8 @@ RunResult Runtime::run() {
   Impl& m = *impl_;
   const std::optional<double> duration = m.options.duration_s ? m.options.duration_s : m.graph.spec.duration_s;
   if (!duration)
-    throw InputError(m.graph.spec.file.string() + ": no run duration; give 'duration: SECONDS' in the graph or --duration");
+    throw InputError(m.graph.spec.file.string() +
+                     ": no run duration; give 'duration: SECONDS' in the graph or --duration");
   const Time end = from_seconds(*duration);
 
   const auto wall_start = SteadyClock::now();
@@ -403,11 +414,13 @@ RunResult Runtime::run() {
     // (system clock), so that message times (a reference's start) mean the same in both.
     const DeploySpec& deploy = *m.graph.spec.deploy;
     const auto system_now = [] {
-      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
     };
     if (!deploy.clock.empty() && deploy.clock != m.options.process) {
       m.dds_logger->info("waiting for the clock of process '{}' (its heartbeats)", deploy.clock);
-      const auto epoch = m.bridges->link_monitor()->wait_for_epoch(deploy.clock, std::chrono::seconds(60), m.shared.stop);
+      const auto epoch =
+          m.bridges->link_monitor()->wait_for_epoch(deploy.clock, std::chrono::seconds(60), m.shared.stop);
       if (!epoch) {
         result.success = false;
         result.stop_reason = "dds: no heartbeat from process '" + deploy.clock + "' (deploy 'clock') within 60 s";
@@ -456,7 +469,8 @@ RunResult Runtime::Impl::run_sim(Time end) {
   std::vector<Group> groups;
   for (std::size_t position = 0; position < graph.step_order.size(); ++position) {
     const ResolvedNode& r = graph.nodes[static_cast<std::size_t>(graph.step_order[position])];
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.timing->rate_hz == r.rate_hz; });
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.timing->rate_hz == r.rate_hz; });
     if (it == groups.end()) {
       groups.push_back(Group{&r, 0, 0, {}, 0});
       it = groups.end() - 1;
@@ -505,7 +519,8 @@ RunResult Runtime::Impl::run_sim(Time end) {
       while (true) {
         Group* best = nullptr;
         for (Group* g : due)
-          if (g->cursor < g->positions.size() && (!best || g->positions[g->cursor] < best->positions[best->cursor])) best = g;
+          if (g->cursor < g->positions.size() && (!best || g->positions[g->cursor] < best->positions[best->cursor]))
+            best = g;
         if (!best) break;
         if (!step_node(best->positions[best->cursor++], t)) return result;
       }
@@ -544,7 +559,8 @@ RunResult Runtime::Impl::run_real_time(Time end) {
           if (result.success) {
             result.success = false;
             result.failed_node = n.resolved->spec->name;
-            result.stop_reason = describe(n) + " failed at t=" + std::to_string(to_seconds(shared.now())) + " s: " + e.what();
+            result.stop_reason =
+                describe(n) + " failed at t=" + std::to_string(to_seconds(shared.now())) + " s: " + e.what();
           }
           shared.request_stop(false, result.stop_reason);
           break;
@@ -552,7 +568,8 @@ RunResult Runtime::Impl::run_real_time(Time end) {
         const auto finish = SteadyClock::now();
         ++n.stats.steps;
         n.total_step_s += std::chrono::duration<double>(finish - begin).count();
-        n.stats.worst_latency_s = std::max(n.stats.worst_latency_s, std::chrono::duration<double>(finish - release_time).count());
+        n.stats.worst_latency_s =
+            std::max(n.stats.worst_latency_s, std::chrono::duration<double>(finish - release_time).count());
         // Skip releases that already passed; each skipped period is an overrun.
         const Time elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(finish - start).count();
         std::uint64_t next = k + 1;

@@ -32,7 +32,8 @@ struct StandaloneContext::Impl final : PluginFactory {
   std::list<StderrLogger> loggers;
 
  protected:
-  RawPluginObject create_raw(const Value& spec, std::string_view interface_name, std::uint32_t interface_version) override {
+  RawPluginObject create_raw(const Value& spec, std::string_view interface_name,
+                             std::uint32_t interface_version) override {
     std::lock_guard lock(mutex);
     return create_validated_plugin(*loader, spec, interface_name, interface_version, validated);
   }
@@ -40,7 +41,10 @@ struct StandaloneContext::Impl final : PluginFactory {
 };
 
 StandaloneContext::StandaloneContext(PluginLoader& loader, std::string name, LogLevel level, std::uint64_t seed)
-    : impl_(std::make_shared<Impl>()), name_(std::move(name)), seed_(seed), reports_(std::make_shared<Value>(Value::make_map())) {
+    : impl_(std::make_shared<Impl>()),
+      name_(std::move(name)),
+      seed_(seed),
+      reports_(std::make_shared<Value>(Value::make_map())) {
   impl_->loader = &loader;
   impl_->level = level;
 }

@@ -42,8 +42,8 @@ std::string substitute_env(const std::string& text, const SourceLocation& where)
       } else if (has_fallback) {
         out += fallback;
       } else {
-        throw InputError(where, "environment variable '" + inner +
-                                    "' is not set; set it or write ${" + inner + ":-default}");
+        throw InputError(where,
+                         "environment variable '" + inner + "' is not set; set it or write ${" + inner + ":-default}");
       }
       i = close + 1;
     } else {
@@ -97,13 +97,12 @@ Value convert(const YAML::Node& node, const std::string& origin) {
       v.set_where(where);
       return v;
     }
-    case YAML::NodeType::Scalar:
-    {
+    case YAML::NodeType::Scalar: {
       // A quoted scalar is a string, except one that is exactly "${VAR}": it takes the type of
       // the variable's value, so numbers can come from the environment in flow maps too.
       const std::string& text = node.Scalar();
-      const bool whole_variable = text.size() > 3 && text.rfind("${", 0) == 0 && text.back() == '}' &&
-                                  text.find('}') == text.size() - 1;
+      const bool whole_variable =
+          text.size() > 3 && text.rfind("${", 0) == 0 && text.back() == '}' && text.find('}') == text.size() - 1;
       return scalar_value(text, node.Tag() == "!" && !whole_variable, where);
     }
     case YAML::NodeType::Sequence: {
@@ -217,7 +216,7 @@ void check_keys(const Value& map, const std::vector<std::string>& allowed, const
   for (const auto& [k, v] : map.as_map())
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
       throw InputError(v.key_where(), "unknown key '" + k + "' in " + what + text::did_you_mean(k, allowed) +
-                                      "; expected one of " + text::quoted_list(allowed));
+                                          "; expected one of " + text::quoted_list(allowed));
 }
 
 }  // namespace osprey

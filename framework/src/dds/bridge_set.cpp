@@ -52,7 +52,8 @@ void BridgeSet::add_output(const Bridge& bridge, OutputBase& output) {
   if (it == outgoing_.end()) {
     auto out = std::make_unique<Outgoing>();
     out->warn = warn_;
-    out->writer = std::make_unique<MessageWriter>(participant_, bridge.topic, bridge.type, bridge.connection.qos, fail_);
+    out->writer =
+        std::make_unique<MessageWriter>(participant_, bridge.topic, bridge.type, bridge.connection.qos, fail_);
     output.add_tap(*out);
     it = outgoing_.emplace(bridge.topic, std::move(out)).first;
   }

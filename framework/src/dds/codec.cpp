@@ -41,7 +41,8 @@ template <class V>
 dds_sequence_double borrow(const V& v, const char* field) {
   const auto n = static_cast<std::size_t>(v.size());
   if (n > std::numeric_limits<std::uint32_t>::max())
-    throw DdsError(std::string("field '") + field + "' has " + std::to_string(n) + " elements, more than a DDS sequence holds", 0);
+    throw DdsError(
+        std::string("field '") + field + "' has " + std::to_string(n) + " elements, more than a DDS sequence holds", 0);
   dds_sequence_double s;
   s._maximum = static_cast<std::uint32_t>(n);
   s._length = static_cast<std::uint32_t>(n);
@@ -84,25 +85,37 @@ int checked_choice(std::int32_t value, std::int32_t lo, std::int32_t hi, std::st
 /// C++ message -> C sample: scalars copied, arrays and strings borrowed (no copy).
 struct ToC {
   template <class M, class C>
-  void value(const M& m, C& c) const { c = static_cast<C>(m); }
+  void value(const M& m, C& c) const {
+    c = static_cast<C>(m);
+  }
   template <class V>
-  void sequence(const V& m, dds_sequence_double& c, const char* field) const { c = borrow(m, field); }
+  void sequence(const V& m, dds_sequence_double& c, const char* field) const {
+    c = borrow(m, field);
+  }
   template <int N, class E>
   void array(const E& m, double (&c)[N]) const {
     for (int i = 0; i < N; ++i) c[i] = m[i];
   }
   template <class E>
-  void choice(const E& m, std::int32_t& c, std::int32_t, std::int32_t, const char*) const { c = static_cast<std::int32_t>(m); }
-  void string(const std::string& m, char*& c) const { c = const_cast<char*>(m.c_str()); }  // read only: Cyclone serializes it
+  void choice(const E& m, std::int32_t& c, std::int32_t, std::int32_t, const char*) const {
+    c = static_cast<std::int32_t>(m);
+  }
+  void string(const std::string& m, char*& c) const {
+    c = const_cast<char*>(m.c_str());
+  }  // read only: Cyclone serializes it
 };
 
 /// C sample (from the network) -> C++ message; throws InputError naming the field if it is invalid.
 struct FromC {
   std::string_view type;  ///< "JointCommand", for the errors
   template <class M, class C>
-  void value(M& m, const C& c) const { m = static_cast<M>(c); }
+  void value(M& m, const C& c) const {
+    m = static_cast<M>(c);
+  }
   template <class V>
-  void sequence(V& m, const dds_sequence_double& c, const char* field) const { read_sequence(c, m, type, field); }
+  void sequence(V& m, const dds_sequence_double& c, const char* field) const {
+    read_sequence(c, m, type, field);
+  }
   template <int N, class E>
   void array(E& m, const double (&c)[N]) const {
     for (int i = 0; i < N; ++i) m[i] = c[i];

@@ -54,7 +54,8 @@ std::shared_ptr<Handle> acquire_domain(std::uint32_t id, const NetworkConfig& co
     if (it == domains.end()) break;
     if (auto d = it->second.lock()) {
       if (d->config_xml != xml)
-        throw DdsError("DDS domain " + std::to_string(id) + " already runs in this process with another network config", 0);
+        throw DdsError("DDS domain " + std::to_string(id) + " already runs in this process with another network config",
+                       0);
       return d;
     }
     domains_changed.wait(lock);  // its last owner is deleting it
@@ -110,7 +111,8 @@ void on_data_available(dds_entity_t, void* arg) {
   }
 }
 
-void on_requested_incompatible(dds_entity_t, const dds_requested_incompatible_qos_status_t status, void* arg) noexcept try {
+void on_requested_incompatible(dds_entity_t, const dds_requested_incompatible_qos_status_t status, void* arg) noexcept
+    try {
   const auto* state = static_cast<const detail::ListenerState*>(arg);
   state->handler("QoS mismatch on topic '" + state->topic + "': a writer does not offer what this reader requests (" +
                  qos_policy_name(static_cast<dds_qos_policy_id_t>(status.last_policy_id)) + "; " +
@@ -149,7 +151,8 @@ Participant::Participant(std::uint32_t domain_id, const NetworkConfig& config) :
 dds_entity_t Participant::handle() const { return handle_->entity; }
 const std::string& Participant::config_xml() const { return handle_->parent->config_xml; }
 
-Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& type, const std::string& name, const Qos& qos)
+Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& type, const std::string& name,
+             const Qos& qos)
     : name_(name) {
   const dds_entity_t t = check(dds_create_topic(participant.handle(), &type, name.c_str(), qos.get(), nullptr),
                                "dds_create_topic('" + name + "', " + type.m_typename + ")");
@@ -158,11 +161,13 @@ Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& type,
 
 dds_entity_t Topic::handle() const { return handle_->entity; }
 
-Writer::Writer(const Participant& participant, const Topic& topic, const Qos& qos, IncompatibleQosHandler on_incompatible) {
+Writer::Writer(const Participant& participant, const Topic& topic, const Qos& qos,
+               IncompatibleQosHandler on_incompatible) {
   std::unique_ptr<detail::ListenerState> state;
   ListenerGuard guard;
   if (on_incompatible) {
-    state = std::make_unique<detail::ListenerState>(detail::ListenerState{std::move(on_incompatible), topic.name(), {}});
+    state =
+        std::make_unique<detail::ListenerState>(detail::ListenerState{std::move(on_incompatible), topic.name(), {}});
     guard.listener = dds_create_listener(state.get());
     dds_lset_offered_incompatible_qos(guard.listener, on_offered_incompatible);
   }
@@ -192,8 +197,8 @@ bool Writer::wait_for_readers(std::uint32_t count, std::chrono::nanoseconds time
   return poll_until(timeout, [&] { return matched_readers() >= count; });
 }
 
-Reader::Reader(const Participant& participant, const Topic& topic, const Qos& qos, IncompatibleQosHandler on_incompatible,
-               DataAvailableHandler on_data) {
+Reader::Reader(const Participant& participant, const Topic& topic, const Qos& qos,
+               IncompatibleQosHandler on_incompatible, DataAvailableHandler on_data) {
   std::unique_ptr<detail::ListenerState> state;
   ListenerGuard guard;
   if (on_incompatible || on_data) {

@@ -37,14 +37,15 @@ std::string osprey_type_of(const std::string& dds_type) {
 /// Reads every live endpoint of a builtin topic into `topics`.
 void collect(const Participant& participant, dds_entity_t builtin, bool writers, const dds_guid_t& own,
              std::map<std::string, TopicInfo>& topics) {
-  const dds_entity_t reader = check(dds_create_reader(participant.handle(), builtin, nullptr, nullptr),
-                                    "dds_create_reader(builtin topic)");
+  const dds_entity_t reader =
+      check(dds_create_reader(participant.handle(), builtin, nullptr, nullptr), "dds_create_reader(builtin topic)");
   constexpr std::size_t kBatch = 64;
   int n = 0;
   do {
     void* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
-    n = dds_take_mask(reader, samples, infos, kBatch, kBatch, DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
+    n = dds_take_mask(reader, samples, infos, kBatch, kBatch,
+                      DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);

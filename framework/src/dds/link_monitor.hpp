@@ -31,8 +31,8 @@ namespace osprey::dds {
 class LinkMonitor {
  public:
   struct Options {
-    std::string topic;      ///< osprey/<graph>/<vehicle_id>/_link/heartbeat
-    std::string process;    ///< this process's deploy name
+    std::string topic;    ///< osprey/<graph>/<vehicle_id>/_link/heartbeat
+    std::string process;  ///< this process's deploy name
     double timeout_s = 1.0;
     double period_s = 0.1;
   };

@@ -11,8 +11,8 @@ const MessageCodec& require_codec(std::string_view type_name, const std::string&
   if (const MessageCodec* c = find_codec(type_name)) return *c;
   throw InputError("topic '" + topic + "': message type '" + std::string(type_name) +
                    "' has no IDL type, so it cannot cross a process" +
-                   text::did_you_mean(type_name, codec_type_names()) + "; types with one: " +
-                   text::quoted_list(codec_type_names()));
+                   text::did_you_mean(type_name, codec_type_names()) +
+                   "; types with one: " + text::quoted_list(codec_type_names()));
 }
 
 // Samples taken per dds_take call (loaned: no copy inside Cyclone).

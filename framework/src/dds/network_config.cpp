@@ -63,8 +63,8 @@ NetworkConfig load_network_config(const std::filesystem::path& file) {
   if (!root.is_map())
     throw InputError(root.where().known() ? root.where() : SourceLocation{file.string(), 1, 1},
                      "a DDS deploy config must be a map with 'interfaces' and 'peers'");
-  static const std::vector<std::string> keys = {"osprey_dds", "description", "interfaces", "peers", "allow_multicast",
-                                                "max_auto_participant_index"};
+  static const std::vector<std::string> keys = {"osprey_dds", "description",     "interfaces",
+                                                "peers",      "allow_multicast", "max_auto_participant_index"};
   check_keys(root, keys, "a DDS deploy config");
   NetworkConfig c;
   c.source = file.string();
@@ -104,7 +104,8 @@ std::string to_cyclone_xml(const NetworkConfig& c) {
     } else if (is_interface_name(i)) {
       xml += "<NetworkInterface name=\"" + i + "\"/>";
     } else {
-      throw InputError("DDS network config '" + c.source + "': interface '" + i + "' is neither an IPv4 address nor a name");
+      throw InputError("DDS network config '" + c.source + "': interface '" + i +
+                       "' is neither an IPv4 address nor a name");
     }
   }
   xml += "</Interfaces><AllowMulticast>";

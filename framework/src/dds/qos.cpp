@@ -30,8 +30,8 @@ std::string choice(const Value& v, const std::vector<std::string>& allowed, cons
 
 double duration(const Value& v, const std::string& what) {
   if (!v.is_number() || !(v.as_double() > 0) || !(v.as_double() <= kMaxDurationS))
-    throw InputError(v.where(), "qos '" + what + "' must be a positive number of seconds (<= 1e9), got " +
-                                    to_display_string(v));
+    throw InputError(v.where(),
+                     "qos '" + what + "' must be a positive number of seconds (<= 1e9), got " + to_display_string(v));
   return v.as_double();
 }
 
@@ -62,7 +62,8 @@ QosSpec parse_qos(const Value& v, const QosSpec& defaults) {
     } else if (h->is_int() && h->as_int() >= 1 && h->as_int() <= 100000) {
       q.history_depth = static_cast<std::int32_t>(h->as_int());
     } else {
-      throw InputError(h->where(), "qos 'history' must be a depth in [1, 100000] or 'all', got " + to_display_string(*h));
+      throw InputError(h->where(),
+                       "qos 'history' must be a depth in [1, 100000] or 'all', got " + to_display_string(*h));
     }
   }
   if (const Value* d = v.find("deadline")) q.deadline_s = duration(*d, "deadline");
@@ -84,16 +85,16 @@ std::string to_string(const QosSpec& q) {
 Qos::Qos() : qos_(dds_create_qos()) {}
 
 Qos::Qos(const QosSpec& s) : Qos() {
-  dds_qset_reliability(qos_, s.reliability == QosSpec::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
-                                                                               : DDS_RELIABILITY_BEST_EFFORT,
-                       DDS_MSECS(100));
+  dds_qset_reliability(
+      qos_, s.reliability == QosSpec::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+      DDS_MSECS(100));
   if (s.history_depth == 0) {
     dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
   } else {
     dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, s.history_depth);
   }
-  dds_qset_durability(qos_, s.durability == QosSpec::Durability::kVolatile ? DDS_DURABILITY_VOLATILE
-                                                                            : DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_durability(
+      qos_, s.durability == QosSpec::Durability::kVolatile ? DDS_DURABILITY_VOLATILE : DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_deadline(qos_, s.deadline_s ? to_dds(*s.deadline_s) : DDS_INFINITY);
   dds_qset_lifespan(qos_, s.lifespan_s ? to_dds(*s.lifespan_s) : DDS_INFINITY);
 }
@@ -118,15 +119,15 @@ QosSpec to_qos_spec(const dds_qos_t* qos) {
   dds_reliability_kind_t reliability;
   dds_duration_t blocking;
   if (dds_qget_reliability(qos, &reliability, &blocking))
-    q.reliability = reliability == DDS_RELIABILITY_RELIABLE ? QosSpec::Reliability::kReliable
-                                                            : QosSpec::Reliability::kBestEffort;
+    q.reliability =
+        reliability == DDS_RELIABILITY_RELIABLE ? QosSpec::Reliability::kReliable : QosSpec::Reliability::kBestEffort;
   dds_history_kind_t history;
   std::int32_t depth = 1;
   if (dds_qget_history(qos, &history, &depth)) q.history_depth = history == DDS_HISTORY_KEEP_ALL ? 0 : depth;
   dds_durability_kind_t durability;
   if (dds_qget_durability(qos, &durability))
-    q.durability = durability == DDS_DURABILITY_VOLATILE ? QosSpec::Durability::kVolatile
-                                                         : QosSpec::Durability::kTransientLocal;
+    q.durability =
+        durability == DDS_DURABILITY_VOLATILE ? QosSpec::Durability::kVolatile : QosSpec::Durability::kTransientLocal;
   dds_duration_t d;
   if (dds_qget_deadline(qos, &d) && d != DDS_INFINITY) q.deadline_s = static_cast<double>(d) * 1e-9;
   if (dds_qget_lifespan(qos, &d) && d != DDS_INFINITY) q.lifespan_s = static_cast<double>(d) * 1e-9;

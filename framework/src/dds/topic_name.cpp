@@ -11,7 +11,8 @@ bool allowed(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c =
 std::string topic_component(std::string_view part) {
   if (part.empty()) return "_";
   std::string out(part);
-  std::replace_if(out.begin(), out.end(), [](char c) { return !allowed(c); }, '_');
+  std::replace_if(
+      out.begin(), out.end(), [](char c) { return !allowed(c); }, '_');
   return out;
 }
 

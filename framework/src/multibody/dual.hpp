@@ -20,7 +20,7 @@ struct alignas(16) Dual {
   double d[W];  // derivatives first: keeps them 16-byte aligned
   double v;
 
-  Dual() = default;  // trivial: members are assigned before use
+  Dual() = default;                                 // trivial: members are assigned before use
   OSPREY_MB_INLINE Dual(double value) : v(value) {  // NOLINT(google-explicit-constructor): a constant
     for (int k = 0; k < W; ++k) d[k] = 0.0;
   }

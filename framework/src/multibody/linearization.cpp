@@ -12,8 +12,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "osprey/multibody/model.hpp"
 #include "model_impl.hpp"
+#include "osprey/multibody/model.hpp"
 
 namespace osprey::multibody {
 
@@ -54,8 +54,7 @@ void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorX
   const geometry::Matrix6 L6 = dt * geometry::dcay(-xi);
   const geometry::Matrix6 Ad_inv = geometry::Ad(geometry::cay(xi).inverse());
   const Eigen::Matrix3d G = dt * geometry::hat(gamma);
-  auto fill = [&](double* col, const double* y_src, double y_scale, int unit_v, int unit_r,
-                  const double* top_add) {
+  auto fill = [&](double* col, const double* y_src, double y_scale, int unit_v, int unit_r, const double* top_add) {
     // col: one column of A or B_k (ndx entries); y = y_scale * y_src (+ e_unit_v), or 0 if null.
     double* y = col + 6 + n;
     if (y_src != nullptr) {
@@ -87,14 +86,11 @@ void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorX
   (void)ndx;
 }
 
-void Model::linearize_finite_differences(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u,
-                                         double dt, Eigen::Ref<MatrixXd> A, Eigen::Ref<MatrixXd> Bk,
-                                         double eps) const {
+void Model::linearize_finite_differences(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
+                                         Eigen::Ref<MatrixXd> A, Eigen::Ref<MatrixXd> Bk, double eps) const {
   const detail::ModelImpl& m = *impl_;
-  require(A.rows() == m.ndx && A.cols() == m.ndx, "linearize_finite_differences",
-          "A must be ndx x ndx");
-  require(Bk.rows() == m.ndx && Bk.cols() == m.nu, "linearize_finite_differences",
-          "B must be ndx x nu");
+  require(A.rows() == m.ndx && A.cols() == m.ndx, "linearize_finite_differences", "A must be ndx x ndx");
+  require(Bk.rows() == m.ndx && Bk.cols() == m.nu, "linearize_finite_differences", "B must be ndx x nu");
   require(eps > 0.0, "linearize_finite_differences", "eps must be positive");
   detail::DataImpl& d = *data.impl_;
   require(d.owner == &m, "linearize_finite_differences", "data was created by another model");

@@ -8,18 +8,18 @@
 #include <set>
 #include <sstream>
 
-#include <Eigen/Geometry>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
 
 #include "osprey/multibody/model_error.hpp"
 #include "validation.hpp"
 
 namespace osprey::multibody {
 
-using geometry::Pose;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+using geometry::Pose;
 
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
   std::string best;
@@ -114,9 +114,7 @@ struct UrdfReader {
       if (!child) fail("joint '" + joint->name + "' names a missing child link '" + joint->child_link_name + "'");
       const Pose origin = placement * to_pose(joint->parent_to_joint_origin_transform);
       switch (joint->type) {
-        case urdf::Joint::FIXED:
-          visit(*child, body, origin);
-          break;
+        case urdf::Joint::FIXED: visit(*child, body, origin); break;
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:
         case urdf::Joint::PRISMATIC: {
@@ -148,8 +146,8 @@ struct UrdfReader {
           const char* type = joint->type == urdf::Joint::FLOATING ? "floating"
                              : joint->type == urdf::Joint::PLANAR ? "planar"
                                                                   : "unknown";
-          fail("joint '" + joint->name + "' (child link '" + child->name + "') has unsupported type '" +
-               type + "'; expected revolute, continuous, prismatic or fixed (only the base floats)");
+          fail("joint '" + joint->name + "' (child link '" + child->name + "') has unsupported type '" + type +
+               "'; expected revolute, continuous, prismatic or fixed (only the base floats)");
         }
       }
     }
@@ -216,8 +214,9 @@ RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::st
   text << in.rdbuf();
   reader.urdf = urdf::parseURDF(text.str());
   if (!reader.urdf) {
-    reader.fail("malformed URDF: urdfdom could not parse it (expected well-formed XML with one <robot> "
-                "whose links form a tree)");
+    reader.fail(
+        "malformed URDF: urdfdom could not parse it (expected well-formed XML with one <robot> "
+        "whose links form a tree)");
   }
   const urdf::LinkConstSharedPtr root = reader.urdf->getRoot();
   if (!root) reader.fail("malformed URDF: no root link");
@@ -277,8 +276,8 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
     }
 
     // Rotors: each key from the rotor entry or else from rotor_defaults.
-    const std::vector<std::string> rotor_keys = {"name", "position", "axis", "spin", "thrust_constant",
-                                                 "moment_constant", "min_speed", "max_speed"};
+    const std::vector<std::string> rotor_keys = {
+        "name", "position", "axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"};
     YAML::Node defaults = root["rotor_defaults"];
     if (defaults) {
       if (!defaults.IsMap()) y.fail(defaults.Mark(), "'rotor_defaults' must be a map");
@@ -294,7 +293,8 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
       auto get = [&](const std::string& key) {
         if (const YAML::Node node = r[key]) return node;
         if (defaults && defaults[key]) return YAML::Node(defaults[key]);
-        y.fail(r.Mark(), "rotor " + std::to_string(i + 1) + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
+        y.fail(r.Mark(),
+               "rotor " + std::to_string(i + 1) + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
       };
       RotorDescription rotor;
       rotor.name = r["name"] ? y.string_value(r["name"], "name") : "rotor_" + std::to_string(i + 1);
@@ -332,7 +332,8 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
         const std::string joint = it->first.as<std::string>();
         const auto found = std::find(joint_names.begin(), joint_names.end(), joint);
         if (found == joint_names.end()) {
-          y.fail(it->first.Mark(), "'" + joint + "' is not an actuated joint of the URDF" + did_you_mean(joint, joint_names));
+          y.fail(it->first.Mark(),
+                 "'" + joint + "' is not an actuated joint of the URDF" + did_you_mean(joint, joint_names));
         }
         const double limit = y.number(it->second, joint);
         if (!(limit > 0.0)) y.fail(it->second.Mark(), "torque limit of '" + joint + "' must be > 0");
@@ -356,7 +357,8 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
 void add_point_mass(RobotDescription& d, const std::string& frame, double mass) {
   if (!(mass >= 0.0) || !std::isfinite(mass))
     throw ModelError(d.source + ": a payload mass must be finite and >= 0, got " + std::to_string(mass));
-  const auto it = std::find_if(d.frames.begin(), d.frames.end(), [&](const FrameDescription& f) { return f.name == frame; });
+  const auto it =
+      std::find_if(d.frames.begin(), d.frames.end(), [&](const FrameDescription& f) { return f.name == frame; });
   if (it == d.frames.end()) throw ModelError(d.source + ": no frame '" + frame + "' to attach a payload to");
   if (mass == 0.0) return;
   InertiaDescription& in = d.bodies.at(static_cast<std::size_t>(it->body)).inertia;

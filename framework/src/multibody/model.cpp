@@ -11,19 +11,19 @@
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 
-#include "osprey/multibody/loader.hpp"
 #include "model_impl.hpp"
+#include "osprey/multibody/loader.hpp"
 #include "rnea.hpp"
 #include "validation.hpp"
 
 namespace osprey::multibody {
 
-using geometry::hat;
-using geometry::Pose;
 using Eigen::Matrix3d;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
+using geometry::hat;
+using geometry::Pose;
 
 namespace {
 
@@ -37,9 +37,7 @@ std::string where(const RobotDescription& d) {
   return "robot description '" + d.name + "': ";
 }
 
-[[noreturn]] void fail(const RobotDescription& d, const std::string& message) {
-  throw ModelError(where(d) + message);
-}
+[[noreturn]] void fail(const RobotDescription& d, const std::string& message) { throw ModelError(where(d) + message); }
 
 /// Spatial inertia of a body about its link origin from mass, COM and inertia about the COM.
 void set_inertia(detail::Body& body, const InertiaDescription& in) {
@@ -196,8 +194,7 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
   const MatrixXd& M = data.mass_matrix();
   for (int j = 0; j < impl_->n; ++j) {
     if (!(M(6 + j, 6 + j) > 1e-12)) {
-      fail(impl_->description, "joint '" +
-                                   impl_->description.bodies[static_cast<std::size_t>(j + 1)].joint_name +
+      fail(impl_->description, "joint '" + impl_->description.bodies[static_cast<std::size_t>(j + 1)].joint_name +
                                    "' moves no mass or inertia: the mass matrix is singular");
     }
   }
@@ -458,8 +455,7 @@ void crba(const detail::ModelImpl& m, detail::DataImpl& d) {
 
 /// Joint transforms for the dynamics (rnea<false>, crba): like detail::joint_transform, but the
 /// axis-aligned revolute fast path needs only (c, s), not E.
-void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d,
-                             const Eigen::Ref<const VectorXd>& r) {
+void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d, const Eigen::Ref<const VectorXd>& r) {
   for (std::size_t i = 1; i < m.bodies.size(); ++i) {
     const detail::Body& body = m.bodies[i];
     detail::RneaBody<double>& w = d.work[i];
@@ -475,8 +471,8 @@ void update_joint_transforms(const detail::ModelImpl& m, detail::DataImpl& d,
 
 /// Double-precision RNEA using the generic template on a scratch RneaBody array built over d.work.
 void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d& R,
-                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v,
-                 const double* a, VectorXd& tau);
+                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v, const double* a,
+                 VectorXd& tau);
 
 }  // namespace
 
@@ -498,8 +494,7 @@ void Model::compute_bias(Data& data, const Matrix3d& R, const Eigen::Ref<const V
 }
 
 void Model::inverse_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<const VectorXd>& r,
-                             const Eigen::Ref<const VectorXd>& v,
-                             const Eigen::Ref<const VectorXd>& a) const {
+                             const Eigen::Ref<const VectorXd>& v, const Eigen::Ref<const VectorXd>& a) const {
   detail::DataImpl& d = *data.impl_;
   require(d.owner == impl_.get(), "inverse_dynamics", "data was created by another model");
   require(r.size() == impl_->n && v.size() == impl_->nv && a.size() == impl_->nv, "inverse_dynamics",
@@ -510,13 +505,11 @@ void Model::inverse_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
 }
 
 void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<const VectorXd>& r,
-                             const Eigen::Ref<const VectorXd>& v,
-                             const Eigen::Ref<const VectorXd>& u) const {
+                             const Eigen::Ref<const VectorXd>& v, const Eigen::Ref<const VectorXd>& u) const {
   detail::DataImpl& d = *data.impl_;
   const detail::ModelImpl& m = *impl_;
   require(d.owner == &m, "forward_dynamics", "data was created by another model");
-  require(r.size() == m.n && v.size() == m.nv && u.size() == m.nu, "forward_dynamics",
-          "r, v or u has the wrong size");
+  require(r.size() == m.n && v.size() == m.nv && u.size() == m.nu, "forward_dynamics", "r, v or u has the wrong size");
   update_joint_transforms(m, d, r);
   crba(m, d);
   rnea_double(m, d, R, r, v, d.zero_nv.data(), d.b);
@@ -538,23 +531,22 @@ void Model::forward_dynamics(Data& data, const Matrix3d& R, const Eigen::Ref<con
   detail::cholesky_solve(d.L, d.L_inv_diag, d.vdot);  // paper (3): vdot = M^-1 (B u - b)
 }
 
-void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
-                 State& x_next) const {
+void Model::step(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt, State& x_next) const {
   const detail::ModelImpl& m = *impl_;
   require(x_next.r.size() == m.n && x_next.v.size() == m.nv, "step", "x_next has the wrong size");
   forward_dynamics(data, x.g.R, x.r, x.v, u);
   detail::DataImpl& d = *data.impl_;
-  d.v_next = x.v + dt * d.vdot;                            // (7)
-  x_next.r = x.r + dt * d.v_next.tail(m.n);                // (6)
+  d.v_next = x.v + dt * d.vdot;              // (7)
+  x_next.r = x.r + dt * d.v_next.tail(m.n);  // (6)
   const geometry::Vector6 xi = dt * d.v_next.head<6>();
-  x_next.g = x.g * geometry::cay(xi);                      // (5)
+  x_next.g = x.g * geometry::cay(xi);  // (5)
   x_next.v = d.v_next;
 }
 
 void Model::integrate(const State& x, const Eigen::Ref<const VectorXd>& dx, State& out) const {
   const detail::ModelImpl& m = *impl_;
-  require(dx.size() == m.ndx && x.r.size() == m.n && out.r.size() == m.n && out.v.size() == m.nv,
-          "integrate", "size mismatch");
+  require(dx.size() == m.ndx && x.r.size() == m.n && out.r.size() == m.n && out.v.size() == m.nv, "integrate",
+          "size mismatch");
   out.g = x.g * geometry::cay(dx.head<6>());
   out.r = x.r + dx.segment(6, m.n);
   out.v = x.v + dx.tail(m.nv);
@@ -562,8 +554,7 @@ void Model::integrate(const State& x, const Eigen::Ref<const VectorXd>& dx, Stat
 
 void Model::difference(const State& x0, const State& x1, Eigen::Ref<VectorXd> dx) const {
   const detail::ModelImpl& m = *impl_;
-  require(dx.size() == m.ndx && x0.r.size() == m.n && x1.r.size() == m.n, "difference",
-          "size mismatch");
+  require(dx.size() == m.ndx && x0.r.size() == m.n && x1.r.size() == m.n, "difference", "size mismatch");
   dx.head<6>() = geometry::lift(x1.g, x0.g);
   dx.segment(6, m.n) = x1.r - x0.r;
   dx.tail(m.nv) = x1.v - x0.v;
@@ -581,8 +572,7 @@ VectorXd Model::hover_controls(Data& data, const Eigen::Ref<const VectorXd>& r) 
   const double residual = (Bb * u.head(m.nrot) - b.head<6>()).norm();
   if (!(residual <= 1e-9 * std::max(1.0, b.head<6>().norm()))) {
     std::ostringstream out;
-    out << "the rotors cannot hold the base still at this joint configuration (wrench residual "
-        << residual << ")";
+    out << "the rotors cannot hold the base still at this joint configuration (wrench residual " << residual << ")";
     fail(m.description, out.str());
   }
   return u;
@@ -591,8 +581,8 @@ VectorXd Model::hover_controls(Data& data, const Eigen::Ref<const VectorXd>& r) 
 namespace {
 
 void rnea_double(const detail::ModelImpl& m, detail::DataImpl& d, const Matrix3d& R,
-                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v,
-                 const double* a, VectorXd& tau) {
+                 const Eigen::Ref<const VectorXd>& r, const Eigen::Ref<const VectorXd>& v, const double* a,
+                 VectorXd& tau) {
   // Gravity in base link axes: R^T g.
   const Vector3d gravity_in_base = R.transpose() * m.gravity;
   detail::rnea<false>(m, gravity_in_base, r.data(), v.data(), a, d.work.data(), tau.data());
@@ -788,8 +778,7 @@ inline void store_pair(double* p, Pair x) { std::memcpy(p, &x, sizeof(Pair)); }
 
 /// The row solve on rows [r0, r0 + 8) of BT: the 8 entries of the column being solved stay in
 /// four registers while the earlier columns are subtracted.
-void cholesky_solve_rows_block8(const double* l, const double* inv_diag, double* X, Eigen::Index n,
-                                Eigen::Index ld) {
+void cholesky_solve_rows_block8(const double* l, const double* inv_diag, double* X, Eigen::Index n, Eigen::Index ld) {
 #if defined(__GNUC__)
   for (Eigen::Index j = 0; j < n; ++j) {  // Y L^T = BT
     double* xj = X + j * ld;
@@ -876,9 +865,7 @@ Data& Data::operator=(Data&&) noexcept = default;
 Data::~Data() = default;
 
 const Pose& Data::body_pose(int body) const { return impl_->world.at(static_cast<std::size_t>(body)); }
-const Pose& Data::body_pose_in_base(int body) const {
-  return impl_->in_base.at(static_cast<std::size_t>(body));
-}
+const Pose& Data::body_pose_in_base(int body) const { return impl_->in_base.at(static_cast<std::size_t>(body)); }
 const MatrixXd& Data::mass_matrix() const { return impl_->M; }
 const VectorXd& Data::bias() const { return impl_->b; }
 const VectorXd& Data::generalized_forces() const { return impl_->tau; }

@@ -39,12 +39,12 @@ struct V3 {
 /// Per-body workspace of rnea() for scalar S.
 template <class S>
 struct RneaBody {
-  Mat3<S> E;      // link frame in parent frame: rotation (general revolute axes; see Body::axis_index)
-  Vec3<S> p;      // ... and position (prismatic joints; revolute ones use Body::p_tree)
-  S c, s;         // cos and sin of the joint angle (revolute)
-  V3<S> w, v;     // spatial velocity
-  V3<S> aw, av;   // spatial acceleration (gravity included as a base acceleration)
-  V3<S> n, f;     // spatial force transmitted by the joint
+  Mat3<S> E;     // link frame in parent frame: rotation (general revolute axes; see Body::axis_index)
+  Vec3<S> p;     // ... and position (prismatic joints; revolute ones use Body::p_tree)
+  S c, s;        // cos and sin of the joint angle (revolute)
+  V3<S> w, v;    // spatial velocity
+  V3<S> aw, av;  // spatial acceleration (gravity included as a base acceleration)
+  V3<S> n, f;    // spatial force transmitted by the joint
 };
 
 /// One body as the recursive algorithms need it: everything in the body's link frame, the joint
@@ -58,11 +58,11 @@ struct Body {
   // axis is +-e_k. Then E(r) = Rot(e_k, axis_sign r) and rotations cost 4 products, not 9.
   int axis_index = -1;  // k in {0, 1, 2}, or -1 for the general case
   double axis_sign = 1.0;
-  int axis_a = 1, axis_b = 2;  // (k + 1) % 3 and (k + 2) % 3: e_a x e_b = e_k
+  int axis_a = 1, axis_b = 2;                            // (k + 1) % 3 and (k + 2) % 3: e_a x e_b = e_k
   Eigen::Matrix3d E_tree = Eigen::Matrix3d::Identity();  // link frame at r = 0 in parent frame
   Eigen::Vector3d p_tree = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d EK = Eigen::Matrix3d::Zero();   // E_tree hat(axis)
-  Eigen::Matrix3d EK2 = Eigen::Matrix3d::Zero();  // E_tree hat(axis)^2
+  Eigen::Matrix3d EK = Eigen::Matrix3d::Zero();      // E_tree hat(axis)
+  Eigen::Matrix3d EK2 = Eigen::Matrix3d::Zero();     // E_tree hat(axis)^2
   Eigen::Vector3d E_axis = Eigen::Vector3d::Zero();  // E_tree axis
   // Spatial inertia about the link origin: I (w, v) = (I_O w + h x v, m v - h x w).
   double mass = 0.0;
@@ -82,9 +82,8 @@ struct Body {
 class InverseDynamicsDerivatives {
  public:
   virtual ~InverseDynamicsDerivatives() = default;
-  virtual void compute(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base,
-                       const Eigen::VectorXd& r, const Eigen::VectorXd& v, const Eigen::VectorXd& a,
-                       Eigen::MatrixXd& DT) = 0;
+  virtual void compute(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const Eigen::VectorXd& r,
+                       const Eigen::VectorXd& v, const Eigen::VectorXd& a, Eigen::MatrixXd& DT) = 0;
 };
 
 /// Makes the AD workspace for a model (chooses the dual-number width from n).
@@ -149,7 +148,7 @@ struct DataImpl {
   std::vector<RneaBody<double>> work;  // joint transforms and RNEA workspace
   std::vector<CompositeInertia> composite;
   Eigen::MatrixXd M;
-  Eigen::MatrixXd L;  // Cholesky factor of M
+  Eigen::MatrixXd L;           // Cholesky factor of M
   Eigen::VectorXd L_inv_diag;  // 1 / L_jj
   Eigen::VectorXd b, tau, vdot, zero_nv, rhs, v_next;
   // Linearization workspace.

@@ -66,16 +66,14 @@ OSPREY_MB_INLINE V3<S> cross(const Eigen::Vector3d& c, const V3<S>& a) {
 /// E x for a matrix E of scalar T (double or S).
 template <class S, class T>
 OSPREY_MB_INLINE V3<S> mul(const Mat3<T>& E, const V3<S>& x) {
-  return V3<S>{{E(0, 0) * x[0] + E(0, 1) * x[1] + E(0, 2) * x[2],
-                E(1, 0) * x[0] + E(1, 1) * x[1] + E(1, 2) * x[2],
+  return V3<S>{{E(0, 0) * x[0] + E(0, 1) * x[1] + E(0, 2) * x[2], E(1, 0) * x[0] + E(1, 1) * x[1] + E(1, 2) * x[2],
                 E(2, 0) * x[0] + E(2, 1) * x[1] + E(2, 2) * x[2]}};
 }
 
 /// E^T x for a matrix E of scalar T (double or S).
 template <class S, class T>
 OSPREY_MB_INLINE V3<S> mul_transpose(const Mat3<T>& E, const V3<S>& x) {
-  return V3<S>{{E(0, 0) * x[0] + E(1, 0) * x[1] + E(2, 0) * x[2],
-                E(0, 1) * x[0] + E(1, 1) * x[1] + E(2, 1) * x[2],
+  return V3<S>{{E(0, 0) * x[0] + E(1, 0) * x[1] + E(2, 0) * x[2], E(0, 1) * x[0] + E(1, 1) * x[1] + E(2, 1) * x[2],
                 E(0, 2) * x[0] + E(1, 2) * x[1] + E(2, 2) * x[2]}};
 }
 
@@ -178,8 +176,8 @@ OSPREY_MB_INLINE void joint_transform(const Body& body, const S& q, RneaBody<S>&
 /// @param gravity_in_base R^T g_world. @param r joint positions (n). @param qd velocity v (6+n).
 /// @param qdd acceleration a (6+n). @param tau output (6+n).
 template <bool kComputeTransforms, class S>
-void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const S* r, const S* qd,
-          const double* qdd, RneaBody<S>* work, S* tau) {
+void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const S* r, const S* qd, const double* qdd,
+          RneaBody<S>* work, S* tau) {
   const Body* bodies = model.bodies.data();
   const int nb = static_cast<int>(model.bodies.size());
   {
@@ -188,8 +186,7 @@ void rnea(const ModelImpl& model, const Eigen::Vector3d& gravity_in_base, const 
     x.v = make3(qd[3], qd[4], qd[5]);
     // Gravity as a fictitious upward acceleration of the base (Featherstone's trick).
     x.aw = make3(S(qdd[0]), S(qdd[1]), S(qdd[2]));
-    x.av = make3(S(qdd[3] - gravity_in_base[0]), S(qdd[4] - gravity_in_base[1]),
-                 S(qdd[5] - gravity_in_base[2]));
+    x.av = make3(S(qdd[3] - gravity_in_base[0]), S(qdd[4] - gravity_in_base[1]), S(qdd[5] - gravity_in_base[2]));
     body_force(bodies[0], x);
   }
   for (int i = 1; i < nb; ++i) {

@@ -26,13 +26,13 @@ std::string inertia_problem(const InertiaDescription& inertia) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d l = eig.eigenvalues();  // ascending
   if (!(l[0] > 0.0)) {
-    out << "rotational inertia must be symmetric positive definite, its eigenvalues are (" << l[0]
-        << ", " << l[1] << ", " << l[2] << ")";
+    out << "rotational inertia must be symmetric positive definite, its eigenvalues are (" << l[0] << ", " << l[1]
+        << ", " << l[2] << ")";
     return out.str();
   }
   if (l[0] + l[1] < l[2] * (1.0 - 1e-9)) {
-    out << "rotational inertia violates the triangle inequality of a rigid body: principal moments ("
-        << l[0] << ", " << l[1] << ", " << l[2] << ") need J1 + J2 >= J3";
+    out << "rotational inertia violates the triangle inequality of a rigid body: principal moments (" << l[0] << ", "
+        << l[1] << ", " << l[2] << ") need J1 + J2 >= J3";
     return out.str();
   }
   return {};

@@ -176,8 +176,8 @@ ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::
       a.with_control = k < s.N && t.residual->uses_control();
       a.data = t.residual->create_data(m);
       const int nr = t.residual->size();
-      if (a.data->r.size() != nr || a.data->Rx.rows() != nr || a.data->Rx.cols() != s.ndx ||
-          a.data->Ru.rows() != nr || a.data->Ru.cols() != s.nu)
+      if (a.data->r.size() != nr || a.data->Rx.rows() != nr || a.data->Rx.cols() != s.ndx || a.data->Ru.rows() != nr ||
+          a.data->Ru.cols() != s.nu)
         throw InputError(what + "residual '" + t.residual->name() + "' created a workspace of the wrong size");
       a.offset = offset;
       offset += nr;
@@ -289,8 +289,10 @@ void ProblemEvaluator::stage_residual(int k, const Eigen::Ref<const Eigen::Vecto
     const int n = static_cast<int>(d.r.size());
     r.segment(a.offset, n) = d.r;
     Rx.middleRows(a.offset, n) = d.Rx;
-    if (a.with_control) Ru.middleRows(a.offset, n) = d.Ru;
-    else Ru.middleRows(a.offset, n).setZero();
+    if (a.with_control)
+      Ru.middleRows(a.offset, n) = d.Ru;
+    else
+      Ru.middleRows(a.offset, n).setZero();
   }
 }
 
@@ -353,13 +355,11 @@ void ProblemEvaluator::shift_warm_start(const Trajectory& previous, Trajectory& 
   if (&previous == &traj) {
     // In place: reading u_{k+1} before it is overwritten.
     shape(traj);
-    for (int k = 0; k + 1 < s.N; ++k)
-      traj.u[static_cast<std::size_t>(k)] = traj.u[static_cast<std::size_t>(k) + 1];
+    for (int k = 0; k + 1 < s.N; ++k) traj.u[static_cast<std::size_t>(k)] = traj.u[static_cast<std::size_t>(k) + 1];
   } else {
     shape(traj);
     const std::size_t m = previous.u.size();
-    for (std::size_t k = 0; k < static_cast<std::size_t>(s.N); ++k)
-      traj.u[k] = previous.u[std::min(k + 1, m - 1)];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(s.N); ++k) traj.u[k] = previous.u[std::min(k + 1, m - 1)];
   }
   rollout(traj);
 }

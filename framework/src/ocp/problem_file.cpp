@@ -21,19 +21,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"osprey_problem", "name",     "description", "include", "model",
+const std::vector<std::string> kTopKeys = {"osprey_problem", "name",     "description", "include",   "model",
                                            "horizon",        "duration", "dt",          "tip_frame", "initial_state",
-                                           "costs",          "bounds",   "u_guess",     "solver",  "budget"};
+                                           "costs",          "bounds",   "u_guess",     "solver",    "budget"};
 const std::vector<std::string> kSpecKeys = {"plugin", "params"};
-const std::vector<std::string> kStateKeys = {"position",         "quaternion",      "joints", "angular_velocity",
+const std::vector<std::string> kStateKeys = {"position",        "quaternion",       "joints", "angular_velocity",
                                              "linear_velocity", "joint_velocities", "x"};
 const std::vector<std::string> kStateWeightKeys = {"orientation",      "position",        "joints",
                                                    "angular_velocity", "linear_velocity", "joint_velocities"};
 const std::vector<std::string> kControlWeightKeys = {"rotors", "joint_torques"};
-const std::vector<std::string> kCostTypes = {"state",       "control",          "tip_position", "frame_position",
+const std::vector<std::string> kCostTypes = {"state",        "control",          "tip_position", "frame_position",
                                              "joint_limits", "ground_clearance", "tilt"};
-const std::vector<std::string> kCommonCostKeys = {"type", "name", "description", "stages", "at_time", "times",
-                                                  "weight_unit"};
+const std::vector<std::string> kCommonCostKeys = {"type",    "name",  "description", "stages",
+                                                  "at_time", "times", "weight_unit"};
 const std::vector<std::string> kBoundsKeys = {"u_min", "u_max"};
 const std::vector<std::string> kBudgetKeys = {"max_iterations", "max_time_s"};
 constexpr int kMaxIncludeDepth = 8;
@@ -44,11 +44,16 @@ std::vector<std::string> cost_keys(const std::string& type) {
   const auto add = [&](std::initializer_list<const char*> more) {
     for (const char* k : more) keys.emplace_back(k);
   };
-  if (type == "state" || type == "control" || type == "tip_position") add({"target", "weights"});
-  else if (type == "frame_position") add({"frame", "target", "weights"});
-  else if (type == "joint_limits") add({"lower", "upper", "margin", "weight"});
-  else if (type == "ground_clearance") add({"frames", "height", "weight"});
-  else if (type == "tilt") add({"max_tilt_deg", "max_tilt", "weight"});
+  if (type == "state" || type == "control" || type == "tip_position")
+    add({"target", "weights"});
+  else if (type == "frame_position")
+    add({"frame", "target", "weights"});
+  else if (type == "joint_limits")
+    add({"lower", "upper", "margin", "weight"});
+  else if (type == "ground_clearance")
+    add({"frames", "height", "weight"});
+  else if (type == "tilt")
+    add({"max_tilt_deg", "max_tilt", "weight"});
   return keys;
 }
 
@@ -157,7 +162,8 @@ Value load_tree(const fs::path& file, int depth, std::vector<fs::path>& stack, c
     for (const auto& f : stack) chain += f.filename().string() + " -> ";
     throw InputError(included_at, "include cycle: " + chain + canonical.filename().string());
   }
-  if (fs::is_directory(canonical)) throw InputError(included_at, "'" + file.string() + "' is a directory, not a problem file");
+  if (fs::is_directory(canonical))
+    throw InputError(included_at, "'" + file.string() + "' is a directory, not a problem file");
   Value root = load_yaml_file(file);
   if (root.is_null()) throw InputError(SourceLocation{file.string(), 1, 1}, "the problem file is empty");
   if (!root.is_map())
@@ -186,7 +192,8 @@ Value load_tree(const fs::path& file, int depth, std::vector<fs::path>& stack, c
 std::pair<std::vector<std::string>, std::string> split_override(const std::string& text, const SourceLocation& where) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(where, "override '" + text + "' must be KEY=VALUE, e.g. horizon=100 or solver.plugin=gauss_newton");
+    throw InputError(where,
+                     "override '" + text + "' must be KEY=VALUE, e.g. horizon=100 or solver.plugin=gauss_newton");
   std::vector<std::string> path;
   const std::string key = text.substr(0, eq);
   std::size_t start = 0;
@@ -210,8 +217,8 @@ Value* list_element(Value& list, const std::string& key, const SourceLocation& w
   if (!key.empty() && std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     const std::size_t i = std::stoul(key);
     if (i >= items.size())
-      throw InputError(where, "override index " + key + " is out of range: the list has " + std::to_string(items.size()) +
-                                  " entries");
+      throw InputError(where, "override index " + key + " is out of range: the list has " +
+                                  std::to_string(items.size()) + " entries");
     return &items[i];
   }
   std::vector<std::string> names;
@@ -245,8 +252,10 @@ void apply_override(Value& root, const std::vector<std::string>& path, Value val
     }
     if (cursor->is_list()) {
       Value* element = list_element(*cursor, path[i], where);
-      if (last) *element = std::move(value);
-      else cursor = element;
+      if (last)
+        *element = std::move(value);
+      else
+        cursor = element;
       continue;
     }
     if (!cursor->is_map())
@@ -271,7 +280,7 @@ void apply_override(Value& root, const std::vector<std::string>& path, Value val
 struct Builder {
   explicit Builder(const DynamicsModel& m) : model(m) {}
   const DynamicsModel& model;
-  int n = 0;        ///< joints (floating-base models)
+  int n = 0;  ///< joints (floating-base models)
   int N = 0;
   double dt = 0.0;
   Eigen::VectorXd neutral;
@@ -299,11 +308,13 @@ struct Builder {
   Eigen::VectorXd state(const Value& v, const std::string& what) const {
     Eigen::VectorXd x = neutral;
     if (v.is_null()) return x;
-    require_map(v, what, "{position, quaternion, joints, angular_velocity, linear_velocity, joint_velocities} or {x: [...]}");
+    require_map(v, what,
+                "{position, quaternion, joints, angular_velocity, linear_velocity, joint_velocities} or {x: [...]}");
     check_keys(v, kStateKeys, what);
     if (const Value* flat = find_set(v, "x")) {
       if (v.as_map().size() > 1)
-        throw InputError(flat->where(), what + ": give either 'x' or the named parts (position, quaternion, ...), not both");
+        throw InputError(flat->where(),
+                         what + ": give either 'x' or the named parts (position, quaternion, ...), not both");
       x = numbers(*flat, model.nx(), what + ".x", false);
       if (model.floating_base()) {
         const double qn = x.segment<4>(3).norm();
@@ -313,9 +324,8 @@ struct Builder {
       return x;
     }
     if (!model.floating_base()) {
-      throw InputError(v.where(), what + ": model '" + model_name +
-                                      "' has no floating base; give the state as x: [" + std::to_string(model.nx()) +
-                                      " numbers]");
+      throw InputError(v.where(), what + ": model '" + model_name + "' has no floating base; give the state as x: [" +
+                                      std::to_string(model.nx()) + " numbers]");
     }
     if (const Value* p = find_set(v, "position")) x.head<3>() = numbers(*p, 3, what + ".position", false, "x y z");
     if (const Value* q = find_set(v, "quaternion")) {
@@ -326,8 +336,8 @@ struct Builder {
     if (const Value* j = find_set(v, "joints")) {
       if (j->is_string()) {
         if (j->as_string() != "neutral")
-          throw InputError(j->where(), what + ".joints must be a list of " + std::to_string(n) + " angles or 'neutral'" +
-                                           text::did_you_mean(j->as_string(), {"neutral"}));
+          throw InputError(j->where(), what + ".joints must be a list of " + std::to_string(n) +
+                                           " angles or 'neutral'" + text::did_you_mean(j->as_string(), {"neutral"}));
       } else {
         x.segment(7, n) = numbers(*j, n, what + ".joints", false);
       }
@@ -344,7 +354,8 @@ struct Builder {
   /// State weights (ndx, tangent order (omega, nu, r, ...)): one number, ndx numbers or a map of groups.
   Eigen::VectorXd state_weights(const Value& v, const std::string& what) const {
     const int ndx = model.ndx();
-    if (!v.is_map()) return nonnegative_numbers(v, ndx, what, "tangent order: orientation, position, joints, velocities");
+    if (!v.is_map())
+      return nonnegative_numbers(v, ndx, what, "tangent order: orientation, position, joints, velocities");
     if (!model.floating_base())
       throw InputError(v.where(), what + ": model '" + model_name + "' has no floating base; give one number or " +
                                       std::to_string(ndx) + " numbers");
@@ -401,8 +412,8 @@ struct Builder {
     const int f = model.frame_index(name);
     if (f < 0)
       throw InputError(v.where(), what + ": the model has no frame '" + name + "'" +
-                                      text::did_you_mean(name, model.frame_names()) + "; frames: " +
-                                      text::quoted_list(model.frame_names()));
+                                      text::did_you_mean(name, model.frame_names()) +
+                                      "; frames: " + text::quoted_list(model.frame_names()));
     return f;
   }
 };
@@ -447,7 +458,8 @@ std::pair<int, int> stage_range(const Value& c, const std::string& what, const s
     return {k, k};
   }
   if (!stages->is_list() || stages->as_list().size() != 2)
-    throw InputError(stages->where(), what + ".stages must be 'all', 'running', 'terminal', 'initial', K or [FIRST, LAST]");
+    throw InputError(stages->where(),
+                     what + ".stages must be 'all', 'running', 'terminal', 'initial', K or [FIRST, LAST]");
   const int a = integer(stages->as_list()[0], what + ".stages[0]", 0, N);
   const int e = integer(stages->as_list()[1], what + ".stages[1]", 0, N);
   if (a > e) throw InputError(stages->where(), what + ".stages: FIRST is after LAST");
@@ -472,7 +484,8 @@ CostTerm parse_cost(const Value& c, std::size_t index, Builder& b, std::string& 
   double scale = 1.0;
   if (const Value* unit = find_set(c, "weight_unit")) {
     const std::string u = require_string(*unit, w + ".weight_unit");
-    if (u == "per_second") scale = b.dt;
+    if (u == "per_second")
+      scale = b.dt;
     else if (u != "per_stage")
       throw InputError(unit->where(), w + ".weight_unit '" + u + "' is not a unit" +
                                           text::did_you_mean(u, {"per_stage", "per_second"}) +
@@ -480,8 +493,8 @@ CostTerm parse_cost(const Value& c, std::size_t index, Builder& b, std::string& 
   }
   const auto [first, last] = stage_range(c, w, type, b);
   if (type == "control" && first == b.N)
-    throw InputError(c.where(), w + ": a control cost needs a stage before the terminal stage N = " + std::to_string(b.N) +
-                                    " (the terminal stage has no control)");
+    throw InputError(c.where(), w + ": a control cost needs a stage before the terminal stage N = " +
+                                    std::to_string(b.N) + " (the terminal stage has no control)");
 
   const auto scalar_weight = [&](const std::string& key, double fallback) {
     const Value* v = find_set(c, key);
@@ -552,8 +565,8 @@ CostTerm parse_cost(const Value& c, std::size_t index, Builder& b, std::string& 
     const Value* rad = find_set(c, "max_tilt");
     if ((deg != nullptr) == (rad != nullptr))
       throw InputError(c.where(), w + ": give exactly one of 'max_tilt_deg' (degrees) and 'max_tilt' (radians)");
-    const double angle = deg ? nonnegative(*deg, w + ".max_tilt_deg") * std::numbers::pi / 180.0
-                             : nonnegative(*rad, w + ".max_tilt");
+    const double angle =
+        deg ? nonnegative(*deg, w + ".max_tilt_deg") * std::numbers::pi / 180.0 : nonnegative(*rad, w + ".max_tilt");
     if (angle > std::numbers::pi)
       throw InputError((deg ? deg : rad)->where(), w + ": the maximum tilt must be at most 180 degrees");
     const double weight = scalar_weight("weight", 1.0);
@@ -593,7 +606,10 @@ Eigen::VectorXd hover_controls(const DynamicsModel& model, const Eigen::Ref<cons
   Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
   for (int i = 0; i < nu; ++i) {
     const double lo = model.u_min()[i], hi = model.u_max()[i];
-    u[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : std::isfinite(lo) ? lo : std::isfinite(hi) ? hi : 0.0;
+    u[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
+           : std::isfinite(lo)                    ? lo
+           : std::isfinite(hi)                    ? hi
+                                                  : 0.0;
   }
   Eigen::VectorXd next(model.nx()), e(ndx);
   Eigen::MatrixXd A(ndx, ndx), B(ndx, nu);
@@ -655,8 +671,8 @@ LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>&
   if (const Value* v = find_set(root, "description")) require_string(*v, "'description'");
 
   // The model.
-  const Value& model_spec = require_map(require_key(root, "model", "the problem"), "'model'",
-                                        "{plugin: NAME, params: {...}}");
+  const Value& model_spec =
+      require_map(require_key(root, "model", "the problem"), "'model'", "{plugin: NAME, params: {...}}");
   check_keys(model_spec, kSpecKeys, "'model'");
   const std::string model_plugin = require_string(require_key(model_spec, "plugin", "'model'"), "'model.plugin'");
   out.model_context = context.child("model");
@@ -667,8 +683,10 @@ LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>&
   const int N = integer(require_key(root, "horizon", "the problem"), "'horizon'", 1, kMaxHorizon);
   const Value* duration = find_set(root, "duration");
   const Value* dt_value = find_set(root, "dt");
-  if (duration && dt_value) throw InputError(dt_value->where(), "give either 'duration' (dt = duration / horizon) or 'dt', not both");
-  if (!duration && !dt_value) throw InputError(root.where(), "the problem needs 'duration' (seconds) or 'dt' (seconds per stage)");
+  if (duration && dt_value)
+    throw InputError(dt_value->where(), "give either 'duration' (dt = duration / horizon) or 'dt', not both");
+  if (!duration && !dt_value)
+    throw InputError(root.where(), "the problem needs 'duration' (seconds) or 'dt' (seconds per stage)");
   const double dt = duration ? positive(*duration, "'duration'") / N : positive(*dt_value, "'dt'");
 
   Builder b(model);
@@ -688,15 +706,19 @@ LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>&
 
   // Tip frame.
   const Value* tip = find_set(root, "tip_frame");
-  if (tip) out.tip_frame = b.frame(*tip, "'tip_frame'");
-  else out.tip_frame = model.frame_index("gripper_tip");
+  if (tip)
+    out.tip_frame = b.frame(*tip, "'tip_frame'");
+  else
+    out.tip_frame = model.frame_index("gripper_tip");
 
   // Bounds and the initial guess.
   if (const Value* bounds = find_set(root, "bounds")) {
     require_map(*bounds, "'bounds'", "{u_min: [...], u_max: [...]}");
     check_keys(*bounds, kBoundsKeys, "'bounds'");
-    if (const Value* lo = find_set(*bounds, "u_min")) out.problem.u_min = numbers(*lo, model.nu(), "bounds.u_min", false);
-    if (const Value* hi = find_set(*bounds, "u_max")) out.problem.u_max = numbers(*hi, model.nu(), "bounds.u_max", false);
+    if (const Value* lo = find_set(*bounds, "u_min"))
+      out.problem.u_min = numbers(*lo, model.nu(), "bounds.u_min", false);
+    if (const Value* hi = find_set(*bounds, "u_max"))
+      out.problem.u_max = numbers(*hi, model.nu(), "bounds.u_max", false);
     const Eigen::VectorXd lo = out.problem.u_min.size() ? out.problem.u_min : model.u_min();
     const Eigen::VectorXd hi = out.problem.u_max.size() ? out.problem.u_max : model.u_max();
     for (int i = 0; i < model.nu(); ++i)
@@ -705,11 +727,14 @@ LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>&
                                               " exceeds u_max[" + std::to_string(i) + "] = " + std::to_string(hi[i]));
   }
   if (const Value* guess = find_set(root, "u_guess")) {
-    if (guess->is_string() && guess->as_string() == "midpoint") out.problem.u_guess.resize(0);
+    if (guess->is_string() && guess->as_string() == "midpoint")
+      out.problem.u_guess.resize(0);
     else if (guess->is_string() && guess->as_string() != "hover")
-      throw InputError(guess->where(), "'u_guess' must be 'hover', 'midpoint' or a list of " + std::to_string(model.nu()) +
-                                           " numbers" + text::did_you_mean(guess->as_string(), {"hover", "midpoint"}));
-    else out.problem.u_guess = b.controls(*guess, "'u_guess'");
+      throw InputError(guess->where(), "'u_guess' must be 'hover', 'midpoint' or a list of " +
+                                           std::to_string(model.nu()) + " numbers" +
+                                           text::did_you_mean(guess->as_string(), {"hover", "midpoint"}));
+    else
+      out.problem.u_guess = b.controls(*guess, "'u_guess'");
   } else {
     // Default: hover where the model can hover at x0, else the bounds' midpoint.
     try {
@@ -732,8 +757,9 @@ LoadedProblem load_problem(const fs::path& file, const std::vector<std::string>&
     if (type && type->is_string() && type->as_string() == "tip_position") {
       // Same as frame_position on the tip frame.
       if (out.tip_frame < 0)
-        throw InputError(c.where(), "costs[" + std::to_string(i) +
-                                        "]: a tip_position cost needs 'tip_frame: NAME' (the model has no frame 'gripper_tip')");
+        throw InputError(c.where(),
+                         "costs[" + std::to_string(i) +
+                             "]: a tip_position cost needs 'tip_frame: NAME' (the model has no frame 'gripper_tip')");
       Value as_frame = c;
       as_frame.set("type", Value::from_string("frame_position"));
       Value frame_name = Value::from_string(model.frame_names()[static_cast<std::size_t>(out.tip_frame)]);

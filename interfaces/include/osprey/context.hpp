@@ -17,10 +17,10 @@ namespace osprey {
 
 /// A plugin object created by the host's loader, before it is typed (see PluginFactory::create).
 struct RawPluginObject {
-  void* object = nullptr;                ///< points to the family interface named by the request
-  std::shared_ptr<const void> library;   ///< keeps the plugin's library loaded
-  const Value* params = nullptr;         ///< the nested plugin's validated params (owned by host)
-  std::string name;                      ///< plugin name, for messages
+  void* object = nullptr;               ///< points to the family interface named by the request
+  std::shared_ptr<const void> library;  ///< keeps the plugin's library loaded
+  const Value* params = nullptr;        ///< the nested plugin's validated params (owned by host)
+  std::string name;                     ///< plugin name, for messages
 };
 
 class Context;

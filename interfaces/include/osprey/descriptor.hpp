@@ -54,12 +54,12 @@ enum class ParamType : std::uint32_t {
   Bool,
   Int,
   Double,
-  String,    ///< optionally restricted to `choices`
-  Path,      ///< a file path; relative paths resolve against the directory of the file that set it
+  String,  ///< optionally restricted to `choices`
+  Path,    ///< a file path; relative paths resolve against the directory of the file that set it
   DoubleList,
   StringList,
-  Map,       ///< free-form map, validated by the plugin itself
-  Plugin,    ///< nested algorithm plugin: {plugin: NAME, params: {...}} of family `plugin_family`
+  Map,     ///< free-form map, validated by the plugin itself
+  Plugin,  ///< nested algorithm plugin: {plugin: NAME, params: {...}} of family `plugin_family`
 };
 
 inline constexpr std::string_view param_type_name(ParamType t) {
@@ -82,10 +82,10 @@ struct ParamSpec {
   std::string name;
   ParamType type = ParamType::Double;
   std::optional<Value> default_value;
-  std::optional<double> min;  ///< inclusive, for Int, Double and each DoubleList element
-  std::optional<double> max;  ///< inclusive
-  std::vector<std::string> choices;  ///< allowed values of a String
-  std::optional<std::size_t> size;   ///< exact length of a list, if fixed
+  std::optional<double> min;                          ///< inclusive, for Int, Double and each DoubleList element
+  std::optional<double> max;                          ///< inclusive
+  std::vector<std::string> choices;                   ///< allowed values of a String
+  std::optional<std::size_t> size;                    ///< exact length of a list, if fixed
   PluginFamily plugin_family = PluginFamily::Solver;  ///< for ParamType::Plugin
   std::string doc;
 
@@ -166,11 +166,27 @@ struct ParamSpec {
     }
     return s;
   }
-  ParamSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
-  ParamSpec& at_least(double lo) { min = lo; return *this; }
-  ParamSpec& one_of(std::vector<std::string> allowed) { choices = std::move(allowed); return *this; }
-  ParamSpec& length(std::size_t n) { size = n; return *this; }
-  ParamSpec& describe(std::string text) { doc = std::move(text); return *this; }
+  ParamSpec& range(double lo, double hi) {
+    min = lo;
+    max = hi;
+    return *this;
+  }
+  ParamSpec& at_least(double lo) {
+    min = lo;
+    return *this;
+  }
+  ParamSpec& one_of(std::vector<std::string> allowed) {
+    choices = std::move(allowed);
+    return *this;
+  }
+  ParamSpec& length(std::size_t n) {
+    size = n;
+    return *this;
+  }
+  ParamSpec& describe(std::string text) {
+    doc = std::move(text);
+    return *this;
+  }
 };
 
 enum class PortDirection : std::uint32_t { Input, Output };

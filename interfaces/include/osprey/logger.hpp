@@ -13,8 +13,12 @@ class Logger {
   virtual void log(LogLevel level, std::string_view message) = 0;
   virtual bool enabled(LogLevel level) const = 0;
 
-  void trace(std::string_view m) { if (enabled(LogLevel::Trace)) log(LogLevel::Trace, m); }
-  void debug(std::string_view m) { if (enabled(LogLevel::Debug)) log(LogLevel::Debug, m); }
+  void trace(std::string_view m) {
+    if (enabled(LogLevel::Trace)) log(LogLevel::Trace, m);
+  }
+  void debug(std::string_view m) {
+    if (enabled(LogLevel::Debug)) log(LogLevel::Debug, m);
+  }
   void info(std::string_view m) { log(LogLevel::Info, m); }
   void warn(std::string_view m) { log(LogLevel::Warn, m); }
   void error(std::string_view m) { log(LogLevel::Error, m); }

@@ -39,13 +39,16 @@ concept Message = requires(const T& m, T& w) {
 };
 
 template <class T>
-concept HasFields = requires(const T& m) { T::fields(m, detail::NullVisitor{}); };
+concept HasFields = requires(const T& m) {
+  T::fields(m, detail::NullVisitor{});
+};
 
 template <class T>
 concept ContiguousNumbers = requires(const T& c) {
   { c.size() } -> std::convertible_to<std::size_t>;
   { *c.data() } -> std::convertible_to<double>;
-} && !std::is_same_v<std::remove_cvref_t<T>, std::string>;
+}
+&&!std::is_same_v<std::remove_cvref_t<T>, std::string>;
 
 /// Appends the shortest decimal text that reads back to exactly the same double.
 inline void append_number(std::string& out, double x) {
@@ -136,17 +139,16 @@ struct MessageTypeInfo {
 
 template <Message T>
 const MessageTypeInfo& message_type() {
-  static const MessageTypeInfo info{
-      T::kTypeName,
-      [](const void* m, std::string& out) {
-        detail::CsvHeaderVisitor v{out, {}};
-        T::fields(*static_cast<const T*>(m), v);
-      },
-      [](const void* m, std::string& out) {
-        detail::CsvRowVisitor v{out};
-        T::fields(*static_cast<const T*>(m), v);
-      },
-      [](const void* m) { return static_cast<const T*>(m)->stamp; }};
+  static const MessageTypeInfo info{T::kTypeName,
+                                    [](const void* m, std::string& out) {
+                                      detail::CsvHeaderVisitor v{out, {}};
+                                      T::fields(*static_cast<const T*>(m), v);
+                                    },
+                                    [](const void* m, std::string& out) {
+                                      detail::CsvRowVisitor v{out};
+                                      T::fields(*static_cast<const T*>(m), v);
+                                    },
+                                    [](const void* m) { return static_cast<const T*>(m)->stamp; }};
   return info;
 }
 

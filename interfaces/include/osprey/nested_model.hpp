@@ -29,8 +29,7 @@ struct NestedModel {
     m.model = owner.plugins().create<DynamicsModel>(p.at(model_key), *m.context);
     m.data = m.model->create_data();
     m.frame = m.model->frame_index(p.get_string(frame_key));
-    if (m.frame < 0)
-      throw InputError(p.where(frame_key), "the model has no frame '" + p.get_string(frame_key) + "'");
+    if (m.frame < 0) throw InputError(p.where(frame_key), "the model has no frame '" + p.get_string(frame_key) + "'");
     return m;
   }
 };

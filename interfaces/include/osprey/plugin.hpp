@@ -59,13 +59,13 @@ void* create_plugin_object() {
 }  // namespace detail
 }  // namespace osprey
 
-#define OSPREY_PLUGIN(Class)                                                                   \
-  namespace osprey_plugin_export {                                                             \
-  const ::osprey::PluginEntry* entry() {                                                       \
+#define OSPREY_PLUGIN(Class)                                                                     \
+  namespace osprey_plugin_export {                                                               \
+  const ::osprey::PluginEntry* entry() {                                                         \
     static const ::osprey::PluginEntry e{::osprey::kPluginMagic, ::osprey::kFrameworkAbiVersion, \
-                                         &::osprey::detail::plugin_descriptor<Class>,          \
-                                         &::osprey::detail::create_plugin_object<Class>};      \
-    return &e;                                                                                 \
-  }                                                                                            \
-  }                                                                                            \
+                                         &::osprey::detail::plugin_descriptor<Class>,            \
+                                         &::osprey::detail::create_plugin_object<Class>};        \
+    return &e;                                                                                   \
+  }                                                                                              \
+  }                                                                                              \
   BOOST_DLL_ALIAS(osprey_plugin_export::entry, osprey_plugin_entry)

@@ -98,9 +98,18 @@ class InputBase : public PortBase {
   }
   bool connected() const { return connected_; }
   void mark_connected() { connected_ = true; }
-  std::uint64_t received() const { std::lock_guard lock(mutex_); return received_; }
-  std::uint64_t dropped() const { std::lock_guard lock(mutex_); return dropped_; }
-  std::size_t unread() const { std::lock_guard lock(mutex_); return count_; }
+  std::uint64_t received() const {
+    std::lock_guard lock(mutex_);
+    return received_;
+  }
+  std::uint64_t dropped() const {
+    std::lock_guard lock(mutex_);
+    return dropped_;
+  }
+  std::size_t unread() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
 
  protected:
   std::shared_ptr<const void> latest_raw() const {
@@ -154,7 +163,10 @@ class OutputBase : public PortBase {
       : PortBase(owner, std::move(name), PortDirection::Output, type) {}
 
   /// Host side, before activation.
-  void connect(InputBase& input) { subscribers_.push_back(&input); input.mark_connected(); }
+  void connect(InputBase& input) {
+    subscribers_.push_back(&input);
+    input.mark_connected();
+  }
   void add_tap(OutputTap& tap) { taps_.push_back(&tap); }
   std::size_t subscriber_count() const { return subscribers_.size(); }
   std::uint64_t published() const { return published_; }

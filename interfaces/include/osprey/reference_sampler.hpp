@@ -36,7 +36,8 @@ inline std::string check_reference(const msg::ReferenceTrajectory& ref, int nx, 
   if (!ref.states.allFinite()) return "states are not finite";
   if (!ref.controls.allFinite()) return "controls are not finite";
   for (std::int64_t k = 0; k <= N; ++k)
-    if (!(ref.states.segment<4>(k * nx + 3).squaredNorm() > 1e-18)) return "stage " + std::to_string(k) + " has a zero quaternion";
+    if (!(ref.states.segment<4>(k * nx + 3).squaredNorm() > 1e-18))
+      return "stage " + std::to_string(k) + " has a zero quaternion";
   return {};
 }
 
@@ -109,9 +110,9 @@ class ReferenceQueue {
 
 /// The reference at one instant. Vectors are sized once by resize().
 struct ReferenceSample {
-  Eigen::VectorXd x;      ///< nx, flat state (quaternion normalized)
-  Eigen::VectorXd u;      ///< nu
-  Eigen::VectorXd vdot;   ///< 6 + n, derivative of (omega, nu, r_dot)
+  Eigen::VectorXd x;     ///< nx, flat state (quaternion normalized)
+  Eigen::VectorXd u;     ///< nu
+  Eigen::VectorXd vdot;  ///< 6 + n, derivative of (omega, nu, r_dot)
 
   void resize(int nx, int nu, int nv) {
     x.setZero(nx);

@@ -10,8 +10,6 @@ using Time = std::int64_t;
 inline constexpr Time kNanosecondsPerSecond = 1'000'000'000;
 
 constexpr double to_seconds(Time t) { return static_cast<double>(t) * 1e-9; }
-constexpr Time from_seconds(double s) {
-  return static_cast<Time>(s * 1e9 + (s >= 0 ? 0.5 : -0.5));
-}
+constexpr Time from_seconds(double s) { return static_cast<Time>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)); }
 
 }  // namespace osprey

@@ -43,12 +43,40 @@ class Value {
   using Map = std::vector<std::pair<std::string, Value>>;
 
   Value() = default;
-  static Value from_bool(bool b) { Value v; v.kind_ = Kind::Bool; v.b_ = b; return v; }
-  static Value from_int(std::int64_t i) { Value v; v.kind_ = Kind::Int; v.i_ = i; return v; }
-  static Value from_double(double d) { Value v; v.kind_ = Kind::Double; v.d_ = d; return v; }
-  static Value from_string(std::string s) { Value v; v.kind_ = Kind::String; v.s_ = std::move(s); return v; }
-  static Value make_list() { Value v; v.kind_ = Kind::List; return v; }
-  static Value make_map() { Value v; v.kind_ = Kind::Map; return v; }
+  static Value from_bool(bool b) {
+    Value v;
+    v.kind_ = Kind::Bool;
+    v.b_ = b;
+    return v;
+  }
+  static Value from_int(std::int64_t i) {
+    Value v;
+    v.kind_ = Kind::Int;
+    v.i_ = i;
+    return v;
+  }
+  static Value from_double(double d) {
+    Value v;
+    v.kind_ = Kind::Double;
+    v.d_ = d;
+    return v;
+  }
+  static Value from_string(std::string s) {
+    Value v;
+    v.kind_ = Kind::String;
+    v.s_ = std::move(s);
+    return v;
+  }
+  static Value make_list() {
+    Value v;
+    v.kind_ = Kind::List;
+    return v;
+  }
+  static Value make_map() {
+    Value v;
+    v.kind_ = Kind::Map;
+    return v;
+  }
   static Value from_doubles(const std::vector<double>& values) {
     Value v = make_list();
     for (double d : values) v.list_.push_back(from_double(d));
@@ -64,19 +92,40 @@ class Value {
   bool is_list() const { return kind_ == Kind::List; }
   bool is_map() const { return kind_ == Kind::Map; }
 
-  bool as_bool() const { expect(Kind::Bool); return b_; }
-  std::int64_t as_int() const { expect(Kind::Int); return i_; }
+  bool as_bool() const {
+    expect(Kind::Bool);
+    return b_;
+  }
+  std::int64_t as_int() const {
+    expect(Kind::Int);
+    return i_;
+  }
   /// Integers convert to double.
   double as_double() const {
     if (kind_ == Kind::Int) return static_cast<double>(i_);
     expect(Kind::Double);
     return d_;
   }
-  const std::string& as_string() const { expect(Kind::String); return s_; }
-  const List& as_list() const { expect(Kind::List); return list_; }
-  List& as_list() { expect(Kind::List); return list_; }
-  const Map& as_map() const { expect(Kind::Map); return map_; }
-  Map& as_map() { expect(Kind::Map); return map_; }
+  const std::string& as_string() const {
+    expect(Kind::String);
+    return s_;
+  }
+  const List& as_list() const {
+    expect(Kind::List);
+    return list_;
+  }
+  List& as_list() {
+    expect(Kind::List);
+    return list_;
+  }
+  const Map& as_map() const {
+    expect(Kind::Map);
+    return map_;
+  }
+  Map& as_map() {
+    expect(Kind::Map);
+    return map_;
+  }
 
   /// Map lookup; nullptr when absent or not a map.
   const Value* find(std::string_view key) const {
@@ -85,9 +134,7 @@ class Value {
       if (k == key) return &v;
     return nullptr;
   }
-  Value* find(std::string_view key) {
-    return const_cast<Value*>(static_cast<const Value&>(*this).find(key));
-  }
+  Value* find(std::string_view key) { return const_cast<Value*>(static_cast<const Value&>(*this).find(key)); }
   /// Sets (or replaces) a map entry, keeping the first position of an existing key.
   Value& set(std::string_view key, Value v) {
     expect(Kind::Map);
@@ -101,10 +148,16 @@ class Value {
   bool erase(std::string_view key) {
     expect(Kind::Map);
     for (auto it = map_.begin(); it != map_.end(); ++it)
-      if (it->first == key) { map_.erase(it); return true; }
+      if (it->first == key) {
+        map_.erase(it);
+        return true;
+      }
     return false;
   }
-  void push_back(Value v) { expect(Kind::List); list_.push_back(std::move(v)); }
+  void push_back(Value v) {
+    expect(Kind::List);
+    list_.push_back(std::move(v));
+  }
 
   const SourceLocation& where() const { return where_; }
   void set_where(SourceLocation where) { where_ = std::move(where); }
@@ -138,7 +191,6 @@ class Value {
   }
 
  private:
-
   Kind kind_ = Kind::Null;
   bool b_ = false;
   std::int64_t i_ = 0;

@@ -110,7 +110,8 @@ cv::Mat render_frame(const MarkerSet& markers, const CameraModel& camera, const 
         const Eigen::Vector3d rc = s.object_in_camera * x;
         if (rc.z() < 0.02) continue;
         const double cos_r = (s.object_in_camera.R * nx).dot(-rc.normalized());
-        if (cos_r > cos_limit && !occluded_by(s.occluders, rc)) led_spot(rc, cos_r, o.reflection_blur_px, o.reflection_gain);
+        if (cos_r > cos_limit && !occluded_by(s.occluders, rc))
+          led_spot(rc, cos_r, o.reflection_blur_px, o.reflection_gain);
       }
     }
     for (const BackgroundLight& l : s.lights) {
@@ -118,8 +119,8 @@ cv::Mat render_frame(const MarkerSet& markers, const CameraModel& camera, const 
       const Eigen::Vector2d px = project(camera, l.position);
       const double r_px = f * l.radius_m / l.position.z();
       const double sigma = std::sqrt(o.psf_sigma_px * o.psf_sigma_px + 0.25 * r_px * r_px);
-      const double flux = l.relative_flux * o.led_flux * o.exposure_s * share *
-                          (l.radius_m * l.radius_m) / (led_radius * led_radius) / l.position.squaredNorm();
+      const double flux = l.relative_flux * o.led_flux * o.exposure_s * share * (l.radius_m * l.radius_m) /
+                          (led_radius * led_radius) / l.position.squaredNorm();
       splat(acc, Spot{px.x(), px.y(), sigma, flux});
     }
   }

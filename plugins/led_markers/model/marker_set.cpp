@@ -71,7 +71,9 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) throw InputError(file.string() + ": marker set file not found");
   const Value root = load_yaml_file(file);
   if (!root.is_map()) throw InputError(root.where(), "a marker set file must be a map (name, leds, grasp_point, ...)");
-  check_fields(root, {"name", "description", "led_diameter", "view_half_angle_deg", "default_normal", "leds", "grasp_point"}, "");
+  check_fields(root,
+               {"name", "description", "led_diameter", "view_half_angle_deg", "default_normal", "leds", "grasp_point"},
+               "");
   MarkerSet m;
   m.file = file;
   if (const Value* n = root.find("name")) {
@@ -122,8 +124,9 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
     m.leds.push_back(led);
   }
   if (m.leds.size() < 4)
-    fail(leds, "leds", "has " + std::to_string(m.leds.size()) +
-                           " LEDs; a pose needs at least 4 (PnP), and robustness to a missing one needs 5 or more");
+    fail(leds, "leds",
+         "has " + std::to_string(m.leds.size()) +
+             " LEDs; a pose needs at least 4 (PnP), and robustness to a missing one needs 5 or more");
   if (m.min_separation() < 1e-3) fail(leds, "leds", "two LEDs are closer than 1 mm");
   // Not all on one line: the second singular value of the centred positions.
   Eigen::MatrixXd centred(3, static_cast<Eigen::Index>(m.leds.size()));
@@ -132,7 +135,8 @@ MarkerSet load_marker_set(const std::filesystem::path& file) {
   c /= static_cast<double>(m.leds.size());
   for (std::size_t i = 0; i < m.leds.size(); ++i) centred.col(static_cast<Eigen::Index>(i)) = m.leds[i].position - c;
   const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
-  if (sv[1] < 1e-3 * sv[0] + 1e-6) fail(leds, "leds", "the LEDs lie on one line; a pose needs them spread in 2-D at least");
+  if (sv[1] < 1e-3 * sv[0] + 1e-6)
+    fail(leds, "leds", "the LEDs lie on one line; a pose needs them spread in 2-D at least");
 
   const Value& grasp = required(root, "grasp_point", "grasp_point");
   if (!grasp.is_map()) fail(grasp, "grasp_point", "expected a map {position[, orientation]}");

@@ -48,7 +48,7 @@ struct ConnectionSpec {
 /// `deploy:` — which process runs which node (docs/dds.md). Connections between processes become
 /// DDS topics osprey/<graph>/<vehicle_id>/<node>/<port>.
 struct DeploySpec {
-  std::uint32_t domain = 0;          ///< DDS domain id, 0..230
+  std::uint32_t domain = 0;  ///< DDS domain id, 0..230
   std::string vehicle_id = "vehicle";
   /// Process name -> its nodes, in file order.
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, SourceLocation>>>> processes;
@@ -62,7 +62,7 @@ struct DeploySpec {
     double timeout_s = 1.0;
     std::string action = "hold";  ///< hold | land: what `node` does on loss
     double heartbeat_period_s = 0.1;
-    std::string node;             ///< the on-board failsafe node: gets timeout_s, action; its `link` input the peers' heartbeats
+    std::string node;  ///< the on-board failsafe node: gets timeout_s, action; its `link` input the peers' heartbeats
     std::optional<PortRef> command;  ///< input fed by `osprey mission resume` (msg::Scalar, value 1 = resume)
     /// More inputs (msg::Scalar) fed with the other processes' heartbeats, in whichever process
     /// their node runs (e.g. the ground's mission.link); their nodes get `link_timeout_s`.
@@ -98,30 +98,28 @@ GraphSpec parse_graph(const std::filesystem::path& file, const std::vector<std::
 struct ResolvedNode {
   const NodeSpec* spec = nullptr;
   const LoadedPlugin* plugin = nullptr;
-  Value params;       ///< validated: defaults filled in, paths absolute, nested plugins resolved
+  Value params;  ///< validated: defaults filled in, paths absolute, nested plugins resolved
   double rate_hz = 0.0;
-  Time period = 0;    ///< ns, rounded; release k is at release_time(k), which does not drift
-  Time release_time(std::uint64_t k) const {
-    return static_cast<Time>(static_cast<double>(k) * (1e9 / rate_hz) + 0.5);
-  }
-  int order = 0;      ///< position in the step order
+  Time period = 0;  ///< ns, rounded; release k is at release_time(k), which does not drift
+  Time release_time(std::uint64_t k) const { return static_cast<Time>(static_cast<double>(k) * (1e9 / rate_hz) + 0.5); }
+  int order = 0;  ///< position in the step order
 };
 
 /// One connection between two processes of a deployment: a DDS topic.
 struct Bridge {
   ConnectionSpec connection;
-  std::string type;         ///< message type name
-  std::string topic;        ///< osprey/<graph>/<vehicle_id>/<node>/<port>
+  std::string type;   ///< message type name
+  std::string topic;  ///< osprey/<graph>/<vehicle_id>/<node>/<port>
   std::string from_process, to_process;
 };
 
 struct ValidatedGraph {
   GraphSpec spec;
-  std::vector<ResolvedNode> nodes;       ///< in declaration order
-  std::vector<int> step_order;           ///< node indices in the documented step order
-  std::vector<PortRef> recorded;         ///< outputs to record
+  std::vector<ResolvedNode> nodes;                ///< in declaration order
+  std::vector<int> step_order;                    ///< node indices in the documented step order
+  std::vector<PortRef> recorded;                  ///< outputs to record
   std::map<std::string, std::string> process_of;  ///< node -> process (with `deploy:` only)
-  std::vector<Bridge> bridges;           ///< connections between processes, in file order
+  std::vector<Bridge> bridges;                    ///< connections between processes, in file order
 };
 
 /// Validates every node, parameter and connection; collects all errors and throws one

@@ -50,8 +50,7 @@ class PluginLoader {
 
   /// Creates an object of plugin `name`, checking it implements `interface_name` at
   /// `interface_version`. The returned library handle keeps the code loaded.
-  RawPluginObject create(std::string_view name, std::string_view interface_name,
-                         std::uint32_t interface_version);
+  RawPluginObject create(std::string_view name, std::string_view interface_name, std::uint32_t interface_version);
 
  private:
   std::filesystem::path find_file(std::string_view name) const;

@@ -28,9 +28,9 @@ class Component;
 
 struct RunOptions {
   bool real_time = false;
-  std::optional<double> duration_s;      ///< overrides the graph's
-  std::filesystem::path output_dir;      ///< empty: nothing written
-  std::string log_level = "info";        ///< default level of every node's logger
+  std::optional<double> duration_s;                    ///< overrides the graph's
+  std::filesystem::path output_dir;                    ///< empty: nothing written
+  std::string log_level = "info";                      ///< default level of every node's logger
   std::map<std::string, std::string> node_log_levels;  ///< from the CLI, override the graph's
   bool log_to_stderr = true;
   /// The deployed process this runtime is (graph `deploy:`, docs/dds.md): the graph holds only its

@@ -27,9 +27,9 @@ enum class JointType {
 
 /// Mass properties of one body, all in its link frame.
 struct InertiaDescription {
-  double mass = 0.0;                                         ///< [kg], >= 0
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();             ///< centre of mass [m]
-  Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();      ///< about the COM [kg m^2], SPD if mass > 0
+  double mass = 0.0;                                     ///< [kg], >= 0
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();         ///< centre of mass [m]
+  Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();  ///< about the COM [kg m^2], SPD if mass > 0
 };
 
 /// One rigid body of the tree. bodies[0] is the floating base; every other body hangs from a
@@ -55,8 +55,8 @@ struct BodyDescription {
 /// joints are reachable only as frames).
 struct FrameDescription {
   std::string name;
-  int body = 0;             ///< index into RobotDescription::bodies
-  geometry::Pose placement; ///< pose of the frame in the body's link frame
+  int body = 0;              ///< index into RobotDescription::bodies
+  geometry::Pose placement;  ///< pose of the frame in the body's link frame
 };
 
 /// A rotor fixed to the base body. Its thrust is k_t * Omega^2 along `axis`, its drag (reaction)

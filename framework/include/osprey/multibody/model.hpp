@@ -64,7 +64,7 @@ class Model {
   int num_velocities() const;  ///< 6 + n
   int num_tangent() const;     ///< ndx = 12 + 2n
   int num_rotors() const;
-  int num_controls() const;    ///< rotors + n
+  int num_controls() const;  ///< rotors + n
 
   // ---- parameters -------------------------------------------------------------------------------
   const RobotDescription& description() const;
@@ -91,13 +91,11 @@ class Model {
   // ---- kinematics -------------------------------------------------------------------------------
   /// Poses of every body: in world (g_i = g g_0i(r)) and relative to the base link (g_0i(r)).
   /// Read them with Data::body_pose / Data::body_pose_in_base.
-  void forward_kinematics(Data& data, const geometry::Pose& g,
-                          const Eigen::Ref<const Eigen::VectorXd>& r) const;
+  void forward_kinematics(Data& data, const geometry::Pose& g, const Eigen::Ref<const Eigen::VectorXd>& r) const;
   /// World pose of a frame; valid after forward_kinematics on `data`.
   geometry::Pose frame_pose(const Data& data, int frame) const;
   /// World centre of mass at (g, r); runs forward_kinematics on `data`.
-  Eigen::Vector3d center_of_mass(Data& data, const geometry::Pose& g,
-                                 const Eigen::Ref<const Eigen::VectorXd>& r) const;
+  Eigen::Vector3d center_of_mass(Data& data, const geometry::Pose& g, const Eigen::Ref<const Eigen::VectorXd>& r) const;
 
   // ---- dynamics, paper (3)-(4) --------------------------------------------------------------------
   /// Mass matrix M(r) of paper (4) by the composite rigid body algorithm -> Data::mass_matrix.
@@ -107,21 +105,17 @@ class Model {
   void compute_bias(Data& data, const Eigen::Matrix3d& R, const Eigen::Ref<const Eigen::VectorXd>& r,
                     const Eigen::Ref<const Eigen::VectorXd>& v) const;
   /// Inverse dynamics M(r) a + b(q, v) -> Data::generalized_forces.
-  void inverse_dynamics(Data& data, const Eigen::Matrix3d& R,
-                        const Eigen::Ref<const Eigen::VectorXd>& r,
-                        const Eigen::Ref<const Eigen::VectorXd>& v,
-                        const Eigen::Ref<const Eigen::VectorXd>& a) const;
+  void inverse_dynamics(Data& data, const Eigen::Matrix3d& R, const Eigen::Ref<const Eigen::VectorXd>& r,
+                        const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a) const;
   /// Forward dynamics vdot = M(r)^-1 (B u - b(q, v)) -> Data::acceleration (also leaves M, its
   /// Cholesky factor and b in `data`).
   void forward_dynamics(Data& data, const Eigen::Matrix3d& R, const Eigen::Ref<const Eigen::VectorXd>& r,
-                        const Eigen::Ref<const Eigen::VectorXd>& v,
-                        const Eigen::Ref<const Eigen::VectorXd>& u) const;
+                        const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& u) const;
 
   // ---- discrete dynamics, paper (5)-(7), (15) --------------------------------------------------
   /// One semi-implicit step: v' = v + dt M(r)^-1 (B u - b(q, v)) (7), r' = r + dt rdot' (6),
   /// g' = g cay(dt V') (5). `x_next` must have the model's sizes; it may be `x` itself.
-  void step(Data& data, const State& x, const Eigen::Ref<const Eigen::VectorXd>& u, double dt,
-            State& x_next) const;
+  void step(Data& data, const State& x, const Eigen::Ref<const Eigen::VectorXd>& u, double dt, State& x_next) const;
   /// Exact Jacobians of step() in trivialized coordinates, paper (15): dx' = A dx + B_k du with
   /// A (ndx x ndx) and B_k (ndx x nu). Analytic chain rule around the step, with the derivatives of
   /// inverse dynamics by forward-mode automatic differentiation (see linearization.cpp).
@@ -130,8 +124,7 @@ class Model {
   /// The same Jacobians by central finite differences with the overloaded operators (13), (14),
   /// paper §III-D; reference and fallback for linearize(). State directions use the step `eps`,
   /// control j uses eps * max(1, |u_j|) (rotor inputs are speeds squared, ~1e5).
-  void linearize_finite_differences(Data& data, const State& x,
-                                    const Eigen::Ref<const Eigen::VectorXd>& u, double dt,
+  void linearize_finite_differences(Data& data, const State& x, const Eigen::Ref<const Eigen::VectorXd>& u, double dt,
                                     Eigen::Ref<Eigen::MatrixXd> A, Eigen::Ref<Eigen::MatrixXd> B,
                                     double eps = 1e-6) const;
 

@@ -50,8 +50,9 @@ class ProblemEvaluator {
   /// are set to zero. lxx and luu are exactly symmetric. Each term adds its share through
   /// Residual::add_gauss_newton (structured Jacobians are not multiplied out densely).
   /// Allocation-free.
-  double stage_derivatives(int k, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-                           Eigen::Ref<Eigen::VectorXd> lx, Eigen::Ref<Eigen::VectorXd> lu, Eigen::Ref<Eigen::MatrixXd> lxx,
+  double stage_derivatives(int k, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> lx,
+                           Eigen::Ref<Eigen::VectorXd> lu, Eigen::Ref<Eigen::MatrixXd> lxx,
                            Eigen::Ref<Eigen::MatrixXd> luu, Eigen::Ref<Eigen::MatrixXd> lux);
   /// Total residual size of stage k (sum of its active terms' sizes).
   int stage_residual_size(int k) const;

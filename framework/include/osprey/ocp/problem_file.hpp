@@ -23,11 +23,11 @@ struct LoadedProblem {
   OptimalControlProblem problem;  ///< problem.model points to `model`
   Value solver_spec;              ///< {plugin: NAME, params: {...}} from the file (or --solver)
   SolverBudget budget;
-  int tip_frame = -1;             ///< the frame named by `tip_frame:` (for reports), or -1
-  double duration_s = 0.0;        ///< N * dt
-  std::filesystem::path file;     ///< the problem file as given
+  int tip_frame = -1;                   ///< the frame named by `tip_frame:` (for reports), or -1
+  double duration_s = 0.0;              ///< N * dt
+  std::filesystem::path file;           ///< the problem file as given
   std::vector<std::string> cost_names;  ///< one per problem.costs entry: its `name:` or its type
-  Eigen::VectorXd hover_u;        ///< hover controls at x0's pose and joints (empty if none exist)
+  Eigen::VectorXd hover_u;              ///< hover controls at x0's pose and joints (empty if none exist)
 };
 
 /// The base orientation of the flat floating-base state `x` with roll and pitch removed: the

@@ -89,40 +89,49 @@ class DynamicsModel {
   }
 
   /// The neutral state: identity pose, zero joint angles and velocities.
-  void neutral(VectorRef x) const { check(x, nx_, "x"); DoNeutral(x); }
+  void neutral(VectorRef x) const {
+    check(x, nx_, "x");
+    DoNeutral(x);
+  }
   /// Retract, the paper's x + dx (14): out = x (+) dx. `out` may alias `x`.
   void integrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const {
-    check(x, nx_, "x"); check(dx, ndx_, "dx"); check(out, nx_, "out");
+    check(x, nx_, "x");
+    check(dx, ndx_, "dx");
+    check(out, nx_, "out");
     DoIntegrate(x, dx, out);
   }
   /// Lift, the paper's x1 - x0 (13): out = x1 (-) x0, a tangent vector at x0.
   void difference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const {
-    check(x0, nx_, "x0"); check(x1, nx_, "x1"); check(out, ndx_, "out");
+    check(x0, nx_, "x0");
+    check(x1, nx_, "x1");
+    check(out, ndx_, "out");
     DoDifference(x0, x1, out);
   }
   /// One discrete step x_next = f(x, u, dt). `x_next` must not alias `x`.
   void step(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, DynamicsData& data) const {
-    check(x, nx_, "x"); check(u, nu_, "u"); check(x_next, nx_, "x_next");
+    check(x, nx_, "x");
+    check(u, nu_, "u");
+    check(x_next, nx_, "x_next");
     DoStep(x, u, dt, x_next, data);
   }
   /// The linearization (15): dx_next = A dx + B du in trivialized coordinates, by the model's
   /// preferred method (exact where the model provides it, else central finite differences).
-  void linearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
-                 DynamicsData& data) const {
+  void linearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B, DynamicsData& data) const {
     check_linearize(x, u, A, B);
     DoLinearize(x, u, dt, A, B, data);
   }
   /// The paper's central finite differences with the overloaded operators (§III-D): the
   /// reference, and the fallback for models without derivatives.
-  void linearize_finite_difference(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A,
-                                   MatrixRef B, DynamicsData& data, double eps = 1e-6) const {
+  void linearize_finite_difference(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
+                                   DynamicsData& data, double eps = 1e-6) const {
     check_linearize(x, u, A, B);
     DynamicsData& d = data;
     DoStep(x, u, dt, d.fd_f0, d);
-    central_differences_in_state(x, A, d, eps, d.fd_d_plus, d.fd_d_minus, [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
-      DoStep(xp, u, dt, d.fd_f_plus, d);
-      DoDifference(d.fd_f0, d.fd_f_plus, out);
-    });
+    central_differences_in_state(x, A, d, eps, d.fd_d_plus, d.fd_d_minus,
+                                 [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
+                                   DoStep(xp, u, dt, d.fd_f_plus, d);
+                                   DoDifference(d.fd_f0, d.fd_f_plus, out);
+                                 });
     for (int j = 0; j < nu_; ++j) {
       d.fd_u_plus = u;
       d.fd_u_minus = u;
@@ -160,13 +169,15 @@ class DynamicsModel {
   void frame_position_jacobian(ConstVectorRef x, int frame, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& data) const {
     check(x, nx_, "x");
     if (J.rows() != 3 || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be 3 x ndx");
-    if (frame < 0 || frame >= static_cast<int>(frame_names_.size())) throw std::out_of_range("frame index out of range");
+    if (frame < 0 || frame >= static_cast<int>(frame_names_.size()))
+      throw std::out_of_range("frame index out of range");
     DoFramePositionJacobian(x, frame, J, data);
   }
   /// Jacobian of the lift x1 (-) x0 with respect to x1 in trivialized coordinates: J (ndx x ndx)
   /// with d(x1 (-) x0) = J dx1. For the pose block this is dcay^-1(-Delta) (paper (17));
   /// Euclidean blocks are the identity. Default: central differences through integrate.
-  void difference_jacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& data) const {
+  void difference_jacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
+                           DynamicsData& data) const {
     check(x0, nx_, "x0");
     check(x1, nx_, "x1");
     if (J.rows() != ndx_ || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be ndx x ndx");
@@ -185,8 +196,7 @@ class DynamicsModel {
   virtual void DoNeutral(VectorRef x) const = 0;
   virtual void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const = 0;
   virtual void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const = 0;
-  virtual void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next,
-                      DynamicsData& data) const = 0;
+  virtual void DoStep(ConstVectorRef x, ConstVectorRef u, double dt, VectorRef x_next, DynamicsData& data) const = 0;
   /// Default: central finite differences.
   virtual void DoLinearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
                            DynamicsData& data) const {
@@ -208,14 +218,17 @@ class DynamicsModel {
   }
   virtual void DoDifferenceJacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
                                     DynamicsData& d) const {
-    central_differences_in_state(x1, J, d, 1e-6, d.fd_d_plus, d.fd_d_minus, [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
-      DoDifference(x0, xp, out);
-    });
+    central_differences_in_state(x1, J, d, 1e-6, d.fd_d_plus, d.fd_d_minus,
+                                 [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) { DoDifference(x0, xp, out); });
   }
 
   /// For DoConfigure.
   void set_sizes(int nx, int ndx, int nv, int nu, bool floating_base) {
-    nx_ = nx; ndx_ = ndx; nv_ = nv; nu_ = nu; floating_base_ = floating_base;
+    nx_ = nx;
+    ndx_ = ndx;
+    nv_ = nv;
+    nu_ = nu;
+    floating_base_ = floating_base;
   }
   void set_control_bounds(Eigen::VectorXd u_min, Eigen::VectorXd u_max) {
     u_min_ = std::move(u_min);
@@ -227,8 +240,8 @@ class DynamicsModel {
  private:
   static void check(const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what) {
     if (v.size() != n)
-      throw std::invalid_argument(std::string("dynamics model: ") + what + " has size " +
-                                  std::to_string(v.size()) + ", expected " + std::to_string(n));
+      throw std::invalid_argument(std::string("dynamics model: ") + what + " has size " + std::to_string(v.size()) +
+                                  ", expected " + std::to_string(n));
   }
   void check_linearize(ConstVectorRef x, ConstVectorRef u, const MatrixRef& A, const MatrixRef& B) const {
     check(x, nx_, "x");

@@ -18,11 +18,11 @@ namespace osprey {
 /// Stage N is terminal: only terms that do not use u apply there.
 struct OptimalControlProblem {
   const DynamicsModel* model = nullptr;
-  int horizon = 0;   ///< N
-  double dt = 0.0;   ///< step [s]
-  Eigen::VectorXd x0;              ///< initial state (nx)
+  int horizon = 0;     ///< N
+  double dt = 0.0;     ///< step [s]
+  Eigen::VectorXd x0;  ///< initial state (nx)
   std::vector<CostTerm> costs;
-  Eigen::VectorXd u_min, u_max;    ///< nu each; empty = the model's bounds
+  Eigen::VectorXd u_min, u_max;  ///< nu each; empty = the model's bounds
   /// Controls for the solver's own initial guess when no warm start is given (nu); empty = the
   /// midpoint of the bounds.
   Eigen::VectorXd u_guess;
@@ -49,7 +49,7 @@ inline const char* status_name(SolverStatus s) {
 struct SolverStatistics {
   SolverStatus status = SolverStatus::InvalidProblem;
   int iterations = 0;
-  std::vector<double> cost;            ///< after each iteration (index 0: the initial guess)
+  std::vector<double> cost;  ///< after each iteration (index 0: the initial guess)
   /// First-order optimality measure per iteration, 0 at a KKT point of the box-constrained
   /// problem. Its scaling is the solver's (see its README): stagewise_newton reports the scaled
   /// norm sqrt(sum Qu_j^2 / Quu_jj) over the free controls (invariant to control units, in
@@ -83,8 +83,8 @@ class Solver {
   /// controls are used, its states recomputed by rollout). Never returns NaN: on failure the best
   /// trajectory found (at worst the rollout of the initial guess) and a status that says why.
   /// `solution` may be the same object as `warm_start`.
-  SolverStatistics solve(const OptimalControlProblem& problem, const Trajectory& warm_start,
-                         const SolverBudget& budget, Trajectory& solution) {
+  SolverStatistics solve(const OptimalControlProblem& problem, const Trajectory& warm_start, const SolverBudget& budget,
+                         Trajectory& solution) {
     return DoSolve(problem, warm_start, budget, solution);
   }
 

@@ -67,7 +67,8 @@ inline CameraModel load_camera_model(const std::filesystem::path& file) {
     cv::FileNode n = node(field);
     if (!n.isInt()) throw InputError(name + ": field '" + field + "' must be an integer");
     const int v = static_cast<int>(n);
-    if (v <= 0 || v > 100000) throw InputError(name + ": field '" + field + "' must be a positive image size in pixels");
+    if (v <= 0 || v > 100000)
+      throw InputError(name + ": field '" + field + "' must be a positive image size in pixels");
     return v;
   };
   auto matrix = [&](const char* field) {
@@ -77,7 +78,8 @@ inline CameraModel load_camera_model(const std::filesystem::path& file) {
     } catch (const cv::Exception& e) {
       throw InputError(name + ": field '" + field + "' is not an !!opencv-matrix (" + e.err + ")");
     }
-    if (m.empty()) throw InputError(name + ": field '" + field + "' is not an !!opencv-matrix with rows, cols, dt, data");
+    if (m.empty())
+      throw InputError(name + ": field '" + field + "' is not an !!opencv-matrix with rows, cols, dt, data");
     m.convertTo(m, CV_64F);
     return m;
   };

@@ -15,12 +15,12 @@ struct MissionStatus {
   static constexpr std::string_view kTypeName = "osprey.msg.MissionStatus";
   Time stamp = 0;
   int phase = 0;
-  double phase_time_s = 0.0;   ///< time since the phase began
-  double tip_error_m = 0.0;    ///< |tip - current target| (grasp point while approaching)
-  double tilt_deg = 0.0;       ///< angle between the base z axis and the world z axis
+  double phase_time_s = 0.0;                         ///< time since the phase began
+  double tip_error_m = 0.0;                          ///< |tip - current target| (grasp point while approaching)
+  double tilt_deg = 0.0;                             ///< angle between the base z axis and the world z axis
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();     ///< gripper tip position (from the state) [m]
   Eigen::Vector3d object = Eigen::Vector3d::Zero();  ///< object position as the mission sees it [m]
-  bool holding = false;        ///< the gripper reports the object held
+  bool holding = false;                              ///< the gripper reports the object held
   bool aborted = false;
 
   template <class Self, class V>

@@ -56,10 +56,10 @@ struct PlannerStatus {
   std::int64_t goal_sequence = 0;
   int state = kIdle;
   double time_to_go_s = 0.0;
-  std::int64_t solves = 0;           ///< solves for this goal so far
-  std::int64_t iterations = 0;       ///< solver iterations of the last solve
-  int solver_status = 0;             ///< osprey::SolverStatus of the last solve
-  double cost = 0.0;                 ///< cost of the last accepted solution
+  std::int64_t solves = 0;                                ///< solves for this goal so far
+  std::int64_t iterations = 0;                            ///< solver iterations of the last solve
+  int solver_status = 0;                                  ///< osprey::SolverStatus of the last solve
+  double cost = 0.0;                                      ///< cost of the last accepted solution
   Eigen::Vector3d planned_tip = Eigen::Vector3d::Zero();  ///< tip position at the reference's end
 
   template <class Self, class V>

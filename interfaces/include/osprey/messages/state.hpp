@@ -38,8 +38,8 @@ struct MultibodyState {
 struct ReferenceTrajectory {
   static constexpr std::string_view kTypeName = "osprey.msg.ReferenceTrajectory";
   Time stamp = 0;
-  Time start = 0;             ///< executor time of stage 0
-  double dt = 0.0;            ///< stage spacing [s]
+  Time start = 0;   ///< executor time of stage 0
+  double dt = 0.0;  ///< stage spacing [s]
   std::int64_t nx = 0;
   std::int64_t nu = 0;
   std::int64_t sequence = 0;  ///< increments with every new reference of a planner

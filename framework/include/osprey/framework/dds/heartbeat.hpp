@@ -15,8 +15,8 @@ struct Heartbeat {
   static constexpr std::int32_t kNormal = 0;
   static constexpr std::int32_t kHold = 1;  ///< the sender holds on board (failsafe)
   Time stamp = 0;
-  std::string process;     ///< the deploy process that sent it
-  std::uint64_t count = 0; ///< increments with every heartbeat of one sender
+  std::string process;      ///< the deploy process that sent it
+  std::uint64_t count = 0;  ///< increments with every heartbeat of one sender
   std::int32_t mode = kNormal;
   /// The system clock (CLOCK_REALTIME, ns since 1970) at the sender's executor time 0: a process
   /// that adopts the deployment's clock (`deploy: {clock: PROCESS}`) starts its clock there.
