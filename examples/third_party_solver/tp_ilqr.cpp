@@ -147,7 +147,7 @@ class Ilqr final : public osprey::Solver {
   }
 
  protected:
-  void DoConfigure(const osprey::Params& p, osprey::Context&) override {
+  void DoConfigure(const osprey::Params& p) override {
     s_.cost_tolerance = p.get_double("cost_tolerance");
     s_.regularization_initial = p.get_double("regularization_initial");
     s_.regularization_min = p.get_double("regularization_min");

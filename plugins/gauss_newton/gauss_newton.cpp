@@ -104,7 +104,7 @@ class GaussNewton final : public osprey::Solver {
   }
 
  protected:
-  void DoConfigure(const osprey::Params& p, osprey::Context&) override {
+  void DoConfigure(const osprey::Params& p) override {
     s_.parametrization = p.get_string("parametrization") == "bspline" ? ControlParametrization::Kind::BSpline
                                                                       : ControlParametrization::Kind::Controls;
     const std::string stabilization = p.get_string("stabilization");

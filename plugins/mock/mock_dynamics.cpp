@@ -33,7 +33,7 @@ class MockDynamics final : public osprey::DynamicsModel {
   }
 
  protected:
-  void DoConfigure(const osprey::Params& p, osprey::Context&) override {
+  void DoConfigure(const osprey::Params& p) override {
     n_ = static_cast<int>(p.get_int("size"));
     c_ = p.get_double("damping");
     nan_after_ = p.get_int("nan_after_steps");

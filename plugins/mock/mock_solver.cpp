@@ -27,7 +27,7 @@ class MockSolver final : public osprey::Solver {
   int calls() const { return calls_; }
 
  protected:
-  void DoConfigure(const osprey::Params& p, osprey::Context&) override {
+  void DoConfigure(const osprey::Params& p) override {
     u_ = p.get_double("u_constant");
     status_ = p.get_string("status");
     iterations_ = static_cast<int>(p.get_int("iterations"));

@@ -55,7 +55,7 @@ class QuadrotorArm final : public osprey::DynamicsModel {
   const mb::Model& model() const { return *model_; }
 
  protected:
-  void DoConfigure(const osprey::Params& p, osprey::Context&) override {
+  void DoConfigure(const osprey::Params& p) override {
     try {
       mb::RobotDescription description = mb::load_model(p.get_string("model"));
       mb::add_point_mass(description, description.tip_frame, p.get_double("payload_mass"));

@@ -125,8 +125,7 @@ PluginDescriptor StagewiseNewton::describe() {
   return d;
 }
 
-void StagewiseNewton::DoConfigure(const Params& p, Context& context) {
-  context_ = &context;
+void StagewiseNewton::DoConfigure(const Params& p) {
   settings_.gradient_tolerance = p.get_double("gradient_tolerance");
   settings_.cost_tolerance = p.get_double("cost_tolerance");
   settings_.regularization_initial = p.get_double("regularization_initial");
@@ -451,7 +450,7 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
     return finish(SolverStatus::Diverged);
   }
 
-  Logger* log = settings_.verbose && context_->logger().enabled(LogLevel::Debug) ? &context_->logger() : nullptr;
+  Logger* log = settings_.verbose && log().enabled(LogLevel::Debug) ? &log() : nullptr;
   const double increase = settings_.regularization_increase, decrease = settings_.regularization_decrease;
   for (;;) {
     // Here the current iterate is linearized, unless the budget ended the last iteration.

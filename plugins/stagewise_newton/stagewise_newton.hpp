@@ -64,7 +64,7 @@ class StagewiseNewton final : public Solver {
   static PluginDescriptor describe();
 
  protected:
-  void DoConfigure(const Params& params, Context& context) override;
+  void DoConfigure(const Params& params) override;
   SolverStatistics DoSolve(const OptimalControlProblem& problem, const Trajectory& warm_start,
                            const SolverBudget& budget, Trajectory& solution) override;
 
@@ -92,7 +92,6 @@ class StagewiseNewton final : public Solver {
   void make_finite(Trajectory& trajectory) const;
 
   Settings settings_;
-  Context* context_ = nullptr;
   /// Levenberg-Marquardt regularization; persists across iterations and solve() calls (MPC).
   double regularization_ = 0.0;
   const OptimalControlProblem* problem_ = nullptr;

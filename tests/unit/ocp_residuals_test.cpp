@@ -36,7 +36,7 @@ class EuclidModel final : public DynamicsModel {
   }
 
  protected:
-  void DoConfigure(const Params&, Context&) override { init(); }
+  void DoConfigure(const Params&) override { init(); }
   void DoNeutral(VectorRef x) const override { x.setZero(); }
   void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const override { out = x + dx; }
   void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const override { out = x1 - x0; }
@@ -64,7 +64,7 @@ class FloatingModel final : public DynamicsModel {
   }
 
  protected:
-  void DoConfigure(const Params&, Context&) override { init(); }
+  void DoConfigure(const Params&) override { init(); }
   void DoNeutral(VectorRef x) const override {
     x.setZero();
     x[3] = 1.0;
@@ -220,7 +220,7 @@ class SkewedModel final : public DynamicsModel {
   }
 
  protected:
-  void DoConfigure(const Params&, Context&) override { init(); }
+  void DoConfigure(const Params&) override { init(); }
   void DoNeutral(VectorRef x) const override { x.setZero(); }
   void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const override { out = x + M_.inverse() * dx; }
   void DoDifference(ConstVectorRef x0, ConstVectorRef x1, VectorRef out) const override { out = M_ * (x1 - x0); }

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "osprey/configurable.hpp"
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/params.hpp"
@@ -17,7 +18,7 @@ namespace osprey {
 ///
 /// Public methods check the lifecycle once and call the protected Do* hooks, which is all an
 /// implementation overrides (non-virtual interface).
-class Component : public PortOwner {
+class Component : public PortOwner, public Configurable {
  public:
   static constexpr const char* kInterfaceName = "osprey.Component";
   static constexpr std::uint32_t kInterfaceVersion = 1;
@@ -30,7 +31,7 @@ class Component : public PortOwner {
   /// Validated parameters; `context` outlives the component.
   void configure(const Params& params, Context& context) {
     require(State::Created, "configure");
-    context_ = &context;
+    bind_context(context);
     DoConfigure(params);
     state_ = State::Configured;
   }
@@ -57,17 +58,10 @@ class Component : public PortOwner {
   virtual void DoStep(Time t) = 0;
   virtual void DoDeactivate() {}
 
-  Context& context() const {
-    if (!context_) throw std::logic_error("context() before configure()");
-    return *context_;
-  }
-  Logger& log() const { return context().logger(); }
-
  private:
   void require(State s, const char* what) const {
     if (state_ != s) throw std::logic_error(std::string(what) + "() called in the wrong lifecycle state");
   }
-  Context* context_ = nullptr;
   State state_ = State::Created;
 };
 

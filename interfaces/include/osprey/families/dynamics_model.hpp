@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "osprey/configurable.hpp"
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/params.hpp"
@@ -43,10 +44,11 @@ class DynamicsData {
 /// nx == ndx and plain vector addition, and say so by floating_base() == false.
 ///
 /// Public methods check sizes once and call the Do* hooks (non-virtual interface).
-class DynamicsModel {
+class DynamicsModel : public Configurable {
  public:
   static constexpr const char* kInterfaceName = "osprey.DynamicsModel";
-  static constexpr std::uint32_t kInterfaceVersion = 1;
+  /// 2: DoConfigure(params) with context() and log() from Configurable (was DoConfigure(params, context)).
+  static constexpr std::uint32_t kInterfaceVersion = 2;
   static constexpr PluginFamily kFamily = PluginFamily::DynamicsModel;
   using FamilyRoot = DynamicsModel;
 
@@ -56,12 +58,11 @@ class DynamicsModel {
 
   virtual ~DynamicsModel() = default;
   DynamicsModel() = default;
-  DynamicsModel(const DynamicsModel&) = delete;
-  DynamicsModel& operator=(const DynamicsModel&) = delete;
 
   /// Builds the immutable model from validated parameters. After this the model never changes.
   void configure(const Params& params, Context& context) {
-    DoConfigure(params, context);
+    bind_context(context);
+    DoConfigure(params);
     if (nx_ <= 0 || ndx_ <= 0 || nu_ < 0 || nv_ < 0)
       throw std::logic_error("dynamics model did not set its sizes in DoConfigure");
     if (u_min_.size() != nu_ || u_max_.size() != nu_)
@@ -191,7 +192,7 @@ class DynamicsModel {
   }
 
  protected:
-  virtual void DoConfigure(const Params& params, Context& context) = 0;
+  virtual void DoConfigure(const Params& params) = 0;
   virtual std::unique_ptr<DynamicsData> DoCreateData() const { return std::make_unique<DynamicsData>(); }
   virtual void DoNeutral(VectorRef x) const = 0;
   virtual void DoIntegrate(ConstVectorRef x, ConstVectorRef dx, VectorRef out) const = 0;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "osprey/configurable.hpp"
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/families/dynamics_model.hpp"
@@ -69,16 +70,20 @@ struct SolverBudget {
 
 /// Solvers may keep a workspace across calls: solve() is not const and one solver object serves
 /// one problem shape at a time (it reallocates when the shape changes, never inside iterations).
-class Solver {
+class Solver : public Configurable {
  public:
   static constexpr const char* kInterfaceName = "osprey.Solver";
-  static constexpr std::uint32_t kInterfaceVersion = 1;
+  /// 2: DoConfigure(params) with context() and log() from Configurable (was DoConfigure(params, context)).
+  static constexpr std::uint32_t kInterfaceVersion = 2;
   static constexpr PluginFamily kFamily = PluginFamily::Solver;
   using FamilyRoot = Solver;
 
   virtual ~Solver() = default;
 
-  void configure(const Params& params, Context& context) { DoConfigure(params, context); }
+  void configure(const Params& params, Context& context) {
+    bind_context(context);
+    DoConfigure(params);
+  }
   /// Solves `problem` from `warm_start` (empty = the solver's own initial guess; the warm start's
   /// controls are used, its states recomputed by rollout). Never returns NaN: on failure the best
   /// trajectory found (at worst the rollout of the initial guess) and a status that says why.
@@ -89,7 +94,7 @@ class Solver {
   }
 
  protected:
-  virtual void DoConfigure(const Params& params, Context& context) = 0;
+  virtual void DoConfigure(const Params& params) = 0;
   virtual SolverStatistics DoSolve(const OptimalControlProblem& problem, const Trajectory& warm_start,
                                    const SolverBudget& budget, Trajectory& solution) = 0;
 };
