@@ -450,7 +450,7 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
     return finish(SolverStatus::Diverged);
   }
 
-  Logger* log = settings_.verbose && log().enabled(LogLevel::Debug) ? &log() : nullptr;
+  Logger* const iteration_log = settings_.verbose && log().enabled(LogLevel::Debug) ? &log() : nullptr;
   const double increase = settings_.regularization_increase, decrease = settings_.regularization_decrease;
   for (;;) {
     // Here the current iterate is linearized, unless the budget ended the last iteration.
@@ -519,12 +519,12 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
       cost = trial;
       stats.cost.push_back(cost);
       regularization_ = std::max(regularization_ / decrease, settings_.regularization_min);
-      if (log) {
+      if (iteration_log) {
         char line[200];
         std::snprintf(line, sizeof line,
                       "stagewise_newton it %d: cost %.9e gradient %.3e mu %.2e alpha %.4g (%d halvings)",
                       stats.iterations, cost, gradient, mu, alpha, halvings);
-        log->debug(line);
+        iteration_log->debug(line);
       }
       if (change <= settings_.cost_tolerance * std::abs(previous)) {
         set_message(stats, "converged: relative cost change %.3e <= cost_tolerance %.3e",
@@ -541,12 +541,12 @@ SolverStatistics StagewiseNewton::DoSolve(const OptimalControlProblem& problem, 
     } else {
       stats.cost.push_back(cost);
       const double predicted = -(w.expected_linear + w.expected_quadratic);
-      if (log) {
+      if (iteration_log) {
         char line[200];
         std::snprintf(line, sizeof line,
                       "stagewise_newton it %d: line search failed, cost %.9e predicted decrease %.3e mu %.2e",
                       stats.iterations, cost, predicted, mu);
-        log->debug(line);
+        iteration_log->debug(line);
       }
       if (predicted <= settings_.cost_tolerance * std::abs(cost)) {
         set_message(stats, "converged: predicted decrease %.3e within cost_tolerance of the cost", predicted);

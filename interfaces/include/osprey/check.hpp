@@ -31,10 +31,10 @@ namespace detail {
 
 }  // namespace osprey
 
-#define OSPREY_DEMAND(condition, message)                                                             \
-  do {                                                                                                \
-    if (!(condition)) [[unlikely]]                                                                    \
-      ::osprey::detail::invariant_failed(#condition, std::string(message), __FILE__, __LINE__);       \
+#define OSPREY_DEMAND(condition, message)                                                       \
+  do {                                                                                          \
+    if (!(condition)) [[unlikely]]                                                              \
+      ::osprey::detail::invariant_failed(#condition, std::string(message), __FILE__, __LINE__); \
   } while (false)
 
 #ifdef NDEBUG
