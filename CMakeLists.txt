@@ -68,3 +68,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ospreyConfig.cmake ${PROJECT_BINARY_DIR}/osp
         cmake/OspreyPlugin.cmake DESTINATION ${OSPREY_INSTALL_CMAKEDIR})
 install(EXPORT ospreyTargets NAMESPACE osprey:: DESTINATION ${OSPREY_INSTALL_CMAKEDIR})
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/osprey/configs)
+# The docs and the out-of-tree examples go with the SDK (docs/sdk.md).
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
