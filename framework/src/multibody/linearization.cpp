@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cholesky.hpp"
 #include "model_impl.hpp"
+#include "osprey/check.hpp"
 #include "osprey/multibody/model.hpp"
 
 namespace osprey::multibody {
@@ -20,18 +22,12 @@ namespace osprey::multibody {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-namespace {
-inline void require(bool ok, const char* function, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("osprey::multibody::Model::") + function + ": " + what);
-}
-}  // namespace
-
 void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
                       Eigen::Ref<MatrixXd> A, Eigen::Ref<MatrixXd> Bk) const {
   const detail::ModelImpl& m = *impl_;
   const int n = m.n, nv = m.nv, nu = m.nu, ndx = m.ndx;
-  require(A.rows() == m.ndx && A.cols() == m.ndx, "linearize", "A must be ndx x ndx");
-  require(Bk.rows() == m.ndx && Bk.cols() == m.nu, "linearize", "B must be ndx x nu");
+  OSPREY_DEMAND(A.rows() == m.ndx && A.cols() == m.ndx, "osprey::multibody::Model::linearize: A must be ndx x ndx");
+  OSPREY_DEMAND(Bk.rows() == m.ndx && Bk.cols() == m.nu, "osprey::multibody::Model::linearize: B must be ndx x nu");
   forward_dynamics(data, x.g.R, x.r, x.v, u);
   detail::DataImpl& d = *data.impl_;
   d.v_next = x.v + dt * d.vdot;
@@ -89,11 +85,14 @@ void Model::linearize(Data& data, const State& x, const Eigen::Ref<const VectorX
 void Model::linearize_finite_differences(Data& data, const State& x, const Eigen::Ref<const VectorXd>& u, double dt,
                                          Eigen::Ref<MatrixXd> A, Eigen::Ref<MatrixXd> Bk, double eps) const {
   const detail::ModelImpl& m = *impl_;
-  require(A.rows() == m.ndx && A.cols() == m.ndx, "linearize_finite_differences", "A must be ndx x ndx");
-  require(Bk.rows() == m.ndx && Bk.cols() == m.nu, "linearize_finite_differences", "B must be ndx x nu");
-  require(eps > 0.0, "linearize_finite_differences", "eps must be positive");
+  OSPREY_DEMAND(A.rows() == m.ndx && A.cols() == m.ndx,
+                "osprey::multibody::Model::linearize_finite_differences: A must be ndx x ndx");
+  OSPREY_DEMAND(Bk.rows() == m.ndx && Bk.cols() == m.nu,
+                "osprey::multibody::Model::linearize_finite_differences: B must be ndx x nu");
+  OSPREY_DEMAND(eps > 0.0, "osprey::multibody::Model::linearize_finite_differences: eps must be positive");
   detail::DataImpl& d = *data.impl_;
-  require(d.owner == &m, "linearize_finite_differences", "data was created by another model");
+  OSPREY_DEMAND(d.owner == &m,
+                "osprey::multibody::Model::linearize_finite_differences: data was created by another model");
   const double scale = 1.0 / (2.0 * eps);
   // Central differences with the overloaded operators, paper §III-D:
   // A e_i = (f(x + eps e_i, u) - f(x - eps e_i, u)) / 2 eps, "+" = (14), "-" = (13).

@@ -201,6 +201,84 @@ struct YamlReader {
   }
 };
 
+/// The model file's rotors: each key from the rotor entry or else from rotor_defaults.
+void read_rotors(const YamlReader& y, const YAML::Node& root, RobotDescription& d) {
+  const std::vector<std::string> rotor_keys = {
+      "name", "position", "axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"};
+  YAML::Node defaults = root["rotor_defaults"];
+  if (defaults) {
+    if (!defaults.IsMap()) y.fail(defaults.Mark(), "'rotor_defaults' must be a map");
+    y.check_keys(defaults, {"axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"},
+                 "rotor_defaults");
+  }
+  const YAML::Node rotors = y.require_key(root, "rotors", "the model file");
+  if (!rotors.IsSequence() || rotors.size() == 0) y.fail(rotors.Mark(), "'rotors' must be a non-empty list");
+  for (std::size_t i = 0; i < rotors.size(); ++i) {
+    const YAML::Node r = rotors[i];
+    if (!r.IsMap()) y.fail(r.Mark(), "each rotor must be a map");
+    y.check_keys(r, rotor_keys, "a rotor");
+    auto get = [&](const std::string& key) {
+      if (const YAML::Node node = r[key]) return node;
+      if (defaults && defaults[key]) return YAML::Node(defaults[key]);
+      y.fail(r.Mark(),
+             "rotor " + std::to_string(i + 1) + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
+    };
+    RotorDescription rotor;
+    rotor.name = r["name"] ? y.string_value(r["name"], "name") : "rotor_" + std::to_string(i + 1);
+    if (!r["position"]) y.fail(r.Mark(), "rotor " + std::to_string(i + 1) + " needs the key 'position'");
+    rotor.position = y.vector3(r["position"], "position");
+    rotor.axis = r["axis"] || (defaults && defaults["axis"]) ? y.vector3(get("axis"), "axis") : Vector3d::UnitZ();
+    if (rotor.axis.norm() < 1e-9) y.fail(get("axis").Mark(), "rotor axis must be non-zero");
+    rotor.axis.normalize();
+    const YAML::Node spin = get("spin");
+    const double s = y.number(spin, "spin");
+    if (s != 1.0 && s != -1.0) y.fail(spin.Mark(), "'spin' must be +1 or -1");
+    rotor.spin = static_cast<int>(s);
+    const YAML::Node kt = get("thrust_constant");
+    rotor.thrust_constant = y.number(kt, "thrust_constant");
+    if (!(rotor.thrust_constant > 0.0)) y.fail(kt.Mark(), "'thrust_constant' must be > 0");
+    const YAML::Node km = get("moment_constant");
+    rotor.moment_constant = y.number(km, "moment_constant");
+    if (!(rotor.moment_constant >= 0.0)) y.fail(km.Mark(), "'moment_constant' must be >= 0");
+    rotor.min_speed = y.number(get("min_speed"), "min_speed");
+    const YAML::Node max_speed = get("max_speed");
+    rotor.max_speed = y.number(max_speed, "max_speed");
+    if (!(rotor.min_speed >= 0.0 && rotor.min_speed < rotor.max_speed)) {
+      y.fail(max_speed.Mark(), "rotor speeds must satisfy 0 <= min_speed < max_speed");
+    }
+    d.rotors.push_back(rotor);
+  }
+}
+
+/// Joint torque limits: the model file's joint_torque_limits first, else the URDF effort limit.
+void read_joint_torque_limits(const YamlReader& y, const YAML::Node& root, RobotDescription& d) {
+  std::vector<std::string> joint_names;
+  for (std::size_t i = 1; i < d.bodies.size(); ++i) joint_names.push_back(d.bodies[i].joint_name);
+  std::set<std::string> from_yaml;
+  if (const YAML::Node limits = root["joint_torque_limits"]) {
+    if (!limits.IsMap()) y.fail(limits.Mark(), "'joint_torque_limits' must be a map from joint name to limit");
+    for (auto it = limits.begin(); it != limits.end(); ++it) {
+      const std::string joint = it->first.as<std::string>();
+      const auto found = std::find(joint_names.begin(), joint_names.end(), joint);
+      if (found == joint_names.end()) {
+        y.fail(it->first.Mark(),
+               "'" + joint + "' is not an actuated joint of the URDF" + did_you_mean(joint, joint_names));
+      }
+      const double limit = y.number(it->second, joint);
+      if (!(limit > 0.0)) y.fail(it->second.Mark(), "torque limit of '" + joint + "' must be > 0");
+      d.bodies[static_cast<std::size_t>(found - joint_names.begin()) + 1].effort_limit = limit;
+      from_yaml.insert(joint);
+    }
+  }
+  for (std::size_t i = 1; i < d.bodies.size(); ++i) {
+    if (!from_yaml.count(d.bodies[i].joint_name) && !(d.bodies[i].effort_limit > 0.0)) {
+      y.fail(root.Mark(), "joint '" + d.bodies[i].joint_name +
+                              "' has no torque limit: add it to joint_torque_limits (or give the URDF "
+                              "<limit effort> a positive value)");
+    }
+  }
+}
+
 }  // namespace
 
 RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::string& base_link) {
@@ -275,79 +353,8 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
                              did_you_mean(d.tip_frame, frame_names));
     }
 
-    // Rotors: each key from the rotor entry or else from rotor_defaults.
-    const std::vector<std::string> rotor_keys = {
-        "name", "position", "axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"};
-    YAML::Node defaults = root["rotor_defaults"];
-    if (defaults) {
-      if (!defaults.IsMap()) y.fail(defaults.Mark(), "'rotor_defaults' must be a map");
-      y.check_keys(defaults, {"axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"},
-                   "rotor_defaults");
-    }
-    const YAML::Node rotors = y.require_key(root, "rotors", "the model file");
-    if (!rotors.IsSequence() || rotors.size() == 0) y.fail(rotors.Mark(), "'rotors' must be a non-empty list");
-    for (std::size_t i = 0; i < rotors.size(); ++i) {
-      const YAML::Node r = rotors[i];
-      if (!r.IsMap()) y.fail(r.Mark(), "each rotor must be a map");
-      y.check_keys(r, rotor_keys, "a rotor");
-      auto get = [&](const std::string& key) {
-        if (const YAML::Node node = r[key]) return node;
-        if (defaults && defaults[key]) return YAML::Node(defaults[key]);
-        y.fail(r.Mark(),
-               "rotor " + std::to_string(i + 1) + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
-      };
-      RotorDescription rotor;
-      rotor.name = r["name"] ? y.string_value(r["name"], "name") : "rotor_" + std::to_string(i + 1);
-      if (!r["position"]) y.fail(r.Mark(), "rotor " + std::to_string(i + 1) + " needs the key 'position'");
-      rotor.position = y.vector3(r["position"], "position");
-      rotor.axis = r["axis"] || (defaults && defaults["axis"]) ? y.vector3(get("axis"), "axis") : Vector3d::UnitZ();
-      if (rotor.axis.norm() < 1e-9) y.fail(get("axis").Mark(), "rotor axis must be non-zero");
-      rotor.axis.normalize();
-      const YAML::Node spin = get("spin");
-      const double s = y.number(spin, "spin");
-      if (s != 1.0 && s != -1.0) y.fail(spin.Mark(), "'spin' must be +1 or -1");
-      rotor.spin = static_cast<int>(s);
-      const YAML::Node kt = get("thrust_constant");
-      rotor.thrust_constant = y.number(kt, "thrust_constant");
-      if (!(rotor.thrust_constant > 0.0)) y.fail(kt.Mark(), "'thrust_constant' must be > 0");
-      const YAML::Node km = get("moment_constant");
-      rotor.moment_constant = y.number(km, "moment_constant");
-      if (!(rotor.moment_constant >= 0.0)) y.fail(km.Mark(), "'moment_constant' must be >= 0");
-      rotor.min_speed = y.number(get("min_speed"), "min_speed");
-      const YAML::Node max_speed = get("max_speed");
-      rotor.max_speed = y.number(max_speed, "max_speed");
-      if (!(rotor.min_speed >= 0.0 && rotor.min_speed < rotor.max_speed)) {
-        y.fail(max_speed.Mark(), "rotor speeds must satisfy 0 <= min_speed < max_speed");
-      }
-      d.rotors.push_back(rotor);
-    }
-
-    // Joint torque limits: YAML first, else the URDF effort limit.
-    std::vector<std::string> joint_names;
-    for (std::size_t i = 1; i < d.bodies.size(); ++i) joint_names.push_back(d.bodies[i].joint_name);
-    std::set<std::string> from_yaml;
-    if (const YAML::Node limits = root["joint_torque_limits"]) {
-      if (!limits.IsMap()) y.fail(limits.Mark(), "'joint_torque_limits' must be a map from joint name to limit");
-      for (auto it = limits.begin(); it != limits.end(); ++it) {
-        const std::string joint = it->first.as<std::string>();
-        const auto found = std::find(joint_names.begin(), joint_names.end(), joint);
-        if (found == joint_names.end()) {
-          y.fail(it->first.Mark(),
-                 "'" + joint + "' is not an actuated joint of the URDF" + did_you_mean(joint, joint_names));
-        }
-        const double limit = y.number(it->second, joint);
-        if (!(limit > 0.0)) y.fail(it->second.Mark(), "torque limit of '" + joint + "' must be > 0");
-        d.bodies[static_cast<std::size_t>(found - joint_names.begin()) + 1].effort_limit = limit;
-        from_yaml.insert(joint);
-      }
-    }
-    for (std::size_t i = 1; i < d.bodies.size(); ++i) {
-      if (!from_yaml.count(d.bodies[i].joint_name) && !(d.bodies[i].effort_limit > 0.0)) {
-        y.fail(root.Mark(), "joint '" + d.bodies[i].joint_name +
-                                "' has no torque limit: add it to joint_torque_limits (or give the URDF "
-                                "<limit effort> a positive value)");
-      }
-    }
+    read_rotors(y, root, d);
+    read_joint_torque_limits(y, root, d);
     return d;
   } catch (const YAML::Exception& e) {
     y.fail(e.mark, "invalid model file: " + e.msg);

@@ -131,17 +131,6 @@ struct CompositeInertia {
   Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
 };
 
-/// Cholesky factorization M = L L^T of a small SPD matrix into the lower triangle of L (same
-/// size, preallocated) and 1 / L_jj into inv_diag (size n); false if M is not positive definite.
-/// Unrolled straight-line code for the sizes here (6 + n <= 14), plain loops beyond: several
-/// times faster than Eigen's dynamic-size LLT.
-bool cholesky_factor(const Eigen::MatrixXd& M, Eigen::MatrixXd& L, Eigen::VectorXd& inv_diag);
-/// Solves L L^T X = B in place for every column of B (inv_diag from cholesky_factor).
-void cholesky_solve(const Eigen::MatrixXd& L, const Eigen::VectorXd& inv_diag, Eigen::Ref<Eigen::MatrixXd> B);
-/// Solves X L L^T = BT in place for every row of BT (BT has n columns), i.e. BT <- BT M^-1 =
-/// (M^-1 BT^T)^T: the same solve on many right-hand sides at once, as contiguous column updates.
-void cholesky_solve_rows(const Eigen::MatrixXd& L, const Eigen::VectorXd& inv_diag, Eigen::MatrixXd& BT);
-
 struct DataImpl {
   const ModelImpl* owner = nullptr;
   std::vector<geometry::Pose> world, in_base;

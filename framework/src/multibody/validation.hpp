@@ -1,4 +1,5 @@
-// Checks shared by the URDF loader and the Model constructor. Internal header.
+// Checks of a robot description, shared by the URDF loader and the Model constructor. Internal
+// header.
 #pragma once
 
 #include <string>
@@ -14,5 +15,16 @@ std::string inertia_problem(const InertiaDescription& inertia);
 
 /// Empty if R is a rotation matrix (orthonormal, det +1, to 1e-6); else what is wrong.
 std::string rotation_problem(const Eigen::Matrix3d& R);
+
+/// "<source>: " (the file it came from), or "robot description '<name>': " without one.
+std::string where(const RobotDescription& d);
+
+/// Throws ModelError(where(d) + message).
+[[noreturn]] void fail(const RobotDescription& d, const std::string& message);
+
+/// Checks every body, joint, rotor and frame of `d` and returns the index of its tip frame in
+/// d.frames. @throws ModelError naming the first problem (and the nearest frame name for an
+/// unknown tip link).
+int validate_description(const RobotDescription& d);
 
 }  // namespace osprey::multibody::detail
