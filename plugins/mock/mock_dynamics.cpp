@@ -8,6 +8,7 @@
 
 namespace {
 
+/// The workspace (DoStep downcasts to it: the base passes only workspaces of this model).
 class MockData final : public osprey::DynamicsData {
  public:
   std::int64_t steps = 0;

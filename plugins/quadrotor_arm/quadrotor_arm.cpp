@@ -13,9 +13,11 @@ namespace {
 
 namespace mb = osprey::multibody;
 
+/// The workspace of a QuadrotorArm: the Do* hooks downcast their DynamicsData to it, which is safe
+/// because the base's public methods only pass a workspace made by this model's create_data().
 class QuadrotorArmData final : public osprey::DynamicsData {
  public:
-  QuadrotorArmData(const mb::Model& m)
+  explicit QuadrotorArmData(const mb::Model& m)
       : data(m.create_data()),
         x(m.neutral_state()),
         x_next(m.neutral_state()),

@@ -12,8 +12,10 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "osprey/check.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/residuals.hpp"
@@ -159,6 +161,44 @@ void check_jacobians(const DynamicsModel& m, const Residual& res, const VectorXd
       Fu.col(j) = (rp - e->r) / (2 * h);
     }
     EXPECT_LT((Fu - Ru).norm(), tol * (1 + Ru.norm())) << what << " Ru";
+  }
+}
+
+/// True if `call` throws an InvariantError that names a workspace of another model.
+template <class F>
+bool refuses_foreign_workspace(F&& call) {
+  try {
+    call();
+  } catch (const InvariantError& e) {
+    return std::string(e.what()).find("created by another model") != std::string::npos;
+  }
+  return false;
+}
+
+TEST(DynamicsData, AWorkspaceKnowsItsModelAndOtherModelsRefuseIt) {
+  const auto a = make_model<FloatingModel>(), b = make_model<FloatingModel>();
+  const std::unique_ptr<DynamicsData> da = a->create_data();
+  EXPECT_EQ(da->model(), a.get());
+  DynamicsData loose;  // not made by any model's create_data()
+  EXPECT_EQ(loose.model(), nullptr);
+  VectorXd x(a->nx()), xn(a->nx());
+  a->neutral(x);
+  const VectorXd u = VectorXd::Constant(a->nu(), 0.1);
+  MatrixXd A(a->ndx(), a->ndx()), B(a->ndx(), a->nu()), J(3, a->ndx()), D(a->ndx(), a->ndx());
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  a->step(x, u, 0.01, xn, *da);  // its own workspace: accepted
+  a->linearize(x, u, 0.01, A, B, *da);
+  for (DynamicsData* foreign : {da.get(), &loose}) {
+    const DynamicsModel& m = foreign == da.get() ? *b : *a;
+    DynamicsData& d = *foreign;
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.step(x, u, 0.01, xn, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.linearize(x, u, 0.01, A, B, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.linearize_finite_difference(x, u, 0.01, A, B, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.frame_pose(x, 1, p, R, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.frame_position_jacobian(x, 1, J, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { m.difference_jacobian(x, xn, D, d); }));
+    EXPECT_TRUE(refuses_foreign_workspace([&] { (void)m.center_of_mass(x, d); }));
   }
 }
 

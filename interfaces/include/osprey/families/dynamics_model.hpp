@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "osprey/check.hpp"
 #include "osprey/configurable.hpp"
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
@@ -17,16 +18,34 @@
 
 namespace osprey {
 
+class DynamicsModel;
+
 /// Preallocated workspace of a DynamicsModel (model / data split): created once by
 /// DynamicsModel::create_data(), then passed to every step / linearize call, which never
-/// allocate. Models derive from it to add their own buffers.
+/// allocate. Models derive from it to add their own buffers. A workspace knows the model that
+/// made it, and the model's public methods refuse another model's workspace: so a model's
+/// Do* hooks may downcast `data` to its own workspace type.
 class DynamicsData {
  public:
+  DynamicsData() = default;
+  DynamicsData(const DynamicsData&) = delete;
+  DynamicsData& operator=(const DynamicsData&) = delete;
   virtual ~DynamicsData() = default;
 
-  // Buffers of the finite-difference linearization, sized by create_data().
-  Eigen::VectorXd fd_x_plus, fd_x_minus, fd_f0, fd_f_plus, fd_f_minus, fd_dx, fd_d_plus, fd_d_minus;
-  Eigen::VectorXd fd_u_plus, fd_u_minus;
+  /// The model whose create_data() made this workspace (nullptr before that).
+  const DynamicsModel* model() const { return model_; }
+
+ private:
+  friend class DynamicsModel;
+  /// Buffers of the base's finite differences (linearize_finite_difference and the default
+  /// Jacobians), sized by create_data().
+  struct FiniteDifferenceBuffers {
+    Eigen::VectorXd x_plus, x_minus, f0, f_plus, f_minus;  // nx
+    Eigen::VectorXd dx, d_plus, d_minus;                   // ndx
+    Eigen::VectorXd u_plus, u_minus;                       // nu
+  };
+  const DynamicsModel* model_ = nullptr;
+  FiniteDifferenceBuffers fd_;
 };
 
 /// A discrete-time dynamics model on a state manifold.
@@ -43,7 +62,8 @@ class DynamicsData {
 /// Models without a floating base (test models, third-party systems) use any layout with
 /// nx == ndx and plain vector addition, and say so by floating_base() == false.
 ///
-/// Public methods check sizes once and call the Do* hooks (non-virtual interface).
+/// Public methods check sizes (and that a workspace came from this model) once and call the Do*
+/// hooks (non-virtual interface).
 class DynamicsModel : public Configurable {
  public:
   static constexpr const char* kInterfaceName = "osprey.DynamicsModel";
@@ -63,10 +83,9 @@ class DynamicsModel : public Configurable {
   void configure(const Params& params, Context& context) {
     bind_context(context);
     DoConfigure(params);
-    if (nx_ <= 0 || ndx_ <= 0 || nu_ < 0 || nv_ < 0)
-      throw std::logic_error("dynamics model did not set its sizes in DoConfigure");
-    if (u_min_.size() != nu_ || u_max_.size() != nu_)
-      throw std::logic_error("dynamics model did not set its control bounds in DoConfigure");
+    OSPREY_DEMAND(nx_ > 0 && ndx_ > 0 && nu_ >= 0 && nv_ >= 0, "dynamics model did not set its sizes in DoConfigure");
+    OSPREY_DEMAND(u_min_.size() == nu_ && u_max_.size() == nu_,
+                  "dynamics model did not set its control bounds in DoConfigure");
   }
 
   int nx() const { return nx_; }    ///< size of the state vector
@@ -78,14 +97,16 @@ class DynamicsModel : public Configurable {
   const Eigen::VectorXd& u_min() const { return u_min_; }
   const Eigen::VectorXd& u_max() const { return u_max_; }
 
-  /// A preallocated workspace for this model.
+  /// A preallocated workspace for this model (and only for it: the methods below check).
   std::unique_ptr<DynamicsData> create_data() const {
     std::unique_ptr<DynamicsData> d = DoCreateData();
-    for (Eigen::VectorXd* v : {&d->fd_x_plus, &d->fd_x_minus, &d->fd_f0, &d->fd_f_plus, &d->fd_f_minus})
-      v->setZero(nx_);
-    for (Eigen::VectorXd* v : {&d->fd_dx, &d->fd_d_plus, &d->fd_d_minus}) v->setZero(ndx_);
-    d->fd_u_plus.setZero(nu_);
-    d->fd_u_minus.setZero(nu_);
+    OSPREY_DEMAND(d != nullptr && d->model_ == nullptr, "dynamics model: DoCreateData() must return a new workspace");
+    d->model_ = this;
+    DynamicsData::FiniteDifferenceBuffers& fd = d->fd_;
+    for (Eigen::VectorXd* v : {&fd.x_plus, &fd.x_minus, &fd.f0, &fd.f_plus, &fd.f_minus}) v->setZero(nx_);
+    for (Eigen::VectorXd* v : {&fd.dx, &fd.d_plus, &fd.d_minus}) v->setZero(ndx_);
+    fd.u_plus.setZero(nu_);
+    fd.u_minus.setZero(nu_);
     return d;
   }
 
@@ -113,12 +134,14 @@ class DynamicsModel : public Configurable {
     check(x, nx_, "x");
     check(u, nu_, "u");
     check(x_next, nx_, "x_next");
+    check(data);
     DoStep(x, u, dt, x_next, data);
   }
   /// The linearization (15): dx_next = A dx + B du in trivialized coordinates, by the model's
   /// preferred method (exact where the model provides it, else central finite differences).
   void linearize(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B, DynamicsData& data) const {
     check_linearize(x, u, A, B);
+    check(data);
     DoLinearize(x, u, dt, A, B, data);
   }
   /// The paper's central finite differences with the overloaded operators (§III-D): the
@@ -126,24 +149,25 @@ class DynamicsModel : public Configurable {
   void linearize_finite_difference(ConstVectorRef x, ConstVectorRef u, double dt, MatrixRef A, MatrixRef B,
                                    DynamicsData& data, double eps = 1e-6) const {
     check_linearize(x, u, A, B);
-    DynamicsData& d = data;
-    DoStep(x, u, dt, d.fd_f0, d);
-    central_differences_in_state(x, A, d, eps, d.fd_d_plus, d.fd_d_minus,
+    check(data);
+    DynamicsData::FiniteDifferenceBuffers& fd = data.fd_;
+    DoStep(x, u, dt, fd.f0, data);
+    central_differences_in_state(x, A, data, eps, fd.d_plus, fd.d_minus,
                                  [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) {
-                                   DoStep(xp, u, dt, d.fd_f_plus, d);
-                                   DoDifference(d.fd_f0, d.fd_f_plus, out);
+                                   DoStep(xp, u, dt, fd.f_plus, data);
+                                   DoDifference(fd.f0, fd.f_plus, out);
                                  });
     for (int j = 0; j < nu_; ++j) {
-      d.fd_u_plus = u;
-      d.fd_u_minus = u;
+      fd.u_plus = u;
+      fd.u_minus = u;
       const double h = eps * std::max(1.0, std::abs(u[j]));
-      d.fd_u_plus[j] += h;
-      d.fd_u_minus[j] -= h;
-      DoStep(x, d.fd_u_plus, dt, d.fd_f_plus, d);
-      DoStep(x, d.fd_u_minus, dt, d.fd_f_minus, d);
-      DoDifference(d.fd_f0, d.fd_f_plus, d.fd_d_plus);
-      DoDifference(d.fd_f0, d.fd_f_minus, d.fd_d_minus);
-      B.col(j) = (d.fd_d_plus - d.fd_d_minus) / (2 * h);
+      fd.u_plus[j] += h;
+      fd.u_minus[j] -= h;
+      DoStep(x, fd.u_plus, dt, fd.f_plus, data);
+      DoStep(x, fd.u_minus, dt, fd.f_minus, data);
+      DoDifference(fd.f0, fd.f_plus, fd.d_plus);
+      DoDifference(fd.f0, fd.f_minus, fd.d_minus);
+      B.col(j) = (fd.d_plus - fd.d_minus) / (2 * h);
     }
   }
 
@@ -163,6 +187,7 @@ class DynamicsModel : public Configurable {
     check(x, nx_, "x");
     if (frame < 0 || frame >= static_cast<int>(frame_names_.size()))
       throw std::out_of_range("frame index out of range");
+    check(data);
     DoFramePose(x, frame, position, rotation, data);
   }
   /// Jacobian of the world position of frame `frame` with respect to the state, in trivialized
@@ -172,6 +197,7 @@ class DynamicsModel : public Configurable {
     if (J.rows() != 3 || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be 3 x ndx");
     if (frame < 0 || frame >= static_cast<int>(frame_names_.size()))
       throw std::out_of_range("frame index out of range");
+    check(data);
     DoFramePositionJacobian(x, frame, J, data);
   }
   /// Jacobian of the lift x1 (-) x0 with respect to x1 in trivialized coordinates: J (ndx x ndx)
@@ -182,12 +208,14 @@ class DynamicsModel : public Configurable {
     check(x0, nx_, "x0");
     check(x1, nx_, "x1");
     if (J.rows() != ndx_ || J.cols() != ndx_) throw std::invalid_argument("dynamics model: J must be ndx x ndx");
+    check(data);
     DoDifferenceJacobian(x0, x1, J, data);
   }
   double total_mass() const { return total_mass_; }
   /// World position of the centre of mass at state x.
   Eigen::Vector3d center_of_mass(ConstVectorRef x, DynamicsData& data) const {
     check(x, nx_, "x");
+    check(data);
     return DoCenterOfMass(x, data);
   }
 
@@ -219,7 +247,7 @@ class DynamicsModel : public Configurable {
   }
   virtual void DoDifferenceJacobian(ConstVectorRef x0, ConstVectorRef x1, Eigen::Ref<Eigen::MatrixXd> J,
                                     DynamicsData& d) const {
-    central_differences_in_state(x1, J, d, 1e-6, d.fd_d_plus, d.fd_d_minus,
+    central_differences_in_state(x1, J, d, 1e-6, d.fd_.d_plus, d.fd_.d_minus,
                                  [&](const Eigen::VectorXd& xp, Eigen::VectorXd& out) { DoDifference(x0, xp, out); });
   }
 
@@ -244,6 +272,10 @@ class DynamicsModel : public Configurable {
       throw std::invalid_argument(std::string("dynamics model: ") + what + " has size " + std::to_string(v.size()) +
                                   ", expected " + std::to_string(n));
   }
+  /// A workspace of another model would be downcast to the wrong type by the Do* hooks.
+  void check(const DynamicsData& data) const {
+    OSPREY_DEMAND(data.model_ == this, "dynamics model: the workspace was created by another model's create_data()");
+  }
   void check_linearize(ConstVectorRef x, ConstVectorRef u, const MatrixRef& A, const MatrixRef& B) const {
     check(x, nx_, "x");
     check(u, nu_, "u");
@@ -256,14 +288,15 @@ class DynamicsModel : public Configurable {
   template <class Out, class Eval>
   void central_differences_in_state(ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J, DynamicsData& d, double eps,
                                     Out& plus, Out& minus, Eval&& eval) const {
+    DynamicsData::FiniteDifferenceBuffers& fd = d.fd_;
     for (int i = 0; i < ndx_; ++i) {
-      d.fd_dx.setZero();
-      d.fd_dx[i] = eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_plus);
-      d.fd_dx[i] = -eps;
-      DoIntegrate(x, d.fd_dx, d.fd_x_minus);
-      eval(d.fd_x_plus, plus);
-      eval(d.fd_x_minus, minus);
+      fd.dx.setZero();
+      fd.dx[i] = eps;
+      DoIntegrate(x, fd.dx, fd.x_plus);
+      fd.dx[i] = -eps;
+      DoIntegrate(x, fd.dx, fd.x_minus);
+      eval(fd.x_plus, plus);
+      eval(fd.x_minus, minus);
       J.col(i) = (plus - minus) / (2 * eps);
     }
   }
