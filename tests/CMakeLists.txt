@@ -13,6 +13,8 @@ add_executable(osprey_unit_tests ${OSPREY_UNIT_TEST_SOURCES})
 target_link_libraries(osprey_unit_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       yaml-cpp urdfdom::urdfdom_model)
 target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# osprey/testing/central_difference.hpp (header-only)
+target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -44,6 +46,7 @@ target_compile_definitions(osprey_integration_tests PRIVATE
   OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}"
   OSPREY_CLI="$<TARGET_FILE:osprey>"
   OSPREY_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+target_include_directories(osprey_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
 add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plugin_camera_synthetic osprey_plugin_led_markers)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
@@ -74,6 +77,20 @@ if(TARGET osprey_solver_conformance)
                         GTest::gtest_main)
   add_dependencies(osprey_solver_conformance_tests osprey_plugin_stagewise_newton osprey_plugin_gauss_newton)
   gtest_discover_tests(osprey_solver_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+endif()
+
+# The dynamics-model conformance suite (osprey::dynamics_conformance) against the shipped models,
+# counting allocations with osprey::allocation_counter (not built under the sanitizers).
+if(TARGET osprey_dynamics_conformance)
+  add_executable(osprey_dynamics_conformance_tests ${CMAKE_CURRENT_SOURCE_DIR}/conformance/builtin_models_test.cpp)
+  if(TARGET osprey_allocation_counter)
+    target_link_libraries(osprey_dynamics_conformance_tests PRIVATE osprey_allocation_counter)
+    target_compile_definitions(osprey_dynamics_conformance_tests PRIVATE OSPREY_COUNT_ALLOCATIONS)
+  endif()
+  target_link_libraries(osprey_dynamics_conformance_tests PRIVATE osprey_dynamics_conformance osprey_compile_options
+                        GTest::gtest_main)
+  add_dependencies(osprey_dynamics_conformance_tests osprey_plugin_quadrotor_arm osprey_plugin_mock_dynamics)
+  gtest_discover_tests(osprey_dynamics_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 endif()
 
 # Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message
