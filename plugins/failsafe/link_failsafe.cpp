@@ -17,7 +17,7 @@
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
-#include "osprey/ocp/problem_file.hpp"
+#include "osprey/ocp/hover.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {

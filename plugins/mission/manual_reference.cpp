@@ -18,7 +18,7 @@
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/nested_model.hpp"
-#include "osprey/ocp/problem_file.hpp"
+#include "osprey/ocp/hover.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {

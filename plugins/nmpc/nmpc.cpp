@@ -28,6 +28,7 @@
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
+#include "osprey/ocp/hover.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
 

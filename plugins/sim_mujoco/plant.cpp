@@ -12,6 +12,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "osprey/multibody/hover.hpp"
+
 namespace osprey::sim_mujoco {
 
 namespace {
@@ -333,8 +335,9 @@ HoverSolution Plant::hover() const {
     for (int k = 0; k < s.n_rotors; ++k)
       A(i, k) = h->actuator_moment[s.rotor_act[static_cast<std::size_t>(k)] * nv + s.base_dof + i];
   }
-  const Eigen::VectorXd thrust = A.completeOrthogonalDecomposition().solve(b);
-  const double residual = (A * thrust - b).norm();
+  const multibody::RotorHover rotors = multibody::hover_rotor_inputs(A, b);
+  const Eigen::VectorXd& thrust = rotors.inputs;
+  const double residual = rotors.residual;
   if (!(residual <= 1e-6 * (1.0 + b.norm())))
     throw PlantError("the rotors cannot hold the initial state still (wrench residual " + format_double(residual) +
                      "): is the base level?");

@@ -1,12 +1,9 @@
 // The Model's parameters and workspace (create_data), kinematics, the state manifold of paper
-// (13)-(14) and the hover controls. Construction: model_build.cpp; dynamics: dynamics.cpp;
+// (13)-(14). Hover controls: hover.cpp; construction: model_build.cpp; dynamics: dynamics.cpp;
 // linearization: linearization.cpp.
 #include "osprey/multibody/model.hpp"
 
-#include <sstream>
 #include <utility>
-
-#include <Eigen/QR>
 
 #include "model_impl.hpp"
 #include "osprey/check.hpp"
@@ -170,24 +167,6 @@ void Model::difference(const State& x0, const State& x1, Eigen::Ref<VectorXd> dx
   dx.head<6>() = geometry::lift(x1.g, x0.g);
   dx.segment(6, m.n) = x1.r - x0.r;
   dx.tail(m.nv) = x1.v - x0.v;
-}
-
-VectorXd Model::hover_controls(Data& data, const Eigen::Ref<const VectorXd>& r) const {
-  const detail::ModelImpl& m = *impl_;
-  const VectorXd v = VectorXd::Zero(m.nv);
-  compute_bias(data, Matrix3d::Identity(), r, v);
-  const VectorXd& b = data.bias();
-  VectorXd u(m.nu);
-  const MatrixXd Bb = m.B.topLeftCorner(6, m.nrot);
-  u.head(m.nrot) = Bb.completeOrthogonalDecomposition().solve(b.head<6>());
-  u.tail(m.n) = b.tail(m.n);
-  const double residual = (Bb * u.head(m.nrot) - b.head<6>()).norm();
-  if (!(residual <= 1e-9 * std::max(1.0, b.head<6>().norm()))) {
-    std::ostringstream out;
-    out << "the rotors cannot hold the base still at this joint configuration (wrench residual " << residual << ")";
-    fail(m.description, out.str());
-  }
-  return u;
 }
 
 // ---- Data ------------------------------------------------------------------------------------------

@@ -137,7 +137,8 @@ class Model {
   // ---- helpers --------------------------------------------------------------------------------
   /// Controls that hold the system still with the base level (R = I), v = 0 and joints at r:
   /// minimum-norm rotor inputs and the joint holding torques, so that forward_dynamics gives
-  /// vdot = 0. Allocates (not for hot loops).
+  /// vdot = 0 (the rotor inputs by hover_rotor_inputs, osprey/multibody/hover.hpp). Allocates (not
+  /// for hot loops).
   /// @throws ModelError if the rotors cannot produce the needed wrench.
   Eigen::VectorXd hover_controls(Data& data, const Eigen::Ref<const Eigen::VectorXd>& r) const;
 

@@ -30,20 +30,6 @@ struct LoadedProblem {
   Eigen::VectorXd hover_u;              ///< hover controls at x0's pose and joints (empty if none exist)
 };
 
-/// The base orientation of the flat floating-base state `x` with roll and pitch removed: the
-/// quaternion (w, x, y, z) of its heading.
-Eigen::Vector4d level_quaternion(const Eigen::Ref<const Eigen::VectorXd>& x);
-
-/// `x` level at its heading and at rest (zero velocities): the state a hover reference holds.
-Eigen::VectorXd level_at_rest(const DynamicsModel& model, const Eigen::Ref<const Eigen::VectorXd>& x);
-
-/// Controls that hold `x` at rest: the u minimizing |f(x_rest, u, dt) (-) x_rest| (x_rest = x with
-/// zero velocities), found by a few Gauss-Newton steps on the model's own step and linearization
-/// (so any DynamicsModel works). Throws InputError when no control holds the state (residual
-/// acceleration above 1e-5 (m/s^2, rad/s^2), e.g. a tilted base) or when the result leaves the model's bounds.
-/// Allocates (not for hot loops).
-Eigen::VectorXd hover_controls(const DynamicsModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double dt);
-
 /// Parses and validates a problem file; `overrides` are "key.sub=value" as in graphs
 /// ("horizon=100", "solver.params.max_iterations=20"). Every error is an InputError naming the
 /// file, line and column. `context` creates the model plugin and must outlive the result.
