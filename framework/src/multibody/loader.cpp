@@ -102,6 +102,32 @@ struct UrdfReader {
     return in;
   }
 
+  /// The body that the movable joint `joint` adds for its child link, attached to body `parent`
+  /// at `origin` (the joint frame in the parent's link frame).
+  BodyDescription joint_body(const urdf::Joint& joint, const urdf::Link& child, int parent, const Pose& origin) const {
+    BodyDescription b;
+    b.name = child.name;
+    b.parent = parent;
+    b.joint_name = joint.name;
+    b.joint_type = joint.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+    b.joint_origin = origin;
+    b.joint_axis = Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
+    if (b.joint_axis.norm() < 1e-9) fail("joint '" + joint.name + "' has a zero axis");
+    b.joint_axis.normalize();
+    if (joint.limits) {
+      if (joint.type != urdf::Joint::CONTINUOUS) {
+        b.position_lower = joint.limits->lower;
+        b.position_upper = joint.limits->upper;
+        if (!(b.position_lower <= b.position_upper)) {
+          fail("joint '" + joint.name + "': <limit lower> must not exceed <limit upper>");
+        }
+      }
+      if (joint.limits->velocity > 0.0) b.velocity_limit = joint.limits->velocity;
+      b.effort_limit = joint.limits->effort;
+    }
+    return b;
+  }
+
   /// Depth-first walk; `placement` is the link frame in the link frame of body `body`.
   void visit(const urdf::Link& link, int body, const Pose& placement) {
     out.frames.push_back({link.name, body, placement});
@@ -117,31 +143,10 @@ struct UrdfReader {
         case urdf::Joint::FIXED: visit(*child, body, origin); break;
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:
-        case urdf::Joint::PRISMATIC: {
-          BodyDescription b;
-          b.name = child->name;
-          b.parent = body;
-          b.joint_name = joint->name;
-          b.joint_type = joint->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
-          b.joint_origin = origin;
-          b.joint_axis = Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
-          if (b.joint_axis.norm() < 1e-9) fail("joint '" + joint->name + "' has a zero axis");
-          b.joint_axis.normalize();
-          if (joint->limits) {
-            if (joint->type != urdf::Joint::CONTINUOUS) {
-              b.position_lower = joint->limits->lower;
-              b.position_upper = joint->limits->upper;
-              if (!(b.position_lower <= b.position_upper)) {
-                fail("joint '" + joint->name + "': <limit lower> must not exceed <limit upper>");
-              }
-            }
-            if (joint->limits->velocity > 0.0) b.velocity_limit = joint->limits->velocity;
-            b.effort_limit = joint->limits->effort;
-          }
-          out.bodies.push_back(b);
+        case urdf::Joint::PRISMATIC:
+          out.bodies.push_back(joint_body(*joint, *child, body, origin));
           visit(*child, static_cast<int>(out.bodies.size()) - 1, Pose::Identity());
           break;
-        }
         default: {
           const char* type = joint->type == urdf::Joint::FLOATING ? "floating"
                              : joint->type == urdf::Joint::PLANAR ? "planar"
