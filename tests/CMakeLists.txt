@@ -122,6 +122,16 @@ if(TARGET osprey_solver_conformance)
   set_tests_properties(sdk.third_party_solver PROPERTIES LABELS integration TIMEOUT 600)
 endif()
 
+# The installed SDK builds a third-party dynamics model (examples/third_party_model/) that passes the
+# dynamics-model conformance suite, allocations counted (so not under the sanitizers).
+if(TARGET osprey_dynamics_conformance AND TARGET osprey_allocation_counter)
+  add_test(NAME sdk.third_party_model
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/third_party_model
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sdk_model_work -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_third_party_model.cmake)
+  set_tests_properties(sdk.third_party_model PROPERTIES LABELS integration TIMEOUT 600)
+endif()
+
 # Vision (issue 7): led_markers, the cameras and `osprey vision` on synthetic images rendered by
 # osprey_led_model (plugins/led_markers/model).
 file(GLOB OSPREY_VISION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/vision_*_test.cpp

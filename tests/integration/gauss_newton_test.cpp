@@ -20,6 +20,7 @@
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/ocp/residuals.hpp"
+#include "osprey/testing/central_difference.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {
@@ -226,27 +227,20 @@ TEST_F(GaussNewtonTest, ShootingJacobianMatchesFiniteDifferencesOfRollouts) {
     const Eigen::MatrixXd J = ls.jacobian();
     EXPECT_NEAR(0.5 * h.squaredNorm(), cost, 1e-12 * cost);
 
-    Eigen::MatrixXd J_fd(J.rows(), J.cols());
-    Trajectory plus, minus;
-    gauss_newton::ShootingLeastSquares ls_plus, ls_minus;
+    Trajectory plus;
+    gauss_newton::ShootingLeastSquares ls_plus;
     ls_plus.resize(ev, param);
-    ls_minus.resize(ev, param);
-    for (int i = 0; i < n; ++i) {
-      const double eps = 1e-6 * std::max(1.0, std::abs(xi[i]));
-      Eigen::VectorXd xp = xi, xm = xi;
-      xp[i] += eps;
-      xm[i] -= eps;
-      if (stabilized) {
-        ls.rollout_stabilized(ev, xp, traj, plus);
-        ls.rollout_stabilized(ev, xm, traj, minus);
-      } else {
-        gauss_newton::ShootingLeastSquares::rollout(ev, param, xp, plus);
-        gauss_newton::ShootingLeastSquares::rollout(ev, param, xm, minus);
-      }
-      ls_plus.residual(ev, plus);
-      ls_minus.residual(ev, minus);
-      J_fd.col(i) = (ls_plus.h() - ls_minus.h()) / (2 * eps);
-    }
+    const Eigen::MatrixXd J_fd = osprey::testing::central_difference(
+        xi,
+        [&](const Eigen::VectorXd& z) {
+          if (stabilized)
+            ls.rollout_stabilized(ev, z, traj, plus);
+          else
+            gauss_newton::ShootingLeastSquares::rollout(ev, param, z, plus);
+          ls_plus.residual(ev, plus);
+          return Eigen::VectorXd(ls_plus.h());
+        },
+        1e-6, osprey::testing::Step::Relative);
     for (int i = 0; i < n; ++i)
       EXPECT_LT((J.col(i) - J_fd.col(i)).norm(), 1e-6 * J.col(i).norm() + 1e-10) << "column " << i;
 

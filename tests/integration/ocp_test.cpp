@@ -15,6 +15,7 @@
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/ocp/residuals.hpp"
+#include "osprey/testing/central_difference.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {
@@ -71,30 +72,14 @@ void check_jacobians(const DynamicsModel& m, const Residual& res, const VectorXd
   res.calc_diff(m, *md, x, u, *d);
   res.calc(m, *md, x, u, *e);
   EXPECT_LT((e->r - d->r).norm(), 1e-13 * (1 + d->r.norm())) << what;
-  MatrixXd Fx(res.size(), m.ndx()), Fu(res.size(), m.nu());
-  VectorXd xp(m.nx()), xm(m.nx()), dx(m.ndx());
-  const double h = 1e-6;
-  for (int i = 0; i < m.ndx(); ++i) {
-    dx.setZero();
-    dx[i] = h;
-    m.integrate(x, dx, xp);
-    dx[i] = -h;
-    m.integrate(x, dx, xm);
-    res.calc(m, *md, xp, u, *e);
-    const VectorXd rp = e->r;
-    res.calc(m, *md, xm, u, *e);
-    Fx.col(i) = (rp - e->r) / (2 * h);
-  }
-  for (int j = 0; j < m.nu(); ++j) {
-    const double hj = h * std::max(1.0, std::abs(u[j]));
-    VectorXd up = u, um = u;
-    up[j] += hj;
-    um[j] -= hj;
-    res.calc(m, *md, x, up, *e);
-    const VectorXd rp = e->r;
-    res.calc(m, *md, x, um, *e);
-    Fu.col(j) = (rp - e->r) / (2 * hj);
-  }
+  const auto residual_at = [&](const VectorXd& xx, const VectorXd& uu) {
+    res.calc(m, *md, xx, uu, *e);
+    return VectorXd(e->r);
+  };
+  const MatrixXd Fx =
+      osprey::testing::central_difference_in_state(m, x, [&](const VectorXd& xp) { return residual_at(xp, u); });
+  const MatrixXd Fu = osprey::testing::central_difference(
+      u, [&](const VectorXd& up) { return residual_at(x, up); }, 1e-6, osprey::testing::Step::Relative);
   EXPECT_LT((Fx - d->Rx).norm(), tol * (1 + d->Rx.norm())) << what << " Rx\n" << d->Rx << "\nFD\n" << Fx;
   EXPECT_LT((Fu - d->Ru).norm(), tol * (1 + d->Ru.norm())) << what << " Ru";
 }
@@ -164,24 +149,17 @@ TEST_F(Ocp, QuadrotorArmFramePositionJacobianMatchesFiniteDifferencesOfThePose) 
     const auto m = model("quadrotor_arm", "{model: " + source_path("configs/models/" + name + ".yaml").string() + "}");
     auto md = m->create_data();
     std::mt19937 rng(21);
-    MatrixXd J(3, m->ndx()), F(3, m->ndx());
-    VectorXd xp(m->nx()), xm(m->nx()), dx(m->ndx());
-    Eigen::Vector3d pp, pm;
+    MatrixXd J(3, m->ndx());
+    Eigen::Vector3d pp;
     Eigen::Matrix3d R;
     for (int trial = 0; trial < 5; ++trial) {
       const VectorXd x = random_state(*m, rng, 1.0);
       for (int f = 0; f < static_cast<int>(m->frame_names().size()); ++f) {
         m->frame_position_jacobian(x, f, J, *md);
-        for (int i = 0; i < m->ndx(); ++i) {
-          dx.setZero();
-          dx[i] = 1e-6;
-          m->integrate(x, dx, xp);
-          dx[i] = -1e-6;
-          m->integrate(x, dx, xm);
+        const MatrixXd F = osprey::testing::central_difference_in_state(*m, x, [&](const VectorXd& xp) {
           m->frame_pose(xp, f, pp, R, *md);
-          m->frame_pose(xm, f, pm, R, *md);
-          F.col(i) = (pp - pm) / 2e-6;
-        }
+          return pp;
+        });
         EXPECT_LT((J - F).norm(), 1e-7 * (1 + J.norm())) << m->frame_names()[static_cast<std::size_t>(f)];
         // Only the pose and joint angles move a frame.
         EXPECT_EQ(J.rightCols(m->nv()).norm(), 0.0);
@@ -200,7 +178,7 @@ TEST_F(Ocp, EvaluatorGradientMatchesFiniteDifferencesOnTheGraspProblem) {
   ev.initial_guess(t);
   std::mt19937 rng(4);
   const int ndx = m.ndx(), nu = m.nu();
-  VectorXd lx(ndx), lu(nu), dx(ndx), xp(m.nx()), xm(m.nx());
+  VectorXd lx(ndx), lu(nu);
   MatrixXd lxx(ndx, ndx), luu(nu, nu), lux(nu, ndx);
   for (int k : {0, 10, 49, 50}) {
     // Perturb the state so that velocity, tilt and joint-limit terms are all non-trivial.
@@ -210,25 +188,19 @@ TEST_F(Ocp, EvaluatorGradientMatchesFiniteDifferencesOnTheGraspProblem) {
     const VectorXd u = k < 50 ? VectorXd(t.u[static_cast<std::size_t>(k)] * 1.1) : VectorXd(VectorXd::Zero(0));
     const double c = ev.stage_derivatives(k, x, k < 50 ? u : VectorXd::Zero(nu), lx, lu, lxx, luu, lux);
     EXPECT_TRUE(std::isfinite(c) && lx.allFinite() && lxx.allFinite() && lu.allFinite() && luu.allFinite());
-    const double h = 1e-6;
-    for (int i = 0; i < ndx; ++i) {
-      dx.setZero();
-      dx[i] = h;
-      m.integrate(x, dx, xp);
-      dx[i] = -h;
-      m.integrate(x, dx, xm);
-      const double fd = (ev.stage_cost(k, xp, u) - ev.stage_cost(k, xm, u)) / (2 * h);
-      EXPECT_NEAR(fd, lx[i], 1e-5 * (1 + lx.norm())) << "stage " << k << " lx[" << i << "]";
-    }
+    const auto cost_at = [&](const VectorXd& xx, const VectorXd& uu) { return ev.stage_cost(k, xx, uu); };
+    const VectorXd gx = osprey::testing::central_difference_in_state(m, x, [&](const VectorXd& xp) {
+                          return cost_at(xp, u);
+                        }).transpose();
+    for (int i = 0; i < ndx; ++i)
+      EXPECT_NEAR(gx[i], lx[i], 1e-5 * (1 + lx.norm())) << "stage " << k << " lx[" << i << "]";
     if (k < 50) {
-      for (int j = 0; j < nu; ++j) {
-        const double hj = 1e-6 * std::max(1.0, std::abs(u[j]));
-        VectorXd up = u, um = u;
-        up[j] += hj;
-        um[j] -= hj;
-        const double fd = (ev.stage_cost(k, x, up) - ev.stage_cost(k, x, um)) / (2 * hj);
-        EXPECT_NEAR(fd, lu[j], 1e-6 * (1 + lu.cwiseAbs().maxCoeff())) << "stage " << k << " lu[" << j << "]";
-      }
+      const VectorXd gu =
+          osprey::testing::central_difference(
+              u, [&](const VectorXd& up) { return cost_at(x, up); }, 1e-6, osprey::testing::Step::Relative)
+              .transpose();
+      for (int j = 0; j < nu; ++j)
+        EXPECT_NEAR(gu[j], lu[j], 1e-6 * (1 + lu.cwiseAbs().maxCoeff())) << "stage " << k << " lu[" << j << "]";
     } else {
       EXPECT_EQ(lu.norm() + luu.norm() + lux.norm(), 0.0);
     }

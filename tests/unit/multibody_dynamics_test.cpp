@@ -14,6 +14,7 @@
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/testing/central_difference.hpp"
 
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
@@ -96,15 +97,10 @@ TEST(MultibodyDynamics, MassMatrixEqualsPaperEquation4) {
         const Pose g0i = com_pose_in_base(model, data, x.r, i);
         MatrixXd AJ(6, nv);
         AJ.leftCols<6>() = geometry::Ad(g0i.inverse());
-        for (int j = 0; j < n; ++j) {
-          const double h = 1e-6;
-          VectorXd rp = x.r, rm = x.r;
-          rp[j] += h;
-          rm[j] -= h;
-          const Eigen::Matrix4d dg =
-              (com_pose_in_base(model, data, rp, i).matrix() - com_pose_in_base(model, data, rm, i).matrix()) / (2 * h);
-          AJ.col(6 + j) = geometry::vee6(g0i.inverse().matrix() * dg);
-        }
+        const MatrixXd dg = osprey::testing::central_difference(  // column j: d g_0i / d r_j, flattened
+            x.r, [&](const VectorXd& r) { return com_pose_in_base(model, data, r, i).matrix(); });
+        for (int j = 0; j < n; ++j)
+          AJ.col(6 + j) = geometry::vee6(g0i.inverse().matrix() * Eigen::Map<const Eigen::Matrix4d>(dg.col(j).data()));
         M += AJ.transpose() * body_inertia(model, i) * AJ;
       }
       model.compute_mass_matrix(data, x.r);

@@ -19,6 +19,7 @@
 #include "osprey/geometry/lie.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/residuals.hpp"
+#include "osprey/testing/central_difference.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::ocp {
@@ -135,31 +136,15 @@ void check_jacobians(const DynamicsModel& m, const Residual& res, const VectorXd
   auto e = res.create_data(m);
   res.calc(m, *md, x, u, *e);
   EXPECT_LT((e->r - r0).norm(), 1e-14 * (1 + r0.norm())) << what << ": calc and calc_diff disagree";
-  const double h = 1e-6;
-  MatrixXd Fx(res.size(), m.ndx()), Fu(res.size(), m.nu());
-  VectorXd xp(m.nx()), xm(m.nx()), dx(m.ndx());
-  for (int i = 0; i < m.ndx(); ++i) {
-    dx.setZero();
-    dx[i] = h;
-    m.integrate(x, dx, xp);
-    dx[i] = -h;
-    m.integrate(x, dx, xm);
-    res.calc(m, *md, xp, u, *e);
-    const VectorXd rp = e->r;
-    res.calc(m, *md, xm, u, *e);
-    Fx.col(i) = (rp - e->r) / (2 * h);
-  }
+  const auto residual_at = [&](const VectorXd& xx, const VectorXd& uu) {
+    res.calc(m, *md, xx, uu, *e);
+    return VectorXd(e->r);
+  };
+  const MatrixXd Fx =
+      osprey::testing::central_difference_in_state(m, x, [&](const VectorXd& xp) { return residual_at(xp, u); });
   EXPECT_LT((Fx - Rx).norm(), tol * (1 + Rx.norm())) << what << " Rx\n" << Rx << "\nFD\n" << Fx;
   if (u.size() == m.nu()) {
-    for (int j = 0; j < m.nu(); ++j) {
-      VectorXd up = u, um = u;
-      up[j] += h;
-      um[j] -= h;
-      res.calc(m, *md, x, up, *e);
-      const VectorXd rp = e->r;
-      res.calc(m, *md, x, um, *e);
-      Fu.col(j) = (rp - e->r) / (2 * h);
-    }
+    const MatrixXd Fu = osprey::testing::central_difference(u, [&](const VectorXd& up) { return residual_at(x, up); });
     EXPECT_LT((Fu - Ru).norm(), tol * (1 + Ru.norm())) << what << " Ru";
   }
 }
@@ -468,29 +453,21 @@ TEST(OcpEvaluator, GradientMatchesFiniteDifferencesOfTheStageCost) {
   p.costs.push_back({make_tilt_residual(*m, 0.1, 3.0), 0, 4});
   ProblemEvaluator ev(p);
   const int ndx = 14, nu = 2;
-  VectorXd lx(ndx), lu(nu), xp(15), xm(15), dx(ndx);
+  VectorXd lx(ndx), lu(nu);
   MatrixXd lxx(ndx, ndx), luu(nu, nu), lux(nu, ndx);
   for (int k : {0, 2, 4}) {
     const VectorXd x = random_state(*m, rng), u = Eigen::Vector2d(0.3, -0.7);
     const double c = ev.stage_derivatives(k, x, u, lx, lu, lxx, luu, lux);
     EXPECT_NEAR(c, ev.stage_cost(k, x, u), 1e-12 * (1 + c));
-    const double h = 1e-6;
-    for (int i = 0; i < ndx; ++i) {
-      dx.setZero();
-      dx[i] = h;
-      m->integrate(x, dx, xp);
-      dx[i] = -h;
-      m->integrate(x, dx, xm);
-      EXPECT_NEAR((ev.stage_cost(k, xp, u) - ev.stage_cost(k, xm, u)) / (2 * h), lx[i], 1e-5 * (1 + lx.norm()))
-          << "stage " << k << " lx[" << i << "]";
-    }
-    for (int j = 0; j < nu; ++j) {
-      VectorXd up = u, um = u;
-      up[j] += h;
-      um[j] -= h;
-      const double fd = (ev.stage_cost(k, x, up) - ev.stage_cost(k, x, um)) / (2 * h);
-      EXPECT_NEAR(fd, k < 4 ? lu[j] : 0.0, 1e-6 * (1 + lu.norm())) << "stage " << k;
-    }
+    const auto cost_at = [&](const VectorXd& xx, const VectorXd& uu) { return ev.stage_cost(k, xx, uu); };
+    const VectorXd gx = osprey::testing::central_difference_in_state(*m, x, [&](const VectorXd& xp) {
+                          return cost_at(xp, u);
+                        }).transpose();
+    for (int i = 0; i < ndx; ++i)
+      EXPECT_NEAR(gx[i], lx[i], 1e-5 * (1 + lx.norm())) << "stage " << k << " lx[" << i << "]";
+    const VectorXd gu =
+        osprey::testing::central_difference(u, [&](const VectorXd& up) { return cost_at(x, up); }).transpose();
+    for (int j = 0; j < nu; ++j) EXPECT_NEAR(gu[j], k < 4 ? lu[j] : 0.0, 1e-6 * (1 + lu.norm())) << "stage " << k;
     EXPECT_TRUE(lxx.isApprox(lxx.transpose()));
     if (k == 4) {
       EXPECT_EQ(lu.norm() + luu.norm() + lux.norm(), 0.0);
