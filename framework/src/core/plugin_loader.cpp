@@ -10,8 +10,10 @@
 
 #include "osprey/component.hpp"
 #include "osprey/families/controller.hpp"
+#include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/estimator.hpp"
 #include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/solver.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/plugin.hpp"
@@ -45,8 +47,8 @@ std::string path_list(const std::vector<fs::path>& paths) {
 
 FamilyInterface expected_interface(PluginFamily family) {
   switch (family) {
-    case PluginFamily::DynamicsModel: return {"osprey.DynamicsModel", 1};
-    case PluginFamily::Solver: return {"osprey.Solver", 1};
+    case PluginFamily::DynamicsModel: return {DynamicsModel::kInterfaceName, DynamicsModel::kInterfaceVersion};
+    case PluginFamily::Solver: return {Solver::kInterfaceName, Solver::kInterfaceVersion};
     case PluginFamily::Controller: return {Controller::kInterfaceName, Controller::kInterfaceVersion};
     case PluginFamily::Estimator: return {Estimator::kInterfaceName, Estimator::kInterfaceVersion};
     case PluginFamily::Vision: return {Vision::kInterfaceName, Vision::kInterfaceVersion};
