@@ -32,6 +32,12 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
                              OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
+# The multibody hot paths are also checked against every malloc (Eigen's included), which the
+# operator-new counter above does not see.
+if(TARGET osprey_multibody_allocation_test AND TARGET osprey_allocation_counter)
+  target_link_libraries(osprey_multibody_allocation_test PRIVATE osprey_allocation_counter)
+  target_compile_definitions(osprey_multibody_allocation_test PRIVATE OSPREY_COUNT_MALLOC)
+endif()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 # Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.
