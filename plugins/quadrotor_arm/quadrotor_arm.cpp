@@ -182,7 +182,7 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     auto& d = static_cast<QuadrotorArmData&>(data);
     d.fk_valid = false;  // center_of_mass runs forward kinematics itself
     mb::state_from_flat(x, d.x);
-    const Eigen::Vector3d c = model_->center_of_mass(d.data, d.x.g, d.x.r);
+    Eigen::Vector3d c = model_->center_of_mass(d.data, d.x.g, d.x.r);
     d.fk_q = x.head(d.fk_q.size());
     d.fk_valid = true;
     return c;

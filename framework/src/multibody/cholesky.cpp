@@ -9,6 +9,7 @@
 #include "cholesky.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <type_traits>
 
@@ -37,7 +38,7 @@ bool cholesky_factor_fixed(const double* M, double* L, double* inv_diag) {
   std::memcpy(L, M, sizeof(double) * n * n);
   unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {
     constexpr int j = decltype(J)::value;
-    double* col_j = L + j * n;
+    double* col_j = L + std::ptrdiff_t{j} * n;
     const double d = col_j[j];
     if (!(d > 0.0)) ok = false;
     const double ljj = std::sqrt(d);
@@ -47,7 +48,7 @@ bool cholesky_factor_fixed(const double* M, double* L, double* inv_diag) {
     unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE { col_j[decltype(I)::value] *= inv; });
     unroll<j + 1, n>([&](auto K) OSPREY_MB_LAMBDA_INLINE {
       constexpr int k = decltype(K)::value;
-      double* col_k = L + k * n;
+      double* col_k = L + std::ptrdiff_t{k} * n;
       const double f = col_j[k];
       unroll<k, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
         constexpr int i = decltype(I)::value;
@@ -84,7 +85,7 @@ OSPREY_MB_INLINE void cholesky_solve_fixed(const double* L, const double* inv_di
   constexpr int n = kN;
   unroll<0, n>([&](auto J) OSPREY_MB_LAMBDA_INLINE {  // L y = b, column by column
     constexpr int j = decltype(J)::value;
-    const double* col = L + j * n;
+    const double* col = L + std::ptrdiff_t{j} * n;
     const T xj = x[j] * inv_diag[j];
     x[j] = xj;
     unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
@@ -94,7 +95,7 @@ OSPREY_MB_INLINE void cholesky_solve_fixed(const double* L, const double* inv_di
   });
   unroll<0, n>([&](auto JR) OSPREY_MB_LAMBDA_INLINE {  // L^T x = y: column j of L is row j of L^T
     constexpr int j = n - 1 - decltype(JR)::value;
-    const double* col = L + j * n;
+    const double* col = L + std::ptrdiff_t{j} * n;
     T s = x[j];
     unroll<j + 1, n>([&](auto I) OSPREY_MB_LAMBDA_INLINE {
       constexpr int i = decltype(I)::value;

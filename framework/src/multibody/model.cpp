@@ -93,7 +93,7 @@ Data Model::create_data() const {
   d->v_next = VectorXd::Zero(m.nv);
   d->ad = detail::make_inverse_dynamics_derivatives(m);
   // Rows: r, v, u directions, padded with zero rows to a multiple of 8 for the row solve.
-  d->GT = MatrixXd::Zero((m.n + m.nv + m.nu + 7) / 8 * 8, m.nv);
+  d->GT = MatrixXd::Zero(Eigen::Index{(m.n + m.nv + m.nu + 7) / 8} * 8, m.nv);
   const State x = neutral_state();
   d->x_plus = x;
   d->x_minus = x;

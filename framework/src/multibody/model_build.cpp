@@ -121,7 +121,7 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
   for (int j = 0; j < impl_->n; ++j) {
     if (!(M(6 + j, 6 + j) > 1e-12)) {
       detail::fail(impl_->description, "joint '" +
-                                           impl_->description.bodies[static_cast<std::size_t>(j + 1)].joint_name +
+                                           impl_->description.bodies[static_cast<std::size_t>(j) + 1].joint_name +
                                            "' moves no mass or inertia: the mass matrix is singular");
     }
   }

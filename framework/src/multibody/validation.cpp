@@ -29,7 +29,7 @@ std::string inertia_problem(const InertiaDescription& inertia) {
     return {};
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d l = eig.eigenvalues();  // ascending
+  const Eigen::Vector3d& l = eig.eigenvalues();  // ascending
   if (!(l[0] > 0.0)) {
     out << "rotational inertia must be symmetric positive definite, its eigenvalues are (" << l[0] << ", " << l[1]
         << ", " << l[2] << ")";
