@@ -84,6 +84,13 @@ struct ProblemEvaluator::Impl {
     if (k < N) return u;
     return no_control;
   }
+  // The constructor's steps, in order; each throws InputError naming what is wrong.
+  void check_basics(const OptimalControlProblem& p);
+  void set_bounds(const OptimalControlProblem& p);
+  void set_guess(const OptimalControlProblem& p);
+  void check_costs(const OptimalControlProblem& p) const;
+  void build_stages(const OptimalControlProblem& p);
+
   bool shaped(const Trajectory& t) const {
     if (t.x.size() != static_cast<std::size_t>(N) + 1 || t.u.size() != static_cast<std::size_t>(N)) return false;
     for (const auto& x : t.x)
@@ -94,23 +101,28 @@ struct ProblemEvaluator::Impl {
   }
 };
 
-ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::make_unique<Impl>()) {
-  const std::string what = "optimal control problem: ";
+namespace {
+
+constexpr const char* kWhat = "optimal control problem: ";
+
+}  // namespace
+
+void ProblemEvaluator::Impl::check_basics(const OptimalControlProblem& p) {
+  const std::string what = kWhat;
   if (!p.model) throw InputError(what + "no dynamics model is set");
   const DynamicsModel& m = *p.model;
-  Impl& s = *impl_;
-  s.problem = &p;
-  s.model = &m;
-  s.nx = m.nx();
-  s.ndx = m.ndx();
-  s.nu = m.nu();
+  problem = &p;
+  model = &m;
+  nx = m.nx();
+  ndx = m.ndx();
+  nu = m.nu();
   if (p.horizon < 1) throw InputError(what + "the horizon N must be at least 1, got " + std::to_string(p.horizon));
-  s.N = p.horizon;
+  N = p.horizon;
   if (!(p.dt > 0) || !std::isfinite(p.dt))
     throw InputError(what + "the step dt must be a positive finite number, got " + std::to_string(p.dt));
-  if (p.x0.size() != s.nx)
+  if (p.x0.size() != nx)
     throw InputError(what + "x0 has " + std::to_string(p.x0.size()) + " entries, the model's state has " +
-                     std::to_string(s.nx));
+                     std::to_string(nx));
   if (!p.x0.allFinite()) throw InputError(what + "x0 is not finite");
   if (m.floating_base()) {
     const double qn = p.x0.segment<4>(3).norm();
@@ -118,74 +130,96 @@ ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::
       throw InputError(what + "x0's quaternion (entries 3..6, w x y z) must have unit norm, its norm is " +
                        std::to_string(qn));
   }
+}
 
-  // Bounds: the problem's where given, else the model's.
+void ProblemEvaluator::Impl::set_bounds(const OptimalControlProblem& p) {
+  const std::string what = kWhat;
+  // The problem's where given, else the model's.
   const auto bound = [&](const Eigen::VectorXd& given, const Eigen::VectorXd& fallback, const char* name) {
     if (given.size() == 0) return fallback;
-    if (given.size() != s.nu)
+    if (given.size() != nu)
       throw InputError(what + name + " has " + std::to_string(given.size()) + " entries, the model has " +
-                       std::to_string(s.nu) + " controls");
+                       std::to_string(nu) + " controls");
     for (Eigen::Index i = 0; i < given.size(); ++i)
       if (std::isnan(given[i])) throw InputError(what + name + "[" + std::to_string(i) + "] is NaN");
     return given;
   };
-  s.u_min = bound(p.u_min, m.u_min(), "u_min");
-  s.u_max = bound(p.u_max, m.u_max(), "u_max");
-  for (int i = 0; i < s.nu; ++i)
-    if (!(s.u_min[i] <= s.u_max[i]))
-      throw InputError(what + "u_min[" + std::to_string(i) + "] = " + std::to_string(s.u_min[i]) + " exceeds u_max[" +
-                       std::to_string(i) + "] = " + std::to_string(s.u_max[i]));
+  u_min = bound(p.u_min, model->u_min(), "u_min");
+  u_max = bound(p.u_max, model->u_max(), "u_max");
+  for (int i = 0; i < nu; ++i)
+    if (!(u_min[i] <= u_max[i]))
+      throw InputError(what + "u_min[" + std::to_string(i) + "] = " + std::to_string(u_min[i]) + " exceeds u_max[" +
+                       std::to_string(i) + "] = " + std::to_string(u_max[i]));
+}
+
+void ProblemEvaluator::Impl::set_guess(const OptimalControlProblem& p) {
+  const std::string what = kWhat;
   if (p.u_guess.size() != 0) {
-    if (p.u_guess.size() != s.nu)
+    if (p.u_guess.size() != nu)
       throw InputError(what + "u_guess has " + std::to_string(p.u_guess.size()) + " entries, the model has " +
-                       std::to_string(s.nu) + " controls");
+                       std::to_string(nu) + " controls");
     if (!p.u_guess.allFinite()) throw InputError(what + "u_guess is not finite");
-    s.u_guess = p.u_guess;
+    u_guess = p.u_guess;
   } else {
     // The midpoint of the bounds; a one-sided bound gives its finite side, none gives 0.
-    s.u_guess.setZero(s.nu);
-    for (int i = 0; i < s.nu; ++i) {
-      const bool lo = std::isfinite(s.u_min[i]), hi = std::isfinite(s.u_max[i]);
-      s.u_guess[i] = lo && hi ? 0.5 * (s.u_min[i] + s.u_max[i]) : lo ? s.u_min[i] : hi ? s.u_max[i] : 0.0;
+    u_guess.setZero(nu);
+    for (int i = 0; i < nu; ++i) {
+      const bool lo = std::isfinite(u_min[i]), hi = std::isfinite(u_max[i]);
+      u_guess[i] = lo && hi ? 0.5 * (u_min[i] + u_max[i]) : lo ? u_min[i] : hi ? u_max[i] : 0.0;
     }
   }
-  s.u_guess = s.u_guess.cwiseMax(s.u_min).cwiseMin(s.u_max);
+  u_guess = u_guess.cwiseMax(u_min).cwiseMin(u_max);
+}
 
+void ProblemEvaluator::Impl::check_costs(const OptimalControlProblem& p) const {
+  const std::string what = kWhat;
   for (std::size_t i = 0; i < p.costs.size(); ++i) {
     const CostTerm& t = p.costs[i];
     if (!t.residual) throw InputError(what + term_label(p, i) + " has no residual");
-    if (t.first_stage < 0 || t.last_stage > s.N || t.first_stage > t.last_stage)
+    if (t.first_stage < 0 || t.last_stage > N || t.first_stage > t.last_stage)
       throw InputError(what + term_label(p, i) + " has stages [" + std::to_string(t.first_stage) + ", " +
-                       std::to_string(t.last_stage) + "], expected 0 <= first <= last <= N = " + std::to_string(s.N));
-    if (t.residual->uses_control() && t.first_stage == s.N)
+                       std::to_string(t.last_stage) + "], expected 0 <= first <= last <= N = " + std::to_string(N));
+    if (t.residual->uses_control() && t.first_stage == N)
       throw InputError(what + term_label(p, i) + " depends on the control but is active only at the terminal stage " +
-                       std::to_string(s.N) + ", which has no control");
+                       std::to_string(N) + ", which has no control");
     if (t.residual->size() < 0) throw InputError(what + term_label(p, i) + " has a negative size");
   }
+}
 
-  s.stages.resize(static_cast<std::size_t>(s.N) + 1);
-  s.residual_size.assign(static_cast<std::size_t>(s.N) + 1, 0);
-  for (int k = 0; k <= s.N; ++k) {
-    auto& list = s.stages[static_cast<std::size_t>(k)];
+void ProblemEvaluator::Impl::build_stages(const OptimalControlProblem& p) {
+  stages.resize(static_cast<std::size_t>(N) + 1);
+  residual_size.assign(static_cast<std::size_t>(N) + 1, 0);
+  for (int k = 0; k <= N; ++k) {
+    auto& list = stages[static_cast<std::size_t>(k)];
     int offset = 0;
     for (const CostTerm& t : p.costs) {
       if (k < t.first_stage || k > t.last_stage) continue;
-      if (k == s.N && t.residual->uses_control()) continue;
-      Impl::Active a;
+      if (k == N && t.residual->uses_control()) continue;
+      Active a;
       a.residual = t.residual;
-      a.with_control = k < s.N && t.residual->uses_control();
-      a.data = t.residual->create_data(m);
+      a.with_control = k < N && t.residual->uses_control();
+      a.data = t.residual->create_data(*model);
       const int nr = t.residual->size();
-      if (a.data->r.size() != nr || a.data->Rx.rows() != nr || a.data->Rx.cols() != s.ndx || a.data->Ru.rows() != nr ||
-          a.data->Ru.cols() != s.nu)
-        throw InputError(what + "residual '" + t.residual->name() + "' created a workspace of the wrong size");
+      if (a.data->r.size() != nr || a.data->Rx.rows() != nr || a.data->Rx.cols() != ndx || a.data->Ru.rows() != nr ||
+          a.data->Ru.cols() != nu)
+        throw InputError(std::string(kWhat) + "residual '" + t.residual->name() +
+                         "' created a workspace of the wrong size");
       a.offset = offset;
       offset += nr;
       list.push_back(std::move(a));
     }
-    s.residual_size[static_cast<std::size_t>(k)] = offset;
+    residual_size[static_cast<std::size_t>(k)] = offset;
   }
-  s.model_data = m.create_data();
+}
+
+ProblemEvaluator::ProblemEvaluator(const OptimalControlProblem& p) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.check_basics(p);
+  s.set_bounds(p);
+  s.set_guess(p);
+  s.check_costs(p);
+  s.build_stages(p);
+  s.model_data = s.model->create_data();
   s.no_control.resize(0);
   s.dt = p.dt;
   s.costs = p.costs;
@@ -314,7 +348,11 @@ double ProblemEvaluator::rollout(Trajectory& traj) {
   for (int k = 0; k < s.N; ++k) {
     const auto i = static_cast<std::size_t>(k);
     s.model->step(traj.x[i], traj.u[i], s.problem->dt, traj.x[i + 1], *s.model_data);
-    if (!traj.x[i + 1].allFinite()) return std::numeric_limits<double>::infinity();
+    if (!traj.x[i + 1].allFinite()) {
+      // Never NaN in the trajectory (solver.hpp): the rest is held at the last finite state.
+      for (std::size_t j = i + 1; j < traj.x.size(); ++j) traj.x[j] = traj.x[i];
+      return std::numeric_limits<double>::infinity();
+    }
   }
   const double cost = total_cost(traj);
   return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();

@@ -64,7 +64,8 @@ class ProblemEvaluator {
   /// the shape differs.
   void shape(Trajectory& traj) const;
   /// x_0 = problem.x0, x_{k+1} = f(x_k, u_k); returns the total cost, or +infinity if a state or
-  /// the cost is not finite. Allocation-free for a shaped trajectory.
+  /// the cost is not finite. The trajectory never holds a non-finite state: from the first one on,
+  /// the states are held at the last finite state. Allocation-free for a shaped trajectory.
   double rollout(Trajectory& traj);
   /// Total cost of a trajectory as it is (no rollout).
   double total_cost(const Trajectory& traj);

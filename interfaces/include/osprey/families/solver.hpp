@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "osprey/configurable.hpp"
@@ -88,15 +89,54 @@ class Solver : public Configurable {
   /// controls are used, its states recomputed by rollout). Never returns NaN: on failure the best
   /// trajectory found (at worst the rollout of the initial guess) and a status that says why.
   /// `solution` may be the same object as `warm_start`.
+  ///
+  /// Checks here, once for every solver, what the caller may change between solves of one problem
+  /// (MPC moves x0 and passes the last plan): x0 has the model's nx entries, all finite, and a
+  /// non-empty warm start has N controls of nu entries, all finite (its states are optional, used
+  /// by a solver only where they have the problem's shape and are finite). Otherwise the status
+  /// is `invalid_problem` with a message saying what is wrong, `solution` is left as it was, and
+  /// DoSolve is not called. The rest of the problem (a model, N >= 1, dt, bounds, cost terms) is
+  /// the solver's to check, through ocp::ProblemEvaluator. Allocation-free unless it fails.
   SolverStatistics solve(const OptimalControlProblem& problem, const Trajectory& warm_start, const SolverBudget& budget,
                          Trajectory& solution) {
-    return DoSolve(problem, warm_start, budget, solution);
+    std::string error = check_start(problem, warm_start);
+    if (error.empty()) return DoSolve(problem, warm_start, budget, solution);
+    SolverStatistics stats;
+    stats.status = SolverStatus::InvalidProblem;
+    stats.message = std::move(error);
+    return stats;
   }
 
  protected:
   virtual void DoConfigure(const Params& params) = 0;
+  /// Called by solve() once x0 and the warm start are checked (see there).
   virtual SolverStatistics DoSolve(const OptimalControlProblem& problem, const Trajectory& warm_start,
                                    const SolverBudget& budget, Trajectory& solution) = 0;
+
+ private:
+  /// What is wrong with x0 or the warm start, or "" (see solve()). A problem without a model or
+  /// horizon is left to DoSolve, which reports it.
+  static std::string check_start(const OptimalControlProblem& problem, const Trajectory& warm_start) {
+    if (problem.model != nullptr) {
+      const DynamicsModel& m = *problem.model;
+      if (problem.x0.size() != m.nx())
+        return "optimal control problem: x0 has " + std::to_string(problem.x0.size()) +
+               " entries, the model's state has " + std::to_string(m.nx());
+      if (!problem.x0.allFinite()) return "optimal control problem: x0 is not finite";
+    }
+    if (warm_start.empty() || problem.model == nullptr || problem.horizon < 1) return {};
+    if (warm_start.u.size() != static_cast<std::size_t>(problem.horizon))
+      return "the warm start has " + std::to_string(warm_start.u.size()) +
+             " controls, the horizon needs N = " + std::to_string(problem.horizon);
+    const int nu = problem.model->nu();
+    for (std::size_t k = 0; k < warm_start.u.size(); ++k) {
+      if (warm_start.u[k].size() != nu)
+        return "warm start control " + std::to_string(k) + " has " + std::to_string(warm_start.u[k].size()) +
+               " entries, the model has nu = " + std::to_string(nu) + " controls";
+      if (!warm_start.u[k].allFinite()) return "warm start control " + std::to_string(k) + " is not finite";
+    }
+    return {};
+  }
 };
 
 }  // namespace osprey
