@@ -12,8 +12,12 @@
 // mu shrinks after an accepted step and grows after a failed line search or a Quu that is not
 // positive definite; beyond regularization_max the solve ends 'diverged'.
 //
-// Control bounds are not enforced (the conformance suite runs with ControlBounds::Ignored); the
-// statistics' message says so when the result leaves them.
+// The initial iterate is the SDK's (ocp::StabilizedRollout): the initial controls rolled out
+// through a stabilizing feedback when their open-loop rollout would diverge (an MPC's solve from a
+// moving state), so the NMPC of the flagship graph can use this solver as it uses the built-ins.
+//
+// Control bounds are not enforced beyond clamping the initial controls (the conformance suite runs
+// with ControlBounds::Ignored); the statistics' message says so when the result leaves them.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
@@ -24,6 +28,8 @@
 #include <memory>
 #include <osprey/families/solver.hpp>
 #include <osprey/ocp/evaluator.hpp>
+#include <osprey/ocp/llt.hpp>
+#include <osprey/ocp/stabilized_rollout.hpp>
 #include <osprey/plugin.hpp>
 #include <string>
 #include <vector>
@@ -93,9 +99,7 @@ struct Workspace {
     Quu_reg.setZero(nu, nu);
     Qux.setZero(nu, ndx);
     Quu_K.setZero(nu, ndx);
-    // Sized by factorizing the identity: assigning a fresh Eigen::LLT(nu) would copy its
-    // never-set ComputationInfo (UBSan: "not a valid value for type 'ComputationInfo'").
-    llt.compute(MatrixXd::Identity(nu, nu));
+    osprey::ocp::size_llt(llt, nu);
   }
 };
 
@@ -184,12 +188,7 @@ class Ilqr final : public osprey::Solver {
     osprey::ocp::ProblemEvaluator& ev = *evaluator;
     const osprey::DynamicsModel& model = ev.model();
     const int N = ev.horizon();
-    if (const std::string error = check_warm_start(warm, N, ev.nu()); !error.empty()) {
-      stats.status = SolverStatus::InvalidProblem;
-      stats.message = error;
-      stats.solve_time_s = elapsed();
-      return stats;
-    }
+    // x0 and the warm start are checked by Solver::solve before DoSolve is called.
     if (!ws_.fits(N, ev.nx(), ev.ndx(), ev.nu())) ws_.resize(N, ev.nx(), ev.ndx(), ev.nu());
     const std::size_t reserve = static_cast<std::size_t>(std::clamp(budget.max_iterations, 0, 10000)) + 1;
     stats.cost.reserve(reserve);
@@ -197,13 +196,11 @@ class Ilqr final : public osprey::Solver {
     stats.regularization.reserve(reserve);
     stats.line_search_steps.reserve(reserve);
 
-    // The initial iterate: the warm start's controls (its states are recomputed) or the
-    // problem's own initial guess. `solution` may alias `warm`: it is written only at the end.
-    if (warm.empty()) {
-      ev.initial_guess(ws_.current);
-    } else {
-      for (std::size_t k = 0; k < ws_.current.u.size(); ++k) ws_.current.u[k] = warm.u[k];
-    }
+    // The initial iterate: the warm start's controls or the problem's own initial guess, rolled
+    // out open loop or, where that is worse, through the SDK's stabilizing feedback around the
+    // warm start's states (or x0 at rest). `solution` may alias `warm`: it is written only at the
+    // end.
+    const double initial = start_.initial_iterate(ev, warm, ws_.current);
     int iterations = 0;
     const auto finish = [&](SolverStatus status, std::string message) {
       stats.status = status;
@@ -213,7 +210,7 @@ class Ilqr final : public osprey::Solver {
       stats.solve_time_s = elapsed();
       return stats;
     };
-    double cost = rollout(ev, ws_.current);
+    double cost = initial;
     stats.cost.push_back(cost);
     if (!std::isfinite(cost))
       return finish(SolverStatus::Diverged, "diverged: the initial guess's rollout or cost is not finite");
@@ -287,36 +284,6 @@ class Ilqr final : public osprey::Solver {
   }
 
  private:
-  static std::string check_warm_start(const osprey::Trajectory& warm, int N, int nu) {
-    if (warm.empty()) return {};
-    if (warm.u.size() != static_cast<std::size_t>(N))
-      return "the warm start has " + std::to_string(warm.u.size()) +
-             " controls, the horizon needs N = " + std::to_string(N);
-    for (std::size_t k = 0; k < warm.u.size(); ++k) {
-      if (warm.u[k].size() != nu)
-        return "warm start control " + std::to_string(k) + " has " + std::to_string(warm.u[k].size()) +
-               " entries, the model has nu = " + std::to_string(nu);
-      if (!warm.u[k].allFinite()) return "warm start control " + std::to_string(k) + " is not finite";
-    }
-    return {};
-  }
-
-  /// x_0 = x0, x_{k+1} = f(x_k, u_k). A state that is not finite is replaced, with every later
-  /// one, by the last finite state (the result never holds NaN); the cost is then +infinity.
-  static double rollout(osprey::ocp::ProblemEvaluator& ev, osprey::Trajectory& t) {
-    const osprey::OptimalControlProblem& p = ev.problem();
-    t.x[0] = p.x0;
-    for (std::size_t k = 0; k < t.u.size(); ++k) {
-      ev.model().step(t.x[k], t.u[k], p.dt, t.x[k + 1], ev.model_data());
-      if (!t.x[k + 1].allFinite()) {
-        for (std::size_t j = k + 1; j < t.x.size(); ++j) t.x[j] = t.x[k];
-        return std::numeric_limits<double>::infinity();
-      }
-    }
-    const double c = ev.total_cost(t);
-    return std::isfinite(c) ? c : std::numeric_limits<double>::infinity();
-  }
-
   void linearize(osprey::ocp::ProblemEvaluator& ev, const osprey::DynamicsModel& model) {
     const double dt = ev.problem().dt;
     const auto N = static_cast<std::size_t>(ws_.N);
@@ -444,6 +411,7 @@ class Ilqr final : public osprey::Solver {
 
   Settings s_;
   Workspace ws_;
+  osprey::ocp::StabilizedRollout start_;
 };
 
 }  // namespace

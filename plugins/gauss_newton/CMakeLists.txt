@@ -1,1 +1,1 @@
-osprey_add_plugin(gauss_newton SOURCES gauss_newton.cpp)
+osprey_add_plugin(gauss_newton SOURCES gauss_newton.cpp parameters.cpp)

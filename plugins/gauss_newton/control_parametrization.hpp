@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "osprey/ocp/llt.hpp"
+
 namespace osprey::gauss_newton {
 
 class ControlParametrization {
@@ -37,7 +39,7 @@ class ControlParametrization {
     for (int k = 0; k < horizon; ++k) first_[static_cast<std::size_t>(k)] = k;
     weights_.setOnes(horizon, 1);
     basis_.setIdentity(horizon, horizon);
-    fit_llt_.compute(Eigen::MatrixXd::Identity(horizon, horizon));
+    ocp::size_llt(fit_llt_, horizon);
     fit_rhs_.setZero(horizon, nu);
   }
 

@@ -39,6 +39,7 @@
 
 #include "control_parametrization.hpp"
 #include "osprey/ocp/evaluator.hpp"
+#include "osprey/ocp/llt.hpp"
 
 namespace osprey::gauss_newton {
 
@@ -89,7 +90,7 @@ class ShootingLeastSquares {
     Qux_.setZero(nu, ndx);
     QuuK_.setZero(nu, ndx);
     Quu_reg_.setZero(nu, nu);
-    quu_llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
+    ocp::size_llt(quu_llt_, nu);
     dx_.setZero(ndx);
     dX_.setZero(ndx, n_);
     dX_next_.setZero(ndx, n_);

@@ -36,9 +36,10 @@ class MockSolver final : public osprey::Solver {
                                    const osprey::SolverBudget&, osprey::Trajectory& out) override {
     ++calls_;
     osprey::SolverStatistics stats;
-    if (!problem.model || problem.horizon <= 0 || problem.x0.size() != problem.model->nx()) {
+    // x0 and the warm start are checked by Solver::solve.
+    if (!problem.model || problem.horizon <= 0) {
       stats.status = osprey::SolverStatus::InvalidProblem;
-      stats.message = "problem has no model, no horizon or a wrong-size x0";
+      stats.message = "problem has no model or no horizon";
       return stats;
     }
     const auto& m = *problem.model;

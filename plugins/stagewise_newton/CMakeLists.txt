@@ -1,1 +1,2 @@
-osprey_add_plugin(stagewise_newton SOURCES stagewise_newton.cpp box_qp.cpp kernels.cpp)
+osprey_add_plugin(stagewise_newton SOURCES stagewise_newton.cpp parameters.cpp passes.cpp workspace.cpp box_qp.cpp
+                  kernels.cpp)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "osprey/ocp/llt.hpp"
+
 namespace osprey::stagewise_newton {
 
 namespace {
@@ -26,9 +28,7 @@ void BoxQp::resize(int n, int gain_columns) {
   work_.setZero(n);
   inverse_diagonal_.setZero(n);
   reduced_.setZero(n, n);
-  // Sizes the factor's storage; compute() also sets its status (moving from LLT(n) would
-  // copy an uninitialized status, which UBSan reports).
-  llt_.compute(Eigen::MatrixXd::Identity(n, n));
+  ocp::size_llt(llt_, n);
   factorized_ = false;
   num_free_ = n;
   iterations_ = 0;

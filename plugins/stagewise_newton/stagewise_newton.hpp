@@ -3,7 +3,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <chrono>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "box_qp.hpp"
@@ -13,6 +16,11 @@
 #include "osprey/ocp/evaluator.hpp"
 
 namespace osprey::stagewise_newton {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Index of stage k in the per-stage vectors.
+inline std::size_t at(int k) { return static_cast<std::size_t>(k); }
 
 struct Settings {
   /// On the scaled gradient norm sqrt(sum_k sum_j free Qu_kj^2 / Quu_kjj) (README: "Scaled
@@ -69,10 +77,46 @@ class StagewiseNewton final : public Solver {
                            const SolverBudget& budget, Trajectory& solution) override;
 
  private:
+  using Clock = std::chrono::steady_clock;
   enum class BackwardResult { Ok, NotPositiveDefinite, NonFinite };
+  /// One solve() call: its clock and budget, the cost of the current iterate.
+  struct Run {
+    Clock::time_point start;
+    SolverBudget budget;
+    int max_iterations = 0;
+    double cost = 0.0;
+    Logger* debug = nullptr;  ///< verbose and the logger at debug level: where iterations are logged
+    double elapsed() const;
+  };
+  /// What a backtracking line search found.
+  struct LineSearch {
+    bool accepted = false;
+    double alpha = 1.0;
+    double trial = kInfinity;  ///< the cost of the last trial
+    int halvings = 0;
+  };
 
+  // ---- the solve (stagewise_newton.cpp) ----
   /// (Re)builds the evaluator and the workspace when the problem differs from the last one.
   void prepare(const OptimalControlProblem& problem);
+  /// Reserves the statistics, restarts a regularization left beyond its limit.
+  void start_statistics(SolverStatistics& stats);
+  /// The initial controls (the warm start's or the default guess, clamped), rolled out open loop
+  /// or through the stabilizing feedback, linearized; a status when that already ends the solve.
+  std::optional<SolverStatus> initial_iterate(const Trajectory& warm_start, SolverStatistics& stats);
+  /// One iteration from a linearized current iterate: the budget tests, the backward pass, the
+  /// gradient test, the line search; a status when the solve ends.
+  std::optional<SolverStatus> iterate(SolverStatistics& stats);
+  /// Backtracking alpha = 1, 1/2, ... on the expected decrease of the last backward pass.
+  LineSearch line_search();
+  /// The accepted candidate becomes the current iterate (linearized unless the solve ends).
+  std::optional<SolverStatus> accept(const LineSearch& search, double gradient, double mu, SolverStatistics& stats);
+  /// A failed line search: the predicted-decrease test, then more regularization.
+  std::optional<SolverStatus> reject(double mu, SolverStatistics& stats);
+  /// The current iterate into `solution`, the status and the time into the statistics.
+  SolverStatistics finish(SolverStatus status, SolverStatistics& stats, Trajectory& solution);
+
+  // ---- the passes (passes.cpp) ----
   /// x_0 = problem.x0, x_{k+1} = f(x_k, u_k): the total cost, +infinity when not finite.
   double rollout(Trajectory& trajectory);
   /// The initial controls rolled out through the feedback of one backward pass around reference
@@ -83,6 +127,13 @@ class StagewiseNewton final : public Solver {
   /// Riccati recursion with a box QP per stage at regularization mu; also the scaled gradient
   /// of the current iterate (Workspace::gradient_norm).
   BackwardResult backward_pass(double mu);
+  /// Stage k of the backward pass: Q-function, regularization, scaled gradient, box QP, value
+  /// function; adds stage k's share to `scaled_gradient`.
+  BackwardResult backward_stage(int k, double mu, double& scaled_gradient);
+  /// q and the lower triangle of Q of stage k from Vx, Vxx of stage k + 1; false if not finite.
+  bool q_function(int k);
+  /// Vx, Vxx of stage k from its Q-function and policy; the expected decrease's share.
+  void value_function(int k);
   /// u = u_k + alpha k_ff + K (x_new (-) x_k), clamped, rolled out into the candidate: its cost.
   /// +infinity (the candidate left incomplete) as soon as the running sum of the non-negative
   /// stage costs fails the line search's test (sum < current, current - sum >= min_decrease):
@@ -98,6 +149,7 @@ class StagewiseNewton final : public Solver {
   /// Kept across solve() calls while ProblemEvaluator::matches(problem); it holds the residuals.
   std::unique_ptr<ocp::ProblemEvaluator> evaluator_;
   Workspace workspace_;
+  Run run_;
 };
 
 }  // namespace osprey::stagewise_newton
