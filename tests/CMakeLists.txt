@@ -71,7 +71,7 @@ gtest_discover_tests(osprey_dds_mission_tests PROPERTIES LABELS integration RUN_
 if(TARGET osprey_solver_conformance)
   add_executable(osprey_solver_conformance_tests ${CMAKE_CURRENT_SOURCE_DIR}/conformance/builtin_solvers_test.cpp)
   target_link_libraries(osprey_solver_conformance_tests PRIVATE osprey_solver_conformance osprey_compile_options
-                        GTest::gtest_main)
+                        GTest::gtest_main $<$<NOT:$<BOOL:${OSPREY_SANITIZE}>>:osprey_allocation_counter>)
   add_dependencies(osprey_solver_conformance_tests osprey_plugin_stagewise_newton osprey_plugin_gauss_newton)
   gtest_discover_tests(osprey_solver_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 endif()

@@ -23,6 +23,12 @@ enable_testing()
 include(GoogleTest)
 add_executable(tp_ilqr_tests tp_ilqr_test.cpp)
 target_link_libraries(tp_ilqr_tests PRIVATE osprey::solver_conformance GTest::gtest_main)
+# A counting operator new for the check IterationsDoNotAllocate (not under AddressSanitizer, which
+# owns operator new; without it the check is skipped).
+option(TP_ILQR_COUNT_ALLOCATIONS "Count allocations in the conformance suite (off for sanitized builds)" ON)
+if(TP_ILQR_COUNT_ALLOCATIONS)
+  target_link_libraries(tp_ilqr_tests PRIVATE osprey::allocation_counter)
+endif()
 target_compile_options(tp_ilqr_tests PRIVATE -Wall -Wextra -Wpedantic -Werror)
 # Where the suite finds the plugin under test (the SDK's own plugins it finds by itself).
 target_compile_definitions(tp_ilqr_tests PRIVATE TP_ILQR_PLUGIN_DIR="$<TARGET_FILE_DIR:osprey_plugin_tp_ilqr>")

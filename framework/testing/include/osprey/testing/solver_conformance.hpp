@@ -9,7 +9,9 @@
 // links the suite into a test executable (with GTest::gtest_main): every check becomes a test
 // MySolver/SolverConformance.<Check>. The suite loads the solver by name through the plugin loader,
 // as `osprey solve` does, and the SDK's dynamics models mock_dynamics (linear) and quadrotor_arm
-// (nonlinear, from the installed configs). What it checks and why: docs/solvers.md.
+// (nonlinear, from the installed configs), including the NMPC's problem template: a solver that
+// passes flies the flagship graph. A failure says in words what was checked, what was expected
+// and what came back. What it checks and why: docs/solvers.md.
 #pragma once
 
 #include <filesystem>
@@ -63,10 +65,23 @@ struct SolverConformanceConfig {
   std::filesystem::path config_dir = {};      ///< osprey's configs/ (models/, problems/); empty: the SDK's
   /// The small nonlinear problem; empty: config_dir/problems/hover_step.yaml.
   std::filesystem::path nonlinear_problem = {};
-  /// The problem of the budget checks (must need more than one iteration); empty:
+  /// The problem of the budget and allocation checks (must need more than six iterations); empty:
   /// config_dir/problems/grasp.yaml.
   std::filesystem::path budget_problem = {};
+  /// The NMPC checks' problem template (plugins/nmpc's, quadrotor_arm); empty:
+  /// config_dir/problems/nmpc_reach.yaml.
+  std::filesystem::path mpc_problem = {};
+  /// Iteration budget of the NMPC checks' warm-started replans (the flagship graph's
+  /// replan_iterations).
+  int replan_iterations = 1;
+  /// Overrides of mpc_problem that make the goal change of GoalChangeFromAMovingState.
+  std::vector<std::string> mpc_goal_change = {"costs.reach.target=[-0.6, 0.5, 1.3]"};
 };
+
+/// Turns the check IterationsDoNotAllocate on: `count` returns the number of calls to the global
+/// operator new so far. Linking osprey::allocation_counter into the test executable calls it
+/// (with its counting operator new); without a counter the check is skipped.
+void set_allocation_counter(long (*count)());
 
 /// Registers the suite's tests as `<prefix>/SolverConformance.<Check>` (call before
 /// RUN_ALL_TESTS, e.g. from a static initializer). Empty SDK directories in `config` are taken
