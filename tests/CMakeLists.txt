@@ -74,6 +74,16 @@ if(TARGET osprey_solver_conformance)
                         GTest::gtest_main $<$<NOT:$<BOOL:${OSPREY_SANITIZE}>>:osprey_allocation_counter>)
   add_dependencies(osprey_solver_conformance_tests osprey_plugin_stagewise_newton osprey_plugin_gauss_newton)
   gtest_discover_tests(osprey_solver_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+  # A solver that would fail the flagship graph fails the suite's NMPC checks first, in plain words.
+  add_executable(osprey_solver_conformance_open_loop ${CMAKE_CURRENT_SOURCE_DIR}/conformance/open_loop_start_test.cpp)
+  target_link_libraries(osprey_solver_conformance_open_loop PRIVATE osprey_solver_conformance osprey_compile_options
+                        GTest::gtest_main)
+  add_dependencies(osprey_solver_conformance_open_loop osprey_plugin_stagewise_newton)
+  add_test(NAME conformance.open_loop_start_fails
+           COMMAND osprey_solver_conformance_open_loop --gtest_filter=*OpenLoopUnstable*:*Replans*:*GoalChange*)
+  set_tests_properties(conformance.open_loop_start_fails PROPERTIES LABELS integration
+    PASS_REGULAR_EXPRESSION "OpenLoopUnstableStartIsStabilized \\(stagewise_newton\\): Failure\nexpected status 'converged' or 'budget_exhausted' \\(a result an MPC can use\\), returned 'diverged'"
+    FAIL_REGULAR_EXPRESSION "\\.cpp:[0-9]+;PASSED  \\] 3 tests")
 endif()
 
 # Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message

@@ -2,11 +2,14 @@
 // guess with the solver plugin it names, prints JSON statistics; --csv writes the trajectory.
 // Exit codes: 0 converged or budget exhausted, 2 invalid input, 1 solver failure (diverged,
 // invalid problem, non-finite result, controls outside the bounds).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "command.hpp"
 #include "osprey/framework/plugin_loader.hpp"
@@ -63,57 +66,69 @@ std::vector<std::string> state_columns(const DynamicsModel& m) {
   return c;
 }
 
-int solve(const SolveArgs& a) {
-  std::vector<fs::path> path(a.plugin_path.begin(), a.plugin_path.end());
-  for (auto& p : PluginLoader::default_search_path()) path.push_back(p);
-  PluginLoader loader(path);
-  StandaloneContext context(loader, "solve");
-
-  // --solver and --max-iterations are overrides applied before the --set ones.
-  std::vector<std::string> overrides;
-  if (!a.solver.empty()) overrides.push_back("solver.plugin=" + a.solver);
-  if (a.max_iterations >= 0) overrides.push_back("budget.max_iterations=" + std::to_string(a.max_iterations));
-  overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
-  ocp::LoadedProblem lp = ocp::load_problem(a.problem, overrides, context);
-  const DynamicsModel& model = *lp.model;
-
-  std::unique_ptr<Context> solver_context = context.child("solver");
-  PluginPtr<Solver> solver = context.plugins().create<Solver>(lp.solver_spec, *solver_context);
-  const std::string solver_name = lp.solver_spec.find("plugin")->as_string();
-
-  ocp::ProblemEvaluator evaluator(lp.problem);
-  Trajectory solution;
-  const SolverStatistics stats = solver->solve(lp.problem, Trajectory{}, lp.budget, solution);
-
-  // Check what came back: shape, finiteness, bounds.
-  std::string failure;
-  bool shaped = solution.x.size() == static_cast<std::size_t>(lp.problem.horizon) + 1 &&
-                solution.u.size() == static_cast<std::size_t>(lp.problem.horizon);
-  for (const auto& x : solution.x) shaped = shaped && x.size() == model.nx();
-  for (const auto& u : solution.u) shaped = shaped && u.size() == model.nu();
+/// What came back from the solver, checked: shape, finiteness, bounds.
+struct Checked {
+  bool shaped = false, finite = false;
   double violation = 0.0;
   double final_cost = std::numeric_limits<double>::quiet_NaN();
-  bool finite = shaped;
-  if (shaped) {
-    for (const auto& x : solution.x) finite = finite && x.allFinite();
-    for (const auto& u : solution.u) {
-      finite = finite && u.allFinite();
-      violation = std::max(violation, (evaluator.u_min() - u).cwiseMax(u - evaluator.u_max()).maxCoeff());
-    }
-    violation = std::max(0.0, violation);
-    if (finite) final_cost = evaluator.total_cost(solution);
-  }
-  if (!shaped)
-    failure = "the solver returned a trajectory of the wrong shape";
-  else if (!finite)
-    failure = "the solver returned a non-finite trajectory";
-  else if (stats.status == SolverStatus::Diverged || stats.status == SolverStatus::InvalidProblem)
-    failure = std::string("solver status '") + status_name(stats.status) + "'" +
-              (stats.message.empty() ? "" : ": " + stats.message);
-  else if (violation >
-           1e-9 * (1.0 + std::max(evaluator.u_max().cwiseAbs().maxCoeff(), evaluator.u_min().cwiseAbs().maxCoeff())))
-    failure = "the solver returned controls outside the bounds (by " + std::to_string(violation) + ")";
+  std::string failure;  ///< why the result is a failure, or ""
+};
 
+Checked check_solution(const ocp::LoadedProblem& lp, ocp::ProblemEvaluator& evaluator, const SolverStatistics& stats,
+                       const Trajectory& solution) {
+  const DynamicsModel& model = *lp.model;
+  Checked c;
+  c.shaped = solution.x.size() == static_cast<std::size_t>(lp.problem.horizon) + 1 &&
+             solution.u.size() == static_cast<std::size_t>(lp.problem.horizon);
+  for (const auto& x : solution.x) c.shaped = c.shaped && x.size() == model.nx();
+  for (const auto& u : solution.u) c.shaped = c.shaped && u.size() == model.nu();
+  c.finite = c.shaped;
+  if (c.shaped) {
+    for (const auto& x : solution.x) c.finite = c.finite && x.allFinite();
+    for (const auto& u : solution.u) {
+      c.finite = c.finite && u.allFinite();
+      c.violation = std::max(c.violation, (evaluator.u_min() - u).cwiseMax(u - evaluator.u_max()).maxCoeff());
+    }
+    c.violation = std::max(0.0, c.violation);
+    if (c.finite) c.final_cost = evaluator.total_cost(solution);
+  }
+  if (!c.shaped)
+    c.failure = "the solver returned a trajectory of the wrong shape";
+  else if (!c.finite)
+    c.failure = "the solver returned a non-finite trajectory";
+  else if (stats.status == SolverStatus::Diverged || stats.status == SolverStatus::InvalidProblem)
+    c.failure = std::string("solver status '") + status_name(stats.status) + "'" +
+                (stats.message.empty() ? "" : ": " + stats.message);
+  else if (c.violation >
+           1e-9 * (1.0 + std::max(evaluator.u_max().cwiseAbs().maxCoeff(), evaluator.u_min().cwiseAbs().maxCoeff())))
+    c.failure = "the solver returned controls outside the bounds (by " + std::to_string(c.violation) + ")";
+  return c;
+}
+
+/// The cost of every term (by name) along the solution.
+Json cost_terms(const ocp::LoadedProblem& lp, ocp::ProblemEvaluator& evaluator, const Trajectory& solution) {
+  const DynamicsModel& model = *lp.model;
+  Json terms = Json::object();
+  for (std::size_t i = 0; i < lp.problem.costs.size(); ++i) {
+    const CostTerm& t = lp.problem.costs[i];
+    double c = 0.0;
+    auto data = t.residual->create_data(model);
+    const Eigen::VectorXd no_u;
+    for (int k = t.first_stage; k <= t.last_stage; ++k) {
+      if (k == lp.problem.horizon && t.residual->uses_control()) continue;
+      t.residual->calc(model, evaluator.model_data(), solution.x[static_cast<std::size_t>(k)],
+                       k < lp.problem.horizon ? solution.u[static_cast<std::size_t>(k)] : no_u, *data);
+      c += 0.5 * data->r.squaredNorm();
+    }
+    terms[lp.cost_names[i]] = c;
+  }
+  return terms;
+}
+
+/// The JSON `osprey solve` prints (docs/problems.md).
+Json report(const ocp::LoadedProblem& lp, ocp::ProblemEvaluator& evaluator, const std::string& solver_name,
+            const SolverStatistics& stats, const Trajectory& solution, const Checked& c) {
+  const DynamicsModel& model = *lp.model;
   Json j;
   j["problem"] = lp.name;
   j["solver"] = solver_name;
@@ -126,23 +141,9 @@ int solve(const SolveArgs& a) {
   j["cost"] = vec(stats.cost);
   j["gradient_norm"] = vec(stats.gradient_norm);
   j["solve_time_s"] = stats.solve_time_s;
-  j["final_cost"] = final_cost;
-  if (shaped && finite) {
-    Json terms = Json::object();
-    for (std::size_t i = 0; i < lp.problem.costs.size(); ++i) {
-      const CostTerm& t = lp.problem.costs[i];
-      double c = 0.0;
-      auto data = t.residual->create_data(model);
-      const Eigen::VectorXd no_u;
-      for (int k = t.first_stage; k <= t.last_stage; ++k) {
-        if (k == lp.problem.horizon && t.residual->uses_control()) continue;
-        t.residual->calc(model, evaluator.model_data(), solution.x[static_cast<std::size_t>(k)],
-                         k < lp.problem.horizon ? solution.u[static_cast<std::size_t>(k)] : no_u, *data);
-        c += 0.5 * data->r.squaredNorm();
-      }
-      terms[lp.cost_names[i]] = c;
-    }
-    j["final_cost_terms"] = terms;
+  j["final_cost"] = c.final_cost;
+  if (c.shaped && c.finite) {
+    j["final_cost_terms"] = cost_terms(lp, evaluator, solution);
     j["final_state"] = state_json(model, solution.x.back());
     if (lp.tip_frame >= 0) {
       Eigen::Vector3d p;
@@ -152,39 +153,68 @@ int solve(const SolveArgs& a) {
       j["tip_position"] = vec(p);
     }
   }
-  j["max_control_bound_violation"] = violation;
-  if (!failure.empty()) j["error"] = failure;
+  j["max_control_bound_violation"] = c.violation;
+  if (!c.failure.empty()) j["error"] = c.failure;
+  return j;
+}
 
-  if (!a.csv.empty() && shaped) {
-    std::ofstream csv(a.csv);
-    if (!csv) throw InputError("--csv: cannot write '" + a.csv + "'");
-    csv.precision(17);
-    csv << "t";
-    for (const auto& c : state_columns(model)) csv << ',' << c;
-    for (int i = 0; i < model.nu(); ++i) csv << ",u" << i + 1;
-    if (lp.tip_frame >= 0) csv << ",tip_x,tip_y,tip_z";
-    csv << "\n";
-    for (int k = 0; k <= lp.problem.horizon; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      csv << k * lp.problem.dt;
-      for (Eigen::Index c = 0; c < model.nx(); ++c) csv << ',' << solution.x[i][c];
-      for (int c = 0; c < model.nu(); ++c) {
-        csv << ',';
-        if (k < lp.problem.horizon) csv << solution.u[i][c];  // the terminal stage has no control
-      }
-      if (lp.tip_frame >= 0) {
-        Eigen::Vector3d p;
-        Eigen::Matrix3d R;
-        model.frame_pose(solution.x[i], lp.tip_frame, p, R, evaluator.model_data());
-        csv << ',' << p.x() << ',' << p.y() << ',' << p.z();
-      }
-      csv << "\n";
+/// --csv: one row per stage (t, the state, the controls, the tip position).
+void write_csv(const std::string& file, const ocp::LoadedProblem& lp, ocp::ProblemEvaluator& evaluator,
+               const Trajectory& solution) {
+  const DynamicsModel& model = *lp.model;
+  std::ofstream csv(file);
+  if (!csv) throw InputError("--csv: cannot write '" + file + "'");
+  csv.precision(17);
+  csv << "t";
+  for (const auto& c : state_columns(model)) csv << ',' << c;
+  for (int i = 0; i < model.nu(); ++i) csv << ",u" << i + 1;
+  if (lp.tip_frame >= 0) csv << ",tip_x,tip_y,tip_z";
+  csv << "\n";
+  for (int k = 0; k <= lp.problem.horizon; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    csv << k * lp.problem.dt;
+    for (Eigen::Index c = 0; c < model.nx(); ++c) csv << ',' << solution.x[i][c];
+    for (int c = 0; c < model.nu(); ++c) {
+      csv << ',';
+      if (k < lp.problem.horizon) csv << solution.u[i][c];  // the terminal stage has no control
     }
+    if (lp.tip_frame >= 0) {
+      Eigen::Vector3d p;
+      Eigen::Matrix3d R;
+      model.frame_pose(solution.x[i], lp.tip_frame, p, R, evaluator.model_data());
+      csv << ',' << p.x() << ',' << p.y() << ',' << p.z();
+    }
+    csv << "\n";
   }
+}
+
+int solve(const SolveArgs& a) {
+  std::vector<fs::path> path(a.plugin_path.begin(), a.plugin_path.end());
+  for (auto& p : PluginLoader::default_search_path()) path.push_back(p);
+  PluginLoader loader(path);
+  StandaloneContext context(loader, "solve");
+
+  // --solver and --max-iterations are overrides applied before the --set ones.
+  std::vector<std::string> overrides;
+  if (!a.solver.empty()) overrides.push_back("solver.plugin=" + a.solver);
+  if (a.max_iterations >= 0) overrides.push_back("budget.max_iterations=" + std::to_string(a.max_iterations));
+  overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
+  ocp::LoadedProblem lp = ocp::load_problem(a.problem, overrides, context);
+
+  std::unique_ptr<Context> solver_context = context.child("solver");
+  PluginPtr<Solver> solver = context.plugins().create<Solver>(lp.solver_spec, *solver_context);
+  const std::string solver_name = lp.solver_spec.find("plugin")->as_string();
+
+  ocp::ProblemEvaluator evaluator(lp.problem);
+  Trajectory solution;
+  const SolverStatistics stats = solver->solve(lp.problem, Trajectory{}, lp.budget, solution);
+  const Checked checked = check_solution(lp, evaluator, stats, solution);
+  const Json j = report(lp, evaluator, solver_name, stats, solution, checked);
+  if (!a.csv.empty() && checked.shaped) write_csv(a.csv, lp, evaluator, solution);
 
   std::cout << j.dump(2) << "\n";
-  if (!failure.empty()) {
-    std::cerr << "error: " << failure << "\n";
+  if (!checked.failure.empty()) {
+    std::cerr << "error: " << checked.failure << "\n";
     return 1;
   }
   return 0;

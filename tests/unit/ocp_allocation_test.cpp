@@ -1,4 +1,5 @@
-// The evaluator's per-iteration calls do not allocate (the solvers' iterations rely on it): global
+// The evaluator's per-iteration calls, and the SDK's stabilized initial rollout, do not allocate
+// (the solvers' iterations rely on it): global
 // operator new is replaced by a counting one. Plugins (quadrotor_arm, mock_dynamics) are loaded
 // from the build tree.
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "osprey/framework/standalone_context.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
+#include "osprey/ocp/stabilized_rollout.hpp"
 
 #include "allocation_counter.hpp"
 
@@ -35,6 +37,17 @@ struct Fixture {
   PluginLoader loader{{fs::path(OSPREY_BINARY_DIR) / "plugins"}};
   StandaloneContext context{loader};
 };
+
+/// The stabilized rollout around the warm start's states and from x0 at rest, and the initial
+/// iterate it gives, into `trial`.
+void exercise_start(ProblemEvaluator& ev, StabilizedRollout& start, const Trajectory& warm, Trajectory& trial,
+                    double& sink) {
+  for (std::size_t k = 0; k < trial.u.size(); ++k) trial.u[k] = warm.u[k];
+  sink += start.rollout(ev, warm, trial);
+  for (std::size_t k = 0; k < trial.u.size(); ++k) trial.u[k] = warm.u[k];
+  sink += start.rollout(ev, Trajectory{}, trial);
+  sink += start.initial_iterate(ev, warm, trial);
+}
 
 /// Every per-iteration call of the evaluator, once, on a shaped trajectory.
 void exercise(ProblemEvaluator& ev, Trajectory& t, Trajectory& shifted, Eigen::VectorXd& lx, Eigen::VectorXd& lu,
@@ -81,6 +94,16 @@ void check_problem(const fs::path& file, const std::vector<std::string>& overrid
   const long after = ::osprey::test::allocation_count();
   EXPECT_EQ(after - before, 0) << file << ": allocations in the evaluator's per-iteration calls";
   EXPECT_TRUE(std::isfinite(sink));
+
+  StabilizedRollout start;
+  Trajectory trial;
+  ev.shape(trial);
+  ev.initial_guess(t);
+  exercise_start(ev, start, t, trial, sink);  // sizes its workspace
+  const long before_start = ::osprey::test::allocation_count();
+  for (int rep = 0; rep < 2; ++rep) exercise_start(ev, start, t, trial, sink);
+  EXPECT_EQ(::osprey::test::allocation_count() - before_start, 0) << file << ": allocations in StabilizedRollout";
+  EXPECT_FALSE(std::isnan(sink));
 }
 
 TEST(OcpAllocation, GraspProblemOnQuadrotorArmDoesNotAllocate) {
