@@ -133,14 +133,14 @@ class ControlParametrization {
     for (int k = 0; k < horizon_; ++k) {
       Eigen::VectorXd& uk = u[static_cast<std::size_t>(k)];
       uk.setZero();
-      for (int j = 0; j < support(); ++j) uk += weights_(k, j) * xi.segment((first(k) + j) * nu_, nu_);
+      for (int j = 0; j < support(); ++j) uk += weights_(k, j) * xi.segment(Eigen::Index{first(k) + j} * nu_, nu_);
     }
   }
 
   /// xi minimizing sum_k |phi_k(xi) - u_k|^2 (for controls: xi = u). Allocation-free.
   void fit(const std::vector<Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> xi) {
     if (kind_ == Kind::Controls) {
-      for (int k = 0; k < horizon_; ++k) xi.segment(k * nu_, nu_) = u[static_cast<std::size_t>(k)];
+      for (int k = 0; k < horizon_; ++k) xi.segment(Eigen::Index{k} * nu_, nu_) = u[static_cast<std::size_t>(k)];
       return;
     }
     fit_rhs_.setZero();
@@ -148,7 +148,7 @@ class ControlParametrization {
       for (int j = 0; j < support(); ++j)
         fit_rhs_.row(first(k) + j) += weights_(k, j) * u[static_cast<std::size_t>(k)].transpose();
     fit_llt_.solveInPlace(fit_rhs_);
-    for (int i = 0; i < blocks_; ++i) xi.segment(i * nu_, nu_) = fit_rhs_.row(i).transpose();
+    for (int i = 0; i < blocks_; ++i) xi.segment(Eigen::Index{i} * nu_, nu_) = fit_rhs_.row(i).transpose();
   }
 
  private:

@@ -272,8 +272,8 @@ std::string GaussNewton::prepare(ocp::ProblemEvaluator& ev) {
     ocp::size_llt(llt_, n);
   }
   for (int i = 0; i < param_.blocks(); ++i) {
-    lower_.segment(i * nu, nu) = ev.u_min();
-    upper_.segment(i * nu, nu) = ev.u_max();
+    lower_.segment(Eigen::Index{i} * nu, nu) = ev.u_min();
+    upper_.segment(Eigen::Index{i} * nu, nu) = ev.u_max();
   }
   ev.shape(traj_);
   ev.shape(trial_);

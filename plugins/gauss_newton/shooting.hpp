@@ -125,7 +125,7 @@ class ShootingLeastSquares {
       const auto i = static_cast<std::size_t>(k);
       model.difference(reference.x[i], traj.x[i], dx_);
       Eigen::VectorXd& u = traj.u[i];
-      u = v.segment(k * nu_, nu_);
+      u = v.segment(Eigen::Index{k} * nu_, nu_);
       u.noalias() += K_[i] * dx_;
       evaluator.clamp_controls(u);
       model.step(traj.x[i], u, dt, traj.x[i + 1], evaluator.model_data());
@@ -185,13 +185,13 @@ class ShootingLeastSquares {
         Jk.rightCols(cols - active).setZero();
         if (k < N_)
           for (int j = 0; j < support; ++j)
-            Jk.middleCols((param.first(k) + j) * nu_, nu_) += param.weight(k, j) * Ru_[i];
+            Jk.middleCols(Eigen::Index{param.first(k) + j} * nu_, nu_) += param.weight(k, j) * Ru_[i];
       }
       if (k == N_ || A == nullptr) break;
       if (active > 0) dX_next_.leftCols(active).noalias() = *A * dX_.leftCols(active);
       dX_next_.middleCols(active, cols - active).setZero();
       for (int j = 0; j < support; ++j)
-        dX_next_.middleCols((param.first(k) + j) * nu_, nu_) += param.weight(k, j) * B_[i];
+        dX_next_.middleCols(Eigen::Index{param.first(k) + j} * nu_, nu_) += param.weight(k, j) * B_[i];
       dX_.swap(dX_next_);
       active = cols;
     }

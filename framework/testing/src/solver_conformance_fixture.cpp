@@ -28,7 +28,7 @@ bool relative_near(double a, double b, double tolerance) {
   return std::abs(a - b) <= tolerance * std::max({1.0, std::abs(a), std::abs(b)});
 }
 
-SolverConformanceTest::SolverConformanceTest(SolverConformanceConfig config, std::string check, Body body)
+SolverConformanceTest::SolverConformanceTest(SolverConformanceConfig config, const std::string& check, Body body)
     : config_(std::move(config)),
       location_("SolverConformance." + check + " (" + config_.plugin + ")"),
       body_(body),

@@ -20,25 +20,26 @@
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/testing/solver_conformance.hpp"
 
-/// Inside a check: when `condition` fails, records the failure `words` (stream syntax).
-#define OSPREY_CONFORMANCE_EXPECT(condition, words) \
-  do {                                              \
-    if (!(condition)) {                             \
-      std::ostringstream conformance_words_;        \
-      conformance_words_ << words;                  \
-      fail(conformance_words_.str());               \
-    }                                               \
+/// Inside a check: when `condition` fails, records the failure `words` (stream syntax: `words` is
+/// a chain of << operands, so it cannot be parenthesized).
+#define OSPREY_CONFORMANCE_EXPECT(condition, words)                         \
+  do {                                                                      \
+    if (!(condition)) {                                                     \
+      std::ostringstream conformance_words_;                                \
+      conformance_words_ << words; /* NOLINT(bugprone-macro-parentheses) */ \
+      fail(conformance_words_.str());                                       \
+    }                                                                       \
   } while (0)
 
 /// The same, and the check (the calling function, which returns void) ends.
-#define OSPREY_CONFORMANCE_REQUIRE(condition, words) \
-  do {                                               \
-    if (!(condition)) {                              \
-      std::ostringstream conformance_words_;         \
-      conformance_words_ << words;                   \
-      fail(conformance_words_.str());                \
-      return;                                        \
-    }                                                \
+#define OSPREY_CONFORMANCE_REQUIRE(condition, words)                        \
+  do {                                                                      \
+    if (!(condition)) {                                                     \
+      std::ostringstream conformance_words_;                                \
+      conformance_words_ << words; /* NOLINT(bugprone-macro-parentheses) */ \
+      fail(conformance_words_.str());                                       \
+      return;                                                               \
+    }                                                                       \
   } while (0)
 
 namespace osprey::conformance {
@@ -60,7 +61,7 @@ class SolverConformanceTest : public ::testing::Test {
  public:
   using Body = void (SolverConformanceTest::*)();
 
-  SolverConformanceTest(SolverConformanceConfig config, std::string check, Body body);
+  SolverConformanceTest(SolverConformanceConfig config, const std::string& check, Body body);
   void TestBody() override { (this->*body_)(); }
 
   // ---- the checks (docs/solvers.md lists what each asserts) ----
