@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <osprey/families/solver.hpp>
 #include <osprey/ocp/evaluator.hpp>
 #include <osprey/ocp/llt.hpp>
@@ -172,24 +173,20 @@ class Ilqr final : public osprey::Solver {
   osprey::SolverStatistics DoSolve(const osprey::OptimalControlProblem& problem, const osprey::Trajectory& warm,
                                    const osprey::SolverBudget& budget, osprey::Trajectory& solution) override {
     using osprey::SolverStatus;
-    const auto start = Clock::now();
-    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    run_ = Run{Clock::now(), budget};
     osprey::SolverStatistics stats;
-
     std::unique_ptr<osprey::ocp::ProblemEvaluator> evaluator;
     try {
       evaluator = std::make_unique<osprey::ocp::ProblemEvaluator>(problem);
     } catch (const std::exception& e) {
       stats.status = SolverStatus::InvalidProblem;
       stats.message = e.what();
-      stats.solve_time_s = elapsed();
+      stats.solve_time_s = run_.elapsed();
       return stats;
     }
     osprey::ocp::ProblemEvaluator& ev = *evaluator;
-    const osprey::DynamicsModel& model = ev.model();
-    const int N = ev.horizon();
     // x0 and the warm start are checked by Solver::solve before DoSolve is called.
-    if (!ws_.fits(N, ev.nx(), ev.ndx(), ev.nu())) ws_.resize(N, ev.nx(), ev.ndx(), ev.nu());
+    if (!ws_.fits(ev.horizon(), ev.nx(), ev.ndx(), ev.nu())) ws_.resize(ev.horizon(), ev.nx(), ev.ndx(), ev.nu());
     const std::size_t reserve = static_cast<std::size_t>(std::clamp(budget.max_iterations, 0, 10000)) + 1;
     stats.cost.reserve(reserve);
     stats.gradient_norm.reserve(reserve);
@@ -200,90 +197,118 @@ class Ilqr final : public osprey::Solver {
     // out open loop or, where that is worse, through the SDK's stabilizing feedback around the
     // warm start's states (or x0 at rest). `solution` may alias `warm`: it is written only at the
     // end.
-    const double initial = start_.initial_iterate(ev, warm, ws_.current);
-    int iterations = 0;
-    const auto finish = [&](SolverStatus status, std::string message) {
-      stats.status = status;
-      stats.iterations = iterations;
-      stats.message = std::move(message) + bound_note(ev, ws_.current);
-      solution = ws_.current;
-      stats.solve_time_s = elapsed();
-      return stats;
-    };
-    double cost = initial;
-    stats.cost.push_back(cost);
-    if (!std::isfinite(cost))
-      return finish(SolverStatus::Diverged, "diverged: the initial guess's rollout or cost is not finite");
-
-    double mu = s_.regularization_initial;
-    bool linearized = false;
-    while (true) {
-      if (elapsed() >= budget.max_time_s)
-        return finish(SolverStatus::BudgetExhausted, "wall-time budget of " + sci(budget.max_time_s) +
-                                                         " s exhausted after " + std::to_string(iterations) +
-                                                         " iterations");
-      if (iterations >= budget.max_iterations)
-        return finish(SolverStatus::BudgetExhausted,
-                      "iteration budget of " + std::to_string(budget.max_iterations) + " exhausted");
-      if (!linearized) {
-        linearize(ev, model);
-        linearized = true;
-      }
-      const Backward back = backward_pass(mu);
-      if (back.result == Backward::Result::NotFinite)
-        return finish(SolverStatus::Diverged,
-                      "diverged: non-finite cost derivatives or linearization at stage " + std::to_string(back.stage));
-      if (back.result == Backward::Result::NotPositiveDefinite) {
-        mu = std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
-        if (mu > s_.regularization_max)
-          return finish(SolverStatus::Diverged, "diverged: Quu is not positive definite at stage " +
-                                                    std::to_string(back.stage) + " with regularization up to " +
-                                                    sci(s_.regularization_max));
-        continue;  // the same linearization, more regularization; not an iteration
-      }
-      const double scale = 1.0 + std::abs(cost);
-      if (back.predicted(1.0) <= s_.cost_tolerance * scale) {
-        stats.gradient_norm.push_back(back.gradient_norm);
-        return finish(SolverStatus::Converged,
-                      "converged: predicted decrease " + sci(back.predicted(1.0)) + " <= cost_tolerance x (1 + cost)");
-      }
-
-      // Forward pass with backtracking.
-      double alpha = 1.0, trial_cost = std::numeric_limits<double>::infinity();
-      int halvings = 0;
-      bool accepted = false;
-      for (; halvings <= s_.max_line_search_steps; ++halvings, alpha *= 0.5) {
-        trial_cost = forward_pass(ev, model, alpha);
-        if (std::isfinite(trial_cost) && cost - trial_cost >= s_.armijo * back.predicted(alpha) && trial_cost < cost) {
-          accepted = true;
-          break;
-        }
-      }
-      ++iterations;
-      stats.gradient_norm.push_back(back.gradient_norm);
-      stats.regularization.push_back(mu);
-      stats.line_search_steps.push_back(halvings);
-      if (accepted) {
-        const double decrease = cost - trial_cost;
-        std::swap(ws_.current, ws_.trial);
-        cost = trial_cost;
-        linearized = false;
-        stats.cost.push_back(cost);
-        mu = std::max(mu / s_.regularization_factor, s_.regularization_min);
-        if (halvings == 0 && decrease <= s_.cost_tolerance * scale)
-          return finish(SolverStatus::Converged, "converged: a full step decreased the cost by " + sci(decrease) +
-                                                     " <= cost_tolerance x (1 + cost)");
-      } else {
-        stats.cost.push_back(cost);
-        mu = std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
-        if (mu > s_.regularization_max)
-          return finish(SolverStatus::Diverged,
-                        "diverged: no step decreases the cost with regularization up to " + sci(s_.regularization_max));
-      }
-    }
+    run_.cost = start_.initial_iterate(ev, warm, ws_.current);
+    stats.cost.push_back(run_.cost);
+    std::optional<End> end;
+    if (!std::isfinite(run_.cost))
+      end = End{SolverStatus::Diverged, "diverged: the initial guess's rollout or cost is not finite"};
+    run_.mu = s_.regularization_initial;
+    while (!end) end = iterate(ev, stats);
+    stats.status = end->status;
+    stats.iterations = run_.iterations;
+    stats.message = std::move(end->message) + bound_note(ev, ws_.current);
+    solution = ws_.current;
+    stats.solve_time_s = run_.elapsed();
+    return stats;
   }
 
  private:
+  /// One solve() call: its clock and budget, the current cost, regularization and iteration.
+  struct Run {
+    Clock::time_point start;
+    osprey::SolverBudget budget;
+    double cost = 0.0, mu = 0.0;
+    int iterations = 0;
+    bool linearized = false;  ///< the current iterate's linearization is in the workspace
+    double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  };
+  /// How a solve ended.
+  struct End {
+    osprey::SolverStatus status;
+    std::string message;
+  };
+
+  /// One pass of the loop: the budget tests, the backward pass (more regularization when Quu is
+  /// not positive definite), the convergence test, the forward pass; how the solve ended, if it did.
+  std::optional<End> iterate(osprey::ocp::ProblemEvaluator& ev, osprey::SolverStatistics& stats) {
+    using osprey::SolverStatus;
+    const osprey::SolverBudget& budget = run_.budget;
+    if (run_.elapsed() >= budget.max_time_s)
+      return End{SolverStatus::BudgetExhausted, "wall-time budget of " + sci(budget.max_time_s) +
+                                                    " s exhausted after " + std::to_string(run_.iterations) +
+                                                    " iterations"};
+    if (run_.iterations >= budget.max_iterations)
+      return End{SolverStatus::BudgetExhausted,
+                 "iteration budget of " + std::to_string(budget.max_iterations) + " exhausted"};
+    if (!run_.linearized) {
+      linearize(ev, ev.model());
+      run_.linearized = true;
+    }
+    const Backward back = backward_pass(run_.mu);
+    if (back.result == Backward::Result::NotFinite)
+      return End{SolverStatus::Diverged,
+                 "diverged: non-finite cost derivatives or linearization at stage " + std::to_string(back.stage)};
+    if (back.result == Backward::Result::NotPositiveDefinite) {
+      run_.mu = raised(run_.mu);
+      if (run_.mu > s_.regularization_max)
+        return End{SolverStatus::Diverged, "diverged: Quu is not positive definite at stage " +
+                                               std::to_string(back.stage) + " with regularization up to " +
+                                               sci(s_.regularization_max)};
+      return std::nullopt;  // the same linearization, more regularization; not an iteration
+    }
+    const double scale = 1.0 + std::abs(run_.cost);
+    if (back.predicted(1.0) <= s_.cost_tolerance * scale) {
+      stats.gradient_norm.push_back(back.gradient_norm);
+      return End{SolverStatus::Converged,
+                 "converged: predicted decrease " + sci(back.predicted(1.0)) + " <= cost_tolerance x (1 + cost)"};
+    }
+    return step(ev, back, scale, stats);
+  }
+
+  /// The forward pass with backtracking and what follows from it.
+  std::optional<End> step(osprey::ocp::ProblemEvaluator& ev, const Backward& back, double scale,
+                          osprey::SolverStatistics& stats) {
+    using osprey::SolverStatus;
+    double alpha = 1.0, trial_cost = std::numeric_limits<double>::infinity();
+    int halvings = 0;
+    bool accepted = false;
+    for (; halvings <= s_.max_line_search_steps; ++halvings, alpha *= 0.5) {
+      trial_cost = forward_pass(ev, ev.model(), alpha);
+      if (std::isfinite(trial_cost) && run_.cost - trial_cost >= s_.armijo * back.predicted(alpha) &&
+          trial_cost < run_.cost) {
+        accepted = true;
+        break;
+      }
+    }
+    ++run_.iterations;
+    stats.gradient_norm.push_back(back.gradient_norm);
+    stats.regularization.push_back(run_.mu);
+    stats.line_search_steps.push_back(halvings);
+    if (!accepted) {
+      stats.cost.push_back(run_.cost);
+      run_.mu = raised(run_.mu);
+      if (run_.mu > s_.regularization_max)
+        return End{SolverStatus::Diverged,
+                   "diverged: no step decreases the cost with regularization up to " + sci(s_.regularization_max)};
+      return std::nullopt;
+    }
+    const double decrease = run_.cost - trial_cost;
+    std::swap(ws_.current, ws_.trial);
+    run_.cost = trial_cost;
+    run_.linearized = false;
+    stats.cost.push_back(run_.cost);
+    run_.mu = std::max(run_.mu / s_.regularization_factor, s_.regularization_min);
+    if (halvings == 0 && decrease <= s_.cost_tolerance * scale)
+      return End{SolverStatus::Converged,
+                 "converged: a full step decreased the cost by " + sci(decrease) + " <= cost_tolerance x (1 + cost)"};
+    return std::nullopt;
+  }
+
+  /// mu after a failure: multiplied by the factor, at least regularization_min (or 1e-12).
+  double raised(double mu) const {
+    return std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
+  }
+
   void linearize(osprey::ocp::ProblemEvaluator& ev, const osprey::DynamicsModel& model) {
     const double dt = ev.problem().dt;
     const auto N = static_cast<std::size_t>(ws_.N);
@@ -412,6 +437,7 @@ class Ilqr final : public osprey::Solver {
   Settings s_;
   Workspace ws_;
   osprey::ocp::StabilizedRollout start_;
+  Run run_;
 };
 
 }  // namespace
