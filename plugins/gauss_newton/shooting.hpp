@@ -276,14 +276,7 @@ class ShootingLeastSquares {
       Quu_.noalias() += B_[i].transpose() * PB_;
       Qux_.noalias() = Ru_[i].transpose() * Rx_[i];
       Qux_.noalias() += B_[i].transpose() * PA_;
-      const double scale = std::max(Quu_.diagonal().cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-      bool factored = false;
-      for (double lambda = 1e-8; lambda <= 1.0 && !factored; lambda *= 100.0) {
-        Quu_reg_ = Quu_;
-        Quu_reg_.diagonal() += lambda * Quu_.diagonal().cwiseAbs().cwiseMax(1e-12 * scale);
-        quu_llt_.compute(Quu_reg_);
-        factored = quu_llt_.info() == Eigen::Success;
-      }
+      const bool factored = ocp::factor_regularized(quu_llt_, Quu_, Quu_reg_);
       Eigen::MatrixXd& K = K_[i];
       if (factored) {
         K = -Qux_;

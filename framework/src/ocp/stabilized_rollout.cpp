@@ -146,14 +146,7 @@ void StabilizedRollout::stage_gain(int k) {
   // torques differ by ~1e11 in curvature) until it factors; a stage that does not factor, or
   // whose gain is not finite (absurd weights), gets no feedback.
   Eigen::MatrixXd& K = K_[at(k)];
-  const double scale = std::max(Quu_.diagonal().cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-  bool factored = false;
-  for (double lambda = 1e-8; lambda <= 1.0 && !factored; lambda *= 100.0) {
-    Quu_regularized_ = Quu_;
-    Quu_regularized_.diagonal() += lambda * Quu_.diagonal().cwiseAbs().cwiseMax(1e-12 * scale);
-    llt_.compute(Quu_regularized_);
-    factored = llt_.info() == Eigen::Success;
-  }
+  const bool factored = factor_regularized(llt_, Quu_, Quu_regularized_);
   if (factored) {
     K = -Qux_;
     llt_.solveInPlace(K);

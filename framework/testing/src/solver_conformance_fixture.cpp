@@ -164,22 +164,15 @@ bool SolverConformanceTest::expect_shape(const OptimalControlProblem& p, const O
 }
 
 bool SolverConformanceTest::expect_finite(const Outcome& o, const Trajectory& t) {
-  for (std::size_t k = 0; k < t.x.size(); ++k)
-    if (!t.x[k].allFinite()) {
-      std::ostringstream words;
-      words << "the solution must never hold NaN or infinity, state " << k << " is " << t.x[k].transpose() << "; "
-            << describe(o.stats);
-      fail(words.str());
-      return false;
-    }
-  for (std::size_t k = 0; k < t.u.size(); ++k)
-    if (!t.u[k].allFinite()) {
-      std::ostringstream words;
-      words << "the solution must never hold NaN or infinity, control " << k << " is " << t.u[k].transpose() << "; "
-            << describe(o.stats);
-      fail(words.str());
-      return false;
-    }
+  for (const auto& [series, what] : {std::pair{&t.x, "state"}, std::pair{&t.u, "control"}})
+    for (std::size_t k = 0; k < series->size(); ++k)
+      if (!(*series)[k].allFinite()) {
+        std::ostringstream words;
+        words << "the solution must never hold NaN or infinity, " << what << " " << k << " is "
+              << (*series)[k].transpose() << "; " << describe(o.stats);
+        fail(words.str());
+        return false;
+      }
   return true;
 }
 

@@ -32,14 +32,12 @@
   } while (0)
 
 /// The same, and the check (the calling function, which returns void) ends.
-#define OSPREY_CONFORMANCE_REQUIRE(condition, words)                        \
-  do {                                                                      \
-    if (!(condition)) {                                                     \
-      std::ostringstream conformance_words_;                                \
-      conformance_words_ << words; /* NOLINT(bugprone-macro-parentheses) */ \
-      fail(conformance_words_.str());                                       \
-      return;                                                               \
-    }                                                                       \
+#define OSPREY_CONFORMANCE_REQUIRE(condition, words) \
+  do {                                               \
+    if (!(condition)) {                              \
+      OSPREY_CONFORMANCE_EXPECT(false, words);       \
+      return;                                        \
+    }                                                \
   } while (0)
 
 namespace osprey::conformance {
