@@ -40,6 +40,7 @@
 #include "control_parametrization.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/llt.hpp"
+#include "osprey/ocp/riccati.hpp"
 
 namespace osprey::gauss_newton {
 
@@ -288,14 +289,7 @@ class ShootingLeastSquares {
         const double tol = 1e-9 * (1.0 + std::abs(hi[c] - lo[c]));
         if (u <= lo[c] + tol || u >= hi[c] - tol) K.row(c).setZero();
       }
-      // P = Qxx + Qux^T K + K^T Qux + K^T Quu K (valid for any K), symmetrized.
-      P_ = Qxx_;
-      P_.noalias() += Qux_.transpose() * K;
-      P_.noalias() += K.transpose() * Qux_;
-      QuuK_.noalias() = Quu_ * K;
-      P_.noalias() += K.transpose() * QuuK_;
-      PA_ = P_.transpose();
-      P_ = 0.5 * (P_ + PA_);
+      ocp::closed_loop_value_hessian(Qxx_, Qux_, Quu_, K, P_, QuuK_, PA_);
     }
   }
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "osprey/ocp/llt.hpp"
+#include "osprey/ocp/riccati.hpp"
 
 namespace osprey::ocp {
 
@@ -152,14 +153,7 @@ void StabilizedRollout::stage_gain(int k) {
     llt_.solveInPlace(K);
   }
   if (!factored || !K.allFinite()) K.setZero();
-  // P = Qxx + Qux^T K + K^T Qux + K^T Quu K (valid for any K), symmetrized.
-  P_ = Qxx_;
-  P_.noalias() += Qux_.transpose() * K;
-  P_.noalias() += K.transpose() * Qux_;
-  QuuK_.noalias() = Quu_ * K;
-  P_.noalias() += K.transpose() * QuuK_;
-  PA_ = P_.transpose();
-  P_ = 0.5 * (P_ + PA_);
+  closed_loop_value_hessian(Qxx_, Qux_, Quu_, K, P_, QuuK_, PA_);
 }
 
 }  // namespace osprey::ocp
