@@ -12,8 +12,12 @@
 // mu shrinks after an accepted step and grows after a failed line search or a Quu that is not
 // positive definite; beyond regularization_max the solve ends 'diverged'.
 //
-// Control bounds are not enforced (the conformance suite runs with ControlBounds::Ignored); the
-// statistics' message says so when the result leaves them.
+// The initial iterate is the SDK's (ocp::StabilizedRollout): the initial controls rolled out
+// through a stabilizing feedback when their open-loop rollout would diverge (an MPC's solve from a
+// moving state), so the NMPC of the flagship graph can use this solver as it uses the built-ins.
+//
+// Control bounds are not enforced beyond clamping the initial controls (the conformance suite runs
+// with ControlBounds::Ignored); the statistics' message says so when the result leaves them.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
@@ -22,8 +26,11 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <osprey/families/solver.hpp>
 #include <osprey/ocp/evaluator.hpp>
+#include <osprey/ocp/llt.hpp>
+#include <osprey/ocp/stabilized_rollout.hpp>
 #include <osprey/plugin.hpp>
 #include <string>
 #include <vector>
@@ -93,9 +100,7 @@ struct Workspace {
     Quu_reg.setZero(nu, nu);
     Qux.setZero(nu, ndx);
     Quu_K.setZero(nu, ndx);
-    // Sized by factorizing the identity: assigning a fresh Eigen::LLT(nu) would copy its
-    // never-set ComputationInfo (UBSan: "not a valid value for type 'ComputationInfo'").
-    llt.compute(MatrixXd::Identity(nu, nu));
+    osprey::ocp::size_llt(llt, nu);
   }
 };
 
@@ -168,153 +173,140 @@ class Ilqr final : public osprey::Solver {
   osprey::SolverStatistics DoSolve(const osprey::OptimalControlProblem& problem, const osprey::Trajectory& warm,
                                    const osprey::SolverBudget& budget, osprey::Trajectory& solution) override {
     using osprey::SolverStatus;
-    const auto start = Clock::now();
-    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    run_ = Run{Clock::now(), budget};
     osprey::SolverStatistics stats;
-
     std::unique_ptr<osprey::ocp::ProblemEvaluator> evaluator;
     try {
       evaluator = std::make_unique<osprey::ocp::ProblemEvaluator>(problem);
     } catch (const std::exception& e) {
       stats.status = SolverStatus::InvalidProblem;
       stats.message = e.what();
-      stats.solve_time_s = elapsed();
+      stats.solve_time_s = run_.elapsed();
       return stats;
     }
     osprey::ocp::ProblemEvaluator& ev = *evaluator;
-    const osprey::DynamicsModel& model = ev.model();
-    const int N = ev.horizon();
-    if (const std::string error = check_warm_start(warm, N, ev.nu()); !error.empty()) {
-      stats.status = SolverStatus::InvalidProblem;
-      stats.message = error;
-      stats.solve_time_s = elapsed();
-      return stats;
-    }
-    if (!ws_.fits(N, ev.nx(), ev.ndx(), ev.nu())) ws_.resize(N, ev.nx(), ev.ndx(), ev.nu());
+    // x0 and the warm start are checked by Solver::solve before DoSolve is called.
+    if (!ws_.fits(ev.horizon(), ev.nx(), ev.ndx(), ev.nu())) ws_.resize(ev.horizon(), ev.nx(), ev.ndx(), ev.nu());
     const std::size_t reserve = static_cast<std::size_t>(std::clamp(budget.max_iterations, 0, 10000)) + 1;
     stats.cost.reserve(reserve);
     stats.gradient_norm.reserve(reserve);
     stats.regularization.reserve(reserve);
     stats.line_search_steps.reserve(reserve);
 
-    // The initial iterate: the warm start's controls (its states are recomputed) or the
-    // problem's own initial guess. `solution` may alias `warm`: it is written only at the end.
-    if (warm.empty()) {
-      ev.initial_guess(ws_.current);
-    } else {
-      for (std::size_t k = 0; k < ws_.current.u.size(); ++k) ws_.current.u[k] = warm.u[k];
-    }
-    int iterations = 0;
-    const auto finish = [&](SolverStatus status, std::string message) {
-      stats.status = status;
-      stats.iterations = iterations;
-      stats.message = std::move(message) + bound_note(ev, ws_.current);
-      solution = ws_.current;
-      stats.solve_time_s = elapsed();
-      return stats;
-    };
-    double cost = rollout(ev, ws_.current);
-    stats.cost.push_back(cost);
-    if (!std::isfinite(cost))
-      return finish(SolverStatus::Diverged, "diverged: the initial guess's rollout or cost is not finite");
-
-    double mu = s_.regularization_initial;
-    bool linearized = false;
-    while (true) {
-      if (elapsed() >= budget.max_time_s)
-        return finish(SolverStatus::BudgetExhausted, "wall-time budget of " + sci(budget.max_time_s) +
-                                                         " s exhausted after " + std::to_string(iterations) +
-                                                         " iterations");
-      if (iterations >= budget.max_iterations)
-        return finish(SolverStatus::BudgetExhausted,
-                      "iteration budget of " + std::to_string(budget.max_iterations) + " exhausted");
-      if (!linearized) {
-        linearize(ev, model);
-        linearized = true;
-      }
-      const Backward back = backward_pass(mu);
-      if (back.result == Backward::Result::NotFinite)
-        return finish(SolverStatus::Diverged,
-                      "diverged: non-finite cost derivatives or linearization at stage " + std::to_string(back.stage));
-      if (back.result == Backward::Result::NotPositiveDefinite) {
-        mu = std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
-        if (mu > s_.regularization_max)
-          return finish(SolverStatus::Diverged, "diverged: Quu is not positive definite at stage " +
-                                                    std::to_string(back.stage) + " with regularization up to " +
-                                                    sci(s_.regularization_max));
-        continue;  // the same linearization, more regularization; not an iteration
-      }
-      const double scale = 1.0 + std::abs(cost);
-      if (back.predicted(1.0) <= s_.cost_tolerance * scale) {
-        stats.gradient_norm.push_back(back.gradient_norm);
-        return finish(SolverStatus::Converged,
-                      "converged: predicted decrease " + sci(back.predicted(1.0)) + " <= cost_tolerance x (1 + cost)");
-      }
-
-      // Forward pass with backtracking.
-      double alpha = 1.0, trial_cost = std::numeric_limits<double>::infinity();
-      int halvings = 0;
-      bool accepted = false;
-      for (; halvings <= s_.max_line_search_steps; ++halvings, alpha *= 0.5) {
-        trial_cost = forward_pass(ev, model, alpha);
-        if (std::isfinite(trial_cost) && cost - trial_cost >= s_.armijo * back.predicted(alpha) && trial_cost < cost) {
-          accepted = true;
-          break;
-        }
-      }
-      ++iterations;
-      stats.gradient_norm.push_back(back.gradient_norm);
-      stats.regularization.push_back(mu);
-      stats.line_search_steps.push_back(halvings);
-      if (accepted) {
-        const double decrease = cost - trial_cost;
-        std::swap(ws_.current, ws_.trial);
-        cost = trial_cost;
-        linearized = false;
-        stats.cost.push_back(cost);
-        mu = std::max(mu / s_.regularization_factor, s_.regularization_min);
-        if (halvings == 0 && decrease <= s_.cost_tolerance * scale)
-          return finish(SolverStatus::Converged, "converged: a full step decreased the cost by " + sci(decrease) +
-                                                     " <= cost_tolerance x (1 + cost)");
-      } else {
-        stats.cost.push_back(cost);
-        mu = std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
-        if (mu > s_.regularization_max)
-          return finish(SolverStatus::Diverged,
-                        "diverged: no step decreases the cost with regularization up to " + sci(s_.regularization_max));
-      }
-    }
+    // The initial iterate: the warm start's controls or the problem's own initial guess, rolled
+    // out open loop or, where that is worse, through the SDK's stabilizing feedback around the
+    // warm start's states (or x0 at rest). `solution` may alias `warm`: it is written only at the
+    // end.
+    run_.cost = start_.initial_iterate(ev, warm, ws_.current);
+    stats.cost.push_back(run_.cost);
+    std::optional<End> end;
+    if (!std::isfinite(run_.cost))
+      end = End{SolverStatus::Diverged, "diverged: the initial guess's rollout or cost is not finite"};
+    run_.mu = s_.regularization_initial;
+    while (!end) end = iterate(ev, stats);
+    stats.status = end->status;
+    stats.iterations = run_.iterations;
+    stats.message = std::move(end->message) + bound_note(ev, ws_.current);
+    solution = ws_.current;
+    stats.solve_time_s = run_.elapsed();
+    return stats;
   }
 
  private:
-  static std::string check_warm_start(const osprey::Trajectory& warm, int N, int nu) {
-    if (warm.empty()) return {};
-    if (warm.u.size() != static_cast<std::size_t>(N))
-      return "the warm start has " + std::to_string(warm.u.size()) +
-             " controls, the horizon needs N = " + std::to_string(N);
-    for (std::size_t k = 0; k < warm.u.size(); ++k) {
-      if (warm.u[k].size() != nu)
-        return "warm start control " + std::to_string(k) + " has " + std::to_string(warm.u[k].size()) +
-               " entries, the model has nu = " + std::to_string(nu);
-      if (!warm.u[k].allFinite()) return "warm start control " + std::to_string(k) + " is not finite";
+  /// One solve() call: its clock and budget, the current cost, regularization and iteration.
+  struct Run {
+    Clock::time_point start;
+    osprey::SolverBudget budget;
+    double cost = 0.0, mu = 0.0;
+    int iterations = 0;
+    bool linearized = false;  ///< the current iterate's linearization is in the workspace
+    double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  };
+  /// How a solve ended.
+  struct End {
+    osprey::SolverStatus status;
+    std::string message;
+  };
+
+  /// One pass of the loop: the budget tests, the backward pass (more regularization when Quu is
+  /// not positive definite), the convergence test, the forward pass; how the solve ended, if it did.
+  std::optional<End> iterate(osprey::ocp::ProblemEvaluator& ev, osprey::SolverStatistics& stats) {
+    using osprey::SolverStatus;
+    const osprey::SolverBudget& budget = run_.budget;
+    if (run_.elapsed() >= budget.max_time_s)
+      return End{SolverStatus::BudgetExhausted, "wall-time budget of " + sci(budget.max_time_s) +
+                                                    " s exhausted after " + std::to_string(run_.iterations) +
+                                                    " iterations"};
+    if (run_.iterations >= budget.max_iterations)
+      return End{SolverStatus::BudgetExhausted,
+                 "iteration budget of " + std::to_string(budget.max_iterations) + " exhausted"};
+    if (!run_.linearized) {
+      linearize(ev, ev.model());
+      run_.linearized = true;
     }
-    return {};
+    const Backward back = backward_pass(run_.mu);
+    if (back.result == Backward::Result::NotFinite)
+      return End{SolverStatus::Diverged,
+                 "diverged: non-finite cost derivatives or linearization at stage " + std::to_string(back.stage)};
+    if (back.result == Backward::Result::NotPositiveDefinite) {
+      run_.mu = raised(run_.mu);
+      if (run_.mu > s_.regularization_max)
+        return End{SolverStatus::Diverged, "diverged: Quu is not positive definite at stage " +
+                                               std::to_string(back.stage) + " with regularization up to " +
+                                               sci(s_.regularization_max)};
+      return std::nullopt;  // the same linearization, more regularization; not an iteration
+    }
+    const double scale = 1.0 + std::abs(run_.cost);
+    if (back.predicted(1.0) <= s_.cost_tolerance * scale) {
+      stats.gradient_norm.push_back(back.gradient_norm);
+      return End{SolverStatus::Converged,
+                 "converged: predicted decrease " + sci(back.predicted(1.0)) + " <= cost_tolerance x (1 + cost)"};
+    }
+    return step(ev, back, scale, stats);
   }
 
-  /// x_0 = x0, x_{k+1} = f(x_k, u_k). A state that is not finite is replaced, with every later
-  /// one, by the last finite state (the result never holds NaN); the cost is then +infinity.
-  static double rollout(osprey::ocp::ProblemEvaluator& ev, osprey::Trajectory& t) {
-    const osprey::OptimalControlProblem& p = ev.problem();
-    t.x[0] = p.x0;
-    for (std::size_t k = 0; k < t.u.size(); ++k) {
-      ev.model().step(t.x[k], t.u[k], p.dt, t.x[k + 1], ev.model_data());
-      if (!t.x[k + 1].allFinite()) {
-        for (std::size_t j = k + 1; j < t.x.size(); ++j) t.x[j] = t.x[k];
-        return std::numeric_limits<double>::infinity();
+  /// The forward pass with backtracking and what follows from it.
+  std::optional<End> step(osprey::ocp::ProblemEvaluator& ev, const Backward& back, double scale,
+                          osprey::SolverStatistics& stats) {
+    using osprey::SolverStatus;
+    double alpha = 1.0, trial_cost = std::numeric_limits<double>::infinity();
+    int halvings = 0;
+    bool accepted = false;
+    for (; halvings <= s_.max_line_search_steps; ++halvings, alpha *= 0.5) {
+      trial_cost = forward_pass(ev, ev.model(), alpha);
+      if (std::isfinite(trial_cost) && run_.cost - trial_cost >= s_.armijo * back.predicted(alpha) &&
+          trial_cost < run_.cost) {
+        accepted = true;
+        break;
       }
     }
-    const double c = ev.total_cost(t);
-    return std::isfinite(c) ? c : std::numeric_limits<double>::infinity();
+    ++run_.iterations;
+    stats.gradient_norm.push_back(back.gradient_norm);
+    stats.regularization.push_back(run_.mu);
+    stats.line_search_steps.push_back(halvings);
+    if (!accepted) {
+      stats.cost.push_back(run_.cost);
+      run_.mu = raised(run_.mu);
+      if (run_.mu > s_.regularization_max)
+        return End{SolverStatus::Diverged,
+                   "diverged: no step decreases the cost with regularization up to " + sci(s_.regularization_max)};
+      return std::nullopt;
+    }
+    const double decrease = run_.cost - trial_cost;
+    std::swap(ws_.current, ws_.trial);
+    run_.cost = trial_cost;
+    run_.linearized = false;
+    stats.cost.push_back(run_.cost);
+    run_.mu = std::max(run_.mu / s_.regularization_factor, s_.regularization_min);
+    if (halvings == 0 && decrease <= s_.cost_tolerance * scale)
+      return End{SolverStatus::Converged,
+                 "converged: a full step decreased the cost by " + sci(decrease) + " <= cost_tolerance x (1 + cost)"};
+    return std::nullopt;
+  }
+
+  /// mu after a failure: multiplied by the factor, at least regularization_min (or 1e-12).
+  double raised(double mu) const {
+    return std::max(mu * s_.regularization_factor, s_.regularization_min > 0 ? s_.regularization_min : 1e-12);
   }
 
   void linearize(osprey::ocp::ProblemEvaluator& ev, const osprey::DynamicsModel& model) {
@@ -444,6 +436,8 @@ class Ilqr final : public osprey::Solver {
 
   Settings s_;
   Workspace ws_;
+  osprey::ocp::StabilizedRollout start_;
+  Run run_;
 };
 
 }  // namespace

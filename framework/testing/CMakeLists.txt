@@ -4,7 +4,8 @@
 # GoogleTest as static libraries only. The suite finds the SDK's plugins (mock_dynamics,
 # quadrotor_arm) and configs (models/, problems/) through the compile definitions below, which
 # the installed package rewrites to its (relocatable) prefix.
-add_library(osprey_solver_conformance STATIC src/solver_conformance.cpp src/reference.cpp)
+file(GLOB OSPREY_SOLVER_CONFORMANCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/solver_conformance*.cpp)
+add_library(osprey_solver_conformance STATIC ${OSPREY_SOLVER_CONFORMANCE_SOURCES} src/reference.cpp)
 add_library(osprey::solver_conformance ALIAS osprey_solver_conformance)
 set_target_properties(osprey_solver_conformance PROPERTIES EXPORT_NAME solver_conformance
                       OUTPUT_NAME osprey_solver_conformance POSITION_INDEPENDENT_CODE ON)
