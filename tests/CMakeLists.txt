@@ -18,26 +18,22 @@ target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/frame
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Not under the sanitizers: ASan owns operator new there.
+# Each counts heap allocations with osprey::allocation_counter (every malloc, Eigen's included):
+# not under the sanitizers, which own the allocator, nor where the counter is not built.
 file(GLOB OSPREY_ALLOCATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_allocation_test.cpp)
-if(OSPREY_SANITIZE)
+if(OSPREY_SANITIZE OR NOT TARGET osprey_allocation_counter)
   set(OSPREY_ALLOCATION_TEST_SOURCES "")
 endif()
 foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
   get_filename_component(stem ${source} NAME_WE)
-  add_executable(osprey_${stem} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
+  add_executable(osprey_${stem} ${source})
   target_include_directories(osprey_${stem} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(osprey_${stem} PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+  target_link_libraries(osprey_${stem} PRIVATE osprey_framework osprey_allocation_counter osprey_compile_options
+                        GTest::gtest_main)
   target_compile_definitions(osprey_${stem} PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
-# The multibody hot paths are also checked against every malloc (Eigen's included), which the
-# operator-new counter above does not see.
-if(TARGET osprey_multibody_allocation_test AND TARGET osprey_allocation_counter)
-  target_link_libraries(osprey_multibody_allocation_test PRIVATE osprey_allocation_counter)
-  target_compile_definitions(osprey_multibody_allocation_test PRIVATE OSPREY_COUNT_MALLOC)
-endif()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 # Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.

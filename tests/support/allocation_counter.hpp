@@ -1,11 +1,14 @@
-// Counts heap allocations in a test executable: allocation_counter.cpp replaces the global
-// operator new / delete with counting ones. Link it into *_allocation_test executables only
-// (tests/CMakeLists.txt does), never under AddressSanitizer, which owns operator new.
+// Counts heap allocations in a test executable: the SDK's osprey::allocation_counter
+// (osprey/testing/allocation_counter.hpp) counts every malloc of the process, so Eigen's
+// allocations too, which an operator-new counter misses. tests/CMakeLists.txt links it into the
+// *_allocation_test executables only, and not under the sanitizers, which own the allocator.
 #pragma once
+
+#include "osprey/testing/allocation_counter.hpp"
 
 namespace osprey::test {
 
-/// Number of calls to any form of global operator new so far in this process.
-long allocation_count();
+/// Number of heap allocations (malloc and the like, so every operator new) so far in this process.
+inline long allocation_count() { return osprey::testing::allocation_count(); }
 
 }  // namespace osprey::test

@@ -13,9 +13,6 @@
 #include "osprey/multibody/model.hpp"
 
 #include "allocation_counter.hpp"
-#ifdef OSPREY_COUNT_MALLOC
-#include "osprey/testing/allocation_counter.hpp"
-#endif
 
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
@@ -44,9 +41,6 @@ TEST_P(MultibodyAllocation, HotPathsDoNotAllocate) {
   Eigen::VectorXd dx = Eigen::VectorXd::Constant(ndx, 1e-3);
 
   const long before = ::osprey::test::allocation_count();
-#ifdef OSPREY_COUNT_MALLOC
-  const long mallocs_before = ::osprey::testing::allocation_count();
-#endif
   for (int k = 0; k < 3; ++k) {
     model.step(data, x, u, 0.01, y);
     model.step(data, y, u, 0.01, y);  // in place
@@ -63,10 +57,7 @@ TEST_P(MultibodyAllocation, HotPathsDoNotAllocate) {
     (void)model.center_of_mass(data, x.g, x.r);
   }
   const long after = ::osprey::test::allocation_count();
-  EXPECT_EQ(after - before, 0) << "allocations in the hot path";
-#ifdef OSPREY_COUNT_MALLOC
-  EXPECT_EQ(::osprey::testing::allocation_count() - mallocs_before, 0) << "mallocs (Eigen's included) in the hot path";
-#endif
+  EXPECT_EQ(after - before, 0) << "allocations (malloc, Eigen's included) in the hot path";
   EXPECT_TRUE(A.allFinite() && B.allFinite());
 }
 
@@ -77,14 +68,12 @@ TEST(MultibodyAllocationCounter, CountsAllocations) {
   EXPECT_GE(::osprey::test::allocation_count() - before, 1);
 }
 
-#ifdef OSPREY_COUNT_MALLOC
 TEST(MultibodyAllocationCounter, CountsEigenAllocations) {
-  const long before = ::osprey::testing::allocation_count();
+  const long before = ::osprey::test::allocation_count();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(64);  // a dynamic-size Eigen vector: malloc
-  EXPECT_GE(::osprey::testing::allocation_count() - before, 1);
+  EXPECT_GE(::osprey::test::allocation_count() - before, 1);
   EXPECT_EQ(v.sum(), 0.0);
 }
-#endif
 
 INSTANTIATE_TEST_SUITE_P(AllModels, MultibodyAllocation,
                          ::testing::Values("configs/models/quadrotor_arm.yaml", "configs/models/quadrotor.yaml",
