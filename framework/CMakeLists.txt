@@ -28,8 +28,12 @@ add_library(osprey_dds_types STATIC)
 target_link_libraries(osprey_dds_types PUBLIC CycloneDDS::ddsc PRIVATE osprey_idl_generated)
 target_include_directories(osprey_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(osprey_framework PRIVATE osprey_dds_types CycloneDDS::ddsc)
-target_compile_definitions(osprey_framework PRIVATE
-  OSPREY_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${OSPREY_INSTALL_PLUGINDIR}")
+# The plugin folder relative to the framework library itself (plugin_loader.cpp), installed and in
+# the build tree: a host searches the plugins of the install it runs from, wherever that now is.
+file(RELATIVE_PATH OSPREY_PLUGINDIR_FROM_LIBDIR /${CMAKE_INSTALL_LIBDIR} /${OSPREY_INSTALL_PLUGINDIR})
+file(RELATIVE_PATH OSPREY_BUILD_PLUGINDIR_FROM_LIBDIR ${CMAKE_LIBRARY_OUTPUT_DIRECTORY} ${OSPREY_PLUGIN_OUTPUT_DIRECTORY})
+target_compile_definitions(osprey_framework PRIVATE OSPREY_PLUGIN_DIR_FROM_LIBRARY="${OSPREY_PLUGINDIR_FROM_LIBDIR}"
+                           OSPREY_BUILD_PLUGIN_DIR_FROM_LIBRARY="${OSPREY_BUILD_PLUGINDIR_FROM_LIBDIR}")
 install(TARGETS osprey_framework EXPORT ospreyTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

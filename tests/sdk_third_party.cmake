@@ -1,5 +1,6 @@
 # Installs the SDK into a temporary prefix, builds an out-of-tree example against it with
-# find_package(osprey), then runs the example's graph with the installed host.
+# find_package(osprey), then runs the example's graph with the installed host, and relocates the
+# install to check that it searches only its own plugin folder.
 #   -DBUILD_DIR=<osprey build> -DSOURCE_DIR=<osprey source> -DEXAMPLE=<example dir> -DWORK=<scratch dir>
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -29,5 +30,27 @@ file(READ ${WORK}/summary.json summary)
 string(FIND "${summary}" "\"success\": true" ok)
 if(ok EQUAL -1)
   message(FATAL_ERROR "example graph did not succeed:\n${summary}")
+endif()
+
+# A relocated install searches its own plugin folder and nothing else: neither the prefix it was
+# installed to nor the build's configured prefix, where a stale install's plugins could load.
+set(moved ${WORK}/moved)
+file(RENAME ${prefix} ${moved})
+unset(ENV{OSPREY_PLUGIN_PATH})
+file(GLOB_RECURSE moved_plugin ${moved}/*/libosprey_mock_solver.so)
+if(NOT moved_plugin)
+  message(FATAL_ERROR "no installed mock_solver under ${moved}")
+endif()
+get_filename_component(moved_plugin_dir ${moved_plugin} DIRECTORY)
+run(${moved}/bin/osprey plugins)
+string(FIND "${last_output}" "${moved_plugin_dir}/libosprey_mock_solver.so" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "relocated host does not load its own plugins from ${moved_plugin_dir}:\n${last_output}")
+endif()
+file(WRITE ${WORK}/unknown.yaml "osprey: 1\nduration: 1\nnodes:\n  - {name: x, plugin: no_such_plugin}\n")
+execute_process(COMMAND ${moved}/bin/osprey check ${WORK}/unknown.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+string(FIND "${err}" "searched ${moved_plugin_dir} (the graph's plugin_path" found)
+if(NOT rc EQUAL 2 OR found EQUAL -1)
+  message(FATAL_ERROR "relocated host searches other plugin folders than ${moved_plugin_dir} (exit ${rc}):\n${err}")
 endif()
 file(REMOVE_RECURSE ${WORK})

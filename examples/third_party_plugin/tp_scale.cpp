@@ -15,8 +15,6 @@ class Scale final : public osprey::Component {
     d.description = "out = gain * in (third-party example)";
     d.default_rate_hz = 50.0;
     d.params = {osprey::ParamSpec::real("gain", 1.0).range(-100, 100).describe("multiplier")};
-    d.ports = {osprey::input_spec<osprey::msg::Vector>("in", "signal", true),
-               osprey::output_spec<osprey::msg::Vector>("out", "scaled signal")};
     return d;
   }
 
@@ -32,8 +30,8 @@ class Scale final : public osprey::Component {
   }
 
  private:
-  osprey::InputPort<osprey::msg::Vector> in_{*this, "in"};
-  osprey::OutputPort<osprey::msg::Vector> out_{*this, "out"};
+  osprey::InputPort<osprey::msg::Vector> in_{*this, "in", "signal", osprey::Need::Required};
+  osprey::OutputPort<osprey::msg::Vector> out_{*this, "out", "scaled signal"};
   double gain_ = 1.0;
 };
 

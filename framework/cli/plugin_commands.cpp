@@ -67,6 +67,10 @@ int list_plugins(const PluginsArgs& a) {
                               {"type", s.type},
                               {"required", s.required},
                               {"doc", s.doc}});
+      if (is_node_family(d.family)) {
+        j["reports"] = nlohmann::ordered_json::array();
+        for (const auto& r : d.reports) j["reports"].push_back({{"name", r.name}, {"doc", r.doc}});
+      }
       all.push_back(j);
       continue;
     }
@@ -76,6 +80,8 @@ int list_plugins(const PluginsArgs& a) {
     for (const auto& s : d.ports)
       std::cout << "    " << (s.direction == PortDirection::Input ? "in  " : "out ") << s.name << " : " << s.type
                 << (s.required ? " (required)" : "") << (s.doc.empty() ? "" : "  — " + s.doc) << "\n";
+    for (const auto& r : d.reports)
+      std::cout << "    report " << r.name << (r.doc.empty() ? "" : "  — " + r.doc) << "\n";
     for (const auto& s : d.params) {
       std::cout << "    param " << s.name << " : " << param_type_name(s.type);
       if (s.type == ParamType::Plugin) std::cout << "<" << family_name(s.plugin_family) << ">";

@@ -151,6 +151,25 @@ int run(const RunArgs& a) {
   return result.success ? 0 : 1;
 }
 
+struct CheckArgs {
+  GraphOptions graph;
+  bool real_time = false;
+};
+
+int check(const CheckArgs& a) {
+  Loaded l = load(a.graph);
+  // A dry run of configuration: every node's own input errors are found here, not at `run`.
+  // Deployed processes run in real time, so a deployed graph is configured for it.
+  RunOptions dry;
+  dry.log_level = "warn";
+  dry.real_time = a.real_time || l.graph.spec.deploy.has_value();
+  configure_dry_run(l.graph, *l.loader, dry);
+  std::cout << "graph '" << l.graph.spec.name << "' is valid: " << l.graph.nodes.size() << " nodes, "
+            << l.graph.spec.connections.size() << " connections\n";
+  if (l.graph.spec.deploy) std::cout << deployment_text(l.graph);
+  return 0;
+}
+
 }  // namespace
 
 void add_run_commands(CLI::App& app, Action& selected) {
@@ -169,15 +188,12 @@ void add_run_commands(CLI::App& app, Action& selected) {
                    "DDS network config for --process (configs/dds/); default loopback")
       ->check(CLI::ExistingFile);
 
-  static GraphOptions check_args;
-  CLI::App* check_cmd = add_command(app, "check", "Validate a graph without running it", selected, [] {
-    Loaded l = load(check_args);
-    std::cout << "graph '" << l.graph.spec.name << "' is valid: " << l.graph.nodes.size() << " nodes, "
-              << l.graph.spec.connections.size() << " connections\n";
-    if (l.graph.spec.deploy) std::cout << deployment_text(l.graph);
-    return 0;
-  });
-  add_graph_options(*check_cmd, check_args);
+  static CheckArgs check_args;
+  CLI::App* check_cmd = add_command(app, "check", "Validate a graph and configure its nodes without running it",
+                                    selected, [] { return check(check_args); });
+  add_graph_options(*check_cmd, check_args.graph);
+  check_cmd->add_flag("--real-time", check_args.real_time,
+                      "Configure for the real-time clock (as `run --real-time`; implied by a 'deploy:' section)");
 
   CLI::App* graph_cmd = app.add_subcommand("graph", "Graph tools");
   graph_cmd->require_subcommand(1);

@@ -42,8 +42,10 @@ class CameraFolder final : public osprey::HardwareDriver {
         ParamSpec::boolean("stop_at_end", false).describe("end the run after the last frame (when not looping)"),
         ParamSpec::real("exposure_s", 0.0).range(0, 1).describe("exposure time of the recording [s] (0: unknown)"),
     };
-    d.ports = {osprey::output_spec<osprey::msg::CameraFrame>("frame",
-                                                             "recorded frames; stamp = first step + recorded offset")};
+    d.reports = {
+        {"frames", "frames published"},
+        {"bad_frames", "files that could not be read as an image"},
+    };
     return d;
   }
 
@@ -151,7 +153,8 @@ class CameraFolder final : public osprey::HardwareDriver {
     }
   }
 
-  osprey::OutputPort<osprey::msg::CameraFrame> frame_{*this, "frame"};
+  osprey::OutputPort<osprey::msg::CameraFrame> frame_{*this, "frame",
+                                                      "recorded frames; stamp = first step + recorded offset"};
   CameraModel camera_;
   std::vector<fs::path> files_;
   std::vector<Time> offsets_;

@@ -152,15 +152,8 @@ class CameraSynthetic final : public osprey::HardwareDriver {
         ParamSpec::string("model", "").describe("model YAML (URDF + rotors) for the arm's occlusion; empty: no arm"),
         ParamSpec::real("arm_link_radius", 0.015).range(0, 1).describe("radius of the arm's link capsules [m]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Pose>("vehicle_pose", "base link pose in the world (ground truth)"),
-        osprey::input_spec<osprey::msg::MultibodyState>(
-            "vehicle_state",
-            "instead of vehicle_pose: the base link's state (ground truth, e.g. sim_mujoco's truth_state)"),
-        osprey::input_spec<osprey::msg::Pose>("object_pose", "object body frame pose in the world (ground truth)"),
-        osprey::input_spec<osprey::msg::JointState>("joint_state", "arm joint angles, for the arm's occlusion"),
-        osprey::output_spec<osprey::msg::CameraFrame>("frame",
-                                                      "8-bit mono frames with the camera model; stamp = mid-exposure"),
+    d.reports = {
+        {"frames", "frames rendered and published"},
     };
     return d;
   }
@@ -255,11 +248,16 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     }
   }
 
-  osprey::InputPort<osprey::msg::Pose> vehicle_in_{*this, "vehicle_pose"};
-  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_in_{*this, "vehicle_state"};
-  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object_pose"};
-  osprey::InputPort<osprey::msg::JointState> joints_in_{*this, "joint_state"};
-  osprey::OutputPort<osprey::msg::CameraFrame> frame_out_{*this, "frame"};
+  osprey::InputPort<osprey::msg::Pose> vehicle_in_{*this, "vehicle_pose", "base link pose in the world (ground truth)"};
+  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_in_{
+      *this, "vehicle_state",
+      "instead of vehicle_pose: the base link's state (ground truth, e.g. sim_mujoco's truth_state)"};
+  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object_pose",
+                                                  "object body frame pose in the world (ground truth)"};
+  osprey::InputPort<osprey::msg::JointState> joints_in_{*this, "joint_state",
+                                                        "arm joint angles, for the arm's occlusion"};
+  osprey::OutputPort<osprey::msg::CameraFrame> frame_out_{
+      *this, "frame", "8-bit mono frames with the camera model; stamp = mid-exposure"};
 
   CameraModel camera_;
   lm::MarkerSet markers_;

@@ -52,8 +52,10 @@ class CameraV4l2 final : public osprey::HardwareDriver {
             .describe("manual exposure [s] (0: the camera's automatic exposure)"),
         ParamSpec::boolean("mono", true).describe("convert colour frames to 8-bit grey"),
     };
-    d.ports = {
-        osprey::output_spec<osprey::msg::CameraFrame>("frame", "camera frames; stamp = grab time - exposure / 2")};
+    d.reports = {
+        {"frames", "frames published"},
+        {"grab_failures", "grabs the device did not answer"},
+    };
     return d;
   }
 
@@ -118,7 +120,8 @@ class CameraV4l2 final : public osprey::HardwareDriver {
   }
 
  private:
-  osprey::OutputPort<osprey::msg::CameraFrame> frame_{*this, "frame"};
+  osprey::OutputPort<osprey::msg::CameraFrame> frame_{*this, "frame",
+                                                      "camera frames; stamp = grab time - exposure / 2"};
   CameraModel camera_;
   std::string device_;
   double fps_ = 30, exposure_ = 0;

@@ -63,15 +63,12 @@ class LinkFailsafe final : public osprey::Component {
         ParamSpec::real("land_speed_mps", 0.3).range(0.01, 5).describe("land: descent speed [m/s]"),
         ParamSpec::real("land_height_m", 0.3).range(-100, 100).describe("land: base height to descend to, world z [m]"),
     };
-    d.ports = {
-        osprey::input_spec<ReferenceTrajectory>("ground_reference", "references from the ground planner", true),
-        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (the hold's pose)", true),
-        osprey::input_spec<osprey::msg::Scalar>("link", "peers' heartbeats (fed by the deployed process)"),
-        osprey::input_spec<osprey::msg::Scalar>(
-            "command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"),
-        osprey::output_spec<ReferenceTrajectory>("reference", "to the tracking controllers"),
-        osprey::output_spec<osprey::msg::Vector>(
-            "status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"),
+    d.reports = {
+        {"holds", "times the failsafe began a hold (or landing)"},
+        {"resumes", "resume commands obeyed"},
+        {"status", "final status: normal, hold or land"},
+        {"first_hold_s", "time of the first hold [s], -1 without one"},
+        {"last_heartbeat_before_hold_s", "time of the last heartbeat before the first hold [s], -1 without one"},
     };
     return d;
   }
@@ -220,12 +217,16 @@ class LinkFailsafe final : public osprey::Component {
                             ", " + fmt(x[2]) + ") until a resume command");
   }
 
-  osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference"};
-  osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state"};
-  osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link"};
-  osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
-  osprey::OutputPort<ReferenceTrajectory> reference_out_{*this, "reference"};
-  osprey::OutputPort<osprey::msg::Vector> status_out_{*this, "status"};
+  osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference", "references from the ground planner",
+                                                       osprey::Need::Required};
+  osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated state (the hold's pose)",
+                                                           osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link", "peers' heartbeats (fed by the deployed process)"};
+  osprey::InputPort<osprey::msg::Scalar> command_in_{
+      *this, "command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"};
+  osprey::OutputPort<ReferenceTrajectory> reference_out_{*this, "reference", "to the tracking controllers"};
+  osprey::OutputPort<osprey::msg::Vector> status_out_{
+      *this, "status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"};
   std::optional<osprey::MessagePool<osprey::msg::Vector>> status_pool_;
 
   std::unique_ptr<osprey::Context> model_context_;  // outlives the model

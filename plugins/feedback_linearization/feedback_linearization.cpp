@@ -108,12 +108,12 @@ class FeedbackLinearization final : public osprey::Controller {
             .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors "
                       "at minimum)"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state x", true),
-        osprey::input_spec<osprey::msg::ReferenceTrajectory>("reference", "trajectory to track (states and controls)"),
-        osprey::output_spec<osprey::msg::RotorCommand>("rotors", "rotor speeds squared, model rotor order"),
-        osprey::output_spec<osprey::msg::Vector>(
-            "wrench", "commanded (torque[3], force[3]) then allocated (torque[3], force[3]) on the base, body axes"),
+    d.reports = {
+        {"references_received", "reference trajectories received"},
+        {"references_rejected", "reference trajectories ignored as malformed"},
+        {"saturated_steps", "steps whose rotor command saturated"},
+        {"stale_steps", "steps without a fresh state estimate"},
+        {"failsafe_steps", "steps in the failsafe (no usable reference or state)"},
     };
     return d;
   }
@@ -368,10 +368,12 @@ class FeedbackLinearization final : public osprey::Controller {
     wrench_.publish(std::shared_ptr<const osprey::msg::Vector>(std::move(wrench)));
   }
 
-  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state"};
-  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
-  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
-  osprey::OutputPort<osprey::msg::Vector> wrench_{*this, "wrench"};
+  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state", "estimated state x", osprey::Need::Required};
+  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference",
+                                                                 "trajectory to track (states and controls)"};
+  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors", "rotor speeds squared, model rotor order"};
+  osprey::OutputPort<osprey::msg::Vector> wrench_{
+      *this, "wrench", "commanded (torque[3], force[3]) then allocated (torque[3], force[3]) on the base, body axes"};
 
   std::optional<mb::Model> model_;
   std::optional<mb::Data> data_;

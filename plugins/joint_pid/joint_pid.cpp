@@ -82,10 +82,12 @@ class JointPid final : public osprey::Controller {
             .range(1e-3, 10)
             .describe("torque mode: a joint state older than this is stale and the servos hold the reference [s]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::ReferenceTrajectory>("reference", "trajectory whose joint part is tracked"),
-        osprey::input_spec<osprey::msg::JointState>("joints", "measured joint angles and rates (model order)"),
-        osprey::output_spec<osprey::msg::JointCommand>("command", "joint command (mode, position, velocity, torque)"),
+    d.reports = {
+        {"references_received", "reference trajectories received"},
+        {"references_rejected", "reference trajectories ignored as malformed"},
+        {"joints_rejected", "joint states ignored as malformed"},
+        {"saturated_steps", "torque-mode steps whose torque saturated"},
+        {"fallback_steps", "torque-mode steps that fell back to a position command"},
     };
     return d;
   }
@@ -265,9 +267,11 @@ class JointPid final : public osprey::Controller {
     tau_ref_ = ref.controls.segment(std::min(k, N - 1) * nu_ + nr_, n_);
   }
 
-  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
-  osprey::InputPort<osprey::msg::JointState> joints_{*this, "joints"};
-  osprey::OutputPort<osprey::msg::JointCommand> command_{*this, "command"};
+  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference",
+                                                                 "trajectory whose joint part is tracked"};
+  osprey::InputPort<osprey::msg::JointState> joints_{*this, "joints", "measured joint angles and rates (model order)"};
+  osprey::OutputPort<osprey::msg::JointCommand> command_{*this, "command",
+                                                         "joint command (mode, position, velocity, torque)"};
 
   std::optional<mb::Model> model_;
   std::optional<MessagePool<osprey::msg::JointCommand>> pool_;

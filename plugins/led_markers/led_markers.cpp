@@ -122,19 +122,17 @@ class LedMarkers final : public osprey::Vision {
             .range(0.0, 10)
             .describe("a vehicle pose this much older than a frame still places it in the world [s]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::CameraFrame>("frame", "camera frames with their camera model", true),
-        osprey::input_spec<osprey::msg::Pose>("vehicle_pose",
-                                              "base link pose in the world (motion capture or estimate)"),
-        osprey::input_spec<osprey::msg::MultibodyState>(
-            "vehicle_state",
-            "instead of vehicle_pose: the base link's state estimate (its pose part; invalid states are skipped)"),
-        osprey::output_spec<osprey::msg::Pose>(
-            "object_pose", "tracked object pose in the world frame (needs vehicle_pose); stamp = frame's"),
-        osprey::output_spec<osprey::msg::Pose>(
-            "object_pose_camera", "object pose in the camera frame (not the world: the port's frame); stamp = frame's"),
-        osprey::output_spec<osprey::msg::Detection>(
-            "detection", "per frame: status, poses, covariances, reprojection error, LEDs used"),
+    d.reports = {
+        {"frames", "frames processed"},
+        {"detected", "frames with a pose from detection"},
+        {"predicted", "frames with a pose from prediction only"},
+        {"not_found", "frames without the pattern"},
+        {"ambiguous", "frames whose pattern match was ambiguous"},
+        {"lost_events", "times the track was lost"},
+        {"rejected_measurements", "poses rejected by the tracker"},
+        {"track_restarts", "times the track restarted"},
+        {"frames_without_vehicle_pose", "frames that came before any vehicle pose"},
+        {"bad_frames", "frames that were malformed"},
     };
     return d;
   }
@@ -379,12 +377,20 @@ class LedMarkers final : public osprey::Vision {
     detection_.publish(std::move(d));
   }
 
-  osprey::InputPort<osprey::msg::CameraFrame> frame_{*this, "frame"};
-  osprey::InputPort<osprey::msg::Pose> vehicle_{*this, "vehicle_pose"};
-  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_{*this, "vehicle_state"};
-  osprey::OutputPort<osprey::msg::Pose> object_pose_{*this, "object_pose"};
-  osprey::OutputPort<osprey::msg::Pose> object_pose_camera_{*this, "object_pose_camera"};
-  osprey::OutputPort<osprey::msg::Detection> detection_{*this, "detection"};
+  osprey::InputPort<osprey::msg::CameraFrame> frame_{*this, "frame", "camera frames with their camera model",
+                                                     osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Pose> vehicle_{*this, "vehicle_pose",
+                                                "base link pose in the world (motion capture or estimate)"};
+  osprey::InputPort<osprey::msg::MultibodyState> vehicle_state_{
+      *this, "vehicle_state",
+      "instead of vehicle_pose: the base link's state estimate (its pose part; invalid states are skipped)"};
+  osprey::OutputPort<osprey::msg::Pose> object_pose_{
+      *this, "object_pose", "tracked object pose in the world frame (needs vehicle_pose); stamp = frame's"};
+  osprey::OutputPort<osprey::msg::Pose> object_pose_camera_{
+      *this, "object_pose_camera",
+      "object pose in the camera frame (not the world: the port's frame); stamp = frame's"};
+  osprey::OutputPort<osprey::msg::Detection> detection_{
+      *this, "detection", "per frame: status, poses, covariances, reprojection error, LEDs used"};
 
   MarkerSet markers_;
   Pose camera_in_base_;

@@ -70,12 +70,6 @@ class ManualReference final : public osprey::Component {
         ParamSpec::real("pause_s", 0.5).range(0.0, 60).describe("pause after each segment (operator) [s]"),
         ParamSpec::real("min_segment_s", 1.0).range(0.01, 60).describe("shortest segment [s]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (flat x of the model)", true),
-        osprey::input_spec<ManipulationGoal>("goal", "goals from the mission", true),
-        osprey::output_spec<osprey::msg::ReferenceTrajectory>("reference", "the scripted trajectory"),
-        osprey::output_spec<PlannerStatus>("status", "planner state for the current goal, every step"),
-    };
     return d;
   }
 
@@ -236,10 +230,11 @@ class ManualReference final : public osprey::Component {
     reference_.publish(std::move(m));
   }
 
-  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state"};
-  osprey::InputPort<ManipulationGoal> goal_{*this, "goal"};
-  osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
-  osprey::OutputPort<PlannerStatus> status_{*this, "status"};
+  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state", "estimated state (flat x of the model)",
+                                                        osprey::Need::Required};
+  osprey::InputPort<ManipulationGoal> goal_{*this, "goal", "goals from the mission", osprey::Need::Required};
+  osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference", "the scripted trajectory"};
+  osprey::OutputPort<PlannerStatus> status_{*this, "status", "planner state for the current goal, every step"};
 
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
   int n_ = 0;

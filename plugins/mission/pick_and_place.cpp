@@ -134,26 +134,21 @@ class PickAndPlace final : public osprey::Component {
                       "set from "
                       "deploy.failsafe.timeout_s when `link` is in deploy.failsafe.link_inputs"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated vehicle and arm state", true),
-        osprey::input_spec<osprey::msg::Pose>("object", "object pose (ground truth or vision)", true),
-        osprey::input_spec<osprey::msg::GripperState>("gripper", "gripper state: held only when physically held", true),
-        osprey::input_spec<PlannerStatus>("planner", "status of the planner answering the goals", true),
-        osprey::input_spec<osprey::msg::Vector>(
-            "vehicle",
-            "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 hold, 3 land): pause, and "
-            "wait for a resume command"),
-        osprey::input_spec<osprey::msg::Scalar>("command",
-                                                "value >= 1: resume from the vehicle's state (osprey mission resume)"),
-        osprey::input_spec<osprey::msg::Scalar>(
-            "link",
-            "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for "
-            "link_timeout_s pauses the mission until the link is back and a resume command arrives"),
-        osprey::output_spec<ManipulationGoal>("goal", "goals for the planner"),
-        osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
-        osprey::output_spec<osprey::msg::MissionStatus>("status", "phase and live checks, every step"),
-        osprey::output_spec<osprey::msg::Scalar>("vehicle_command",
-                                                 "1 on a resume: the on-board failsafe passes references again"),
+    d.reports = {
+        {"phase", "final mission phase"},
+        {"success", "the object was placed and the mission completed"},
+        {"grasped", "the object was grasped"},
+        {"time_to_grasp_s", "time from start to the grasp [s]"},
+        {"tip_error_at_grasp_m", "gripper tip distance to the object at the grasp [m]"},
+        {"placed", "the object was placed"},
+        {"placement_error_m", "distance of the placed object to the drop-off [m]"},
+        {"max_tilt_deg", "largest vehicle tilt seen [deg]"},
+        {"mission_time_s", "time from start to the end of the mission [s]"},
+        {"abort_reason", "why the mission aborted, empty otherwise"},
+        {"corrections", "goal corrections sent"},
+        {"grasp_attempts", "grasp attempts"},
+        {"resumes", "resumes after a vehicle hold"},
+        {"aborted_in", "phase the mission aborted in (only after an abort)"},
     };
     return d;
   }
@@ -598,17 +593,28 @@ class PickAndPlace final : public osprey::Component {
     status_out_.publish(std::move(s));
   }
 
-  osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state"};
-  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object"};
-  osprey::InputPort<osprey::msg::GripperState> gripper_in_{*this, "gripper"};
-  osprey::InputPort<PlannerStatus> planner_in_{*this, "planner"};
-  osprey::OutputPort<ManipulationGoal> goal_{*this, "goal"};
-  osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command"};
-  osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status"};
-  osprey::OutputPort<osprey::msg::Scalar> vehicle_command_{*this, "vehicle_command"};
-  osprey::InputPort<osprey::msg::Vector> vehicle_in_{*this, "vehicle"};
-  osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
-  osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link"};
+  osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated vehicle and arm state",
+                                                           osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object", "object pose (ground truth or vision)",
+                                                  osprey::Need::Required};
+  osprey::InputPort<osprey::msg::GripperState> gripper_in_{
+      *this, "gripper", "gripper state: held only when physically held", osprey::Need::Required};
+  osprey::InputPort<PlannerStatus> planner_in_{*this, "planner", "status of the planner answering the goals",
+                                               osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Vector> vehicle_in_{*this, "vehicle",
+                                                     "the vehicle's on-board failsafe status (link_failsafe: data[0] 2 "
+                                                     "hold, 3 land): pause, and wait for a resume command"};
+  osprey::InputPort<osprey::msg::Scalar> command_in_{
+      *this, "command", "value >= 1: resume from the vehicle's state (osprey mission resume)"};
+  osprey::InputPort<osprey::msg::Scalar> link_in_{
+      *this, "link",
+      "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for link_timeout_s "
+      "pauses the mission until the link is back and a resume command arrives"};
+  osprey::OutputPort<ManipulationGoal> goal_{*this, "goal", "goals for the planner"};
+  osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command", "open / close"};
+  osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status", "phase and live checks, every step"};
+  osprey::OutputPort<osprey::msg::Scalar> vehicle_command_{
+      *this, "vehicle_command", "1 on a resume: the on-board failsafe passes references again"};
 
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
 

@@ -81,16 +81,20 @@ class MocapEkf final : public osprey::Estimator {
             .range(0, 1e4)
             .describe("first-order low-pass cutoff on joint positions and velocities [Hz]; 0 passes them through"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Pose>(
-            "mocap", "motion-capture pose of the base link, stamped at measurement time", true),
-        osprey::input_spec<osprey::msg::Imu>("imu", "body-frame angular velocity and specific force", true),
-        osprey::input_spec<osprey::msg::JointState>("joints", "measured joint positions and velocities (model order)"),
-        osprey::output_spec<osprey::msg::MultibodyState>(
-            "state", "x = (p, quat wxyz, r, omega, nu, r_dot); valid=false when stale"),
-        osprey::output_spec<osprey::msg::Vector>("diagnostics",
-                                                 "std devs of (dtheta, dp, dv, db_g, db_a) [15], b_g [3], b_a [3], "
-                                                 "last NIS, time since last fused pose [s]"),
+    d.reports = {
+        {"imu_received", "IMU samples received"},
+        {"imu_dropped", "IMU samples dropped by the input queue"},
+        {"mocap_dropped", "mocap poses dropped by the input queue"},
+        {"imu_rejected", "IMU samples rejected as malformed"},
+        {"mocap_received", "mocap poses received"},
+        {"mocap_malformed", "mocap poses rejected as malformed"},
+        {"mocap_fused", "mocap poses fused"},
+        {"mocap_outliers", "mocap poses rejected by the innovation gate"},
+        {"mocap_too_old", "mocap poses older than the kept IMU history"},
+        {"mocap_overflow", "mocap poses that overflowed the pending queue"},
+        {"reinitializations", "filter reinitializations"},
+        {"joints_rejected", "joint states rejected as malformed"},
+        {"stale_steps", "steps without a fresh measurement"},
     };
     return d;
   }
@@ -265,11 +269,17 @@ class MocapEkf final : public osprey::Estimator {
     last_joint_stamp_ = m.stamp;
   }
 
-  osprey::InputPort<osprey::msg::Pose> mocap_{*this, "mocap"};
-  osprey::InputPort<osprey::msg::Imu> imu_{*this, "imu"};
-  osprey::InputPort<osprey::msg::JointState> joints_{*this, "joints"};
-  osprey::OutputPort<osprey::msg::MultibodyState> state_{*this, "state"};
-  osprey::OutputPort<osprey::msg::Vector> diagnostics_{*this, "diagnostics"};
+  osprey::InputPort<osprey::msg::Pose> mocap_{
+      *this, "mocap", "motion-capture pose of the base link, stamped at measurement time", osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Imu> imu_{*this, "imu", "body-frame angular velocity and specific force",
+                                           osprey::Need::Required};
+  osprey::InputPort<osprey::msg::JointState> joints_{*this, "joints",
+                                                     "measured joint positions and velocities (model order)"};
+  osprey::OutputPort<osprey::msg::MultibodyState> state_{
+      *this, "state", "x = (p, quat wxyz, r, omega, nu, r_dot); valid=false when stale"};
+  osprey::OutputPort<osprey::msg::Vector> diagnostics_{
+      *this, "diagnostics",
+      "std devs of (dtheta, dp, dv, db_g, db_a) [15], b_g [3], b_a [3], last NIS, time since last fused pose [s]"};
 
   std::optional<mb::Model> model_;
   std::optional<ErrorStateEkf> ekf_;

@@ -20,10 +20,8 @@ class MockController final : public osprey::Controller {
         ParamSpec::real("kp", 1.0).range(0, 1e6).describe("proportional gain"),
         ParamSpec::real("limit", 1e9).at_least(0).describe("command magnitude limit per element"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Vector>("reference", "desired state", true),
-        osprey::input_spec<osprey::msg::Vector>("state", "estimated state", true),
-        osprey::output_spec<osprey::msg::Vector>("command", "actuator command"),
+    d.reports = {
+        {"calls", "steps that computed a command"},
     };
     return d;
   }
@@ -50,9 +48,9 @@ class MockController final : public osprey::Controller {
   void DoDeactivate() override { context().report("calls", osprey::Value::from_int(calls_)); }
 
  private:
-  osprey::InputPort<osprey::msg::Vector> reference_{*this, "reference"};
-  osprey::InputPort<osprey::msg::Vector> state_{*this, "state"};
-  osprey::OutputPort<osprey::msg::Vector> command_{*this, "command"};
+  osprey::InputPort<osprey::msg::Vector> reference_{*this, "reference", "desired state", osprey::Need::Required};
+  osprey::InputPort<osprey::msg::Vector> state_{*this, "state", "estimated state", osprey::Need::Required};
+  osprey::OutputPort<osprey::msg::Vector> command_{*this, "command", "actuator command"};
   double kp_ = 1, limit_ = 1e9;
   std::int64_t calls_ = 0;
 };

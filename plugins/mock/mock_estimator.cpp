@@ -20,9 +20,8 @@ class MockEstimator final : public osprey::Estimator {
             .at_least(0)
             .describe("count stale steps when no measurement arrived for this long"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Vector>("measurement", "sensor data", true),
-        osprey::output_spec<osprey::msg::Vector>("state", "filtered state"),
+    d.reports = {
+        {"stale_steps", "steps without a fresh measurement"},
     };
     return d;
   }
@@ -50,8 +49,8 @@ class MockEstimator final : public osprey::Estimator {
   void DoDeactivate() override { context().report("stale_steps", osprey::Value::from_int(stale_steps_)); }
 
  private:
-  osprey::InputPort<osprey::msg::Vector> measurement_{*this, "measurement"};
-  osprey::OutputPort<osprey::msg::Vector> output_{*this, "state"};
+  osprey::InputPort<osprey::msg::Vector> measurement_{*this, "measurement", "sensor data", osprey::Need::Required};
+  osprey::OutputPort<osprey::msg::Vector> output_{*this, "state", "filtered state"};
   double alpha_ = 1;
   osprey::Time stale_after_ = 0, last_measurement_ = -1;
   std::vector<double> state_;

@@ -21,9 +21,8 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
         ParamSpec::real("gain", 1.0).describe("x_dot = gain * command"),
         ParamSpec::real("noise_std", 0.0).at_least(0).describe("sensor noise, seeded per node"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Vector>("command", "actuator command"),
-        osprey::output_spec<osprey::msg::Vector>("sensor", "measured state"),
+    d.reports = {
+        {"final_state", "the simulated state at the end"},
     };
     return d;
   }
@@ -54,8 +53,8 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
   void DoDeactivate() override { context().report("final_state", osprey::Value::from_doubles(x_)); }
 
  private:
-  osprey::InputPort<osprey::msg::Vector> command_{*this, "command"};
-  osprey::OutputPort<osprey::msg::Vector> sensor_{*this, "sensor"};
+  osprey::InputPort<osprey::msg::Vector> command_{*this, "command", "actuator command"};
+  osprey::OutputPort<osprey::msg::Vector> sensor_{*this, "sensor", "measured state"};
   std::vector<double> x_;
   double gain_ = 1, noise_ = 0;
   osprey::Time last_t_ = -1;

@@ -56,13 +56,6 @@ class MockManipulator final : public osprey::HardwareDriver {
         ParamSpec::real("tilt_at_s", -1).describe("fault: from this time the base is tilted by 60 deg (<0: off)"),
         ParamSpec::real("stale_at_s", -1).describe("fault: from this time the state is flagged invalid (<0: off)"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::ReferenceTrajectory>("reference", "reference to follow exactly"),
-        osprey::input_spec<osprey::msg::GripperCommand>("gripper_command", "open / close"),
-        osprey::output_spec<osprey::msg::MultibodyState>("state", "the state (the reference at t)"),
-        osprey::output_spec<osprey::msg::Pose>("object", "object pose (ground truth)"),
-        osprey::output_spec<osprey::msg::GripperState>("gripper", "gripper state"),
-    };
     return d;
   }
 
@@ -153,11 +146,11 @@ class MockManipulator final : public osprey::HardwareDriver {
     x_.segment(3, 4).normalize();
   }
 
-  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
-  osprey::InputPort<osprey::msg::GripperCommand> command_{*this, "gripper_command"};
-  osprey::OutputPort<osprey::msg::MultibodyState> state_{*this, "state"};
-  osprey::OutputPort<osprey::msg::Pose> object_out_{*this, "object"};
-  osprey::OutputPort<osprey::msg::GripperState> gripper_{*this, "gripper"};
+  osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference", "reference to follow exactly"};
+  osprey::InputPort<osprey::msg::GripperCommand> command_{*this, "gripper_command", "open / close"};
+  osprey::OutputPort<osprey::msg::MultibodyState> state_{*this, "state", "the state (the reference at t)"};
+  osprey::OutputPort<osprey::msg::Pose> object_out_{*this, "object", "object pose (ground truth)"};
+  osprey::OutputPort<osprey::msg::GripperState> gripper_{*this, "gripper", "gripper state"};
 
   osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
   Eigen::VectorXd x_;

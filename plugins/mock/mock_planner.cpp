@@ -23,10 +23,8 @@ class MockPlanner final : public osprey::Component {
         ParamSpec::integer("horizon", 10).range(1, 10000).describe("N"),
         ParamSpec::real("dt", 0.05).range(1e-6, 10).describe("step [s]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::Vector>("state", "initial state (nx values); zero until it arrives"),
-        osprey::output_spec<osprey::msg::Vector>("plan", "first control of the solution"),
-        osprey::output_spec<osprey::msg::Vector>("status", "[status code, iterations]"),
+    d.reports = {
+        {"solves", "plans computed"},
     };
     return d;
   }
@@ -59,9 +57,9 @@ class MockPlanner final : public osprey::Component {
   void DoDeactivate() override { context().report("solves", osprey::Value::from_int(solves_)); }
 
  private:
-  osprey::InputPort<osprey::msg::Vector> state_{*this, "state"};
-  osprey::OutputPort<osprey::msg::Vector> plan_{*this, "plan"};
-  osprey::OutputPort<osprey::msg::Vector> status_{*this, "status"};
+  osprey::InputPort<osprey::msg::Vector> state_{*this, "state", "initial state (nx values); zero until it arrives"};
+  osprey::OutputPort<osprey::msg::Vector> plan_{*this, "plan", "first control of the solution"};
+  osprey::OutputPort<osprey::msg::Vector> status_{*this, "status", "[status code, iterations]"};
   std::unique_ptr<osprey::Context> dynamics_context_, solver_context_;
   osprey::PluginPtr<osprey::DynamicsModel> model_;
   osprey::PluginPtr<osprey::Solver> solver_;

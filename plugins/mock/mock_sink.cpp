@@ -26,7 +26,12 @@ class MockSink final : public osprey::Component {
         ParamSpec::integer("stop_after_messages", 0).at_least(0).describe("request a successful stop after N messages"),
         ParamSpec::boolean("drain", true).describe("consume every queued message (true) or only look at the latest"),
     };
-    d.ports = {osprey::input_spec<osprey::msg::Vector>("in", "the signal to record")};
+    d.reports = {
+        {"received", "messages received"},
+        {"steps", "steps taken"},
+        {"last", "data of the last message"},
+        {"dropped", "messages dropped by the input queue"},
+    };
     return d;
   }
 
@@ -76,7 +81,7 @@ class MockSink final : public osprey::Component {
     last_ = m.data;
     last_stamp_ = m.stamp;
   }
-  osprey::InputPort<osprey::msg::Vector> in_{*this, "in"};
+  osprey::InputPort<osprey::msg::Vector> in_{*this, "in", "the signal to record"};
   std::int64_t min_ = 0, max_ = -1, stop_after_ = 0, received_ = 0, steps_ = 0;
   std::vector<double> expect_last_, last_;
   double tolerance_ = 1e-9;

@@ -34,7 +34,9 @@ class MockSource final : public osprey::Component {
             .at_least(0)
             .describe("request a successful stop after N steps (0: never)"),
     };
-    d.ports = {osprey::output_spec<osprey::msg::Vector>("out", "the signal")};
+    d.reports = {
+        {"published", "messages published"},
+    };
     return d;
   }
 
@@ -77,7 +79,7 @@ class MockSource final : public osprey::Component {
   void DoDeactivate() override { context().report("published", osprey::Value::from_int(steps_)); }
 
  private:
-  osprey::OutputPort<osprey::msg::Vector> out_{*this, "out"};
+  osprey::OutputPort<osprey::msg::Vector> out_{*this, "out", "the signal"};
   std::size_t size_ = 1;
   std::string waveform_;
   double offset_ = 0, amplitude_ = 1, frequency_ = 1, noise_ = 0, fail_at_ = -1;

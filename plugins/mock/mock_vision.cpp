@@ -21,7 +21,10 @@ class MockVision final : public osprey::Vision {
         ParamSpec::real("noise_std", 0.0).at_least(0).describe("position noise [m]"),
         ParamSpec::integer("drop_every", 0).at_least(0).describe("drop every k-th frame (0: never)"),
     };
-    d.ports = {osprey::output_spec<osprey::msg::Vector>("detection", "object position [m]")};
+    d.reports = {
+        {"frames", "frames received"},
+        {"detections", "detections published"},
+    };
     return d;
   }
 
@@ -50,7 +53,7 @@ class MockVision final : public osprey::Vision {
   }
 
  private:
-  osprey::OutputPort<osprey::msg::Vector> detection_{*this, "detection"};
+  osprey::OutputPort<osprey::msg::Vector> detection_{*this, "detection", "object position [m]"};
   std::vector<double> position_;
   double noise_ = 0;
   std::int64_t drop_every_ = 0, frames_ = 0, published_ = 0;

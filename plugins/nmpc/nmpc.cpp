@@ -122,13 +122,16 @@ class Nmpc final : public osprey::Component {
                       "would make "
                       "runs irreproducible"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (flat x of the model)"),
-        osprey::input_spec<ManipulationGoal>("goal", "goals from the mission"),
-        osprey::output_spec<osprey::msg::ReferenceTrajectory>("reference", "the planned trajectory (states, controls)"),
-        osprey::output_spec<PlannerStatus>("status", "planner state for the current goal, every step"),
-        osprey::output_spec<osprey::msg::RotorCommand>("rotors", "direct mode: rotor speeds squared u_0"),
-        osprey::output_spec<osprey::msg::JointCommand>("joints", "direct mode: joint torques u_0 (torque mode)"),
+    d.reports = {
+        {"solves", "solves run"},
+        {"failures", "solves that failed"},
+        {"goals", "goals received"},
+        {"rate_hz", "achieved replanning rate [Hz], 0 open loop"},
+        {"solve_ms_p50", "median solve time [ms]"},
+        {"solve_ms_p90", "90th percentile solve time [ms]"},
+        {"solve_ms_max", "longest solve [ms]"},
+        {"overruns", "solves that overran their period"},
+        {"replans_from_plan", "replans started from the plan instead of the estimate"},
     };
     return d;
   }
@@ -487,12 +490,14 @@ class Nmpc final : public osprey::Component {
     status_.publish(std::move(s));
   }
 
-  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state"};
-  osprey::InputPort<ManipulationGoal> goal_port_{*this, "goal"};
-  osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};
-  osprey::OutputPort<PlannerStatus> status_{*this, "status"};
-  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
-  osprey::OutputPort<osprey::msg::JointCommand> joints_{*this, "joints"};
+  osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state", "estimated state (flat x of the model)"};
+  osprey::InputPort<ManipulationGoal> goal_port_{*this, "goal", "goals from the mission"};
+  osprey::OutputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference",
+                                                                  "the planned trajectory (states, controls)"};
+  osprey::OutputPort<PlannerStatus> status_{*this, "status", "planner state for the current goal, every step"};
+  osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors", "direct mode: rotor speeds squared u_0"};
+  osprey::OutputPort<osprey::msg::JointCommand> joints_{*this, "joints",
+                                                        "direct mode: joint torques u_0 (torque mode)"};
 
   std::string problem_file_, reach_term_, base_frame_, above_term_;
   double above_m_ = 0.05;

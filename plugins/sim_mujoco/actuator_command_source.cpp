@@ -52,11 +52,6 @@ class ActuatorCommandSource final : public osprey::Component {
             .describe("[N m], one per joint; empty: the model's holding torques at joint_positions"),
         ParamSpec::boolean("gripper_close", false).describe("the gripper command"),
     };
-    d.ports = {
-        osprey::output_spec<osprey::msg::RotorCommand>("rotor_command", "rotor speeds squared"),
-        osprey::output_spec<osprey::msg::JointCommand>("joint_command", "joint command"),
-        osprey::output_spec<osprey::msg::GripperCommand>("gripper_command", "gripper command"),
-    };
     return d;
   }
 
@@ -134,9 +129,9 @@ class ActuatorCommandSource final : public osprey::Component {
   }
 
  private:
-  osprey::OutputPort<osprey::msg::RotorCommand> rotor_command_{*this, "rotor_command"};
-  osprey::OutputPort<osprey::msg::JointCommand> joint_command_{*this, "joint_command"};
-  osprey::OutputPort<osprey::msg::GripperCommand> gripper_command_{*this, "gripper_command"};
+  osprey::OutputPort<osprey::msg::RotorCommand> rotor_command_{*this, "rotor_command", "rotor speeds squared"};
+  osprey::OutputPort<osprey::msg::JointCommand> joint_command_{*this, "joint_command", "joint command"};
+  osprey::OutputPort<osprey::msg::GripperCommand> gripper_command_{*this, "gripper_command", "gripper command"};
   osprey::msg::RotorCommand rotors_;
   osprey::msg::JointCommand joints_;
   osprey::msg::GripperCommand gripper_;

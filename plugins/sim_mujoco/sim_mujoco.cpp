@@ -228,28 +228,17 @@ class SimMujoco final : public osprey::HardwareDriver {
             .describe("any generalized velocity above this is divergence: the node reports an error and stops the run "
                       "[m/s, rad/s]"),
     };
-    d.ports = {
-        osprey::input_spec<osprey::msg::RotorCommand>(
-            "rotor_command",
-            "rotor speeds squared, model order; held until the next command (before the first: the initial speeds)"),
-        osprey::input_spec<osprey::msg::JointCommand>("joint_command",
-                                                      "servo references (position mode) or torques (torque mode); "
-                                                      "before the first: hold the initial joint positions"),
-        osprey::input_spec<osprey::msg::GripperCommand>("gripper_command", "close / open; before the first: open"),
-        osprey::output_spec<osprey::msg::Pose>(
-            "mocap_pose", "base link pose from motion capture: mocap_rate, noise, latency; stamp = sample time"),
-        osprey::output_spec<osprey::msg::Imu>(
-            "imu", "gyro and accelerometer in the base link frame, with noise and bias; stamp = sample time"),
-        osprey::output_spec<osprey::msg::JointState>(
-            "joint_state", "joint positions, velocities (with encoder noise) and applied torques, at the node rate"),
-        osprey::output_spec<osprey::msg::GripperState>(
-            "gripper_state", "opening, closed, held (weld active and object at the tip), at the node rate"),
-        osprey::output_spec<osprey::msg::Pose>(
-            "object_pose", "ground-truth pose of the object's body frame (its centre), at the node rate"),
-        osprey::output_spec<osprey::msg::MultibodyState>(
-            "truth_state",
-            "ground-truth flat state x = (p, quat wxyz, r, omega, nu, r_dot) of the base link, at the node rate"),
-        osprey::output_spec<osprey::msg::RotorState>("rotor_state", "actual rotor speeds [rad/s], at the node rate"),
+    d.reports = {
+        {"physics_steps", "physics steps taken"},
+        {"sim_time_s", "simulated time [s]"},
+        {"final_position", "base position at the end [m]"},
+        {"hover_rotor_speeds", "rotor speeds of the hover equilibrium"},
+        {"hover_joint_torques", "joint torques of the hover equilibrium [N m]"},
+        {"grasps", "grasps the gripper made"},
+        {"object_position", "object position at the end [m]"},
+        {"object_held", "the gripper holds the object at the end"},
+        {"object_distance_to_place", "object distance to its drop-off at the end [m]"},
+        {"error", "why the simulation failed (only after a failure)"},
     };
     return d;
   }
@@ -686,16 +675,29 @@ class SimMujoco final : public osprey::HardwareDriver {
     context().request_stop(false, context().name() + ": " + message);
   }
 
-  osprey::InputPort<osprey::msg::RotorCommand> rotor_command_{*this, "rotor_command"};
-  osprey::InputPort<osprey::msg::JointCommand> joint_command_{*this, "joint_command"};
-  osprey::InputPort<osprey::msg::GripperCommand> gripper_command_{*this, "gripper_command"};
-  osprey::OutputPort<osprey::msg::Pose> mocap_pose_{*this, "mocap_pose"};
-  osprey::OutputPort<osprey::msg::Imu> imu_{*this, "imu"};
-  osprey::OutputPort<osprey::msg::JointState> joint_state_{*this, "joint_state"};
-  osprey::OutputPort<osprey::msg::GripperState> gripper_state_{*this, "gripper_state"};
-  osprey::OutputPort<osprey::msg::Pose> object_pose_{*this, "object_pose"};
-  osprey::OutputPort<osprey::msg::MultibodyState> truth_state_{*this, "truth_state"};
-  osprey::OutputPort<osprey::msg::RotorState> rotor_state_{*this, "rotor_state"};
+  osprey::InputPort<osprey::msg::RotorCommand> rotor_command_{
+      *this, "rotor_command",
+      "rotor speeds squared, model order; held until the next command (before the first: the initial speeds)"};
+  osprey::InputPort<osprey::msg::JointCommand> joint_command_{
+      *this, "joint_command",
+      "servo references (position mode) or torques (torque mode); before the first: hold the initial joint positions"};
+  osprey::InputPort<osprey::msg::GripperCommand> gripper_command_{*this, "gripper_command",
+                                                                  "close / open; before the first: open"};
+  osprey::OutputPort<osprey::msg::Pose> mocap_pose_{
+      *this, "mocap_pose", "base link pose from motion capture: mocap_rate, noise, latency; stamp = sample time"};
+  osprey::OutputPort<osprey::msg::Imu> imu_{
+      *this, "imu", "gyro and accelerometer in the base link frame, with noise and bias; stamp = sample time"};
+  osprey::OutputPort<osprey::msg::JointState> joint_state_{
+      *this, "joint_state", "joint positions, velocities (with encoder noise) and applied torques, at the node rate"};
+  osprey::OutputPort<osprey::msg::GripperState> gripper_state_{
+      *this, "gripper_state", "opening, closed, held (weld active and object at the tip), at the node rate"};
+  osprey::OutputPort<osprey::msg::Pose> object_pose_{
+      *this, "object_pose", "ground-truth pose of the object's body frame (its centre), at the node rate"};
+  osprey::OutputPort<osprey::msg::MultibodyState> truth_state_{
+      *this, "truth_state",
+      "ground-truth flat state x = (p, quat wxyz, r, omega, nu, r_dot) of the base link, at the node rate"};
+  osprey::OutputPort<osprey::msg::RotorState> rotor_state_{*this, "rotor_state",
+                                                           "actual rotor speeds [rad/s], at the node rate"};
 
   std::optional<mb::Model> model_;  // validates the description; limits, neutral joints, gravity
   std::unique_ptr<sim::Plant> plant_;

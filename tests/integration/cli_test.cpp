@@ -9,7 +9,7 @@ namespace {
 TEST(Cli, VersionPrintsFrameworkAndAbi) {
   const auto r = run_cli("version");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.output.find("framework ABI 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("framework ABI 3"), std::string::npos) << r.output;
 }
 
 TEST(Cli, HelpExitsZeroAndUnknownCommandExitsTwo) {
@@ -38,7 +38,7 @@ TEST(Cli, PluginsJsonHasDescriptorFields) {
   const auto r = run_cli("plugins --json --family solver");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"interface\": \"osprey.Solver\""), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"abi_version\": 2"), std::string::npos);
+  EXPECT_NE(r.output.find("\"abi_version\": 3"), std::string::npos);
   EXPECT_EQ(r.output.find("mock_controller"), std::string::npos);
   EXPECT_EQ(run_cli("plugins --family solvers").exit_code, 2);
 }
@@ -80,6 +80,51 @@ TEST(Cli, SetOverridesAndBadOverrides) {
   EXPECT_EQ(run_cli("check " + graph + " --set planner.solver.u_constant=0.5").exit_code, 0);
   EXPECT_EQ(run_cli("check " + graph + " --set planner.solver.u_konstant=0.5").exit_code, 2);
   EXPECT_EQ(run_cli("check " + graph + " --set noequals").exit_code, 2);
+}
+
+TEST(Cli, PluginsListPortsFromMembersAndReportKeys) {
+  const auto r = run_cli("plugins --family controller");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("    in  reference : osprey.msg.Vector (required)  — desired state\n"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("    out command : osprey.msg.Vector  — actuator command\n"), std::string::npos);
+  EXPECT_NE(r.output.find("    report calls  — steps that computed a command\n"), std::string::npos) << r.output;
+  const auto j = run_cli("plugins --json --family controller");
+  ASSERT_EQ(j.exit_code, 0) << j.output;
+  EXPECT_NE(j.output.find("\"name\": \"reference\",\n"), std::string::npos) << j.output;
+  EXPECT_NE(j.output.find("\"reports\": [\n"), std::string::npos) << j.output;
+  EXPECT_NE(j.output.find("\"doc\": \"steps that computed a command\""), std::string::npos) << j.output;
+}
+
+TEST(Cli, CheckConfiguresTheNodesButOpensNoDevice) {
+  // camera_v4l2 checks in DoConfigure that it runs in real time, and opens its device in
+  // DoActivate: check finds the first (as run does) and never gets to the second.
+  TempDir dir;
+  const auto g = dir.write("camera.yaml", "duration: 0.2\nnodes:\n  - name: camera\n    plugin: camera_v4l2\n"
+                                          "    params: {device: /dev/osprey_no_such_camera, camera: " +
+                                              source_path("configs/cameras/firefly_640x480.yaml").string() + "}\n");
+  const auto sim = run_cli("check " + g.string());
+  EXPECT_EQ(sim.exit_code, 2) << sim.output;
+  EXPECT_NE(sim.output.find("error: node 'camera' (plugin 'camera_v4l2'): "), std::string::npos) << sim.output;
+  EXPECT_NE(sim.output.find("run the graph in real time (--real-time)"), std::string::npos) << sim.output;
+  EXPECT_EQ(sim.output, run_cli("run " + g.string()).output);
+  const auto real = run_cli("check --real-time " + g.string());
+  EXPECT_EQ(real.exit_code, 0) << real.output;
+  EXPECT_EQ(real.output.find("osprey_no_such_camera"), std::string::npos) << real.output;
+  const auto run = run_cli("run --real-time " + g.string() + " --log-level off");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("cannot open '/dev/osprey_no_such_camera'"), std::string::npos) << run.output;
+}
+
+TEST(Cli, CheckRefusesAComponentWhosePortsChangeWhileItConfigures) {
+  TempDir dir;
+  const auto g = dir.write("g.yaml", "duration: 1\nnodes:\n  - {name: m, plugin: test_port_mismatch}\n");
+  const auto r = run_cli("check " + g.string() + " --plugin-path " + OSPREY_TEST_PLUGIN_DIR);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("error: node 'm' (plugin 'test_port_mismatch') has port 'late' that its descriptor does "
+                          "not declare"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, GraphDotShowsNodesPortsAndConnections) {

@@ -64,6 +64,43 @@ TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
   EXPECT_EQ(g["nodes"][0]["name"], "source");
 }
 
+// The clock owner started first waits for the other process's heartbeats before its clock
+// starts: the air, started 1.5 s later, still gets (nearly) all of the ground's 100 messages,
+// where it used to adopt a clock already at t = 1.5 s and miss the first 75.
+TEST(DdsDeploy, TheClockOwnerStartedFirstWaitsForItsPeers) {
+  const std::string v = test::unique_vehicle("clock");
+  const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/clock_owner.yaml";
+  const std::vector<std::string> env = {"OSPREY_DDS_TEST_VEHICLE=" + v};
+  test::TempDir dir;
+  const auto start = [&](const std::string& process) {
+    return std::make_unique<test::ChildProcess>(
+        std::vector<std::string>{OSPREY_CLI, "run", graph, "--process", process, "--summary",
+                                 (dir.path() / (process + ".json")).string()},
+        env, (dir.path() / (process + ".txt")).string());
+  };
+  const auto log = [&](const std::string& process) { return test::read_file(dir.path() / (process + ".txt")); };
+  auto ground = start("ground");
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (log("ground").find("waiting for the heartbeats of 'air' before the clock starts (deploy 'clock': ground)") ==
+             std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(20ms);
+  ASSERT_NE(log("ground").find("waiting for the heartbeats of 'air'"), std::string::npos) << log("ground");
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_EQ(log("ground").find("every process is up"), std::string::npos)
+      << "the ground's clock started before the air was up:\n"
+      << log("ground");
+  auto air = start("air");
+  ASSERT_EQ(ground->wait(30s).value_or(-100), 0) << log("ground");
+  ASSERT_EQ(air->wait(30s).value_or(-100), 0) << log("air");
+  EXPECT_NE(log("ground").find("every process is up: the clock starts"), std::string::npos) << log("ground");
+  EXPECT_NE(log("air").find("adopted the clock of process 'ground'"), std::string::npos) << log("air");
+  const auto a = nlohmann::json::parse(test::read_file(dir.path() / "air.json"));
+  const auto g = nlohmann::json::parse(test::read_file(dir.path() / "ground.json"));
+  EXPECT_EQ(g["reports"]["source"]["published"], 100) << g.dump(2);
+  EXPECT_GE(a["reports"]["sink"]["received"].get<int>(), 90) << a.dump(2) << log("air");
+}
+
 TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {
   const std::string v1 = test::unique_vehicle("one"), v2 = test::unique_vehicle("two");
   Process air1("air", v1, "reliable", {"--set", "sink.expect_max_messages=105"});

@@ -6,6 +6,7 @@
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/runtime.hpp"
+#include "osprey/version.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {
@@ -28,7 +29,7 @@ TEST(Loader, RefusesAnotherAbiNamingBothVersions) {
   auto loader = test_loader();
   const std::string e = load_error(loader, "test_bad_abi");
   EXPECT_NE(e.find("built for framework ABI version 42"), std::string::npos) << e;
-  EXPECT_NE(e.find("this host has ABI version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("this host has ABI version " + std::to_string(kFrameworkAbiVersion)), std::string::npos) << e;
 }
 
 TEST(Loader, RefusesAnotherInterfaceVersionNamingBoth) {
@@ -87,7 +88,39 @@ TEST(Loader, CreateRefusesTheWrongFamily) {
   }
 }
 
-TEST(Loader, PortsThatDisagreeWithTheDescriptorAreReportedAtCreation) {
+TEST(Loader, TheDescriptorsPortsAreTheComponentsMemberPorts) {
+  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  const PluginDescriptor& d = *loader.load("mock_controller").descriptor;
+  ASSERT_EQ(d.ports.size(), 3u);
+  EXPECT_EQ(d.ports[0].name, "reference");
+  EXPECT_EQ(d.ports[0].direction, PortDirection::Input);
+  EXPECT_EQ(d.ports[0].type, "osprey.msg.Vector");
+  EXPECT_TRUE(d.ports[0].required);
+  EXPECT_EQ(d.ports[0].doc, "desired state");
+  EXPECT_EQ(d.ports[2].name, "command");
+  EXPECT_EQ(d.ports[2].direction, PortDirection::Output);
+  EXPECT_FALSE(d.ports[2].required);
+  EXPECT_EQ(d.ports[2].doc, "actuator command");
+  // Algorithm plugins have no ports, and no instance is made to find out.
+  EXPECT_TRUE(loader.load("mock_solver").descriptor->ports.empty());
+}
+
+TEST(Loader, RefusesTwoPortsOfOneName) {
+  auto loader = test_loader();
+  const std::string e = load_error(loader, "test_port_twice");
+  EXPECT_NE(e.find("plugin 'test_port_twice' ("), std::string::npos) << e;
+  EXPECT_NE(e.find("has two ports named 'out'"), std::string::npos) << e;
+}
+
+TEST(Loader, RefusesPortsListedInTheDescriptor) {
+  auto loader = test_loader();
+  const std::string e = load_error(loader, "test_descriptor_ports");
+  EXPECT_NE(e.find("lists ports in its descriptor ('out', ...); a component declares its ports once, as members"),
+            std::string::npos)
+      << e;
+}
+
+std::string creation_error(const char* what) {
   TempDir dir;
   const auto g = dir.write("g.yaml", "duration: 1\nnodes:\n  - {name: m, plugin: test_port_mismatch}\n");
   auto loader = test_loader();
@@ -95,11 +128,23 @@ TEST(Loader, PortsThatDisagreeWithTheDescriptorAreReportedAtCreation) {
   RunOptions options;
   options.log_to_stderr = false;
   try {
-    Runtime runtime(std::move(graph), loader, options);
-    FAIL() << "created a component whose ports disagree with its descriptor";
+    if (std::string(what) == "run") {
+      Runtime runtime(std::move(graph), loader, options);
+    } else {
+      configure_dry_run(graph, loader, options);
+    }
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("inconsistent with its descriptor: port 'out'"), std::string::npos)
-        << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Loader, PortsAddedWhileConfiguringAreRefusedAtCreationByRunAndCheck) {
+  for (const char* what : {"run", "check"}) {
+    const std::string e = creation_error(what);
+    EXPECT_EQ(e,
+              "node 'm' (plugin 'test_port_mismatch') has port 'late' that its descriptor does not declare")
+        << what;
   }
 }
 

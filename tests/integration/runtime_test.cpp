@@ -239,6 +239,62 @@ connections:
   EXPECT_EQ(report(r, "sink", "received").as_int(), 10);
 }
 
+TEST(Runtime, ReportingAnUndeclaredKeyFailsTheRun) {
+  TempDir dir;
+  const auto g = dir.write("g.yaml", "duration: 0.5\nnodes:\n  - {name: u, plugin: test_undeclared_report}\n");
+  PluginLoader loader({OSPREY_TEST_PLUGIN_DIR});
+  RunOptions options;
+  options.log_to_stderr = false;
+  Runtime runtime(validate_graph(parse_graph(g), loader), loader, options);
+  const RunResult r = runtime.run();
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failed_node, "u");
+  EXPECT_NE(r.stop_reason.find("node 'u' (plugin 'test_undeclared_report') failed to deactivate: node 'u' reports "
+                               "'stpes', which its plugin's descriptor does not declare; it declares 'steps'"),
+            std::string::npos)
+      << r.stop_reason;
+  // The declared key before it was kept.
+  EXPECT_EQ(report(r, "u", "steps").as_int(), 5);
+}
+
+TEST(Runtime, TheDryRunConfiguresEveryNodeAndActivatesNone) {
+  TempDir dir;
+  // A sink that expects messages fails when it deactivates; a dry run never gets there, and
+  // writes nothing even with an output folder in the options.
+  const auto g = dir.write("g.yaml", R"(
+duration: 1.0
+nodes:
+  - {name: src, plugin: mock_source, params: {waveform: script, script: [1, 2]}}
+  - {name: sink, plugin: mock_sink, params: {expect_min_messages: 1000}}
+connections:
+  - {from: src.out, to: sink.in}
+)");
+  auto loader = mock_loader();
+  const ValidatedGraph graph = validate_graph(parse_graph(g), loader);
+  RunOptions options;
+  options.log_to_stderr = false;
+  options.output_dir = dir.path() / "out";
+  EXPECT_NO_THROW(configure_dry_run(graph, loader, options));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
+  // A plugin's own input error, with the node's name, as the Runtime constructor reports it.
+  const ValidatedGraph bad = validate_graph(parse_graph(g, {"src.script=[]"}), loader);
+  std::string dry, run;
+  try {
+    configure_dry_run(bad, loader, options);
+  } catch (const InputError& e) {
+    dry = e.what();
+  }
+  try {
+    options.output_dir.clear();
+    Runtime runtime(validate_graph(parse_graph(g, {"src.script=[]"}), loader), loader, options);
+  } catch (const InputError& e) {
+    run = e.what();
+  }
+  EXPECT_NE(dry.find("node 'src' (plugin 'mock_source'): "), std::string::npos) << dry;
+  EXPECT_NE(dry.find("waveform 'script' needs a non-empty 'script' list"), std::string::npos) << dry;
+  EXPECT_EQ(dry, run);
+}
+
 TEST(Runtime, MissingDurationIsAnInputError) {
   TempDir dir;
   const auto g = dir.write("g.yaml", "nodes:\n  - {name: src, plugin: mock_source}\n");

@@ -17,8 +17,8 @@
 #include "osprey/plugin.hpp"
 #include "osprey/version.hpp"
 
-#ifndef OSPREY_INSTALL_PLUGIN_DIR
-#error "OSPREY_INSTALL_PLUGIN_DIR must be defined by the build"
+#if !defined(OSPREY_PLUGIN_DIR_FROM_LIBRARY) || !defined(OSPREY_BUILD_PLUGIN_DIR_FROM_LIBRARY)
+#error "OSPREY_PLUGIN_DIR_FROM_LIBRARY and OSPREY_BUILD_PLUGIN_DIR_FROM_LIBRARY must be defined by the build"
 #endif
 
 namespace osprey {
@@ -34,6 +34,50 @@ std::string plugin_name_of(const fs::path& file) {
       f.compare(f.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0)
     return {};
   return f.substr(kPrefix.size(), f.size() - kPrefix.size() - kSuffix.size());
+}
+
+/// A node plugin's ports are its component's member ports: read them from a fresh instance (its
+/// constructor must be cheap and touch nothing; configuration comes later).
+std::vector<PortSpec> member_ports(const PluginEntry& entry, const PluginDescriptor& d, const fs::path& file) {
+  if (!d.ports.empty())
+    throw InputError("plugin '" + d.name + "' (" + file.string() + ") lists ports in its descriptor ('" +
+                     d.ports.front().name +
+                     "', ...); a component declares its ports once, as members (InputPort / OutputPort with a doc)");
+  std::unique_ptr<Component> instance;
+  try {
+    instance.reset(static_cast<Component*>(entry.create()));
+  } catch (const std::exception& e) {
+    throw InputError("plugin '" + d.name + "' (" + file.string() +
+                     ") cannot be created to read its ports: " + e.what());
+  }
+  if (!instance) throw InputError("plugin '" + d.name + "' (" + file.string() + ") created no object");
+  std::vector<PortSpec> ports;
+  for (const PortBase* port : instance->ports()) {
+    for (const PortSpec& seen : ports)
+      if (seen.name == port->name())
+        throw InputError("plugin '" + d.name + "' (" + file.string() + ") has two ports named '" + port->name() +
+                         "'; every port of a component needs a name of its own");
+    ports.push_back(port->spec());
+  }
+  return ports;
+}
+
+/// The plugin folder of the install (or build tree) whose framework library is running, found
+/// from the library's own file (dladdr): never a configured prefix, whose plugins may belong to
+/// another, stale install once this one was relocated.
+std::vector<fs::path> framework_plugin_dirs() {
+  boost::system::error_code ec;
+  const auto library = boost::dll::this_line_location(ec);
+  if (ec) return {};
+  const fs::path dir(library.parent_path().string());
+  const fs::path installed = (dir / OSPREY_PLUGIN_DIR_FROM_LIBRARY).lexically_normal();
+  const fs::path build_tree = (dir / OSPREY_BUILD_PLUGIN_DIR_FROM_LIBRARY).lexically_normal();
+  std::vector<fs::path> out;
+  std::error_code exists_ec;
+  for (const fs::path& candidate : {installed, build_tree})
+    if (fs::is_directory(candidate, exists_ec)) out.push_back(candidate);
+  if (out.empty()) out.push_back(installed);  // named in "searched ..." messages
+  return out;
 }
 
 std::string path_list(const std::vector<fs::path>& paths) {
@@ -66,17 +110,7 @@ std::vector<fs::path> PluginLoader::default_search_path() {
     while (std::getline(ss, item, ':'))
       if (!item.empty()) out.emplace_back(item);
   }
-  // The install directory of the running executable first (build/bin/../plugins in the build tree,
-  // <prefix>/bin/../lib/osprey/plugins when installed), so a build tree never picks up a stale
-  // installed plugin; then the configured install prefix.
-  boost::system::error_code ec;
-  const auto exe = boost::dll::program_location(ec);
-  if (!ec) {
-    const fs::path dir = fs::path(exe.parent_path().string());
-    out.push_back(dir / ".." / "plugins");
-    out.push_back(dir / ".." / "lib" / "osprey" / "plugins");
-  }
-  out.emplace_back(OSPREY_INSTALL_PLUGIN_DIR);
+  for (auto& dir : framework_plugin_dirs()) out.push_back(std::move(dir));
   return out;
 }
 
@@ -140,11 +174,15 @@ const LoadedPlugin& PluginLoader::load(std::string_view name) {
                      std::to_string(d.interface_version) + ", but this host expects version " +
                      std::to_string(want.version));
 
+  auto described = std::make_shared<PluginDescriptor>(d);
+  if (is_node_family(d.family)) described->ports = member_ports(*entry, d, file);
+
   LoadedPlugin loaded;
   loaded.path = file;
-  loaded.descriptor = &d;
+  loaded.descriptor = described.get();
   loaded.entry = entry;
   loaded.library = std::shared_ptr<const void>(library, library.get());
+  loaded.described = std::move(described);
   return cache_.emplace(std::string(name), std::move(loaded)).first->second;
 }
 

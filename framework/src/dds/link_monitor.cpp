@@ -119,11 +119,31 @@ std::optional<std::int64_t> LinkMonitor::wait_for_epoch(const std::string& proce
   }
 }
 
+std::vector<std::string> LinkMonitor::wait_for_peers(const std::vector<std::string>& processes,
+                                                     std::chrono::nanoseconds timeout, const std::atomic<bool>& stop) {
+  const auto deadline = SteadyClock::now() + timeout;
+  std::unique_lock lock(mutex_);
+  while (true) {
+    std::vector<std::string> missing;
+    for (const std::string& p : processes)
+      if (auto it = peers_.find(p); it == peers_.end() || !it->second.up) missing.push_back(p);
+    if (missing.empty() || stop.load() || stopping_ || SteadyClock::now() >= deadline) return missing;
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
+void LinkMonitor::announce() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+}
+
 void LinkMonitor::start(std::function<Time()> now, std::int64_t epoch) {
-  now_ = std::move(now);
-  epoch_ = epoch;
+  {
+    std::lock_guard lock(mutex_);
+    now_ = std::move(now);
+    epoch_ = epoch;
+  }
   started_.store(true);
-  thread_ = std::thread([this] { run(); });
+  announce();
 }
 
 void LinkMonitor::run() {
@@ -131,11 +151,11 @@ void LinkMonitor::run() {
   auto next = SteadyClock::now();
   Heartbeat h;
   h.process = options_.process;
-  h.epoch = epoch_;
   std::unique_lock lock(mutex_);
   while (!stopping_) {
+    h.stamp = now_ ? now_() : 0;
+    h.epoch = epoch_;
     lock.unlock();
-    h.stamp = now_();
     h.mode = mode_.load(std::memory_order_relaxed);
     try {
       writer_.write(&h);

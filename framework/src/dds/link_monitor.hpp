@@ -52,7 +52,15 @@ class LinkMonitor {
   /// Blocks until a heartbeat of `process` arrives (its epoch), `stop` is set or the timeout passes.
   std::optional<std::int64_t> wait_for_epoch(const std::string& process, std::chrono::nanoseconds timeout,
                                              const std::atomic<bool>& stop);
-  /// Starts heartbeats (stamped by `now`, carrying `epoch`) and the loss watchdog.
+  /// Blocks until every process in `processes` is up, `stop` is set or the timeout passes;
+  /// returns the processes not heard from (empty: all up).
+  std::vector<std::string> wait_for_peers(const std::vector<std::string>& processes, std::chrono::nanoseconds timeout,
+                                          const std::atomic<bool>& stop);
+  /// Starts heartbeats before this process's clock is known (stamp 0, epoch 0), so that the
+  /// deployment's clock owner hears it while it waits; link inputs get nothing yet.
+  void announce();
+  /// Starts heartbeats (stamped by `now`, carrying `epoch`; after announce(): from now on), the
+  /// loss watchdog and the delivery of heartbeats to the link inputs.
   void start(std::function<Time()> now, std::int64_t epoch);
   /// {peer: {state: up | lost, mode: normal | hold, heartbeats, losses, last_heartbeat_age_s}}.
   Value report() const;
@@ -80,11 +88,11 @@ class LinkMonitor {
   std::vector<LinkInput> link_inputs_;
   std::unique_ptr<StatusTap> status_tap_;
   std::atomic<std::int32_t> mode_{0};  // Heartbeat::kNormal
+  std::atomic<bool> started_{false};   // link inputs get heartbeats
+
+  mutable std::mutex mutex_;  // guards peers_, stopping_, now_, epoch_ (now_ is fixed once started_)
   std::function<Time()> now_;
   std::int64_t epoch_ = 0;
-  std::atomic<bool> started_{false};
-
-  mutable std::mutex mutex_;  // guards peers_, stopping_
   std::condition_variable changed_;
   std::map<std::string, Peer> peers_;
   bool stopping_ = false;

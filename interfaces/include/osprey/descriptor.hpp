@@ -200,6 +200,14 @@ struct PortSpec {
   std::string doc;
 };
 
+/// A key a component adds to the run's reports (Context::report): a graph's `summary:` may name
+/// it (`osprey check` refuses an undeclared one), and reporting an undeclared key is a broken
+/// invariant.
+struct ReportSpec {
+  std::string name;
+  std::string doc;
+};
+
 /// The descriptor every plugin exports. The loader checks abi_version, family, interface name and
 /// interface version before it creates anything.
 struct PluginDescriptor {
@@ -212,7 +220,10 @@ struct PluginDescriptor {
   std::string description;
   double default_rate_hz = 0.0;  ///< nodes only: used when the graph gives no rate; 0 = required
   std::vector<ParamSpec> params;
+  /// Nodes: filled in by the loader from the member ports of a freshly created instance (the
+  /// ports are declared once, as members; a plugin leaves this empty).
   std::vector<PortSpec> ports;
+  std::vector<ReportSpec> reports;  ///< nodes: every key the component reports
 
   const ParamSpec* find_param(std::string_view n) const {
     for (const auto& p : params)
@@ -222,6 +233,11 @@ struct PluginDescriptor {
   const PortSpec* find_port(std::string_view n) const {
     for (const auto& p : ports)
       if (p.name == n) return &p;
+    return nullptr;
+  }
+  const ReportSpec* find_report(std::string_view n) const {
+    for (const auto& r : reports)
+      if (r.name == n) return &r;
     return nullptr;
   }
 };

@@ -16,6 +16,10 @@ namespace osprey {
 
 class PortBase;
 
+/// Whether a graph must connect an input (`osprey check` refuses a graph that leaves a required
+/// input unconnected).
+enum class Need { Optional, Required };
+
 /// Holds the ports a component declares as members; base of Component.
 class PortOwner {
  public:
@@ -32,10 +36,13 @@ class PortOwner {
   std::vector<PortBase*> ports_;
 };
 
+/// A port is declared once, as a member of its component: the loader builds the descriptor's port
+/// list (name, direction, message type, doc, need) from a freshly created instance's ports.
 class PortBase {
  public:
-  PortBase(PortOwner& owner, std::string name, PortDirection direction, const MessageTypeInfo& type)
-      : name_(std::move(name)), direction_(direction), type_(&type) {
+  PortBase(PortOwner& owner, std::string name, PortDirection direction, const MessageTypeInfo& type, std::string doc,
+           Need need)
+      : name_(std::move(name)), direction_(direction), type_(&type), doc_(std::move(doc)), need_(need) {
     owner.ports_.push_back(this);
   }
   PortBase(const PortBase&) = delete;
@@ -45,11 +52,18 @@ class PortBase {
   const std::string& name() const { return name_; }
   PortDirection direction() const { return direction_; }
   const MessageTypeInfo& type() const { return *type_; }
+  const std::string& doc() const { return doc_; }
+  /// Inputs only: a graph must connect it.
+  bool required() const { return need_ == Need::Required; }
+  /// The port as a descriptor lists it.
+  PortSpec spec() const { return PortSpec{name_, direction_, std::string(type_->name), required(), doc_}; }
 
  private:
   std::string name_;
   PortDirection direction_;
   const MessageTypeInfo* type_;
+  std::string doc_;
+  Need need_;
 };
 
 inline PortBase* PortOwner::find_port(std::string_view name) const {
@@ -61,8 +75,8 @@ inline PortBase* PortOwner::find_port(std::string_view name) const {
 /// Untyped input: a bounded FIFO of unread messages plus the latest message. Thread-safe.
 class InputBase : public PortBase {
  public:
-  InputBase(PortOwner& owner, std::string name, const MessageTypeInfo& type)
-      : PortBase(owner, std::move(name), PortDirection::Input, type) {
+  InputBase(PortOwner& owner, std::string name, const MessageTypeInfo& type, std::string doc, Need need)
+      : PortBase(owner, std::move(name), PortDirection::Input, type, std::move(doc), need) {
     ring_.resize(1);
   }
 
@@ -139,7 +153,9 @@ class InputBase : public PortBase {
 template <Message T>
 class InputPort : public InputBase {
  public:
-  InputPort(PortOwner& owner, std::string name) : InputBase(owner, std::move(name), message_type<T>()) {}
+  /// `doc` says what the input carries (`osprey plugins` shows it).
+  InputPort(PortOwner& owner, std::string name, std::string doc = {}, Need need = Need::Optional)
+      : InputBase(owner, std::move(name), message_type<T>(), std::move(doc), need) {}
 
   /// The most recent message, or nullptr if none has arrived yet. Does not consume.
   std::shared_ptr<const T> latest() const { return std::static_pointer_cast<const T>(latest_raw()); }
@@ -159,8 +175,8 @@ class OutputTap {
 
 class OutputBase : public PortBase {
  public:
-  OutputBase(PortOwner& owner, std::string name, const MessageTypeInfo& type)
-      : PortBase(owner, std::move(name), PortDirection::Output, type) {}
+  OutputBase(PortOwner& owner, std::string name, const MessageTypeInfo& type, std::string doc)
+      : PortBase(owner, std::move(name), PortDirection::Output, type, std::move(doc), Need::Optional) {}
 
   /// Host side, before activation.
   void connect(InputBase& input) {
@@ -186,20 +202,12 @@ class OutputBase : public PortBase {
 template <Message T>
 class OutputPort : public OutputBase {
  public:
-  OutputPort(PortOwner& owner, std::string name) : OutputBase(owner, std::move(name), message_type<T>()) {}
+  /// `doc` says what the output publishes (`osprey plugins` shows it).
+  OutputPort(PortOwner& owner, std::string name, std::string doc = {})
+      : OutputBase(owner, std::move(name), message_type<T>(), std::move(doc)) {}
 
   void publish(std::shared_ptr<const T> message) { publish_raw(std::move(message)); }
   void publish(T message) { publish_raw(std::make_shared<const T>(std::move(message))); }
 };
-
-/// Declares a port in a descriptor from its message type.
-template <Message T>
-PortSpec input_spec(std::string name, std::string doc, bool required = false) {
-  return PortSpec{std::move(name), PortDirection::Input, std::string(T::kTypeName), required, std::move(doc)};
-}
-template <Message T>
-PortSpec output_spec(std::string name, std::string doc) {
-  return PortSpec{std::move(name), PortDirection::Output, std::string(T::kTypeName), false, std::move(doc)};
-}
 
 }  // namespace osprey

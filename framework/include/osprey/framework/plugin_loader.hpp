@@ -18,9 +18,11 @@ struct PluginEntry;
 /// A loaded, checked plugin library.
 struct LoadedPlugin {
   std::filesystem::path path;
+  /// The plugin's descriptor; for node families with the ports of its component's members.
   const PluginDescriptor* descriptor = nullptr;
   const PluginEntry* entry = nullptr;
-  std::shared_ptr<const void> library;  ///< keeps the library loaded
+  std::shared_ptr<const void> library;                ///< keeps the library loaded
+  std::shared_ptr<const PluginDescriptor> described;  ///< owns *descriptor
 };
 
 /// The interface name and version this host expects for each family.
@@ -31,12 +33,14 @@ struct FamilyInterface {
 FamilyInterface expected_interface(PluginFamily family);
 
 /// Search path order: the graph's plugin_path, then $OSPREY_PLUGIN_PATH (colon-separated), then
-/// the install directory (and, for the build tree, <executable dir>/../plugins).
+/// the plugin folder of the install the framework library runs from (<libdir>/osprey/plugins,
+/// found from the library's own location, so a relocated install finds its own plugins and never a
+/// stale install's), or build/plugins in the build tree.
 class PluginLoader {
  public:
   explicit PluginLoader(std::vector<std::filesystem::path> search_path);
 
-  /// $OSPREY_PLUGIN_PATH entries followed by the built-in locations.
+  /// $OSPREY_PLUGIN_PATH entries followed by the running install's plugin folder.
   static std::vector<std::filesystem::path> default_search_path();
 
   const std::vector<std::filesystem::path>& search_path() const { return search_path_; }

@@ -82,6 +82,12 @@ class Runtime {
   std::unique_ptr<Impl> impl_;
 };
 
+/// `osprey check`'s dry run: creates every node and configures it as the Runtime constructor does
+/// (DoConfigure, member ports against the descriptor; the same errors), but activates nothing,
+/// opens no DDS, recorder or output folder (Context::output_dir() is empty), and destroys the
+/// nodes again. Components open devices in DoActivate, never in DoConfigure (docs/plugins.md).
+void configure_dry_run(const ValidatedGraph& graph, PluginLoader& loader, const RunOptions& options);
+
 /// {"graph", "success", "stop_reason", "sim_time_s", "wall_time_s", "nodes": [...], "reports"}.
 std::string run_result_to_json(const RunResult& result, const std::string& graph_name);
 

@@ -1,0 +1,101 @@
+#include "node_set.hpp"
+
+#include "osprey/check.hpp"
+#include "osprey/framework/plugin_loader.hpp"
+
+namespace osprey::run {
+namespace {
+
+/// The member ports of a configured component are those its descriptor lists (the loader built
+/// the list from a fresh instance): a component that adds or changes ports later is refused.
+void check_ports(const Node& n) {
+  const PluginDescriptor& d = *n.resolved->plugin->descriptor;
+  for (const PortSpec& p : d.ports) {
+    const PortBase* port = n.component->find_port(p.name);
+    if (!port || port->direction() != p.direction || port->type().name != p.type)
+      throw std::runtime_error(describe(n) + " is inconsistent with its descriptor: port '" + p.name + "' (" + p.type +
+                               ") is declared but the component " +
+                               (port ? "has it with another type or direction" : "does not have it"));
+  }
+  for (const PortBase* port : n.component->ports())
+    if (!d.find_port(port->name()))
+      throw std::runtime_error(describe(n) + " has port '" + port->name() + "' that its descriptor does not declare");
+}
+
+std::string log_level_of(const NodeSpec& spec, const RunOptions& options) {
+  std::string level = options.log_level;
+  if (!spec.log_level.empty()) level = spec.log_level;
+  if (auto it = options.node_log_levels.find(spec.name); it != options.node_log_levels.end()) level = it->second;
+  return level;
+}
+
+void configure(Node& n) {
+  try {
+    n.component->configure(Params(n.resolved->params), *n.context);
+  } catch (const InputError& e) {
+    throw InputError(describe(n) + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(describe(n) + " failed to configure: " + e.what());
+  }
+  check_ports(n);
+}
+
+}  // namespace
+
+std::string describe(const Node& n) {
+  return "node '" + n.resolved->spec->name + "' (plugin '" + n.resolved->plugin->descriptor->name + "')";
+}
+
+NodeSet::NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options) {
+  nodes_.resize(graph.nodes.size());
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    Node& n = nodes_[i];
+    n.resolved = &graph.nodes[i];
+    const NodeSpec& spec = *n.resolved->spec;
+    n.context = std::make_unique<ContextImpl>(spec.name, shared, to_spdlog(log_level_of(spec, options)),
+                                              n.resolved->rate_hz, &n.resolved->plugin->descriptor->reports);
+    n.stats.name = spec.name;
+    n.stats.plugin = spec.plugin;
+    RawPluginObject raw = loader.create(spec.plugin, Component::kInterfaceName, Component::kInterfaceVersion);
+    n.component = PluginPtr<Component>(static_cast<Component*>(raw.object), PluginDeleter<Component>{raw.library});
+    configure(n);
+  }
+}
+
+NodeSet::~NodeSet() {
+  // Messages are destroyed by code of the library that created them: drop every held message
+  // while all libraries are still loaded, then the nodes in reverse order.
+  for (Node& n : nodes_)
+    if (n.component)
+      for (PortBase* p : n.component->ports())
+        if (auto* in = dynamic_cast<InputBase*>(p)) in->clear();
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) it->component.reset();
+}
+
+void NodeSet::connect(const std::vector<ConnectionSpec>& connections) {
+  for (const ConnectionSpec& c : connections) {
+    InputBase& in = input(c.to);
+    in.set_depth(c.depth);
+    output(c.from).connect(in);
+  }
+}
+
+Node& NodeSet::find(const std::string& name) {
+  for (Node& n : nodes_)
+    if (n.resolved->spec->name == name) return n;
+  OSPREY_DEMAND(false, "validated graph names unknown node " + name);
+}
+
+InputBase& NodeSet::input(const PortRef& ref, std::string_view type) {
+  auto* in = dynamic_cast<InputBase*>(find(ref.node).component->find_port(ref.port));
+  OSPREY_DEMAND(in && (type.empty() || in->type().name == type), "validated graph names no input " + ref.str());
+  return *in;
+}
+
+OutputBase& NodeSet::output(const PortRef& ref, std::string_view type) {
+  auto* out = dynamic_cast<OutputBase*>(find(ref.node).component->find_port(ref.port));
+  OSPREY_DEMAND(out && (type.empty() || out->type().name == type), "validated graph names no output " + ref.str());
+  return *out;
+}
+
+}  // namespace osprey::run

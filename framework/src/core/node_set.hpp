@@ -1,0 +1,56 @@
+// The nodes of one run: created from their plugins, checked against their descriptors,
+// configured, and their ports wired as the validated graph says. Private to the framework.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "osprey/component.hpp"
+#include "osprey/framework/graph.hpp"
+#include "osprey/framework/runtime.hpp"
+#include "osprey/plugin_ptr.hpp"
+#include "run_context.hpp"
+
+namespace osprey::run {
+
+struct Node {
+  const ResolvedNode* resolved = nullptr;
+  std::unique_ptr<ContextImpl> context;
+  PluginPtr<Component> component;
+  NodeStats stats;
+  double total_step_s = 0.0;
+};
+
+/// "node 'NAME' (plugin 'PLUGIN')", for messages.
+std::string describe(const Node& node);
+
+class NodeSet {
+ public:
+  /// Creates every node of `graph` (declaration order), checks its member ports against its
+  /// descriptor and configures it (DoConfigure; nothing is activated). Throws InputError (bad
+  /// input found by a plugin) or std::runtime_error (plugin failure), both naming the node.
+  NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options);
+  ~NodeSet();
+  NodeSet(const NodeSet&) = delete;
+  NodeSet& operator=(const NodeSet&) = delete;
+
+  /// Connects the graph's connections (output -> input, with the input's queue depth).
+  void connect(const std::vector<ConnectionSpec>& connections);
+
+  std::vector<Node>& nodes() { return nodes_; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  Node& at(int index) { return nodes_[static_cast<std::size_t>(index)]; }
+  /// The node the validated graph names (a name it does not know is a bug here, not bad input).
+  Node& find(const std::string& name);
+  /// Ports the validated graph names (check_ports made the components match their descriptors):
+  /// a missing one, or one of another type (`type` non-empty), is a broken invariant.
+  InputBase& input(const PortRef& ref, std::string_view type = {});
+  OutputBase& output(const PortRef& ref, std::string_view type = {});
+
+ private:
+  std::vector<Node> nodes_;  // declaration order
+};
+
+}  // namespace osprey::run

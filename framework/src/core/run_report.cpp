@@ -1,0 +1,88 @@
+// The run's JSON: run.json (run_result_to_json) and summary.json (run_summary_to_json).
+#include <nlohmann/json.hpp>
+
+#include "osprey/framework/runtime.hpp"
+
+namespace osprey {
+
+namespace {
+nlohmann::ordered_json to_json(const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Null: return nullptr;
+    case Value::Kind::Bool: return v.as_bool();
+    case Value::Kind::Int: return v.as_int();
+    case Value::Kind::Double: return v.as_double();
+    case Value::Kind::String: return v.as_string();
+    case Value::Kind::List: {
+      nlohmann::ordered_json j = nlohmann::ordered_json::array();
+      for (const Value& e : v.as_list()) j.push_back(to_json(e));
+      return j;
+    }
+    case Value::Kind::Map: {
+      nlohmann::ordered_json j = nlohmann::ordered_json::object();
+      for (const auto& [k, e] : v.as_map()) j[k] = to_json(e);
+      return j;
+    }
+  }
+  return nullptr;
+}
+}  // namespace
+
+std::string run_result_to_json(const RunResult& r, const std::string& graph_name) {
+  nlohmann::ordered_json j;
+  j["graph"] = graph_name;
+  j["success"] = r.success;
+  j["stop_reason"] = r.stop_reason;
+  if (!r.failed_node.empty()) j["failed_node"] = r.failed_node;
+  j["clock"] = r.real_time ? "real_time" : "sim_time";
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  for (const NodeStats& n : r.nodes) {
+    nlohmann::ordered_json e;
+    e["name"] = n.name;
+    e["plugin"] = n.plugin;
+    e["steps"] = n.steps;
+    if (r.real_time) {
+      e["overruns"] = n.overruns;
+      e["worst_latency_s"] = n.worst_latency_s;
+      e["mean_step_s"] = n.mean_step_s;
+    }
+    nodes.push_back(e);
+  }
+  j["nodes"] = nodes;
+  j["reports"] = to_json(r.reports);
+  return j.dump(2) + "\n";
+}
+
+std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::string* text) {
+  nlohmann::ordered_json j;
+  j["graph"] = spec.name;
+  j["success"] = r.success;
+  j["stop_reason"] = r.stop_reason;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  for (const auto& [key, entry] : spec.summary) {
+    const PortRef& ref = entry.first;
+    const Value* node = r.reports.is_map() ? r.reports.find(ref.node) : nullptr;
+    const Value* value = node && node->is_map() ? node->find(ref.port) : nullptr;
+    j[key] = value ? to_json(*value) : nlohmann::ordered_json();
+  }
+  // A deployed process's link to the others (docs/dds.md): "ground: up, 1 loss(es)".
+  if (const Value* d = r.reports.is_map() ? r.reports.find("dds") : nullptr; d && d->is_map())
+    if (const Value* link = d->find("link"); link && link->is_map()) {
+      nlohmann::ordered_json l = nlohmann::ordered_json::object();
+      for (const auto& [peer, e] : link->as_map()) l[peer] = to_json(e);
+      j["link"] = l;
+    }
+  if (text) {
+    for (const auto& [key, value] : j.items()) {
+      if (key == "graph") continue;
+      *text += "  " + key + ": " + (value.is_string() ? value.get<std::string>() : value.dump()) + "\n";
+    }
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace osprey
