@@ -100,9 +100,10 @@ TEST(Cli, CheckConfiguresTheNodesButOpensNoDevice) {
   // camera_v4l2 checks in DoConfigure that it runs in real time, and opens its device in
   // DoActivate: check finds the first (as run does) and never gets to the second.
   TempDir dir;
-  const auto g = dir.write("camera.yaml", "duration: 0.2\nnodes:\n  - name: camera\n    plugin: camera_v4l2\n"
-                                          "    params: {device: /dev/osprey_no_such_camera, camera: " +
-                                              source_path("configs/cameras/firefly_640x480.yaml").string() + "}\n");
+  const auto g = dir.write("camera.yaml",
+                           "duration: 0.2\nnodes:\n  - name: camera\n    plugin: camera_v4l2\n"
+                           "    params: {device: /dev/osprey_no_such_camera, camera: " +
+                               source_path("configs/cameras/firefly_640x480.yaml").string() + "}\n");
   const auto sim = run_cli("check " + g.string());
   EXPECT_EQ(sim.exit_code, 2) << sim.output;
   EXPECT_NE(sim.output.find("error: node 'camera' (plugin 'camera_v4l2'): "), std::string::npos) << sim.output;

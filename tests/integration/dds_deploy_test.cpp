@@ -80,13 +80,13 @@ TEST(DdsDeploy, TheClockOwnerStartedFirstWaitsForItsPeers) {
   };
   const auto log = [&](const std::string& process) { return test::read_file(dir.path() / (process + ".txt")); };
   auto ground = start("ground");
+  const std::string waiting = "waiting for the heartbeats of 'air' before the clock starts (deploy 'clock': ground)";
   const auto deadline = std::chrono::steady_clock::now() + 20s;
-  while (log("ground").find("waiting for the heartbeats of 'air' before the clock starts (deploy 'clock': ground)") ==
-             std::string::npos &&
+  while (log("ground").find("heartbeats on DDS topic") == std::string::npos &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(20ms);
-  ASSERT_NE(log("ground").find("waiting for the heartbeats of 'air'"), std::string::npos) << log("ground");
   std::this_thread::sleep_for(1500ms);
+  EXPECT_NE(log("ground").find(waiting), std::string::npos) << log("ground");
   EXPECT_EQ(log("ground").find("every process is up"), std::string::npos)
       << "the ground's clock started before the air was up:\n"
       << log("ground");

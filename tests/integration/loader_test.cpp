@@ -142,9 +142,7 @@ std::string creation_error(const char* what) {
 TEST(Loader, PortsAddedWhileConfiguringAreRefusedAtCreationByRunAndCheck) {
   for (const char* what : {"run", "check"}) {
     const std::string e = creation_error(what);
-    EXPECT_EQ(e,
-              "node 'm' (plugin 'test_port_mismatch') has port 'late' that its descriptor does not declare")
-        << what;
+    EXPECT_EQ(e, "node 'm' (plugin 'test_port_mismatch') has port 'late' that its descriptor does not declare") << what;
   }
 }
 
