@@ -7,6 +7,19 @@
 #include "run_context.hpp"
 
 namespace osprey {
+namespace {
+
+/// The state the contexts of one run share, and its log sinks.
+void prepare(run::Shared& shared, const ValidatedGraph& graph, PluginLoader& loader, const RunOptions& options) {
+  shared.real_time = options.real_time;
+  shared.seed = graph.spec.seed;
+  shared.loader = &loader;
+  shared.output_dir = options.output_dir.string();
+  run::open_log_sinks(shared, options);
+}
+
+}  // namespace
+
 struct Runtime::Impl {
   ValidatedGraph graph;
   RunOptions options;
@@ -27,11 +40,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
   Impl& m = *impl_;
   m.graph = std::move(graph);
   m.options = std::move(options);
-  m.shared.real_time = m.options.real_time;
-  m.shared.seed = m.graph.spec.seed;
-  m.shared.loader = &loader;
-  m.shared.output_dir = m.options.output_dir.string();
-  run::open_log_sinks(m.shared, m.options);
+  prepare(m.shared, m.graph, loader, m.options);
   m.nodes = std::make_unique<run::NodeSet>(m.graph, loader, m.shared, m.options);
   m.nodes->connect(m.graph.spec.connections);
   if (!m.options.process.empty() && m.graph.spec.deploy)
@@ -118,10 +127,7 @@ void configure_dry_run(const ValidatedGraph& graph, PluginLoader& loader, const 
   dry.output_dir.clear();  // writes nothing
   dry.process.clear();     // no DDS
   run::Shared shared;
-  shared.real_time = dry.real_time;
-  shared.seed = graph.spec.seed;
-  shared.loader = &loader;
-  run::open_log_sinks(shared, dry);
+  prepare(shared, graph, loader, dry);
   const run::NodeSet nodes(graph, loader, shared, dry);
 }
 
