@@ -66,7 +66,7 @@ TEST(DdsDeploy, TwoProcessesExchangeMessagesOverDds) {
 
 // The clock owner started first waits for the other process's heartbeats before its clock
 // starts: the air, started 1.5 s later, still gets (nearly) all of the ground's 100 messages,
-// where it used to adopt a clock already at t = 1.5 s and miss the first 75.
+// where it used to adopt a clock already at t = 1.5 s and miss most of them (it got 9).
 TEST(DdsDeploy, TheClockOwnerStartedFirstWaitsForItsPeers) {
   const std::string v = test::unique_vehicle("clock");
   const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/clock_owner.yaml";
@@ -97,8 +97,10 @@ TEST(DdsDeploy, TheClockOwnerStartedFirstWaitsForItsPeers) {
   EXPECT_NE(log("air").find("adopted the clock of process 'ground'"), std::string::npos) << log("air");
   const auto a = nlohmann::json::parse(test::read_file(dir.path() / "air.json"));
   const auto g = nlohmann::json::parse(test::read_file(dir.path() / "ground.json"));
-  EXPECT_EQ(g["reports"]["source"]["published"], 100) << g.dump(2);
-  EXPECT_GE(a["reports"]["sink"]["received"].get<int>(), 90) << a.dump(2) << log("air");
+  // 100 releases; a loaded machine may skip a few (overruns).
+  const int published = g["reports"]["source"]["published"].get<int>();
+  EXPECT_GE(published, 90) << g.dump(2);
+  EXPECT_GE(a["reports"]["sink"]["received"].get<int>(), published - 5) << a.dump(2) << log("air");
 }
 
 TEST(DdsDeploy, TwoVehiclesShareTheDomainWithoutCrosstalk) {

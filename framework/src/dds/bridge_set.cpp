@@ -77,6 +77,13 @@ LinkMonitor& BridgeSet::add_link_monitor(LinkMonitor::Options options, LinkMonit
   return *link_;
 }
 
+std::vector<std::string> BridgeSet::unmatched_outputs() const {
+  std::vector<std::string> topics;
+  for (const auto& [topic, out] : outgoing_)
+    if (out->writer->writer().matched_readers() == 0) topics.push_back(topic);
+  return topics;
+}
+
 Value BridgeSet::report() const {
   Value r = Value::make_map();
   if (link_) r.set("link", link_->report());

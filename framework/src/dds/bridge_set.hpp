@@ -38,6 +38,9 @@ class BridgeSet {
   /// Starts watching the other processes' heartbeats (LinkMonitor). At most once, before start_link().
   LinkMonitor& add_link_monitor(LinkMonitor::Options options, LinkMonitor::Log info);
   LinkMonitor* link_monitor() const { return link_.get(); }
+  /// The outgoing topics that no reader has matched yet (a writer's messages before its readers
+  /// match are lost), sorted.
+  std::vector<std::string> unmatched_outputs() const;
   /// {topic: {written, write_failures} | {received, rejected}, link: {...}} for the run's reports.
   Value report() const;
 

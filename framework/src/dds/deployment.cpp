@@ -1,6 +1,7 @@
 #include "deployment.hpp"
 
 #include <chrono>
+#include <thread>
 
 #include "osprey/framework/dds/network_config.hpp"
 #include "osprey/framework/dds/topic_name.hpp"
@@ -120,14 +121,29 @@ std::string Deployment::wait_for_peers() {
   if (peers.empty()) return {};
   logger_->info("waiting for the heartbeats of {} before the clock starts (deploy 'clock': {})",
                 text::quoted_list(peers), process_);
+  const auto deadline = run::SteadyClock::now() + std::chrono::seconds(kClockWaitS);
   const std::vector<std::string> missing =
       bridges_->link_monitor()->wait_for_peers(peers, std::chrono::seconds(kClockWaitS), shared_.stop);
   if (!missing.empty())
     return "dds: no heartbeat from " + text::quoted_list(missing) + " within " + std::to_string(kClockWaitS) +
            " s; the clock of process '" + process_ + "' (deploy 'clock') starts when every process is up";
+  if (std::string failure = wait_for_readers(deadline); !failure.empty()) return failure;
   logger_->info("every process is up: the clock starts");
   shared_.start = run::SteadyClock::now();
   return {};
+}
+
+// A peer is up before discovery has matched every data reader to this process's writers, and a
+// message written before its reader matched is lost.
+std::string Deployment::wait_for_readers(run::SteadyClock::time_point deadline) {
+  std::vector<std::string> unmatched = bridges_->unmatched_outputs();
+  while (!unmatched.empty() && !shared_.stop.load() && run::SteadyClock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    unmatched = bridges_->unmatched_outputs();
+  }
+  if (unmatched.empty()) return {};
+  return "dds: no reader matched " + text::quoted_list(unmatched) + " within " + std::to_string(kClockWaitS) +
+         " s (deploy 'clock': a process starts when every process is up)";
 }
 
 std::string Deployment::adopt_clock() {
@@ -142,7 +158,7 @@ std::string Deployment::adopt_clock() {
   const auto steady = run::SteadyClock::now();
   shared_.start = steady - std::chrono::nanoseconds(system_now() - *epoch);
   logger_->info("adopted the clock of process '{}': t = {:.3f} s", clock, to_seconds(shared_.now()));
-  return {};
+  return wait_for_readers(steady + std::chrono::seconds(kClockWaitS));
 }
 
 Value Deployment::report() const { return bridges_->report(); }

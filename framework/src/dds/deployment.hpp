@@ -31,8 +31,9 @@ class Deployment {
   Deployment& operator=(const Deployment&) = delete;
 
   /// After activation, before the first step: agrees on the clock and starts the heartbeats.
-  /// With `clock: PROCESS`, PROCESS waits for the heartbeats of every other process before its
-  /// clock starts (so that nobody misses its first messages), and the others adopt its clock.
+  /// With `clock: PROCESS`, PROCESS waits for the heartbeats of every other process, and for a
+  /// matched reader on each of its outgoing topics, before its clock starts (so that nobody misses
+  /// its first messages); the others adopt its clock, then wait for their own readers likewise.
   /// Returns the reason the run cannot start, or an empty string.
   std::string start_clock();
   /// {topic: {...}, link: {...}} for the run's reports.
@@ -44,6 +45,8 @@ class Deployment {
   void add_bridges(run::NodeSet& nodes);
   std::string wait_for_peers();
   std::string adopt_clock();
+  /// Waits until every outgoing topic has a matched reader; the failure, or an empty string.
+  std::string wait_for_readers(run::SteadyClock::time_point deadline);
 
   const ValidatedGraph& graph_;
   run::Shared& shared_;
