@@ -26,9 +26,9 @@ target_compile_definitions(osprey_bench PRIVATE OSPREY_BENCH_PLUGIN_DIR="${OSPRE
 target_compile_definitions(osprey_bench PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The graphs it runs use the in-tree mock plugins and the bench plugins: build them with it.
 add_dependencies(osprey_bench ${OSPREY_BENCH_PLUGIN_TARGETS} osprey_plugin_mock_source osprey_plugin_mock_sink)
-# bench_vision.cpp: renders frames with osprey_led_model and loads the led_markers plugin.
+# bench_vision.cpp: renders frames with osprey::vision and loads the led_markers plugin.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
-target_link_libraries(osprey_bench PRIVATE osprey_led_model)
+target_link_libraries(osprey_bench PRIVATE osprey_vision)
 add_dependencies(osprey_bench osprey_plugin_led_markers)
 # bench_dds.cpp: the Cyclone C API, the `osprey dds-echo` far end, and ddsperf for reference.
 target_link_libraries(osprey_bench PRIVATE CycloneDDS::ddsc)

@@ -8,8 +8,8 @@
 #include <opencv2/core.hpp>
 #include <random>
 
-#include "led_renderer.hpp"
-#include "marker_set.hpp"
+#include "osprey/vision/led_renderer.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/standalone_context.hpp"

@@ -2,7 +2,7 @@
 # plugin shares (geometry, multibody). A shared library, so the host and all plugins use one copy.
 file(GLOB OSPREY_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/scenario/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp)
 add_library(osprey_framework SHARED ${OSPREY_FRAMEWORK_SOURCES})
 add_library(osprey::framework ALIAS osprey_framework)
@@ -45,6 +45,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 target_include_directories(osprey SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(osprey PRIVATE opencv_core opencv_imgcodecs)
 install(TARGETS osprey RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The LED model library (osprey::vision): OpenCV, kept out of the framework library.
+add_subdirectory(vision)
 
 # The solver conformance suite (osprey::solver_conformance), built where GoogleTest is available.
 option(OSPREY_BUILD_SOLVER_CONFORMANCE "Build and install the solver conformance suite (needs GoogleTest)" ON)

@@ -106,12 +106,12 @@ if(TARGET osprey_solver_conformance)
 endif()
 
 # Vision (issue 7): led_markers, the cameras and `osprey vision` on synthetic images rendered by
-# osprey_led_model (plugins/led_markers/model).
+# osprey::vision (framework/vision).
 file(GLOB OSPREY_VISION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/vision_*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/integration/led_markers_*_test.cpp)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 add_executable(osprey_vision_tests ${OSPREY_VISION_TEST_SOURCES})
-target_link_libraries(osprey_vision_tests PRIVATE osprey_led_model osprey_framework osprey_compile_options
+target_link_libraries(osprey_vision_tests PRIVATE osprey_vision osprey_framework osprey_compile_options
                       GTest::gtest_main nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(osprey_vision_tests PRIVATE
   OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,5 +1,5 @@
 // camera_synthetic: the vehicle-mounted camera in simulation. Renders the object's LEDs (marker
-// set) as the camera sees them (osprey_led_model: pinhole + distortion, exposure, motion blur,
+// set) as the camera sees them (osprey::vision: pinhole + distortion, exposure, motion blur,
 // sensor noise, reflections, background lights, occlusion by the arm's links) at each step.
 //
 // Scene: the vehicle's base pose (input vehicle_pose, or vehicle_state: sim_mujoco's truth_state,
@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "led_renderer.hpp"
-#include "marker_set.hpp"
+#include "osprey/vision/led_renderer.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "blob_detector.hpp"
-#include "model/marker_set.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/camera.hpp"

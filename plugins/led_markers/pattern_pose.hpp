@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "model/marker_set.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "osprey/geometry/lie.hpp"
 
 namespace osprey::led_markers {

@@ -1,4 +1,4 @@
-// led_markers on synthetic images with known poses (osprey_led_model renders them): accuracy by
+// led_markers on synthetic images with known poses (osprey::vision renders them): accuracy by
 // range, robustness (occluded LED, distractor lights, reflections, motion blur: correct or not
 // found, never a confident wrong pose), and the marker-set and calibration loaders' errors.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Helpers for the vision tests: the default camera and marker set, poses to view them from,
-// rendering through osprey_led_model, and the led_markers plugin created as the CLI creates it.
+// rendering through osprey::vision, and the led_markers plugin created as the CLI creates it.
 #pragma once
 
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "led_renderer.hpp"
-#include "marker_set.hpp"
+#include "osprey/vision/led_renderer.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/standalone_context.hpp"

@@ -6,10 +6,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "osprey/framework/text.hpp"
+#include "osprey/framework/yaml_document.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey {
@@ -88,8 +87,38 @@ Value scalar_value(const std::string& raw, bool quoted, const SourceLocation& wh
   return v;
 }
 
-Value convert(const YAML::Node& node, const std::string& origin) {
+/// Bounds on the Value tree of one document. yaml-cpp shares an anchored node between its aliases,
+/// so a few lines of nested aliases ("billion laughs") stand for an exponentially large tree, and
+/// an alias inside its own anchor for an infinite one: the conversion counts what it builds.
+struct Budget {
+  static constexpr std::size_t kMaxValues = 1000000;
+  static constexpr int kMaxNesting = 200;
+  std::size_t values = 0;
+  int nesting = 0;
+};
+
+/// Enters one nested value: throws when the document outgrows its Budget.
+class BudgetScope {
+ public:
+  BudgetScope(Budget& budget, const SourceLocation& where) : budget_(budget) {
+    if (++budget_.values > Budget::kMaxValues)
+      throw InputError(
+          where, "the document expands to more than " + std::to_string(Budget::kMaxValues) + " values (YAML aliases?)");
+    if (++budget_.nesting > Budget::kMaxNesting)
+      throw InputError(where, "the document nests deeper than " + std::to_string(Budget::kMaxNesting) +
+                                  " levels (a YAML alias inside its own anchor?)");
+  }
+  ~BudgetScope() { --budget_.nesting; }
+  BudgetScope(const BudgetScope&) = delete;
+  BudgetScope& operator=(const BudgetScope&) = delete;
+
+ private:
+  Budget& budget_;
+};
+
+Value convert(const YAML::Node& node, const std::string& origin, Budget& budget) {
   const SourceLocation where = location(origin, node.Mark());
+  const BudgetScope scope(budget, where);
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null: {
@@ -108,7 +137,7 @@ Value convert(const YAML::Node& node, const std::string& origin) {
     case YAML::NodeType::Sequence: {
       Value v = Value::make_list();
       v.set_where(where);
-      for (const auto& item : node) v.push_back(convert(item, origin));
+      for (const auto& item : node) v.push_back(convert(item, origin, budget));
       return v;
     }
     case YAML::NodeType::Map: {
@@ -120,7 +149,7 @@ Value convert(const YAML::Node& node, const std::string& origin) {
         const std::string key = kv.first.Scalar();
         if (const Value* first = v.find(key))
           throw InputError(key_where, "duplicate key '" + key + "' (first given at " + first->key_where().str() + ")");
-        Value child = convert(kv.second, origin);
+        Value child = convert(kv.second, origin, budget);
         child.set_key_where(key_where);
         // A key's location is more useful than its value's for "unknown parameter" messages; the
         // value keeps its own when it has one (null values have no useful mark).
@@ -144,7 +173,8 @@ Value parse(std::string_view text, const std::string& origin) {
       v.set_where(SourceLocation{origin, 1, 1});
       return v;
     }
-    return convert(documents[0], origin);
+    Budget budget;
+    return convert(documents[0], origin, budget);
   } catch (const YAML::Exception& e) {
     throw InputError(location(origin, e.mark), "YAML syntax error: " + e.msg);
   }
@@ -192,19 +222,12 @@ void append_display(std::string& out, const Value& v) {
 }  // namespace
 
 Value load_yaml_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError("cannot read '" + file.string() + "': no such file or not readable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), file.string());
+  return parse(yaml::read_input_file(file, yaml::Format{"YAML", ""}), file.string());
 }
 
 Value load_yaml_string(std::string_view text, const std::string& origin) { return parse(text, origin); }
 
-Value parse_yaml_scalar(std::string_view text, const std::string& origin) {
-  Value v = parse(text, origin);
-  return v;
-}
+Value parse_yaml_scalar(std::string_view text, const std::string& origin) { return parse(text, origin); }
 
 std::string to_display_string(const Value& v) {
   std::string out;

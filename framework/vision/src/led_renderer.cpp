@@ -1,4 +1,4 @@
-#include "led_renderer.hpp"
+#include "osprey/vision/led_renderer.hpp"
 
 #include <algorithm>
 #include <cmath>

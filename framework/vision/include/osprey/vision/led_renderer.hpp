@@ -16,9 +16,9 @@
 #include <random>
 #include <vector>
 
-#include "marker_set.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/camera.hpp"
+#include "osprey/vision/marker_set.hpp"
 
 namespace osprey::led_markers {
 
