@@ -76,15 +76,19 @@ if(TARGET osprey_solver_conformance)
   gtest_discover_tests(osprey_solver_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 endif()
 
-# Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message
-# in its first line: "# expect: <fragment>".
-file(GLOB OSPREY_INVALID_GRAPHS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/graphs/invalid/*.yaml)
-foreach(graph ${OSPREY_INVALID_GRAPHS})
-  get_filename_component(stem ${graph} NAME_WE)
-  add_test(NAME invalid_graph.${stem}
-           COMMAND ${CMAKE_COMMAND} -DOSPREY=$<TARGET_FILE:osprey> -DGRAPH=${graph}
-                   -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_invalid_graph.cmake)
-  set_tests_properties(invalid_graph.${stem} PROPERTIES LABELS integration)
+# Invalid input, one folder per format under invalid/ (graphs, problems, models, markers, cameras,
+# scenarios): every file must make the `osprey` command for its format exit with code 2 and a
+# message containing each of its "# expect: <fragment>" lines (invalid/check_invalid.cmake).
+foreach(format graphs problems models markers cameras scenarios)
+  file(GLOB fixtures CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/invalid/${format}/*.yaml)
+  foreach(fixture ${fixtures})
+    get_filename_component(stem ${fixture} NAME_WE)
+    add_test(NAME invalid.${format}.${stem}
+             COMMAND ${CMAKE_COMMAND} -DOSPREY=$<TARGET_FILE:osprey> -DFORMAT=${format} -DFIXTURE=${fixture}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/invalid/check_invalid.cmake)
+    set_tests_properties(invalid.${format}.${stem} PROPERTIES LABELS integration)
+  endforeach()
 endforeach()
 
 # The installed SDK builds and runs a third-party plugin (examples/third_party_plugin/).

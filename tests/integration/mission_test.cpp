@@ -155,19 +155,5 @@ TEST(Scenario, SweepRunsSeededRandomizedStartsInParallelAndTabulates) {
   EXPECT_EQ(draws(results.substr(results.find('\n') + 1)), draws(results2.substr(results2.find('\n') + 1)));
 }
 
-TEST(Scenario, BadScenarioFilesNameTheField) {
-  TempDir dir;
-  const auto file = dir.write("bad.yaml", "osprey_scenario: 1\nvariants:\n  - {name: a, graph: missing.yaml}\n");
-  CommandResult r = run_cli("scenario " + file.string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.yaml:3"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("no graph file"), std::string::npos) << r.output;
-  const auto file2 =
-      dir.write("bad2.yaml", "variants: [{name: a, graph: bad.yaml}]\nrandomize: {x: {uniform: [2, 1]}}\n");
-  r = run_cli("scenario " + file2.string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("LO <= HI"), std::string::npos) << r.output;
-}
-
 }  // namespace
 }  // namespace osprey::test

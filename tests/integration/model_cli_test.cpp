@@ -88,13 +88,6 @@ TEST(ModelCli, BadInputIsAClearErrorWithExitTwo) {
     std::string args, fragment;
   } cases[] = {
       {"model info --model /no/such/model.yaml", "/no/such/model.yaml"},
-      {"model info --model " + source_path("tests/data/models/malformed.yaml").string(), "malformed"},
-      {"model info --model " + source_path("tests/data/models/missing_urdf.yaml").string(), "missing_urdf.yaml"},
-      {"model info --model " + source_path("tests/data/models/bad_tip.yaml").string(), "did you mean"},
-      {"model info --model " + source_path("tests/data/models/non_pd_inertia.yaml").string(),
-       "link 'bad_link': rotational inertia must be symmetric positive definite"},
-      {"model info --model " + source_path("tests/data/models/floating_joint.yaml").string(),
-       "joint 'loose' (child link 'payload') has unsupported type 'floating'"},
       {"model eval --model " + m + " --q \"0 0 1 1 0 0 0 1.5\" --v \"0 0 0 0 0 0 0 0\"",
        "--q: expected 9 numbers (px py pz qw qx qy qz r1 .. r2), got 8"},
       {"model eval --model " + m + " --q \"0 0 nan 1 0 0 0 1.5 0\" --v \"0 0 0 0 0 0 0 0\"",
@@ -158,7 +151,7 @@ TEST(QuadrotorArmPlugin, BadModelPathIsAnInputErrorNamingTheParameter) {
   PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
   StandaloneContext context(loader);
   Value spec = load_yaml_string(
-      "plugin: quadrotor_arm\nparams: {model: " + source_path("tests/data/models/malformed.yaml").string() + "}\n",
+      "plugin: quadrotor_arm\nparams: {model: " + source_path("tests/invalid/models/malformed.yaml").string() + "}\n",
       "spec.yaml");
   try {
     context.plugins().create<DynamicsModel>(spec, context);

@@ -1,12 +1,11 @@
 // Optimal control problems on the real plugins: residual Jacobians on quadrotor_arm and
-// mock_dynamics, the evaluator on quadrotor_arm, problem files (configs/problems/, the invalid ones
-// in tests/data/problems/), overrides, and `osprey solve`.
+// mock_dynamics, the evaluator on quadrotor_arm, problem files (configs/problems/; the invalid ones
+// are tests/invalid/problems/, run by tests/invalid/check_invalid.cmake), overrides, and `osprey solve`.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <regex>
 
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/framework/plugin_loader.hpp"
@@ -397,30 +396,6 @@ TEST_F(Ocp, BadOverridesAreLocatedErrors) {
   }
 }
 
-TEST_F(Ocp, InvalidProblemFilesFailWithTheirExpectedMessage) {
-  // Each file's first line is "# expect: FRAGMENT"; the message must contain it, and name the
-  // file with a line and column unless the error concerns the whole file.
-  int checked = 0;
-  for (const auto& entry : fs::directory_iterator(source_path("tests/data/problems"))) {
-    if (entry.path().extension() != ".yaml") continue;
-    const std::string text = read_file(entry.path());
-    const std::string prefix = "# expect: ";
-    ASSERT_EQ(text.rfind(prefix, 0), 0u) << entry.path();
-    const std::string fragment = text.substr(prefix.size(), text.find('\n') - prefix.size());
-    try {
-      ocp::load_problem(entry.path(), {}, context_);
-      ADD_FAILURE() << entry.path() << ": loaded, expected '" << fragment << "'";
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(fragment), std::string::npos) << entry.path().filename() << "\n  got: " << message;
-      EXPECT_TRUE(std::regex_search(message, std::regex(entry.path().filename().string() + ":[0-9]+(:[0-9]+)?: ")))
-          << entry.path().filename() << " does not locate its error: " << message;
-    }
-    ++checked;
-  }
-  EXPECT_GE(checked, 15);
-}
-
 TEST_F(Ocp, EuclideanModelsUseTheFlatStateForm) {
   TempDir dir;
   const auto file = dir.write("mock.yaml", R"(osprey_problem: 1
@@ -495,7 +470,7 @@ TEST(OcpSolveCli, ExitCodes) {
   EXPECT_EQ(diverged.exit_code, 1) << diverged.output;
   EXPECT_NE(diverged.output.find("solver status 'diverged'"), std::string::npos) << diverged.output;
   const auto bad =
-      run_cli("solve " + source_path("tests/data/problems/unknown_key.yaml").string() + " --solver mock_solver");
+      run_cli("solve " + source_path("tests/invalid/problems/unknown_key.yaml").string() + " --solver mock_solver");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("did you mean 'horizon'"), std::string::npos) << bad.output;
   const auto unknown_solver = run_cli("solve " + grasp + " --solver mock_solvr");

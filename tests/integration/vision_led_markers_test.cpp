@@ -277,18 +277,7 @@ TEST(VisionLedMarkers, FrameErrorsAreInputErrors) {
                InputError);
 }
 
-// ---- Loaders ----------------------------------------------------------------------------------
-
-std::string load_markers_error(const std::string& text) {
-  TempDir dir;
-  const auto file = dir.write("markers.yaml", text);
-  try {
-    led_markers::load_marker_set(file);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return {};
-}
+// ---- Loaders (the invalid marker sets and calibrations: tests/invalid/markers, cameras) --------
 
 TEST(VisionMarkerSet, DefaultFileLoads) {
   const MarkerSet& m = fixture().markers;
@@ -296,46 +285,6 @@ TEST(VisionMarkerSet, DefaultFileLoads) {
   EXPECT_EQ(m.leds.size(), 6u);
   EXPECT_GT(m.min_separation(), 0.03);
   EXPECT_NEAR(m.leds[0].normal.x(), 1.0, 1e-12);
-}
-
-TEST(VisionMarkerSet, Errors) {
-  const std::string three =
-      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
-      "grasp_point: {position: [0, 0, 0]}\n";
-  const std::string e3 = load_markers_error(three);
-  EXPECT_NE(e3.find("markers.yaml:2:"), std::string::npos) << e3;
-  EXPECT_NE(e3.find("'leds'"), std::string::npos) << e3;
-  EXPECT_NE(e3.find("has 3 LEDs"), std::string::npos) << e3;
-
-  const std::string no_grasp =
-      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 0, 1]}\n"
-      "  - {position: [0, 1, 1]}\n";
-  EXPECT_NE(load_markers_error(no_grasp).find("'grasp_point' is missing"), std::string::npos);
-
-  const std::string typo = "ledz: []\n";
-  const std::string et = load_markers_error(typo);
-  EXPECT_NE(et.find("unknown marker set field 'ledz'"), std::string::npos) << et;
-  EXPECT_NE(et.find("did you mean 'leds'"), std::string::npos) << et;
-
-  const std::string bad_position = "leds:\n  - {position: [0, 0]}\n";
-  EXPECT_NE(load_markers_error(bad_position).find("'leds[0].position': expected a list of 3 numbers"),
-            std::string::npos);
-
-  const std::string collinear =
-      "leds:\n  - {position: [0, 0, 0]}\n  - {position: [0, 1, 0]}\n  - {position: [0, 2, 0]}\n"
-      "  - {position: [0, 3, 0]}\ngrasp_point: {position: [0, 0, 0]}\n";
-  EXPECT_NE(load_markers_error(collinear).find("one line"), std::string::npos);
-}
-
-std::string load_camera_error(const std::string& text) {
-  TempDir dir;
-  const auto file = dir.write("calib.yaml", text);
-  try {
-    load_camera_model(file);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return {};
 }
 
 const char* kCalibration = R"(%YAML:1.0
@@ -363,29 +312,6 @@ TEST(VisionCalibration, ReadsOpenCvFormat) {
   EXPECT_DOUBLE_EQ(m.camera_matrix(1, 2), 240.0);
   ASSERT_EQ(m.distortion.size(), 5);
   EXPECT_DOUBLE_EQ(m.distortion[1], -0.05);
-}
-
-void replace(std::string& s, const std::string& from, const std::string& to) {
-  const std::size_t at = s.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  s.replace(at, from.size(), to);
-}
-
-TEST(VisionCalibration, Errors) {
-  std::string missing = kCalibration;
-  missing.erase(missing.find("image_height"), std::string("image_height: 480\n").size());
-  const std::string e = load_camera_error(missing);
-  EXPECT_NE(e.find("calib.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("'image_height' is missing"), std::string::npos) << e;
-  std::string k2 = kCalibration;
-  replace(k2, "rows: 3", "rows: 2");
-  replace(k2, "500., 0., 320., 0., 500., 240., 0., 0., 1.", "500., 0., 320., 0., 500., 240.");
-  EXPECT_NE(load_camera_error(k2).find("'camera_matrix' must be 3x3"), std::string::npos) << load_camera_error(k2);
-  std::string d3 = kCalibration;
-  replace(d3, "rows: 5", "rows: 3");
-  replace(d3, "0.1, -0.05, 0., 0., 0.", "0.1, -0.05, 0.");
-  EXPECT_NE(load_camera_error(d3).find("'distortion_coefficients'"), std::string::npos);
-  EXPECT_NE(load_camera_error("not: [a calibration").find("calib.yaml"), std::string::npos);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ std::filesystem::path source_dir() {
 }
 std::filesystem::path shipped(const std::string& file) { return source_dir() / "configs/models" / file; }
 std::filesystem::path test_data(const std::string& file) { return source_dir() / "tests/data/models" / file; }
+std::filesystem::path invalid_model(const std::string& file) { return source_dir() / "tests/invalid/models" / file; }
 
 /// Runs `load`, expects a ModelError and returns its message.
 template <class F>
@@ -89,7 +90,7 @@ TEST(MultibodyLoader, MissingFiles) {
   std::string m = error_of([] { load_model(test_data("does_not_exist.yaml")); });
   EXPECT_NE(m.find("does_not_exist.yaml"), std::string::npos) << m;
   EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
-  m = error_of([] { load_model(test_data("missing_urdf.yaml")); });
+  m = error_of([] { load_model(invalid_model("missing_urdf.yaml")); });
   EXPECT_NE(m.find("missing_urdf.yaml:2:"), std::string::npos) << m;
   EXPECT_NE(m.find("no_such_robot.urdf: cannot open URDF file"), std::string::npos) << m;
   m = error_of([] { load_urdf(test_data("nope.urdf"), "base_link"); });
@@ -99,7 +100,7 @@ TEST(MultibodyLoader, MissingFiles) {
 TEST(MultibodyLoader, MalformedFiles) {
   std::string m = error_of([] { load_urdf(test_data("malformed.urdf"), "base_link"); });
   EXPECT_NE(m.find("malformed.urdf: malformed URDF"), std::string::npos) << m;
-  m = error_of([] { load_model(test_data("malformed.yaml")); });
+  m = error_of([] { load_model(invalid_model("malformed.yaml")); });
   EXPECT_NE(m.find("malformed.yaml:"), std::string::npos) << m;
   EXPECT_NE(m.find("malformed YAML"), std::string::npos) << m;
 }
@@ -120,13 +121,13 @@ TEST(MultibodyLoader, UnsupportedJointTypes) {
 }
 
 TEST(MultibodyLoader, WrongNamesSuggestTheNearestOne) {
-  std::string m = error_of([] { load_model(test_data("bad_tip.yaml")); });
+  std::string m = error_of([] { load_model(invalid_model("bad_tip.yaml")); });
   EXPECT_NE(m.find("bad_tip.yaml:4:11: tip link 'gripper_tpi' is not a link"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'gripper_tip'?"), std::string::npos) << m;
-  m = error_of([] { load_model(test_data("bad_key.yaml")); });
+  m = error_of([] { load_model(invalid_model("bad_key.yaml")); });
   EXPECT_NE(m.find("bad_key.yaml:5:1: unknown key 'rotor_default'"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'rotor_defaults'?"), std::string::npos) << m;
-  m = error_of([] { load_model(test_data("bad_joint_limit.yaml")); });
+  m = error_of([] { load_model(invalid_model("bad_joint_limit.yaml")); });
   EXPECT_NE(m.find("'joint_3' is not an actuated joint"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'joint_"), std::string::npos) << m;
   m = error_of([] { load_urdf(shipped("quadrotor_arm.urdf"), "base_lnk"); });

@@ -12,6 +12,7 @@
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/message.hpp"
 #include "osprey/messages/vector.hpp"
+#include "param_checks.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
@@ -160,6 +161,7 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
       case ParamType::Map:
         if (!v.is_map()) type_error("a map");
         break;
+      case ParamType::VectorList: result = detail::check_vector_list(s, v, at, errors); break;
       case ParamType::Plugin: {
         const std::string family(family_name(s.plugin_family));
         const std::string shape = "{plugin: NAME, params: {...}} naming a " + family + " plugin";
@@ -203,6 +205,7 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
         break;
       }
     }
+    detail::check_multiples(s, v, at, errors);
     out.set(s.name, std::move(result));
   }
   return out;

@@ -43,9 +43,9 @@ class FileDescriptor {
   int fd_;
 };
 
-std::string too_large(const fs::path& file, const Format& format) {
-  return "'" + file.string() + "' is larger than " + std::to_string(kMaxFileBytes / (1024 * 1024)) +
-         " MiB, too large for a " + format.name + " file";
+std::string too_large(const std::string& named, const Format& format) {
+  return named + " is larger than " + std::to_string(kMaxFileBytes / (1024 * 1024)) + " MiB, too large for a " +
+         format.name + " file";
 }
 
 /// An element of a list by index or, for lists of maps, by their `name:`.
@@ -85,14 +85,14 @@ std::string read_input_file(const fs::path& file, const Format& format, const So
   const auto error = [&](const std::string& message) {
     return referenced_at.known() ? InputError(referenced_at, message) : InputError(message);
   };
+  const std::string named = "'" + file.string() + "'";
   std::error_code ec;
   const fs::file_status status = fs::status(file, ec);
   if (!fs::exists(status))
-    throw error((referenced_at.known() ? "included file '" : format.name + " file '") + file.string() +
-                "' does not exist");
-  if (fs::is_directory(status)) throw error("'" + file.string() + "' is a directory, not a " + format.name + " file");
+    throw error((referenced_at.known() ? "included file " : format.name + " file ") + named + " does not exist");
+  if (fs::is_directory(status)) throw error(named + " is a directory, not a " + format.name + " file");
   if (!fs::is_regular_file(status))
-    throw error("'" + file.string() + "' is " + special_file_kind(status.type()) + ", not a " + format.name +
+    throw error(named + " is " + special_file_kind(status.type()) + ", not a " + format.name +
                 " file (only regular files are read)");
   // O_NONBLOCK: should the path become a FIFO after the check above, opening it does not wait for
   // a writer; fstat below then refuses it.
@@ -100,8 +100,8 @@ std::string read_input_file(const fs::path& file, const Format& format, const So
   if (fd.get() < 0) throw error("cannot read '" + file.string() + "': " + std::strerror(errno));
   struct stat info {};
   if (::fstat(fd.get(), &info) != 0 || !S_ISREG(info.st_mode))
-    throw error("'" + file.string() + "' is not a regular file, not a " + format.name + " file");
-  if (static_cast<std::uintmax_t>(info.st_size) > kMaxFileBytes) throw error(too_large(file, format));
+    throw error(named + " is not a regular file, not a " + format.name + " file");
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxFileBytes) throw error(too_large(named, format));
   std::string text;
   char buffer[65536];
   while (true) {
@@ -110,7 +110,7 @@ std::string read_input_file(const fs::path& file, const Format& format, const So
     if (n < 0) throw error("cannot read '" + file.string() + "': " + std::strerror(errno));
     if (n == 0) break;
     text.append(buffer, static_cast<std::size_t>(n));
-    if (text.size() > kMaxFileBytes) throw error(too_large(file, format));
+    if (text.size() > kMaxFileBytes) throw error(too_large(named, format));
   }
   return text;
 }

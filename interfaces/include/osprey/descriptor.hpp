@@ -58,8 +58,9 @@ enum class ParamType : std::uint32_t {
   Path,    ///< a file path; relative paths resolve against the directory of the file that set it
   DoubleList,
   StringList,
-  Map,     ///< free-form map, validated by the plugin itself
-  Plugin,  ///< nested algorithm plugin: {plugin: NAME, params: {...}} of family `plugin_family`
+  Map,         ///< free-form map, validated by the plugin itself
+  Plugin,      ///< nested algorithm plugin: {plugin: NAME, params: {...}} of family `plugin_family`
+  VectorList,  ///< a list of vectors, each `dimension` numbers (waypoints, positions): [[x, y, z], ...]
 };
 
 inline constexpr std::string_view param_type_name(ParamType t) {
@@ -73,6 +74,7 @@ inline constexpr std::string_view param_type_name(ParamType t) {
     case ParamType::StringList: return "list of string";
     case ParamType::Map: return "map";
     case ParamType::Plugin: return "plugin";
+    case ParamType::VectorList: return "list of vectors";
   }
   return "unknown";
 }
@@ -82,12 +84,16 @@ struct ParamSpec {
   std::string name;
   ParamType type = ParamType::Double;
   std::optional<Value> default_value;
-  std::optional<double> min;                          ///< inclusive, for Int, Double and each DoubleList element
+  std::optional<double> min;                          ///< inclusive, for Int, Double and each list number
   std::optional<double> max;                          ///< inclusive
   std::vector<std::string> choices;                   ///< allowed values of a String
-  std::optional<std::size_t> size;                    ///< exact length of a list, if fixed
+  std::optional<std::size_t> size;                    ///< exact length of a list (of vectors), if fixed
   PluginFamily plugin_family = PluginFamily::Solver;  ///< for ParamType::Plugin
   std::string doc;
+  /// Int, Double and the numbers of DoubleList and VectorList: each value an integer multiple of
+  /// this (> 0), e.g. a horizon in whole blocks or a period in whole ticks.
+  std::optional<double> multiple;
+  std::optional<std::size_t> dimension;  ///< VectorList: the length of every vector
 
   bool required() const { return !default_value.has_value(); }
 
@@ -132,6 +138,20 @@ struct ParamSpec {
     s.name = std::move(name);
     s.type = ParamType::DoubleList;
     if (def) s.default_value = Value::from_doubles(*def);
+    return s;
+  }
+  /// A list of vectors of `dimension` numbers each; `length()` fixes the number of vectors.
+  static ParamSpec vectors(std::string name, std::size_t dimension,
+                           std::optional<std::vector<std::vector<double>>> def = std::nullopt) {
+    ParamSpec s;
+    s.name = std::move(name);
+    s.type = ParamType::VectorList;
+    s.dimension = dimension;
+    if (def) {
+      Value v = Value::make_list();
+      for (const auto& e : *def) v.push_back(Value::from_doubles(e));
+      s.default_value = std::move(v);
+    }
     return s;
   }
   static ParamSpec strings(std::string name, std::optional<std::vector<std::string>> def = std::nullopt) {
@@ -181,6 +201,11 @@ struct ParamSpec {
   }
   ParamSpec& length(std::size_t n) {
     size = n;
+    return *this;
+  }
+  /// Values must be integer multiples of `step` (> 0): Int, Double, DoubleList and VectorList.
+  ParamSpec& multiple_of(double step) {
+    multiple = step;
     return *this;
   }
   ParamSpec& describe(std::string text) {

@@ -1,4 +1,5 @@
-// YAML files to osprey::Value trees that remember file, line and column.
+// YAML text to osprey::Value trees that remember file, line and column. Files, includes,
+// overrides and typed field access: yaml_document.hpp.
 #pragma once
 
 #include <filesystem>
@@ -13,7 +14,9 @@ namespace osprey {
 /// Parses a YAML file into a Value. Scalars become bool / int / double / null where YAML's core
 /// schema says so (quoted scalars stay strings); `${VAR}` and `${VAR:-default}` in scalars are
 /// replaced from the environment. Throws InputError naming file:line:column on a syntax error, an
-/// undefined variable or a duplicate map key.
+/// undefined variable, a duplicate map key or aliases that expand to more than a million values.
+/// The file is read as yaml::read_input_file reads it (regular files only, at most 16 MiB); formats
+/// with their own rules (graphs, problems, ...) use yaml::load_document (yaml_document.hpp).
 Value load_yaml_file(const std::filesystem::path& file);
 /// Parses YAML text; `origin` names it in messages (a file name, "--set", ...).
 Value load_yaml_string(std::string_view text, const std::string& origin);

@@ -1,4 +1,5 @@
 # expect: the problem is missing required key 'model'
+# expect: missing_model.yaml:3:1:
 osprey_problem: 1
 horizon: 50
 duration: 3.0

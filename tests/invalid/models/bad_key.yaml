@@ -5,3 +5,5 @@ tip_link: base_link
 rotor_default: {thrust_constant: 1.4e-5}
 rotors:
   - {position: [0.25, 0, 0], spin: 1}
+# expect: bad_key.yaml:5:1: unknown key 'rotor_default'
+# expect: did you mean 'rotor_defaults'?

@@ -1,4 +1,5 @@
 # expect: a problem file must start with 'osprey_problem: 1'
+# expect: no_version.yaml:3:1:
 name: no_version
 model: {plugin: quadrotor_arm, params: {model: ../../../configs/models/quadrotor_arm.yaml}}
 horizon: 50

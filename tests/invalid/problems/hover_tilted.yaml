@@ -1,4 +1,5 @@
 # expect: 'hover': no controls hold this state at rest
+# expect: hover_tilted.yaml:10:29:
 osprey_problem: 1
 model: {plugin: quadrotor_arm, params: {model: ../../../configs/models/quadrotor_arm.yaml}}
 horizon: 50
