@@ -6,7 +6,7 @@
 #include "osprey/framework/text.hpp"
 #include "osprey/framework/yaml_document.hpp"
 #include "osprey/framework/yaml_value.hpp"
-#include "osprey/ocp/problem_file.hpp"
+#include "osprey/ocp/hover.hpp"
 
 namespace osprey::ocp::detail {
 
