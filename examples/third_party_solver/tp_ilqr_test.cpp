@@ -11,6 +11,13 @@
 
 using osprey::conformance::ControlBounds;
 
+#ifdef TP_ILQR_COUNT_ALLOCATIONS
+#include <osprey/testing/allocation_counter.hpp>
+// Turns IterationsDoNotAllocate on: every heap allocation of the process is counted.
+[[maybe_unused]] static const bool kCounting =
+    (osprey::conformance::set_allocation_counter(&osprey::testing::allocation_count), true);
+#endif
+
 // tp_ilqr does not enforce control bounds: the suite skips its bound checks.
 OSPREY_INSTANTIATE_SOLVER_CONFORMANCE(TpIlqr, {.plugin = "tp_ilqr",
                                                .bounds = ControlBounds::Ignored,

@@ -3,6 +3,13 @@
 // reports a scripted status, so it does not solve anything the suite could check.
 #include "osprey/testing/solver_conformance.hpp"
 
+#ifdef OSPREY_COUNT_ALLOCATIONS
+#include "osprey/testing/allocation_counter.hpp"
+// IterationsDoNotAllocate counts every heap allocation (malloc and so operator new and Eigen).
+[[maybe_unused]] static const bool kCounting =
+    (osprey::conformance::set_allocation_counter(&osprey::testing::allocation_count), true);
+#endif
+
 using osprey::conformance::ControlBounds;
 
 OSPREY_INSTANTIATE_SOLVER_CONFORMANCE(StagewiseNewton,
