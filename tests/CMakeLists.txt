@@ -109,15 +109,19 @@ if(TARGET osprey_dynamics_conformance)
   gtest_discover_tests(osprey_dynamics_conformance_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 endif()
 
-# Every invalid graph in graphs/invalid/ must fail `osprey check` with exit code 2 and the message
-# in its first line: "# expect: <fragment>".
-file(GLOB OSPREY_INVALID_GRAPHS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/graphs/invalid/*.yaml)
-foreach(graph ${OSPREY_INVALID_GRAPHS})
-  get_filename_component(stem ${graph} NAME_WE)
-  add_test(NAME invalid_graph.${stem}
-           COMMAND ${CMAKE_COMMAND} -DOSPREY=$<TARGET_FILE:osprey> -DGRAPH=${graph}
-                   -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_invalid_graph.cmake)
-  set_tests_properties(invalid_graph.${stem} PROPERTIES LABELS integration)
+# Invalid input, one folder per format under invalid/ (graphs, problems, models, markers, cameras,
+# scenarios): every file must make the `osprey` command for its format exit with code 2 and a
+# message containing each of its "# expect: <fragment>" lines (invalid/check_invalid.cmake).
+foreach(format graphs problems models markers cameras scenarios)
+  file(GLOB fixtures CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/invalid/${format}/*.yaml)
+  foreach(fixture ${fixtures})
+    get_filename_component(stem ${fixture} NAME_WE)
+    add_test(NAME invalid.${format}.${stem}
+             COMMAND ${CMAKE_COMMAND} -DOSPREY=$<TARGET_FILE:osprey> -DFORMAT=${format} -DFIXTURE=${fixture}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPLUGINS=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/invalid/check_invalid.cmake)
+    set_tests_properties(invalid.${format}.${stem} PROPERTIES LABELS integration)
+  endforeach()
 endforeach()
 
 # The installed SDK builds and runs a third-party plugin (examples/third_party_plugin/).
@@ -149,12 +153,12 @@ if(TARGET osprey_dynamics_conformance AND TARGET osprey_allocation_counter)
 endif()
 
 # Vision (issue 7): led_markers, the cameras and `osprey vision` on synthetic images rendered by
-# osprey_led_model (plugins/led_markers/model).
+# osprey::vision (framework/vision).
 file(GLOB OSPREY_VISION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/vision_*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/integration/led_markers_*_test.cpp)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 add_executable(osprey_vision_tests ${OSPREY_VISION_TEST_SOURCES})
-target_link_libraries(osprey_vision_tests PRIVATE osprey_led_model osprey_framework osprey_compile_options
+target_link_libraries(osprey_vision_tests PRIVATE osprey_vision osprey_framework osprey_compile_options
                       GTest::gtest_main nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(osprey_vision_tests PRIVATE
   OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -8,6 +8,7 @@
 #include "osprey/framework/text.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/message.hpp"
+#include "param_checks.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
@@ -190,6 +191,7 @@ Value check_param(ParamCheck& c) {
     case ParamType::Map:
       if (!c.v.is_map()) c.type_error("a map");
       return c.v;
+    case ParamType::VectorList: return detail::check_vector_list(c.s, c.v, c.at, c.errors);
     case ParamType::Plugin: return check_plugin(c);
   }
   return c.v;
@@ -235,7 +237,9 @@ Value validate_params(const Value& value, const std::vector<ParamSpec>& schema, 
                  loader,
                  errors,
                  where_of(*given, owner_where) + ": parameter '" + s.name + "' of " + owner};
-    out.set(s.name, check_param(c));
+    Value checked = check_param(c);
+    detail::check_multiples(s, *given, c.at, errors);
+    out.set(s.name, std::move(checked));
   }
   return out;
 }
