@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "osprey/format.hpp"
 #include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
@@ -49,11 +50,9 @@ std::string deployment_text(const ValidatedGraph& g) {
   for (const Bridge& b : g.bridges)
     out += "    " + b.connection.from.str() + " (" + b.from_process + ") -> " + b.connection.to.str() + " (" +
            b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "  heartbeats every %g s on %s, a peer is lost after %g s\n",
-                d.failsafe.heartbeat_period_s, dds::link_topic(g.spec.name, d.vehicle_id).c_str(),
-                d.failsafe.timeout_s);
-  out += buf;
+  out += "  heartbeats every " + format_significant(d.failsafe.heartbeat_period_s) + " s on " +
+         dds::link_topic(g.spec.name, d.vehicle_id) + ", a peer is lost after " +
+         format_significant(d.failsafe.timeout_s) + " s\n";
   if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
   if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
   if (d.failsafe.command)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "osprey/format.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/value.hpp"
 
@@ -57,11 +58,7 @@ struct Scenario {
   std::string success_key = "success";
 };
 
-std::string yaml_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string yaml_number(double v) { return format_significant(v, 9); }
 
 /// A scalar or a flow list as override text.
 std::string override_text(const Value& v) {
@@ -191,12 +188,7 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-std::string cell(double v, int digits = 3) {
-  if (std::isnan(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+std::string cell(double v, int digits = 3) { return std::isnan(v) ? "-" : format_fixed(v, digits); }
 
 struct Args {
   std::string file;

@@ -1,8 +1,8 @@
 #include "link_monitor.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
+#include "osprey/format.hpp"
 #include "osprey/framework/dds/heartbeat.hpp"
 #include "osprey/messages/vector.hpp"
 
@@ -22,11 +22,7 @@ QosSpec heartbeat_qos() {
 
 const char* mode_name(std::int32_t mode) { return mode == Heartbeat::kHold ? "hold" : "normal"; }
 
-std::string seconds(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", s);
-  return buf;
-}
+std::string seconds(double s) { return format_fixed(s, 3); }
 
 }  // namespace
 
