@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "../tests/support/paths.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
@@ -29,10 +30,7 @@ constexpr double kDt = 0.01;  // [s], the NMPC step of the paper's experiments
 constexpr int kStates = 64;   // distinct states cycled through, so no branch pattern is learnt
 constexpr unsigned kSeed = 20240607;
 
-fs::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 

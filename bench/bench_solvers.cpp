@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "../tests/support/paths.hpp"
 #include "osprey/families/solver.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/standalone_context.hpp"
@@ -31,10 +32,7 @@ using SteadyClock = std::chrono::steady_clock;
 constexpr int kDdpIterationsPerSolve = 10;  // grasp.yaml needs ~30 cold, so 10 never converge
 constexpr int kGaussNewtonIterationsPerSolve = 5;
 
-fs::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 fs::path problem_file(const std::string& stem) { return source_dir() / "configs" / "problems" / (stem + ".yaml"); }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/graph_run.hpp"
 #include "osprey/component.hpp"
 #include "osprey/context.hpp"
 #include "osprey/framework/graph.hpp"
@@ -59,8 +60,6 @@ class HarnessContext final : public Context {
   std::string output_dir_;
   RecordingLogger logger_;
 };
-
-inline std::filesystem::path built_plugins() { return std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"; }
 
 /// One node of plugin `plugin` with parameters `params_yaml` (a YAML map), configured.
 /// Throws InputError when validation or configuration rejects the parameters.

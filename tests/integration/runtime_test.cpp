@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 
+#include "../support/graph_run.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
@@ -11,25 +12,6 @@
 
 namespace osprey::test {
 namespace {
-
-PluginLoader mock_loader() { return PluginLoader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}); }
-
-RunResult run_graph(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
-                    const std::filesystem::path& out = {}, bool real_time = false) {
-  auto loader = mock_loader();
-  RunOptions options;
-  options.output_dir = out;
-  options.log_to_stderr = false;
-  options.real_time = real_time;
-  Runtime runtime(validate_graph(parse_graph(file, overrides), loader), loader, options);
-  return runtime.run();
-}
-
-const Value& report(const RunResult& r, const std::string& node, const std::string& key) {
-  const Value* n = r.reports.find(node);
-  if (!n || !n->find(key)) throw std::runtime_error("no report " + node + "." + key);
-  return *n->find(key);
-}
 
 TEST(Runtime, SimTimeStepsEachNodeAtItsRate) {
   TempDir dir;
@@ -66,8 +48,7 @@ nodes:
 connections:
   - {from: src.out, to: sink.in}
 )");
-  auto loader = mock_loader();
-  ValidatedGraph graph = validate_graph(parse_graph(g), loader);
+  ValidatedGraph graph = validate_graph(parse_graph(g), built_plugin_loader());
   ASSERT_EQ(graph.step_order.size(), 2u);
   EXPECT_EQ(graph.nodes[static_cast<std::size_t>(graph.step_order[0])].spec->name, "src");
   EXPECT_TRUE(run_graph(g).success);

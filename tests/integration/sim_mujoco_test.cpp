@@ -9,9 +9,10 @@
 
 #include <array>
 #include <cmath>
-#include <sstream>
 
+#include "../support/graph_run.hpp"
 #include "osprey/component.hpp"
+#include "osprey/format.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/recorder.hpp"
@@ -36,15 +37,6 @@ constexpr double kG = 9.81;
 
 std::string quadrotor_yaml() { return source_path("configs/models/quadrotor.yaml").string(); }
 std::string quadrotor_arm_yaml() { return source_path("configs/models/quadrotor_arm.yaml").string(); }
-
-std::string list(const Eigen::VectorXd& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << '[';
-  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-  s << ']';
-  return s.str();
-}
 
 /// The host services a node gets, for a node stepped by hand.
 class TestContext final : public Context {
@@ -93,10 +85,7 @@ class TestContext final : public Context {
 
 /// Shared by every test: the plugin libraries stay loaded for the whole process, so that an
 /// exception a plugin threw can still be read after the node that threw it is gone.
-PluginLoader& loader() {
-  static PluginLoader instance({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
-  return instance;
-}
+PluginLoader& loader() { return built_plugin_loader(); }
 
 /// One sim_mujoco node, its inputs driven and its outputs read by the test.
 class Sim : public PortOwner {
@@ -270,8 +259,8 @@ TEST(SimMujoco, FrameworkHoverControlsHoldTheArmVehicle) {
   const Eigen::VectorXd r = model.neutral_state().r;
   const Eigen::VectorXd u = model.hover_controls(data, r);
   const Eigen::VectorXd speeds = u.head(4).cwiseSqrt();
-  Sim sim("model: " + quadrotor_arm_yaml() + ", initial_position: [0, 0, 1], initial_rotor_speeds: " + list(speeds) +
-          ", " + kBare);
+  Sim sim("model: " + quadrotor_arm_yaml() +
+          ", initial_position: [0, 0, 1], initial_rotor_speeds: " + format_exact_list(speeds) + ", " + kBare);
   sim.rotors(u.head(4));
   sim.joints(msg::JointControlMode::kPosition, r, u.tail(2));
   double worst = 0;
@@ -399,10 +388,10 @@ struct GraspSetup {
   /// sim_mujoco params with the object's centre (its grasp point) `offset` from the tip.
   std::string params(const Eigen::Vector3d& offset) const {
     const Eigen::Vector3d stand = tip + offset - Eigen::Vector3d(0, 0, 0.03);
-    return "model: " + quadrotor_arm_yaml() + ", initial_position: " + list(base) +
-           ", initial_joint_positions: " + list(r) +
-           ", start_in_hover: true, object_size: [0.05, 0.05, 0.06], object_mass: 0.1, stand_position: " + list(stand) +
-           ", gripper_travel_time: 0.1, grasp_tolerance: 0.02, " + kQuiet;
+    return "model: " + quadrotor_arm_yaml() + ", initial_position: " + format_exact_list(base) +
+           ", initial_joint_positions: " + format_exact_list(r) +
+           ", start_in_hover: true, object_size: [0.05, 0.05, 0.06], object_mass: 0.1, stand_position: " +
+           format_exact_list(stand) + ", gripper_travel_time: 0.1, grasp_tolerance: 0.02, " + kQuiet;
   }
 };
 
@@ -608,15 +597,6 @@ TEST(SimMujoco, WindPushesTheVehicle) {
 }
 
 // ---- determinism and failures ------------------------------------------------------------------
-
-RunResult run_graph(const std::filesystem::path& file, const std::vector<std::string>& overrides,
-                    const std::filesystem::path& out = {}) {
-  RunOptions options;
-  options.output_dir = out;
-  options.log_to_stderr = false;
-  Runtime runtime(validate_graph(parse_graph(file, overrides), loader()), loader(), options);
-  return runtime.run();
-}
 
 TEST(SimMujoco, SameSeedGivesByteIdenticalRecordings) {
   const auto graph = source_path("configs/graphs/sim_plant_hover.yaml");

@@ -11,18 +11,10 @@
 namespace osprey::test {
 namespace {
 
-nlohmann::json run_graph(const std::string& graph, const std::filesystem::path& out, const std::string& sets,
-                         CommandResult* result = nullptr) {
-  const CommandResult r = run_cli("run " + source_path(graph).string() + " --out " + out.string() + " " + sets);
-  if (result) *result = r;
-  const std::string text = read_file(out / "summary.json");
-  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
-}
-
 TEST(SimPickAndPlace, ManualBaselinePicksAndPlacesInClosedLoop) {
   TempDir dir;
   CommandResult r;
-  const nlohmann::json s = run_graph("configs/graphs/sim_pick_and_place_manual.yaml", dir.path(), "", &r);
+  const nlohmann::json s = run_graph_cli("configs/graphs/sim_pick_and_place_manual.yaml", dir.path(), "", &r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(s["success"], true) << s.dump(2);
   EXPECT_EQ(s["grasped"], true);
@@ -43,10 +35,10 @@ TEST(SimPickAndPlace, ManualBaselinePicksAndPlacesInClosedLoop) {
 TEST(SimPickAndPlace, NmpcGraspsAtTheFirstArrivalDespiteMassMismatch) {
   TempDir dir;
   CommandResult r;
-  const nlohmann::json s = run_graph("configs/graphs/sim_pick_and_place.yaml", dir.path(),
-                                     "--set plant.mass_scale=1.1 --set plant.base_com_offset=[0.01,-0.01,0.005] "
-                                     "--set plant.rotor_noise=0.02",
-                                     &r);
+  const nlohmann::json s = run_graph_cli("configs/graphs/sim_pick_and_place.yaml", dir.path(),
+                                         "--set plant.mass_scale=1.1 --set plant.base_com_offset=[0.01,-0.01,0.005] "
+                                         "--set plant.rotor_noise=0.02",
+                                         &r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(s["success"], true) << s.dump(2);
   EXPECT_LT(s["time_to_grasp_s"].get<double>(), 3.5) << s.dump(2);
@@ -60,10 +52,12 @@ TEST(SimPickAndPlace, NmpcGraspsAtTheFirstArrivalDespiteMassMismatch) {
 
 TEST(SimPickAndPlace, TheSameSeedGivesAByteIdenticalLog) {
   TempDir a, b, c;
-  run_graph("configs/graphs/sim_pick_and_place_manual.yaml", a.path(), "--duration 4 --set plant.wind_gust_std=0.3");
-  run_graph("configs/graphs/sim_pick_and_place_manual.yaml", b.path(), "--duration 4 --set plant.wind_gust_std=0.3");
-  run_graph("configs/graphs/sim_pick_and_place_manual.yaml", c.path(),
-            "--duration 4 --set plant.wind_gust_std=0.3 --set seed=2");
+  run_graph_cli("configs/graphs/sim_pick_and_place_manual.yaml", a.path(),
+                "--duration 4 --set plant.wind_gust_std=0.3");
+  run_graph_cli("configs/graphs/sim_pick_and_place_manual.yaml", b.path(),
+                "--duration 4 --set plant.wind_gust_std=0.3");
+  run_graph_cli("configs/graphs/sim_pick_and_place_manual.yaml", c.path(),
+                "--duration 4 --set plant.wind_gust_std=0.3 --set seed=2");
   int compared = 0;
   for (const auto& e : std::filesystem::directory_iterator(a.path() / "log")) {
     const std::string name = e.path().filename().string();

@@ -19,9 +19,7 @@ namespace {
 constexpr const char* kGraph = "configs/graphs/sim_pick_and_place_vision.yaml";
 
 nlohmann::json run_graph(const std::filesystem::path& out, const std::string& sets, CommandResult& result) {
-  result = run_cli("run " + source_path(kGraph).string() + " --out " + out.string() + " " + sets);
-  const std::string text = read_file(out / "summary.json");
-  return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+  return run_graph_cli(kGraph, out, sets, &result);
 }
 
 Eigen::Vector3d vector_at(const TopicLog& log, std::size_t row, const std::string& field) {

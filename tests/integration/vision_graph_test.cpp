@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "../support/graph_run.hpp"
 #include "node_harness.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/recorder.hpp"
@@ -19,20 +20,6 @@ namespace {
 
 std::string path_yaml(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
-RunResult run_graph(const std::filesystem::path& file, const std::filesystem::path& out) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
-  RunOptions options;
-  options.output_dir = out;
-  options.log_to_stderr = false;
-  Runtime runtime(validate_graph(parse_graph(file), loader), loader, options);
-  return runtime.run();
-}
-
-const Value& report(const RunResult& r, const std::string& node, const std::string& key) {
-  const Value* n = r.reports.find(node);
-  if (!n || !n->find(key)) throw std::runtime_error("no report " + node + "." + key);
-  return *n->find(key);
-}
 std::int64_t report_int(const RunResult& r, const std::string& node, const std::string& key) {
   return report(r, node, key).as_int();
 }
@@ -74,7 +61,7 @@ connections:
   - {from: camera.frame, to: vision.frame}
 record: [vision.detection, vision.object_pose_camera]
 )");
-  const RunResult r = run_graph(graph, dir.path() / "out");
+  const RunResult r = run_graph(graph, {}, dir.path() / "out");
   ASSERT_TRUE(r.success) << r.stop_reason;
   EXPECT_EQ(report_int(r, "camera", "frames"), 30);
   EXPECT_EQ(report_int(r, "vision", "frames"), 30);
@@ -134,7 +121,7 @@ connections:
   - {from: camera.frame, to: vision.frame}
 record: [vision.detection]
 )");
-  const RunResult r = run_graph(graph, dir.path() / "out");
+  const RunResult r = run_graph(graph, {}, dir.path() / "out");
   ASSERT_TRUE(r.success) << r.stop_reason;
   EXPECT_EQ(report_int(r, "camera", "frames"), 4);
   EXPECT_EQ(report_int(r, "vision", "detected"), 4);

@@ -19,6 +19,7 @@
 #include "osprey/multibody/model.hpp"
 #include "osprey/ocp/residuals.hpp"
 
+#include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
 #ifndef OSPREY_SOURCE_DIR
@@ -31,10 +32,7 @@
 namespace osprey {
 namespace {
 
-std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 struct Case {
   std::string solver_params;

@@ -12,6 +12,7 @@
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 
+#include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
 #ifndef OSPREY_SOURCE_DIR
@@ -21,10 +22,7 @@
 namespace osprey::multibody {
 namespace {
 
-std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 class MultibodyAllocation : public ::testing::TestWithParam<std::string> {};
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "../support/paths.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
@@ -24,10 +25,7 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 struct Drift {
   double energy = 0.0;    // max |E_k - E_0| / E_0

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "../support/paths.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
@@ -25,10 +26,7 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 
 double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 

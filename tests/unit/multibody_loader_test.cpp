@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/paths.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 
@@ -15,10 +16,7 @@
 namespace osprey::multibody {
 namespace {
 
-std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("OSPREY_SOURCE_DIR")) return env;
-  return OSPREY_SOURCE_DIR;
-}
+using osprey::test::source_dir;
 std::filesystem::path shipped(const std::string& file) { return source_dir() / "configs/models" / file; }
 std::filesystem::path test_data(const std::string& file) { return source_dir() / "tests/data/models" / file; }
 
