@@ -49,7 +49,7 @@ nodes:
     plugin: pick_and_place
     rate: 50
     params:
-      model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
+      model: ../models/quadrotor_arm.yaml
       cruise_height: 1.0
       approach_duration_s: 2.6       # planned approach: the tip at the grasp point 2.6 s after it starts
       grasp_tolerance_m: 0.015       # inside the gripper's own 2 cm (plant.grasp_tolerance)

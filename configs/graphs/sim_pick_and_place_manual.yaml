@@ -11,7 +11,7 @@ nodes:
     plugin: manual_reference
     rate: 50
     params:
-      model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
+      model: ../models/quadrotor_arm.yaml
 connections:
   - {from: estimator.state, to: planner.state}
   - {from: planner.reference, to: controller.reference}

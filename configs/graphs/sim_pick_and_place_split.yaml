@@ -14,7 +14,7 @@ nodes:
     plugin: link_failsafe
     rate: 250
     params:
-      model: {plugin: quadrotor_arm, params: {model: ../models/quadrotor_arm.yaml}}
+      model: ../models/quadrotor_arm.yaml
 connections:
   - {from: planner.reference, to: failsafe.ground_reference, depth: 8}
   - {from: failsafe.reference, to: controller.reference, replace: true}

@@ -17,8 +17,8 @@ namespace {
 constexpr Time kPeriod = 4'000'000;  // 250 Hz
 
 std::string params(const std::string& extra = "") {
-  return "{model: {plugin: quadrotor_arm, params: {model: " + std::string(OSPREY_SOURCE_DIR) +
-         "/configs/models/quadrotor_arm.yaml}}, timeout_s: 0.5" + extra + "}";
+  return "{model: " + std::string(OSPREY_SOURCE_DIR) + "/configs/models/quadrotor_arm.yaml, timeout_s: 0.5" + extra +
+         "}";
 }
 
 msg::MultibodyState tilted_moving_state() {

@@ -10,7 +10,7 @@ nodes:
     plugin: mock_manipulator
     rate: 100
     params:
-      model: {plugin: quadrotor_arm, params: {model: ../../../configs/models/quadrotor_arm.yaml}}
+      model: ../../../configs/models/quadrotor_arm.yaml
       initial_position: [-1.5, 0.0, 1.0]
       initial_joints: [1.309, 0.0]
       object_position: [0.0, 0.0, 0.9]
@@ -25,7 +25,7 @@ nodes:
     plugin: pick_and_place
     rate: 50
     params:
-      model: {plugin: quadrotor_arm, params: {model: ../../../configs/models/quadrotor_arm.yaml}}
+      model: ../../../configs/models/quadrotor_arm.yaml
       cruise_height: 1.0
       place_position: [0.0, 1.0, 0.9]
       land_position: [-1.0, 1.0, 0.6]
