@@ -27,9 +27,10 @@
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace osprey::camera_synthetic {
 namespace {
@@ -72,15 +73,15 @@ struct Track {
   /// A multibody state x = (p, quat wxyz, r, omega, nu, r_dot) with V = (omega, nu) body-fixed at
   /// the base link: the pose and its velocity in world axes, no differencing.
   void add(const msg::MultibodyState& m) {
-    if (!m.valid || m.x.size() < 13 || (m.x.size() - 13) % 2 != 0 || !m.x.allFinite()) return;
+    if (!m.valid || !is_flat_state_size(m.x.size()) || !m.x.allFinite()) return;
     if (valid && m.stamp <= stamp) return;
-    const Eigen::Index n = (m.x.size() - 13) / 2;
-    const Eigen::Vector4d q = m.x.segment<4>(3);
+    const ConstStateView x(m.x);
+    const Eigen::Vector4d q = x.quaternion();
     if (q.norm() < 0.5) return;
     const Eigen::Vector4d u = q.normalized();
-    pose = Pose{geometry::rotation_from_wxyz(u[0], u[1], u[2], u[3]), m.x.head<3>()};
-    omega = pose.R * m.x.segment<3>(7 + n);
-    velocity = pose.R * m.x.segment<3>(10 + n);
+    pose = Pose{geometry::rotation_from_wxyz(u[0], u[1], u[2], u[3]), x.position()};
+    omega = pose.R * x.angular_velocity();
+    velocity = pose.R * x.linear_velocity();
     valid = true;
     stamp = m.stamp;
   }
@@ -188,17 +189,8 @@ class CameraSynthetic final : public osprey::HardwareDriver {
     for (std::size_t i = 0; i < lights.size(); i += 3) lights_.emplace_back(lights[i], lights[i + 1], lights[i + 2]);
     light_radius_ = p.get_double("light_radius");
     light_flux_ = p.get_double("light_relative_flux");
-    const std::string& model = p.get_string("model");
-    if (!model.empty()) {
-      std::filesystem::path file = model;
-      const SourceLocation& where = p.where("model");
-      if (file.is_relative() && where.known() && where.line > 0)
-        file = std::filesystem::path(where.file).parent_path() / file;
-      try {
-        model_.emplace(mb::load_model(file.string()));
-      } catch (const mb::ModelError& e) {
-        throw InputError(where, std::string("parameter 'model': ") + e.what());
-      }
+    if (!p.get_string("model").empty()) {
+      model_.emplace(mb::model_from_param(p));
       data_.emplace(model_->create_data());
       arm_radius_ = p.get_double("arm_link_radius");
     }

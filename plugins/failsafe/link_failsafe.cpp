@@ -7,16 +7,17 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
 
@@ -27,12 +28,6 @@ using osprey::to_seconds;
 using osprey::msg::ReferenceTrajectory;
 
 enum Status : int { kStartup = 0, kPass = 1, kHold = 2, kLand = 3 };
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
 
 class LinkFailsafe final : public osprey::Component {
  public:
@@ -46,8 +41,8 @@ class LinkFailsafe final : public osprey::Component {
         "hover at the estimated state (or lands) until a resume command";
     d.default_rate_hz = 250.0;
     d.params = {
-        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
-            .describe("dynamics model for the hover controls of the hold (the plant's URDF)"),
+        osprey::NestedModel::model_param("model YAML (URDF + rotors) for the hover controls of the hold: the plant's"),
+        osprey::NestedModel::dynamics_model_param(),
         ParamSpec::real("timeout_s", 0.5)
             .range(1e-3, 60)
             .describe(
@@ -78,8 +73,9 @@ class LinkFailsafe final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    model_context_ = context().child("model");
-    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
+    osprey::NestedModel nested = osprey::NestedModel::create(context(), p);
+    model_context_ = std::move(nested.context);
+    model_ = std::move(nested.model);
     timeout_ = osprey::from_seconds(p.get_double("timeout_s"));
     const std::string action = p.get_string("action");
     if (action != "hold" && action != "land")
@@ -214,10 +210,11 @@ class LinkFailsafe final : public osprey::Component {
     }
     reference_out_.publish(std::move(ref));
     context().logger().warn(std::string("link lost (last heartbeat ") +
-                            (hb_age >= 0 ? fmt(hb_age) + " s ago" : "never") + ", last reference " +
-                            (ref_age >= 0 ? fmt(ref_age) + " s ago" : "never") +
-                            "): " + (land_ ? "landing from" : "holding at") + " (" + fmt(x[0]) + ", " + fmt(x[1]) +
-                            ", " + fmt(x[2]) + ") until a resume command");
+                            (hb_age >= 0 ? osprey::format_fixed(hb_age, 3) + " s ago" : "never") + ", last reference " +
+                            (ref_age >= 0 ? osprey::format_fixed(ref_age, 3) + " s ago" : "never") +
+                            "): " + (land_ ? "landing from" : "holding at") + " (" + osprey::format_fixed(x[0], 3) +
+                            ", " + osprey::format_fixed(x[1], 3) + ", " + osprey::format_fixed(x[2], 3) +
+                            ") until a resume command");
   }
 
   osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference"};

@@ -29,10 +29,11 @@
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/multibody/flat_state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/reference_sampler.hpp"
+#include "osprey/state_view.hpp"
 #include "rotor_allocation.hpp"
 
 namespace osprey::feedback_linearization {
@@ -120,11 +121,7 @@ class FeedbackLinearization final : public osprey::Controller {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    try {
-      model_.emplace(mb::load_model(p.get_string("model")), Vector3d(0, 0, -p.get_double("gravity")));
-    } catch (const mb::ModelError& e) {
-      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
-    }
+    model_.emplace(mb::model_from_param(p, Vector3d(0, 0, -p.get_double("gravity"))));
     const mb::Model& m = *model_;
     n_ = m.num_joints();
     nr_ = m.num_rotors();
@@ -195,11 +192,11 @@ class FeedbackLinearization final : public osprey::Controller {
     }
     const mb::Model& m = *model_;
     mb::Data& data = *data_;
-    const double* x = s->x.data();
-    const Vector3d p(x[0], x[1], x[2]);
-    const Matrix3d R = osprey::geometry::rotation_from_wxyz(x[3], x[4], x[5], x[6]);
-    for (int j = 0; j < n_; ++j) r_[j] = x[7 + j];
-    for (int i = 0; i < nv_; ++i) v_[i] = x[7 + n_ + i];
+    const osprey::ConstStateView x(s->x);
+    const Vector3d p = x.position();
+    const Matrix3d R = x.rotation();
+    r_ = x.joints();
+    v_ = x.velocity();
     const Vector3d omega = v_.head<3>();
     const Vector3d v_world = R * v_.segment<3>(3);
     last_r_ = r_;
@@ -216,16 +213,17 @@ class FeedbackLinearization final : public osprey::Controller {
         log().info("no reference yet: holding the first state's position, level");
       }
       sample_.x.setZero();
-      sample_.x.head<3>() = hold_p_;
-      sample_.x[3] = std::cos(0.5 * hold_yaw_);
-      sample_.x[6] = std::sin(0.5 * hold_yaw_);
-      sample_.x.segment(7, n_) = r_;
+      osprey::StateView hold(sample_.x);
+      hold.position() = hold_p_;
+      hold.quaternion() << std::cos(0.5 * hold_yaw_), 0.0, 0.0, std::sin(0.5 * hold_yaw_);
+      hold.joints() = r_;
       sample_.vdot.setZero();
     }
-    const Vector3d p_ref = sample_.x.head<3>();
-    const Matrix3d R_ref = osprey::geometry::rotation_from_wxyz(sample_.x[3], sample_.x[4], sample_.x[5], sample_.x[6]);
-    r_ref_ = sample_.x.segment(7, n_);
-    v_ref_ = sample_.x.segment(7 + n_, nv_);
+    const osprey::ConstStateView x_ref(sample_.x);
+    const Vector3d p_ref = x_ref.position();
+    const Matrix3d R_ref = x_ref.rotation();
+    r_ref_ = x_ref.joints();
+    v_ref_ = x_ref.velocity();
     const Vector3d omega_ref = v_ref_.head<3>();
     const Vector3d v_ref_world = R_ref * v_ref_.segment<3>(3);
 
@@ -308,7 +306,7 @@ class FeedbackLinearization final : public osprey::Controller {
  private:
   bool usable(const osprey::msg::MultibodyState& s, osprey::Time t) const {
     if (!s.valid || s.x.size() != nx_ || t - s.stamp > state_timeout_ || !s.x.allFinite()) return false;
-    return s.x.segment<4>(3).squaredNorm() > 1e-18;
+    return osprey::ConstStateView(s.x).quaternion().squaredNorm() > 1e-18;
   }
 
   void read_references(osprey::Time t) {

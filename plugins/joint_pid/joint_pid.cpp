@@ -35,10 +35,11 @@
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/multibody/flat_state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/reference_sampler.hpp"
+#include "osprey/state_view.hpp"
 
 namespace osprey::joint_pid {
 namespace {
@@ -92,11 +93,7 @@ class JointPid final : public osprey::Controller {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    try {
-      model_.emplace(mb::load_model(p.get_string("model")));
-    } catch (const mb::ModelError& e) {
-      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
-    }
+    model_.emplace(mb::model_from_param(p));
     const mb::Model& m = *model_;
     n_ = m.num_joints();
     if (n_ == 0) throw osprey::InputError(p.where("model"), "parameter 'model': the model has no joints to control");
@@ -255,10 +252,10 @@ class JointPid final : public osprey::Controller {
     const Eigen::Index N = static_cast<Eigen::Index>(ref.horizon());
     const auto [k, alpha] = osprey::locate(ref, t);
     const Eigen::Index b = std::min(k + 1, N);
-    r_ref_ = (1 - alpha) * ref.states.segment(k * nx + 7, n_) + alpha * ref.states.segment(b * nx + 7, n_);
+    const osprey::ConstStateView x_k(ref.states.segment(k * nx, nx)), x_b(ref.states.segment(b * nx, nx));
+    r_ref_ = (1 - alpha) * x_k.joints() + alpha * x_b.joints();
     if (k < N) {
-      const Eigen::Index offset = 7 + n_ + 6;
-      rd_ref_ = (1 - alpha) * ref.states.segment(k * nx + offset, n_) + alpha * ref.states.segment(b * nx + offset, n_);
+      rd_ref_ = (1 - alpha) * x_k.joint_velocities() + alpha * x_b.joint_velocities();
     } else {
       rd_ref_.setZero();  // after the end: x_N at rest
     }

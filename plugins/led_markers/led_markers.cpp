@@ -27,6 +27,7 @@
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 #include "pattern_pose.hpp"
 #include "pose_tracker.hpp"
 
@@ -241,7 +242,9 @@ class LedMarkers final : public osprey::Vision {
   void DoStep(osprey::Time) override {
     while (auto v = vehicle_.take()) add_vehicle_pose(v->stamp, v->position, v->orientation);
     while (auto s = vehicle_state_.take()) {
-      if (s->valid && s->x.size() >= 13) add_vehicle_pose(s->stamp, s->x.head<3>(), s->x.segment<4>(3));
+      if (!s->valid || !osprey::is_flat_state_size(s->x.size())) continue;
+      const osprey::ConstStateView x(s->x);
+      add_vehicle_pose(s->stamp, x.position(), x.quaternion());
     }
     while (auto f = frame_.take()) process(*f);
   }

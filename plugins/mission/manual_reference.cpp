@@ -20,6 +20,7 @@
 #include "osprey/nested_model.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -27,14 +28,8 @@ using osprey::Time;
 using osprey::msg::ManipulationGoal;
 using osprey::msg::PlannerStatus;
 
-/// Writes the level quaternion (w, x, y, z) of heading `yaw` into x[3..6].
-void set_level(Eigen::VectorXd& x, double yaw) {
-  if (x.size() < 7) return;
-  x[3] = std::cos(yaw / 2);
-  x[4] = 0.0;
-  x[5] = 0.0;
-  x[6] = std::sin(yaw / 2);
-}
+/// Sets the quaternion of `x` to the level attitude of heading `yaw`.
+void set_level(osprey::StateView x, double yaw) { x.quaternion() << std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2); }
 
 /// One minimum-jerk segment: base from p0 to p1 and joints from r0 to r1 in `duration` seconds.
 struct Segment {
@@ -55,8 +50,9 @@ class ManualReference final : public osprey::Component {
         "as minimum-jerk segments with scheduled speeds; answers the same goals as nmpc";
     d.default_rate_hz = 50.0;
     d.params = {
-        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
-            .describe("dynamics model: kinematics of the tip and the hover controls of the reference"),
+        osprey::NestedModel::model_param("model YAML (URDF + rotors): kinematics of the tip and the hover controls of "
+                                         "the reference"),
+        osprey::NestedModel::dynamics_model_param(),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
         ParamSpec::real("dt", 0.05).range(1e-3, 1.0).describe("stage spacing of the published reference [s]"),
         ParamSpec::reals("extended_joints", std::vector<double>{1.5707963267948966, 0.0})
@@ -81,7 +77,7 @@ class ManualReference final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
+    kin_ = osprey::NestedModel::create(context(), p, "tip_frame");
     if (!kin_.model->floating_base())
       throw osprey::InputError(p.where("model"), "manual_reference needs a floating-base model");
     n_ = kin_.model->nv() - 6;
@@ -133,8 +129,9 @@ class ManualReference final : public osprey::Component {
   /// World vector from the base origin to the tip at heading `yaw` with joints r, level.
   Eigen::Vector3d tip_offset(double yaw, const Eigen::VectorXd& r) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(kin_.model->nx());
-    set_level(x, yaw);
-    x.segment(7, n_) = r;
+    osprey::StateView level(x);
+    set_level(level, yaw);
+    level.joints() = r;
     Eigen::Vector3d p;
     Eigen::Matrix3d R;
     kin_.model->frame_pose(x, kin_.frame, p, R, *kin_.data);
@@ -146,11 +143,11 @@ class ManualReference final : public osprey::Component {
   }
 
   void plan(const ManipulationGoal& g, Time t) {
-    const Eigen::Vector3d p0 = x_.head<3>();
-    const Eigen::Quaterniond q(x_[3], x_[4], x_[5], x_[6]);
-    const Eigen::Vector3d fwd = q.normalized() * Eigen::Vector3d::UnitX();
+    const osprey::ConstStateView start(x_);
+    const Eigen::Vector3d p0 = start.position();
+    const Eigen::Vector3d fwd = start.orientation().normalized() * Eigen::Vector3d::UnitX();
     yaw_ = std::atan2(fwd.y(), fwd.x());
-    const Eigen::VectorXd r0 = x_.segment(7, n_);
+    const Eigen::VectorXd r0 = start.joints();
     std::vector<Segment> segs;
     const auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::VectorXd& ra,
                          const Eigen::VectorXd& rb, double duration) {
@@ -216,12 +213,13 @@ class ManualReference final : public osprey::Component {
       const double ds = tau >= 1.0 ? 0.0 : 30 * tau * tau * (1 - tau) * (1 - tau) / seg->duration;
       const Eigen::Vector3d p = seg->p0 + sv * (seg->p1 - seg->p0);
       const Eigen::Vector3d v = ds * (seg->p1 - seg->p0);
-      x.head<3>() = p;
-      set_level(x, yaw_);
-      x.segment(7, n_) = seg->r0 + sv * (seg->r1 - seg->r0);
-      x.segment(7 + n_, 3).setZero();
-      x.segment(10 + n_, 3) = R.transpose() * v;
-      x.segment(13 + n_, n_) = ds * (seg->r1 - seg->r0);
+      osprey::StateView stage(x);
+      stage.position() = p;
+      set_level(stage, yaw_);
+      stage.joints() = seg->r0 + sv * (seg->r1 - seg->r0);
+      stage.angular_velocity().setZero();
+      stage.linear_velocity() = R.transpose() * v;
+      stage.joint_velocities() = ds * (seg->r1 - seg->r0);
       m->states.segment(static_cast<Eigen::Index>(k) * nx, nx) = x;
       if (k < N) {
         rest = x;

@@ -6,13 +6,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/format.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/planning.hpp"
@@ -21,6 +21,7 @@
 #include "osprey/messages/vector.hpp"
 #include "osprey/nested_model.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -35,12 +36,6 @@ const char* phase_name(int p) {
   static const char* names[] = {"wait",  "take_off", "approach", "grasp", "retrieve",
                                 "place", "release",  "land",     "done",  "abort"};
   return p >= 0 && p <= kAbort ? names[p] : "?";
-}
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 Eigen::Vector3d vec3(const osprey::Params& p, const char* name) {
@@ -60,8 +55,8 @@ class PickAndPlace final : public osprey::Component {
         "safe hover on solver failure, a lost object, excessive tilt, a stale state or a timeout";
     d.default_rate_hz = 50.0;
     d.params = {
-        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
-            .describe("dynamics model for the kinematics (tip position): the same URDF as the plant"),
+        osprey::NestedModel::model_param("model YAML (URDF + rotors) for the kinematics (tip position): the plant's"),
+        osprey::NestedModel::dynamics_model_param(),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
         ParamSpec::reals("grasp_offset", std::vector<double>{0.0, 0.0, 0.0})
             .length(3)
@@ -160,7 +155,7 @@ class PickAndPlace final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
+    kin_ = osprey::NestedModel::create(context(), p, "tip_frame");
     grasp_offset_ = vec3(p, "grasp_offset");
     cruise_height_ = p.get_double("cruise_height");
     takeoff_s_ = p.get_double("takeoff_duration_s");
@@ -206,7 +201,7 @@ class PickAndPlace final : public osprey::Component {
         paused_in_ = phase_;
       }
       context().logger().warn(std::string("link to the vehicle lost in ") + phase_name(paused_in_) +
-                              " (no heartbeat for " + fmt(to_seconds(t - last_link_)) +
+                              " (no heartbeat for " + osprey::format_significant(to_seconds(t - last_link_), 3) +
                               " s): paused; waiting for the link and a resume command");
     }
     if (vehicle_holds() || link_paused_) {
@@ -288,10 +283,10 @@ class PickAndPlace final : public osprey::Component {
         last_valid_state_ = t;
         Eigen::Matrix3d R;
         kin_.model->frame_pose(x_, kin_.frame, tip_pos_, R, *kin_.data);
-        const Eigen::Quaterniond q(x_[3], x_[4], x_[5], x_[6]);
-        const double c = std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
+        const osprey::ConstStateView state(x_);
+        const double c = std::clamp((state.orientation().normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);
         tilt_deg_ = std::acos(c) * 180.0 / M_PI;
-        speed_ = x_.segment(7 + kin_.model->nv() - 6 + 3, 3).norm();  // |nu|, the base's linear speed
+        speed_ = state.linear_velocity().norm();  // |nu|, the base's linear speed
       }
     }
     if (auto o = object_in_.latest()) {
@@ -373,27 +368,31 @@ class PickAndPlace final : public osprey::Component {
   void safety_checks(Time t) {
     max_tilt_seen_ = std::max(max_tilt_seen_, tilt_deg_);
     if (tilt_deg_ > max_tilt_deg_)
-      return abort(t, "tilt " + fmt(tilt_deg_) + " deg > max_tilt_deg " + fmt(max_tilt_deg_));
+      return abort(t, "tilt " + osprey::format_significant(tilt_deg_, 3) + " deg > max_tilt_deg " +
+                          osprey::format_significant(max_tilt_deg_, 3));
     if (to_seconds(t - last_valid_state_) > stale_s_)
-      return abort(t, "no valid state for " + fmt(to_seconds(t - last_valid_state_)) + " s");
+      return abort(t, "no valid state for " + osprey::format_significant(to_seconds(t - last_valid_state_), 3) + " s");
     if (to_seconds(t - phase_start_) > phase_timeout_s_)
-      return abort(t, std::string(phase_name(phase_)) + " timed out after " + fmt(phase_timeout_s_) + " s");
+      return abort(t, std::string(phase_name(phase_)) + " timed out after " +
+                          osprey::format_significant(phase_timeout_s_, 3) + " s");
     if (goal_sequence_ > 0 && planner_.goal_sequence == goal_sequence_ && planner_.state == PlannerStatus::kFailed)
       return abort(t, "the planner failed on goal " + std::to_string(goal_sequence_) + " (solver status " +
                           std::to_string(planner_.solver_status) + ")");
     // An object that drops off its stand before it is held is a failed grasp, not a target to chase.
     if ((phase_ == kApproach || phase_ == kGrasp) && !held_ && object_.z() < object_on_stand_.z() - lost_m_)
-      return abort(t, "the object fell off its stand (" + fmt(object_on_stand_.z() - object_.z()) + " m down)");
+      return abort(t, "the object fell off its stand (" +
+                          osprey::format_significant(object_on_stand_.z() - object_.z(), 3) + " m down)");
     if ((phase_ == kRetrieve || phase_ == kPlace) &&
         (!held_ || (object_ - (tip_pos_ - grasp_offset_)).norm() > lost_m_))
-      return abort(t,
-                   held_ ? "the object is " + fmt((object_ - (tip_pos_ - grasp_offset_)).norm()) + " m from the gripper"
-                         : "the gripper lost the object");
+      return abort(t, held_ ? "the object is " +
+                                  osprey::format_significant((object_ - (tip_pos_ - grasp_offset_)).norm(), 3) +
+                                  " m from the gripper"
+                            : "the gripper lost the object");
   }
 
   void enter(int phase, Time t) {
     context().logger().info(std::string("phase ") + phase_name(phase_) + " -> " + phase_name(phase) +
-                            " at t = " + fmt(to_seconds(t)) + " s");
+                            " at t = " + osprey::format_significant(to_seconds(t), 3) + " s");
     phase_ = phase;
     phase_start_ = t;
     corrections_ = 0;
@@ -457,17 +456,18 @@ class PickAndPlace final : public osprey::Component {
     if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
     mission_start_ = t;
     gripper(t, false);
-    home_ = x_.head<3>();
+    home_ = osprey::ConstStateView(x_).position();
     send_goal(t, ManipulationGoal::kBase, Eigen::Vector3d(home_.x(), home_.y(), cruise_height_), takeoff_s_);
     enter(kTakeOff, t);
   }
 
   void take_off(Time t) {
     const double arrived = since_arrival(t);
-    const double err = (x_.head<3>() - goal_target_).norm();
+    const double err = (osprey::ConstStateView(x_).position() - goal_target_).norm();
     if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) return start_approach(t);
     if (correct(t, arrived, ManipulationGoal::kBase)) return;
-    if (arrived > settle_s_) abort(t, "take-off: base " + fmt(err) + " m from the target after the planned arrival");
+    if (arrived > settle_s_)
+      abort(t, "take-off: base " + osprey::format_significant(err, 3) + " m from the target after the planned arrival");
   }
 
   void start_approach(Time t) {
@@ -506,8 +506,8 @@ class PickAndPlace final : public osprey::Component {
     }
     if (err >= grasp_tol_ && correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_)
-      abort(t,
-            "approach: tip " + fmt(err) + " m from the grasp point " + fmt(settle_s_) + " s after the planned arrival");
+      abort(t, "approach: tip " + osprey::format_significant(err, 3) + " m from the grasp point " +
+                   osprey::format_significant(settle_s_, 3) + " s after the planned arrival");
   }
 
   void grasp(Time t) {
@@ -543,7 +543,8 @@ class PickAndPlace final : public osprey::Component {
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_)
-      abort(t, "retrieve: tip " + fmt(tip_error_) + " m from the lift point after the planned arrival");
+      abort(t, "retrieve: tip " + osprey::format_significant(tip_error_, 3) +
+                   " m from the lift point after the planned arrival");
   }
 
   void place(Time t) {
@@ -555,7 +556,8 @@ class PickAndPlace final : public osprey::Component {
     }
     if (correct(t, arrived, ManipulationGoal::kTip)) return;
     if (arrived > settle_s_)
-      abort(t, "place: tip " + fmt(tip_error_) + " m from the drop-off point after the planned arrival");
+      abort(t, "place: tip " + osprey::format_significant(tip_error_, 3) +
+                   " m from the drop-off point after the planned arrival");
   }
 
   void release(Time t) {
@@ -569,7 +571,7 @@ class PickAndPlace final : public osprey::Component {
 
   void land(Time t) {
     const double arrived = since_arrival(t);
-    const double err = (x_.head<3>() - land_).norm();
+    const double err = (osprey::ConstStateView(x_).position() - land_).norm();
     tip_error_ = err;
     if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) {
       enter(kDone, t);
@@ -581,7 +583,9 @@ class PickAndPlace final : public osprey::Component {
       return;
     }
     if (correct(t, arrived, ManipulationGoal::kBase)) return;
-    if (arrived > settle_s_) abort(t, "land: base " + fmt(err) + " m from the landing point after the planned arrival");
+    if (arrived > settle_s_)
+      abort(t,
+            "land: base " + osprey::format_significant(err, 3) + " m from the landing point after the planned arrival");
   }
 
   void publish_status(Time t) {

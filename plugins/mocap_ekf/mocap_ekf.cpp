@@ -17,9 +17,10 @@
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/multibody/flat_state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace osprey::mocap_ekf {
 namespace {
@@ -97,11 +98,7 @@ class MocapEkf final : public osprey::Estimator {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    try {
-      model_.emplace(mb::load_model(p.get_string("model")));
-    } catch (const mb::ModelError& e) {
-      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
-    }
+    model_.emplace(mb::model_from_param(p));
     n_ = model_->num_joints();
     FilterParameters f;
     f.gravity = p.get_double("gravity");
@@ -182,13 +179,13 @@ class MocapEkf final : public osprey::Estimator {
     std::shared_ptr<osprey::msg::MultibodyState> out = state_pool_->acquire();
     out->stamp = t;
     out->valid = valid;
-    double* x = out->x.data();
-    for (int i = 0; i < 3; ++i) x[i] = output_.p[i];
-    for (int i = 0; i < 4; ++i) x[3 + i] = q[i];
-    for (int j = 0; j < n_; ++j) x[7 + j] = r_[j];
-    for (int i = 0; i < 3; ++i) x[7 + n_ + i] = omega[i];
-    for (int i = 0; i < 3; ++i) x[10 + n_ + i] = nu[i];
-    for (int j = 0; j < n_; ++j) x[13 + n_ + j] = r_dot_[j];
+    osprey::StateView x(out->x);
+    x.position() = output_.p;
+    x.quaternion() = q;
+    x.joints() = r_;
+    x.angular_velocity() = omega;
+    x.linear_velocity() = nu;
+    x.joint_velocities() = r_dot_;
     state_.publish(std::shared_ptr<const osprey::msg::MultibodyState>(std::move(out)));
 
     std::shared_ptr<osprey::msg::Vector> diag = diagnostics_pool_->acquire();

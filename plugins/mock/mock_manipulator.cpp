@@ -17,6 +17,7 @@
 #include "osprey/messages/state.hpp"
 #include "osprey/nested_model.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -34,7 +35,8 @@ class MockManipulator final : public osprey::HardwareDriver {
         "closes at it; injectable faults";
     d.default_rate_hz = 100.0;
     d.params = {
-        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm").describe("kinematics"),
+        osprey::NestedModel::model_param("model YAML (URDF + rotors): kinematics"),
+        osprey::NestedModel::dynamics_model_param(),
         ParamSpec::string("tip_frame", "gripper_tip").describe("the gripper's tip frame"),
         ParamSpec::reals("initial_position").length(3).describe("base position at start [m]"),
         ParamSpec::reals("initial_joints", std::vector<double>{})
@@ -68,17 +70,18 @@ class MockManipulator final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    kin_ = osprey::NestedModel::create(context(), p, "model", "tip_frame");
+    kin_ = osprey::NestedModel::create(context(), p, "tip_frame");
     x_.resize(kin_.model->nx());
     kin_.model->neutral(x_);
+    osprey::StateView x(x_);
     const auto v = p.get_doubles("initial_position");
-    x_.head<3>() = Eigen::Vector3d(v[0], v[1], v[2]);
+    x.position() = Eigen::Vector3d(v[0], v[1], v[2]);
     const auto r = p.get_doubles("initial_joints");
     const int n = kin_.model->nv() - 6;
     if (!r.empty() && static_cast<int>(r.size()) != n)
       throw osprey::InputError(p.where("initial_joints"),
                                "expected " + std::to_string(n) + " joint angles, got " + std::to_string(r.size()));
-    for (std::size_t i = 0; i < r.size(); ++i) x_[7 + static_cast<Eigen::Index>(i)] = r[i];
+    if (!r.empty()) x.joints() = Eigen::Map<const Eigen::VectorXd>(r.data(), n);
     const auto o = p.get_doubles("object_position");
     object_ = Eigen::Vector3d(o[0], o[1], o[2]);
     const auto g = p.get_doubles("grasp_offset");
@@ -120,12 +123,9 @@ class MockManipulator final : public osprey::HardwareDriver {
     s->stamp = t;
     s->x = x_;
     if (tilt_at_ >= 0 && ts >= tilt_at_) {
-      const Eigen::Quaterniond q = Eigen::Quaterniond(x_[3], x_[4], x_[5], x_[6]) *
+      const Eigen::Quaterniond q = osprey::ConstStateView(x_).orientation() *
                                    Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitX()));
-      s->x[3] = q.w();
-      s->x[4] = q.x();
-      s->x[5] = q.y();
-      s->x[6] = q.z();
+      osprey::StateView(s->x).quaternion() << q.w(), q.x(), q.y(), q.z();
     }
     s->valid = !(stale_at_ >= 0 && ts >= stale_at_);
     state_.publish(std::move(s));
@@ -150,7 +150,7 @@ class MockManipulator final : public osprey::HardwareDriver {
     const double w = f - static_cast<double>(k);
     const auto nx = static_cast<Eigen::Index>(r.nx);
     x_ = (1 - w) * r.states.segment(k * nx, nx) + w * r.states.segment((k + 1) * nx, nx);
-    x_.segment(3, 4).normalize();
+    osprey::StateView(x_).quaternion().normalize();
   }
 
   osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference"};

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,12 +23,14 @@
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
+#include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/planning.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -38,18 +39,6 @@ using osprey::msg::ManipulationGoal;
 using osprey::msg::PlannerStatus;
 
 enum class Mode { OpenLoop, Receding, Direct };
-
-/// Override values: a number that reads back exactly, and a flow list of them.
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string list(const double* v, int n) {
-  std::string s = "[";
-  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + number(v[i]);
-  return s + "]";
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -223,14 +212,15 @@ class Nmpc final : public osprey::Component {
   void load(const ManipulationGoal& g, const Eigen::VectorXd* x) {
     std::vector<std::string> overrides;
     if (x != nullptr) {
-      const Eigen::VectorXd& s = *x;
-      overrides.push_back("duration=" + number(g.duration_s));
-      overrides.push_back("costs." + reach_term_ + ".target=" + list(g.target.data(), 3));
-      if (g.holding && payload_mass_ > 0.0) overrides.push_back("model.params.payload_mass=" + number(payload_mass_));
+      const osprey::ConstStateView s(*x);
+      overrides.push_back("duration=" + osprey::format_exact(g.duration_s));
+      overrides.push_back("costs." + reach_term_ + ".target=" + osprey::format_exact_list(g.target));
+      if (g.holding && payload_mass_ > 0.0)
+        overrides.push_back("model.params.payload_mass=" + osprey::format_exact(payload_mass_));
       if (!above_term_.empty()) {
         // Approaching an object: above it; carrying and base goals: the ground term alone.
         const double height = g.kind == ManipulationGoal::kTip && !g.holding ? g.target.z() + above_m_ : 0.0;
-        overrides.push_back("costs." + above_term_ + ".height=" + number(height));
+        overrides.push_back("costs." + above_term_ + ".height=" + osprey::format_exact(height));
       }
       if (g.kind == ManipulationGoal::kBase) {
         overrides.push_back("costs." + reach_term_ + ".type=frame_position");
@@ -238,11 +228,11 @@ class Nmpc final : public osprey::Component {
       }
       // The template's start (and so its hover guess): the estimated position and joints, level,
       // with the estimated heading. problem.x0 gets the full estimate afterwards.
-      overrides.push_back("initial_state.position=" + list(s.data(), 3));
-      const Eigen::Vector4d level = osprey::ocp::level_quaternion(s);
-      overrides.push_back("initial_state.quaternion=" + list(level.data(), 4));
-      const int n = loaded_ ? loaded_->model->nv() - 6 : 0;
-      if (n > 0) overrides.push_back("initial_state.joints=" + list(s.data() + 7, n));
+      overrides.push_back("initial_state.position=" + osprey::format_exact_list(s.position()));
+      const Eigen::Vector4d level = osprey::ocp::level_quaternion(*x);
+      overrides.push_back("initial_state.quaternion=" + osprey::format_exact_list(level));
+      if (loaded_ && s.num_joints() > 0)
+        overrides.push_back("initial_state.joints=" + osprey::format_exact_list(s.joints()));
     }
     // model_context_ of the previous problem must outlive its model: keep both in the struct.
     auto next =
@@ -361,9 +351,9 @@ class Nmpc final : public osprey::Component {
 
   /// Whether the estimate is close enough to the plan's state to continue the plan.
   bool within_tube(const Eigen::VectorXd& planned) const {
-    if ((x_.head<3>() - planned.head<3>()).norm() > replan_tube_m_) return false;
-    const int n = loaded_->model->nv() - 6;
-    return n <= 0 || (x_.segment(7, n) - planned.segment(7, n)).cwiseAbs().maxCoeff() <= replan_tube_m_;
+    const osprey::ConstStateView estimate(x_), plan(planned);
+    if ((estimate.position() - plan.position()).norm() > replan_tube_m_) return false;
+    return estimate.num_joints() == 0 || (estimate.joints() - plan.joints()).cwiseAbs().maxCoeff() <= replan_tube_m_;
   }
 
   /// Solves the current problem; publishes and keeps the result if it is usable.

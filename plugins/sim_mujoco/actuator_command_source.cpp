@@ -9,8 +9,8 @@
 #include "osprey/component.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/gripper.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 
 namespace {
@@ -63,11 +63,7 @@ class ActuatorCommandSource final : public osprey::Component {
  protected:
   void DoConfigure(const osprey::Params& p) override {
     std::optional<mb::Model> model;
-    try {
-      model.emplace(mb::load_model(p.get_string("model")), Eigen::Vector3d(0, 0, -p.get_double("gravity")));
-    } catch (const mb::ModelError& e) {
-      reject(p, "model", e.what());
-    }
+    model.emplace(mb::model_from_param(p, Eigen::Vector3d(0, 0, -p.get_double("gravity"))));
     const int n = model->num_joints();
     const int nr = model->num_rotors();
     Eigen::VectorXd r = model->neutral_state().r;

@@ -10,7 +10,9 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
-#include <sstream>
+
+#include "osprey/format.hpp"
+#include "osprey/state_view.hpp"
 
 namespace osprey::sim_mujoco {
 
@@ -68,12 +70,7 @@ using RowMajor3 = Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>;
 
 Eigen::Matrix3d rotation_of(const mjtNum* xmat) { return Eigen::Map<const RowMajor3>(xmat); }
 
-std::string format_double(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+std::string format_double(double x) { return osprey::format_significant(x, 6); }  // Plant::hover
 
 }  // namespace
 
@@ -241,7 +238,7 @@ struct Plant::Impl {
   }
 
   bool check() {
-    const std::string when = "physics diverged at t = " + format_double(d->time) + " s: ";
+    const std::string when = "physics diverged at t = " + osprey::format_significant(d->time) + " s: ";
     for (int w = 0; w < mjNWARNING; ++w) {
       if (w == mjWARN_VGEOMFULL) continue;
       if (d->warning[w].number > warnings[static_cast<std::size_t>(w)]) {
@@ -260,8 +257,8 @@ struct Plant::Impl {
     }
     for (int i = 0; i < m->nv; ++i) {
       if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > config.max_velocity) {
-        error = when + "velocity of " + dof_name(i) + " is " + format_double(d->qvel[i]) + " (max_velocity " +
-                format_double(config.max_velocity) + ")";
+        error = when + "velocity of " + dof_name(i) + " is " + osprey::format_significant(d->qvel[i]) +
+                " (max_velocity " + osprey::format_significant(config.max_velocity) + ")";
         return false;
       }
     }
@@ -447,12 +444,13 @@ void Plant::flat_state(Eigen::Ref<Eigen::VectorXd> x) const {
   const int n = s.n_joints;
   if (x.size() != 13 + 2 * n) throw std::invalid_argument("Plant::flat_state: wrong size");
   const geometry::Pose g = base_pose();
-  x.head<3>() = g.p;
-  x.segment<4>(3) = geometry::wxyz_from_rotation(g.R);
-  for (int j = 0; j < n; ++j) x[7 + j] = s.d->qpos[s.joint_qpos[static_cast<std::size_t>(j)]];
-  x.segment<3>(7 + n) = base_angular_velocity_body();
-  x.segment<3>(10 + n) = g.R.transpose() * base_velocity_world();
-  for (int j = 0; j < n; ++j) x[13 + n + j] = s.d->qvel[s.joint_dof[static_cast<std::size_t>(j)]];
+  StateView out(x);
+  out.position() = g.p;
+  out.quaternion() = geometry::wxyz_from_rotation(g.R);
+  joint_positions(out.joints());
+  out.angular_velocity() = base_angular_velocity_body();
+  out.linear_velocity() = g.R.transpose() * base_velocity_world();
+  joint_velocities(out.joint_velocities());
 }
 
 void Plant::joint_positions(Eigen::Ref<Eigen::VectorXd> r) const {

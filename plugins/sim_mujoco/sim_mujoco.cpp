@@ -8,19 +8,19 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include "noise.hpp"
 #include "osprey/families/hardware_driver.hpp"
+#include "osprey/format.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "plant.hpp"
 
@@ -33,13 +33,6 @@ using osprey::Time;
 
 // Random stream numbers (noise.hpp): fixed, so each source keeps its samples when others change.
 enum Stream : std::uint64_t { kWind = 1, kRotorNoise, kMocap, kImuNoise, kImuBias, kJointNoise };
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
 
 std::string join_names(const std::vector<std::string>& names) {
   std::string out;
@@ -256,22 +249,17 @@ class SimMujoco final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    mb::RobotDescription robot;
-    try {
-      robot = mb::load_model(p.get_string("model"));
-      model_.emplace(robot, Eigen::Vector3d(0, 0, -p.get_double("gravity")));
-    } catch (const mb::ModelError& e) {
-      reject(p, "model", e.what());
-    }
+    const mb::RobotDescription robot = mb::load_model_param(p);
+    model_.emplace(mb::model_from_param(p, robot, Eigen::Vector3d(0, 0, -p.get_double("gravity"))));
     const int n = model_->num_joints();
     const int nr = model_->num_rotors();
     for (std::size_t i = 1; i < robot.bodies.size(); ++i) joint_names_.push_back(robot.bodies[i].joint_name);
     for (const auto& r : robot.rotors) rotor_names_.push_back(r.name);
     for (const auto& r : robot.rotors) {
       if (!(r.thrust_constant > 0))
-        reject(
-            p, "model",
-            "rotor '" + r.name + "' has thrust_constant " + fmt(r.thrust_constant) + "; the simulator needs k_t > 0");
+        reject(p, "model",
+               "rotor '" + r.name + "' has thrust_constant " + osprey::format_significant(r.thrust_constant) +
+                   "; the simulator needs k_t > 0");
       rotor_min_.push_back(r.min_speed);
       rotor_max_.push_back(r.max_speed);
     }
@@ -330,8 +318,8 @@ class SimMujoco final : public osprey::HardwareDriver {
     }
     write_mjcf(plant_->mjcf());
     for (const auto& b : plant_->mjcf_info().massless_bodies)
-      log().warn("link '" + b + "' has no mass; MuJoCo needs some: simulated with " + fmt(sim::kMinimumBodyMass) +
-                 " kg");
+      log().warn("link '" + b + "' has no mass; MuJoCo needs some: simulated with " +
+                 osprey::format_significant(sim::kMinimumBodyMass) + " kg");
 
     configure_initial_state(p, n, nr);
     configure_sensors(p);
@@ -353,8 +341,8 @@ class SimMujoco final : public osprey::HardwareDriver {
     rotor_noise_std_ = p.get_double("rotor_noise");
 
     log().info("plant from " + robot.source + ": " + std::to_string(n) + " joints, " + std::to_string(nr) +
-               " rotors, timestep " + fmt(p.get_double("timestep")) + " s, " + std::to_string(period_ / dt_ns_) +
-               " physics steps per node step");
+               " rotors, timestep " + osprey::format_significant(p.get_double("timestep")) + " s, " +
+               std::to_string(period_ / dt_ns_) + " physics steps per node step");
   }
 
   void DoStep(Time t) override {
@@ -413,20 +401,25 @@ class SimMujoco final : public osprey::HardwareDriver {
     const double timestep = p.get_double("timestep");
     dt_ns_ = osprey::from_seconds(timestep);
     if (std::abs(static_cast<double>(dt_ns_) - timestep * 1e9) > 1e-6 * timestep * 1e9 || dt_ns_ <= 0)
-      reject(p, "timestep", "must be a whole number of nanoseconds, got " + fmt(timestep) + " s");
+      reject(p, "timestep",
+             "must be a whole number of nanoseconds, got " + osprey::format_significant(timestep) + " s");
     const double rate = context().rate_hz();
     if (!(rate > 0)) reject(p, "timestep", "the node needs a positive rate");
     const double period = 1e9 / rate;
     period_ = static_cast<Time>(std::llround(period));
     if (std::abs(period - static_cast<double>(period_)) > 1e-6 || period_ % dt_ns_ != 0) {
       reject(p, "timestep",
-             "the node's rate " + fmt(rate) + " Hz (period " + fmt(period) +
-                 " ns) is not a whole number of physics steps of " + fmt(timestep) + " s; use a rate that divides " +
-                 fmt(1.0 / timestep) + " Hz (e.g. 1000, 500, 250, 200, 100 Hz at 1 ms) or another timestep");
+             "the node's rate " + osprey::format_significant(rate) + " Hz (period " +
+                 osprey::format_significant(period) + " ns) is not a whole number of physics steps of " +
+                 osprey::format_significant(timestep) + " s; use a rate that divides " +
+                 osprey::format_significant(1.0 / timestep) +
+                 " Hz (e.g. 1000, 500, 250, 200, 100 Hz at 1 ms) or another timestep");
     }
     for (const char* name : {"mocap_rate", "imu_rate"})
       if (p.get_double(name) > 1.0 / timestep + 1e-9)
-        reject(p, name, "at most 1 / timestep = " + fmt(1.0 / timestep) + " Hz, got " + fmt(p.get_double(name)));
+        reject(p, name,
+               "at most 1 / timestep = " + osprey::format_significant(1.0 / timestep) + " Hz, got " +
+                   osprey::format_significant(p.get_double(name)));
   }
 
   void configure_initial_state(const osprey::Params& p, int n, int nr) {
@@ -449,8 +442,8 @@ class SimMujoco final : public osprey::HardwareDriver {
         if (r_param[static_cast<std::size_t>(j)] < lo || r_param[static_cast<std::size_t>(j)] > hi)
           reject(p, "initial_joint_positions",
                  "joint '" + joint_names_[static_cast<std::size_t>(j)] + "' at " +
-                     fmt(r_param[static_cast<std::size_t>(j)]) + " is outside its limits [" + fmt(lo) + ", " + fmt(hi) +
-                     "]");
+                     osprey::format_significant(r_param[static_cast<std::size_t>(j)]) + " is outside its limits [" +
+                     osprey::format_significant(lo) + ", " + osprey::format_significant(hi) + "]");
         r[j] = r_param[static_cast<std::size_t>(j)];
       }
     }
@@ -470,8 +463,9 @@ class SimMujoco final : public osprey::HardwareDriver {
         const std::size_t ku = static_cast<std::size_t>(k);
         if (v < rotor_min_[ku] || v > rotor_max_[ku])
           reject(p, "initial_rotor_speeds",
-                 "rotor '" + rotor_names_[ku] + "' at " + fmt(v) + " rad/s is outside its speed range [" +
-                     fmt(rotor_min_[ku]) + ", " + fmt(rotor_max_[ku]) + "]");
+                 "rotor '" + rotor_names_[ku] + "' at " + osprey::format_significant(v) +
+                     " rad/s is outside its speed range [" + osprey::format_significant(rotor_min_[ku]) + ", " +
+                     osprey::format_significant(rotor_max_[ku]) + "]");
         speeds[k] = v;
       }
     }
