@@ -15,6 +15,7 @@
 #include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/text.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/value.hpp"
 
@@ -211,7 +212,7 @@ struct ResumeArgs {
   double wait_s = 10.0;
 };
 
-/// Publishes one resume command (msg::Scalar 1) on osprey/<graph>/<vehicle>/_mission/command, the
+/// Publishes one resume command (msg::MissionCommand kResume) on osprey/<graph>/<vehicle>/_mission/command, the
 /// topic the deployed process feeds into `deploy.failsafe.command`; waits for its reader and for
 /// the acknowledgement.
 int mission_resume(const ResumeArgs& a) {
@@ -225,7 +226,7 @@ int mission_resume(const ResumeArgs& a) {
   const dds::Participant participant(domain, dds::network_config_or_loopback(a.dds_config));
   dds::QosSpec qos;
   qos.history_depth = dds::kMissionCommandDepth;
-  const dds::MessageWriter writer(participant, topic, msg::Scalar::kTypeName, qos);
+  const dds::MessageWriter writer(participant, topic, msg::MissionCommand::kTypeName, qos);
   const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(a.wait_s * 1e9));
   if (!writer.writer().wait_for_readers(1, wait)) {
     std::cerr << "error: no process reads " << topic << " (domain " << domain << ") within " << a.wait_s
@@ -233,8 +234,8 @@ int mission_resume(const ResumeArgs& a) {
               << vehicle << "'?\n";
     return 1;
   }
-  msg::Scalar command;
-  command.value = 1.0;
+  msg::MissionCommand command;
+  command.command = msg::MissionCommand::kResume;
   command.stamp =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   writer.write(&command);

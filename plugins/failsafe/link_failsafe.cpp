@@ -15,6 +15,8 @@
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
+#include "osprey/messages/failsafe.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/nested_model.hpp"
@@ -27,7 +29,10 @@ using osprey::Time;
 using osprey::to_seconds;
 using osprey::msg::ReferenceTrajectory;
 
-enum Status : int { kStartup = 0, kPass = 1, kHold = 2, kLand = 3 };
+using osprey::msg::FailsafeStatus;
+using osprey::msg::MissionCommand;
+constexpr int kStartup = FailsafeStatus::kStartup, kPass = FailsafeStatus::kPass, kHold = FailsafeStatus::kHold,
+              kLand = FailsafeStatus::kLand;
 
 class LinkFailsafe final : public osprey::Component {
  public:
@@ -62,11 +67,10 @@ class LinkFailsafe final : public osprey::Component {
         osprey::input_spec<ReferenceTrajectory>("ground_reference", "references from the ground planner", true),
         osprey::input_spec<osprey::msg::MultibodyState>("state", "estimated state (the hold's pose)", true),
         osprey::input_spec<osprey::msg::Scalar>("link", "peers' heartbeats (fed by the deployed process)"),
-        osprey::input_spec<osprey::msg::Scalar>(
-            "command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"),
+        osprey::input_spec<MissionCommand>(
+            "command", "from the mission: resume passing references, or finished (the mission ended: end the run)"),
         osprey::output_spec<ReferenceTrajectory>("reference", "to the tracking controllers"),
-        osprey::output_spec<osprey::msg::Vector>(
-            "status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"),
+        osprey::output_spec<FailsafeStatus>("status", "mode (startup, pass, hold, land), heartbeat and reference ages"),
     };
     return d;
   }
@@ -85,9 +89,7 @@ class LinkFailsafe final : public osprey::Component {
     reference_timeout_ = osprey::from_seconds(p.get_double("reference_timeout_s"));
     land_speed_ = p.get_double("land_speed_mps");
     land_height_ = p.get_double("land_height_m");
-    osprey::msg::Vector status;
-    status.data.resize(3);
-    status_pool_.emplace(status);
+    status_pool_.emplace(FailsafeStatus{});
   }
 
   void DoStep(Time t) override {
@@ -96,9 +98,9 @@ class LinkFailsafe final : public osprey::Component {
     bool resume = false;
     bool finished = false;
     while (auto c = command_in_.take()) {
-      if (c->value >= 2.0)
+      if (c->command == MissionCommand::kFinished)
         finished = true;
-      else if (c->value >= 1.0)
+      else if (c->command == MissionCommand::kResume)
         resume = true;
     }
     if (finished && !stop_sent_) {
@@ -133,11 +135,11 @@ class LinkFailsafe final : public osprey::Component {
         }
         break;
     }
-    std::shared_ptr<osprey::msg::Vector> st = status_pool_->acquire();  // no allocation per step
+    std::shared_ptr<FailsafeStatus> st = status_pool_->acquire();  // no allocation per step
     st->stamp = t;
-    st->data[0] = static_cast<double>(status_);
-    st->data[1] = last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0;
-    st->data[2] = last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0;
+    st->mode = status_;
+    st->heartbeat_age_s = last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0;
+    st->reference_age_s = last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0;
     status_out_.publish(std::move(st));
   }
 
@@ -145,8 +147,7 @@ class LinkFailsafe final : public osprey::Component {
     auto& c = context();
     c.report("holds", osprey::Value::from_int(holds_));
     c.report("resumes", osprey::Value::from_int(resumes_));
-    static const char* names[] = {"startup", "pass", "hold", "land"};
-    c.report("status", osprey::Value::from_string(names[status_]));
+    c.report("status", osprey::Value::from_string(FailsafeStatus::mode_name(status_)));
     c.report("first_hold_s", osprey::Value::from_double(first_hold_ >= 0 ? to_seconds(first_hold_) : -1.0));
     c.report("last_heartbeat_before_hold_s",
              osprey::Value::from_double(heartbeat_before_hold_ >= 0 ? to_seconds(heartbeat_before_hold_) : -1.0));
@@ -220,10 +221,10 @@ class LinkFailsafe final : public osprey::Component {
   osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference"};
   osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state"};
   osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link"};
-  osprey::InputPort<osprey::msg::Scalar> command_in_{*this, "command"};
+  osprey::InputPort<MissionCommand> command_in_{*this, "command"};
   osprey::OutputPort<ReferenceTrajectory> reference_out_{*this, "reference"};
-  osprey::OutputPort<osprey::msg::Vector> status_out_{*this, "status"};
-  std::optional<osprey::MessagePool<osprey::msg::Vector>> status_pool_;
+  osprey::OutputPort<FailsafeStatus> status_out_{*this, "status"};
+  std::optional<osprey::MessagePool<FailsafeStatus>> status_pool_;
 
   std::unique_ptr<osprey::Context> model_context_;  // outlives the model
   osprey::PluginPtr<osprey::DynamicsModel> model_;

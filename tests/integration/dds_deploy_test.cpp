@@ -15,6 +15,7 @@
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/framework/graph.hpp"
 #include "osprey/framework/plugin_loader.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 #include "test_support.hpp"
 
@@ -98,21 +99,23 @@ TEST(DdsDeploy, AMissionCommandReachesOnlyItsVehicle) {
   const dds::Participant participant(test::kDomainDeploy);
   dds::QosSpec qos;
   qos.history_depth = 8;
-  dds::MessageReader reader1(participant, topic(v1), msg::Scalar::kTypeName, qos);
-  dds::MessageReader reader2(participant, topic(v2), msg::Scalar::kTypeName, qos);
+  dds::MessageReader reader1(participant, topic(v1), msg::MissionCommand::kTypeName, qos);
+  dds::MessageReader reader2(participant, topic(v2), msg::MissionCommand::kTypeName, qos);
   const auto resume = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " + v1);
   ASSERT_EQ(resume.exit_code, 0) << resume.output;
   EXPECT_NE(resume.output.find("resume sent to " + topic(v1) + " (mission.command)"), std::string::npos)
       << resume.output;
-  std::vector<double> got1, got2;
-  const auto sink = [](std::vector<double>& into) {
-    return [&into](std::shared_ptr<const void> m) { into.push_back(static_cast<const msg::Scalar*>(m.get())->value); };
+  std::vector<int> got1, got2;
+  const auto sink = [](std::vector<int>& into) {
+    return [&into](std::shared_ptr<const void> m) {
+      into.push_back(static_cast<const msg::MissionCommand*>(m.get())->command);
+    };
   };
   reader1.wait(5s);
   reader1.take(sink(got1));
   std::this_thread::sleep_for(500ms);
   reader2.take(sink(got2));
-  EXPECT_EQ(got1, std::vector<double>{1.0});
+  EXPECT_EQ(got1, std::vector<int>{msg::MissionCommand::kResume});
   EXPECT_TRUE(got2.empty());
   // Nobody reads a third vehicle's commands: the command fails loudly instead of vanishing.
   const auto nobody = test::run_cli("mission resume " + graph + " --domain " + domain + " --vehicle " +

@@ -8,6 +8,8 @@
 
 #include "node_harness.hpp"
 #include "osprey/framework/standalone_context.hpp"
+#include "osprey/messages/failsafe.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 
@@ -58,9 +60,9 @@ struct Failsafe {
   OutputPort<msg::ReferenceTrajectory> ground{owner, "ground"};
   OutputPort<msg::MultibodyState> state{owner, "state"};
   OutputPort<msg::Scalar> link{owner, "link"};
-  OutputPort<msg::Scalar> command{owner, "command"};
+  OutputPort<msg::MissionCommand> command{owner, "command"};
   InputPort<msg::ReferenceTrajectory> out{owner, "out"};
-  InputPort<msg::Vector> status{owner, "status"};
+  InputPort<msg::FailsafeStatus> status{owner, "status"};
 
   explicit Failsafe(const std::string& p) {
     const LoadedPlugin& loaded = loader.load("link_failsafe");
@@ -101,13 +103,13 @@ struct Failsafe {
     h.stamp = t;
     link.publish(h);
   }
-  void send(double value, Time t) {
-    msg::Scalar c;
+  void send(int value, Time t) {
+    msg::MissionCommand c;
     c.stamp = t;
-    c.value = value;
+    c.command = value;
     command.publish(c);
   }
-  int status_now() const { return static_cast<int>(status.latest()->data[0]); }
+  int status_now() const { return status.latest()->mode; }
 };
 
 std::string configure_failsafe_error(const std::string& p) {
@@ -135,12 +137,12 @@ TEST(DdsFailsafe, HoldsLevelAtRestOnePeriodAfterTheTimeoutAndResumesOnlyOnComman
     }
   }
   EXPECT_EQ(passed, 26);
-  EXPECT_EQ(f.status_now(), 1);
+  EXPECT_EQ(f.status_now(), msg::FailsafeStatus::kPass);
   // No heartbeat after t = 1 s: the hold is published at the first step more than 0.5 s later.
   Time hold_at = -1;
   for (; t <= 2'000'000'000 && hold_at < 0; t += kPeriod) {
     f.step(t);
-    if (f.status_now() == 2) hold_at = t;
+    if (f.status_now() == msg::FailsafeStatus::kHold) hold_at = t;
   }
   EXPECT_EQ(hold_at, 1'000'000'000 + 500'000'000 + kPeriod);
   const auto hold = f.out.take();
@@ -167,13 +169,13 @@ TEST(DdsFailsafe, HoldsLevelAtRestOnePeriodAfterTheTimeoutAndResumesOnlyOnComman
     if (k % 10 == 0) f.ground.publish(planner_reference(t, 500 + k));
     f.step(t);
   }
-  EXPECT_EQ(f.status_now(), 2);
+  EXPECT_EQ(f.status_now(), msg::FailsafeStatus::kHold);
   EXPECT_FALSE(f.out.take());
   // The resume command: the next reference passes.
-  f.send(1.0, t);
+  f.send(msg::MissionCommand::kResume, t);
   f.heartbeat(t);
   f.step(t);
-  EXPECT_EQ(f.status_now(), 1);
+  EXPECT_EQ(f.status_now(), msg::FailsafeStatus::kPass);
   t += kPeriod;
   f.ground.publish(planner_reference(t, 900));
   f.step(t);
@@ -187,10 +189,10 @@ TEST(DdsFailsafe, LandDescendsAtTheLandingSpeed) {
   f.state.publish(tilted_moving_state());
   f.heartbeat(0);
   f.step(0);
-  EXPECT_EQ(f.status_now(), 1);
+  EXPECT_EQ(f.status_now(), msg::FailsafeStatus::kPass);
   Time t = kPeriod;
-  for (; f.status_now() == 1; t += kPeriod) f.step(t);
-  EXPECT_EQ(f.status_now(), 3);
+  for (; f.status_now() == msg::FailsafeStatus::kPass; t += kPeriod) f.step(t);
+  EXPECT_EQ(f.status_now(), msg::FailsafeStatus::kLand);
   const auto land = f.out.take();
   ASSERT_TRUE(land);
   const std::int64_t N = land->horizon();

@@ -11,6 +11,7 @@
 #include "osprey/framework/dds/heartbeat.hpp"
 #include "osprey/framework/dds/message_endpoint.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/joint_state.hpp"
@@ -145,6 +146,20 @@ msg::MissionStatus mission_status() {
   m.aborted = true;
   return m;
 }
+msg::MissionCommand mission_command() {
+  msg::MissionCommand m;
+  m.stamp = 16;
+  m.command = msg::MissionCommand::kFinished;
+  return m;
+}
+msg::FailsafeStatus failsafe_status() {
+  msg::FailsafeStatus m;
+  m.stamp = 17;
+  m.mode = msg::FailsafeStatus::kLand;
+  m.heartbeat_age_s = 0.75;
+  m.reference_age_s = -1.0;
+  return m;
+}
 msg::Vector vector() {
   msg::Vector m;
   m.stamp = 13;
@@ -194,10 +209,12 @@ TEST(DdsCodec, EveryTypeConvertsToItsIdlTypeAndBackExactly) {
   expect_conversion_round_trip(manipulation_goal());
   expect_conversion_round_trip(planner_status());
   expect_conversion_round_trip(mission_status());
+  expect_conversion_round_trip(mission_command());
+  expect_conversion_round_trip(failsafe_status());
   expect_conversion_round_trip(vector());
   expect_conversion_round_trip(scalar());
   expect_conversion_round_trip(heartbeat());
-  EXPECT_EQ(dds::codec_type_names().size(), 16u);
+  EXPECT_EQ(dds::codec_type_names().size(), 18u);
 }
 
 TEST(DdsCodec, EmptySequencesRoundTrip) {
@@ -228,6 +245,24 @@ TEST(DdsCodec, InvalidEnumValuesFromTheNetworkAreRejected) {
   goal.kind = -1;
   const dds::MessageCodec& goal_codec = *dds::find_codec(msg::ManipulationGoal::kTypeName);
   goal_codec.with_sample(&goal, [&](const void* sample) { EXPECT_THROW(goal_codec.from_sample(sample), InputError); });
+  // The typed commands and failsafe modes: a number outside their constants is not a command.
+  msg::MissionCommand command = mission_command();
+  command.command = 0;
+  const dds::MessageCodec& command_codec = *dds::find_codec(msg::MissionCommand::kTypeName);
+  command_codec.with_sample(&command, [&](const void* sample) {
+    try {
+      command_codec.from_sample(sample);
+      ADD_FAILURE() << "command 0 accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("MissionCommand.command = 0 is not in [1, 2]"), std::string::npos)
+          << e.what();
+    }
+  });
+  msg::FailsafeStatus status = failsafe_status();
+  status.mode = 4;
+  const dds::MessageCodec& status_codec = *dds::find_codec(msg::FailsafeStatus::kTypeName);
+  status_codec.with_sample(&status,
+                           [&](const void* sample) { EXPECT_THROW(status_codec.from_sample(sample), InputError); });
 }
 
 TEST(DdsCodec, JsonListsStampAndEveryField) {
@@ -276,6 +311,8 @@ TEST(DdsCodec, EveryTypeSurvivesSerialization) {
   expect_dds_round_trip(participant, manipulation_goal());
   expect_dds_round_trip(participant, planner_status());
   expect_dds_round_trip(participant, mission_status());
+  expect_dds_round_trip(participant, mission_command());
+  expect_dds_round_trip(participant, failsafe_status());
   expect_dds_round_trip(participant, vector());
   expect_dds_round_trip(participant, scalar());
   expect_dds_round_trip(participant, heartbeat());

@@ -7,9 +7,11 @@
 
 #include "osprey/message.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/joint_state.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
 
@@ -57,6 +59,30 @@ TEST(Messages, CsvHeaderAndRowAgree) {
   for (const auto& [hh, rr] : {csv(msg::Imu{}), csv(msg::JointState{}), csv(msg::RotorCommand{}),
                                csv(msg::GripperCommand{}), csv(msg::GripperState{}), csv(msg::MultibodyState{})})
     EXPECT_EQ(columns(hh), columns(rr)) << hh;
+}
+
+TEST(Messages, FailsafeStatusAndMissionCommandRecordNamedColumns) {
+  // The failsafe's status and the mission's commands are typed: their CSV columns say what they are.
+  msg::FailsafeStatus status;
+  status.mode = msg::FailsafeStatus::kHold;
+  status.heartbeat_age_s = 0.5;
+  auto [h, r] = csv(status);
+  EXPECT_EQ(h, ",mode,heartbeat_age_s,reference_age_s");
+  EXPECT_EQ(r, ",2,0.5,-1");
+  EXPECT_TRUE(status.holds());
+  status.mode = msg::FailsafeStatus::kLand;
+  EXPECT_TRUE(status.holds());
+  status.mode = msg::FailsafeStatus::kPass;
+  EXPECT_FALSE(status.holds());
+  EXPECT_STREQ(msg::FailsafeStatus::mode_name(msg::FailsafeStatus::kStartup), "startup");
+  EXPECT_STREQ(msg::FailsafeStatus::mode_name(msg::FailsafeStatus::kLand), "land");
+  EXPECT_STREQ(msg::FailsafeStatus::mode_name(7), "?");
+
+  msg::MissionCommand command;
+  command.command = msg::MissionCommand::kFinished;
+  std::tie(h, r) = csv(command);
+  EXPECT_EQ(h, ",command");
+  EXPECT_EQ(r, ",2");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "osprey/framework/text.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/message.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 
 namespace osprey {
@@ -358,7 +359,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
     if (!d.clock.empty() && std::find(process_names.begin(), process_names.end(), d.clock) == process_names.end())
       errors.push_back(d.where.str() + ": deploy 'clock' names unknown process '" + d.clock + "'" +
                        text::did_you_mean(d.clock, process_names));
-    // The inputs the deployment feeds itself (heartbeats, resume commands): msg::Scalar inputs.
+    // The inputs the deployment feeds itself: heartbeats (msg::Scalar), resume commands (msg::MissionCommand).
     const auto scalar_input = [&](const PortRef& ref, const std::string& role) {
       if (!index.count(ref.node)) {
         errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " names unknown node '" + ref.node +
@@ -367,9 +368,10 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
       }
       int node_index = -1;
       const PortSpec* p = port_of(ref, PortDirection::Input, d.failsafe.where, node_index, "deploy failsafe " + role);
-      if (p && p->type != msg::Scalar::kTypeName)
+      const std::string_view type = role == "'command'" ? msg::MissionCommand::kTypeName : msg::Scalar::kTypeName;
+      if (p && p->type != type)
         errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " " + ref.str() + " takes " + p->type +
-                         "; it must be an input of type " + std::string(msg::Scalar::kTypeName));
+                         "; it must be an input of type " + std::string(type));
     };
     if (!d.failsafe.node.empty()) scalar_input(PortRef{d.failsafe.node, "link"}, "'node'");
     if (d.failsafe.command) scalar_input(*d.failsafe.command, "'command'");

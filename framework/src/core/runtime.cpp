@@ -19,6 +19,8 @@
 #include "osprey/framework/recorder.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/message.hpp"
+#include "osprey/messages/failsafe.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 
 namespace osprey {
@@ -298,12 +300,12 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
                      peers.empty() ? std::string("every other process") : text::quoted_list(peers), what);
         monitor.add_link_input(in, std::move(peers));
       };
-      // validate_graph checked that these are msg::Scalar inputs.
+      // validate_graph checked that these are msg::Scalar inputs (and the command a msg::MissionCommand).
       if (!deploy.failsafe.node.empty()) {
         const PortRef link_in{deploy.failsafe.node, "link"};
         watch(input(link_in, msg::Scalar::kTypeName), link_in.node, link_in.str());
         if (auto* status = dynamic_cast<OutputBase*>(find(deploy.failsafe.node).component->find_port("status"));
-            status && status->type().name == msg::Vector::kTypeName)
+            status && status->type().name == msg::FailsafeStatus::kTypeName)
           monitor.follow_status(*status);
       }
       for (const PortRef& ref : deploy.failsafe.link_inputs)
@@ -315,9 +317,9 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
       b.connection.to = ref;
       b.connection.depth = dds::kMissionCommandDepth;
       b.connection.qos.history_depth = dds::kMissionCommandDepth;
-      b.type = std::string(msg::Scalar::kTypeName);
+      b.type = std::string(msg::MissionCommand::kTypeName);
       b.topic = dds::mission_command_topic(m.graph.spec.name, deploy.vehicle_id);
-      m.bridges->add_input(b, input(ref, msg::Scalar::kTypeName));
+      m.bridges->add_input(b, input(ref, msg::MissionCommand::kTypeName));
       logger->info("DDS topic {} (osprey mission resume) -> {}", b.topic, ref.str());
     }
     for (const Bridge& b : m.graph.bridges) {

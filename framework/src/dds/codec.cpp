@@ -10,6 +10,7 @@
 #include <map>
 
 #include "idl/osprey/actuators.h"
+#include "idl/osprey/failsafe.h"
 #include "idl/osprey/gripper.h"
 #include "idl/osprey/heartbeat.h"
 #include "idl/osprey/imu.h"
@@ -22,6 +23,7 @@
 #include "osprey/framework/dds/error.hpp"
 #include "osprey/framework/dds/heartbeat.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/joint_state.hpp"
@@ -240,6 +242,20 @@ void bind(const B& b, msg::MissionStatus& m, osprey_msg_MissionStatus& c) {
 }
 
 template <class B>
+void bind(const B& b, msg::MissionCommand& m, osprey_msg_MissionCommand& c) {
+  b.value(m.stamp, c.stamp);
+  b.choice(m.command, c.command, msg::MissionCommand::kResume, msg::MissionCommand::kFinished, "command");
+}
+
+template <class B>
+void bind(const B& b, msg::FailsafeStatus& m, osprey_msg_FailsafeStatus& c) {
+  b.value(m.stamp, c.stamp);
+  b.choice(m.mode, c.mode, msg::FailsafeStatus::kStartup, msg::FailsafeStatus::kLand, "mode");
+  b.value(m.heartbeat_age_s, c.heartbeat_age_s);
+  b.value(m.reference_age_s, c.reference_age_s);
+}
+
+template <class B>
 void bind(const B& b, msg::Vector& m, osprey_msg_Vector& c) {
   b.value(m.stamp, c.stamp);
   b.sequence(m.data, c.data, "data");
@@ -380,6 +396,8 @@ const Registry& registry() {
     add<msg::ManipulationGoal, osprey_msg_ManipulationGoal>(out, osprey_msg_ManipulationGoal_desc);
     add<msg::PlannerStatus, osprey_msg_PlannerStatus>(out, osprey_msg_PlannerStatus_desc);
     add<msg::MissionStatus, osprey_msg_MissionStatus>(out, osprey_msg_MissionStatus_desc);
+    add<msg::MissionCommand, osprey_msg_MissionCommand>(out, osprey_msg_MissionCommand_desc);
+    add<msg::FailsafeStatus, osprey_msg_FailsafeStatus>(out, osprey_msg_FailsafeStatus_desc);
     add<msg::Vector, osprey_msg_Vector>(out, osprey_msg_Vector_desc);
     add<msg::Scalar, osprey_msg_Scalar>(out, osprey_msg_Scalar_desc);
     add<Heartbeat, osprey_msg_Heartbeat>(out, osprey_msg_Heartbeat_desc);

@@ -4,6 +4,7 @@
 
 #include "osprey/format.hpp"
 #include "osprey/framework/dds/heartbeat.hpp"
+#include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/vector.hpp"
 
 namespace osprey::dds {
@@ -30,8 +31,7 @@ struct LinkMonitor::StatusTap final : OutputTap {
   std::atomic<std::int32_t>& mode;
   explicit StatusTap(std::atomic<std::int32_t>& m) : mode(m) {}
   void on_message(const OutputBase&, const std::shared_ptr<const void>& message) override {
-    const auto& v = *static_cast<const msg::Vector*>(message.get());
-    const bool holds = !v.data.empty() && (v.data[0] == 2.0 || v.data[0] == 3.0);
+    const bool holds = static_cast<const msg::FailsafeStatus*>(message.get())->holds();
     mode.store(holds ? Heartbeat::kHold : Heartbeat::kNormal, std::memory_order_relaxed);
   }
 };

@@ -46,8 +46,8 @@ class LinkMonitor {
   /// Hands the heartbeats of the processes in `peers` (all other processes when empty) to `input`
   /// (msg::Scalar) once started. Before start().
   void add_link_input(InputBase& input, std::vector<std::string> peers = {});
-  /// Sends mode hold while the failsafe's `status` output (msg::Vector, data[0]: 2 hold, 3 land)
-  /// reports a hold, normal otherwise. Before start().
+  /// Sends mode hold while the failsafe's `status` output (msg::FailsafeStatus) reports hold or
+  /// land, normal otherwise. Before start().
   void follow_status(OutputBase& status);
   /// Blocks until a heartbeat of `process` arrives (its epoch), `stop` is set or the timeout passes.
   std::optional<std::int64_t> wait_for_epoch(const std::string& process, std::chrono::nanoseconds timeout,

@@ -63,7 +63,7 @@ struct DeploySpec {
     std::string action = "hold";  ///< hold | land: what `node` does on loss
     double heartbeat_period_s = 0.1;
     std::string node;  ///< the on-board failsafe node: gets timeout_s, action; its `link` input the peers' heartbeats
-    std::optional<PortRef> command;  ///< input fed by `osprey mission resume` (msg::Scalar, value 1 = resume)
+    std::optional<PortRef> command;  ///< input fed by `osprey mission resume` (msg::MissionCommand kResume)
     /// More inputs (msg::Scalar) fed with the other processes' heartbeats, in whichever process
     /// their node runs (e.g. the ground's mission.link); their nodes get `link_timeout_s`.
     std::vector<PortRef> link_inputs;

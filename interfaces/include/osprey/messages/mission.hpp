@@ -1,4 +1,4 @@
-// Mission progress.
+// Mission progress, and commands to a mission.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +33,22 @@ struct MissionStatus {
     v("object", m.object);
     v("holding", m.holding);
     v("aborted", m.aborted);
+  }
+};
+
+/// A command to a mission and to the vehicle's failsafe: kResume after an on-board hold (`osprey
+/// mission resume`, and the mission to the failsafe), kFinished when the mission has ended (the
+/// vehicle's process may end its run).
+struct MissionCommand {
+  static constexpr std::string_view kTypeName = "osprey.msg.MissionCommand";
+  static constexpr int kResume = 1;
+  static constexpr int kFinished = 2;
+  Time stamp = 0;
+  int command = kResume;
+
+  template <class Self, class V>
+  static void fields(Self& m, V&& v) {
+    v("command", m.command);
   }
 };
 
