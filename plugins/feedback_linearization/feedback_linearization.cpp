@@ -201,24 +201,7 @@ class FeedbackLinearization final : public osprey::Controller {
     const Vector3d v_world = R * v_.segment<3>(3);
     last_r_ = r_;
 
-    // ---- reference at t (or hover at the first state's position, level, with its heading) ----
-    const osprey::msg::ReferenceTrajectory* ref = references_.active();
-    if (ref) {
-      sample_reference(*ref, t, n_, sample_);
-    } else {
-      if (!hold_set_) {
-        hold_p_ = p;
-        hold_yaw_ = std::atan2(R(1, 0), R(0, 0));
-        hold_set_ = true;
-        log().info("no reference yet: holding the first state's position, level");
-      }
-      sample_.x.setZero();
-      osprey::StateView hold(sample_.x);
-      hold.position() = hold_p_;
-      hold.quaternion() << std::cos(0.5 * hold_yaw_), 0.0, 0.0, std::sin(0.5 * hold_yaw_);
-      hold.joints() = r_;
-      sample_.vdot.setZero();
-    }
+    const osprey::msg::ReferenceTrajectory* ref = sample_reference_at(t, p, R);
     const osprey::ConstStateView x_ref(sample_.x);
     const Vector3d p_ref = x_ref.position();
     const Matrix3d R_ref = x_ref.rotation();
@@ -237,38 +220,14 @@ class FeedbackLinearization final : public osprey::Controller {
     }
 
     // ---- translation: desired force ----
-    const Vector3d e_p = p - p_ref;
-    const Vector3d e_v = v_world - v_ref_world;
-    for (int i = 0; i < 3; ++i) {
-      if (ki_[i] > 0) {
-        integral_[i] += e_p[i] * dt;
-        const double bound = integral_limit_[i] / ki_[i];
-        integral_[i] = std::clamp(integral_[i], -bound, bound);
-      } else {
-        integral_[i] = 0.0;
-      }
-    }
-    const Vector3d a_fb = -kp_.cwiseProduct(e_p) - kd_.cwiseProduct(e_v) - ki_.cwiseProduct(integral_);
+    const Vector3d a_fb = translation_feedback(p - p_ref, v_world - v_ref_world, dt);
     Vector3d F = R_ref * w_ff.tail<3>() + mass_ * a_fb;
     F.z() = std::max(F.z(), 0.1 * mass_ * gravity_);
     const double horizontal = F.head<2>().norm(), horizontal_max = F.z() * tan_max_tilt_;
     if (horizontal > horizontal_max) F.head<2>() *= horizontal_max / horizontal;
 
     // ---- attitude: desired frame from the force direction and the reference heading ----
-    const Vector3d b3 = F.normalized();
-    Vector3d b2 = b3.cross(R_ref.col(0));
-    Vector3d b1;
-    if (b2.norm() > 1e-6) {
-      b2.normalize();
-      b1 = b2.cross(b3);
-    } else {  // reference x axis along the force: take the heading from its y axis
-      b1 = R_ref.col(1).cross(b3).normalized();
-      b2 = b3.cross(b1);
-    }
-    Matrix3d R_d;
-    R_d.col(0) = b1;
-    R_d.col(1) = b2;
-    R_d.col(2) = b3;
+    const Matrix3d R_d = desired_attitude(F, R_ref);
     const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
     const Vector3d e_w = omega - R.transpose() * R_ref * omega_ref;
     // Attitude integral, its term bounded by attitude_integral_limit (no windup behind a saturated
@@ -292,6 +251,62 @@ class FeedbackLinearization final : public osprey::Controller {
     last_u_ = u_;
     have_command_ = true;
     publish(t, w, u_);
+  }
+
+  /// The reference at t into sample_ (or, without one, a hover at the first state's position p,
+  /// level, with its heading from R); the active reference, or null.
+  const osprey::msg::ReferenceTrajectory* sample_reference_at(osprey::Time t, const Vector3d& p, const Matrix3d& R) {
+    const osprey::msg::ReferenceTrajectory* ref = references_.active();
+    if (ref) {
+      sample_reference(*ref, t, n_, sample_);
+      return ref;
+    }
+    if (!hold_set_) {
+      hold_p_ = p;
+      hold_yaw_ = std::atan2(R(1, 0), R(0, 0));
+      hold_set_ = true;
+      log().info("no reference yet: holding the first state's position, level");
+    }
+    sample_.x.setZero();
+    osprey::StateView hold(sample_.x);
+    hold.position() = hold_p_;
+    hold.quaternion() << std::cos(0.5 * hold_yaw_), 0.0, 0.0, std::sin(0.5 * hold_yaw_);
+    hold.joints() = r_;
+    sample_.vdot.setZero();
+    return nullptr;
+  }
+
+  /// a_fb = -Kp e_p - Kd e_v - Ki int e_p (world frame), the integral advanced by dt and bounded.
+  Vector3d translation_feedback(const Vector3d& e_p, const Vector3d& e_v, double dt) {
+    for (int i = 0; i < 3; ++i) {
+      if (ki_[i] > 0) {
+        integral_[i] += e_p[i] * dt;
+        const double bound = integral_limit_[i] / ki_[i];
+        integral_[i] = std::clamp(integral_[i], -bound, bound);
+      } else {
+        integral_[i] = 0.0;
+      }
+    }
+    return -kp_.cwiseProduct(e_p) - kd_.cwiseProduct(e_v) - ki_.cwiseProduct(integral_);
+  }
+
+  /// R_d = [b1 b2 b3]: b3 along the desired force F, the heading b1 from the reference's x axis.
+  static Matrix3d desired_attitude(const Vector3d& F, const Matrix3d& R_ref) {
+    const Vector3d b3 = F.normalized();
+    Vector3d b2 = b3.cross(R_ref.col(0));
+    Vector3d b1;
+    if (b2.norm() > 1e-6) {
+      b2.normalize();
+      b1 = b2.cross(b3);
+    } else {  // reference x axis along the force: take the heading from its y axis
+      b1 = R_ref.col(1).cross(b3).normalized();
+      b2 = b3.cross(b1);
+    }
+    Matrix3d R_d;
+    R_d.col(0) = b1;
+    R_d.col(1) = b2;
+    R_d.col(2) = b3;
+    return R_d;
   }
 
   void DoDeactivate() override {

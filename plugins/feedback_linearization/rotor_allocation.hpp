@@ -24,6 +24,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "osprey/check.hpp"
+
 namespace osprey::feedback_linearization {
 
 class RotorAllocation {
@@ -40,8 +42,8 @@ class RotorAllocation {
   RotorAllocation(const Eigen::MatrixXd& rotor_block, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
       : lo_(lo), hi_(hi) {
     const Eigen::Index n = rotor_block.cols();
-    if (rotor_block.rows() != 6 || lo.size() != n || hi.size() != n)
-      throw std::invalid_argument("rotor allocation: the rotor block must be 6 x n with n bounds");
+    OSPREY_DEMAND(rotor_block.rows() == 6 && lo.size() == n && hi.size() == n,
+                  "rotor allocation: the rotor block must be 6 x n with n bounds");
     A_.resize(4, n);
     A_.row(0) = rotor_block.row(5);
     A_.bottomRows(3) = rotor_block.topRows(3);

@@ -1,2 +1,2 @@
-osprey_add_plugin(pick_and_place SOURCES pick_and_place.cpp)
+osprey_add_plugin(pick_and_place SOURCES pick_and_place.cpp mission_phases.cpp)
 osprey_add_plugin(manual_reference SOURCES manual_reference.cpp)

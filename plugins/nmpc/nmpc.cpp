@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "goal_problem.hpp"
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
-#include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/planning.hpp"
@@ -31,23 +31,17 @@
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/state_view.hpp"
+#include "plan_sampling.hpp"
 
 namespace {
 
 using osprey::Time;
 using osprey::msg::ManipulationGoal;
 using osprey::msg::PlannerStatus;
+namespace nmpc = osprey::nmpc;
+using nmpc::percentile;
 
 enum class Mode { OpenLoop, Receding, Direct };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 class Nmpc final : public osprey::Component {
  public:
@@ -124,18 +118,18 @@ class Nmpc final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    problem_file_ = p.get_string("problem");
+    terms_.problem_file = p.get_string("problem");
     const std::string mode = p.get_string("mode");
     mode_ = mode == "open_loop" ? Mode::OpenLoop : mode == "direct" ? Mode::Direct : Mode::Receding;
-    reach_term_ = p.get_string("reach_term");
-    base_frame_ = p.get_string("base_frame");
-    above_term_ = p.get_string("above_term");
-    above_m_ = p.get_double("base_above_target_m");
+    terms_.reach_term = p.get_string("reach_term");
+    terms_.base_frame = p.get_string("base_frame");
+    terms_.above_term = p.get_string("above_term");
+    terms_.above_m = p.get_double("base_above_target_m");
     first_iterations_ = static_cast<int>(p.get_int("first_iterations"));
     replan_iterations_ = static_cast<int>(p.get_int("replan_iterations"));
     min_dt_ = p.get_double("min_dt");
     max_solve_time_s_ = p.get_double("max_solve_time_s");
-    payload_mass_ = p.get_double("payload_mass");
+    terms_.payload_mass = p.get_double("payload_mass");
     // Why replan from the plan: a replan from the estimate starts the new reference at the
     // measured state, so the tracking controller never sees an error and its integrators never
     // learn a disturbance the model lacks (mass mismatch, a centre-of-mass offset): the vehicle then
@@ -153,7 +147,7 @@ class Nmpc final : public osprey::Component {
     nu_ = loaded_->model->nu();
     n_rotors_ = nu_ - static_cast<int>(loaded_->model->nv() > 6 ? loaded_->model->nv() - 6 : 0);
     if (loaded_->tip_frame < 0)
-      throw osprey::InputError(p.where("problem"), problem_file_ + ": the NMPC template needs a 'tip_frame'");
+      throw osprey::InputError(p.where("problem"), terms_.problem_file + ": the NMPC template needs a 'tip_frame'");
     solve_ms_.reserve(1 << 16);
     // Published messages come from pools (no allocation per replan once the readers' queues are
     // full); a reference's arrays keep their capacity across reuse.
@@ -207,46 +201,15 @@ class Nmpc final : public osprey::Component {
     int kind = ManipulationGoal::kHold;
   };
 
-  /// The template with a goal's overrides: target, duration, start pose, and for base goals the
-  /// reach term turned into a frame_position term on the base frame.
+  /// The template with a goal's overrides (goal_problem.hpp); without a goal (x null) the template
+  /// as it is, checked for the terms and frames the goals need.
   void load(const ManipulationGoal& g, const Eigen::VectorXd* x) {
     std::vector<std::string> overrides;
-    if (x != nullptr) {
-      const osprey::ConstStateView s(*x);
-      overrides.push_back("duration=" + osprey::format_exact(g.duration_s));
-      overrides.push_back("costs." + reach_term_ + ".target=" + osprey::format_exact_list(g.target));
-      if (g.holding && payload_mass_ > 0.0)
-        overrides.push_back("model.params.payload_mass=" + osprey::format_exact(payload_mass_));
-      if (!above_term_.empty()) {
-        // Approaching an object: above it; carrying and base goals: the ground term alone.
-        const double height = g.kind == ManipulationGoal::kTip && !g.holding ? g.target.z() + above_m_ : 0.0;
-        overrides.push_back("costs." + above_term_ + ".height=" + osprey::format_exact(height));
-      }
-      if (g.kind == ManipulationGoal::kBase) {
-        overrides.push_back("costs." + reach_term_ + ".type=frame_position");
-        overrides.push_back("costs." + reach_term_ + ".frame=" + base_frame_);
-      }
-      // The template's start (and so its hover guess): the estimated position and joints, level,
-      // with the estimated heading. problem.x0 gets the full estimate afterwards.
-      overrides.push_back("initial_state.position=" + osprey::format_exact_list(s.position()));
-      const Eigen::Vector4d level = osprey::ocp::level_quaternion(*x);
-      overrides.push_back("initial_state.quaternion=" + osprey::format_exact_list(level));
-      if (loaded_ && s.num_joints() > 0)
-        overrides.push_back("initial_state.joints=" + osprey::format_exact_list(s.joints()));
-    }
+    if (x != nullptr) overrides = terms_.overrides(g, *x, loaded_ != nullptr);
     // model_context_ of the previous problem must outlive its model: keep both in the struct.
-    auto next =
-        std::make_unique<osprey::ocp::LoadedProblem>(osprey::ocp::load_problem(problem_file_, overrides, context()));
-    if (x == nullptr) {
-      bool found = false;
-      for (const std::string& name : next->cost_names) found = found || name == reach_term_;
-      if (!found) throw osprey::InputError(problem_file_ + ": no cost named '" + reach_term_ + "' (param reach_term)");
-      found = above_term_.empty();
-      for (const std::string& name : next->cost_names) found = found || name == above_term_;
-      if (!found) throw osprey::InputError(problem_file_ + ": no cost named '" + above_term_ + "' (param above_term)");
-      if (next->model->frame_index(base_frame_) < 0)
-        throw osprey::InputError(problem_file_ + ": the model has no frame '" + base_frame_ + "' (param base_frame)");
-    }
+    auto next = std::make_unique<osprey::ocp::LoadedProblem>(
+        osprey::ocp::load_problem(terms_.problem_file, overrides, context()));
+    if (x == nullptr) terms_.check(*next);
     loaded_ = std::move(next);
   }
 
@@ -321,7 +284,7 @@ class Nmpc final : public osprey::Component {
     }
     const double dt = to_go / horizon_;
     // Warm start: the previous solution resampled on the new (shorter) grid.
-    resample(t, dt, warm_);
+    nmpc::resample(plan(), t, dt, warm_);
     problem.dt = dt;
     const auto start = std::chrono::steady_clock::now();
     // A warm start that no longer fits (the open-loop rollout of the shifted controls from a state
@@ -336,18 +299,9 @@ class Nmpc final : public osprey::Component {
 
   /// The current solution's state at t: between its stages along the model's manifold.
   bool plan_state_at(Time t, Eigen::VectorXd& out) {
-    const int N = static_cast<int>(solution_.u.size());
-    if (N == 0 || solution_.x.size() != static_cast<std::size_t>(N) + 1 || !(solution_dt_ > 0.0)) return false;
-    const double f = std::clamp(osprey::to_seconds(t - solution_start_) / solution_dt_, 0.0, static_cast<double>(N));
-    const int k = std::min(static_cast<int>(std::floor(f)), N - 1);
-    const osprey::DynamicsModel& m = *loaded_->model;
-    tangent_.resize(m.ndx());
-    out.resize(nx_);
-    m.difference(solution_.x[static_cast<std::size_t>(k)], solution_.x[static_cast<std::size_t>(k) + 1], tangent_);
-    tangent_ *= f - k;
-    m.integrate(solution_.x[static_cast<std::size_t>(k)], tangent_, out);
-    return out.allFinite();
+    return nmpc::plan_state_at(*loaded_->model, plan(), t, tangent_, out);
   }
+  nmpc::Plan plan() const { return nmpc::Plan{solution_, solution_start_, solution_dt_}; }
 
   /// Whether the estimate is close enough to the plan's state to continue the plan.
   bool within_tube(const Eigen::VectorXd& planned) const {
@@ -388,29 +342,6 @@ class Nmpc final : public osprey::Component {
     have_reference_ = true;
     publish_reference(t);
     return true;
-  }
-
-  /// u and x of the current solution resampled at t + k dt (linear in u, nearest stage in x: the
-  /// solvers roll the states out again from x0 anyway).
-  void resample(Time t, double dt, osprey::Trajectory& out) const {
-    const int N = static_cast<int>(solution_.u.size());
-    out.u.resize(static_cast<std::size_t>(N));
-    out.x.resize(static_cast<std::size_t>(N) + 1);
-    const auto at = [&](double s) {  // fractional stage of the old grid
-      return std::clamp((osprey::to_seconds(t - solution_start_) + s) / solution_dt_, 0.0, static_cast<double>(N));
-    };
-    for (int k = 0; k <= N; ++k) {
-      const double f = at(k * dt);
-      const int i = std::min(static_cast<int>(std::floor(f)), N);
-      out.x[static_cast<std::size_t>(k)] =
-          solution_.x[static_cast<std::size_t>(std::min(static_cast<int>(std::lround(f)), N))];
-      if (k == N) break;
-      const int j = std::min(i, N - 1);
-      const double w = std::clamp(f - j, 0.0, 1.0);
-      const int j1 = std::min(j + 1, N - 1);
-      out.u[static_cast<std::size_t>(k)] =
-          (1.0 - w) * solution_.u[static_cast<std::size_t>(j)] + w * solution_.u[static_cast<std::size_t>(j1)];
-    }
   }
 
   void publish_reference(Time t) {
@@ -484,11 +415,10 @@ class Nmpc final : public osprey::Component {
   osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors"};
   osprey::OutputPort<osprey::msg::JointCommand> joints_{*this, "joints"};
 
-  std::string problem_file_, reach_term_, base_frame_, above_term_;
-  double above_m_ = 0.05;
+  nmpc::GoalTerms terms_;  ///< the template and the terms the goals address
   Mode mode_ = Mode::Receding;
   int first_iterations_ = 100, replan_iterations_ = 3;
-  double min_dt_ = 0.01, max_solve_time_s_ = 0.0, payload_mass_ = 0.0, replan_tube_m_ = 0.08;
+  double min_dt_ = 0.01, max_solve_time_s_ = 0.0, replan_tube_m_ = 0.08;
   bool replan_from_reference_ = true;
 
   std::unique_ptr<osprey::Context> solver_context_;

@@ -11,6 +11,7 @@
 #include <limits>
 #include <mutex>
 
+#include "osprey/check.hpp"
 #include "osprey/format.hpp"
 #include "osprey/state_view.hpp"
 
@@ -107,7 +108,7 @@ struct Plant::Impl {
 
   int id(int type, const std::string& name) const {
     const int i = mj_name2id(m, type, name.c_str());
-    if (i < 0) throw std::logic_error("sim_mujoco: generated model has no element '" + name + "'");
+    OSPREY_DEMAND(i >= 0, "sim_mujoco: generated model has no element '" + name + "'");
     return i;
   }
 
@@ -288,8 +289,7 @@ double Plant::timestep() const { return impl_->m->opt.timestep; }
 
 void Plant::set_state(const geometry::Pose& base, const Eigen::VectorXd& r, const Eigen::VectorXd& rotor_speeds) {
   Impl& s = *impl_;
-  if (r.size() != s.n_joints || rotor_speeds.size() != s.n_rotors)
-    throw std::invalid_argument("Plant::set_state: wrong sizes");
+  OSPREY_DEMAND(r.size() == s.n_joints && rotor_speeds.size() == s.n_rotors, "Plant::set_state: wrong sizes");
   mj_resetData(s.m, s.d);
   const Eigen::Vector4d q = geometry::wxyz_from_rotation(base.R);
   for (int i = 0; i < 3; ++i) s.d->qpos[s.base_qpos + i] = base.p[i];
@@ -442,7 +442,7 @@ Eigen::Vector3d Plant::base_angular_velocity_body() const {
 void Plant::flat_state(Eigen::Ref<Eigen::VectorXd> x) const {
   const Impl& s = *impl_;
   const int n = s.n_joints;
-  if (x.size() != 13 + 2 * n) throw std::invalid_argument("Plant::flat_state: wrong size");
+  OSPREY_DEMAND(x.size() == flat_state_size(n), "Plant::flat_state: wrong size");
   const geometry::Pose g = base_pose();
   StateView out(x);
   out.position() = g.p;

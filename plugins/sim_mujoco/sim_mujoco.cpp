@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "commands.hpp"
 #include "noise.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/format.hpp"
@@ -23,6 +24,9 @@
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "plant.hpp"
+#include "plant_messages.hpp"
+#include "sensors.hpp"
+#include "sim_params.hpp"
 
 namespace {
 
@@ -31,52 +35,9 @@ namespace sim = osprey::sim_mujoco;
 using osprey::InputError;
 using osprey::Time;
 
-// Random stream numbers (noise.hpp): fixed, so each source keeps its samples when others change.
-enum Stream : std::uint64_t { kWind = 1, kRotorNoise, kMocap, kImuNoise, kImuBias, kJointNoise };
-
-std::string join_names(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-/// Rejects parameter `name` (its file, line and column come from the graph).
-[[noreturn]] void reject(const osprey::Params& p, const std::string& name, const std::string& what) {
-  throw InputError(p.where(name), "parameter '" + name + "': " + what);
-}
-
-/// Messages held back until their stamp + latency, then published in order.
-template <class T>
-class DelayLine {
- public:
-  void push(std::shared_ptr<T> message) { queue_.push_back(std::move(message)); }
-  void publish_due(Time now, Time latency, osprey::OutputPort<T>& port) {
-    while (!queue_.empty() && queue_.front()->stamp + latency <= now) {
-      port.publish(std::shared_ptr<const T>(std::move(queue_.front())));
-      queue_.pop_front();
-    }
-  }
-
- private:
-  std::deque<std::shared_ptr<T>> queue_;
-};
-
-/// A sensor sampled at `rate_hz` on the physics grid: sample k is taken at the first physics
-/// step at or after round(k * 1e9 / rate) ns.
-class SampleClock {
- public:
-  explicit SampleClock(double rate_hz = 1.0) : rate_(rate_hz) {}
-  bool due(Time t) {
-    if (t < next_) return false;
-    while (next_ <= t) next_ = static_cast<Time>(static_cast<double>(++k_) * (1e9 / rate_) + 0.5);
-    return true;
-  }
-
- private:
-  double rate_;
-  std::uint64_t k_ = 0;
-  Time next_ = 0;
-};
+using sim::join_names;
+using sim::reject;
+using sim::vector3;
 
 class SimMujoco final : public osprey::HardwareDriver {
  public:
@@ -264,40 +225,11 @@ class SimMujoco final : public osprey::HardwareDriver {
       rotor_max_.push_back(r.max_speed);
     }
 
-    configure_timing(p);
+    const sim::StepTiming timing = sim::step_timing(p, context().rate_hz());
+    dt_ns_ = timing.dt_ns;
+    period_ = timing.period;
 
-    sim::PlantConfig config;
-    config.robot = robot;
-    sim::MjcfOptions& o = config.mjcf;
-    o.timestep = p.get_double("timestep");
-    o.gravity = p.get_double("gravity");
-    o.mismatch.mass_scale = p.get_double("mass_scale");
-    o.mismatch.inertia_scale = p.get_double("inertia_scale");
-    o.mismatch.base_com_offset = vector3(p, "base_com_offset");
-    o.mismatch.thrust_scale = p.get_double("thrust_scale");
-    o.mismatch.moment_scale = p.get_double("moment_scale");
-    o.scene.ground = p.get_bool("ground");
-    o.scene.object = p.get_bool("object");
-    o.scene.object_mass = p.get_double("object_mass");
-    o.scene.object_size = vector3(p, "object_size");
-    o.scene.grasp_offset = vector3(p, "grasp_offset");
-    o.scene.stand_position = vector3(p, "stand_position");
-    o.scene.place_position = vector3(p, "place_position");
-    const std::vector<double> stand = p.get_doubles("stand_size");
-    o.scene.stand_size = Eigen::Vector2d(stand[0], stand[1]);
-    for (const char* name : {"stand_position", "place_position"})
-      if (vector3(p, name).z() < 0) reject(p, name, "the top face must be at z >= 0 (z = 0: on the ground)");
-    o.propeller_radius = p.get_double("propeller_radius");
-    o.joint_damping = p.get_double("joint_damping");
-    o.joint_armature = p.get_double("joint_armature");
-    config.motor_time_constant = p.get_double("motor_time_constant");
-    config.servos.kp = per_joint(p, "servo_kp", n);
-    config.servos.ki = per_joint(p, "servo_ki", n);
-    config.servos.kd = per_joint(p, "servo_kd", n);
-    config.servos.torque_limit = model_->control_upper_bound().tail(n);
-    config.grasp_tolerance = p.get_double("grasp_tolerance");
-    config.gripper_travel_time = p.get_double("gripper_travel_time");
-    config.max_velocity = p.get_double("max_velocity");
+    sim::PlantConfig config = sim::plant_config(p, robot, *model_, joint_names_);
 
     const sim::MjcfOptions mjcf_options = config.mjcf;
     try {
@@ -322,7 +254,8 @@ class SimMujoco final : public osprey::HardwareDriver {
                  osprey::format_significant(sim::kMinimumBodyMass) + " kg");
 
     configure_initial_state(p, n, nr);
-    configure_sensors(p);
+    sensors_.configure(p, context().seed());
+    rotor_rng_.emplace(context().seed(), sim::kRotorNoise);
     object_place_ = vector3(p, "place_position") + Eigen::Vector3d(0, 0, 0.5 * vector3(p, "object_size").z());
 
     // Until the first commands: hold the initial rotor speeds and joint positions (in hover with
@@ -336,7 +269,7 @@ class SimMujoco final : public osprey::HardwareDriver {
     inputs_.joint_torque = start_in_hover_ && hover_ ? hover_->joint_torques : Eigen::VectorXd::Zero(n);
     inputs_.gripper_close = false;
 
-    wind_.emplace(context().seed(), kWind, vector3(p, "wind_mean"), p.get_double("wind_gust_std"),
+    wind_.emplace(context().seed(), sim::kWind, vector3(p, "wind_mean"), p.get_double("wind_gust_std"),
                   p.get_double("wind_gust_time_constant"), p.get_double("timestep"));
     rotor_noise_std_ = p.get_double("rotor_noise");
 
@@ -353,8 +286,7 @@ class SimMujoco final : public osprey::HardwareDriver {
     publish_node_rate_outputs();
     if (!context().real_time()) advance_to(t + period_);  // sim time: the plant is exact at every release
     if (failed_) return;
-    mocap_queue_.publish_due(t, mocap_latency_, mocap_pose_);
-    imu_queue_.publish_due(t, imu_latency_, imu_);
+    sensors_.publish_due(t, mocap_pose_, imu_);
   }
 
   void DoDeactivate() override {
@@ -378,48 +310,8 @@ class SimMujoco final : public osprey::HardwareDriver {
   }
 
  private:
-  static Eigen::Vector3d vector3(const osprey::Params& p, const char* name) {
-    const std::vector<double> v = p.get_doubles(name);
-    return Eigen::Vector3d(v[0], v[1], v[2]);
-  }
   static osprey::Value from_vector(const Eigen::VectorXd& v) {
     return osprey::Value::from_doubles(std::vector<double>(v.data(), v.data() + v.size()));
-  }
-
-  /// A per-joint list: one value for every joint, or one per joint.
-  Eigen::VectorXd per_joint(const osprey::Params& p, const char* name, int n) const {
-    const std::vector<double> v = p.get_doubles(name);
-    if (v.size() == 1) return Eigen::VectorXd::Constant(n, v[0]);
-    if (static_cast<int>(v.size()) != n)
-      reject(p, name,
-             "expected 1 value (for every joint) or " + std::to_string(n) +
-                 " (one per joint: " + join_names(joint_names_) + "), got " + std::to_string(v.size()));
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
-  }
-
-  void configure_timing(const osprey::Params& p) {
-    const double timestep = p.get_double("timestep");
-    dt_ns_ = osprey::from_seconds(timestep);
-    if (std::abs(static_cast<double>(dt_ns_) - timestep * 1e9) > 1e-6 * timestep * 1e9 || dt_ns_ <= 0)
-      reject(p, "timestep",
-             "must be a whole number of nanoseconds, got " + osprey::format_significant(timestep) + " s");
-    const double rate = context().rate_hz();
-    if (!(rate > 0)) reject(p, "timestep", "the node needs a positive rate");
-    const double period = 1e9 / rate;
-    period_ = static_cast<Time>(std::llround(period));
-    if (std::abs(period - static_cast<double>(period_)) > 1e-6 || period_ % dt_ns_ != 0) {
-      reject(p, "timestep",
-             "the node's rate " + osprey::format_significant(rate) + " Hz (period " +
-                 osprey::format_significant(period) + " ns) is not a whole number of physics steps of " +
-                 osprey::format_significant(timestep) + " s; use a rate that divides " +
-                 osprey::format_significant(1.0 / timestep) +
-                 " Hz (e.g. 1000, 500, 250, 200, 100 Hz at 1 ms) or another timestep");
-    }
-    for (const char* name : {"mocap_rate", "imu_rate"})
-      if (p.get_double(name) > 1.0 / timestep + 1e-9)
-        reject(p, name,
-               "at most 1 / timestep = " + osprey::format_significant(1.0 / timestep) + " Hz, got " +
-                   osprey::format_significant(p.get_double(name)));
   }
 
   void configure_initial_state(const osprey::Params& p, int n, int nr) {
@@ -479,27 +371,6 @@ class SimMujoco final : public osprey::HardwareDriver {
     start_in_hover_ = hover;
   }
 
-  void configure_sensors(const osprey::Params& p) {
-    const std::uint64_t seed = context().seed();
-    mocap_clock_ = SampleClock(p.get_double("mocap_rate"));
-    imu_clock_ = SampleClock(p.get_double("imu_rate"));
-    mocap_latency_ = osprey::from_seconds(p.get_double("mocap_latency"));
-    imu_latency_ = osprey::from_seconds(p.get_double("imu_latency"));
-    mocap_position_noise_ = p.get_double("mocap_position_noise");
-    mocap_orientation_noise_ = p.get_double("mocap_orientation_noise");
-    gyro_noise_ = p.get_double("gyro_noise");
-    accel_noise_ = p.get_double("accel_noise");
-    joint_position_noise_ = p.get_double("joint_position_noise");
-    joint_velocity_noise_ = p.get_double("joint_velocity_noise");
-    mocap_rng_.emplace(seed, kMocap);
-    imu_rng_.emplace(seed, kImuNoise);
-    joint_rng_.emplace(seed, kJointNoise);
-    rotor_rng_.emplace(seed, kRotorNoise);
-    sim::GaussianStream bias(seed, kImuBias);
-    gyro_bias_ = bias.vector3(p.get_double("gyro_bias"));
-    accel_bias_ = bias.vector3(p.get_double("accel_bias"));
-  }
-
   /// Writes the generated MJCF into the run's output folder (for MuJoCo's viewer and for
   /// MuJoCo's error messages); returns the file, or empty when the run writes no outputs.
   std::string write_mjcf(const std::string& xml) {
@@ -519,66 +390,18 @@ class SimMujoco final : public osprey::HardwareDriver {
 
   void read_commands() {
     const int n = plant_->num_joints();
-    const int nr = plant_->num_rotors();
     if (rotor_command_.received() != rotor_seen_) {
       rotor_seen_ = rotor_command_.received();
-      if (const auto c = rotor_command_.latest()) {
-        if (c->speeds_squared.size() != nr)
-          throw std::runtime_error("rotor_command: speeds_squared has " + std::to_string(c->speeds_squared.size()) +
-                                   " entries, the model has " + std::to_string(nr) + " rotors (" +
-                                   join_names(rotor_names_) + ")");
-        for (int k = 0; k < nr; ++k) {
-          const double s = c->speeds_squared[k];
-          if (!std::isfinite(s))
-            throw std::runtime_error("rotor_command: speeds_squared[" + std::to_string(k) + "] is not finite");
-          const std::size_t ku = static_cast<std::size_t>(k);
-          inputs_.rotor_speed_command[k] = std::clamp(std::sqrt(std::max(0.0, s)), rotor_min_[ku], rotor_max_[ku]);
-        }
-      }
+      if (const auto c = rotor_command_.latest())
+        sim::apply_rotor_command(*c, rotor_min_, rotor_max_, rotor_names_, inputs_);
     }
     if (joint_command_.received() != joint_seen_) {
       joint_seen_ = joint_command_.received();
-      if (const auto c = joint_command_.latest()) apply_joint_command(*c, n);
+      if (const auto c = joint_command_.latest()) sim::apply_joint_command(*c, joint_names_, n, inputs_);
     }
     if (gripper_command_.received() != gripper_seen_) {
       gripper_seen_ = gripper_command_.received();
       if (const auto c = gripper_command_.latest()) inputs_.gripper_close = c->close;
-    }
-  }
-
-  void apply_joint_command(const osprey::msg::JointCommand& c, int n) {
-    using Mode = osprey::msg::JointControlMode;
-    auto check = [&](const Eigen::VectorXd& v, const char* field, bool required) {
-      if (v.size() == 0 && !required) return false;
-      if (v.size() != n)
-        throw std::runtime_error(std::string("joint_command: ") + field + " has " + std::to_string(v.size()) +
-                                 " entries, the model has " + std::to_string(n) + " joints (" +
-                                 join_names(joint_names_) + ")" + (required ? "" : "; leave it empty for zero"));
-      for (int j = 0; j < n; ++j)
-        if (!std::isfinite(v[j]))
-          throw std::runtime_error(std::string("joint_command: ") + field + "[" + std::to_string(j) +
-                                   "] is not finite");
-      return true;
-    };
-    if (c.mode == Mode::kTorque) {
-      check(c.torque, "torque", true);
-      inputs_.joint_mode = Mode::kTorque;
-      inputs_.joint_torque = c.torque;
-    } else if (c.mode == Mode::kPosition) {
-      check(c.position, "position", true);
-      inputs_.joint_mode = Mode::kPosition;
-      inputs_.joint_position = c.position;
-      if (check(c.velocity, "velocity", false))
-        inputs_.joint_velocity = c.velocity;
-      else
-        inputs_.joint_velocity.setZero(n);
-      if (check(c.torque, "torque", false))
-        inputs_.joint_torque = c.torque;
-      else
-        inputs_.joint_torque.setZero(n);
-    } else {
-      throw std::runtime_error("joint_command: mode " + std::to_string(static_cast<std::int32_t>(c.mode)) +
-                               " is neither position (0) nor torque (1)");
     }
   }
 
@@ -589,8 +412,8 @@ class SimMujoco final : public osprey::HardwareDriver {
     const int nr = plant_->num_rotors();
     while (sim_ns_ < t_end) {
       const Time t = sim_ns_;
-      if (mocap_clock_.due(t)) sample_mocap(t);
-      const bool imu_due = imu_clock_.due(t);
+      if (sensors_.mocap_due(t)) sensors_.sample_mocap(*plant_, t);
+      const bool imu_due = sensors_.imu_due(t);
       inputs_.base_force = wind_->next();
       for (int k = 0; k < nr; ++k) inputs_.rotor_gain[k] = 1.0 + (*rotor_rng_)(rotor_noise_std_);
       const bool ok = plant_->step(inputs_);
@@ -600,77 +423,21 @@ class SimMujoco final : public osprey::HardwareDriver {
         fail(plant_->error());
         return;
       }
-      if (imu_due) sample_imu(t);
+      if (imu_due) sensors_.sample_imu(*plant_, t, gravity_magnitude());
     }
   }
 
-  void sample_mocap(Time t) {
-    const osprey::geometry::Pose g = plant_->base_pose();
-    auto m = std::make_shared<osprey::msg::Pose>();
-    m->stamp = t;
-    m->position = g.p + mocap_rng_->vector3(mocap_position_noise_);
-    const Eigen::Vector3d dtheta = mocap_rng_->vector3(mocap_orientation_noise_);
-    m->orientation = osprey::geometry::wxyz_from_rotation(g.R * osprey::geometry::so3_exp(dtheta));
-    mocap_queue_.push(std::move(m));
-  }
-
-  void sample_imu(Time t) {
-    const sim::Plant::StepStart& s = plant_->last_step_start();
-    auto m = std::make_shared<osprey::msg::Imu>();
-    m->stamp = t;
-    m->angular_velocity = s.omega_body + gyro_bias_ + imu_rng_->vector3(gyro_noise_);
-    const Eigen::Vector3d specific_force = s.acceleration_world + Eigen::Vector3d(0, 0, gravity_magnitude());
-    m->linear_acceleration = s.R.transpose() * specific_force + accel_bias_ + imu_rng_->vector3(accel_noise_);
-    imu_queue_.push(std::move(m));
-  }
   double gravity_magnitude() const { return -model_->gravity().z(); }
 
   void publish_node_rate_outputs() {
     const Time t = sim_ns_;
-    const int n = plant_->num_joints();
-    {
-      auto m = std::make_shared<osprey::msg::MultibodyState>();
-      m->stamp = t;
-      m->x.resize(13 + 2 * n);
-      plant_->flat_state(m->x);
-      truth_state_.publish(std::shared_ptr<const osprey::msg::MultibodyState>(std::move(m)));
-    }
-    {
-      auto m = std::make_shared<osprey::msg::JointState>();
-      m->stamp = t;
-      m->position.resize(n);
-      m->velocity.resize(n);
-      plant_->joint_positions(m->position);
-      plant_->joint_velocities(m->velocity);
-      for (int j = 0; j < n; ++j) {
-        m->position[j] += (*joint_rng_)(joint_position_noise_);
-        m->velocity[j] += (*joint_rng_)(joint_velocity_noise_);
-      }
-      m->torque = plant_->joint_torques();
-      joint_state_.publish(std::shared_ptr<const osprey::msg::JointState>(std::move(m)));
-    }
-    {
-      osprey::msg::GripperState m;
-      m.stamp = t;
-      m.opening = plant_->gripper_opening();
-      m.closed = plant_->gripper_closed();
-      m.held = plant_->object_held();
-      gripper_state_.publish(std::move(m));
-    }
-    if (plant_->has_object()) {
-      osprey::msg::Pose m;
-      m.stamp = t;
-      const osprey::geometry::Pose g = plant_->object_pose();
-      m.position = g.p;
-      m.orientation = osprey::geometry::wxyz_from_rotation(g.R);
-      object_pose_.publish(std::move(m));
-    }
-    {
-      osprey::msg::RotorState m;
-      m.stamp = t;
-      m.speeds = plant_->rotor_speeds();
-      rotor_state_.publish(std::move(m));
-    }
+    truth_state_.publish(std::make_shared<const osprey::msg::MultibodyState>(sim::truth_state(*plant_, t)));
+    auto joints = std::make_shared<osprey::msg::JointState>(sim::joint_state(*plant_, t));
+    sensors_.add_joint_noise(*joints);
+    joint_state_.publish(std::shared_ptr<const osprey::msg::JointState>(std::move(joints)));
+    gripper_state_.publish(sim::gripper_state(*plant_, t));
+    if (plant_->has_object()) object_pose_.publish(sim::object_pose(*plant_, t));
+    rotor_state_.publish(sim::rotor_state(*plant_, t));
   }
 
   void fail(const std::string& message) {
@@ -706,15 +473,9 @@ class SimMujoco final : public osprey::HardwareDriver {
   std::uint64_t rotor_seen_ = 0, joint_seen_ = 0, gripper_seen_ = 0;
 
   std::optional<sim::WindProcess> wind_;
-  std::optional<sim::GaussianStream> rotor_rng_, mocap_rng_, imu_rng_, joint_rng_;
+  std::optional<sim::GaussianStream> rotor_rng_;
   double rotor_noise_std_ = 0;
-  SampleClock mocap_clock_, imu_clock_;
-  Time mocap_latency_ = 0, imu_latency_ = 0;
-  double mocap_position_noise_ = 0, mocap_orientation_noise_ = 0, gyro_noise_ = 0, accel_noise_ = 0;
-  double joint_position_noise_ = 0, joint_velocity_noise_ = 0;
-  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
-  DelayLine<osprey::msg::Pose> mocap_queue_;
-  DelayLine<osprey::msg::Imu> imu_queue_;
+  sim::Sensors sensors_;
 };
 
 }  // namespace

@@ -122,6 +122,49 @@ TEST(Mission, AGraphWithoutThePlannerStatusIsRefusedAtLoad) {
   EXPECT_NE(r.output.find("required input 'mission.planner'"), std::string::npos) << r.output;
 }
 
+// The model convention (docs/plugins.md): `model` is the model YAML, `dynamics_model` the plugin
+// that serves it; what the model refuses is an input error at the `model` line of the graph.
+struct ModelGraph {
+  TempDir dir;
+  std::filesystem::path file;
+  std::string where;  ///< "file:line:column" of the model parameter's value
+  ModelGraph(const std::string& model, const std::string& more = "") {
+    const std::string model_line = "      model: " + model + "\n";
+    file = dir.write("model.yaml",
+                     "osprey: 1\nname: model_test\nduration: 0.1\nnodes:\n"
+                     "  - name: manipulator\n    plugin: mock_manipulator\n    params:\n" +
+                         model_line + more +
+                         "      initial_position: [0, 0, 1]\n"
+                         "      object_position: [0.5, 0, 1]\n");
+    where = file.string() + ":8:14";
+  }
+};
+
+TEST(Mission, AModelTheDynamicsModelRefusesIsAnInputErrorAtTheModelLine) {
+  const ModelGraph g(source_path("tests/data/models/bad_tip.yaml").string());
+  const CommandResult r = run_cli("run " + g.file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(g.where + ": "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gripper_tpi"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gripper_tip"), std::string::npos) << r.output;  // the suggestion
+}
+
+TEST(Mission, AnUnknownDynamicsModelPluginIsAnInputErrorAtTheModelLine) {
+  const ModelGraph g(source_path("configs/models/quadrotor_arm.yaml").string(),
+                     "      dynamics_model: quadrotor_armm\n");
+  const CommandResult r = run_cli("run " + g.file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(g.where + ": parameter 'model' (dynamics model 'quadrotor_armm'): "), std::string::npos)
+      << r.output;
+}
+
+TEST(Mission, TheModelFileServesTheDynamicsModel) {
+  const ModelGraph g(source_path("configs/models/quadrotor_arm.yaml").string(),
+                     "      dynamics_model: quadrotor_arm\n");
+  const CommandResult r = run_cli("run " + g.file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 }  // namespace
 }  // namespace osprey::test
 
