@@ -64,7 +64,9 @@ TEST(Format, FixedIsPrintfF) {
 TEST(Format, ExactReadsBackToTheSameDouble) {
   for (double v : values()) {
     EXPECT_EQ(osprey::format_exact(v), printf_text("%.*g", 17, v));
-    if (v == v) EXPECT_EQ(std::strtod(osprey::format_exact(v).c_str(), nullptr), v) << osprey::format_exact(v);
+    if (v == v) {  // not NaN
+      EXPECT_EQ(std::strtod(osprey::format_exact(v).c_str(), nullptr), v) << osprey::format_exact(v);
+    }
   }
 }
 
