@@ -22,6 +22,7 @@
 #include "osprey/nested_model.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -189,7 +190,8 @@ class LinkFailsafe final : public osprey::Component {
               ? Eigen::VectorXd(last_reference_->controls.tail(nu))
               : Eigen::VectorXd::Zero(nu);
     }
-    const double z0 = x[2];
+    const Eigen::Vector3d p = osprey::ConstStateView(x).position();
+    const double z0 = p.z();
     const double descent = land_ ? std::max(0.0, z0 - land_height_) : 0.0;
     const double duration = std::max(hold_s_, descent / land_speed_);
     const int N = std::max(2, static_cast<int>(std::ceil(duration / dt)));
@@ -205,7 +207,7 @@ class LinkFailsafe final : public osprey::Component {
     for (int k = 0; k <= N; ++k) {
       Eigen::VectorXd xk = x;
       // A descent at land_speed_mps (z only, at rest at each stage: slow enough for hover controls).
-      xk[2] = z0 - std::min(descent, land_speed_ * k * dt);
+      osprey::StateView(xk).position().z() = z0 - std::min(descent, land_speed_ * k * dt);
       ref->states.segment(static_cast<Eigen::Index>(k) * ref->nx, ref->nx) = xk;
       if (k < N) ref->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = u;
     }
@@ -213,8 +215,8 @@ class LinkFailsafe final : public osprey::Component {
     context().logger().warn(std::string("link lost (last heartbeat ") +
                             (hb_age >= 0 ? osprey::format_fixed(hb_age, 3) + " s ago" : "never") + ", last reference " +
                             (ref_age >= 0 ? osprey::format_fixed(ref_age, 3) + " s ago" : "never") +
-                            "): " + (land_ ? "landing from" : "holding at") + " (" + osprey::format_fixed(x[0], 3) +
-                            ", " + osprey::format_fixed(x[1], 3) + ", " + osprey::format_fixed(x[2], 3) +
+                            "): " + (land_ ? "landing from" : "holding at") + " (" + osprey::format_fixed(p.x(), 3) +
+                            ", " + osprey::format_fixed(p.y(), 3) + ", " + osprey::format_fixed(p.z(), 3) +
                             ") until a resume command");
   }
 
