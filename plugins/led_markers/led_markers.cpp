@@ -306,6 +306,19 @@ class LedMarkers final : public osprey::Vision {
       else
         ++no_vehicle_;
     }
+    track(d, t, world_mode, camera_in_world);
+    switch (d.status) {
+      case osprey::msg::DetectionStatus::kDetected: ++detected_; break;
+      case osprey::msg::DetectionStatus::kPredicted: ++predicted_; break;
+      default: ++not_found_; break;
+    }
+    publish(std::move(d), t);
+  }
+
+  /// The tracker's update with detection d at t (in the world when world_mode, through
+  /// camera_in_world, else in the camera frame), and d completed from the tracked pose: predicted
+  /// between measurements, lost after lost_timeout_s, placed in the world when it can be.
+  void track(osprey::msg::Detection& d, osprey::Time t, bool world_mode, const std::optional<Pose>& camera_in_world) {
     Pose measured;
     measured.p = d.position_camera;
     measured.R = geometry::rotation_from_wxyz(d.orientation_camera[0], d.orientation_camera[1], d.orientation_camera[2],
@@ -355,11 +368,10 @@ class LedMarkers final : public osprey::Vision {
     } else if (!can_track && d.found) {
       d.status = osprey::msg::DetectionStatus::kDetected;  // measured, but not placed in the world
     }
-    switch (d.status) {
-      case osprey::msg::DetectionStatus::kDetected: ++detected_; break;
-      case osprey::msg::DetectionStatus::kPredicted: ++predicted_; break;
-      default: ++not_found_; break;
-    }
+  }
+
+  /// Publishes the detection and the object's pose in the camera and, when known, in the world.
+  void publish(osprey::msg::Detection d, osprey::Time t) {
     if (!d.found) {
       d.position_camera.setZero();
       d.orientation_camera = Eigen::Vector4d(1, 0, 0, 0);
