@@ -61,6 +61,11 @@ TEST(Format, FixedIsPrintfF) {
     for (double v : values()) EXPECT_EQ(osprey::format_fixed(v, decimals), printf_text("%.*f", decimals, v)) << v;
 }
 
+TEST(Format, ScientificIsPrintfE) {
+  for (int decimals : {0, 2, 3, 9})
+    for (double v : values()) EXPECT_EQ(osprey::format_scientific(v, decimals), printf_text("%.*e", decimals, v)) << v;
+}
+
 TEST(Format, ExactReadsBackToTheSameDouble) {
   for (double v : values()) {
     EXPECT_EQ(osprey::format_exact(v), printf_text("%.*g", 17, v));

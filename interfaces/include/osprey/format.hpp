@@ -5,6 +5,7 @@
 //
 //   format_significant(v, 6)   printf "%.6g"   (std::ostream with precision(6), its default)
 //   format_fixed(v, 3)         printf "%.3f"
+//   format_scientific(v, 3)    printf "%.3e"
 //   format_exact(v)            printf "%.17g"  (reads back to the same double)
 //   format_exact_list(v)       "[a, b, c]" of format_exact
 #pragma once
@@ -26,6 +27,13 @@ inline std::string format_significant(double v, int digits = 6) {
 inline std::string format_fixed(double v, int decimals) {
   char buf[400];  // DBL_MAX has 309 digits before the point
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+/// `v` as d.ddde+XX with `decimals` digits after the point (printf "%.<decimals>e").
+inline std::string format_scientific(double v, int decimals) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, decimals);
   return ec == std::errc() ? std::string(buf, end) : std::string("?");
 }
 
