@@ -229,40 +229,35 @@ TEST(DdsCodec, TypesWithoutIdlHaveNoCodec) {
   EXPECT_EQ(dds::dds_type_name("osprey.msg.Pose"), "osprey::msg::Pose");
 }
 
+/// `message` through its codec's C sample and back must be refused with an error containing `fragment`.
+template <Message T>
+void expect_rejected(const T& message, const std::string& fragment) {
+  SCOPED_TRACE(std::string(T::kTypeName));
+  const dds::MessageCodec& codec = *dds::find_codec(T::kTypeName);
+  codec.with_sample(&message, [&](const void* sample) {
+    try {
+      codec.from_sample(sample);
+      ADD_FAILURE() << "accepted, expected an error with '" << fragment << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  });
+}
+
 TEST(DdsCodec, InvalidEnumValuesFromTheNetworkAreRejected) {
   msg::JointCommand bad = joint_command();
   bad.mode = static_cast<msg::JointControlMode>(7);
-  const dds::MessageCodec& codec = *dds::find_codec(msg::JointCommand::kTypeName);
-  codec.with_sample(&bad, [&](const void* sample) {
-    try {
-      codec.from_sample(sample);
-      ADD_FAILURE() << "mode 7 accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("JointCommand.mode = 7"), std::string::npos) << e.what();
-    }
-  });
+  expect_rejected(bad, "JointCommand.mode = 7");
   msg::ManipulationGoal goal = manipulation_goal();
   goal.kind = -1;
-  const dds::MessageCodec& goal_codec = *dds::find_codec(msg::ManipulationGoal::kTypeName);
-  goal_codec.with_sample(&goal, [&](const void* sample) { EXPECT_THROW(goal_codec.from_sample(sample), InputError); });
+  expect_rejected(goal, "ManipulationGoal.kind = -1");
   // The typed commands and failsafe modes: a number outside their constants is not a command.
   msg::MissionCommand command = mission_command();
   command.command = 0;
-  const dds::MessageCodec& command_codec = *dds::find_codec(msg::MissionCommand::kTypeName);
-  command_codec.with_sample(&command, [&](const void* sample) {
-    try {
-      command_codec.from_sample(sample);
-      ADD_FAILURE() << "command 0 accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("MissionCommand.command = 0 is not in [1, 2]"), std::string::npos)
-          << e.what();
-    }
-  });
+  expect_rejected(command, "MissionCommand.command = 0 is not in [1, 2]");
   msg::FailsafeStatus status = failsafe_status();
   status.mode = 4;
-  const dds::MessageCodec& status_codec = *dds::find_codec(msg::FailsafeStatus::kTypeName);
-  status_codec.with_sample(&status,
-                           [&](const void* sample) { EXPECT_THROW(status_codec.from_sample(sample), InputError); });
+  expect_rejected(status, "FailsafeStatus.mode = 4 is not in [0, 3]");
 }
 
 TEST(DdsCodec, JsonListsStampAndEveryField) {
