@@ -28,7 +28,6 @@
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
-#include "osprey/multibody/flat_state.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
@@ -125,7 +124,7 @@ class FeedbackLinearization final : public osprey::Controller {
     const mb::Model& m = *model_;
     n_ = m.num_joints();
     nr_ = m.num_rotors();
-    nx_ = mb::flat_state_size(n_);
+    nx_ = static_cast<int>(osprey::flat_state_size(n_));
     nv_ = m.num_velocities();
     nu_ = m.num_controls();
     mass_ = m.total_mass();

@@ -34,7 +34,6 @@
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/joint_state.hpp"
 #include "osprey/messages/state.hpp"
-#include "osprey/multibody/flat_state.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
@@ -98,7 +97,7 @@ class JointPid final : public osprey::Controller {
     n_ = m.num_joints();
     if (n_ == 0) throw osprey::InputError(p.where("model"), "parameter 'model': the model has no joints to control");
     nr_ = m.num_rotors();
-    nx_ = mb::flat_state_size(n_);
+    nx_ = static_cast<int>(osprey::flat_state_size(n_));
     nu_ = m.num_controls();
     torque_mode_ = p.get_string("output") == "torque";
     torque_limit_ = m.control_upper_bound().tail(n_);

@@ -16,7 +16,6 @@
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
-#include "osprey/multibody/flat_state.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
@@ -123,7 +122,7 @@ class MocapEkf final : public osprey::Estimator {
     r_dot_ = Eigen::VectorXd::Zero(n_);
     last_joint_position_ = r_;
     osprey::msg::MultibodyState proto;
-    proto.x.setZero(mb::flat_state_size(n_));
+    proto.x.setZero(osprey::flat_state_size(n_));
     state_pool_.emplace(proto);
     osprey::msg::Vector diag;
     diag.data.assign(kDiagnosticsSize, 0.0);
