@@ -82,7 +82,7 @@ class LinkFailsafe final : public osprey::Component {
     model_context_ = std::move(nested.context);
     model_ = std::move(nested.model);
     timeout_ = osprey::from_seconds(p.get_double("timeout_s"));
-    const std::string action = p.get_string("action");
+    const std::string& action = p.get_string("action");
     if (action != "hold" && action != "land")
       throw osprey::InputError(p.where("action"), "action must be hold or land, got '" + action + "'");
     land_ = action == "land";

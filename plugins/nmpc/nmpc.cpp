@@ -119,7 +119,7 @@ class Nmpc final : public osprey::Component {
  protected:
   void DoConfigure(const osprey::Params& p) override {
     terms_.problem_file = p.get_string("problem");
-    const std::string mode = p.get_string("mode");
+    const std::string& mode = p.get_string("mode");
     mode_ = mode == "open_loop" ? Mode::OpenLoop : mode == "direct" ? Mode::Direct : Mode::Receding;
     terms_.reach_term = p.get_string("reach_term");
     terms_.base_frame = p.get_string("base_frame");

@@ -46,6 +46,8 @@ class SampleClock {
   explicit SampleClock(double rate_hz = 1.0) : rate_(rate_hz) {}
   bool due(Time t) {
     if (t < next_) return false;
+    // x + 0.5 truncated, not lround: the sample times stay bit-identical with the recorded runs.
+    // NOLINTNEXTLINE(bugprone-incorrect-roundings)
     while (next_ <= t) next_ = static_cast<Time>(static_cast<double>(++k_) * (1e9 / rate_) + 0.5);
     return true;
   }

@@ -34,7 +34,9 @@ class BasicStateView {
   /// A view of `x` (a vector, a Map or a contiguous segment of one); its size must be 13 + 2n
   /// (OSPREY_DEMAND: callers check a message's size first). A read-only view of an expression that
   /// is not contiguous memory holds a copy of it.
+  // The requires-clause keeps the copy and move constructors: not the overload the check fears.
   template <class VectorLike>
+  // NOLINTNEXTLINE(bugprone-forwarding-reference-overload)
   requires(!std::is_same_v<std::remove_cvref_t<VectorLike>, BasicStateView>) explicit BasicStateView(VectorLike&& x)
       : x_(std::forward<VectorLike>(x)), n_((x_.size() - 13) / 2) {
     OSPREY_DEMAND(is_flat_state_size(x_.size()), "a flat state has 13 + 2n entries, got " + std::to_string(x_.size()));
