@@ -1,6 +1,7 @@
 #include "goal_problem.hpp"
 
 #include "osprey/format.hpp"
+#include "osprey/ocp/hover.hpp"
 #include "osprey/state_view.hpp"
 #include "osprey/value.hpp"
 

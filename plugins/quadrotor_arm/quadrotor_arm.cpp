@@ -13,9 +13,11 @@ namespace {
 
 namespace mb = osprey::multibody;
 
+/// The workspace of a QuadrotorArm: the Do* hooks downcast their DynamicsData to it, which is safe
+/// because the base's public methods only pass a workspace made by this model's create_data().
 class QuadrotorArmData final : public osprey::DynamicsData {
  public:
-  QuadrotorArmData(const mb::Model& m)
+  explicit QuadrotorArmData(const mb::Model& m)
       : data(m.create_data()),
         x(m.neutral_state()),
         x_next(m.neutral_state()),
@@ -180,7 +182,7 @@ class QuadrotorArm final : public osprey::DynamicsModel {
     auto& d = static_cast<QuadrotorArmData&>(data);
     d.fk_valid = false;  // center_of_mass runs forward kinematics itself
     mb::state_from_flat(x, d.x);
-    const Eigen::Vector3d c = model_->center_of_mass(d.data, d.x.g, d.x.r);
+    Eigen::Vector3d c = model_->center_of_mass(d.data, d.x.g, d.x.r);
     d.fk_q = x.head(d.fk_q.size());
     d.fk_valid = true;
     return c;
