@@ -39,6 +39,8 @@
 
 #include "control_parametrization.hpp"
 #include "osprey/ocp/evaluator.hpp"
+#include "osprey/ocp/llt.hpp"
+#include "osprey/ocp/riccati.hpp"
 
 namespace osprey::gauss_newton {
 
@@ -89,7 +91,7 @@ class ShootingLeastSquares {
     Qux_.setZero(nu, ndx);
     QuuK_.setZero(nu, ndx);
     Quu_reg_.setZero(nu, nu);
-    quu_llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
+    ocp::size_llt(quu_llt_, nu);
     dx_.setZero(ndx);
     dX_.setZero(ndx, n_);
     dX_next_.setZero(ndx, n_);
@@ -124,7 +126,7 @@ class ShootingLeastSquares {
       const auto i = static_cast<std::size_t>(k);
       model.difference(reference.x[i], traj.x[i], dx_);
       Eigen::VectorXd& u = traj.u[i];
-      u = v.segment(k * nu_, nu_);
+      u = v.segment(Eigen::Index{k} * nu_, nu_);
       u.noalias() += K_[i] * dx_;
       evaluator.clamp_controls(u);
       model.step(traj.x[i], u, dt, traj.x[i + 1], evaluator.model_data());
@@ -184,13 +186,13 @@ class ShootingLeastSquares {
         Jk.rightCols(cols - active).setZero();
         if (k < N_)
           for (int j = 0; j < support; ++j)
-            Jk.middleCols((param.first(k) + j) * nu_, nu_) += param.weight(k, j) * Ru_[i];
+            Jk.middleCols(Eigen::Index{param.first(k) + j} * nu_, nu_) += param.weight(k, j) * Ru_[i];
       }
       if (k == N_ || A == nullptr) break;
       if (active > 0) dX_next_.leftCols(active).noalias() = *A * dX_.leftCols(active);
       dX_next_.middleCols(active, cols - active).setZero();
       for (int j = 0; j < support; ++j)
-        dX_next_.middleCols((param.first(k) + j) * nu_, nu_) += param.weight(k, j) * B_[i];
+        dX_next_.middleCols(Eigen::Index{param.first(k) + j} * nu_, nu_) += param.weight(k, j) * B_[i];
       dX_.swap(dX_next_);
       active = cols;
     }
@@ -275,14 +277,7 @@ class ShootingLeastSquares {
       Quu_.noalias() += B_[i].transpose() * PB_;
       Qux_.noalias() = Ru_[i].transpose() * Rx_[i];
       Qux_.noalias() += B_[i].transpose() * PA_;
-      const double scale = std::max(Quu_.diagonal().cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-      bool factored = false;
-      for (double lambda = 1e-8; lambda <= 1.0 && !factored; lambda *= 100.0) {
-        Quu_reg_ = Quu_;
-        Quu_reg_.diagonal() += lambda * Quu_.diagonal().cwiseAbs().cwiseMax(1e-12 * scale);
-        quu_llt_.compute(Quu_reg_);
-        factored = quu_llt_.info() == Eigen::Success;
-      }
+      const bool factored = ocp::factor_regularized(quu_llt_, Quu_, Quu_reg_);
       Eigen::MatrixXd& K = K_[i];
       if (factored) {
         K = -Qux_;
@@ -294,14 +289,7 @@ class ShootingLeastSquares {
         const double tol = 1e-9 * (1.0 + std::abs(hi[c] - lo[c]));
         if (u <= lo[c] + tol || u >= hi[c] - tol) K.row(c).setZero();
       }
-      // P = Qxx + Qux^T K + K^T Qux + K^T Quu K (valid for any K), symmetrized.
-      P_ = Qxx_;
-      P_.noalias() += Qux_.transpose() * K;
-      P_.noalias() += K.transpose() * Qux_;
-      QuuK_.noalias() = Quu_ * K;
-      P_.noalias() += K.transpose() * QuuK_;
-      PA_ = P_.transpose();
-      P_ = 0.5 * (P_ + PA_);
+      ocp::closed_loop_value_hessian(Qxx_, Qux_, Quu_, K, P_, QuuK_, PA_);
     }
   }
 
