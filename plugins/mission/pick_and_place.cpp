@@ -246,6 +246,16 @@ class PickAndPlace final : public MissionPhases {
     status_out_.publish(std::move(s));
   }
 
+  void publish_goal(std::shared_ptr<const ManipulationGoal> goal) override { goal_.publish(std::move(goal)); }
+  void publish_gripper_command(std::shared_ptr<const osprey::msg::GripperCommand> command) override {
+    gripper_out_.publish(std::move(command));
+  }
+  void publish_vehicle_command(std::shared_ptr<const osprey::msg::MissionCommand> command) override {
+    vehicle_command_.publish(std::move(command));
+  }
+  bool link_fed() const override { return link_in_.connected(); }
+  bool vehicle_fed() const override { return vehicle_in_.connected(); }
+
   osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated vehicle and arm state",
                                                            osprey::Need::Required};
   osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object", "object pose (ground truth or vision)",
