@@ -7,18 +7,22 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
+#include "osprey/messages/failsafe.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
+#include "osprey/nested_model.hpp"
 #include "osprey/ocp/hover.hpp"
 #include "osprey/plugin.hpp"
+#include "osprey/state_view.hpp"
 
 namespace {
 
@@ -26,13 +30,10 @@ using osprey::Time;
 using osprey::to_seconds;
 using osprey::msg::ReferenceTrajectory;
 
-enum Status : int { kStartup = 0, kPass = 1, kHold = 2, kLand = 3 };
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
+using osprey::msg::FailsafeStatus;
+using osprey::msg::MissionCommand;
+constexpr int kStartup = FailsafeStatus::kStartup, kPass = FailsafeStatus::kPass, kHold = FailsafeStatus::kHold,
+              kLand = FailsafeStatus::kLand;
 
 class LinkFailsafe final : public osprey::Component {
  public:
@@ -46,8 +47,8 @@ class LinkFailsafe final : public osprey::Component {
         "hover at the estimated state (or lands) until a resume command";
     d.default_rate_hz = 250.0;
     d.params = {
-        ParamSpec::plugin("model", osprey::PluginFamily::DynamicsModel, "quadrotor_arm")
-            .describe("dynamics model for the hover controls of the hold (the plant's URDF)"),
+        osprey::NestedModel::model_param("model YAML (URDF + rotors) for the hover controls of the hold: the plant's"),
+        osprey::NestedModel::dynamics_model_param(),
         ParamSpec::real("timeout_s", 0.5)
             .range(1e-3, 60)
             .describe(
@@ -75,10 +76,11 @@ class LinkFailsafe final : public osprey::Component {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    model_context_ = context().child("model");
-    model_ = context().plugins().create<osprey::DynamicsModel>(p.at("model"), *model_context_);
+    osprey::NestedModel nested = osprey::NestedModel::create(context(), p);
+    model_context_ = std::move(nested.context);
+    model_ = std::move(nested.model);
     timeout_ = osprey::from_seconds(p.get_double("timeout_s"));
-    const std::string action = p.get_string("action");
+    const std::string& action = p.get_string("action");
     if (action != "hold" && action != "land")
       throw osprey::InputError(p.where("action"), "action must be hold or land, got '" + action + "'");
     land_ = action == "land";
@@ -86,9 +88,7 @@ class LinkFailsafe final : public osprey::Component {
     reference_timeout_ = osprey::from_seconds(p.get_double("reference_timeout_s"));
     land_speed_ = p.get_double("land_speed_mps");
     land_height_ = p.get_double("land_height_m");
-    osprey::msg::Vector status;
-    status.data.resize(3);
-    status_pool_.emplace(status);
+    status_pool_.emplace(FailsafeStatus{});
   }
 
   void DoStep(Time t) override {
@@ -97,9 +97,9 @@ class LinkFailsafe final : public osprey::Component {
     bool resume = false;
     bool finished = false;
     while (auto c = command_in_.take()) {
-      if (c->value >= 2.0)
+      if (c->command == MissionCommand::kFinished)
         finished = true;
-      else if (c->value >= 1.0)
+      else if (c->command == MissionCommand::kResume)
         resume = true;
     }
     if (finished && !stop_sent_) {
@@ -134,11 +134,11 @@ class LinkFailsafe final : public osprey::Component {
         }
         break;
     }
-    std::shared_ptr<osprey::msg::Vector> st = status_pool_->acquire();  // no allocation per step
+    std::shared_ptr<FailsafeStatus> st = status_pool_->acquire();  // no allocation per step
     st->stamp = t;
-    st->data[0] = static_cast<double>(status_);
-    st->data[1] = last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0;
-    st->data[2] = last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0;
+    st->mode = status_;
+    st->heartbeat_age_s = last_heartbeat_ >= 0 ? to_seconds(t - last_heartbeat_) : -1.0;
+    st->reference_age_s = last_reference_at_ >= 0 ? to_seconds(t - last_reference_at_) : -1.0;
     status_out_.publish(std::move(st));
   }
 
@@ -146,8 +146,7 @@ class LinkFailsafe final : public osprey::Component {
     auto& c = context();
     c.report("holds", osprey::Value::from_int(holds_));
     c.report("resumes", osprey::Value::from_int(resumes_));
-    static const char* names[] = {"startup", "pass", "hold", "land"};
-    c.report("status", osprey::Value::from_string(names[status_]));
+    c.report("status", osprey::Value::from_string(FailsafeStatus::mode_name(status_)));
     c.report("first_hold_s", osprey::Value::from_double(first_hold_ >= 0 ? to_seconds(first_hold_) : -1.0));
     c.report("last_heartbeat_before_hold_s",
              osprey::Value::from_double(heartbeat_before_hold_ >= 0 ? to_seconds(heartbeat_before_hold_) : -1.0));
@@ -189,7 +188,8 @@ class LinkFailsafe final : public osprey::Component {
               ? Eigen::VectorXd(last_reference_->controls.tail(nu))
               : Eigen::VectorXd::Zero(nu);
     }
-    const double z0 = x[2];
+    const Eigen::Vector3d p = osprey::ConstStateView(x).position();
+    const double z0 = p.z();
     const double descent = land_ ? std::max(0.0, z0 - land_height_) : 0.0;
     const double duration = std::max(hold_s_, descent / land_speed_);
     const int N = std::max(2, static_cast<int>(std::ceil(duration / dt)));
@@ -205,16 +205,17 @@ class LinkFailsafe final : public osprey::Component {
     for (int k = 0; k <= N; ++k) {
       Eigen::VectorXd xk = x;
       // A descent at land_speed_mps (z only, at rest at each stage: slow enough for hover controls).
-      xk[2] = z0 - std::min(descent, land_speed_ * k * dt);
+      osprey::StateView(xk).position().z() = z0 - std::min(descent, land_speed_ * k * dt);
       ref->states.segment(static_cast<Eigen::Index>(k) * ref->nx, ref->nx) = xk;
       if (k < N) ref->controls.segment(static_cast<Eigen::Index>(k) * nu, nu) = u;
     }
     reference_out_.publish(std::move(ref));
     context().logger().warn(std::string("link lost (last heartbeat ") +
-                            (hb_age >= 0 ? fmt(hb_age) + " s ago" : "never") + ", last reference " +
-                            (ref_age >= 0 ? fmt(ref_age) + " s ago" : "never") +
-                            "): " + (land_ ? "landing from" : "holding at") + " (" + fmt(x[0]) + ", " + fmt(x[1]) +
-                            ", " + fmt(x[2]) + ") until a resume command");
+                            (hb_age >= 0 ? osprey::format_fixed(hb_age, 3) + " s ago" : "never") + ", last reference " +
+                            (ref_age >= 0 ? osprey::format_fixed(ref_age, 3) + " s ago" : "never") +
+                            "): " + (land_ ? "landing from" : "holding at") + " (" + osprey::format_fixed(p.x(), 3) +
+                            ", " + osprey::format_fixed(p.y(), 3) + ", " + osprey::format_fixed(p.z(), 3) +
+                            ") until a resume command");
   }
 
   osprey::InputPort<ReferenceTrajectory> reference_in_{*this, "ground_reference", "references from the ground planner",
@@ -222,12 +223,12 @@ class LinkFailsafe final : public osprey::Component {
   osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated state (the hold's pose)",
                                                            osprey::Need::Required};
   osprey::InputPort<osprey::msg::Scalar> link_in_{*this, "link", "peers' heartbeats (fed by the deployed process)"};
-  osprey::InputPort<osprey::msg::Scalar> command_in_{
-      *this, "command", "from the mission: 1 resume passing references, 2 the mission ended (end the run)"};
+  osprey::InputPort<MissionCommand> command_in_{
+      *this, "command", "from the mission: resume passing references, or finished (the mission ended: end the run)"};
   osprey::OutputPort<ReferenceTrajectory> reference_out_{*this, "reference", "to the tracking controllers"};
-  osprey::OutputPort<osprey::msg::Vector> status_out_{
-      *this, "status", "[status 0 startup|1 pass|2 hold|3 land, heartbeat age s, reference age s]"};
-  std::optional<osprey::MessagePool<osprey::msg::Vector>> status_pool_;
+  osprey::OutputPort<FailsafeStatus> status_out_{*this, "status",
+                                                 "mode (startup, pass, hold, land), heartbeat and reference ages"};
+  std::optional<osprey::MessagePool<FailsafeStatus>> status_pool_;
 
   std::unique_ptr<osprey::Context> model_context_;  // outlives the model
   osprey::PluginPtr<osprey::DynamicsModel> model_;

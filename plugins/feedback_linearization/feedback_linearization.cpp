@@ -28,11 +28,11 @@
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
-#include "osprey/multibody/flat_state.hpp"
-#include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/reference_sampler.hpp"
+#include "osprey/state_view.hpp"
 #include "rotor_allocation.hpp"
 
 namespace osprey::feedback_linearization {
@@ -120,15 +120,11 @@ class FeedbackLinearization final : public osprey::Controller {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
-    try {
-      model_.emplace(mb::load_model(p.get_string("model")), Vector3d(0, 0, -p.get_double("gravity")));
-    } catch (const mb::ModelError& e) {
-      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
-    }
+    model_.emplace(mb::model_from_param(p, Vector3d(0, 0, -p.get_double("gravity"))));
     const mb::Model& m = *model_;
     n_ = m.num_joints();
     nr_ = m.num_rotors();
-    nx_ = mb::flat_state_size(n_);
+    nx_ = static_cast<int>(osprey::flat_state_size(n_));
     nv_ = m.num_velocities();
     nu_ = m.num_controls();
     mass_ = m.total_mass();
@@ -195,37 +191,21 @@ class FeedbackLinearization final : public osprey::Controller {
     }
     const mb::Model& m = *model_;
     mb::Data& data = *data_;
-    const double* x = s->x.data();
-    const Vector3d p(x[0], x[1], x[2]);
-    const Matrix3d R = osprey::geometry::rotation_from_wxyz(x[3], x[4], x[5], x[6]);
-    for (int j = 0; j < n_; ++j) r_[j] = x[7 + j];
-    for (int i = 0; i < nv_; ++i) v_[i] = x[7 + n_ + i];
+    const osprey::ConstStateView x(s->x);
+    const Vector3d p = x.position();
+    const Matrix3d R = x.rotation();
+    r_ = x.joints();
+    v_ = x.velocity();
     const Vector3d omega = v_.head<3>();
     const Vector3d v_world = R * v_.segment<3>(3);
     last_r_ = r_;
 
-    // ---- reference at t (or hover at the first state's position, level, with its heading) ----
-    const osprey::msg::ReferenceTrajectory* ref = references_.active();
-    if (ref) {
-      sample_reference(*ref, t, n_, sample_);
-    } else {
-      if (!hold_set_) {
-        hold_p_ = p;
-        hold_yaw_ = std::atan2(R(1, 0), R(0, 0));
-        hold_set_ = true;
-        log().info("no reference yet: holding the first state's position, level");
-      }
-      sample_.x.setZero();
-      sample_.x.head<3>() = hold_p_;
-      sample_.x[3] = std::cos(0.5 * hold_yaw_);
-      sample_.x[6] = std::sin(0.5 * hold_yaw_);
-      sample_.x.segment(7, n_) = r_;
-      sample_.vdot.setZero();
-    }
-    const Vector3d p_ref = sample_.x.head<3>();
-    const Matrix3d R_ref = osprey::geometry::rotation_from_wxyz(sample_.x[3], sample_.x[4], sample_.x[5], sample_.x[6]);
-    r_ref_ = sample_.x.segment(7, n_);
-    v_ref_ = sample_.x.segment(7 + n_, nv_);
+    const osprey::msg::ReferenceTrajectory* ref = sample_reference_at(t, p, R);
+    const osprey::ConstStateView x_ref(sample_.x);
+    const Vector3d p_ref = x_ref.position();
+    const Matrix3d R_ref = x_ref.rotation();
+    r_ref_ = x_ref.joints();
+    v_ref_ = x_ref.velocity();
     const Vector3d omega_ref = v_ref_.head<3>();
     const Vector3d v_ref_world = R_ref * v_ref_.segment<3>(3);
 
@@ -239,38 +219,14 @@ class FeedbackLinearization final : public osprey::Controller {
     }
 
     // ---- translation: desired force ----
-    const Vector3d e_p = p - p_ref;
-    const Vector3d e_v = v_world - v_ref_world;
-    for (int i = 0; i < 3; ++i) {
-      if (ki_[i] > 0) {
-        integral_[i] += e_p[i] * dt;
-        const double bound = integral_limit_[i] / ki_[i];
-        integral_[i] = std::clamp(integral_[i], -bound, bound);
-      } else {
-        integral_[i] = 0.0;
-      }
-    }
-    const Vector3d a_fb = -kp_.cwiseProduct(e_p) - kd_.cwiseProduct(e_v) - ki_.cwiseProduct(integral_);
+    const Vector3d a_fb = translation_feedback(p - p_ref, v_world - v_ref_world, dt);
     Vector3d F = R_ref * w_ff.tail<3>() + mass_ * a_fb;
     F.z() = std::max(F.z(), 0.1 * mass_ * gravity_);
     const double horizontal = F.head<2>().norm(), horizontal_max = F.z() * tan_max_tilt_;
     if (horizontal > horizontal_max) F.head<2>() *= horizontal_max / horizontal;
 
     // ---- attitude: desired frame from the force direction and the reference heading ----
-    const Vector3d b3 = F.normalized();
-    Vector3d b2 = b3.cross(R_ref.col(0));
-    Vector3d b1;
-    if (b2.norm() > 1e-6) {
-      b2.normalize();
-      b1 = b2.cross(b3);
-    } else {  // reference x axis along the force: take the heading from its y axis
-      b1 = R_ref.col(1).cross(b3).normalized();
-      b2 = b3.cross(b1);
-    }
-    Matrix3d R_d;
-    R_d.col(0) = b1;
-    R_d.col(1) = b2;
-    R_d.col(2) = b3;
+    const Matrix3d R_d = desired_attitude(F, R_ref);
     const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
     const Vector3d e_w = omega - R.transpose() * R_ref * omega_ref;
     // Attitude integral, its term bounded by attitude_integral_limit (no windup behind a saturated
@@ -296,6 +252,62 @@ class FeedbackLinearization final : public osprey::Controller {
     publish(t, w, u_);
   }
 
+  /// The reference at t into sample_ (or, without one, a hover at the first state's position p,
+  /// level, with its heading from R); the active reference, or null.
+  const osprey::msg::ReferenceTrajectory* sample_reference_at(osprey::Time t, const Vector3d& p, const Matrix3d& R) {
+    const osprey::msg::ReferenceTrajectory* ref = references_.active();
+    if (ref) {
+      sample_reference(*ref, t, n_, sample_);
+      return ref;
+    }
+    if (!hold_set_) {
+      hold_p_ = p;
+      hold_yaw_ = std::atan2(R(1, 0), R(0, 0));
+      hold_set_ = true;
+      log().info("no reference yet: holding the first state's position, level");
+    }
+    sample_.x.setZero();
+    osprey::StateView hold(sample_.x);
+    hold.position() = hold_p_;
+    hold.quaternion() << std::cos(0.5 * hold_yaw_), 0.0, 0.0, std::sin(0.5 * hold_yaw_);
+    hold.joints() = r_;
+    sample_.vdot.setZero();
+    return nullptr;
+  }
+
+  /// a_fb = -Kp e_p - Kd e_v - Ki int e_p (world frame), the integral advanced by dt and bounded.
+  Vector3d translation_feedback(const Vector3d& e_p, const Vector3d& e_v, double dt) {
+    for (int i = 0; i < 3; ++i) {
+      if (ki_[i] > 0) {
+        integral_[i] += e_p[i] * dt;
+        const double bound = integral_limit_[i] / ki_[i];
+        integral_[i] = std::clamp(integral_[i], -bound, bound);
+      } else {
+        integral_[i] = 0.0;
+      }
+    }
+    return -kp_.cwiseProduct(e_p) - kd_.cwiseProduct(e_v) - ki_.cwiseProduct(integral_);
+  }
+
+  /// R_d = [b1 b2 b3]: b3 along the desired force F, the heading b1 from the reference's x axis.
+  static Matrix3d desired_attitude(const Vector3d& F, const Matrix3d& R_ref) {
+    const Vector3d b3 = F.normalized();
+    Vector3d b2 = b3.cross(R_ref.col(0));
+    Vector3d b1;
+    if (b2.norm() > 1e-6) {
+      b2.normalize();
+      b1 = b2.cross(b3);
+    } else {  // reference x axis along the force: take the heading from its y axis
+      b1 = R_ref.col(1).cross(b3).normalized();
+      b2 = b3.cross(b1);
+    }
+    Matrix3d R_d;
+    R_d.col(0) = b1;
+    R_d.col(1) = b2;
+    R_d.col(2) = b3;
+    return R_d;
+  }
+
   void DoDeactivate() override {
     auto report = [&](const char* key, std::int64_t value) { context().report(key, osprey::Value::from_int(value)); };
     report("references_received", references_.received());
@@ -308,7 +320,7 @@ class FeedbackLinearization final : public osprey::Controller {
  private:
   bool usable(const osprey::msg::MultibodyState& s, osprey::Time t) const {
     if (!s.valid || s.x.size() != nx_ || t - s.stamp > state_timeout_ || !s.x.allFinite()) return false;
-    return s.x.segment<4>(3).squaredNorm() > 1e-18;
+    return osprey::ConstStateView(s.x).quaternion().squaredNorm() > 1e-18;
   }
 
   void read_references(osprey::Time t) {

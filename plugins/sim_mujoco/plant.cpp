@@ -10,7 +10,10 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
-#include <sstream>
+
+#include "osprey/check.hpp"
+#include "osprey/format.hpp"
+#include "osprey/state_view.hpp"
 
 #include "osprey/multibody/hover.hpp"
 
@@ -70,12 +73,7 @@ using RowMajor3 = Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>;
 
 Eigen::Matrix3d rotation_of(const mjtNum* xmat) { return Eigen::Map<const RowMajor3>(xmat); }
 
-std::string format_double(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+std::string format_double(double x) { return osprey::format_significant(x, 6); }  // Plant::hover
 
 }  // namespace
 
@@ -112,7 +110,7 @@ struct Plant::Impl {
 
   int id(int type, const std::string& name) const {
     const int i = mj_name2id(m, type, name.c_str());
-    if (i < 0) throw std::logic_error("sim_mujoco: generated model has no element '" + name + "'");
+    OSPREY_DEMAND(i >= 0, "sim_mujoco: generated model has no element '" + name + "'");
     return i;
   }
 
@@ -243,7 +241,7 @@ struct Plant::Impl {
   }
 
   bool check() {
-    const std::string when = "physics diverged at t = " + format_double(d->time) + " s: ";
+    const std::string when = "physics diverged at t = " + osprey::format_significant(d->time) + " s: ";
     for (int w = 0; w < mjNWARNING; ++w) {
       if (w == mjWARN_VGEOMFULL) continue;
       if (d->warning[w].number > warnings[static_cast<std::size_t>(w)]) {
@@ -262,8 +260,8 @@ struct Plant::Impl {
     }
     for (int i = 0; i < m->nv; ++i) {
       if (!std::isfinite(d->qvel[i]) || std::abs(d->qvel[i]) > config.max_velocity) {
-        error = when + "velocity of " + dof_name(i) + " is " + format_double(d->qvel[i]) + " (max_velocity " +
-                format_double(config.max_velocity) + ")";
+        error = when + "velocity of " + dof_name(i) + " is " + osprey::format_significant(d->qvel[i]) +
+                " (max_velocity " + osprey::format_significant(config.max_velocity) + ")";
         return false;
       }
     }
@@ -293,8 +291,7 @@ double Plant::timestep() const { return impl_->m->opt.timestep; }
 
 void Plant::set_state(const geometry::Pose& base, const Eigen::VectorXd& r, const Eigen::VectorXd& rotor_speeds) {
   Impl& s = *impl_;
-  if (r.size() != s.n_joints || rotor_speeds.size() != s.n_rotors)
-    throw std::invalid_argument("Plant::set_state: wrong sizes");
+  OSPREY_DEMAND(r.size() == s.n_joints && rotor_speeds.size() == s.n_rotors, "Plant::set_state: wrong sizes");
   mj_resetData(s.m, s.d);
   const Eigen::Vector4d q = geometry::wxyz_from_rotation(base.R);
   for (int i = 0; i < 3; ++i) s.d->qpos[s.base_qpos + i] = base.p[i];
@@ -448,14 +445,15 @@ Eigen::Vector3d Plant::base_angular_velocity_body() const {
 void Plant::flat_state(Eigen::Ref<Eigen::VectorXd> x) const {
   const Impl& s = *impl_;
   const int n = s.n_joints;
-  if (x.size() != 13 + 2 * n) throw std::invalid_argument("Plant::flat_state: wrong size");
+  OSPREY_DEMAND(x.size() == flat_state_size(n), "Plant::flat_state: wrong size");
   const geometry::Pose g = base_pose();
-  x.head<3>() = g.p;
-  x.segment<4>(3) = geometry::wxyz_from_rotation(g.R);
-  for (int j = 0; j < n; ++j) x[7 + j] = s.d->qpos[s.joint_qpos[static_cast<std::size_t>(j)]];
-  x.segment<3>(7 + n) = base_angular_velocity_body();
-  x.segment<3>(10 + n) = g.R.transpose() * base_velocity_world();
-  for (int j = 0; j < n; ++j) x[13 + n + j] = s.d->qvel[s.joint_dof[static_cast<std::size_t>(j)]];
+  StateView out(x);
+  out.position() = g.p;
+  out.quaternion() = geometry::wxyz_from_rotation(g.R);
+  joint_positions(out.joints());
+  out.angular_velocity() = base_angular_velocity_body();
+  out.linear_velocity() = g.R.transpose() * base_velocity_world();
+  joint_velocities(out.joint_velocities());
 }
 
 void Plant::joint_positions(Eigen::Ref<Eigen::VectorXd> r) const {

@@ -8,6 +8,7 @@
 #include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/text.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 
 namespace osprey {
@@ -44,7 +45,7 @@ void assign_processes(Validation& v) {
                        text::did_you_mean(d.clock, process_names));
 }
 
-/// The inputs the deployment feeds itself (heartbeats, resume commands): msg::Scalar inputs.
+/// The inputs the deployment feeds itself: heartbeats (msg::Scalar), resume commands (msg::MissionCommand).
 void check_failsafe_inputs(Validation& v) {
   const DeploySpec& d = *v.g.spec.deploy;
   const auto scalar_input = [&](const PortRef& ref, const std::string& role) {
@@ -55,9 +56,10 @@ void check_failsafe_inputs(Validation& v) {
     }
     int node_index = -1;
     const PortSpec* p = v.port_of(ref, PortDirection::Input, d.failsafe.where, node_index, "deploy failsafe " + role);
-    if (p && p->type != msg::Scalar::kTypeName)
+    const std::string_view type = role == "'command'" ? msg::MissionCommand::kTypeName : msg::Scalar::kTypeName;
+    if (p && p->type != type)
       v.errors.push_back(d.failsafe.where.str() + ": deploy failsafe " + role + " " + ref.str() + " takes " + p->type +
-                         "; it must be an input of type " + std::string(msg::Scalar::kTypeName));
+                         "; it must be an input of type " + std::string(type));
   };
   if (!d.failsafe.node.empty()) scalar_input(PortRef{d.failsafe.node, "link"}, "'node'");
   if (d.failsafe.command) scalar_input(*d.failsafe.command, "'command'");

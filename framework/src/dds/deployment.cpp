@@ -7,6 +7,8 @@
 #include "osprey/framework/dds/topic_name.hpp"
 #include "osprey/framework/text.hpp"
 #include "osprey/message.hpp"
+#include "osprey/messages/failsafe.hpp"
+#include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 
 namespace osprey::dds {
@@ -62,7 +64,7 @@ void Deployment::add_link_monitor(run::NodeSet& nodes) {
     const PortRef link_in{deploy.failsafe.node, "link"};
     watch(nodes.input(link_in, msg::Scalar::kTypeName), link_in.node, link_in.str());
     if (auto* status = dynamic_cast<OutputBase*>(nodes.find(deploy.failsafe.node).component->find_port("status"));
-        status && status->type().name == msg::Vector::kTypeName)
+        status && status->type().name == msg::FailsafeStatus::kTypeName)
       monitor.follow_status(*status);
   }
   for (const PortRef& ref : deploy.failsafe.link_inputs)
@@ -77,9 +79,9 @@ void Deployment::add_command_input(run::NodeSet& nodes) {
   b.connection.to = ref;
   b.connection.depth = kMissionCommandDepth;
   b.connection.qos.history_depth = kMissionCommandDepth;
-  b.type = std::string(msg::Scalar::kTypeName);
+  b.type = std::string(msg::MissionCommand::kTypeName);
   b.topic = mission_command_topic(graph_.spec.name, deploy.vehicle_id);
-  bridges_->add_input(b, nodes.input(ref, msg::Scalar::kTypeName));
+  bridges_->add_input(b, nodes.input(ref, msg::MissionCommand::kTypeName));
   logger_->info("DDS topic {} (osprey mission resume) -> {}", b.topic, ref.str());
 }
 

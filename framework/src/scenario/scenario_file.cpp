@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "osprey/format.hpp"
 #include "osprey/framework/yaml_document.hpp"
 #include "osprey/framework/yaml_value.hpp"
 #include "osprey/scenario/scenario.hpp"
@@ -102,11 +103,7 @@ void parse_header(const Value& root, Scenario& s) {
 
 }  // namespace
 
-std::string override_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string override_number(double v) { return format_significant(v, 9); }
 
 Scenario load_scenario(const fs::path& file) {
   const Value root = yaml::load_document(file, kScenarioFormat);

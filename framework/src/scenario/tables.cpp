@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "osprey/format.hpp"
 #include "osprey/scenario/runner.hpp"
 
 namespace osprey::scenario {
@@ -14,12 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string cell(double v, int digits = 3) {
-  if (std::isnan(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
+std::string cell(double v, int digits = 3) { return std::isnan(v) ? "-" : format_fixed(v, digits); }
 
 std::string number_or_empty(double v) { return std::isnan(v) ? "" : override_number(v); }
 
