@@ -18,8 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "osprey/vision/led_renderer.hpp"
-#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
@@ -31,6 +29,8 @@
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/state_view.hpp"
+#include "osprey/vision/led_renderer.hpp"
+#include "osprey/vision/marker_set.hpp"
 
 namespace osprey::camera_synthetic {
 namespace {

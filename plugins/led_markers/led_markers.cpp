@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "blob_detector.hpp"
-#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/camera.hpp"
@@ -28,6 +27,7 @@
 #include "osprey/messages/state.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/state_view.hpp"
+#include "osprey/vision/marker_set.hpp"
 #include "pattern_pose.hpp"
 #include "pose_tracker.hpp"
 

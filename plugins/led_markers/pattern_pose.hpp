@@ -20,8 +20,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "osprey/vision/marker_set.hpp"
 #include "osprey/geometry/lie.hpp"
+#include "osprey/vision/marker_set.hpp"
 
 namespace osprey::led_markers {
 

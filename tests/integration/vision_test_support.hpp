@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "osprey/vision/led_renderer.hpp"
-#include "osprey/vision/marker_set.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/framework/plugin_loader.hpp"
 #include "osprey/framework/standalone_context.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/camera.hpp"
+#include "osprey/vision/led_renderer.hpp"
+#include "osprey/vision/marker_set.hpp"
 
 namespace osprey::test {
 
