@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/port.hpp"
 

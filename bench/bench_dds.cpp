@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "../tests/dds/child_process.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
-#include "osprey/framework/dds/network_config.hpp"
+#include "osprey/dds/message_endpoint.hpp"
+#include "osprey/dds/network_config.hpp"
 #include "osprey/messages/state.hpp"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <opencv2/core.hpp>
 #include <random>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/families/vision.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/vision/led_renderer.hpp"
 #include "osprey/vision/marker_set.hpp"

@@ -17,7 +17,7 @@ target_link_libraries(osprey_framework
           Boost::filesystem urdfdom::urdfdom_model ${CMAKE_DL_LIBS} Threads::Threads)
 # DDS transport (docs/dds.md): the Cyclone DDS C API, and the C types idlc generates from
 # interfaces/idl/osprey/*.idl in a static library of their own (generated code is built with
-# Cyclone's warning level, not the project's). Targets that include osprey/framework/dds/ link
+# Cyclone's warning level, not the project's). Targets that include osprey/dds/ link
 # CycloneDDS::ddsc themselves; the installed SDK does not depend on Cyclone.
 find_package(CycloneDDS 0.10 REQUIRED)
 set_target_properties(CycloneDDS::ddsc PROPERTIES IMPORTED_GLOBAL TRUE)

@@ -2,17 +2,7 @@
 # find_package(osprey), then runs the example's graph with the installed host, and relocates the
 # install to check that it searches only its own plugin folder.
 #   -DBUILD_DIR=<osprey build> -DSOURCE_DIR=<osprey source> -DEXAMPLE=<example dir> -DWORK=<scratch dir>
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-set(prefix ${WORK}/prefix)
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}${err}" PARENT_SCOPE)
-endfunction()
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+include(${CMAKE_CURRENT_LIST_DIR}/sdk_common.cmake)
 run(${CMAKE_COMMAND} -S ${EXAMPLE} -B ${WORK}/example -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${WORK}/example)
 set(ENV{OSPREY_PLUGIN_PATH} ${WORK}/example)

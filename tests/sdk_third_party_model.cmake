@@ -3,29 +3,7 @@
 # dynamics-model conformance suite against tp_pendulum, allocations counted), then checks that
 # the installed host finds the model.
 #   -DBUILD_DIR=<osprey build> -DEXAMPLE=<example dir> -DWORK=<scratch dir> [-DLAUNCHER=<ccache>]
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-set(prefix ${WORK}/prefix)
-set(build ${WORK}/example)
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}${err}" PARENT_SCOPE)
-endfunction()
-function(expect text what)
-  string(FIND "${last_output}" "${text}" found)
-  if(found EQUAL -1)
-    message(FATAL_ERROR "${what}: expected '${text}' in:\n${last_output}")
-  endif()
-endfunction()
-
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-set(launcher "")
-if(LAUNCHER)
-  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/sdk_common.cmake)
 run(${CMAKE_COMMAND} -S ${EXAMPLE} -B ${build} -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} ${launcher})
 run(${CMAKE_COMMAND} --build ${build})
 

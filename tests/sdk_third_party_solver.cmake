@@ -5,29 +5,7 @@
 # (solver selected by --solver); last, tp_ilqr flies the flagship graph (sim_pick_and_place.yaml
 # with planner.solver.plugin=tp_ilqr) from the installed host and the mission must succeed.
 #   -DBUILD_DIR=<osprey build> -DEXAMPLE=<example dir> -DWORK=<scratch dir> [-DLAUNCHER=<ccache>]
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-set(prefix ${WORK}/prefix)
-set(build ${WORK}/example)
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(last_output "${out}${err}" PARENT_SCOPE)
-endfunction()
-function(expect text what)
-  string(FIND "${last_output}" "${text}" found)
-  if(found EQUAL -1)
-    message(FATAL_ERROR "${what}: expected '${text}' in:\n${last_output}")
-  endif()
-endfunction()
-
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-set(launcher "")
-if(LAUNCHER)
-  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/sdk_common.cmake)
 # A sanitized SDK build is consumed by a sanitized example (same instrumentation on both sides).
 # A sanitized build does not count allocations (AddressSanitizer owns operator new).
 set(count_allocations ON)

@@ -2,10 +2,10 @@
 // TpIlqr/SolverConformance.*), then checks of what is particular to this solver.
 #include <gtest/gtest.h>
 
+#include <osprey/core/plugin_loader.hpp>
+#include <osprey/core/standalone_context.hpp>
+#include <osprey/core/yaml_value.hpp>
 #include <osprey/families/solver.hpp>
-#include <osprey/framework/plugin_loader.hpp>
-#include <osprey/framework/standalone_context.hpp>
-#include <osprey/framework/yaml_value.hpp>
 #include <osprey/ocp/residuals.hpp>
 #include <osprey/testing/solver_conformance.hpp>
 

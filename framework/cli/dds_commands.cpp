@@ -9,12 +9,12 @@
 #include <thread>
 
 #include "command.hpp"
-#include "osprey/framework/dds/codec.hpp"
-#include "osprey/framework/dds/introspection.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/dds/codec.hpp"
+#include "osprey/dds/introspection.hpp"
+#include "osprey/dds/message_endpoint.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/value.hpp"

@@ -3,8 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/value_json.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/message.hpp"
 #include "osprey/version.hpp"
 
@@ -19,35 +20,13 @@ struct PluginsArgs {
   std::string family;
 };
 
-/// A parameter value as typed JSON: numbers, booleans, strings, lists and maps as themselves.
-nlohmann::ordered_json value_json(const Value& v) {
-  switch (v.kind()) {
-    case Value::Kind::Null: return nullptr;
-    case Value::Kind::Bool: return v.as_bool();
-    case Value::Kind::Int: return v.as_int();
-    case Value::Kind::Double: return v.as_double();
-    case Value::Kind::String: return v.as_string();
-    case Value::Kind::List: {
-      nlohmann::ordered_json list = nlohmann::ordered_json::array();
-      for (const Value& e : v.as_list()) list.push_back(value_json(e));
-      return list;
-    }
-    case Value::Kind::Map: {
-      nlohmann::ordered_json map = nlohmann::ordered_json::object();
-      for (const auto& [k, e] : v.as_map()) map[k] = value_json(e);
-      return map;
-    }
-  }
-  return nullptr;
-}
-
 nlohmann::ordered_json param_json(const ParamSpec& p) {
   nlohmann::ordered_json j;
   j["name"] = p.name;
   j["type"] = std::string(param_type_name(p.type));
   if (p.type == ParamType::Plugin) j["plugin_family"] = std::string(family_name(p.plugin_family));
   j["required"] = p.required();
-  if (p.default_value) j["default"] = value_json(*p.default_value);
+  if (p.default_value) j["default"] = value_to_json(*p.default_value);
   if (p.min) j["min"] = *p.min;
   if (p.max) j["max"] = *p.max;
   if (!p.choices.empty()) j["choices"] = p.choices;

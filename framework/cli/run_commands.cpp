@@ -6,11 +6,11 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/runtime.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/format.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/runtime.hpp"
 
 namespace osprey::cli {
 namespace fs = std::filesystem;

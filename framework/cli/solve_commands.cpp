@@ -12,9 +12,9 @@
 #include <string>
 
 #include "command.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 

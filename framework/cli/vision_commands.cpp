@@ -8,10 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/families/vision.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/messages/detection.hpp"
 

@@ -7,7 +7,7 @@
 #include <atomic>
 #include <string>
 
-#include "osprey/framework/dds/topic_name.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey::test {

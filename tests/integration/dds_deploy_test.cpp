@@ -12,9 +12,9 @@
 
 #include "../dds/child_process.hpp"
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 #include "test_support.hpp"

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "node_harness.hpp"
-#include "osprey/framework/standalone_context.hpp"
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/state.hpp"

@@ -6,7 +6,7 @@
 
 #include "../dds/child_process.hpp"
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"
 

@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "osprey/component.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/families/solver.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/runtime.hpp"
 #include "osprey/version.hpp"
 #include "test_support.hpp"
 

@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {

@@ -13,9 +13,9 @@
 #include "../support/graph_run.hpp"
 #include "osprey/component.hpp"
 #include "osprey/context.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/plugin_ptr.hpp"
 #include "osprey/port.hpp"
 

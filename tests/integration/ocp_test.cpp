@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/ocp/residuals.hpp"

@@ -4,9 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/params.hpp"
 #include "test_support.hpp"
 

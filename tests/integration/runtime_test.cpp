@@ -4,10 +4,10 @@
 #include <cstdlib>
 
 #include "../support/graph_run.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/recorder.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/recorder.hpp"
+#include "osprey/core/runtime.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "osprey/framework/recorder.hpp"
+#include "osprey/core/recorder.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {

@@ -11,11 +11,11 @@
 #include <limits>
 #include <string>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/ocp/evaluator.hpp"

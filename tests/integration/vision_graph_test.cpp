@@ -7,9 +7,9 @@
 
 #include "../support/graph_run.hpp"
 #include "node_harness.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/recorder.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/recorder.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/messages/detection.hpp"
 #include "osprey/messages/pose.hpp"
 #include "test_support.hpp"

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/families/vision.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/vision/led_renderer.hpp"

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::test {

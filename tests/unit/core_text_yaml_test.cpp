@@ -3,8 +3,8 @@
 
 #include <cstdlib>
 
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/params.hpp"
 
 namespace osprey {

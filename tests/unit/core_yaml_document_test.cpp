@@ -8,8 +8,8 @@
 #include <random>
 
 #include "osprey/check.hpp"
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 
 namespace osprey {
 namespace {

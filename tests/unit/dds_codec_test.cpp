@@ -7,9 +7,9 @@
 #include <limits>
 
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/codec.hpp"
-#include "osprey/framework/dds/heartbeat.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/dds/codec.hpp"
+#include "osprey/dds/heartbeat.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"

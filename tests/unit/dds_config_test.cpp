@@ -8,10 +8,10 @@
 #include <cstdlib>
 
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/entities.hpp"
-#include "osprey/framework/dds/error.hpp"
-#include "osprey/framework/dds/network_config.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
+#include "osprey/dds/entities.hpp"
+#include "osprey/dds/error.hpp"
+#include "osprey/dds/network_config.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey {

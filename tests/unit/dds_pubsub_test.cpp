@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/state.hpp"
 
 namespace osprey {

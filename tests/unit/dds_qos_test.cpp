@@ -7,10 +7,10 @@
 #include <mutex>
 
 #include "../dds/dds_test_support.hpp"
-#include "osprey/framework/dds/entities.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
-#include "osprey/framework/dds/qos_spec.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_value.hpp"
+#include "osprey/dds/entities.hpp"
+#include "osprey/dds/message_endpoint.hpp"
+#include "osprey/dds/qos_spec.hpp"
 #include "osprey/messages/state.hpp"
 
 namespace osprey {

@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/ocp/stabilized_rollout.hpp"

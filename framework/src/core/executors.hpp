@@ -1,11 +1,11 @@
-// The two executors (framework/include/osprey/framework/runtime.hpp says what each guarantees):
+// The two executors (framework/include/osprey/core/runtime.hpp says what each guarantees):
 // they step the active nodes of a run until `end`, a stop request or a failure. Private to the
 // framework.
 #pragma once
 
 #include "node_set.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/runtime.hpp"
 #include "run_context.hpp"
 
 namespace osprey::run {

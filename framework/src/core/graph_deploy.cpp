@@ -4,10 +4,10 @@
 #include <set>
 
 #include "graph_validation.hpp"
-#include "osprey/framework/dds/codec.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/dds/codec.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
 

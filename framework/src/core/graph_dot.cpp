@@ -1,7 +1,7 @@
 // graph_to_dot: the Graphviz view of a validated graph (`osprey graph dot`).
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/yaml_value.hpp"
 
 namespace osprey {
 

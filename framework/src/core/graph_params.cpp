@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/message.hpp"
 #include "param_checks.hpp"
 

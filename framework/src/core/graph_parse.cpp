@@ -1,9 +1,9 @@
 #include <algorithm>
 
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;

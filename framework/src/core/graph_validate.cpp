@@ -7,8 +7,8 @@
 #include <set>
 
 #include "graph_validation.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/text.hpp"
 
 namespace osprey {
 namespace graph_detail {

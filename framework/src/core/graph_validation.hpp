@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/framework/graph.hpp"
+#include "osprey/core/graph.hpp"
 
 namespace osprey::graph_detail {
 

@@ -1,7 +1,7 @@
 #include "node_set.hpp"
 
 #include "osprey/check.hpp"
-#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/core/plugin_loader.hpp"
 
 namespace osprey::run {
 namespace {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "osprey/component.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/plugin_ptr.hpp"
 #include "run_context.hpp"
 

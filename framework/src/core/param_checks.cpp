@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "osprey/check.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey::detail {

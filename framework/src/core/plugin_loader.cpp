@@ -1,4 +1,4 @@
-#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/core/plugin_loader.hpp"
 
 #include <boost/dll/import.hpp>
 #include <boost/dll/runtime_symbol_info.hpp>
@@ -9,13 +9,13 @@
 #include <sstream>
 
 #include "osprey/component.hpp"
+#include "osprey/core/text.hpp"
 #include "osprey/families/controller.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/estimator.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/families/solver.hpp"
 #include "osprey/families/vision.hpp"
-#include "osprey/framework/text.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/version.hpp"
 

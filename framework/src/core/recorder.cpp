@@ -1,4 +1,4 @@
-#include "osprey/framework/recorder.hpp"
+#include "osprey/core/recorder.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -6,8 +6,8 @@
 #include <algorithm>
 
 #include "osprey/check.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/text.hpp"
 
 namespace osprey::run {
 namespace {

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "osprey/context.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/descriptor.hpp"
-#include "osprey/framework/runtime.hpp"
 #include "osprey/logger.hpp"
 #include "osprey/value.hpp"
 

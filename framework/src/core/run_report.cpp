@@ -1,12 +1,12 @@
 // The run's JSON: run.json (run_result_to_json) and summary.json (run_summary_to_json).
 #include <nlohmann/json.hpp>
 
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/runtime.hpp"
+#include "osprey/core/value_json.hpp"
 
 namespace osprey {
 
-namespace {
-nlohmann::ordered_json to_json(const Value& v) {
+nlohmann::ordered_json value_to_json(const Value& v) {
   switch (v.kind()) {
     case Value::Kind::Null: return nullptr;
     case Value::Kind::Bool: return v.as_bool();
@@ -15,18 +15,17 @@ nlohmann::ordered_json to_json(const Value& v) {
     case Value::Kind::String: return v.as_string();
     case Value::Kind::List: {
       nlohmann::ordered_json j = nlohmann::ordered_json::array();
-      for (const Value& e : v.as_list()) j.push_back(to_json(e));
+      for (const Value& e : v.as_list()) j.push_back(value_to_json(e));
       return j;
     }
     case Value::Kind::Map: {
       nlohmann::ordered_json j = nlohmann::ordered_json::object();
-      for (const auto& [k, e] : v.as_map()) j[k] = to_json(e);
+      for (const auto& [k, e] : v.as_map()) j[k] = value_to_json(e);
       return j;
     }
   }
   return nullptr;
 }
-}  // namespace
 
 std::string run_result_to_json(const RunResult& r, const std::string& graph_name) {
   nlohmann::ordered_json j;
@@ -51,7 +50,7 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
     nodes.push_back(e);
   }
   j["nodes"] = nodes;
-  j["reports"] = to_json(r.reports);
+  j["reports"] = value_to_json(r.reports);
   return j.dump(2) + "\n";
 }
 
@@ -67,13 +66,13 @@ std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::
     const PortRef& ref = entry.first;
     const Value* node = r.reports.is_map() ? r.reports.find(ref.node) : nullptr;
     const Value* value = node && node->is_map() ? node->find(ref.port) : nullptr;
-    j[key] = value ? to_json(*value) : nlohmann::ordered_json();
+    j[key] = value ? value_to_json(*value) : nlohmann::ordered_json();
   }
   // A deployed process's link to the others (docs/dds.md): "ground: up, 1 loss(es)".
   if (const Value* d = r.reports.is_map() ? r.reports.find("dds") : nullptr; d && d->is_map())
     if (const Value* link = d->find("link"); link && link->is_map()) {
       nlohmann::ordered_json l = nlohmann::ordered_json::object();
-      for (const auto& [peer, e] : link->as_map()) l[peer] = to_json(e);
+      for (const auto& [peer, e] : link->as_map()) l[peer] = value_to_json(e);
       j["link"] = l;
     }
   if (text) {

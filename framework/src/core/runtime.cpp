@@ -1,9 +1,9 @@
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/runtime.hpp"
 
 #include "../dds/deployment.hpp"
 #include "executors.hpp"
 #include "node_set.hpp"
-#include "osprey/framework/recorder.hpp"
+#include "osprey/core/recorder.hpp"
 #include "run_context.hpp"
 
 namespace osprey {

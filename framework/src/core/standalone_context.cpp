@@ -1,9 +1,9 @@
-#include "osprey/framework/standalone_context.hpp"
+#include "osprey/core/standalone_context.hpp"
 
 #include <iostream>
 #include <mutex>
 
-#include "osprey/framework/graph.hpp"
+#include "osprey/core/graph.hpp"
 
 namespace osprey {
 

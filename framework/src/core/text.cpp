@@ -1,4 +1,4 @@
-#include "osprey/framework/text.hpp"
+#include "osprey/core/text.hpp"
 
 #include <algorithm>
 #include <numeric>

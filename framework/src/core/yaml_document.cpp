@@ -1,4 +1,4 @@
-#include "osprey/framework/yaml_document.hpp"
+#include "osprey/core/yaml_document.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,8 +10,8 @@
 #include <cstring>
 
 #include "osprey/check.hpp"
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_value.hpp"
 
 namespace osprey::yaml {
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_value.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_document.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey {

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <thread>
 
-#include "osprey/framework/dds/error.hpp"
+#include "osprey/dds/error.hpp"
 
 namespace osprey::dds {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "link_monitor.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
-#include "osprey/framework/graph.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/port.hpp"
 #include "osprey/value.hpp"
 

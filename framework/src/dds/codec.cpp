@@ -1,7 +1,7 @@
 // One codec per IDL type (interfaces/idl/osprey/*.idl). Writing borrows the C++ message's arrays
 // into a stack C struct (no copy before Cyclone serializes); reading copies a loaned C sample into
 // a new C++ message and rejects what a C++ consumer could not trust.
-#include "osprey/framework/dds/codec.hpp"
+#include "osprey/dds/codec.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,8 +20,8 @@
 #include "idl/osprey/pose.h"
 #include "idl/osprey/state.h"
 #include "idl/osprey/vector.h"
-#include "osprey/framework/dds/error.hpp"
-#include "osprey/framework/dds/heartbeat.hpp"
+#include "osprey/dds/error.hpp"
+#include "osprey/dds/heartbeat.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <thread>
 
-#include "osprey/framework/dds/network_config.hpp"
-#include "osprey/framework/dds/topic_name.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/dds/network_config.hpp"
+#include "osprey/dds/topic_name.hpp"
 #include "osprey/message.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/mission.hpp"

@@ -12,8 +12,8 @@
 #include "../core/node_set.hpp"
 #include "../core/run_context.hpp"
 #include "bridge_set.hpp"
-#include "osprey/framework/graph.hpp"
-#include "osprey/framework/runtime.hpp"
+#include "osprey/core/graph.hpp"
+#include "osprey/core/runtime.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::dds {

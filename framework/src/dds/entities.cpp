@@ -1,4 +1,4 @@
-#include "osprey/framework/dds/entities.hpp"
+#include "osprey/dds/entities.hpp"
 
 #include <condition_variable>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <mutex>
 #include <thread>
 
-#include "osprey/framework/dds/error.hpp"
+#include "osprey/dds/error.hpp"
 
 namespace osprey::dds {
 

@@ -1,4 +1,4 @@
-#include "osprey/framework/dds/error.hpp"
+#include "osprey/dds/error.hpp"
 
 #include <dds/dds.h>
 

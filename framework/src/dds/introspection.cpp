@@ -1,12 +1,12 @@
-#include "osprey/framework/dds/introspection.hpp"
+#include "osprey/dds/introspection.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <map>
 #include <thread>
 
-#include "osprey/framework/dds/codec.hpp"
-#include "osprey/framework/dds/error.hpp"
+#include "osprey/dds/codec.hpp"
+#include "osprey/dds/error.hpp"
 
 namespace osprey::dds {
 namespace {

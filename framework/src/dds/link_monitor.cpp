@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
+#include "osprey/dds/heartbeat.hpp"
 #include "osprey/format.hpp"
-#include "osprey/framework/dds/heartbeat.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/vector.hpp"
 

@@ -21,8 +21,8 @@
 #include <thread>
 #include <vector>
 
-#include "osprey/framework/dds/heartbeat.hpp"
-#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/dds/heartbeat.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 #include "osprey/port.hpp"
 #include "osprey/value.hpp"
 

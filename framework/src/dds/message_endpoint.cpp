@@ -1,7 +1,7 @@
-#include "osprey/framework/dds/message_endpoint.hpp"
+#include "osprey/dds/message_endpoint.hpp"
 
-#include "osprey/framework/dds/error.hpp"
-#include "osprey/framework/text.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/dds/error.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::dds {

@@ -1,10 +1,10 @@
-#include "osprey/framework/dds/network_config.hpp"
+#include "osprey/dds/network_config.hpp"
 
 #include <algorithm>
 #include <cctype>
 
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::dds {

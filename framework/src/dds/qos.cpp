@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "osprey/framework/dds/entities.hpp"
-#include "osprey/framework/dds/error.hpp"
-#include "osprey/framework/dds/qos_spec.hpp"
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_value.hpp"
+#include "osprey/dds/entities.hpp"
+#include "osprey/dds/error.hpp"
+#include "osprey/dds/qos_spec.hpp"
 #include "osprey/message.hpp"
 
 namespace osprey::dds {

@@ -1,4 +1,4 @@
-#include "osprey/framework/dds/topic_name.hpp"
+#include "osprey/dds/topic_name.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/ocp/hover.hpp"
 
 namespace osprey::ocp::detail {

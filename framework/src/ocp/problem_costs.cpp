@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "osprey/framework/text.hpp"
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/text.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/ocp/residuals.hpp"
 #include "problem_builder.hpp"
 

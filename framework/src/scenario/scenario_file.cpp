@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <limits>
 
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/format.hpp"
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "osprey/scenario/scenario.hpp"
 #include "osprey/value.hpp"
 

@@ -23,10 +23,10 @@
 #include <utility>
 #include <vector>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
-#include "osprey/framework/yaml_value.hpp"
 #include "osprey/testing/central_difference.hpp"
 
 namespace osprey::conformance {

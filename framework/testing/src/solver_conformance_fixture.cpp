@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/ocp/evaluator.hpp"
 
 namespace osprey::conformance {

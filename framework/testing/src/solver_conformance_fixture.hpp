@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/plugin_loader.hpp"
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
-#include "osprey/framework/plugin_loader.hpp"
-#include "osprey/framework/standalone_context.hpp"
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/testing/solver_conformance.hpp"
 

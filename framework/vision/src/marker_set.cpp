@@ -7,8 +7,8 @@
 #include <numbers>
 #include <set>
 
-#include "osprey/framework/yaml_document.hpp"
-#include "osprey/framework/yaml_value.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::led_markers {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/standalone_context.hpp"
 #include "osprey/families/solver.hpp"
-#include "osprey/framework/standalone_context.hpp"
 #include "osprey/plugin_ptr.hpp"
 #include "osprey/value.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/ocp/residual.hpp"
+#include "osprey/ocp/residual_base.hpp"
 
 namespace osprey::ocp {
 

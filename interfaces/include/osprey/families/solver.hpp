@@ -10,7 +10,7 @@
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/ocp/residual.hpp"
+#include "osprey/ocp/residual_base.hpp"
 #include "osprey/params.hpp"
 
 namespace osprey {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "osprey/context.hpp"
-#include "osprey/framework/plugin_loader.hpp"
+#include "osprey/core/plugin_loader.hpp"
 
 namespace osprey {
 

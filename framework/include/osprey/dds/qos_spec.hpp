@@ -1,5 +1,5 @@
 // Per-connection DDS QoS as written in a graph's YAML (`qos:` of a connection). Plain data: this
-// header does not include Cyclone; osprey/framework/dds/entities.hpp turns it into a dds_qos_t.
+// header does not include Cyclone; osprey/dds/entities.hpp turns it into a dds_qos_t.
 #pragma once
 
 #include <cstdint>

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "osprey/context.hpp"
+#include "osprey/dds/qos_spec.hpp"
 #include "osprey/descriptor.hpp"
-#include "osprey/framework/dds/qos_spec.hpp"
 #include "osprey/time.hpp"
 #include "osprey/value.hpp"
 

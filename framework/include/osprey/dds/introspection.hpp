@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "osprey/framework/dds/entities.hpp"
-#include "osprey/framework/dds/qos_spec.hpp"
+#include "osprey/dds/entities.hpp"
+#include "osprey/dds/qos_spec.hpp"
 
 namespace osprey::dds {
 

@@ -10,8 +10,8 @@
 #include <mutex>
 #include <string>
 
-#include "osprey/framework/dds/codec.hpp"
-#include "osprey/framework/dds/entities.hpp"
+#include "osprey/dds/codec.hpp"
+#include "osprey/dds/entities.hpp"
 
 namespace osprey::dds {
 

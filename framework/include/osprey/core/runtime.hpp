@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/framework/graph.hpp"
+#include "osprey/core/graph.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "osprey/framework/dds/network_config.hpp"
-#include "osprey/framework/dds/qos_spec.hpp"
+#include "osprey/dds/network_config.hpp"
+#include "osprey/dds/qos_spec.hpp"
 
 namespace osprey::dds {
 
