@@ -1,22 +1,13 @@
 // A controller built against a future Controller interface version: refused before creation.
 #include "osprey/families/controller.hpp"
 #include "osprey/plugin.hpp"
+#include "test_plugin.hpp"
 
 namespace {
-class FutureController final : public osprey::Controller {
+class FutureController final : public osprey::test_plugins::Idle<osprey::Controller> {
  public:
   static constexpr std::uint32_t kInterfaceVersion = 7;
-  static osprey::PluginDescriptor describe() {
-    osprey::PluginDescriptor d;
-    d.name = "test_bad_interface";
-    d.version = "0.0.1";
-    d.default_rate_hz = 10;
-    return d;
-  }
-
- protected:
-  void DoConfigure(const osprey::Params&) override {}
-  void DoStep(osprey::Time) override {}
+  static osprey::PluginDescriptor describe() { return osprey::test_plugins::named_descriptor("test_bad_interface"); }
 };
 }  // namespace
 OSPREY_PLUGIN(FutureController)

@@ -2,21 +2,12 @@
 #include "osprey/component.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
+#include "test_plugin.hpp"
 
 namespace {
-class PortTwice final : public osprey::Component {
+class PortTwice final : public osprey::test_plugins::Idle<osprey::Component> {
  public:
-  static osprey::PluginDescriptor describe() {
-    osprey::PluginDescriptor d;
-    d.name = "test_port_twice";
-    d.version = "0.0.1";
-    d.default_rate_hz = 10;
-    return d;
-  }
-
- protected:
-  void DoConfigure(const osprey::Params&) override {}
-  void DoStep(osprey::Time) override {}
+  static osprey::PluginDescriptor describe() { return osprey::test_plugins::named_descriptor("test_port_twice"); }
 
  private:
   osprey::OutputPort<osprey::msg::Vector> out_{*this, "out", "first"};

@@ -1,21 +1,12 @@
 // A library whose descriptor name differs from its file name.
 #include "osprey/component.hpp"
 #include "osprey/plugin.hpp"
+#include "test_plugin.hpp"
 
 namespace {
-class WrongName final : public osprey::Component {
+class WrongName final : public osprey::test_plugins::Idle<osprey::Component> {
  public:
-  static osprey::PluginDescriptor describe() {
-    osprey::PluginDescriptor d;
-    d.name = "something_else";
-    d.version = "0.0.1";
-    d.default_rate_hz = 10;
-    return d;
-  }
-
- protected:
-  void DoConfigure(const osprey::Params&) override {}
-  void DoStep(osprey::Time) override {}
+  static osprey::PluginDescriptor describe() { return osprey::test_plugins::named_descriptor("something_else"); }
 };
 }  // namespace
 OSPREY_PLUGIN(WrongName)
