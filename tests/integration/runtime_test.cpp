@@ -250,7 +250,7 @@ nodes:
 connections:
   - {from: src.out, to: sink.in}
 )");
-  auto loader = mock_loader();
+  PluginLoader& loader = built_plugin_loader();
   const ValidatedGraph graph = validate_graph(parse_graph(g), loader);
   RunOptions options;
   options.log_to_stderr = false;
