@@ -141,7 +141,7 @@ struct ModelGraph {
 };
 
 TEST(Mission, AModelTheDynamicsModelRefusesIsAnInputErrorAtTheModelLine) {
-  const ModelGraph g(source_path("tests/data/models/bad_tip.yaml").string());
+  const ModelGraph g(source_path("tests/invalid/models/bad_tip.yaml").string());
   const CommandResult r = run_cli("run " + g.file.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(g.where + ": "), std::string::npos) << r.output;
