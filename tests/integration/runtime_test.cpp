@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "../support/graph_run.hpp"
+#include "../support/same_logs.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/recorder.hpp"
@@ -79,14 +80,7 @@ TEST(Runtime, SameSeedGivesByteIdenticalLogsAndOtherSeedDoesNot) {
   ASSERT_TRUE(run_graph(graph, {"duration=2"}, a.path()).success);
   ASSERT_TRUE(run_graph(graph, {"duration=2"}, b.path()).success);
   ASSERT_TRUE(run_graph(graph, {"duration=2", "seed=8"}, c.path()).success);
-  std::size_t compared = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(a.path() / "log")) {
-    const auto name = entry.path().filename();
-    const std::string first = read_file(entry.path());
-    EXPECT_FALSE(first.empty()) << name;
-    EXPECT_EQ(first, read_file(b.path() / "log" / name)) << name << " differs between two runs with the same seed";
-    ++compared;
-  }
+  const std::size_t compared = expect_same_logs(a.path(), b.path());
   EXPECT_GE(compared, 7u);
   // The noisy plant sensor depends on the seed.
   EXPECT_NE(read_file(a.path() / "log" / "plant.sensor.csv"), read_file(c.path() / "log" / "plant.sensor.csv"));

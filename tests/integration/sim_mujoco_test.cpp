@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "../support/graph_run.hpp"
+#include "../support/same_logs.hpp"
 #include "osprey/component.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/plugin_loader.hpp"
@@ -608,14 +609,7 @@ TEST(SimMujoco, SameSeedGivesByteIdenticalRecordings) {
   std::vector<std::string> other = noisy;
   other.push_back("seed=6");
   ASSERT_TRUE(run_graph(graph, other, c.path()).success);
-  std::size_t compared = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(a.path() / "log")) {
-    const auto name = entry.path().filename();
-    const std::string first = read_file(entry.path());
-    EXPECT_FALSE(first.empty()) << name;
-    EXPECT_EQ(first, read_file(b.path() / "log" / name)) << name << " differs between two runs with the same seed";
-    ++compared;
-  }
+  const std::size_t compared = expect_same_logs(a.path(), b.path());
   EXPECT_GE(compared, 10u);
   for (const char* topic : {"plant.truth_state.csv", "plant.mocap_pose.csv", "plant.imu.csv"})
     EXPECT_NE(read_file(a.path() / "log" / topic), read_file(c.path() / "log" / topic)) << topic;
