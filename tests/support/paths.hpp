@@ -10,6 +10,10 @@
 #include <sstream>
 #include <string>
 
+#ifndef OSPREY_SOURCE_DIR
+#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
+#endif
+
 namespace osprey::test {
 
 /// The source tree: $OSPREY_SOURCE_DIR when set (a test run against another checkout), else the

@@ -22,9 +22,6 @@
 #include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
-#ifndef OSPREY_SOURCE_DIR
-#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/)"
-#endif
 #ifndef OSPREY_BINARY_DIR
 #error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
 #endif

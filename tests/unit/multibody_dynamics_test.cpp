@@ -11,15 +11,12 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "../support/momentum.hpp"
 #include "../support/paths.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/testing/central_difference.hpp"
-
-#ifndef OSPREY_SOURCE_DIR
-#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
-#endif
 
 namespace osprey::multibody {
 namespace {
@@ -144,15 +141,7 @@ TEST(MultibodyDynamics, KineticEnergyEqualsSumOverBodies) {
   }
 }
 
-/// World spatial momentum (angular about the world origin, linear) from M: h_b = (M v)_top.
-Vector6 world_momentum(const Model& model, Data& data, const State& x) {
-  model.compute_mass_matrix(data, x.r);
-  const Vector6 hb = (data.mass_matrix() * x.v).head<6>();
-  Vector6 hw;
-  hw.tail<3>() = x.g.R * hb.tail<3>();
-  hw.head<3>() = x.g.R * hb.head<3>() + x.g.p.cross(hw.tail<3>());
-  return hw;
-}
+using osprey::test::world_momentum;
 
 TEST(MultibodyDynamics, MomentumIsConservedWithoutGravityAndInputs) {
   std::mt19937 rng(11);

@@ -9,14 +9,11 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "../support/momentum.hpp"
 #include "../support/paths.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
-
-#ifndef OSPREY_SOURCE_DIR
-#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
-#endif
 
 namespace osprey::multibody {
 namespace {
@@ -32,14 +29,7 @@ struct Drift {
   double momentum = 0.0;  // max |h_k - h_0| / |h_0|, world spatial momentum
 };
 
-Vector6 world_momentum(const Model& model, Data& data, const State& x) {
-  model.compute_mass_matrix(data, x.r);
-  const Vector6 hb = (data.mass_matrix() * x.v).head<6>();
-  Vector6 hw;
-  hw.tail<3>() = x.g.R * hb.tail<3>();
-  hw.head<3>() = x.g.R * hb.head<3>() + x.g.p.cross(hw.tail<3>());
-  return hw;
-}
+using osprey::test::world_momentum;
 
 Drift simulate(const Model& model, const State& x0, double dt, double duration) {
   Data data = model.create_data();

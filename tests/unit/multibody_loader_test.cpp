@@ -9,10 +9,6 @@
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 
-#ifndef OSPREY_SOURCE_DIR
-#error "OSPREY_SOURCE_DIR must be defined (the source tree holding configs/ and tests/data/)"
-#endif
-
 namespace osprey::multibody {
 namespace {
 
