@@ -309,9 +309,10 @@ class Nmpc final : public osprey::Component {
 
   /// Whether the estimate is close enough to the plan's state to continue the plan.
   bool within_tube(const Eigen::VectorXd& planned) const {
-    const osprey::ConstStateView estimate(x_), plan(planned);
-    if ((estimate.position() - plan.position()).norm() > replan_tube_m_) return false;
-    return estimate.num_joints() == 0 || (estimate.joints() - plan.joints()).cwiseAbs().maxCoeff() <= replan_tube_m_;
+    const osprey::ConstStateView estimate(x_), planned_state(planned);
+    if ((estimate.position() - planned_state.position()).norm() > replan_tube_m_) return false;
+    return estimate.num_joints() == 0 ||
+           (estimate.joints() - planned_state.joints()).cwiseAbs().maxCoeff() <= replan_tube_m_;
   }
 
   /// Solves the current problem; publishes and keeps the result if it is usable.

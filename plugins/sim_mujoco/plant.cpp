@@ -73,8 +73,6 @@ using RowMajor3 = Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>;
 
 Eigen::Matrix3d rotation_of(const mjtNum* xmat) { return Eigen::Map<const RowMajor3>(xmat); }
 
-std::string format_double(double x) { return osprey::format_significant(x, 6); }  // Plant::hover
-
 }  // namespace
 
 struct Plant::Impl {
@@ -336,8 +334,8 @@ HoverSolution Plant::hover() const {
   const Eigen::VectorXd& thrust = rotors.inputs;
   const double residual = rotors.residual;
   if (!(residual <= 1e-6 * (1.0 + b.norm())))
-    throw PlantError("the rotors cannot hold the initial state still (wrench residual " + format_double(residual) +
-                     "): is the base level?");
+    throw PlantError("the rotors cannot hold the initial state still (wrench residual " +
+                     osprey::format_significant(residual) + "): is the base level?");
   HoverSolution out;
   out.rotor_speeds.resize(s.n_rotors);
   for (int k = 0; k < s.n_rotors; ++k) {
@@ -348,8 +346,8 @@ HoverSolution Plant::hover() const {
     if (out.rotor_speeds[k] > s.rotor_max[k])
       throw PlantError("holding the initial state still needs rotor '" +
                        s.config.robot.rotors[static_cast<std::size_t>(k)].name + "' at " +
-                       format_double(out.rotor_speeds[k]) + " rad/s, above its max_speed " +
-                       format_double(s.rotor_max[k]));
+                       osprey::format_significant(out.rotor_speeds[k]) + " rad/s, above its max_speed " +
+                       osprey::format_significant(s.rotor_max[k]));
   }
   out.joint_torques.resize(s.n_joints);
   for (int j = 0; j < s.n_joints; ++j) out.joint_torques[j] = h->qfrc_inverse[s.joint_dof[static_cast<std::size_t>(j)]];

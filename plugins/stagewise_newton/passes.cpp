@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "osprey/ocp/stabilized_rollout.hpp"
 #include "stagewise_newton.hpp"
 
 namespace osprey::stagewise_newton {
@@ -195,9 +196,7 @@ double StagewiseNewton::stabilized_rollout(const Trajectory& warm_start) {
   Workspace& w = workspace_;
   const DynamicsModel& m = evaluator_->model();
   const int N = problem_->horizon, ndx = w.ndx_, nu = w.nu_;
-  bool warm_states = warm_start.x.size() == at(N) + 1;
-  for (std::size_t i = 0; warm_states && i < warm_start.x.size(); ++i)
-    warm_states = warm_start.x[i].size() == m.nx() && warm_start.x[i].allFinite();
+  const bool warm_states = ocp::StabilizedRollout::usable_states(*evaluator_, warm_start);
   for (int k = 0; k <= N; ++k) {
     Eigen::VectorXd& x = w.current.x[at(k)];
     if (warm_states) {
