@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
@@ -27,7 +28,9 @@
 
 namespace {
 namespace fs = std::filesystem;
-using SteadyClock = std::chrono::steady_clock;
+using osprey::bench::elapsed_ns;
+using osprey::bench::SteadyClock;
+using osprey::bench::thread_cpu_ns;
 
 /// A graph file written once into the temp directory for one benchmark run, removed afterwards.
 class TempGraph {
@@ -170,13 +173,6 @@ void BM_PortDeliveryWithAlloc(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-/// CPU time of the calling thread, ns.
-double thread_cpu_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
-}
-
 // ---------------------------------------------------------------------------------------------
 // BM_ExecutorTick[/variant]: Runtime::run() of a sim-time graph; only run() is timed (a Runtime
 // runs once, so each iteration validates and constructs a new one with the timer paused).
@@ -200,7 +196,7 @@ void executor_tick(benchmark::State& state, const std::string& yaml) {
       const double cpu_end = thread_cpu_ns();
       const auto end = SteadyClock::now();
       state.PauseTiming();
-      run_wall_ns += std::chrono::duration<double, std::nano>(end - begin).count();
+      run_wall_ns += elapsed_ns(begin, end);
       run_cpu_ns += cpu_end - cpu_begin;
       std::uint64_t steps = 0;
       for (const auto& n : result.nodes) steps += n.steps;

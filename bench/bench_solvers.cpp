@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../tests/support/paths.hpp"
+#include "bench_support.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/standalone_context.hpp"
 #include "osprey/core/yaml_value.hpp"
@@ -21,13 +22,11 @@
 #include "osprey/ocp/evaluator.hpp"
 #include "osprey/ocp/problem_file.hpp"
 
-#ifndef OSPREY_SOURCE_DIR
-#error "OSPREY_SOURCE_DIR must be defined by the build (the source tree holding configs/problems/)"
-#endif
-
 namespace {
 namespace fs = std::filesystem;
-using SteadyClock = std::chrono::steady_clock;
+using osprey::bench::elapsed_ns;
+using osprey::bench::SteadyClock;
+using osprey::bench::thread_cpu_ns;
 
 constexpr int kDdpIterationsPerSolve = 10;  // grasp.yaml needs ~30 cold, so 10 never converge
 constexpr int kGaussNewtonIterationsPerSolve = 5;
@@ -35,17 +34,6 @@ constexpr int kGaussNewtonIterationsPerSolve = 5;
 using osprey::test::source_dir;
 
 fs::path problem_file(const std::string& stem) { return source_dir() / "configs" / "problems" / (stem + ".yaml"); }
-
-/// CPU time of the calling thread, ns.
-double thread_cpu_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
-}
-
-double elapsed_ns(SteadyClock::time_point begin, SteadyClock::time_point end) {
-  return std::chrono::duration<double, std::nano>(end - begin).count();
-}
 
 /// Loader, context and problem for one benchmark run. Members are destroyed in reverse order, so
 /// the problem (and its model plugin) goes before the context and the loader.

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/plugin.hpp"
 

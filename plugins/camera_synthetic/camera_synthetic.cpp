@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/camera.hpp"

@@ -12,7 +12,7 @@
 #include <opencv2/videoio/registry.hpp>
 #include <string>
 
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/plugin.hpp"
 

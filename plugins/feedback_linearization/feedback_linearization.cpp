@@ -22,7 +22,7 @@
 #include <optional>
 #include <string>
 
-#include "osprey/families/controller.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"

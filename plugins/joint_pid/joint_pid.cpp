@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "osprey/families/controller.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/joint_state.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "error_state_ekf.hpp"
-#include "osprey/families/estimator.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/imu.hpp"

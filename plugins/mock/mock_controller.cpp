@@ -1,7 +1,7 @@
 // mock_controller: proportional tracking of a reference, the shape of a real controller node.
 #include <algorithm>
 
-#include "osprey/families/controller.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
 

@@ -1,5 +1,5 @@
 // mock_estimator: first-order low-pass of a measurement, flags stale output.
-#include "osprey/families/estimator.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
 

@@ -1,9 +1,9 @@
 // mock_hardware_driver: a simulated integrator plant, x += dt * gain * command, with sensor noise.
-#include <random>
 
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
+#include "seeded_noise.hpp"
 
 namespace {
 
@@ -19,7 +19,7 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
     d.params = {
         ParamSpec::reals("initial", std::vector<double>{0.0}).describe("initial state (its length is the state size)"),
         ParamSpec::real("gain", 1.0).describe("x_dot = gain * command"),
-        ParamSpec::real("noise_std", 0.0).at_least(0).describe("sensor noise, seeded per node"),
+        osprey::mock::SeededNoise::param("sensor noise, seeded per node"),
     };
     d.reports = {
         {"final_state", "the simulated state at the end"},
@@ -31,8 +31,7 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
   void DoConfigure(const osprey::Params& p) override {
     x_ = p.get_doubles("initial");
     gain_ = p.get_double("gain");
-    noise_ = p.get_double("noise_std");
-    rng_.seed(context().seed());
+    noise_.configure(p, context().seed());
   }
   void DoStep(osprey::Time t) override {
     if (last_t_ >= 0) {
@@ -44,10 +43,7 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
     auto m = std::make_shared<osprey::msg::Vector>();
     m->stamp = t;
     m->data = x_;
-    if (noise_ > 0) {
-      std::normal_distribution<double> n(0.0, noise_);
-      for (double& x : m->data) x += n(rng_);
-    }
+    noise_.add(m->data);
     sensor_.publish(std::move(m));
   }
   void DoDeactivate() override { context().report("final_state", osprey::Value::from_doubles(x_)); }
@@ -56,9 +52,9 @@ class MockHardwareDriver final : public osprey::HardwareDriver {
   osprey::InputPort<osprey::msg::Vector> command_{*this, "command", "actuator command"};
   osprey::OutputPort<osprey::msg::Vector> sensor_{*this, "sensor", "measured state"};
   std::vector<double> x_;
-  double gain_ = 1, noise_ = 0;
+  double gain_ = 1;
+  osprey::mock::SeededNoise noise_;
   osprey::Time last_t_ = -1;
-  std::mt19937_64 rng_;
 };
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/state.hpp"

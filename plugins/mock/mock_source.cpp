@@ -1,12 +1,12 @@
 // mock_source: publishes a scripted or generated vector signal.
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 
 #include "osprey/component.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
+#include "seeded_noise.hpp"
 
 namespace {
 
@@ -28,7 +28,7 @@ class MockSource final : public osprey::Component {
         ParamSpec::real("amplitude", 1.0).describe("ramp slope [1/s] or sine amplitude"),
         ParamSpec::real("frequency_hz", 1.0).at_least(0).describe("sine frequency"),
         ParamSpec::reals("script", std::vector<double>{}).describe("values published in turn (waveform: script)"),
-        ParamSpec::real("noise_std", 0.0).at_least(0).describe("Gaussian noise, seeded per node"),
+        osprey::mock::SeededNoise::param("Gaussian noise, seeded per node"),
         ParamSpec::real("fail_at_s", -1.0).describe("throw from step at this time (< 0: never)"),
         ParamSpec::integer("stop_after_steps", 0)
             .at_least(0)
@@ -48,12 +48,11 @@ class MockSource final : public osprey::Component {
     amplitude_ = p.get_double("amplitude");
     frequency_ = p.get_double("frequency_hz");
     script_ = p.get_doubles("script");
-    noise_ = p.get_double("noise_std");
     fail_at_ = p.get_double("fail_at_s");
     stop_after_ = p.get_int("stop_after_steps");
     if (waveform_ == "script" && script_.empty())
       throw osprey::InputError(p.where("script"), "waveform 'script' needs a non-empty 'script' list");
-    rng_.seed(context().seed());
+    noise_.configure(p, context().seed());
   }
   void DoStep(osprey::Time t) override {
     const double s = osprey::to_seconds(t);
@@ -68,10 +67,7 @@ class MockSource final : public osprey::Component {
     auto m = std::make_shared<osprey::msg::Vector>();
     m->stamp = t;
     m->data.assign(size_, value);
-    if (noise_ > 0) {
-      std::normal_distribution<double> n(0.0, noise_);
-      for (double& x : m->data) x += n(rng_);
-    }
+    noise_.add(m->data);
     out_.publish(std::move(m));
     ++steps_;
     if (stop_after_ > 0 && steps_ >= stop_after_) context().request_stop(true, "stop_after_steps reached");
@@ -82,11 +78,11 @@ class MockSource final : public osprey::Component {
   osprey::OutputPort<osprey::msg::Vector> out_{*this, "out", "the signal"};
   std::size_t size_ = 1;
   std::string waveform_;
-  double offset_ = 0, amplitude_ = 1, frequency_ = 1, noise_ = 0, fail_at_ = -1;
+  double offset_ = 0, amplitude_ = 1, frequency_ = 1, fail_at_ = -1;
+  osprey::mock::SeededNoise noise_;
   std::vector<double> script_;
   std::int64_t stop_after_ = 0;
   std::int64_t steps_ = 0;
-  std::mt19937_64 rng_;
 };
 
 }  // namespace

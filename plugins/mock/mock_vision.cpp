@@ -1,9 +1,9 @@
 // mock_vision: reports a scripted object position, with noise and dropped frames.
-#include <random>
 
 #include "osprey/families/vision.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
+#include "seeded_noise.hpp"
 
 namespace {
 
@@ -18,7 +18,7 @@ class MockVision final : public osprey::Vision {
     d.default_rate_hz = 30.0;
     d.params = {
         ParamSpec::reals("position", std::vector<double>{1.0, 0.0, 1.0}).length(3).describe("object position [m]"),
-        ParamSpec::real("noise_std", 0.0).at_least(0).describe("position noise [m]"),
+        osprey::mock::SeededNoise::param("position noise [m]"),
         ParamSpec::integer("drop_every", 0).at_least(0).describe("drop every k-th frame (0: never)"),
     };
     d.reports = {
@@ -31,9 +31,8 @@ class MockVision final : public osprey::Vision {
  protected:
   void DoConfigure(const osprey::Params& p) override {
     position_ = p.get_doubles("position");
-    noise_ = p.get_double("noise_std");
     drop_every_ = p.get_int("drop_every");
-    rng_.seed(context().seed());
+    noise_.configure(p, context().seed());
   }
   void DoStep(osprey::Time t) override {
     ++frames_;
@@ -41,9 +40,7 @@ class MockVision final : public osprey::Vision {
     auto m = std::make_shared<osprey::msg::Vector>();
     m->stamp = t;
     m->data = position_;
-    std::normal_distribution<double> n(0.0, noise_ > 0 ? noise_ : 1.0);
-    if (noise_ > 0)
-      for (double& x : m->data) x += n(rng_);
+    noise_.add(m->data);
     detection_.publish(std::move(m));
     ++published_;
   }
@@ -55,9 +52,8 @@ class MockVision final : public osprey::Vision {
  private:
   osprey::OutputPort<osprey::msg::Vector> detection_{*this, "detection", "object position [m]"};
   std::vector<double> position_;
-  double noise_ = 0;
+  osprey::mock::SeededNoise noise_;
   std::int64_t drop_every_ = 0, frames_ = 0, published_ = 0;
-  std::mt19937_64 rng_;
 };
 
 }  // namespace

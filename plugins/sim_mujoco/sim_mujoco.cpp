@@ -12,7 +12,7 @@
 
 #include "commands.hpp"
 #include "noise.hpp"
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/format.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/gripper.hpp"

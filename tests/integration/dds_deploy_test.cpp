@@ -229,7 +229,7 @@ connections:
   - {from: source.out, to: log.in}
 deploy: {processes: {air: [sink], ground: [source, alone], logbook: [log]}}
 )");
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   const ValidatedGraph g = validate_graph(parse_graph(file), loader);
   EXPECT_EQ(bridge_peers(g, "sink"), std::vector<std::string>{"ground"});
   EXPECT_EQ(bridge_peers(g, "log"), std::vector<std::string>{"ground"});

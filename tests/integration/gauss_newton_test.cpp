@@ -30,7 +30,7 @@ const std::string kArmModel = "configs/models/quadrotor_arm.yaml";
 
 class GaussNewtonTest : public ::testing::Test {
  protected:
-  GaussNewtonTest() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {}
+  GaussNewtonTest() : loader_({::osprey::test::built_plugins()}), context_(loader_) {}
 
   PluginPtr<DynamicsModel> model(const std::string& plugin, const std::string& params) {
     return context_.create<DynamicsModel>(

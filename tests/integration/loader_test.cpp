@@ -12,9 +12,7 @@
 namespace osprey::test {
 namespace {
 
-PluginLoader test_loader() {
-  return PluginLoader({OSPREY_TEST_PLUGIN_DIR, std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
-}
+PluginLoader test_loader() { return PluginLoader({OSPREY_TEST_PLUGIN_DIR, ::osprey::test::built_plugins()}); }
 
 std::string load_error(PluginLoader& loader, const std::string& name) {
   try {
@@ -55,7 +53,7 @@ TEST(Loader, UnknownPluginSuggestsTheNearestAndListsTheSearchPath) {
 TEST(Loader, SearchPathOrderPrefersEarlierDirectories) {
   // The same plugin name in two directories: the first one on the path wins.
   TempDir a, b;
-  const auto lib = std::filesystem::path(OSPREY_BINARY_DIR) / "plugins" / "libosprey_mock_sink.so";
+  const auto lib = ::osprey::test::built_plugins() / "libosprey_mock_sink.so";
   std::filesystem::copy_file(lib, a.path() / "libosprey_mock_sink.so");
   std::filesystem::copy_file(lib, b.path() / "libosprey_mock_sink.so");
   PluginLoader loader({b.path(), a.path()});
@@ -66,7 +64,7 @@ TEST(Loader, CreatedObjectsKeepTheirLibraryLoaded) {
   std::weak_ptr<const void> library;
   auto solver = std::make_unique<PluginPtr<Solver>>();
   {
-    PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+    PluginLoader loader({::osprey::test::built_plugins()});
     RawPluginObject raw = loader.create("mock_solver", Solver::kInterfaceName, Solver::kInterfaceVersion);
     library = raw.library;
     *solver = PluginPtr<Solver>(static_cast<Solver*>(raw.object), PluginDeleter<Solver>{raw.library});
@@ -79,7 +77,7 @@ TEST(Loader, CreatedObjectsKeepTheirLibraryLoaded) {
 }
 
 TEST(Loader, CreateRefusesTheWrongFamily) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   try {
     loader.create("mock_sink", Solver::kInterfaceName, Solver::kInterfaceVersion);
     FAIL() << "created a component as a solver";
@@ -89,7 +87,7 @@ TEST(Loader, CreateRefusesTheWrongFamily) {
 }
 
 TEST(Loader, TheDescriptorsPortsAreTheComponentsMemberPorts) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   const PluginDescriptor& d = *loader.load("mock_controller").descriptor;
   ASSERT_EQ(d.ports.size(), 3u);
   EXPECT_EQ(d.ports[0].name, "reference");

@@ -111,7 +111,7 @@ TEST(ModelCli, BadInputIsAClearErrorWithExitTwo) {
 // ---- the plugin ------------------------------------------------------------------------------
 
 TEST(QuadrotorArmPlugin, LoadsEveryShippedModelAndItsJacobiansMatchFiniteDifferences) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   StandaloneContext context(loader);
   for (const auto& name : kModels) {
     Value spec = load_yaml_string("plugin: quadrotor_arm\nparams: {model: " + model_path(name) + "}\n", "spec");
@@ -148,7 +148,7 @@ TEST(QuadrotorArmPlugin, LoadsEveryShippedModelAndItsJacobiansMatchFiniteDiffere
 }
 
 TEST(QuadrotorArmPlugin, BadModelPathIsAnInputErrorNamingTheParameter) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   StandaloneContext context(loader);
   Value spec = load_yaml_string(
       "plugin: quadrotor_arm\nparams: {model: " + source_path("tests/invalid/models/malformed.yaml").string() + "}\n",

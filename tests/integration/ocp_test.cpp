@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 class Ocp : public ::testing::Test {
  protected:
-  Ocp() : loader_({fs::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {}
+  Ocp() : loader_({::osprey::test::built_plugins()}), context_(loader_) {}
 
   PluginPtr<DynamicsModel> model(const std::string& plugin, const std::string& params) {
     return context_.plugins().create<DynamicsModel>(

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 class SolverSeams : public ::testing::Test {
  protected:
-  SolverSeams() : loader_({fs::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {}
+  SolverSeams() : loader_({::osprey::test::built_plugins()}), context_(loader_) {}
 
   PluginPtr<DynamicsModel> mock(long nan_after_steps) {
     return context_.plugins().create<DynamicsModel>(

@@ -52,7 +52,7 @@ void expect_monotone(const SolverStatistics& s) {
 
 class StagewiseNewtonTest : public ::testing::Test {
  protected:
-  StagewiseNewtonTest() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {}
+  StagewiseNewtonTest() : loader_({::osprey::test::built_plugins()}), context_(loader_) {}
 
   PluginPtr<DynamicsModel> model(const std::string& spec) {
     return context_.create<DynamicsModel>(load_yaml_string(spec, "model spec"));

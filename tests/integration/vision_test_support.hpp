@@ -70,7 +70,7 @@ inline msg::CameraFrame make_frame(const cv::Mat& image, const CameraModel& cam,
 /// The led_markers plugin, configured through the loader as `osprey vision detect` does.
 class LedMarkersPlugin {
  public:
-  LedMarkersPlugin() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_, "vision") {
+  LedMarkersPlugin() : loader_({::osprey::test::built_plugins()}), context_(loader_, "vision") {
     Value spec = Value::make_map();
     spec.set("plugin", Value::from_string("led_markers"));
     Value params = Value::make_map();

@@ -1,5 +1,5 @@
 // A controller built against a future Controller interface version: refused before creation.
-#include "osprey/families/controller.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/plugin.hpp"
 #include "test_plugin.hpp"
 

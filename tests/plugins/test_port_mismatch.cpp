@@ -2,28 +2,16 @@
 // the loader built from a fresh instance, and the host refuses it at creation (run and check).
 #include <memory>
 
-#include "osprey/component.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/plugin.hpp"
+#include "test_plugin.hpp"
 
 namespace {
-class PortMismatch final : public osprey::Component {
- public:
-  static osprey::PluginDescriptor describe() {
-    osprey::PluginDescriptor d;
-    d.name = "test_port_mismatch";
-    d.version = "0.0.1";
-    d.default_rate_hz = 10;
-    return d;
-  }
-
- protected:
+struct PortMismatch final : osprey::test_plugins::Idle<> {
+  static osprey::PluginDescriptor describe() { return osprey::test_plugins::named_descriptor("test_port_mismatch"); }
   void DoConfigure(const osprey::Params&) override {
     late_ = std::make_unique<osprey::OutputPort<osprey::msg::Scalar>>(*this, "late", "created in DoConfigure");
   }
-  void DoStep(osprey::Time) override {}
-
- private:
   osprey::OutputPort<osprey::msg::Vector> out_{*this, "out", "a member port"};
   std::unique_ptr<osprey::OutputPort<osprey::msg::Scalar>> late_;
 };

@@ -11,11 +11,9 @@
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
 #include "osprey/value.hpp"
+#include "paths.hpp"
 
 namespace osprey::test {
-
-/// The folder of the plugins built with the tests.
-inline std::filesystem::path built_plugins() { return std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"; }
 
 /// A loader of the built plugins, one per test executable.
 inline PluginLoader& built_plugin_loader() {

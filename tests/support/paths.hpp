@@ -23,6 +23,12 @@ inline std::filesystem::path source_dir() {
   return OSPREY_SOURCE_DIR;
 }
 
+#ifdef OSPREY_BINARY_DIR
+/// The folder of the plugins built with the tests (OSPREY_BINARY_DIR, a compile definition of the
+/// test executables that load plugins, is the build tree).
+inline std::filesystem::path built_plugins() { return std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"; }
+#endif
+
 /// `relative` in the source tree, e.g. source_path("configs/graphs/sim_plant_hover.yaml").
 inline std::filesystem::path source_path(const std::string& relative) { return source_dir() / relative; }
 

@@ -22,10 +22,6 @@
 #include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
-#ifndef OSPREY_BINARY_DIR
-#error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
-#endif
-
 namespace osprey {
 namespace {
 
@@ -39,7 +35,7 @@ struct Case {
 class GaussNewtonAllocation : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GaussNewtonAllocation, IterationsDoNotAllocate) {
-  PluginLoader loader({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"});
+  PluginLoader loader({::osprey::test::built_plugins()});
   StandaloneContext context(loader);
   const std::string model_file = (source_dir() / "configs/models/quadrotor_arm.yaml").string();
   PluginPtr<DynamicsModel> model = context.create<DynamicsModel>(

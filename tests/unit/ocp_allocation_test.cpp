@@ -19,22 +19,19 @@
 #include "osprey/ocp/problem_file.hpp"
 #include "osprey/ocp/stabilized_rollout.hpp"
 
+#include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
 #ifndef OSPREY_SOURCE_DIR
 #error "OSPREY_SOURCE_DIR must be defined"
 #endif
-#ifndef OSPREY_BINARY_DIR
-#error "OSPREY_BINARY_DIR must be defined"
-#endif
-
 namespace osprey::ocp {
 namespace {
 
 namespace fs = std::filesystem;
 
 struct Fixture {
-  PluginLoader loader{{fs::path(OSPREY_BINARY_DIR) / "plugins"}};
+  PluginLoader loader{{::osprey::test::built_plugins()}};
   StandaloneContext context{loader};
 };
 

@@ -22,10 +22,6 @@
 #include "../support/paths.hpp"
 #include "allocation_counter.hpp"
 
-#ifndef OSPREY_BINARY_DIR
-#error "OSPREY_BINARY_DIR must be defined (the build tree holding plugins/)"
-#endif
-
 namespace osprey {
 namespace {
 
@@ -33,7 +29,7 @@ using osprey::test::source_dir;
 
 class StagewiseNewtonAllocation : public ::testing::Test {
  protected:
-  StagewiseNewtonAllocation() : loader_({std::filesystem::path(OSPREY_BINARY_DIR) / "plugins"}), context_(loader_) {
+  StagewiseNewtonAllocation() : loader_({::osprey::test::built_plugins()}), context_(loader_) {
     solver_ = context_.create<Solver>(load_yaml_string("plugin: stagewise_newton\nparams: {}\n", "solver spec"));
   }
 

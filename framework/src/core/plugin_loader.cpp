@@ -10,10 +10,8 @@
 
 #include "osprey/component.hpp"
 #include "osprey/core/text.hpp"
-#include "osprey/families/controller.hpp"
 #include "osprey/families/dynamics_model.hpp"
-#include "osprey/families/estimator.hpp"
-#include "osprey/families/hardware_driver.hpp"
+#include "osprey/families/node_families.hpp"
 #include "osprey/families/solver.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/plugin.hpp"

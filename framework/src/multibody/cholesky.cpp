@@ -196,6 +196,27 @@ inline Pair load_pair(const double* p) {
   return x;
 }
 inline void store_pair(double* p, Pair x) { std::memcpy(p, &x, sizeof(Pair)); }
+
+/// Eight consecutive doubles of one row of BT, held in four registers.
+struct Block8 {
+  Pair a0, a1, a2, a3;
+  explicit Block8(const double* x)
+      : a0(load_pair(x)), a1(load_pair(x + 2)), a2(load_pair(x + 4)), a3(load_pair(x + 6)) {}
+  /// this -= f * x[0..8)
+  void subtract(double f, const double* x) {
+    a0 -= f * load_pair(x);
+    a1 -= f * load_pair(x + 2);
+    a2 -= f * load_pair(x + 4);
+    a3 -= f * load_pair(x + 6);
+  }
+  /// x[0..8) = s * this
+  void store_scaled(double* x, double s) const {
+    store_pair(x, a0 * s);
+    store_pair(x + 2, a1 * s);
+    store_pair(x + 4, a2 * s);
+    store_pair(x + 6, a3 * s);
+  }
+};
 #endif
 
 /// The row solve on rows [r0, r0 + 8) of BT: the 8 entries of the column being solved stay in
@@ -203,39 +224,15 @@ inline void store_pair(double* p, Pair x) { std::memcpy(p, &x, sizeof(Pair)); }
 void cholesky_solve_rows_block8(const double* l, const double* inv_diag, double* X, Eigen::Index n, Eigen::Index ld) {
 #if defined(__GNUC__)
   for (Eigen::Index j = 0; j < n; ++j) {  // Y L^T = BT
-    double* xj = X + j * ld;
-    Pair a0 = load_pair(xj), a1 = load_pair(xj + 2), a2 = load_pair(xj + 4), a3 = load_pair(xj + 6);
-    for (Eigen::Index i = 0; i < j; ++i) {
-      const double f = l[i * n + j];
-      const double* xi = X + i * ld;
-      a0 -= f * load_pair(xi);
-      a1 -= f * load_pair(xi + 2);
-      a2 -= f * load_pair(xi + 4);
-      a3 -= f * load_pair(xi + 6);
-    }
-    const double s = inv_diag[j];
-    store_pair(xj, a0 * s);
-    store_pair(xj + 2, a1 * s);
-    store_pair(xj + 4, a2 * s);
-    store_pair(xj + 6, a3 * s);
+    Block8 x(X + j * ld);
+    for (Eigen::Index i = 0; i < j; ++i) x.subtract(l[i * n + j], X + i * ld);
+    x.store_scaled(X + j * ld, inv_diag[j]);
   }
   for (Eigen::Index j = n - 1; j >= 0; --j) {  // X L = Y
-    double* xj = X + j * ld;
     const double* col = l + j * n;
-    Pair a0 = load_pair(xj), a1 = load_pair(xj + 2), a2 = load_pair(xj + 4), a3 = load_pair(xj + 6);
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double f = col[i];
-      const double* xi = X + i * ld;
-      a0 -= f * load_pair(xi);
-      a1 -= f * load_pair(xi + 2);
-      a2 -= f * load_pair(xi + 4);
-      a3 -= f * load_pair(xi + 6);
-    }
-    const double s = inv_diag[j];
-    store_pair(xj, a0 * s);
-    store_pair(xj + 2, a1 * s);
-    store_pair(xj + 4, a2 * s);
-    store_pair(xj + 6, a3 * s);
+    Block8 x(X + j * ld);
+    for (Eigen::Index i = j + 1; i < n; ++i) x.subtract(col[i], X + i * ld);
+    x.store_scaled(X + j * ld, inv_diag[j]);
   }
 #else
   for (Eigen::Index j = 0; j < n; ++j) {

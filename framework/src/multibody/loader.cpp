@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 
+#include "osprey/core/text.hpp"
 #include "osprey/multibody/model_error.hpp"
 #include "validation.hpp"
 
@@ -24,24 +25,11 @@ using geometry::Pose;
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  std::vector<std::size_t> row(name.size() + 1);
-  for (const std::string& c : candidates) {
-    // Levenshtein distance, one row at a time.
-    for (std::size_t j = 0; j <= name.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= c.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= name.size(); ++j) {
-        const std::size_t above = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (c[i - 1] == name[j - 1] ? 0 : 1)});
-        diagonal = above;
-      }
-    }
-    if (row[name.size()] < best_distance) {
-      best_distance = row[name.size()];
+  for (const std::string& c : candidates)
+    if (const std::size_t d = text::edit_distance(c, name); d < best_distance) {
+      best_distance = d;
       best = c;
     }
-  }
   return best;
 }
 

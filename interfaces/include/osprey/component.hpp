@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "osprey/check.hpp"
 #include "osprey/configurable.hpp"
 #include "osprey/context.hpp"
 #include "osprey/descriptor.hpp"
@@ -30,19 +31,19 @@ class Component : public PortOwner, public Configurable {
 
   /// Validated parameters; `context` outlives the component.
   void configure(const Params& params, Context& context) {
-    require(State::Created, "configure");
+    OSPREY_DEMAND(state_ == State::Created, "configure() called in the wrong lifecycle state");
     bind_context(context);
     DoConfigure(params);
     state_ = State::Configured;
   }
   void activate() {
-    require(State::Configured, "activate");
+    OSPREY_DEMAND(state_ == State::Configured, "activate() called in the wrong lifecycle state");
     DoActivate();
     state_ = State::Active;
   }
   /// One periodic step at executor time t (seconds since start = to_seconds(t)).
   void step(Time t) {
-    if (state_ != State::Active) throw std::logic_error("step() on a component that is not active");
+    OSPREY_DEMAND(state_ == State::Active, "step() on a component that is not active");
     DoStep(t);
   }
   void deactivate() {
@@ -59,9 +60,6 @@ class Component : public PortOwner, public Configurable {
   virtual void DoDeactivate() {}
 
  private:
-  void require(State s, const char* what) const {
-    if (state_ != s) throw std::logic_error(std::string(what) + "() called in the wrong lifecycle state");
-  }
   State state_ = State::Created;
 };
 

@@ -3,8 +3,9 @@
 // A message type T has
 //   static constexpr std::string_view kTypeName = "osprey.msg.Name";  // unique, versioned by name
 //   Time stamp;                                                       // executor clock
+//   OSPREY_FIELDS(name, ...)            // osprey/fields.hpp: everything but stamp, which declares
 //   template <class Self, class Visitor> static void fields(Self& m, Visitor&& v) {
-//     v("name", m.name); ...                                          // everything but stamp
+//     v("name", m.name); ...            // (written out by hand where a name is not a member's)
 //   }
 // Fields may be arithmetic, std::string, contiguous containers of double/float/int (std::vector,
 // std::array, Eigen vectors and matrices: anything with data() and size()), or nested structs

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::dds {
@@ -22,13 +23,7 @@ struct Heartbeat {
   /// that adopts the deployment's clock (`deploy: {clock: PROCESS}`) starts its clock there.
   std::int64_t epoch = 0;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("process", m.process);
-    v("count", m.count);
-    v("mode", m.mode);
-    v("epoch", m.epoch);
-  }
+  OSPREY_FIELDS(process, count, mode, epoch)
 };
 
 }  // namespace osprey::dds

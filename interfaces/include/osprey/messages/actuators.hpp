@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -24,10 +25,7 @@ struct RotorCommand {
   /// rotor's [min_speed, max_speed]; a non-finite value is an error.
   Eigen::VectorXd speeds_squared;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("speeds_squared", m.speeds_squared);
-  }
+  OSPREY_FIELDS(speeds_squared)
 };
 
 /// Measured (or simulated) rotor speeds, e.g. from ESC telemetry.
@@ -37,10 +35,7 @@ struct RotorState {
   /// Omega_i [rad/s], >= 0, one per rotor, in the order of RotorCommand.
   Eigen::VectorXd speeds;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("speeds", m.speeds);
-  }
+  OSPREY_FIELDS(speeds)
 };
 
 /// How a joint actuator (servo) uses a JointCommand.
@@ -66,13 +61,7 @@ struct JointCommand {
   /// mode size n (feedforward) or empty for none.
   Eigen::VectorXd torque;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("mode", m.mode);
-    v("position", m.position);
-    v("velocity", m.velocity);
-    v("torque", m.torque);
-  }
+  OSPREY_FIELDS(mode, position, velocity, torque)
 };
 
 }  // namespace osprey::msg

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -48,22 +49,8 @@ struct Detection {
   /// Time since the last measurement [s] (0 when measured in this frame).
   double age_s = 0.0;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("status", m.status);
-    v("found", m.found);
-    v("world_valid", m.world_valid);
-    v("position_camera", m.position_camera);
-    v("orientation_camera", m.orientation_camera);
-    v("covariance_camera", m.covariance_camera);
-    v("position_world", m.position_world);
-    v("orientation_world", m.orientation_world);
-    v("covariance_world", m.covariance_world);
-    v("reprojection_error_px", m.reprojection_error_px);
-    v("markers_used", m.markers_used);
-    v("blobs", m.blobs);
-    v("age_s", m.age_s);
-  }
+  OSPREY_FIELDS(status, found, world_valid, position_camera, orientation_camera, covariance_camera, position_world,
+                orientation_world, covariance_world, reprojection_error_px, markers_used, blobs, age_s)
 };
 
 /// "not_found", "detected", "predicted", "lost".

@@ -3,6 +3,7 @@
 
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -29,12 +30,7 @@ struct FailsafeStatus {
     return mode >= kStartup && mode <= kLand ? names[mode] : "?";
   }
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("mode", m.mode);
-    v("heartbeat_age_s", m.heartbeat_age_s);
-    v("reference_age_s", m.reference_age_s);
-  }
+  OSPREY_FIELDS(mode, heartbeat_age_s, reference_age_s)
 };
 
 }  // namespace osprey::msg

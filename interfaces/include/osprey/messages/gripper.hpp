@@ -3,6 +3,7 @@
 
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -13,10 +14,7 @@ struct GripperCommand {
   Time stamp = 0;
   bool close = false;  ///< true: close (grasp); false: open (release)
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("close", m.close);
-  }
+  OSPREY_FIELDS(close)
 };
 
 /// What the gripper is doing. `held` is the only statement that an object is in the gripper:
@@ -29,12 +27,7 @@ struct GripperState {
   bool held = false;     ///< an object is grasped and moves with the gripper
   double opening = 1.0;  ///< fraction of the full stroke: 1 fully open, 0 closed
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("closed", m.closed);
-    v("held", m.held);
-    v("opening", m.opening);
-  }
+  OSPREY_FIELDS(closed, held, opening)
 };
 
 }  // namespace osprey::msg

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -23,11 +24,7 @@ struct Imu {
   /// is (0, 0, +9.81); in free fall it is zero.
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("angular_velocity", m.angular_velocity);
-    v("linear_acceleration", m.linear_acceleration);
-  }
+  OSPREY_FIELDS(angular_velocity, linear_acceleration)
 };
 
 }  // namespace osprey::msg

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -21,12 +22,7 @@ struct JointState {
   /// Torque [N m] (force [N]) the joint actuator applied, after its limit.
   Eigen::VectorXd torque;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("position", m.position);
-    v("velocity", m.velocity);
-    v("torque", m.torque);
-  }
+  OSPREY_FIELDS(position, velocity, torque)
 };
 
 }  // namespace osprey::msg

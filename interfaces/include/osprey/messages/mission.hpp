@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -23,17 +24,7 @@ struct MissionStatus {
   bool holding = false;                              ///< the gripper reports the object held
   bool aborted = false;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("phase", m.phase);
-    v("phase_time_s", m.phase_time_s);
-    v("tip_error_m", m.tip_error_m);
-    v("tilt_deg", m.tilt_deg);
-    v("tip", m.tip);
-    v("object", m.object);
-    v("holding", m.holding);
-    v("aborted", m.aborted);
-  }
+  OSPREY_FIELDS(phase, phase_time_s, tip_error_m, tilt_deg, tip, object, holding, aborted)
 };
 
 /// A command to a mission and to the vehicle's failsafe: kResume after an on-board hold (`osprey
@@ -46,10 +37,7 @@ struct MissionCommand {
   Time stamp = 0;
   int command = kResume;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("command", m.command);
-  }
+  OSPREY_FIELDS(command)
 };
 
 }  // namespace osprey::msg

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -28,14 +29,7 @@ struct ManipulationGoal {
   double duration_s = 0.0;
   bool holding = false;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("sequence", m.sequence);
-    v("kind", m.kind);
-    v("target", m.target);
-    v("duration_s", m.duration_s);
-    v("holding", m.holding);
-  }
+  OSPREY_FIELDS(sequence, kind, target, duration_s, holding)
 };
 
 /// A planner's state for the goal `goal_sequence`:
@@ -62,17 +56,7 @@ struct PlannerStatus {
   double cost = 0.0;                                      ///< cost of the last accepted solution
   Eigen::Vector3d planned_tip = Eigen::Vector3d::Zero();  ///< tip position at the reference's end
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("goal_sequence", m.goal_sequence);
-    v("state", m.state);
-    v("time_to_go_s", m.time_to_go_s);
-    v("solves", m.solves);
-    v("iterations", m.iterations);
-    v("solver_status", m.solver_status);
-    v("cost", m.cost);
-    v("planned_tip", m.planned_tip);
-  }
+  OSPREY_FIELDS(goal_sequence, state, time_to_go_s, solves, iterations, solver_status, cost, planned_tip)
 };
 
 }  // namespace osprey::msg

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -23,11 +24,7 @@ struct Pose {
   /// coordinates. Publishers normalize it and keep w >= 0.
   Eigen::Vector4d orientation = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("position", m.position);
-    v("orientation", m.orientation);
-  }
+  OSPREY_FIELDS(position, orientation)
 };
 
 }  // namespace osprey::msg

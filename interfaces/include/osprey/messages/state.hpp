@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -23,11 +24,7 @@ struct MultibodyState {
   Eigen::VectorXd x;
   bool valid = true;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("x", m.x);
-    v("valid", m.valid);
-  }
+  OSPREY_FIELDS(x, valid)
 };
 
 /// A reference trajectory over the multibody state: states x_0..x_N (each nx values in the flat
@@ -53,16 +50,7 @@ struct ReferenceTrajectory {
     return controls.size() == N * nu ? N : 0;
   }
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("start", m.start);
-    v("dt", m.dt);
-    v("nx", m.nx);
-    v("nu", m.nu);
-    v("sequence", m.sequence);
-    v("states", m.states);
-    v("controls", m.controls);
-  }
+  OSPREY_FIELDS(start, dt, nx, nu, sequence, states, controls)
 };
 
 }  // namespace osprey::msg

@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "osprey/fields.hpp"
 #include "osprey/time.hpp"
 
 namespace osprey::msg {
@@ -14,10 +15,7 @@ struct Vector {
   Time stamp = 0;
   std::vector<double> data;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("data", m.data);
-  }
+  OSPREY_FIELDS(data)
 };
 
 /// One double.
@@ -26,10 +24,7 @@ struct Scalar {
   Time stamp = 0;
   double value = 0.0;
 
-  template <class Self, class V>
-  static void fields(Self& m, V&& v) {
-    v("value", m.value);
-  }
+  OSPREY_FIELDS(value)
 };
 
 }  // namespace osprey::msg
