@@ -28,6 +28,10 @@ add_library(osprey_dds_types STATIC)
 target_link_libraries(osprey_dds_types PUBLIC CycloneDDS::ddsc PRIVATE osprey_idl_generated)
 target_include_directories(osprey_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(osprey_framework PRIVATE osprey_dds_types CycloneDDS::ddsc)
+# DDS Security checks (src/dds/security_check.cpp, `osprey check`): OpenSSL's libcrypto, the
+# library Cyclone's security plugins use too (Debian libssl-dev).
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+target_link_libraries(osprey_framework PRIVATE OpenSSL::Crypto)
 # The plugin folder relative to the framework library itself (plugin_loader.cpp), installed and in
 # the build tree: a host searches the plugins of the install it runs from, wherever that now is.
 file(RELATIVE_PATH OSPREY_PLUGINDIR_FROM_LIBDIR /${CMAKE_INSTALL_LIBDIR} /${OSPREY_INSTALL_PLUGINDIR})

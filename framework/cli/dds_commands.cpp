@@ -14,6 +14,7 @@
 #include "osprey/dds/codec.hpp"
 #include "osprey/dds/introspection.hpp"
 #include "osprey/dds/message_endpoint.hpp"
+#include "osprey/dds/security.hpp"
 #include "osprey/dds/topic_name.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
@@ -35,15 +36,28 @@ void install_stop_handlers() {
 struct DomainArgs {
   std::uint32_t domain = 0;
   std::string dds_config;
+  std::string identity;
 };
+
+constexpr const char* kIdentityHelp =
+    "DDS Security identity DIR/NAME (DIR/NAME.cert.pem, ... made by scripts/osprey-dev certs; docs/security.md)";
+
+/// The network config with the identity's security files (none: an unsecured participant).
+dds::NetworkConfig with_identity(dds::NetworkConfig config, const std::string& identity) {
+  if (!identity.empty()) config.security = dds::identity_from_argument(identity);
+  return config;
+}
 
 void add_domain_options(CLI::App& sub, DomainArgs& a) {
   sub.add_option("--domain", a.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 230));
   sub.add_option("--dds-config", a.dds_config, "DDS network config (configs/dds/*.yaml); default: loopback only")
       ->check(CLI::ExistingFile);
+  sub.add_option("--identity", a.identity, kIdentityHelp);
 }
 
-dds::NetworkConfig network_config(const DomainArgs& a) { return dds::network_config_or_loopback(a.dds_config); }
+dds::NetworkConfig network_config(const DomainArgs& a) {
+  return with_identity(dds::network_config_or_loopback(a.dds_config), a.identity);
+}
 
 std::string qos_text(const std::vector<dds::EndpointInfo>& endpoints) {
   std::string out;
@@ -209,6 +223,7 @@ struct ResumeArgs {
   std::string vehicle;
   std::optional<std::uint32_t> domain;
   std::string dds_config;
+  std::string identity;
   double wait_s = 10.0;
 };
 
@@ -223,7 +238,16 @@ int mission_resume(const ResumeArgs& a) {
   const std::string vehicle = a.vehicle.empty() ? spec.deploy->vehicle_id : a.vehicle;
   const std::uint32_t domain = a.domain ? *a.domain : spec.deploy->domain;
   const std::string topic = dds::mission_command_topic(spec.name, vehicle);
-  const dds::Participant participant(domain, dds::network_config_or_loopback(a.dds_config));
+  if (spec.deploy->security && a.identity.empty()) {
+    std::string owner = "PROCESS";
+    for (const auto& [process, nodes] : spec.deploy->processes)
+      for (const auto& n : nodes)
+        if (n.first == spec.deploy->failsafe.command->node) owner = process;
+    throw InputError(a.graph + ": the deployment is secured (deploy 'security'): give --identity DIR/NAME, the " +
+                     "identity of the process that runs " + spec.deploy->failsafe.command->str() + " (--identity " +
+                     (spec.deploy->security->dir / owner).string() + ")");
+  }
+  const dds::Participant participant(domain, with_identity(dds::network_config_or_loopback(a.dds_config), a.identity));
   dds::QosSpec qos;
   qos.history_depth = dds::kMissionCommandDepth;
   const dds::MessageWriter writer(participant, topic, msg::MissionCommand::kTypeName, qos);
@@ -266,6 +290,7 @@ void add_dds_commands(CLI::App& app, Action& selected) {
       ->add_option("--dds-config", resume_args.dds_config,
                    "DDS network config (configs/dds/*.yaml); default: loopback only")
       ->check(CLI::ExistingFile);
+  resume_cmd->add_option("--identity", resume_args.identity, kIdentityHelp);
   resume_cmd->add_option("--wait", resume_args.wait_s, "Seconds to wait for the mission's reader (default 10)")
       ->check(CLI::PositiveNumber);
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "osprey/core/graph.hpp"
@@ -55,6 +56,9 @@ std::string deployment_text(const ValidatedGraph& g) {
          format_significant(d.failsafe.timeout_s) + " s\n";
   if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
   if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
+  if (d.security)
+    out += "  security: " + d.security->protection + ", identities in " + d.security->dir.string() +
+           " (checked: certificates, key, signed governance and permissions)\n";
   if (d.failsafe.command)
     out += "  resume: osprey mission resume -> " + dds::mission_command_topic(g.spec.name, d.vehicle_id) + " -> " +
            d.failsafe.command->str() + "\n";
@@ -163,9 +167,48 @@ int check(const CheckArgs& a) {
   dry.log_level = "warn";
   dry.real_time = a.real_time || l.graph.spec.deploy.has_value();
   configure_dry_run(l.graph, *l.loader, dry);
+  if (const std::vector<std::string> problems = check_deploy_security(l.graph); !problems.empty()) {
+    std::string message = l.graph.spec.file.string() + ": deploy 'security' (" +
+                          l.graph.spec.deploy->security->where.str() + ") is not usable:";
+    for (const std::string& p : problems) message += "\n  " + p;
+    throw InputError(message);
+  }
   std::cout << "graph '" << l.graph.spec.name << "' is valid: " << l.graph.nodes.size() << " nodes, "
             << l.graph.spec.connections.size() << " connections\n";
   if (l.graph.spec.deploy) std::cout << deployment_text(l.graph);
+  return 0;
+}
+
+struct DeployTopicsArgs {
+  GraphOptions graph;
+  bool json = false;
+};
+
+/// What scripts/osprey-dev certs derives the permissions from: per process, the topics it writes
+/// and reads. Lines "domain D", "vehicle V", "protection P", "process P", "publish T", "subscribe T".
+int deploy_topics_command(const DeployTopicsArgs& a) {
+  Loaded l = load(a.graph);
+  if (!l.graph.spec.deploy) throw InputError(a.graph.graph + ": deploy-topics needs a graph with a 'deploy:' section");
+  const DeploySpec& d = *l.graph.spec.deploy;
+  const std::string protection = d.security ? d.security->protection : "encrypt";
+  const std::vector<ProcessTopics> topics = deploy_topics(l.graph);
+  if (a.json) {
+    nlohmann::ordered_json j;
+    j["graph"] = l.graph.spec.name;
+    j["domain"] = d.domain;
+    j["vehicle_id"] = d.vehicle_id;
+    j["protection"] = protection;
+    for (const ProcessTopics& p : topics)
+      j["processes"].push_back({{"name", p.process}, {"publish", p.publish}, {"subscribe", p.subscribe}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "domain " << d.domain << "\nvehicle " << d.vehicle_id << "\nprotection " << protection << "\n";
+  for (const ProcessTopics& p : topics) {
+    std::cout << "process " << p.process << "\n";
+    for (const std::string& t : p.publish) std::cout << "publish " << t << "\n";
+    for (const std::string& t : p.subscribe) std::cout << "subscribe " << t << "\n";
+  }
   return 0;
 }
 
@@ -193,6 +236,13 @@ void add_run_commands(CLI::App& app, Action& selected) {
   add_graph_options(*check_cmd, check_args.graph);
   check_cmd->add_flag("--real-time", check_args.real_time,
                       "Configure for the real-time clock (as `run --real-time`; implied by a 'deploy:' section)");
+
+  static DeployTopicsArgs topics_args;
+  CLI::App* topics_cmd = add_command(
+      app, "deploy-topics", "Per process of a deployment, the DDS topics it writes and reads (its permissions)",
+      selected, [] { return deploy_topics_command(topics_args); });
+  add_graph_options(*topics_cmd, topics_args.graph);
+  topics_cmd->add_flag("--json", topics_args.json, "Print JSON");
 
   CLI::App* graph_cmd = app.add_subcommand("graph", "Graph tools");
   graph_cmd->require_subcommand(1);

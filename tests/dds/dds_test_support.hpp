@@ -22,6 +22,8 @@ inline constexpr std::uint32_t kDomainDeploy = 122;
 inline constexpr std::uint32_t kDomainMissionSplit = 123;
 inline constexpr std::uint32_t kDomainMissionFailsafe = 124;
 inline constexpr std::uint32_t kDomainMissionNetns = 125;
+inline constexpr std::uint32_t kDomainSecurity = 126;
+inline constexpr std::uint32_t kDomainMissionSecure = 127;
 
 /// "osprey_test/<pid>/<n>/<name>": unique per process and call (name sanitized for Cyclone).
 /// A vehicle id of this test process: parallel runs share a domain without crosstalk.

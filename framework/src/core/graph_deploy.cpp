@@ -7,6 +7,7 @@
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/dds/codec.hpp"
+#include "osprey/dds/security.hpp"
 #include "osprey/dds/topic_name.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/vector.hpp"
@@ -106,6 +107,51 @@ std::vector<std::string> bridge_peers(const ValidatedGraph& g, const std::string
     if (b.connection.to.node == node) peers.insert(b.from_process);
   }
   return {peers.begin(), peers.end()};
+}
+
+std::vector<ProcessTopics> deploy_topics(const ValidatedGraph& g) {
+  std::vector<ProcessTopics> out;
+  if (!g.spec.deploy) return out;
+  const DeploySpec& d = *g.spec.deploy;
+  const std::string heartbeat = dds::link_topic(g.spec.name, d.vehicle_id);
+  const std::string command = dds::mission_command_topic(g.spec.name, d.vehicle_id);
+  std::set<std::string> every = {heartbeat};
+  if (d.failsafe.command) every.insert(command);
+  for (const Bridge& b : g.bridges) every.insert(b.topic);
+  for (const auto& [process, members] : d.processes) {
+    std::set<std::string> publish = {heartbeat};
+    for (const Bridge& b : g.bridges)
+      if (b.from_process == process) publish.insert(b.topic);
+    // The resume command comes from the operator of the process that runs its node, under that
+    // process's identity (osprey mission resume --identity DIR/PROCESS).
+    if (d.failsafe.command) {
+      auto it = g.process_of.find(d.failsafe.command->node);
+      if (it != g.process_of.end() && it->second == process) publish.insert(command);
+    }
+    // Reading is allowed for every topic of the deployment (osprey echo --identity DIR/PROCESS).
+    out.push_back(ProcessTopics{process, {publish.begin(), publish.end()}, {every.begin(), every.end()}});
+  }
+  return out;
+}
+
+std::vector<std::string> check_deploy_security(const ValidatedGraph& g) {
+  if (!g.spec.deploy || !g.spec.deploy->security) return {};
+  const DeploySpec& d = *g.spec.deploy;
+  const std::vector<ProcessTopics> topics = deploy_topics(g);
+  std::vector<std::string> problems;
+  for (const ProcessTopics& p : topics) {
+    dds::IdentityNeeds needs;
+    needs.domain = d.domain;
+    needs.protection = d.security->protection;
+    needs.publish = p.publish;
+    needs.subscribe = p.subscribe;
+    for (const ProcessTopics& other : topics)
+      for (const std::string& t : other.publish)
+        if (std::find(p.publish.begin(), p.publish.end(), t) == p.publish.end()) needs.not_publish.push_back(t);
+    for (std::string& problem : dds::check_identity(dds::identity_files(d.security->dir, p.process), needs))
+      problems.push_back("process '" + p.process + "': " + std::move(problem));
+  }
+  return problems;
 }
 
 GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {

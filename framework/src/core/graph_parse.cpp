@@ -20,7 +20,8 @@ const std::vector<std::string> kTopKeys = {"osprey",  "name",  "description", "s
                                            "include", "nodes", "connections", "record", "summary",  "deploy"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
 const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos", "replace"};
-const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe"};
+const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe", "security"};
+const std::vector<std::string> kSecurityKeys = {"dir", "protection"};
 const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action",  "heartbeat_period_s",
                                                 "node",      "command", "link_inputs"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
@@ -134,6 +135,29 @@ DeploySpec::Failsafe parse_failsafe(const Value& f) {
   return fo;
 }
 
+/// deploy `security: {dir, protection}` (docs/security.md); the files are checked by `osprey check`.
+DeploySpec::Security parse_security(const Value& v, const DeploySpec& deploy) {
+  if (!v.is_map()) throw InputError(v.where(), "deploy 'security' must be a map {dir: PATH, protection: encrypt|sign}");
+  check_keys(v, kSecurityKeys, "deploy 'security'");
+  DeploySpec::Security sec;
+  sec.where = v.where();
+  const Value& dir = require_key(v, "dir", "deploy 'security'");
+  const fs::path p = require_string(dir, "deploy security 'dir'");
+  if (p.empty()) throw InputError(dir.where(), "deploy security 'dir' must name the directory of the security files");
+  sec.dir = (p.is_absolute() ? p : fs::path(dir.where().file).parent_path() / p).lexically_normal();
+  if (const Value* k = v.find("protection")) {
+    sec.protection = require_string(*k, "deploy security 'protection'");
+    if (sec.protection != "encrypt" && sec.protection != "sign")
+      throw InputError(k->where(), "deploy security 'protection' must be encrypt or sign, got '" + sec.protection +
+                                       "'" + text::did_you_mean(sec.protection, {"encrypt", "sign"}));
+  }
+  for (const auto& [name, nodes] : deploy.processes)
+    if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+      throw InputError(v.where(), "with deploy 'security', process name '" + name +
+                                      "' must be letters, digits, '_' and '-' (it names the process's identity files)");
+  return sec;
+}
+
 std::string vehicle_id(const Value& v) {
   const std::string id = require_string(v, "deploy 'vehicle_id'");
   if (id.empty() ||
@@ -170,6 +194,7 @@ DeploySpec parse_deploy(const Value& d) {
   }
   if (const Value* v = d.find("clock")) deploy.clock = require_string(*v, "deploy 'clock'");
   if (const Value* f = d.find("failsafe")) deploy.failsafe = parse_failsafe(*f);
+  if (const Value* v = d.find("security")) deploy.security = parse_security(*v, deploy);
   return deploy;
 }
 

@@ -25,7 +25,11 @@ Deployment::Deployment(const ValidatedGraph& graph, run::NodeSet& nodes, run::Sh
     : graph_(graph), shared_(shared), process_(options.process) {
   auto logger = std::make_shared<spdlog::logger>("dds", shared.sinks.begin(), shared.sinks.end());
   logger_ = logger;
-  const NetworkConfig config = network_config_or_loopback(options.dds_config);
+  NetworkConfig config = network_config_or_loopback(options.dds_config);
+  if (const auto& security = graph.spec.deploy->security) {
+    config.security = identity_files(security->dir, process_);
+    logger_->info("DDS Security ({}): identity '{}' of {}", security->protection, process_, security->dir.string());
+  }
   run::Shared* s = &shared;
   bridges_ = std::make_unique<BridgeSet>(
       graph.spec.deploy->domain, config, [logger](const std::string& w) { logger->warn("{}", w); },

@@ -143,8 +143,13 @@ bool poll_until(std::chrono::nanoseconds timeout, Poll&& done) {
 
 Participant::Participant(std::uint32_t domain_id, const NetworkConfig& config) : domain_id_(domain_id) {
   auto domain = acquire_domain(domain_id, config);
-  const dds_entity_t p = check(dds_create_participant(domain_id, nullptr, nullptr),
-                               "dds_create_participant(" + std::to_string(domain_id) + ")");
+  const dds_entity_t created = dds_create_participant(domain_id, nullptr, nullptr);
+  if (created < 0 && config.security)
+    throw DdsError("DDS Security refused to create the participant of identity '" + config.security->name +
+                       "' on domain " + std::to_string(domain_id) + " (Cyclone says why above; `osprey check GRAPH` " +
+                       "names the file at fault: docs/security.md)",
+                   created);
+  const dds_entity_t p = check(created, "dds_create_participant(" + std::to_string(domain_id) + ")");
   handle_ = make_child(p, std::move(domain));
 }
 

@@ -10,6 +10,9 @@
 namespace osprey::dds {
 namespace {
 
+// Cyclone's writer history high watermark (see to_cyclone_xml).
+constexpr const char* kWhcHigh = "8 MB";
+
 bool is_ipv4(const std::string& s) {
   int parts = 0;
   std::size_t i = 0;
@@ -117,7 +120,15 @@ std::string to_cyclone_xml(const NetworkConfig& c) {
     if (!is_ipv4(p)) throw InputError("DDS network config '" + c.source + "': peer '" + p + "' is not an IPv4 address");
     xml += "<Peer Address=\"" + p + "\"/>";
   }
-  xml += "</Peers></Discovery></Domain></CycloneDDS>";
+  xml += "</Peers></Discovery>";
+  // A reliable writer blocks (up to its max_blocking_time) once its unacknowledged data passes the
+  // high watermark, which adapts up from 30 kB by default: a few 18.5 kB references to a slow
+  // reader made dds_write time out. osprey's writers never block (qos.cpp): above the watermark a
+  // write fails at once. So the watermark sits above what a keep-last writer can hold unacked.
+  xml += "<Internal><Watermarks><WhcHigh>" + std::string(kWhcHigh) + "</WhcHigh><WhcHighInit>" + std::string(kWhcHigh) +
+         "</WhcHighInit></Watermarks></Internal>";
+  if (c.security) xml += security_xml(*c.security);
+  xml += "</Domain></CycloneDDS>";
   return xml;
 }
 

@@ -17,6 +17,11 @@ const std::vector<std::string> kReliability = {"reliable", "best_effort"};
 const std::vector<std::string> kDurability = {"volatile", "transient_local"};
 // Longest finite duration accepted (about 30 years): beyond it Cyclone's int64 nanoseconds overflow.
 constexpr double kMaxDurationS = 1e9;
+// A writer never waits (docs/dds.md, "Writers never block"): when a reliable writer's
+// unacknowledged data passes the high watermark (network_config.cpp), dds_write fails at once
+// with a timeout instead of stalling the loop that writes; the bridge counts the failure. Readers
+// ignore it.
+constexpr dds_duration_t kMaxBlockingTime = 0;
 
 std::string choice(const Value& v, const std::vector<std::string>& allowed, const std::string& what) {
   if (!v.is_string() || std::find(allowed.begin(), allowed.end(), v.as_string()) == allowed.end()) {

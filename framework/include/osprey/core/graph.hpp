@@ -70,6 +70,15 @@ struct DeploySpec {
     SourceLocation where;
   };
   Failsafe failsafe;
+  /// `security: {dir: PATH, protection: encrypt|sign}` (docs/security.md): DDS Security on every
+  /// participant of the deployment. Process P authenticates as identity P of `dir` (its
+  /// certificate, key and permissions) under the directory's CAs and governance.
+  struct Security {
+    std::filesystem::path dir;           ///< absolute (relative paths resolve against the graph file)
+    std::string protection = "encrypt";  ///< encrypt | sign: discovery and data, as the governance says
+    SourceLocation where;
+  };
+  std::optional<Security> security;
   SourceLocation where;
 };
 
@@ -121,6 +130,19 @@ struct ValidatedGraph {
   std::map<std::string, std::string> process_of;  ///< node -> process (with `deploy:` only)
   std::vector<Bridge> bridges;                    ///< connections between processes, in file order
 };
+
+/// The DDS topics one process of a deployment writes and reads: its bridges' topics, the
+/// heartbeats, and the resume command if it runs deploy.failsafe.command's node (docs/security.md).
+struct ProcessTopics {
+  std::string process;
+  std::vector<std::string> publish, subscribe;
+};
+/// Every process's topics, in deploy order (empty without `deploy:`).
+std::vector<ProcessTopics> deploy_topics(const ValidatedGraph& g);
+
+/// With `deploy.security`: every process's security files checked against the graph
+/// (dds::check_identity); one message per problem, naming the file. Empty if all is well.
+std::vector<std::string> check_deploy_security(const ValidatedGraph& g);
 
 /// Validates every node, parameter and connection; collects all errors and throws one
 /// InputError listing them (each "file:line:column: what was wrong; what was expected").

@@ -8,8 +8,11 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "osprey/dds/security.hpp"
 
 namespace osprey::dds {
 
@@ -22,6 +25,9 @@ struct NetworkConfig {
   int max_auto_participant_index = 32;
   /// Where it came from: "built-in loopback" or the deploy config file.
   std::string source = "built-in loopback";
+  /// DDS Security (docs/security.md): the participant's identity, permissions and governance.
+  /// None: an unsecured domain.
+  std::optional<SecurityFiles> security;
 
   bool operator==(const NetworkConfig&) const = default;
 };
