@@ -9,6 +9,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -21,6 +23,7 @@
 #include "../tests/dds/child_process.hpp"
 #include "osprey/dds/message_endpoint.hpp"
 #include "osprey/dds/network_config.hpp"
+#include "osprey/dds/security.hpp"
 #include "osprey/messages/state.hpp"
 
 namespace {
@@ -31,6 +34,7 @@ using osprey::test::ChildProcess;
 
 constexpr std::uint32_t kBenchDomain = 141;
 constexpr std::uint32_t kDdsperfDomain = 142;
+constexpr std::uint32_t kSecuredDomain = 143;
 
 std::string topic(const std::string& name) { return "osprey_bench/" + std::to_string(::getpid()) + "/" + name; }
 
@@ -40,22 +44,68 @@ double percentile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+/// DDS Security files for the secured round trip (docs/security.md): identities `bench` and `echo`
+/// that may write and read any topic of kSecuredDomain, made once per run by `scripts/osprey-dev
+/// certs` in a temp dir (removed at exit). Empty on failure.
+const std::string& security_dir() {
+  struct Dir {
+    std::string path;
+    Dir() {
+      char name[] = "/tmp/osprey_bench_certs_XXXXXX";
+      if (!mkdtemp(name)) return;
+      const std::string cmd = std::string("env OSPREY_CLI=") + OSPREY_CLI + " OSPREY_DDS_TEST_SECURITY=" + name +
+                              " OSPREY_DDS_TEST_DOMAIN=" + std::to_string(kSecuredDomain) + " " + OSPREY_SOURCE_DIR +
+                              "/scripts/osprey-dev certs " + OSPREY_SOURCE_DIR +
+                              "/tests/dds/graphs/secure_two_process.yaml " + name +
+                              " --days 1 --wildcard bench --wildcard echo >/dev/null 2>&1";
+      if (std::system(cmd.c_str()) == 0) path = name;
+    }
+    ~Dir() {
+      if (!path.empty()) std::filesystem::remove_all(path);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+/// The bench's network config: loopback, secured as identity `bench` when `secured`.
+osprey::dds::NetworkConfig bench_config(bool secured) {
+  osprey::dds::NetworkConfig c = osprey::dds::loopback_config();
+  if (secured) {
+    if (security_dir().empty()) throw std::runtime_error("scripts/osprey-dev certs failed (is openssl installed?)");
+    c.security = osprey::dds::identity_files(security_dir(), "bench");
+  }
+  return c;
+}
+
 /// This process and an `osprey dds-echo` that writes every message of `type` back. With
 /// `listener`, replies are taken and timestamped on Cyclone's receive thread (as ddsperf's ping
 /// does) and handed to on_reply_at; otherwise receive() waits on a waitset.
 struct EchoPair {
   std::unique_ptr<ChildProcess> echo;
-  osprey::dds::Participant participant{kBenchDomain};
+  osprey::dds::Participant participant;
   std::unique_ptr<osprey::dds::MessageWriter> writer;
   std::unique_ptr<osprey::dds::MessageReader> reader;
   std::atomic<bool> listening{false};
   std::atomic<std::uint64_t> replies{0};
 
-  EchoPair(const std::string& name, std::string_view type, std::int32_t history, bool listener = false) {
+  /// `secured`: both ends under DDS Security (identities `bench` and `echo`, domain kSecuredDomain).
+  EchoPair(const std::string& name, std::string_view type, std::int32_t history, bool listener = false,
+           bool secure = false)
+      : participant(secure ? kSecuredDomain : kBenchDomain, bench_config(secure)) {
     const std::string ping = topic(name + "_ping"), pong = topic(name + "_pong");
-    echo = std::make_unique<ChildProcess>(std::vector<std::string>{
-        OSPREY_CLI, "dds-echo", "--domain", std::to_string(kBenchDomain), "--in", ping, "--out", pong, "--type",
-        std::string(type), "--idle-timeout", "60", "--history", std::to_string(history)});
+    std::vector<std::string> argv = {OSPREY_CLI,       "dds-echo",
+                                     "--domain",       std::to_string(secure ? kSecuredDomain : kBenchDomain),
+                                     "--in",           ping,
+                                     "--out",          pong,
+                                     "--type",         std::string(type),
+                                     "--idle-timeout", "60",
+                                     "--history",      std::to_string(history)};
+    if (secure) {
+      argv.push_back("--identity");
+      argv.push_back(security_dir() + "/echo");
+    }
+    echo = std::make_unique<ChildProcess>(argv);
     if (echo->read_line(10s).value_or("") != "ready") throw std::runtime_error("osprey dds-echo did not start");
     osprey::dds::QosSpec qos;
     qos.history_depth = history;
@@ -147,9 +197,9 @@ struct ListenerPing {
 // A state message of the paper's vehicle with a 2-joint arm: x has 13 + 2 * 2 = 17 values. One
 // iteration is a batch of 100 round trips (its time is theirs: divide by 100), and the counters
 // are the percentiles over every round trip.
-void BM_DdsRoundTrip_state(benchmark::State& state) {
+void round_trip_state(benchmark::State& state, bool secured) {
   try {
-    EchoPair pair("state", osprey::msg::MultibodyState::kTypeName, 1, true);
+    EchoPair pair(secured ? "state_secured" : "state", osprey::msg::MultibodyState::kTypeName, 1, true, secured);
     ListenerPing ping(pair);
     // Stops the listener before `ping` goes, on every exit path (it calls into `ping`).
     struct StopListening {
@@ -193,8 +243,18 @@ void BM_DdsRoundTrip_state(benchmark::State& state) {
     state.SkipWithError(e.what());
   }
 }
+void BM_DdsRoundTrip_state(benchmark::State& state) { round_trip_state(state, false); }
 BENCHMARK(BM_DdsRoundTrip_state)
     ->Name("BM_DdsRoundTrip/state")
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
+
+// The same under DDS Security (docs/security.md): both participants authenticated, the governance
+// of secure_two_process.yaml (discovery, liveliness and data encrypted, RTPS messages signed).
+void BM_DdsRoundTrip_state_secured(benchmark::State& state) { round_trip_state(state, true); }
+BENCHMARK(BM_DdsRoundTrip_state_secured)
+    ->Name("BM_DdsRoundTrip/state_secured")
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(2.0);

@@ -40,11 +40,13 @@ inline std::vector<std::string> deploy_env(std::uint32_t domain, const std::stri
 struct DeployedProcess {
   TempDir dir;
   std::unique_ptr<ChildProcess> child;
+  /// `graph`: the split graph, or a variant of it (tests/dds/graphs/secure_split.yaml).
   DeployedProcess(const std::string& process, const std::vector<std::string>& env,
-                  const std::vector<std::string>& extra = {}, const std::vector<std::string>& prefix = {}) {
+                  const std::vector<std::string>& extra = {}, const std::vector<std::string>& prefix = {},
+                  const std::string& graph = kSplitGraph) {
     std::vector<std::string> argv = prefix;
-    for (const std::string& a : {std::string(OSPREY_CLI), std::string("run"), kSplitGraph, std::string("--process"),
-                                 process, std::string("--out"), (dir.path() / "out").string()})
+    for (const std::string& a : {std::string(OSPREY_CLI), std::string("run"), graph, std::string("--process"), process,
+                                 std::string("--out"), (dir.path() / "out").string()})
       argv.push_back(a);
     argv.insert(argv.end(), extra.begin(), extra.end());
     child = std::make_unique<ChildProcess>(argv, env, (dir.path() / "stderr.txt").string());

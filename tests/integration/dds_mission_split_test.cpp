@@ -11,6 +11,7 @@
 
 #include "../dds/dds_test_support.hpp"
 #include "../dds/deployed_mission.hpp"
+#include "../dds/security_files.hpp"
 
 namespace osprey::test {
 namespace {
@@ -42,6 +43,39 @@ TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
   EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
   EXPECT_EQ(a["link"]["ground"]["losses"], 0);
   EXPECT_NE(ground.log().find("adopted the clock of process 'air'"), std::string::npos) << ground.log();
+}
+
+// The same mission under DDS Security (tests/dds/graphs/secure_split.yaml, docs/security.md):
+// identities, governance and permissions from `scripts/osprey-dev certs` (valid one day).
+TEST(DdsMissionSplit, SecuredGroundAndAirPickAndPlace) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/secure_split.yaml";
+  TempDir certs;
+  auto env = deploy_env(kDomainMissionSecure, unique_vehicle("secure"));
+  env.push_back("OSPREY_SECURITY_DIR=" + certs.path().string());
+  const CommandResult made = make_security_files(graph, certs.path(), env);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  DeployedProcess air("air", env, {}, {}, graph);
+  DeployedProcess ground("ground", env, {}, {}, graph);
+  ASSERT_EQ(ground.wait(60s), 0) << ground.log();
+  ASSERT_EQ(air.wait(20s), 0) << air.log();
+  const auto g = ground.summary(), a = air.summary();
+  EXPECT_EQ(g["success"], true) << g.dump(2);
+  EXPECT_EQ(g["placed"], true);
+  EXPECT_LT(g["placement_error_m"].get<double>(), 0.05);
+  EXPECT_EQ(g["stop_reason"], "mission: mission complete");
+  EXPECT_EQ(g["link"]["air"]["losses"], 0) << g.dump(2);
+  EXPECT_EQ(a["stop_reason"], "failsafe: the mission ended (command 2 from the ground)") << a.dump(2);
+  EXPECT_EQ(a["failsafe_holds"], 0);
+  EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
+  EXPECT_NE(air.log().find("DDS Security (encrypt): identity 'air'"), std::string::npos) << air.log();
+  EXPECT_NE(ground.log().find("DDS Security (encrypt): identity 'ground'"), std::string::npos) << ground.log();
+  // The resume command of a secured deployment needs the ground's identity.
+  CommandResult refused = run_shell("env OSPREY_SECURITY_DIR=" + certs.path().string() + " " + OSPREY_CLI +
+                                    " mission resume " + graph + " --wait 1");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("give --identity DIR/NAME"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find(certs.path().string() + "/ground"), std::string::npos) << refused.output;
 }
 
 TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {

@@ -117,6 +117,8 @@ TEST(DdsSecurity, SecuredProcessesExchangeMessagesAndIntrudersReachNothing) {
   EXPECT_LE(received, g["reports"]["dds"][d.topic()]["written"].get<int>()) << a.dump(2) << g.dump(2);
   EXPECT_EQ(a["reports"]["sink"]["last"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
   EXPECT_NE(air.log().find("DDS Security (encrypt): identity 'air'"), std::string::npos) << air.log();
+  // The vehicle logs (Cyclone's message) the handshake it refused to the other CA's identity.
+  EXPECT_NE(air.log().find("handshake reply failed: Certificate not valid"), std::string::npos) << air.log();
 }
 
 // The control for the test above: the same intrusion under the ground's own identity reaches the
