@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "command.hpp"
+#include "numbers.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/dds/codec.hpp"
@@ -106,6 +108,7 @@ struct EchoArgs {
   std::size_t count = 0;
   double duration_s = 0;
   double wait_s = 5.0;
+  double timeout_s = 10.0;  ///< the longest wait for a sample; 0: forever
 };
 
 /// The message type of `topic` from its writers (osprey topics carry osprey types).
@@ -140,20 +143,34 @@ int echo(const EchoArgs& a) {
   qos.history_depth = 100;
   dds::MessageReader reader(participant, a.topic, type, qos);
   const auto start = std::chrono::steady_clock::now();
+  auto last_sample = start;
   std::size_t printed = 0;
+  bool timed_out = false;
   while (!g_stop.load() && (a.count == 0 || printed < a.count)) {
-    if (a.duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(a.duration_s))
+    const auto now = std::chrono::steady_clock::now();
+    if (a.duration_s > 0 && now - start > std::chrono::duration<double>(a.duration_s)) break;
+    if (a.timeout_s > 0 && now - last_sample > std::chrono::duration<double>(a.timeout_s)) {
+      timed_out = true;
       break;
+    }
     reader.wait(100ms);
+    const std::size_t before = printed;
     reader.take([&](std::shared_ptr<const void> m) {
       if (a.count != 0 && printed >= a.count) return;
       std::cout << reader.codec().to_json(m.get()) << "\n";
       ++printed;
     });
+    if (printed != before) last_sample = std::chrono::steady_clock::now();
     std::cout.flush();
   }
   if (reader.rejected() > 0)
     std::cerr << "echo: rejected " << reader.rejected() << " invalid sample(s): " << reader.last_rejection() << "\n";
+  if (timed_out) {
+    std::cerr << "error: no sample on topic '" << a.topic << "' for " << format_significant(a.timeout_s) << " s ("
+              << printed << (a.count ? " of " + std::to_string(a.count) : std::string()) << " received): is its writer "
+              << "running? (--timeout S sets the wait, 0 waits forever)\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -267,7 +284,7 @@ void add_dds_commands(CLI::App& app, Action& selected) {
                    "DDS network config (configs/dds/*.yaml); default: loopback only")
       ->check(CLI::ExistingFile);
   resume_cmd->add_option("--wait", resume_args.wait_s, "Seconds to wait for the mission's reader (default 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_option(limits::kMaxWaitSeconds));
 
   static TopicsArgs topics_args;
   CLI::App* topics_cmd =
@@ -275,7 +292,7 @@ void add_dds_commands(CLI::App& app, Action& selected) {
                   [] { return topics(topics_args); });
   add_domain_options(*topics_cmd, topics_args.domain);
   topics_cmd->add_option("--wait", topics_args.wait_s, "Seconds to discover the domain first (default 1)")
-      ->check(CLI::Range(0.0, 60.0));
+      ->check(seconds_option(60.0, true));
   topics_cmd->add_option("--prefix", topics_args.prefix,
                          "Only topics whose name starts with this (e.g. osprey/GRAPH/)");
   topics_cmd->add_flag("--json", topics_args.json, "Print JSON");
@@ -286,10 +303,16 @@ void add_dds_commands(CLI::App& app, Action& selected) {
   echo_cmd->add_option("topic", echo_args.topic, "Topic name, e.g. osprey/GRAPH/VEHICLE/NODE/PORT")->required();
   add_domain_options(*echo_cmd, echo_args.domain);
   echo_cmd->add_option("--type", echo_args.type, "Message type (default: from the topic's writers)");
-  echo_cmd->add_option("--count", echo_args.count, "Exit after this many samples");
-  echo_cmd->add_option("--duration", echo_args.duration_s, "Exit after this many seconds")->check(CLI::PositiveNumber);
+  echo_cmd->add_option("--count", echo_args.count, "Exit after this many samples")
+      ->check(integer_option(1, 1000000000));
+  echo_cmd->add_option("--duration", echo_args.duration_s, "Exit after this many seconds")
+      ->check(seconds_option(limits::kMaxRunSeconds));
   echo_cmd->add_option("--wait", echo_args.wait_s, "Seconds to wait for a writer when --type is not given (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_option(limits::kMaxWaitSeconds));
+  echo_cmd
+      ->add_option("--timeout", echo_args.timeout_s,
+                   "Exit 1 when no sample arrives for this many seconds (default 10; 0: wait forever)")
+      ->check(seconds_option(limits::kMaxWaitSeconds, true));
 
   static DdsEchoArgs dds_echo_args;
   CLI::App* dds_echo_cmd = add_command(app, "dds-echo", "", selected, [] { return dds_echo(dds_echo_args); });
@@ -299,7 +322,7 @@ void add_dds_commands(CLI::App& app, Action& selected) {
   dds_echo_cmd->add_option("--out", dds_echo_args.out, "Topic to write every message back to")->required();
   dds_echo_cmd->add_option("--type", dds_echo_args.type, "Message type, e.g. osprey.msg.MultibodyState")->required();
   dds_echo_cmd->add_option("--idle-timeout", dds_echo_args.idle_timeout_s, "Exit 1 after this long without a message")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_option(limits::kMaxWaitSeconds));
   dds_echo_cmd->add_option("--history", dds_echo_args.history, "History depth of both ends, 0: keep all (default 1)")
       ->check(CLI::Range(0, 100000));
 }

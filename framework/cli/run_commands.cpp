@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "numbers.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
@@ -176,7 +178,7 @@ void add_run_commands(CLI::App& app, Action& selected) {
   CLI::App* run_cmd = add_command(app, "run", "Run a graph", selected, [] { return run(run_args); });
   add_graph_options(*run_cmd, run_args.graph);
   run_cmd->add_option("--duration", run_args.duration, "Run length in seconds (overrides the graph's)")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_option(limits::kMaxRunSeconds));
   run_cmd->add_option("--out", run_args.out, "Output folder: recorded log, osprey.log, run.json");
   run_cmd->add_option("--summary", run_args.summary, "Write the run summary JSON here");
   run_cmd->add_flag("--real-time", run_args.real_time, "Run on the real-time clock (default: sim time, lockstep)");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "numbers.hpp"
 #include "osprey/scenario/runner.hpp"
 #include "osprey/scenario/scenario.hpp"
 
@@ -42,8 +43,8 @@ void add_scenario_commands(CLI::App& app, Action& selected) {
   sub->add_option("file", args.file, "Scenario file (YAML, docs/scenarios.md)")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", args.out, "Output folder (default out/<name>)");
   sub->add_option("--parallel", args.parallel, "Processes (default: the file's, else the core count)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--runs", args.runs, "Randomized starts M (default: the file's)")->check(CLI::PositiveNumber);
+      ->check(integer_option(1, 4096));
+  sub->add_option("--runs", args.runs, "Randomized starts M (default: the file's)")->check(integer_option(1, 100000));
 }
 
 }  // namespace osprey::cli

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "numbers.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/standalone_context.hpp"
 #include "osprey/core/yaml_value.hpp"
@@ -234,7 +235,7 @@ void add_solve_commands(CLI::App& app, Action& selected) {
       ->take_all();
   sub->add_option("--csv", args.csv, "Write the trajectory here (t, x..., u..., tip position)");
   sub->add_option("--max-iterations", args.max_iterations, "Iteration budget (budget.max_iterations)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_option(0, 1000000000));
   sub->add_option("--plugin-path", args.plugin_path, "Extra plugin directory, searched first");
 }
 

@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "osprey/core/graph.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/core/yaml_document.hpp"
 #include "osprey/core/yaml_value.hpp"
@@ -34,8 +35,11 @@ PortRef parse_port_ref(const Value& v, const std::string& what) {
   const std::string s = require_string(v, what);
   const auto dot = s.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == s.size() || s.find('.', dot + 1) != std::string::npos)
-    throw InputError(v.where(), what + " '" + s + "' must be NODE.PORT, e.g. estimator.state");
-  return PortRef{s.substr(0, dot), s.substr(dot + 1)};
+    throw InputError(v.where(), what + " '" + limits::printable(s) + "' must be NODE.PORT, e.g. estimator.state");
+  PortRef ref{s.substr(0, dot), s.substr(dot + 1)};
+  yaml::check_name(ref.node, what + ": node", v.where());
+  yaml::check_name(ref.port, what + ": port", v.where());
+  return ref;
 }
 
 double rate(const Value& v, const std::string& what) {
@@ -50,18 +54,12 @@ std::uint64_t seed(const Value& v, const std::string& what) {
   return static_cast<std::uint64_t>(v.as_int());
 }
 
-/// Non-empty, and without the characters that separate names in NODE.PORT, paths and overrides.
-bool plain_name(const std::string& name) { return !name.empty() && name.find_first_of(". /=") == std::string::npos; }
-
 NodeSpec parse_node(const Value& n) {
   if (!n.is_map()) throw InputError(n.where(), "a node must be a map {name, plugin, rate, params}");
   check_keys(n, kNodeKeys, "a node");
   NodeSpec node;
   node.where = n.where();
-  node.name = require_string(require_key(n, "name", "a node"), "a node's 'name'");
-  if (!plain_name(node.name))
-    throw InputError(n.find("name")->where(),
-                     "node name '" + node.name + "' must be non-empty without '.', ' ', '/', '='");
+  node.name = yaml::require_name(require_key(n, "name", "a node"), "node name");
   const Value& plugin = require_key(n, "plugin", "node '" + node.name + "'");
   node.plugin = require_string(plugin, "a node's 'plugin'");
   node.plugin_where = plugin.where();
@@ -160,8 +158,7 @@ DeploySpec parse_deploy(const Value& d) {
     throw InputError(processes.where(),
                      "deploy 'processes' must be a map {PROCESS: [NODE, ...]} with at least one process");
   for (const auto& [name, nodes] : processes.as_map()) {
-    if (!plain_name(name))
-      throw InputError(nodes.key_where(), "process name '" + name + "' must be non-empty without '.', ' ', '/', '='");
+    yaml::check_name(name, "process name", nodes.key_where());
     if (!nodes.is_list()) throw InputError(nodes.where(), "process '" + name + "' must list its nodes: [NODE, ...]");
     std::vector<std::pair<std::string, SourceLocation>> list;
     for (const Value& n : nodes.as_list())
@@ -210,7 +207,7 @@ class Parser {
         value.set_where(where);
         spec.seed = seed(value, "seed");
       } else if (key == "duration") {
-        spec.duration_s = require_positive(value, "duration");
+        spec.duration_s = yaml::require_duration(value, "duration");
       } else {
         throw InputError(where, "override '" + key + "' must be NODE.PARAM=VALUE, NODE.rate=HZ, seed=N or duration=S");
       }
@@ -260,10 +257,10 @@ class Parser {
   }
 
   void parse_header(const Value& root) {
-    if (const Value* v = root.find("name")) spec.name = require_string(*v, "'name'");
+    if (const Value* v = root.find("name")) spec.name = yaml::require_name(*v, "graph name");
     if (const Value* v = root.find("description")) require_string(*v, "'description'");
     if (const Value* v = root.find("seed")) spec.seed = seed(*v, "'seed'");
-    if (const Value* v = root.find("duration")) spec.duration_s = require_positive(*v, "'duration'");
+    if (const Value* v = root.find("duration")) spec.duration_s = yaml::require_duration(*v, "'duration'");
     if (const Value* v = root.find("plugin_path")) {
       const auto add = [&](const Value& e) {
         fs::path p = includes_.resolve(e, "a plugin_path entry");
@@ -310,6 +307,7 @@ class Parser {
   void parse_summary(const Value& sum) {
     if (!sum.is_map()) throw InputError(sum.where(), "'summary' must be a map {KEY: NODE.REPORT, ...}");
     for (const auto& [key, ref] : sum.as_map()) {
+      yaml::check_name(key, "summary key", ref.key_where());
       if (!ref.is_string() || ref.as_string().find('.') == std::string::npos)
         throw InputError(ref.where(), "summary '" + key + "' must be NODE.REPORT (a node's report key), got " +
                                           to_display_string(ref));

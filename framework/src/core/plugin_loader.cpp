@@ -5,10 +5,13 @@
 #include <boost/dll/shared_library.hpp>
 
 #include <cstdlib>
+#include <exception>
+#include <mutex>
 #include <set>
 #include <sstream>
 
 #include "osprey/component.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/families/controller.hpp"
 #include "osprey/families/dynamics_model.hpp"
@@ -28,6 +31,20 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr std::string_view kPrefix = "libosprey_";
+
+/// Libraries whose last holder let go while an exception was in flight or being handled: they stay
+/// loaded until the process exits. Such an exception may have been thrown by the library's code
+/// (its vtable, what() and destructor live there), and whoever catches it, up to `main`, must still
+/// be able to call them after every object of the plugin is gone (osprey solve on a bad model file
+/// crashed so). Plugins are built with hidden visibility, so their copies of the SDK's exception
+/// classes are their own.
+void release_library(std::shared_ptr<boost::dll::shared_library> library) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<boost::dll::shared_library>> kept;
+  if (std::uncaught_exceptions() == 0 && !std::current_exception()) return;  // unloads here
+  const std::lock_guard<std::mutex> lock(mutex);
+  kept.push_back(std::move(library));
+}
 constexpr std::string_view kSuffix = ".so";
 
 std::string plugin_name_of(const fs::path& file) {
@@ -59,6 +76,11 @@ std::vector<PortSpec> member_ports(const PluginEntry& entry, const PluginDescrip
       if (seen.name == port->name())
         throw InputError("plugin '" + d.name + "' (" + file.string() + ") has two ports named '" + port->name() +
                          "'; every port of a component needs a name of its own");
+    // Port names become log file names, topics.csv cells and DDS topic parts.
+    if (const std::string problem = limits::name_problem(port->name()); !problem.empty())
+      throw InputError("plugin '" + d.name + "' (" + file.string() + ") has a port named '" +
+                       limits::printable(port->name()) + "', which is not a valid name: " + problem +
+                       "; a name is 1 to " + std::to_string(limits::kMaxNameLength) + " letters, digits, '_' or '-'");
     ports.push_back(port->spec());
   }
   return ports;
@@ -183,7 +205,9 @@ const LoadedPlugin& PluginLoader::load(std::string_view name) {
   loaded.path = file;
   loaded.descriptor = described.get();
   loaded.entry = entry;
-  loaded.library = std::shared_ptr<const void>(library, library.get());
+  const void* handle = library.get();
+  loaded.library = std::shared_ptr<const void>(
+      handle, [library = std::move(library)](const void*) mutable { release_library(std::move(library)); });
   loaded.described = std::move(described);
   return cache_.emplace(std::string(name), std::move(loaded)).first->second;
 }
@@ -213,7 +237,13 @@ RawPluginObject PluginLoader::create(std::string_view name, std::string_view int
                      std::to_string(d.interface_version) + ", but version " + std::to_string(interface_version) +
                      " is required here");
   RawPluginObject raw;
-  raw.object = p.entry->create();
+  try {
+    raw.object = p.entry->create();
+  } catch (const InputError& e) {
+    throw InputError("plugin '" + d.name + "' cannot be created: " + e.what());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("plugin '" + d.name + "' cannot be created: " + e.what());
+  }
   raw.library = p.library;
   raw.name = d.name;
   return raw;

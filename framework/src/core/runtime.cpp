@@ -3,7 +3,9 @@
 #include "../dds/deployment.hpp"
 #include "executors.hpp"
 #include "node_set.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/recorder.hpp"
+#include "osprey/format.hpp"
 #include "run_context.hpp"
 
 namespace osprey {
@@ -137,6 +139,9 @@ RunResult Runtime::run() {
   if (!duration)
     throw InputError(m.graph.spec.file.string() +
                      ": no run duration; give 'duration: SECONDS' in the graph or --duration");
+  if (!(*duration > 0 && *duration <= limits::kMaxRunSeconds))
+    throw InputError(m.graph.spec.file.string() + ": run duration " + format_significant(*duration) +
+                     " s is outside (0, " + format_significant(limits::kMaxRunSeconds) + "] s (one year)");
   const Time end = from_seconds(*duration);
 
   const auto wall_start = run::SteadyClock::now();

@@ -12,6 +12,7 @@
 #include "osprey/check.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/core/yaml_value.hpp"
+#include "osprey/format.hpp"
 
 namespace osprey::yaml {
 namespace fs = std::filesystem;
@@ -255,6 +256,14 @@ double require_positive(const Value& v, const std::string& what) {
   return v.as_double();
 }
 
+double require_duration(const Value& v, const std::string& what) {
+  const double d = require_positive(v, what);
+  if (d > limits::kMaxRunSeconds)
+    throw InputError(v.where(), what + " must be a duration in (0, " + format_significant(limits::kMaxRunSeconds) +
+                                    "] s (one year), got " + to_display_string(v));
+  return d;
+}
+
 std::int64_t require_integer(const Value& v, const std::string& what, std::int64_t lo, std::int64_t hi) {
   if (!v.is_int() || v.as_int() < lo || v.as_int() > hi)
     throw InputError(v.where(), what + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
@@ -265,6 +274,19 @@ std::int64_t require_integer(const Value& v, const std::string& what, std::int64
 bool require_bool(const Value& v, const std::string& what) {
   if (!v.is_bool()) throw InputError(v.where(), what + " must be true or false, got " + to_display_string(v));
   return v.as_bool();
+}
+
+void check_name(const std::string& name, const std::string& what, const SourceLocation& where) {
+  if (const std::string problem = limits::name_problem(name); !problem.empty())
+    throw InputError(where, what + " '" + limits::printable(name) + "' is not a valid name: " + problem +
+                                "; a name is 1 to " + std::to_string(limits::kMaxNameLength) +
+                                " letters, digits, '_' or '-' (not starting with '-')");
+}
+
+std::string require_name(const Value& v, const std::string& what) {
+  std::string name = require_string(v, what);
+  check_name(name, what, v.where());
+  return name;
 }
 
 }  // namespace osprey::yaml

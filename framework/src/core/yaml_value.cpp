@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "osprey/core/limits.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/core/yaml_document.hpp"
 #include "osprey/message.hpp"
@@ -91,8 +92,8 @@ Value scalar_value(const std::string& raw, bool quoted, const SourceLocation& wh
 /// so a few lines of nested aliases ("billion laughs") stand for an exponentially large tree, and
 /// an alias inside its own anchor for an infinite one: the conversion counts what it builds.
 struct Budget {
-  static constexpr std::size_t kMaxValues = 1000000;
-  static constexpr int kMaxNesting = 200;
+  static constexpr std::size_t kMaxValues = limits::kMaxYamlValues;
+  static constexpr int kMaxNesting = limits::kMaxYamlNesting;
   std::size_t values = 0;
   int nesting = 0;
 };

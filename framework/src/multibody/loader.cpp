@@ -1,18 +1,19 @@
-// URDF (urdfdom) and model YAML (yaml-cpp) loading; see loader.hpp for the YAML format.
+// URDF (urdfdom) and model YAML (the YAML document layer) loading; see loader.hpp for the format.
 #include "osprey/multibody/loader.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include <urdf_parser/urdf_parser.h>
-#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 
+#include "osprey/core/limits.hpp"
+#include "osprey/core/yaml_document.hpp"
+#include "osprey/core/yaml_value.hpp"
 #include "osprey/multibody/model_error.hpp"
+#include "urdf_text.hpp"
 #include "validation.hpp"
 
 namespace osprey::multibody {
@@ -78,12 +79,35 @@ void combine(InertiaDescription& sum, const InertiaDescription& add) {
   sum.com = c;
 }
 
+bool finite(const urdf::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
 struct UrdfReader {
   std::string file;
+  std::string text;
   urdf::ModelInterfaceSharedPtr urdf;
   RobotDescription out;
 
   [[noreturn]] void fail(const std::string& message) const { throw ModelError(file + ": " + message); }
+  /// "file:LINE: TAG 'NAME': message", LINE that of the element.
+  [[noreturn]] void fail_at(const std::string& tag, const std::string& name, const std::string& message) const {
+    const int line = detail::line_of(text, tag, name);
+    throw ModelError(file + (line > 0 ? ":" + std::to_string(line) : "") + ": " + tag + " '" + name + "': " + message);
+  }
+
+  /// Every number of a joint finite: its origin, axis and limits.
+  void check_joint_numbers(const urdf::Joint& joint) const {
+    const urdf::Pose& o = joint.parent_to_joint_origin_transform;
+    double roll = 0, pitch = 0, yaw = 0;
+    o.rotation.getRPY(roll, pitch, yaw);
+    if (!finite(o.position) || !std::isfinite(roll) || !std::isfinite(pitch) || !std::isfinite(yaw))
+      fail_at("joint", joint.name, "<origin xyz rpy> must be finite numbers");
+    if (!finite(joint.axis)) fail_at("joint", joint.name, "<axis xyz> must be finite numbers");
+    if (const auto& l = joint.limits) {
+      const bool positions = joint.type == urdf::Joint::CONTINUOUS || (std::isfinite(l->lower) && std::isfinite(l->upper));
+      if (!positions || !std::isfinite(l->effort) || !std::isfinite(l->velocity))
+        fail_at("joint", joint.name, "<limit lower upper effort velocity> must be finite numbers");
+    }
+  }
 
   /// Link inertia in the link frame, validated.
   InertiaDescription link_inertia(const urdf::Link& link) const {
@@ -96,9 +120,8 @@ struct UrdfReader {
     in.mass = u.mass;
     in.com = origin.p;
     in.rotational = origin.R * J * origin.R.transpose();
-    if (const std::string p = detail::inertia_problem(in); !p.empty()) {
-      fail("link '" + link.name + "': " + p);
-    }
+    if (!finite(u.origin.position)) fail_at("link", link.name, "<inertial><origin xyz> must be finite numbers");
+    if (const std::string p = detail::inertia_problem(in); !p.empty()) fail_at("link", link.name, p);
     return in;
   }
 
@@ -112,14 +135,14 @@ struct UrdfReader {
     b.joint_type = joint.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     b.joint_origin = origin;
     b.joint_axis = Vector3d(joint.axis.x, joint.axis.y, joint.axis.z);
-    if (b.joint_axis.norm() < 1e-9) fail("joint '" + joint.name + "' has a zero axis");
+    if (b.joint_axis.norm() < 1e-9) fail_at("joint", joint.name, "has a zero axis");
     b.joint_axis.normalize();
     if (joint.limits) {
       if (joint.type != urdf::Joint::CONTINUOUS) {
         b.position_lower = joint.limits->lower;
         b.position_upper = joint.limits->upper;
         if (!(b.position_lower <= b.position_upper)) {
-          fail("joint '" + joint.name + "': <limit lower> must not exceed <limit upper>");
+          fail_at("joint", joint.name, "<limit lower> must not exceed <limit upper>");
         }
       }
       if (joint.limits->velocity > 0.0) b.velocity_limit = joint.limits->velocity;
@@ -128,8 +151,13 @@ struct UrdfReader {
     return b;
   }
 
-  /// Depth-first walk; `placement` is the link frame in the link frame of body `body`.
-  void visit(const urdf::Link& link, int body, const Pose& placement) {
+  /// Depth-first walk; `placement` is the link frame in the link frame of body `body`, `depth` the
+  /// number of joints between the root and `link` (bounded, so the recursion is).
+  void visit(const urdf::Link& link, int body, const Pose& placement, int depth) {
+    if (depth > limits::kMaxUrdfDepth)
+      fail_at("link", link.name,
+              "lies more than " + std::to_string(limits::kMaxUrdfDepth) +
+                  " joints below the root link (the limit of a chain's length)");
     out.frames.push_back({link.name, body, placement});
     InertiaDescription in = link_inertia(link);
     in.com = placement * in.com;
@@ -138,14 +166,15 @@ struct UrdfReader {
     for (const urdf::JointSharedPtr& joint : link.child_joints) {
       const urdf::LinkConstSharedPtr child = urdf->getLink(joint->child_link_name);
       if (!child) fail("joint '" + joint->name + "' names a missing child link '" + joint->child_link_name + "'");
+      check_joint_numbers(*joint);
       const Pose origin = placement * to_pose(joint->parent_to_joint_origin_transform);
       switch (joint->type) {
-        case urdf::Joint::FIXED: visit(*child, body, origin); break;
+        case urdf::Joint::FIXED: visit(*child, body, origin, depth + 1); break;
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:
         case urdf::Joint::PRISMATIC:
           out.bodies.push_back(joint_body(*joint, *child, body, origin));
-          visit(*child, static_cast<int>(out.bodies.size()) - 1, Pose::Identity());
+          visit(*child, static_cast<int>(out.bodies.size()) - 1, Pose::Identity(), depth + 1);
           break;
         default: {
           const char* type = joint->type == urdf::Joint::FLOATING ? "floating"
@@ -159,127 +188,127 @@ struct UrdfReader {
   }
 };
 
-// ---- YAML --------------------------------------------------------------------------------------
+// ---- YAML ----------------------------------------------------------------------------------------
 
+const yaml::Format kModelFormat{"model", "with keys urdf, base_link, tip_link, rotors"};
+
+/// The model file through the YAML document layer (yaml_document.hpp: regular files of bounded
+/// size, duplicate keys and alias bombs refused); its InputErrors become ModelErrors.
 struct YamlReader {
   std::string file;
 
-  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
-    std::ostringstream out;
-    out << file;
-    if (mark.line >= 0) out << ":" << mark.line + 1 << ":" << mark.column + 1;
-    out << ": " << message;
-    throw ModelError(out.str());
+  [[noreturn]] void fail(const Value& at, const std::string& message) const {
+    const SourceLocation& where = at.where().known() ? at.where() : at.key_where();
+    throw ModelError((where.known() ? where.str() : file) + ": " + message);
   }
 
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what) const {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        fail(it->first.Mark(), "unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
-      }
-    }
+  void check_keys(const Value& map, const std::vector<std::string>& allowed, const std::string& what) const {
+    for (const auto& [key, v] : map.as_map())
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        throw ModelError(v.key_where().str() + ": unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
   }
 
-  YAML::Node require_key(const YAML::Node& map, const std::string& key, const std::string& what) const {
-    const YAML::Node node = map[key];
-    if (!node) fail(map.Mark(), what + " needs the key '" + key + "'");
-    return node;
+  const Value& require_key(const Value& map, const std::string& key, const std::string& what) const {
+    const Value* node = yaml::find_given(map, key);
+    if (!node) fail(map, what + " needs the key '" + key + "'");
+    return *node;
   }
 
-  std::string string_value(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node.Mark(), "'" + key + "' must be a string");
-    return node.as<std::string>();
+  std::string string_value(const Value& node, const std::string& key) const {
+    if (!node.is_string()) fail(node, "'" + key + "' must be a string, got " + to_display_string(node));
+    return node.as_string();
   }
 
-  double number(const YAML::Node& node, const std::string& key) const {
-    double value = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
-      fail(node.Mark(), "'" + key + "' must be a finite number");
-    }
-    return value;
+  double number(const Value& node, const std::string& key) const {
+    if (!node.is_number() || !std::isfinite(node.as_double()))
+      fail(node, "'" + key + "' must be a finite number, got " + to_display_string(node));
+    return node.as_double();
   }
 
-  Vector3d vector3(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 3) fail(node.Mark(), "'" + key + "' must be a list of 3 numbers");
-    return Vector3d(number(node[0], key), number(node[1], key), number(node[2], key));
+  Vector3d vector3(const Value& node, const std::string& key) const {
+    if (!node.is_list() || node.as_list().size() != 3) fail(node, "'" + key + "' must be a list of 3 numbers");
+    const auto& v = node.as_list();
+    return Vector3d(number(v[0], key), number(v[1], key), number(v[2], key));
   }
 };
 
-/// The model file's rotors: each key from the rotor entry or else from rotor_defaults.
-void read_rotors(const YamlReader& y, const YAML::Node& root, RobotDescription& d) {
+/// One rotor: each key from the rotor entry or else from rotor_defaults.
+RotorDescription read_rotor(const YamlReader& y, const Value& r, const Value* defaults, std::size_t i) {
   const std::vector<std::string> rotor_keys = {
       "name", "position", "axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"};
-  YAML::Node defaults = root["rotor_defaults"];
+  if (!r.is_map()) y.fail(r, "each rotor must be a map");
+  y.check_keys(r, rotor_keys, "a rotor");
+  const std::string which = "rotor " + std::to_string(i + 1);
+  const auto find = [&](const std::string& key) -> const Value* {
+    if (const Value* v = yaml::find_given(r, key)) return v;
+    return defaults ? yaml::find_given(*defaults, key) : nullptr;
+  };
+  const auto get = [&](const std::string& key) -> const Value& {
+    if (const Value* v = find(key)) return *v;
+    y.fail(r, which + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
+  };
+  RotorDescription rotor;
+  rotor.name = yaml::find_given(r, "name") ? y.string_value(*r.find("name"), "name") : "rotor_" + std::to_string(i + 1);
+  if (!yaml::find_given(r, "position")) y.fail(r, which + " needs the key 'position'");
+  rotor.position = y.vector3(*r.find("position"), "position");
+  rotor.axis = find("axis") ? y.vector3(get("axis"), "axis") : Vector3d::UnitZ();
+  if (rotor.axis.norm() < 1e-9) y.fail(get("axis"), "rotor axis must be non-zero");
+  rotor.axis.normalize();
+  const Value& spin = get("spin");
+  const double s = y.number(spin, "spin");
+  if (s != 1.0 && s != -1.0) y.fail(spin, "'spin' must be +1 or -1");
+  rotor.spin = static_cast<int>(s);
+  const Value& kt = get("thrust_constant");
+  rotor.thrust_constant = y.number(kt, "thrust_constant");
+  if (!(rotor.thrust_constant > 0.0)) y.fail(kt, "'thrust_constant' must be > 0, got " + to_display_string(kt));
+  const Value& km = get("moment_constant");
+  rotor.moment_constant = y.number(km, "moment_constant");
+  if (!(rotor.moment_constant >= 0.0)) y.fail(km, "'moment_constant' must be >= 0, got " + to_display_string(km));
+  rotor.min_speed = y.number(get("min_speed"), "min_speed");
+  const Value& max_speed = get("max_speed");
+  rotor.max_speed = y.number(max_speed, "max_speed");
+  if (!(rotor.min_speed >= 0.0 && rotor.min_speed < rotor.max_speed))
+    y.fail(max_speed, "rotor speeds must satisfy 0 <= min_speed < max_speed");
+  return rotor;
+}
+
+/// The model file's rotors.
+void read_rotors(const YamlReader& y, const Value& root, RobotDescription& d) {
+  const Value* defaults = yaml::find_given(root, "rotor_defaults");
   if (defaults) {
-    if (!defaults.IsMap()) y.fail(defaults.Mark(), "'rotor_defaults' must be a map");
-    y.check_keys(defaults, {"axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"},
+    if (!defaults->is_map()) y.fail(*defaults, "'rotor_defaults' must be a map");
+    y.check_keys(*defaults, {"axis", "spin", "thrust_constant", "moment_constant", "min_speed", "max_speed"},
                  "rotor_defaults");
   }
-  const YAML::Node rotors = y.require_key(root, "rotors", "the model file");
-  if (!rotors.IsSequence() || rotors.size() == 0) y.fail(rotors.Mark(), "'rotors' must be a non-empty list");
-  for (std::size_t i = 0; i < rotors.size(); ++i) {
-    const YAML::Node r = rotors[i];
-    if (!r.IsMap()) y.fail(r.Mark(), "each rotor must be a map");
-    y.check_keys(r, rotor_keys, "a rotor");
-    auto get = [&](const std::string& key) {
-      if (const YAML::Node node = r[key]) return node;
-      if (defaults && defaults[key]) return YAML::Node(defaults[key]);
-      y.fail(r.Mark(),
-             "rotor " + std::to_string(i + 1) + " needs the key '" + key + "' (or rotor_defaults." + key + ")");
-    };
-    RotorDescription rotor;
-    rotor.name = r["name"] ? y.string_value(r["name"], "name") : "rotor_" + std::to_string(i + 1);
-    if (!r["position"]) y.fail(r.Mark(), "rotor " + std::to_string(i + 1) + " needs the key 'position'");
-    rotor.position = y.vector3(r["position"], "position");
-    rotor.axis = r["axis"] || (defaults && defaults["axis"]) ? y.vector3(get("axis"), "axis") : Vector3d::UnitZ();
-    if (rotor.axis.norm() < 1e-9) y.fail(get("axis").Mark(), "rotor axis must be non-zero");
-    rotor.axis.normalize();
-    const YAML::Node spin = get("spin");
-    const double s = y.number(spin, "spin");
-    if (s != 1.0 && s != -1.0) y.fail(spin.Mark(), "'spin' must be +1 or -1");
-    rotor.spin = static_cast<int>(s);
-    const YAML::Node kt = get("thrust_constant");
-    rotor.thrust_constant = y.number(kt, "thrust_constant");
-    if (!(rotor.thrust_constant > 0.0)) y.fail(kt.Mark(), "'thrust_constant' must be > 0");
-    const YAML::Node km = get("moment_constant");
-    rotor.moment_constant = y.number(km, "moment_constant");
-    if (!(rotor.moment_constant >= 0.0)) y.fail(km.Mark(), "'moment_constant' must be >= 0");
-    rotor.min_speed = y.number(get("min_speed"), "min_speed");
-    const YAML::Node max_speed = get("max_speed");
-    rotor.max_speed = y.number(max_speed, "max_speed");
-    if (!(rotor.min_speed >= 0.0 && rotor.min_speed < rotor.max_speed)) {
-      y.fail(max_speed.Mark(), "rotor speeds must satisfy 0 <= min_speed < max_speed");
-    }
-    d.rotors.push_back(rotor);
-  }
+  const Value& rotors = y.require_key(root, "rotors", "the model file");
+  if (!rotors.is_list() || rotors.as_list().empty()) y.fail(rotors, "'rotors' must be a non-empty list");
+  for (std::size_t i = 0; i < rotors.as_list().size(); ++i)
+    d.rotors.push_back(read_rotor(y, rotors.as_list()[i], defaults, i));
 }
 
 /// Joint torque limits: the model file's joint_torque_limits first, else the URDF effort limit.
-void read_joint_torque_limits(const YamlReader& y, const YAML::Node& root, RobotDescription& d) {
+void read_joint_torque_limits(const YamlReader& y, const Value& root, RobotDescription& d) {
   std::vector<std::string> joint_names;
   for (std::size_t i = 1; i < d.bodies.size(); ++i) joint_names.push_back(d.bodies[i].joint_name);
   std::set<std::string> from_yaml;
-  if (const YAML::Node limits = root["joint_torque_limits"]) {
-    if (!limits.IsMap()) y.fail(limits.Mark(), "'joint_torque_limits' must be a map from joint name to limit");
-    for (auto it = limits.begin(); it != limits.end(); ++it) {
-      const std::string joint = it->first.as<std::string>();
+  if (const Value* limits = yaml::find_given(root, "joint_torque_limits")) {
+    if (!limits->is_map()) y.fail(*limits, "'joint_torque_limits' must be a map from joint name to limit");
+    for (const auto& [joint, value] : limits->as_map()) {
       const auto found = std::find(joint_names.begin(), joint_names.end(), joint);
-      if (found == joint_names.end()) {
-        y.fail(it->first.Mark(),
-               "'" + joint + "' is not an actuated joint of the URDF" + did_you_mean(joint, joint_names));
-      }
-      const double limit = y.number(it->second, joint);
-      if (!(limit > 0.0)) y.fail(it->second.Mark(), "torque limit of '" + joint + "' must be > 0");
+      if (found == joint_names.end())
+        throw ModelError(value.key_where().str() + ": '" + joint + "' is not an actuated joint of the URDF" +
+                         did_you_mean(joint, joint_names));
+      const double limit = y.number(value, joint);
+      if (!(limit > 0.0)) y.fail(value, "torque limit of '" + joint + "' must be > 0");
       d.bodies[static_cast<std::size_t>(found - joint_names.begin()) + 1].effort_limit = limit;
       from_yaml.insert(joint);
     }
   }
   for (std::size_t i = 1; i < d.bodies.size(); ++i) {
     if (!from_yaml.count(d.bodies[i].joint_name) && !(d.bodies[i].effort_limit > 0.0)) {
-      y.fail(root.Mark(), "joint '" + d.bodies[i].joint_name +
-                              "' has no torque limit: add it to joint_torque_limits (or give the URDF "
-                              "<limit effort> a positive value)");
+      y.fail(root, "joint '" + d.bodies[i].joint_name +
+                       "' has no torque limit: add it to joint_torque_limits (or give the URDF "
+                       "<limit effort> a positive value)");
     }
   }
 }
@@ -289,18 +318,21 @@ void read_joint_torque_limits(const YamlReader& y, const YAML::Node& root, Robot
 RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::string& base_link) {
   UrdfReader reader;
   reader.file = urdf_file.string();
-  std::ifstream in(urdf_file);
-  if (!std::filesystem::is_regular_file(urdf_file) || !in) {
-    reader.fail("cannot open URDF file (expected a readable URDF XML file)");
+  try {
+    reader.text = yaml::read_input_file(urdf_file, yaml::Format{"URDF", ""});
+  } catch (const InputError& e) {
+    reader.fail(std::string("cannot open URDF file: ") + e.what());
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  reader.urdf = urdf::parseURDF(text.str());
+  detail::check_urdf_numbers(reader.text, reader.file);
+  reader.urdf = urdf::parseURDF(reader.text);
   if (!reader.urdf) {
     reader.fail(
         "malformed URDF: urdfdom could not parse it (expected well-formed XML with one <robot> "
         "whose links form a tree)");
   }
+  if (reader.urdf->links_.size() > limits::kMaxUrdfLinks)
+    reader.fail("the URDF has " + std::to_string(reader.urdf->links_.size()) + " links, more than the limit of " +
+                std::to_string(limits::kMaxUrdfLinks));
   const urdf::LinkConstSharedPtr root = reader.urdf->getRoot();
   if (!root) reader.fail("malformed URDF: no root link");
   if (root->name != base_link) {
@@ -317,53 +349,44 @@ RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::st
   base.name = root->name;
   base.parent = -1;
   reader.out.bodies.push_back(base);
-  reader.visit(*root, 0, Pose::Identity());
+  reader.visit(*root, 0, Pose::Identity(), 0);
   return reader.out;
 }
 
 RobotDescription load_model(const std::filesystem::path& yaml_file) {
   YamlReader y;
   y.file = yaml_file.string();
-  YAML::Node root;
+  Value root;
   try {
-    root = YAML::LoadFile(y.file);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(y.file + ": cannot open model YAML file");
-  } catch (const YAML::ParserException& e) {
-    y.fail(e.mark, "malformed YAML: " + e.msg);
+    root = yaml::load_document(yaml_file, kModelFormat);
+  } catch (const InputError& e) {
+    throw ModelError(e.what());
   }
+  y.check_keys(root, {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits"},
+               "the model file");
+  const Value& urdf_node = y.require_key(root, "urdf", "the model file");
+  const std::filesystem::path urdf_path = yaml_file.parent_path() / y.string_value(urdf_node, "urdf");
+  const std::string base_link = y.string_value(y.require_key(root, "base_link", "the model file"), "base_link");
+  RobotDescription d;
   try {
-    if (!root.IsMap()) y.fail(root.Mark(), "expected a map with keys urdf, base_link, tip_link, rotors");
-    y.check_keys(root, {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits"},
-                 "the model file");
-    const YAML::Node urdf_node = y.require_key(root, "urdf", "the model file");
-    const std::filesystem::path urdf_path = yaml_file.parent_path() / y.string_value(urdf_node, "urdf");
-    const YAML::Node base_node = y.require_key(root, "base_link", "the model file");
-    const std::string base_link = y.string_value(base_node, "base_link");
-    RobotDescription d;
-    try {
-      d = load_urdf(urdf_path, base_link);
-    } catch (const ModelError& e) {
-      y.fail(urdf_node.Mark(), std::string("in the URDF named here: ") + e.what());
-    }
-    d.source = y.file;
-    if (const YAML::Node name = root["name"]) d.name = y.string_value(name, "name");
-
-    std::vector<std::string> frame_names;
-    for (const FrameDescription& f : d.frames) frame_names.push_back(f.name);
-    const YAML::Node tip = y.require_key(root, "tip_link", "the model file");
-    d.tip_frame = y.string_value(tip, "tip_link");
-    if (std::find(frame_names.begin(), frame_names.end(), d.tip_frame) == frame_names.end()) {
-      y.fail(tip.Mark(), "tip link '" + d.tip_frame + "' is not a link of " + urdf_path.string() +
-                             did_you_mean(d.tip_frame, frame_names));
-    }
-
-    read_rotors(y, root, d);
-    read_joint_torque_limits(y, root, d);
-    return d;
-  } catch (const YAML::Exception& e) {
-    y.fail(e.mark, "invalid model file: " + e.msg);
+    d = load_urdf(urdf_path, base_link);
+  } catch (const ModelError& e) {
+    y.fail(urdf_node, std::string("in the URDF named here: ") + e.what());
   }
+  d.source = y.file;
+  if (const Value* name = yaml::find_given(root, "name")) d.name = y.string_value(*name, "name");
+
+  std::vector<std::string> frame_names;
+  for (const FrameDescription& f : d.frames) frame_names.push_back(f.name);
+  const Value& tip = y.require_key(root, "tip_link", "the model file");
+  d.tip_frame = y.string_value(tip, "tip_link");
+  if (std::find(frame_names.begin(), frame_names.end(), d.tip_frame) == frame_names.end()) {
+    y.fail(tip, "tip link '" + d.tip_frame + "' is not a link of " + urdf_path.string() +
+                    did_you_mean(d.tip_frame, frame_names));
+  }
+  read_rotors(y, root, d);
+  read_joint_torque_limits(y, root, d);
+  return d;
 }
 
 void add_point_mass(RobotDescription& d, const std::string& frame, double mass) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cholesky.hpp"
+#include "osprey/format.hpp"
 #include "model_impl.hpp"
 #include "osprey/multibody/model.hpp"
 #include "validation.hpp"
@@ -102,6 +103,21 @@ void build_control_matrix(detail::ModelImpl& m) {
   m.B.bottomRightCorner(m.n, m.n).setIdentity();
 }
 
+/// The rotors' greatest total thrust (all at max_speed, their axes aligned at best) must carry the
+/// weight: else no control hovers, and a solver or controller could only fail later, unclearly.
+void check_can_hover(const RobotDescription& d, const Vector3d& gravity) {
+  double mass = 0.0, thrust = 0.0;
+  for (const BodyDescription& b : d.bodies) mass += b.inertia.mass;
+  for (const RotorDescription& r : d.rotors) thrust += r.thrust_constant * r.max_speed * r.max_speed;
+  const double weight = mass * gravity.norm();
+  if (d.rotors.empty() || thrust >= weight) return;
+  detail::fail(d, "the rotors cannot hover the robot: their greatest total thrust (sum of thrust_constant * "
+                  "max_speed^2) is " +
+                      format_significant(thrust) + " N, below its weight " + format_significant(weight) + " N (" +
+                      format_significant(mass) + " kg at " + format_significant(gravity.norm()) +
+                      " m/s^2); raise max_speed or thrust_constant");
+}
+
 }  // namespace
 
 Model::Model(RobotDescription description, const Vector3d& gravity) {
@@ -110,6 +126,7 @@ Model::Model(RobotDescription description, const Vector3d& gravity) {
   if (!gravity.allFinite()) detail::fail(impl->description, "gravity must be finite");
   impl->gravity = gravity;
   impl->tip_frame = detail::validate_description(impl->description);
+  check_can_hover(impl->description, gravity);
   build_bodies(*impl);
   build_control_matrix(*impl);
   impl_ = std::move(impl);

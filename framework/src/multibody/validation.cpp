@@ -139,6 +139,9 @@ int validate_frames(const RobotDescription& d) {
 
 int validate_description(const RobotDescription& d) {
   validate_bodies(d);
+  double mass = 0.0;
+  for (const BodyDescription& b : d.bodies) mass += b.inertia.mass;
+  if (!(mass > 0.0)) fail(d, "the robot has zero total mass (every link's <inertial><mass> is 0 or missing)");
   validate_rotors(d);
   return validate_frames(d);
 }

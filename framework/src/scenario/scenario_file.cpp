@@ -49,7 +49,7 @@ Variant parse_variant(const Value& e, const fs::path& dir) {
   if (!e.is_map()) throw InputError(e.where(), "a variant must be a map {name, graph, set}");
   check_keys(e, {"name", "graph", "set"}, "a variant");
   Variant var;
-  var.name = yaml::require_string(yaml::require_key(e, "name", "a variant"), "a variant's 'name'");
+  var.name = yaml::require_name(yaml::require_key(e, "name", "a variant"), "variant name");
   const Value& graph = yaml::require_key(e, "graph", "variant '" + var.name + "'");
   var.graph = fs::absolute(dir / yaml::require_string(graph, "variant '" + var.name + "' 'graph'"));
   if (!fs::exists(var.graph))
@@ -67,6 +67,9 @@ Draw parse_draw(const std::string& key, const Value& spec) {
   if (!range.is_list() || range.as_list().size() != 2)
     throw InputError(range.where(), "randomize '" + key + "': expected two entries [" +
                                         (kind == "uniform" ? "LO, HI" : "MEAN, STD") + "]");
+  // The key heads a column of results.csv: each component must be a name (NODE.PARAM.SUB).
+  for (const std::string& part : yaml::split_key_path(key, spec.key_where()))
+    yaml::check_name(part, "randomize key '" + limits::printable(key) + "': component", spec.key_where());
   Draw d;
   d.key = key;
   d.normal = kind == "normal";
@@ -85,20 +88,20 @@ Draw parse_draw(const std::string& key, const Value& spec) {
 void parse_header(const Value& root, Scenario& s) {
   if (const Value* v = root.find("osprey_scenario"); v && !(v->is_int() && v->as_int() == 1))
     throw InputError(v->where(), "unsupported scenario format version; expected 'osprey_scenario: 1'");
-  if (const Value* v = root.find("name")) s.name = yaml::require_string(*v, "'name'");
+  if (const Value* v = root.find("name")) s.name = yaml::require_name(*v, "scenario name");
   if (const Value* v = root.find("runs")) s.runs = static_cast<int>(yaml::require_integer(*v, "'runs'", 1, 100000));
   if (const Value* v = root.find("seed"))
     s.seed =
         static_cast<std::uint64_t>(yaml::require_integer(*v, "'seed'", 0, std::numeric_limits<std::int64_t>::max()));
   if (const Value* v = root.find("parallel"))
     s.parallel = static_cast<int>(yaml::require_integer(*v, "'parallel'", 0, 4096));
-  if (const Value* v = root.find("duration")) s.duration = yaml::require_positive(*v, "'duration'");
+  if (const Value* v = root.find("duration")) s.duration = yaml::require_duration(*v, "'duration'");
   if (const Value* m = root.find("metrics")) {
     if (!m->is_list()) throw InputError(m->where(), "'metrics' must be a list of summary keys");
     s.metrics.clear();
-    for (const Value& e : m->as_list()) s.metrics.push_back(yaml::require_string(e, "a metric"));
+    for (const Value& e : m->as_list()) s.metrics.push_back(yaml::require_name(e, "metric"));
   }
-  if (const Value* v = root.find("success")) s.success_key = yaml::require_string(*v, "'success'");
+  if (const Value* v = root.find("success")) s.success_key = yaml::require_name(*v, "'success' key");
 }
 
 }  // namespace
@@ -111,6 +114,8 @@ Scenario load_scenario(const fs::path& file) {
   Scenario s;
   s.name = file.stem().string();
   parse_header(root, s);
+  // The name is the default output folder, out/<name>: a path component, never '..' or a path.
+  yaml::check_name(s.name, "scenario name (the file's stem; give 'name:')", root.where());
   const Value& variants = yaml::require_key(root, "variants", "the scenario");
   if (!variants.is_list() || variants.as_list().empty())
     throw InputError(variants.where(), "'variants' must be a non-empty list of {name, graph, set}");

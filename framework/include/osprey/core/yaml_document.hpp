@@ -9,15 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/limits.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::yaml {
 
-/// The largest user-input file read [bytes]: a graph or a problem is a few kilobytes; a larger file
-/// is a wrong path (a log, an image), not a document.
-inline constexpr std::uintmax_t kMaxFileBytes = 16u * 1024u * 1024u;
-/// The deepest include nesting of any format (the top-level file is depth 0).
-inline constexpr int kMaxIncludeDepth = 16;
+/// The largest user-input file read [bytes] and the deepest include nesting (limits.hpp).
+inline constexpr std::uintmax_t kMaxFileBytes = limits::kMaxFileBytes;
+inline constexpr int kMaxIncludeDepth = limits::kMaxIncludeDepth;
 
 /// A user-input format, for messages: "the graph file is empty", "a graph file must be a map with
 /// keys 'nodes', ...".
@@ -91,9 +90,17 @@ double require_number(const Value& v, const std::string& what);
 double require_nonnegative(const Value& v, const std::string& what);
 /// A finite number > 0: "WHAT must be a positive finite number, got X".
 double require_positive(const Value& v, const std::string& what);
+/// A run length in (0, limits::kMaxRunSeconds] [s]: "WHAT must be a duration in (0, 3.15576e+07] s (one
+/// year), got X".
+double require_duration(const Value& v, const std::string& what);
 /// An integer in [lo, hi]: "WHAT must be an integer in [LO, HI], got X".
 std::int64_t require_integer(const Value& v, const std::string& what, std::int64_t lo, std::int64_t hi);
 /// A bool: "WHAT must be true or false, got X".
 bool require_bool(const Value& v, const std::string& what);
+/// A string that is a valid name (limits::name_problem): "WHAT 'a\tb' is not a valid name: character
+/// 2 is a tab; a name is 1 to 64 letters, digits, '_' or '-'".
+std::string require_name(const Value& v, const std::string& what);
+/// The same check for a name that is not a Value (e.g. one half of NODE.PORT), located at `where`.
+void check_name(const std::string& name, const std::string& what, const SourceLocation& where);
 
 }  // namespace osprey::yaml
