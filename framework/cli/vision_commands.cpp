@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command.hpp"
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/standalone_context.hpp"
 #include "osprey/core/yaml_value.hpp"
@@ -61,6 +62,7 @@ int detect(const DetectArgs& a) {
   PluginLoader loader(path);
   StandaloneContext context(loader, "vision");
 
+  yaml::check_calibration_file(a.camera);
   const CameraModel camera = load_camera_model(a.camera);
   Value spec = Value::make_map();
   spec.set("plugin", Value::from_string(a.plugin));

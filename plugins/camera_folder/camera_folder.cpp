@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/plugin.hpp"
@@ -51,6 +52,7 @@ class CameraFolder final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
+    osprey::yaml::check_calibration_file(p.get_string("camera"));
     camera_ = load_camera_model(p.get_string("camera"));
     const fs::path folder = p.get_string("folder");
     if (!fs::is_directory(folder))

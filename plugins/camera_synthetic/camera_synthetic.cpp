@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
@@ -161,6 +162,7 @@ class CameraSynthetic final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
+    osprey::yaml::check_calibration_file(p.get_string("camera"));
     camera_ = load_camera_model(p.get_string("camera"));
     markers_ = lm::load_marker_set(p.get_string("markers"));
     camera_in_base_ = pose_param(p, "camera_position", "camera_orientation");

@@ -12,6 +12,7 @@
 #include <opencv2/videoio/registry.hpp>
 #include <string>
 
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/families/hardware_driver.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/plugin.hpp"
@@ -61,6 +62,7 @@ class CameraV4l2 final : public osprey::HardwareDriver {
 
  protected:
   void DoConfigure(const osprey::Params& p) override {
+    osprey::yaml::check_calibration_file(p.get_string("camera"));
     camera_ = load_camera_model(p.get_string("camera"));
     device_ = p.get_string("device");
     fps_ = p.get_double("fps");

@@ -123,6 +123,15 @@ Value load_document(const fs::path& file, const Format& format, const SourceLoca
   return root;
 }
 
+void check_calibration_file(const fs::path& file) {
+  std::string text = read_input_file(file, Format{"camera calibration", ""});
+  const std::size_t start = text.find_first_not_of(" \t\r\n");
+  if (start != std::string::npos && text[start] == '<') return;  // OpenCV XML: FileStorage's own parser
+  // OpenCV writes "%YAML:1.0", which is not a YAML 1.2 directive: blank it, keeping the lines.
+  if (text.rfind("%YAML:", 0) == 0) text.replace(0, text.find('\n'), std::string());
+  load_yaml_string(text, file.string());
+}
+
 Value IncludeStack::enter(const fs::path& file, const SourceLocation& included_at) {
   if (static_cast<int>(files_.size()) > kMaxIncludeDepth)
     throw InputError(included_at, "includes nest deeper than " + std::to_string(kMaxIncludeDepth) + " levels");

@@ -1,4 +1,4 @@
-# expect: node_name_dot.yaml:6:11: node name 'sink.main' must be non-empty without '.', ' ', '/', '='
+# expect: node_name_dot.yaml:6:11: node name 'sink.main' is not a valid name: character 5 is '.'
 osprey: 1
 nodes:
   - name: src

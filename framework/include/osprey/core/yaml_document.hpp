@@ -35,6 +35,12 @@ std::string read_input_file(const std::filesystem::path& file, const Format& for
 /// read_input_file, parsed (load_yaml_string), and checked to be a non-empty map.
 Value load_document(const std::filesystem::path& file, const Format& format, const SourceLocation& referenced_at = {});
 
+/// The checks of this layer for a camera calibration, which OpenCV's cv::FileStorage then reads
+/// (load_camera_model, osprey/messages/camera.hpp): a regular file within kMaxFileBytes and, for
+/// OpenCV YAML (not XML), a document without duplicate keys or alias bombs. Throws InputError
+/// naming the file (and line).
+void check_calibration_file(const std::filesystem::path& file);
+
 /// The files being read, outermost first: include depth and cycle checks for formats with includes.
 class IncludeStack {
  public:

@@ -1,0 +1,12 @@
+# A joint origin at infinity in the URDF.
+# expect: inf_origin.urdf:
+# expect: joint 'tip_joint': <origin xyz> must be finite numbers, got '0 inf 0'
+urdf: ../../data/models/inf_origin.urdf
+base_link: base_link
+tip_link: tip
+rotor_defaults: {thrust_constant: 1.4e-5, moment_constant: 2.3e-7, min_speed: 0, max_speed: 1070}
+rotors:
+  - {position: [0.25, 0, 0], spin: 1}
+  - {position: [0, -0.25, 0], spin: -1}
+  - {position: [-0.25, 0, 0], spin: 1}
+  - {position: [0, 0.25, 0], spin: -1}
