@@ -10,8 +10,8 @@
 
 #include "command.hpp"
 #include "numbers.hpp"
-#include "osprey/core/limits.hpp"
 #include "osprey/core/graph.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/text.hpp"
 #include "osprey/dds/codec.hpp"
 #include "osprey/dds/introspection.hpp"

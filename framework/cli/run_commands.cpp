@@ -7,8 +7,8 @@
 
 #include "command.hpp"
 #include "numbers.hpp"
-#include "osprey/core/limits.hpp"
 #include "osprey/core/graph.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
 #include "osprey/dds/topic_name.hpp"

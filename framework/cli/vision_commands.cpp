@@ -8,9 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command.hpp"
-#include "osprey/core/yaml_document.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/standalone_context.hpp"
+#include "osprey/core/yaml_document.hpp"
 #include "osprey/core/yaml_value.hpp"
 #include "osprey/families/vision.hpp"
 #include "osprey/messages/camera.hpp"

@@ -3,8 +3,8 @@
 // Fixtures for the rest are in tests/invalid/.
 #include <sys/stat.h>
 
-#include <chrono>
 #include <gtest/gtest.h>
+#include <chrono>
 #include <string>
 
 #include "osprey/core/plugin_loader.hpp"
@@ -67,9 +67,10 @@ TEST(HostileInput, NumericOptionsAreFiniteAndBounded) {
   expect_refused("echo osprey/x --count -1", "--count: expected an integer in [1, 1000000000], got '-1'");
   expect_refused("echo osprey/x --timeout nan", "--timeout: expected seconds in [0, 86400], got 'nan'");
   expect_refused("topics --wait inf", "--wait: expected seconds in [0, 60], got 'inf'");
-  expect_refused("solve " + source_path("configs/problems/hover.yaml").string() + " --max-iterations 1e300",
+  expect_refused("solve " + source_path("configs/problems/hover_step.yaml").string() + " --max-iterations 1e300",
                  "--max-iterations: expected an integer in [0, 1000000000], got '1e300'");
-  expect_refused("scenario x.yaml --runs 1e12", "--runs: expected an integer in [1, 100000], got '1e12'");
+  expect_refused("scenario " + source_path("configs/scenarios/mock_pick_sweep.yaml").string() + " --runs 1e12",
+                 "--runs: expected an integer in [1, 100000], got '1e12'");
 }
 
 TEST(HostileInput, EchoOfATopicNobodyWritesTimesOut) {

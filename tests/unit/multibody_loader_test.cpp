@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/paths.hpp"
+#include "osprey/core/limits.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
 
@@ -82,8 +83,8 @@ TEST(MultibodyLoader, OtherShippedModels) {
 
 TEST(MultibodyLoader, MissingFiles) {
   std::string m = error_of([] { load_model(test_data("does_not_exist.yaml")); });
-  EXPECT_NE(m.find("does_not_exist.yaml"), std::string::npos) << m;
-  EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
+  EXPECT_NE(m.find("model file '" + test_data("does_not_exist.yaml").string() + "' does not exist"), std::string::npos)
+      << m;
   m = error_of([] { load_model(invalid_model("missing_urdf.yaml")); });
   EXPECT_NE(m.find("missing_urdf.yaml:2:"), std::string::npos) << m;
   EXPECT_NE(m.find("no_such_robot.urdf: cannot open URDF file"), std::string::npos) << m;
@@ -96,12 +97,12 @@ TEST(MultibodyLoader, MalformedFiles) {
   EXPECT_NE(m.find("malformed.urdf: malformed URDF"), std::string::npos) << m;
   m = error_of([] { load_model(invalid_model("malformed.yaml")); });
   EXPECT_NE(m.find("malformed.yaml:"), std::string::npos) << m;
-  EXPECT_NE(m.find("malformed YAML"), std::string::npos) << m;
+  EXPECT_NE(m.find("YAML syntax error"), std::string::npos) << m;
 }
 
 TEST(MultibodyLoader, NonPositiveDefiniteInertia) {
   const std::string m = error_of([] { load_urdf(test_data("non_pd_inertia.urdf"), "base_link"); });
-  EXPECT_NE(m.find("non_pd_inertia.urdf: link 'bad_link'"), std::string::npos) << m;
+  EXPECT_NE(m.find("non_pd_inertia.urdf:15: link 'bad_link'"), std::string::npos) << m;
   EXPECT_NE(m.find("positive definite"), std::string::npos) << m;
 }
 
@@ -150,6 +151,41 @@ TEST(MultibodyLoader, ModelRejectsInconsistentDescriptions) {
   d.bodies[2].inertia = InertiaDescription{};  // link_2 and gripper massless: joint 2 moves nothing
   m = error_of([&] { Model{d}; });
   EXPECT_NE(m.find("joint 'joint_2' moves no mass"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, UrdfSizeAndDepthAreBounded) {
+  // A chain deeper than the limit: refused at the link, before the walk could exhaust the stack.
+  std::string m = error_of([] { load_urdf(test_data("long_chain.urdf"), "base_link"); });
+  EXPECT_NE(m.find("long_chain.urdf:"), std::string::npos) << m;
+  EXPECT_NE(m.find("link 'l256': lies more than 256 joints below the root link"), std::string::npos) << m;
+  // More links than the limit, however shallow.
+  osprey::test::TempDir dir;
+  std::string urdf = "<robot name='wide'><link name='base_link'/>";
+  for (std::size_t i = 0; i < limits::kMaxUrdfLinks; ++i) {
+    const std::string n = std::to_string(i);
+    urdf += "<link name='l" + n + "'/><joint name='j" + n + "' type='fixed'><parent link='base_link'/><child link='l" +
+            n + "'/></joint>";
+  }
+  const auto file = dir.write("wide.urdf", urdf + "</robot>");
+  m = error_of([&] { load_urdf(file, "base_link"); });
+  EXPECT_NE(m.find("wide.urdf: the URDF has 1025 links, more than the limit of 1024"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, EveryUrdfNumberIsFiniteAndNamedByItsLine) {
+  std::string m = error_of([] { load_urdf(test_data("nan_mass.urdf"), "base_link"); });
+  EXPECT_NE(m.find("nan_mass.urdf:12: link 'tip': <mass value> must be finite numbers, got 'nan'"), std::string::npos)
+      << m;
+  m = error_of([] { load_urdf(test_data("inf_origin.urdf"), "base_link"); });
+  EXPECT_NE(m.find("joint 'tip_joint': <origin xyz> must be finite numbers, got '0 inf 0'"), std::string::npos) << m;
+}
+
+TEST(MultibodyLoader, ModelWhoseRotorsCannotHoverIsRefused) {
+  RobotDescription d = load_model(shipped("quadrotor_arm.yaml"));
+  for (RotorDescription& r : d.rotors) r.max_speed = 100.0;  // 4 * 1.4e-5 * 100^2 = 0.56 N < 16 N
+  const std::string m = error_of([&] { Model{d}; });
+  EXPECT_NE(m.find("the rotors cannot hover the robot"), std::string::npos) << m;
+  EXPECT_NE(m.find("is 0.56 N, below its weight 15.9903 N (1.63 kg at 9.81 m/s^2)"), std::string::npos) << m;
+  EXPECT_NO_THROW(Model(d, Eigen::Vector3d(0, 0, -0.3)));  // on a small moon it hovers
 }
 
 TEST(MultibodyLoader, NearestName) {

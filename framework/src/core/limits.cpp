@@ -35,8 +35,7 @@ std::string name_problem(std::string_view name) {
   if (name.size() > kMaxNameLength)
     return "it has " + std::to_string(name.size()) + " characters, more than " + std::to_string(kMaxNameLength);
   for (std::size_t i = 0; i < name.size(); ++i)
-    if (!name_character(name[i]))
-      return "character " + std::to_string(i + 1) + " is " + describe_character(name[i]);
+    if (!name_character(name[i])) return "character " + std::to_string(i + 1) + " is " + describe_character(name[i]);
   if (name.front() == '-') return "it starts with '-'";
   return {};
 }

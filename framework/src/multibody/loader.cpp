@@ -103,7 +103,8 @@ struct UrdfReader {
       fail_at("joint", joint.name, "<origin xyz rpy> must be finite numbers");
     if (!finite(joint.axis)) fail_at("joint", joint.name, "<axis xyz> must be finite numbers");
     if (const auto& l = joint.limits) {
-      const bool positions = joint.type == urdf::Joint::CONTINUOUS || (std::isfinite(l->lower) && std::isfinite(l->upper));
+      const bool positions =
+          joint.type == urdf::Joint::CONTINUOUS || (std::isfinite(l->lower) && std::isfinite(l->upper));
       if (!positions || !std::isfinite(l->effort) || !std::isfinite(l->velocity))
         fail_at("joint", joint.name, "<limit lower upper effort velocity> must be finite numbers");
     }

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "cholesky.hpp"
-#include "osprey/format.hpp"
 #include "model_impl.hpp"
+#include "osprey/format.hpp"
 #include "osprey/multibody/model.hpp"
 #include "validation.hpp"
 
@@ -111,11 +111,12 @@ void check_can_hover(const RobotDescription& d, const Vector3d& gravity) {
   for (const RotorDescription& r : d.rotors) thrust += r.thrust_constant * r.max_speed * r.max_speed;
   const double weight = mass * gravity.norm();
   if (d.rotors.empty() || thrust >= weight) return;
-  detail::fail(d, "the rotors cannot hover the robot: their greatest total thrust (sum of thrust_constant * "
-                  "max_speed^2) is " +
-                      format_significant(thrust) + " N, below its weight " + format_significant(weight) + " N (" +
-                      format_significant(mass) + " kg at " + format_significant(gravity.norm()) +
-                      " m/s^2); raise max_speed or thrust_constant");
+  detail::fail(d,
+               "the rotors cannot hover the robot: their greatest total thrust (sum of thrust_constant * "
+               "max_speed^2) is " +
+                   format_significant(thrust) + " N, below its weight " + format_significant(weight) + " N (" +
+                   format_significant(mass) + " kg at " + format_significant(gravity.norm()) +
+                   " m/s^2); raise max_speed or thrust_constant");
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #include "urdf_text.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <string_view>
@@ -16,11 +16,8 @@ namespace {
 /// The numeric attributes of the elements that carry a robot's numbers.
 const std::map<std::string, std::vector<std::string>, std::less<>>& numeric_attributes() {
   static const std::map<std::string, std::vector<std::string>, std::less<>> attributes = {
-      {"mass", {"value"}},
-      {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
-      {"origin", {"xyz", "rpy"}},
-      {"axis", {"xyz"}},
-      {"limit", {"lower", "upper", "effort", "velocity"}},
+      {"mass", {"value"}}, {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}}, {"origin", {"xyz", "rpy"}},
+      {"axis", {"xyz"}},   {"limit", {"lower", "upper", "effort", "velocity"}},
   };
   return attributes;
 }
@@ -86,8 +83,8 @@ void check_urdf_numbers(const std::string& text, const std::string& file) {
     const std::size_t close = text.find('>', at);
     const std::string_view element = std::string_view(text).substr(at, close == std::string::npos ? close : close - at);
     std::size_t name_end = 1;
-    while (name_end < element.size() && (std::isalnum(static_cast<unsigned char>(element[name_end])) ||
-                                         element[name_end] == '_'))
+    while (name_end < element.size() &&
+           (std::isalnum(static_cast<unsigned char>(element[name_end])) || element[name_end] == '_'))
       ++name_end;
     const std::string_view tag = element.substr(1, name_end - 1);
     bool found = false;
