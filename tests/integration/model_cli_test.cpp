@@ -158,7 +158,7 @@ TEST(QuadrotorArmPlugin, BadModelPathIsAnInputErrorNamingTheParameter) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("spec.yaml:2:17: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("malformed.yaml:4:9: malformed YAML"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("malformed.yaml:4:9: YAML syntax error"), std::string::npos) << e.what();
   }
 }
 

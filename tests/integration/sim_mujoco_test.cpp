@@ -728,7 +728,7 @@ TEST(SimMujoco, BadModelFilesAreRejectedWithTheirLocation) {
   const auto reserved = dir.write("reserved.yaml", R"(urdf: reserved.urdf
 base_link: base_link
 tip_link: osprey_object
-rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, moment_constant: 1e-7, min_speed: 0, max_speed: 1000}]
+rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, moment_constant: 1e-7, min_speed: 0, max_speed: 2000}]
 )");
   const std::string reserved_error = configure_error("model: " + reserved.string());
   EXPECT_NE(reserved_error.find("parameter 'model'"), std::string::npos) << reserved_error;
@@ -748,7 +748,7 @@ TEST(SimMujoco, MujocoCompileErrorsAreSurfacedWithTheirContext) {
   const auto yaml = dir.write("locked.yaml", R"(urdf: locked.urdf
 base_link: base_link
 tip_link: arm
-rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, moment_constant: 1e-7, min_speed: 0, max_speed: 1000}]
+rotors: [{name: a, position: [0.2, 0, 0], spin: 1, thrust_constant: 1e-5, moment_constant: 1e-7, min_speed: 0, max_speed: 2000}]
 )");
   const std::string error = configure_error("model: " + yaml.string());
   for (const char* fragment : {"parameter 'model'", "MuJoCo could not compile the plant generated from", "locked.yaml",
