@@ -7,10 +7,12 @@
 
 #include "command.hpp"
 #include "osprey/core/graph.hpp"
+#include "osprey/core/log_file.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
 #include "osprey/dds/topic_name.hpp"
 #include "osprey/format.hpp"
+#include "stop_signals.hpp"
 
 namespace osprey::cli {
 namespace fs = std::filesystem;
@@ -83,8 +85,7 @@ struct RunArgs {
   std::string dds_config;
 };
 
-int run(const RunArgs& a) {
-  Loaded l = load(a.graph);
+RunOptions run_options(const RunArgs& a, Loaded& l) {
   RunOptions options;
   options.real_time = a.real_time;
   if (!a.dds_config.empty() && a.process.empty()) throw InputError("--dds-config needs --process");
@@ -119,35 +120,72 @@ int run(const RunArgs& a) {
     for (const auto& n : l.graph.spec.nodes) found = found || n.name == node;
     if (!found) throw InputError("--log-level: graph has no node '" + node + "'");
   }
-  const std::string name = l.graph.spec.name;
-  const GraphSpec spec = l.graph.spec;
-  RunResult result;
-  {
-    Runtime runtime(std::move(l.graph), *l.loader, options);
-    result = runtime.run();
-  }
-  const std::string json = run_result_to_json(result, name);
-  if (!a.summary.empty()) {
-    std::ofstream f(a.summary);
-    if (!f) throw InputError("--summary: cannot write '" + a.summary + "'");
-    f << json;
-  }
-  std::string human;
-  const std::string summary = run_summary_to_json(result, spec, &human);
-  if (!a.out.empty()) {
-    std::ofstream f(fs::path(a.out) / "run.json");
-    f << json;
-    std::ofstream s(fs::path(a.out) / "summary.json");
-    s << summary;
-  }
-  if (!spec.summary.empty()) std::cerr << "summary (" << name << "):\n" << human;
-  std::cerr << (result.success ? "run finished: " : "run FAILED: ") << result.stop_reason << " (sim "
-            << result.sim_time_s << " s, wall " << result.wall_time_s << " s)\n";
+  return options;
+}
+
+/// Writes run.json and summary.json into the output folder; a file that cannot be written makes
+/// the logs incomplete (printed only when no log problem was reported before: one report).
+void write_run_files(const fs::path& out, RunResult& result, const GraphSpec& spec, std::string& human) {
+  const auto write = [&](const fs::path& file, const std::string& text) {
+    if (std::string error = write_whole_file(file, text); !error.empty()) {
+      if (result.logs.errors.empty()) std::cerr << "[error] [logs] " << error << "\n";
+      result.logs.incomplete = true;
+      result.logs.errors.push_back(std::move(error));
+    }
+  };
+  write(out / "run.json", run_result_to_json(result, spec.name));
+  human.clear();
+  write(out / "summary.json", run_summary_to_json(result, spec, &human));
+}
+
+/// The exit code (docs/reliability.md): a signal's 128 + N, else 1 for a failed run, else 3 for
+/// a run whose logs are incomplete, else 0.
+int run_exit_code(const RunResult& result, int signal_number) {
+  if (signal_number != 0) return 128 + signal_number;
+  if (!result.success) return 1;
+  return result.logs.incomplete ? 3 : 0;
+}
+
+void print_run_result(const RunResult& result, int signal_number) {
+  std::cerr << (result.success  ? "run finished: "
+                : signal_number ? "run stopped: "
+                                : "run FAILED: ")
+            << result.stop_reason << " (sim " << result.sim_time_s << " s, wall " << result.wall_time_s << " s)\n";
   if (result.real_time)
     for (const NodeStats& n : result.nodes)
       std::cerr << "  " << n.name << ": " << n.steps << " steps, " << n.overruns << " overruns, worst latency "
                 << n.worst_latency_s * 1e3 << " ms\n";
-  return result.success ? 0 : 1;
+  const LogReport& logs = result.logs;
+  if (logs.incomplete)
+    std::cerr << "logs INCOMPLETE: " << logs.errors.size() << " problem(s), "
+              << logs.rows_write_failed + logs.rows_buffer_full + logs.rows_shape_changed
+              << " recorded row(s) lost (run.json \"logs\")\n";
+}
+
+int run(const RunArgs& a) {
+  StopSignals signals;  // from the start: a signal while loading stops the run at its start
+  Loaded l = load(a.graph);
+  const RunOptions options = run_options(a, l);
+  const GraphSpec spec = l.graph.spec;
+  RunResult result;
+  {
+    Runtime runtime(std::move(l.graph), *l.loader, options);
+    signals.attach(&runtime);
+    result = runtime.run();
+    signals.attach(nullptr);
+  }
+  if (!a.summary.empty()) {
+    if (std::string error = write_whole_file(a.summary, run_result_to_json(result, spec.name)); !error.empty())
+      throw InputError("--summary: " + error);
+  }
+  std::string human;
+  if (!a.out.empty())
+    write_run_files(a.out, result, spec, human);
+  else
+    run_summary_to_json(result, spec, &human);
+  if (!spec.summary.empty()) std::cerr << "summary (" << spec.name << "):\n" << human;
+  print_run_result(result, signals.received());
+  return run_exit_code(result, signals.received());
 }
 
 struct CheckArgs {

@@ -46,15 +46,48 @@ void open_log_sinks(Shared& shared, const RunOptions& options) {
     sink->set_pattern("[%^%l%$] [%n] %v");
     shared.sinks.push_back(sink);
   }
+  std::string failure;
   if (!options.output_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(options.output_dir, ec);
-    if (ec) throw InputError("cannot create output directory '" + options.output_dir.string() + "': " + ec.message());
-    auto file_sink =
-        std::make_shared<spdlog::sinks::basic_file_sink_mt>((options.output_dir / "osprey.log").string(), true);
-    file_sink->set_pattern("[%l] [%n] %v");
-    shared.sinks.push_back(file_sink);
+    if (ec) {
+      failure = "cannot create it: " + ec.message();
+    } else {
+      try {
+        auto file_sink =
+            std::make_shared<spdlog::sinks::basic_file_sink_mt>((options.output_dir / "osprey.log").string(), true);
+        file_sink->set_pattern("[%l] [%n] %v");
+        shared.sinks.push_back(file_sink);
+      } catch (const spdlog::spdlog_ex& e) {
+        failure = e.what();
+      }
+    }
   }
+  shared.log_logger = std::make_shared<spdlog::logger>("logs", shared.sinks.begin(), shared.sinks.end());
+  // A sink that fails while a problem is reported: recorded (log_problem logs only the first).
+  shared.log_logger->set_error_handler([&shared](const std::string& m) { shared.log_problem(m); });
+  if (!failure.empty()) {
+    shared.output_failed = true;
+    shared.log_problem("the output folder '" + options.output_dir.string() + "' cannot be written (" + failure +
+                       "); the run goes on without osprey.log, the recorded log, run.json and summary.json");
+  }
+}
+
+void Shared::log_problem(const std::string& message, bool always_print) {
+  bool print = always_print;
+  {
+    std::lock_guard lock(problems_mutex_);
+    // Bounded: a disk that stays full fails every write of the text log.
+    if (problems_.size() >= 100 || std::find(problems_.begin(), problems_.end(), message) != problems_.end()) return;
+    print = print || problems_.empty();
+    problems_.push_back(message);
+  }
+  if (print && log_logger) log_logger->error("{}", message);
+}
+
+std::vector<std::string> Shared::log_problems() const {
+  std::lock_guard lock(problems_mutex_);
+  return problems_;
 }
 
 void Shared::request_stop(bool success, std::string reason) {
@@ -92,6 +125,9 @@ ContextImpl::ContextImpl(std::string name, Shared& shared, spdlog::level::level_
       reports_(reports) {
   auto logger = std::make_shared<spdlog::logger>(name_, shared.sinks.begin(), shared.sinks.end());
   logger->set_level(level);
+  // osprey.log on a full disk: reported once, and the node goes on (spdlog calls this instead of
+  // throwing).
+  logger->set_error_handler([&shared](const std::string& m) { shared.log_problem(m); });
   logger_ = std::make_unique<SpdLogger>(std::move(logger), shared);
   seed_ = splitmix64(shared.seed ^ fnv1a(name_));
 }

@@ -47,15 +47,30 @@ struct Shared {
   std::string stop_reason;
   Value reports = Value::make_map();
 
+  /// The output folder could not be written (reported): nothing is recorded.
+  bool output_failed = false;
+  /// Reports the run's log problems ("logs" logger, on the run's sinks).
+  std::shared_ptr<spdlog::logger> log_logger;
+
+  /// A log that lost data (a file that cannot be written, rows not recorded): kept for run.json;
+  /// the first one (and every `always_print` one) is logged when it happens. Repeats are dropped.
+  void log_problem(const std::string& message, bool always_print = false);
+  std::vector<std::string> log_problems() const;
+
   Time now() const {
     if (!real_time) return sim_now.load(std::memory_order_relaxed);
     return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - start).count();
   }
   void request_stop(bool success, std::string reason);
+
+ private:
+  mutable std::mutex problems_mutex_;
+  std::vector<std::string> problems_;
 };
 
 /// The run's log sinks: stderr (options.log_to_stderr) and OUTPUT_DIR/osprey.log (which creates
-/// the output directory). Throws InputError when the directory cannot be created.
+/// the output directory), and `log_logger`. An output folder that cannot be created or written is
+/// a log problem (`output_failed`), not an error: the run goes on without its files.
 void open_log_sinks(Shared& shared, const RunOptions& options);
 
 class SpdLogger final : public Logger {

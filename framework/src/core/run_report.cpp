@@ -33,6 +33,7 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   j["success"] = r.success;
   j["stop_reason"] = r.stop_reason;
   if (!r.failed_node.empty()) j["failed_node"] = r.failed_node;
+  j["logs_incomplete"] = r.logs.incomplete;
   j["clock"] = r.real_time ? "real_time" : "sim_time";
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
@@ -51,6 +52,13 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   }
   j["nodes"] = nodes;
   j["reports"] = value_to_json(r.reports);
+  nlohmann::ordered_json logs;
+  logs["rows_written"] = r.logs.rows_written;
+  logs["rows_write_failed"] = r.logs.rows_write_failed;
+  logs["rows_buffer_full"] = r.logs.rows_buffer_full;
+  logs["rows_shape_changed"] = r.logs.rows_shape_changed;
+  logs["errors"] = r.logs.errors;
+  j["logs"] = logs;
   return j.dump(2) + "\n";
 }
 
@@ -59,6 +67,7 @@ std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::
   j["graph"] = spec.name;
   j["success"] = r.success;
   j["stop_reason"] = r.stop_reason;
+  j["logs_incomplete"] = r.logs.incomplete;
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
@@ -77,7 +86,7 @@ std::string run_summary_to_json(const RunResult& r, const GraphSpec& spec, std::
     }
   if (text) {
     for (const auto& [key, value] : j.items()) {
-      if (key == "graph") continue;
+      if (key == "graph" || (key == "logs_incomplete" && !r.logs.incomplete)) continue;
       *text += "  " + key + ": " + (value.is_string() ? value.get<std::string>() : value.dump()) + "\n";
     }
   }

@@ -4,6 +4,7 @@
 #include "executors.hpp"
 #include "node_set.hpp"
 #include "osprey/core/recorder.hpp"
+#include "osprey/format.hpp"
 #include "run_context.hpp"
 
 namespace osprey {
@@ -34,6 +35,8 @@ struct Runtime::Impl {
   bool activate_all(RunResult& result);
   void deactivate_all(RunResult& result);
   void collect(RunResult& result);
+  /// Closes the recorded log and osprey.log's buffer; what they kept goes to `result.logs`.
+  void finish_logs(RunResult& result);
 };
 
 Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options) : impl_(std::make_unique<Impl>()) {
@@ -49,8 +52,11 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
 }
 
 void Runtime::Impl::open_recorder() {
-  if (options.output_dir.empty() || graph.recorded.empty()) return;
-  recorder = std::make_unique<Recorder>(options.output_dir / "log");
+  if (options.output_dir.empty() || graph.recorded.empty() || shared.output_failed) return;
+  RecorderOptions ro;
+  ro.on_write_error = [this](const std::string& message) { shared.log_problem("recorder: " + message); };
+  ro.on_dropped_rows = [this](const std::string& message) { shared.log_problem("recorder: " + message, true); };
+  recorder = std::make_unique<Recorder>(options.output_dir / "log", std::move(ro));
   for (const PortRef& r : graph.recorded)
     if (auto* out = dynamic_cast<OutputBase*>(nodes->find(r.node).component->find_port(r.port)))
       recorder->add(*out, r.str());
@@ -122,6 +128,26 @@ void Runtime::Impl::collect(RunResult& result) {
   if (deployment) result.reports.set("dds", deployment->report());
 }
 
+void Runtime::Impl::finish_logs(RunResult& result) {
+  LogReport& logs = result.logs;
+  if (recorder) {
+    const RecorderStatus s = recorder->close();
+    logs.rows_written = s.rows_written;
+    logs.rows_write_failed = s.rows_write_failed;
+    logs.rows_buffer_full = s.rows_buffer_full;
+    logs.rows_shape_changed = s.rows_shape_changed;
+  }
+  shared.log_logger->flush();  // osprey.log's buffered lines; a failure becomes a problem
+  logs.errors = shared.log_problems();
+  const std::uint64_t lost = logs.rows_write_failed + logs.rows_buffer_full + logs.rows_shape_changed;
+  logs.incomplete = shared.output_failed || lost > 0 || !logs.errors.empty();
+}
+
+void Runtime::request_stop(const std::string& cause) {
+  run::Shared& shared = impl_->shared;
+  shared.request_stop(false, cause + " at t = " + format_fixed(to_seconds(shared.now()), 3) + " s");
+}
+
 void configure_dry_run(const ValidatedGraph& graph, PluginLoader& loader, const RunOptions& options) {
   RunOptions dry = options;
   dry.output_dir.clear();  // writes nothing
@@ -143,13 +169,17 @@ RunResult Runtime::run() {
   RunResult result;
   result.real_time = m.options.real_time;
   m.shared.start = run::SteadyClock::now();
-  if (!m.activate_all(result)) return result;
+  if (!m.activate_all(result)) {
+    m.finish_logs(result);
+    return result;
+  }
   m.shared.start = run::SteadyClock::now();
   if (m.deployment) {
     if (std::string failure = m.deployment->start_clock(); !failure.empty()) {
       result.success = false;
       result.stop_reason = std::move(failure);
       m.deactivate_all(result);
+      m.finish_logs(result);
       return result;
     }
   }
@@ -160,6 +190,7 @@ RunResult Runtime::run() {
   result.stop_reason = r.stop_reason;
   result.sim_time_s = r.sim_time_s;
   m.deactivate_all(result);
+  m.finish_logs(result);
   result.wall_time_s = std::chrono::duration<double>(run::SteadyClock::now() - wall_start).count();
   m.collect(result);
   return result;

@@ -11,6 +11,7 @@
 // overruns, worst-case step latency (release to end of step).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -49,15 +50,29 @@ struct NodeStats {
   double mean_step_s = 0.0;      ///< real time only
 };
 
+/// What the run's logs kept and lost (docs/reliability.md, "Write errors").
+struct LogReport {
+  /// A file could not be created or written, or rows were not recorded: `errors` says what.
+  bool incomplete = false;
+  std::uint64_t rows_written = 0;        ///< recorded CSV rows on disk
+  std::uint64_t rows_write_failed = 0;   ///< rows lost to a file that could not be written
+  std::uint64_t rows_buffer_full = 0;    ///< rows dropped because the recorder's writer fell behind
+  std::uint64_t rows_shape_changed = 0;  ///< rows whose columns did not fit their file's header
+  /// Every problem, in order; the first write error was reported when it happened.
+  std::vector<std::string> errors;
+};
+
 struct RunResult {
   bool success = true;
-  std::string stop_reason;  ///< "duration reached", a node's request, or the failure
+  /// "duration reached", a node's request, the failure, or "stopped by SIGINT at t = 1.234 s"
+  std::string stop_reason;
   std::string failed_node;  ///< empty unless a node failed
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   bool real_time = false;
   std::vector<NodeStats> nodes;
   Value reports = Value::make_map();  ///< {node: {key: value}} from Context::report
+  LogReport logs;
 };
 
 class Runtime {
@@ -70,8 +85,14 @@ class Runtime {
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
 
-  /// Activates, runs to the end (duration, a stop request or a failure), deactivates.
+  /// Activates, runs to the end (duration, a stop request or a failure), deactivates, and
+  /// flushes and closes the recorded log.
   RunResult run();
+  /// Asks the run to stop, from any thread (a signal's watcher): the executor stops after the
+  /// step in progress, the nodes deactivate, the logs are flushed. The stop reason becomes
+  /// "CAUSE at t = T s" (the run's clock), unless an earlier reason stands. Before run(): the run
+  /// stops at its start.
+  void request_stop(const std::string& cause);
 
   const ValidatedGraph& graph() const;
   /// The node named `name` (for tests and tools), or nullptr.
@@ -88,10 +109,11 @@ class Runtime {
 /// nodes again. Components open devices in DoActivate, never in DoConfigure (docs/plugins.md).
 void configure_dry_run(const ValidatedGraph& graph, PluginLoader& loader, const RunOptions& options);
 
-/// {"graph", "success", "stop_reason", "sim_time_s", "wall_time_s", "nodes": [...], "reports"}.
+/// {"graph", "success", "stop_reason", "logs_incomplete", "sim_time_s", "wall_time_s", "nodes": [...],
+/// "reports", "logs": {...}}.
 std::string run_result_to_json(const RunResult& result, const std::string& graph_name);
 
-/// The run's summary.json: graph, success, stop_reason, sim_time_s, wall_time_s, then every
+/// The run's summary.json: graph, success, stop_reason, logs_incomplete, sim_time_s, wall_time_s, then every
 /// `summary:` entry of the graph (KEY: the report NODE.REPORT, null when the node did not report
 /// it). `text` receives the same as "KEY: value" lines for people.
 std::string run_summary_to_json(const RunResult& result, const GraphSpec& spec, std::string* text = nullptr);
