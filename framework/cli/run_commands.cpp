@@ -158,8 +158,7 @@ void print_run_result(const RunResult& result, int signal_number) {
   const LogReport& logs = result.logs;
   if (logs.incomplete)
     std::cerr << "logs INCOMPLETE: " << logs.errors.size() << " problem(s), "
-              << logs.rows_write_failed + logs.rows_buffer_full + logs.rows_shape_changed
-              << " recorded row(s) lost (run.json \"logs\")\n";
+              << logs.rows_write_failed + logs.rows_buffer_full << " recorded row(s) lost (run.json \"logs\")\n";
 }
 
 int run(const RunArgs& a) {

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-constexpr double kFlushPeriodS = 0.5;  // RecorderOptions::flush_period, the default
+constexpr double kFlushPeriodS = 0.1;  // RecorderOptions::flush_period, the default
 constexpr auto kPoll = milliseconds(5);
 
 /// `osprey run demo_mock.yaml --out OUT --duration 600 [--real-time]`, output into OUT.txt.
@@ -39,14 +39,14 @@ Clock::time_point wait_for_topics(const fs::path& out) {
   return Clock::now();
 }
 
-/// The topics topics.csv lists.
-std::vector<std::string> topics(const fs::path& log_dir) {
-  std::vector<std::string> names;
+/// The files topics.csv lists (a topic whose messages change shape has more than one).
+std::vector<fs::path> topic_files(const fs::path& log_dir) {
+  std::vector<fs::path> files;
   std::ifstream in(log_dir / "topics.csv");
   std::string line;
   std::getline(in, line);
-  while (std::getline(in, line)) names.push_back(line.substr(0, line.find(',')));
-  return names;
+  while (std::getline(in, line)) files.push_back(log_dir / line.substr(line.rfind(',') + 1));
+  return files;
 }
 
 int count(const std::string& text, const std::string& fragment) {
@@ -90,10 +90,9 @@ TEST(LogFaults, SigintAndSigtermStopTheRunCleanly) {
       EXPECT_GT(run["sim_time_s"].get<double>(), 0.0);
       // The nodes deactivated (mock_controller reports its calls there) and every log is whole.
       EXPECT_GT(run["reports"]["controller"]["calls"].get<int>(), 0) << run["reports"].dump();
-      const std::vector<std::string> names = topics(out / "log");
-      EXPECT_GE(names.size(), 5u);
-      for (const std::string& t : names) {
-        const fs::path file = out / "log" / (t + ".csv");
+      const std::vector<fs::path> files = topic_files(out / "log");
+      EXPECT_GE(files.size(), 5u);
+      for (const fs::path& file : files) {
         const std::string text = read_file(file);
         ASSERT_FALSE(text.empty()) << file;
         EXPECT_EQ(text.back(), '\n') << file;
@@ -118,8 +117,7 @@ TEST(LogFaults, SigkillAtTwentySeededMomentsLeavesEveryLogReadableToItsLastFlush
     ASSERT_TRUE(child->wait(milliseconds(5000)).has_value());
     // Rows up to the last flush, which came at most a flush period (and some scheduling) ago.
     const double covered_s = run_time_s - kFlushPeriodS - 0.3;
-    for (const std::string& t : topics(out / "log")) {
-      const fs::path file = out / "log" / (t + ".csv");
+    for (const fs::path& file : topic_files(out / "log")) {
       const TopicLog log = read_topic_log(file);  // throws on a torn or misshaped row
       const double last_s = log.rows.empty() ? 0.0 : log.rows.back()[0] * 1e-9;
       EXPECT_GE(last_s, covered_s) << file << " after " << run_time_s << " s";
@@ -164,8 +162,8 @@ TEST(LogFaults, AFullDiskIsReportedOnceAndTheControlLoopRunsToItsEnd) {
   EXPECT_NE(r->output.find("run finished: duration reached (sim 5 s"), std::string::npos) << r->output;
   EXPECT_NE(r->output.find("logs INCOMPLETE"), std::string::npos) << r->output;
   // Whatever reached the disk is whole, and run.json, when it fit, says what was lost.
-  for (const std::string& t : topics(copy / "log")) {
-    EXPECT_NO_THROW(read_topic_log(copy / "log" / (t + ".csv"))) << t;
+  for (const fs::path& file : topic_files(copy / "log")) {
+    EXPECT_NO_THROW(read_topic_log(file)) << file;
   }
   if (fs::exists(copy / "run.json") && !read_file(copy / "run.json").empty()) {
     const nlohmann::json run = read_json(copy / "run.json");

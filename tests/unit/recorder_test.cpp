@@ -72,26 +72,52 @@ TEST(Recorder, EmptyFirstMessagesWidenTheHeaderBeforeItIsWritten) {
   EXPECT_EQ(log.rows[2][3], 3.0);
 }
 
-TEST(Recorder, AWiderMessageAfterTheHeaderIsWrittenIsCountedNotWritten) {
+TEST(Recorder, EveryShapeGetsAFileOfItsOwnWhateverTheWriterDid) {
+  // A plan of another horizon: other columns. Where its rows go depends only on the messages, not
+  // on when the writer ran (sim-time logs stay byte-identical), and none is lost.
+  for (const bool flush_between : {false, true}) {
+    SCOPED_TRACE(flush_between ? "flushed between" : "one flush");
+    test::TempDir dir;
+    Owner owner;
+    OutputPort<msg::Vector> out(owner, "out");
+    std::vector<std::string> notices;
+    RecorderOptions o = manual_flush();
+    o.on_notice = [&](const std::string& m) { notices.push_back(m); };
+    Recorder recorder(dir.path(), o);
+    recorder.add(out, "a.out");
+    out.publish(vector_at(1, {1}));
+    if (flush_between) recorder.flush();
+    out.publish(vector_at(2, {1, 2}));
+    out.publish(vector_at(3, {5}));
+    if (flush_between) recorder.flush();
+    out.publish(vector_at(4, {3, 4}));
+    out.publish(vector_at(5, {}));  // fewer values of the same field: empty cells
+    const RecorderStatus s = recorder.close();
+    EXPECT_TRUE(s.complete());
+    EXPECT_EQ(s.rows_written, 5u);
+    EXPECT_EQ(test::read_file(dir.path() / "a.out.csv"), "stamp,data.0\n1,1\n3,5\n");
+    EXPECT_EQ(test::read_file(dir.path() / "a.out.1.csv"), "stamp,data.0,data.1\n2,1,2\n4,3,4\n5,,\n");
+    EXPECT_EQ(test::read_file(dir.path() / "topics.csv"),
+              "topic,type,file\na.out,osprey.msg.Vector,a.out.csv\na.out,osprey.msg.Vector,a.out.1.csv\n");
+    ASSERT_EQ(notices.size(), 1u);
+    EXPECT_NE(notices[0].find("topic 'a.out': a message at t = 2e-09 s has 3 columns, not 2"), std::string::npos)
+        << notices[0];
+    EXPECT_NE(notices[0].find("a.out.1.csv"), std::string::npos) << notices[0];
+  }
+}
+
+TEST(Recorder, StampOnlyRowsWaitForTheHeaderWhateverTheWriterDid) {
   test::TempDir dir;
   Owner owner;
   OutputPort<msg::Vector> out(owner, "out");
-  std::vector<std::string> reported;
-  RecorderOptions o = manual_flush();
-  o.on_dropped_rows = [&](const std::string& m) { reported.push_back(m); };
-  Recorder recorder(dir.path(), o);
-  recorder.add(out, "a.out");
-  out.publish(vector_at(1, {1}));
-  recorder.flush();
-  out.publish(vector_at(2, {1, 2}));
-  out.publish(vector_at(3, {1, 2}));
-  out.publish(vector_at(4, {5}));
-  const RecorderStatus s = recorder.close();
-  EXPECT_EQ(s.rows_shape_changed, 2u);
-  EXPECT_FALSE(s.complete());
-  ASSERT_EQ(reported.size(), 1u);
-  EXPECT_NE(reported[0].find("topic 'a.out'"), std::string::npos) << reported[0];
-  EXPECT_EQ(test::read_file(dir.path() / "a.out.csv"), "stamp,data.0\n1,1\n4,5\n");
+  Recorder recorder(dir.path(), manual_flush());
+  recorder.add(out, "c.command");
+  out.publish(vector_at(1, {}));
+  recorder.flush();  // the writer must not fix the header at "stamp"
+  out.publish(vector_at(2, {7, 8}));
+  EXPECT_TRUE(recorder.close().complete());
+  EXPECT_EQ(test::read_file(dir.path() / "c.command.csv"), "stamp,data.0,data.1\n1,,\n2,7,8\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "c.command.1.csv"));
 }
 
 TEST(Recorder, AFileThatCannotBeWrittenIsReportedOnceAndTheOthersGoOn) {

@@ -73,13 +73,13 @@ void open_log_sinks(Shared& shared, const RunOptions& options) {
   }
 }
 
-void Shared::log_problem(const std::string& message, bool always_print) {
-  bool print = always_print;
+void Shared::log_problem(const std::string& message) {
+  bool print = false;
   {
     std::lock_guard lock(problems_mutex_);
     // Bounded: a disk that stays full fails every write of the text log.
     if (problems_.size() >= 100 || std::find(problems_.begin(), problems_.end(), message) != problems_.end()) return;
-    print = print || problems_.empty();
+    print = problems_.empty();
     problems_.push_back(message);
   }
   if (print && log_logger) log_logger->error("{}", message);

@@ -53,8 +53,8 @@ struct Shared {
   std::shared_ptr<spdlog::logger> log_logger;
 
   /// A log that lost data (a file that cannot be written, rows not recorded): kept for run.json;
-  /// the first one (and every `always_print` one) is logged when it happens. Repeats are dropped.
-  void log_problem(const std::string& message, bool always_print = false);
+  /// the first one is logged when it happens. Repeats are dropped.
+  void log_problem(const std::string& message);
   std::vector<std::string> log_problems() const;
 
   Time now() const {

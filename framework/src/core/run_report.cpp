@@ -56,7 +56,6 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   logs["rows_written"] = r.logs.rows_written;
   logs["rows_write_failed"] = r.logs.rows_write_failed;
   logs["rows_buffer_full"] = r.logs.rows_buffer_full;
-  logs["rows_shape_changed"] = r.logs.rows_shape_changed;
   logs["errors"] = r.logs.errors;
   j["logs"] = logs;
   return j.dump(2) + "\n";

@@ -55,7 +55,7 @@ void Runtime::Impl::open_recorder() {
   if (options.output_dir.empty() || graph.recorded.empty() || shared.output_failed) return;
   RecorderOptions ro;
   ro.on_write_error = [this](const std::string& message) { shared.log_problem("recorder: " + message); };
-  ro.on_dropped_rows = [this](const std::string& message) { shared.log_problem("recorder: " + message, true); };
+  ro.on_notice = [this](const std::string& message) { shared.log_logger->info("recorder: {}", message); };
   recorder = std::make_unique<Recorder>(options.output_dir / "log", std::move(ro));
   for (const PortRef& r : graph.recorded)
     if (auto* out = dynamic_cast<OutputBase*>(nodes->find(r.node).component->find_port(r.port)))
@@ -135,11 +135,10 @@ void Runtime::Impl::finish_logs(RunResult& result) {
     logs.rows_written = s.rows_written;
     logs.rows_write_failed = s.rows_write_failed;
     logs.rows_buffer_full = s.rows_buffer_full;
-    logs.rows_shape_changed = s.rows_shape_changed;
   }
   shared.log_logger->flush();  // osprey.log's buffered lines; a failure becomes a problem
   logs.errors = shared.log_problems();
-  const std::uint64_t lost = logs.rows_write_failed + logs.rows_buffer_full + logs.rows_shape_changed;
+  const std::uint64_t lost = logs.rows_write_failed + logs.rows_buffer_full;
   logs.incomplete = shared.output_failed || lost > 0 || !logs.errors.empty();
 }
 

@@ -7,6 +7,11 @@
 // tool reads it (pandas, gnuplot, spreadsheets) and it is diffable; the shortest round-trip
 // formatting keeps it exact and deterministic. topics.csv lists topic, type and file.
 //
+// A topic whose messages change shape (a plan of another horizon) gets a file per shape:
+// <topic>.csv for the first, <topic>.1.csv, <topic>.2.csv, ... for the next, each with its own
+// header and listed in topics.csv; fewer values of the same fields get empty cells (read back as
+// NaN), and a topic's header waits for its first message with values (src/core/recorded_topic.hpp).
+//
 // Threads: a publishing node formats its row into the topic's buffer in memory and returns; it
 // never waits for the disk. A writer thread of the recorder appends whole lines to the files
 // every flush period (or sooner when a topic's buffer fills), so a killed process leaves every
@@ -29,7 +34,7 @@ namespace osprey {
 struct RecorderOptions {
   /// Wall time between two writes of the buffered rows to the files: a SIGKILL loses at most this
   /// much (plus the time a write takes).
-  std::chrono::milliseconds flush_period{500};
+  std::chrono::milliseconds flush_period{100};
   /// A topic whose buffer holds this many bytes wakes the writer before its period.
   std::size_t flush_bytes = std::size_t{1} << 20;
   /// A topic's buffer never grows past this: rows that do not fit are dropped and counted.
@@ -39,18 +44,17 @@ struct RecorderOptions {
   /// Called once per file that cannot be created, written, synced or closed ("cannot write
   /// 'PATH': No space left on device; ..."), from the writer thread or the caller of add/close.
   std::function<void(const std::string&)> on_write_error;
-  /// Called once per topic whose messages changed shape so that rows could not be recorded.
-  std::function<void(const std::string&)> on_dropped_rows;
+  /// Called once per new file of another shape ("topic 'a.b': ... rows of its shape go to a.b.1.csv").
+  std::function<void(const std::string&)> on_notice;
 };
 
 /// What the files hold after close(), and what they lost.
 struct RecorderStatus {
-  std::uint64_t rows_written = 0;        ///< rows on disk
-  std::uint64_t rows_write_failed = 0;   ///< rows lost to a file that could not be written
-  std::uint64_t rows_buffer_full = 0;    ///< rows dropped because the writer fell behind
-  std::uint64_t rows_shape_changed = 0;  ///< rows whose columns did not fit the file's header
-  std::vector<std::string> errors;       ///< one per failed file, in order
-  std::uint64_t rows_lost() const { return rows_write_failed + rows_buffer_full + rows_shape_changed; }
+  std::uint64_t rows_written = 0;       ///< rows on disk
+  std::uint64_t rows_write_failed = 0;  ///< rows lost to a file that could not be written
+  std::uint64_t rows_buffer_full = 0;   ///< rows dropped because the writer fell behind
+  std::vector<std::string> errors;      ///< one per failed file, in order
+  std::uint64_t rows_lost() const { return rows_write_failed + rows_buffer_full; }
   bool complete() const { return rows_lost() == 0 && errors.empty(); }
 };
 

@@ -54,10 +54,9 @@ struct NodeStats {
 struct LogReport {
   /// A file could not be created or written, or rows were not recorded: `errors` says what.
   bool incomplete = false;
-  std::uint64_t rows_written = 0;        ///< recorded CSV rows on disk
-  std::uint64_t rows_write_failed = 0;   ///< rows lost to a file that could not be written
-  std::uint64_t rows_buffer_full = 0;    ///< rows dropped because the recorder's writer fell behind
-  std::uint64_t rows_shape_changed = 0;  ///< rows whose columns did not fit their file's header
+  std::uint64_t rows_written = 0;       ///< recorded CSV rows on disk
+  std::uint64_t rows_write_failed = 0;  ///< rows lost to a file that could not be written
+  std::uint64_t rows_buffer_full = 0;   ///< rows dropped because the recorder's writer fell behind
   /// Every problem, in order; the first write error was reported when it happened.
   std::vector<std::string> errors;
 };
