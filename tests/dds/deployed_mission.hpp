@@ -64,18 +64,25 @@ struct DeployedProcess {
     const std::string text = read_file(dir.path() / "out" / "summary.json");
     return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
   }
-  /// Rows of a recorded CSV (header skipped), each as numbers.
+  /// Rows of a recorded topic (headers skipped), each as numbers, from every file topics.csv lists
+  /// for it (a topic whose messages change shape has a file per shape), file by file.
   std::vector<std::vector<double>> csv(const std::string& topic) const {
+    const std::filesystem::path log = dir.path() / "out" / "log";
     std::vector<std::vector<double>> rows;
-    std::ifstream in(dir.path() / "out" / "log" / (topic + ".csv"));
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::vector<double> row;
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) row.push_back(cell.empty() ? 0.0 : std::stod(cell));
-      rows.push_back(std::move(row));
+    std::ifstream index(log / "topics.csv");
+    std::string entry;
+    while (std::getline(index, entry)) {
+      if (entry.rfind(topic + ",", 0) != 0) continue;
+      std::ifstream in(log / entry.substr(entry.rfind(',') + 1));
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line)) {
+        std::vector<double> row;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) row.push_back(cell.empty() ? 0.0 : std::stod(cell));
+        rows.push_back(std::move(row));
+      }
     }
     return rows;
   }

@@ -4,12 +4,14 @@
 // read-only output folder are reported once while the control loop runs to its end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
-#include "../support/child_process.hpp"
+#include "../dds/child_process.hpp"
 #include "osprey/core/recorder.hpp"
 #include "test_support.hpp"
 
@@ -29,13 +31,15 @@ std::unique_ptr<ChildProcess> start_demo(const fs::path& out, bool real_time) {
                                    "--out",    out.string(), "--duration",
                                    "600"};
   if (real_time) args.push_back("--real-time");
-  return std::make_unique<ChildProcess>(args, out.string() + ".txt");
+  return std::make_unique<ChildProcess>(args, std::vector<std::string>{}, out.string() + ".txt");
 }
 
-/// When OUT/log/topics.csv appeared (the recorder is open; the run starts right after), polled.
-Clock::time_point wait_for_topics(const fs::path& out) {
+/// When `file` appeared with at least `bytes` bytes, polled.
+Clock::time_point wait_for_file(const fs::path& file, std::uintmax_t bytes = 0) {
   const auto deadline = Clock::now() + std::chrono::seconds(20);
-  while (!fs::exists(out / "log" / "topics.csv") && Clock::now() < deadline) std::this_thread::sleep_for(kPoll);
+  std::error_code ec;
+  while (!(fs::exists(file) && fs::file_size(file, ec) >= bytes) && Clock::now() < deadline)
+    std::this_thread::sleep_for(kPoll);
   return Clock::now();
 }
 
@@ -69,16 +73,15 @@ TEST(LogFaults, SigintAndSigtermStopTheRunCleanly) {
       TempDir dir;
       const fs::path out = dir.path() / "out";
       auto child = start_demo(out, real_time);
-      wait_for_topics(out);
+      wait_for_file(out / "log" / "plant.sensor.csv", 1);  // the run is running: its first rows are written
       // Sim time records about 50 MB a second: a shorter wait.
       const int most_ms = real_time ? 400 : 150;
       std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(50, most_ms)(rng)));
       child->signal(sig);
-      const std::optional<int> status = child->wait(milliseconds(20000));
+      const std::optional<int> exit_code = child->wait(milliseconds(20000));
       const std::string output = read_file(out.string() + ".txt");
-      ASSERT_TRUE(status.has_value()) << "no exit within 20 s of the signal\n" << output;
-      ASSERT_TRUE(WIFEXITED(*status)) << output;
-      EXPECT_EQ(WEXITSTATUS(*status), 128 + sig) << output;
+      ASSERT_TRUE(exit_code.has_value()) << "no exit within 20 s of the signal\n" << output;
+      EXPECT_EQ(*exit_code, 128 + sig) << output;
       const std::string reason = std::string("stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " at t = ";
       const nlohmann::json run = read_json(out / "run.json");
       const nlohmann::json summary = read_json(out / "summary.json");
@@ -104,15 +107,17 @@ TEST(LogFaults, SigintAndSigtermStopTheRunCleanly) {
 
 TEST(LogFaults, SigkillAtTwentySeededMomentsLeavesEveryLogReadableToItsLastFlush) {
   std::mt19937 rng(1313);
+  double worst_gap_s = 0;  // run time at the kill (an upper bound) minus a topic's last row, worst
   for (int k = 0; k < 20; ++k) {
     SCOPED_TRACE("kill " + std::to_string(k));
     TempDir dir;
     const fs::path out = dir.path() / "out";
     auto child = start_demo(out, true);
-    const Clock::time_point opened = wait_for_topics(out);
+    // The recorder is open when topics.csv is there; the run starts right after.
+    const Clock::time_point opened = wait_for_file(out / "log" / "topics.csv");
     std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(50, 900)(rng)));
     child->signal(SIGKILL);
-    // The run started after topics.csv was written, so its clock reads at most this at the kill.
+    // The run started after topics.csv was written, so its clock read at most this at the kill.
     const double run_time_s = std::chrono::duration<double>(Clock::now() - opened + kPoll).count();
     ASSERT_TRUE(child->wait(milliseconds(5000)).has_value());
     // Rows up to the last flush, which came at most a flush period (and some scheduling) ago.
@@ -122,8 +127,11 @@ TEST(LogFaults, SigkillAtTwentySeededMomentsLeavesEveryLogReadableToItsLastFlush
       const double last_s = log.rows.empty() ? 0.0 : log.rows.back()[0] * 1e-9;
       EXPECT_GE(last_s, covered_s) << file << " after " << run_time_s << " s";
       EXPECT_LE(last_s, run_time_s) << file;
+      if (!log.rows.empty()) worst_gap_s = std::max(worst_gap_s, run_time_s - last_s);
     }
   }
+  RecordProperty("worst_gap_before_kill_s", std::to_string(worst_gap_s));
+  std::cout << "rows end at most " << worst_gap_s << " s before the kill\n";
 }
 
 /// `sh -c SCRIPT` in a user and mount namespace of its own (root there, able to mount a tmpfs);
