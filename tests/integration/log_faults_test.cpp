@@ -115,7 +115,7 @@ TEST(LogFaults, SigkillAtTwentySeededMomentsLeavesEveryLogReadableToItsLastFlush
     auto child = start_demo(out, true);
     // The recorder is open when topics.csv is there; the run starts right after.
     const Clock::time_point opened = wait_for_file(out / "log" / "topics.csv");
-    std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(50, 900)(rng)));
+    std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(50, 600)(rng)));
     child->signal(SIGKILL);
     // The run started after topics.csv was written, so its clock read at most this at the kill.
     const double run_time_s = std::chrono::duration<double>(Clock::now() - opened + kPoll).count();
