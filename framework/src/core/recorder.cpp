@@ -1,167 +1,160 @@
 #include "osprey/core/recorder.hpp"
 
-#include <algorithm>
 #include <atomic>
-#include <charconv>
-#include <chrono>
 #include <condition_variable>
-#include <cstdio>
-#include <fstream>
-#include <limits>
-#include <map>
 #include <mutex>
 #include <thread>
 
-#include "osprey/value.hpp"
+#include "osprey/core/log_file.hpp"
+#include "recorded_topic.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
+using recording::RecordedTopic;
 
 struct Recorder::Impl {
-  struct Topic {
-    std::string name;
-    const MessageTypeInfo* type = nullptr;
-    std::FILE* file = nullptr;
-    bool header_written = false;
-    std::size_t columns = 0;
-    std::string line;
-  };
-  std::mutex mutex;
-  std::vector<Topic> topics;  // in the order they were added
-  std::map<const OutputBase*, std::size_t> index;
-  std::condition_variable wake;
-  bool stopping = false;
-  std::thread flusher;
-  std::string error;  // first write error, reported at the end
+  RecorderOptions options;
+  fs::path dir;
+  mutable std::mutex writer_mutex;  // the files, the topic list, the fields below
+  std::vector<std::unique_ptr<RecordedTopic>> topics;
+  std::vector<std::string> errors;
+  bool dir_failed = false;
+  bool index_failed = false;
+  bool closed = false;
+
+  std::mutex wake_mutex;
+  std::condition_variable wake_cv;
+  bool stopping = false;  // guarded by wake_mutex
+  std::atomic<bool> wake_requested{false};
+  std::thread writer;
+
+  void error(std::string message) {
+    if (options.on_write_error) options.on_write_error(message);
+    errors.push_back(std::move(message));
+  }
+  void writer_loop();
+  /// Under writer_mutex: every topic's rows to its files (`final`: all of them), then fdatasync.
+  void write_all(bool final, bool sync);
+  void write_index();
 };
 
-Recorder::Recorder(fs::path log_dir) : impl_(std::make_unique<Impl>()), dir_(std::move(log_dir)) {
+void Recorder::Impl::writer_loop() {
+  auto last_sync = std::chrono::steady_clock::now();
+  std::unique_lock lock(wake_mutex);
+  while (!stopping) {
+    // A wake request that comes between the check and the wait is seen at the period's end.
+    wake_cv.wait_for(lock, options.flush_period, [&] { return stopping || wake_requested.load(); });
+    if (stopping) break;
+    wake_requested = false;
+    lock.unlock();
+    const auto now = std::chrono::steady_clock::now();
+    const bool sync = options.sync_period.count() > 0 && now - last_sync >= options.sync_period;
+    if (sync) last_sync = now;
+    {
+      std::lock_guard files(writer_mutex);
+      write_all(false, sync);
+    }
+    lock.lock();
+  }
+}
+
+void Recorder::Impl::write_all(bool final, bool sync) {
+  if (closed) return;
+  bool opened = false;
+  for (auto& t : topics) {
+    if (std::string e = t->write(final, opened); !e.empty()) error(std::move(e));
+    if (std::string notice = t->take_notice(); !notice.empty() && options.on_notice) {
+      notice.pop_back();  // the newline
+      options.on_notice(notice);
+    }
+    if (sync)
+      if (std::string e = t->sync(false); !e.empty()) error(std::move(e));
+  }
+  if (opened) write_index();
+}
+
+void Recorder::Impl::write_index() {
+  if (dir_failed || index_failed) return;
+  std::string text = "topic,type,file\n";
+  for (const auto& t : topics)
+    for (const std::string& file : t->files())
+      text += t->name() + ',' + std::string(t->type().name) + ',' + file + '\n';
+  if (std::string e = write_whole_file(dir / "topics.csv", text); !e.empty()) {
+    index_failed = true;
+    error(std::move(e));
+  }
+}
+
+Recorder::Recorder(fs::path log_dir, RecorderOptions options)
+    : impl_(std::make_unique<Impl>()), dir_(std::move(log_dir)) {
+  Impl& m = *impl_;
+  m.options = std::move(options);
+  m.dir = dir_;
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create log directory '" + dir_.string() + "': " + ec.message());
-  // A crash loses at most what was written since the last flush: 50 ms of wall time.
-  impl_->flusher = std::thread([impl = impl_.get()] {
-    std::unique_lock lock(impl->mutex);
-    while (!impl->stopping) {
-      impl->wake.wait_for(lock, std::chrono::milliseconds(50));
-      for (auto& t : impl->topics) std::fflush(t.file);
-    }
-  });
+  if (ec) {
+    m.dir_failed = true;
+    m.error("cannot create the log folder '" + dir_.string() + "': " + ec.message() + "; no topic is recorded");
+  }
+  m.writer = std::thread([&m] { m.writer_loop(); });
 }
 
-Recorder::~Recorder() {
-  {
-    std::lock_guard lock(impl_->mutex);
-    impl_->stopping = true;
-  }
-  impl_->wake.notify_all();
-  impl_->flusher.join();
-  for (auto& t : impl_->topics) std::fclose(t.file);
-}
+Recorder::~Recorder() { close(); }
 
 void Recorder::add(OutputBase& port, const std::string& topic) {
-  const fs::path file = dir_ / (topic + ".csv");
-  std::FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write '" + file.string() + "'");
-  std::setvbuf(f, nullptr, _IOFBF, 1 << 16);
-  {
-    std::lock_guard lock(impl_->mutex);
-    Impl::Topic t;
-    t.name = topic;
-    t.type = &port.type();
-    t.file = f;
-    impl_->index.emplace(&port, impl_->topics.size());
-    impl_->topics.push_back(std::move(t));
-    // Rewritten on every add so the index is complete however the run ends.
-    std::ofstream index(dir_ / "topics.csv", std::ios::trunc);
-    index << "topic,type,file\n";
-    for (const auto& tt : impl_->topics) index << tt.name << ',' << tt.type->name << ',' << tt.name << ".csv\n";
+  Impl& m = *impl_;
+  auto wake = [&m] {
+    if (!m.wake_requested.exchange(true)) m.wake_cv.notify_one();
+  };
+  std::lock_guard lock(m.writer_mutex);
+  if (m.closed) return;
+  m.topics.push_back(std::make_unique<RecordedTopic>(topic, port.type(), m.options, wake));
+  RecordedTopic& t = *m.topics.back();
+  if (m.dir_failed) {
+    t.fail();
+  } else if (std::string e; !t.open(dir_, e)) {
+    m.error(std::move(e));
   }
-  port.add_tap(*this);
-}
-
-void Recorder::on_message(const OutputBase& port, const std::shared_ptr<const void>& message) {
-  std::lock_guard lock(impl_->mutex);
-  auto it = impl_->index.find(&port);
-  if (it == impl_->index.end()) return;
-  Impl::Topic& t = impl_->topics[it->second];
-  if (!t.header_written) {
-    t.line = "stamp";
-    t.type->csv_header(message.get(), t.line);
-    t.columns = static_cast<std::size_t>(std::count(t.line.begin(), t.line.end(), ','));
-    t.line += '\n';
-    std::fwrite(t.line.data(), 1, t.line.size(), t.file);
-    t.header_written = true;
-  }
-  t.line.clear();
-  append_number(t.line, static_cast<std::int64_t>(t.type->stamp(message.get())));
-  t.type->csv_row(message.get(), t.line);
-  t.line += '\n';
-  std::fwrite(t.line.data(), 1, t.line.size(), t.file);
+  m.write_index();  // on every add, so the index is complete however the run ends
+  port.add_tap(t);
 }
 
 void Recorder::flush() {
-  std::lock_guard lock(impl_->mutex);
-  for (auto& t : impl_->topics) std::fflush(t.file);
+  std::lock_guard lock(impl_->writer_mutex);
+  impl_->write_all(false, false);
 }
 
-std::size_t TopicLog::column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return i;
-  throw InputError(file.string() + ": no column '" + name + "'");
-}
-
-TopicLog read_topic_log(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError("cannot read log '" + file.string() + "'");
-  TopicLog log;
-  log.file = file;
-  std::string line;
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      const char c = l[i];
-      if (quoted) {
-        if (c == '"' && i + 1 < l.size() && l[i + 1] == '"') {
-          cell += '"';
-          ++i;
-        } else if (c == '"')
-          quoted = false;
-        else
-          cell += c;
-      } else if (c == '"') {
-        quoted = true;
-      } else if (c == ',') {
-        cells.push_back(cell);
-        cell.clear();
-      } else {
-        cell += c;
+RecorderStatus Recorder::close() {
+  Impl& m = *impl_;
+  if (m.writer.joinable()) {
+    {
+      std::lock_guard lock(m.wake_mutex);
+      m.stopping = true;
+    }
+    m.wake_cv.notify_all();
+    m.writer.join();
+  }
+  {
+    std::lock_guard lock(m.writer_mutex);
+    if (!m.closed) {
+      m.write_all(true, false);
+      m.closed = true;
+      for (auto& t : m.topics) {
+        t->stop();
+        if (std::string e = t->sync(true); !e.empty()) m.error(std::move(e));
       }
     }
-    cells.push_back(cell);
-    return cells;
-  };
-  if (!std::getline(in, line)) return log;
-  log.columns = split(line);
-  int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != log.columns.size())
-      throw InputError(file.string() + ":" + std::to_string(line_number) + ": expected " +
-                       std::to_string(log.columns.size()) + " columns, got " + std::to_string(cells.size()));
-    std::vector<double> row(cells.size());
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      double d = std::numeric_limits<double>::quiet_NaN();
-      std::from_chars(cells[i].data(), cells[i].data() + cells[i].size(), d);
-      row[i] = d;
-    }
-    log.rows.push_back(std::move(row));
   }
-  return log;
+  return status();
+}
+
+RecorderStatus Recorder::status() const {
+  const Impl& m = *impl_;
+  std::lock_guard lock(m.writer_mutex);
+  RecorderStatus s;
+  for (const auto& t : m.topics) t->count(s);
+  s.errors = m.errors;
+  return s;
 }
 
 }  // namespace osprey
