@@ -216,6 +216,13 @@ bool MissionPhases::correct(Time t, double arrived, int kind) {
   return true;
 }
 
+void MissionPhases::correct_or_abort(Time t, double arrived, int kind, double error, const std::string& what,
+                                     const std::string& where) {
+  if (correct(t, arrived, kind)) return;
+  if (arrived > settle_s_)
+    abort(t, what + " " + osprey::format_significant(error, 3) + " m from " + where + " after the planned arrival");
+}
+
 void MissionPhases::wait(Time t) {
   if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
   mission_start_ = t;
@@ -229,9 +236,7 @@ void MissionPhases::take_off(Time t) {
   const double arrived = since_arrival(t);
   const double err = (osprey::ConstStateView(x_).position() - goal_target_).norm();
   if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) return start_approach(t);
-  if (correct(t, arrived, ManipulationGoal::kBase)) return;
-  if (arrived > settle_s_)
-    abort(t, "take-off: base " + osprey::format_significant(err, 3) + " m from the target after the planned arrival");
+  correct_or_abort(t, arrived, ManipulationGoal::kBase, err, "take-off: base", "the target");
 }
 
 void MissionPhases::start_approach(Time t) {
@@ -305,10 +310,7 @@ void MissionPhases::retrieve(Time t) {
     send_goal(t, ManipulationGoal::kTip, drop_off_point(), place_s_);
     return enter(kPlace, t);
   }
-  if (correct(t, arrived, ManipulationGoal::kTip)) return;
-  if (arrived > settle_s_)
-    abort(t, "retrieve: tip " + osprey::format_significant(tip_error_, 3) +
-                 " m from the lift point after the planned arrival");
+  correct_or_abort(t, arrived, ManipulationGoal::kTip, tip_error_, "retrieve: tip", "the lift point");
 }
 
 void MissionPhases::place(Time t) {
@@ -318,10 +320,7 @@ void MissionPhases::place(Time t) {
     gripper(t, false);
     return enter(kRelease, t);
   }
-  if (correct(t, arrived, ManipulationGoal::kTip)) return;
-  if (arrived > settle_s_)
-    abort(t, "place: tip " + osprey::format_significant(tip_error_, 3) +
-                 " m from the drop-off point after the planned arrival");
+  correct_or_abort(t, arrived, ManipulationGoal::kTip, tip_error_, "place: tip", "the drop-off point");
 }
 
 void MissionPhases::release(Time t) {
@@ -346,10 +345,7 @@ void MissionPhases::land(Time t) {
     }
     return;
   }
-  if (correct(t, arrived, ManipulationGoal::kBase)) return;
-  if (arrived > settle_s_)
-    abort(t,
-          "land: base " + osprey::format_significant(err, 3) + " m from the landing point after the planned arrival");
+  correct_or_abort(t, arrived, ManipulationGoal::kBase, err, "land: base", "the landing point");
 }
 
 }  // namespace osprey::mission

@@ -62,6 +62,10 @@ class MissionPhases : public Component {
   /// Arrived outside tolerance and settled for a moment: plan again from here to the same target
   /// (kind and target of the current goal). False when the corrections are used up.
   bool correct(Time t, double arrived, int kind);
+  /// correct(), and when no correction is left and the arrival is `settle` seconds past: abort with
+  /// "<what> <error> m from <where> after the planned arrival".
+  void correct_or_abort(Time t, double arrived, int kind, double error, const std::string& what,
+                        const std::string& where);
   void wait(Time t);
   void take_off(Time t);
   void start_approach(Time t);
