@@ -11,19 +11,6 @@
 
 namespace osprey::test {
 
-/// Runs `ENV... sh -c CMD` with stderr merged into stdout.
-inline CommandResult run_shell(const std::string& cmd) {
-  CommandResult r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 /// `scripts/osprey-dev certs GRAPH DIR --days 1 EXTRA` with `env` ("NAME=value", the graph's
 /// substitutions) set, using the built CLI.
 inline CommandResult make_security_files(const std::string& graph, const std::filesystem::path& dir,

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../support/same_logs.hpp"
 #include "test_support.hpp"
 
 namespace osprey::test {
@@ -58,13 +59,7 @@ TEST(SimPickAndPlace, TheSameSeedGivesAByteIdenticalLog) {
                 "--duration 4 --set plant.wind_gust_std=0.3");
   run_graph_cli("configs/graphs/sim_pick_and_place_manual.yaml", c.path(),
                 "--duration 4 --set plant.wind_gust_std=0.3 --set seed=2");
-  int compared = 0;
-  for (const auto& e : std::filesystem::directory_iterator(a.path() / "log")) {
-    const std::string name = e.path().filename().string();
-    EXPECT_EQ(read_file(e.path()), read_file(b.path() / "log" / name)) << name;
-    ++compared;
-  }
-  EXPECT_GT(compared, 10);
+  EXPECT_GT(expect_same_logs(a.path(), b.path()), 10u);
   EXPECT_NE(read_file(a.path() / "log" / "plant.truth_state.csv"),
             read_file(c.path() / "log" / "plant.truth_state.csv"));
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../support/same_logs.hpp"
 #include "osprey/core/recorder.hpp"
 #include "test_support.hpp"
 
@@ -71,13 +72,7 @@ TEST(SimPickAndPlaceVision, NmpcPicksAndPlacesOnVisionAloneDeterministically) {
   EXPECT_GT((used - true_position).norm(), 0.0);
 
   // The same seed: every log byte-identical (the camera's noise and the detector included).
-  int compared = 0;
-  for (const auto& e : std::filesystem::directory_iterator(a.path() / "log")) {
-    const std::string name = e.path().filename().string();
-    EXPECT_EQ(read_file(e.path()), read_file(b.path() / "log" / name)) << name;
-    ++compared;
-  }
-  EXPECT_GT(compared, 10);
+  EXPECT_GT(expect_same_logs(a.path(), b.path()), 10u);
   EXPECT_TRUE(std::filesystem::exists(a.path() / "log" / "vision.detection.csv"));
 }
 

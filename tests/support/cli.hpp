@@ -19,11 +19,10 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `osprey ARGS` (the built CLI) with stderr merged into stdout.
-inline CommandResult run_cli(const std::string& args) {
-  const std::string cmd = std::string(OSPREY_CLI) + " " + args + " 2>&1";
+/// Runs `sh -c CMD` with stderr merged into stdout.
+inline CommandResult run_shell(const std::string& cmd) {
   CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};
   std::size_t n = 0;
@@ -32,6 +31,9 @@ inline CommandResult run_cli(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+/// Runs `osprey ARGS` (the built CLI) with stderr merged into stdout.
+inline CommandResult run_cli(const std::string& args) { return run_shell(std::string(OSPREY_CLI) + " " + args); }
 
 /// `osprey run GRAPH --out OUT SETS` (GRAPH relative to the source tree, SETS more arguments such
 /// as "--set a.b=1"): the run's summary.json (null if the run wrote none); the command's exit code
