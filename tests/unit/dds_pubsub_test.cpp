@@ -80,5 +80,40 @@ TEST(DdsPubSub, KeepLastDropsTheOldestAndTopicsDoNotCrossTalk) {
   for (Time s : stamps) EXPECT_LT(s, 100);  // nothing from topic b
 }
 
+// The built-in config bounds a sample at 4 MB (docs/limits.md): a larger one never reaches a reader,
+// whatever the writer does with it, and the next normal sample still does.
+TEST(DdsPubSub, ASampleAboveTheSizeLimitIsNeverDelivered) {
+  const dds::Participant publisher(test::kDomainPubSub);
+  const dds::Participant subscriber(test::kDomainPubSub);
+  const std::string topic = test::unique_topic("huge");
+  dds::QosSpec qos;
+  qos.history_depth = 0;
+  dds::MessageWriter writer(publisher, topic, msg::MultibodyState::kTypeName, qos);
+  dds::MessageReader reader(subscriber, topic, msg::MultibodyState::kTypeName, qos);
+  ASSERT_TRUE(writer.writer().wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.reader().wait_for_writers(1, 5s));
+  msg::MultibodyState huge;
+  huge.stamp = 1;
+  huge.x = Eigen::VectorXd::Zero(1 << 20);  // 8 MiB of doubles
+  try {
+    writer.write(&huge);
+  } catch (const std::exception&) {
+    // refused at the writer: as good as dropped
+  }
+  msg::MultibodyState small;
+  small.stamp = 2;
+  small.x = Eigen::VectorXd::Zero(17);
+  writer.write(&small);
+  std::vector<Time> stamps;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (stamps.empty() && std::chrono::steady_clock::now() < until) {
+    reader.wait(100ms);
+    reader.take([&](std::shared_ptr<const void> m) {
+      stamps.push_back(std::static_pointer_cast<const msg::MultibodyState>(m)->stamp);
+    });
+  }
+  ASSERT_EQ(stamps, std::vector<Time>{2});
+}
+
 }  // namespace
 }  // namespace osprey

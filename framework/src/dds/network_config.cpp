@@ -12,6 +12,10 @@ namespace {
 
 // Cyclone's writer history high watermark (see to_cyclone_xml).
 constexpr const char* kWhcHigh = "8 MB";
+// The largest sample a reader accepts (docs/limits.md): a peer's sample above it is dropped by
+// Cyclone before it is reassembled, so a hostile or broken writer cannot make a reader allocate
+// without bound. osprey's largest message, a 100-stage reference trajectory, is about 18.5 kB.
+constexpr const char* kMaxSampleSize = "4 MB";
 
 bool is_ipv4(const std::string& s) {
   int parts = 0;
@@ -126,7 +130,7 @@ std::string to_cyclone_xml(const NetworkConfig& c) {
   // reader made dds_write time out. osprey's writers never block (qos.cpp): above the watermark a
   // write fails at once. So the watermark sits above what a keep-last writer can hold unacked.
   xml += "<Internal><Watermarks><WhcHigh>" + std::string(kWhcHigh) + "</WhcHigh><WhcHighInit>" + std::string(kWhcHigh) +
-         "</WhcHighInit></Watermarks></Internal>";
+         "</WhcHighInit></Watermarks><MaxSampleSize>" + std::string(kMaxSampleSize) + "</MaxSampleSize></Internal>";
   if (c.security) xml += security_xml(*c.security);
   xml += "</Domain></CycloneDDS>";
   return xml;
