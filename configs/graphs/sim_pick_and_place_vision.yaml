@@ -10,6 +10,9 @@ osprey: 1
 name: sim_pick_and_place_vision
 include:
   - file: sim_pick_and_place.yaml
+    # A camera that stops leaves the object estimate where it was: abort the approach to a hover
+    # (docs/reliability.md, "Faults and reactions"). The track itself predicts for 0.2 s.
+    set: {mission.object_timeout_s: 0.5}
 nodes:
   - name: camera
     plugin: camera_synthetic

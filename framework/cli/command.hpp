@@ -23,6 +23,7 @@ inline CLI::App* add_command(CLI::App& parent, const std::string& name, const st
 struct GraphOptions {
   std::string graph;
   std::vector<std::string> overrides;
+  std::vector<std::string> faults;  ///< --fault KEY=VALUE,... (docs/reliability.md, "Fault injection")
   std::vector<std::string> plugin_path;
 };
 void add_graph_options(CLI::App& sub, GraphOptions& options);

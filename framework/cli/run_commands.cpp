@@ -24,6 +24,10 @@ void add_graph_options(CLI::App& sub, GraphOptions& o) {
   sub.add_option("graph", o.graph, "Graph file (YAML)")->required()->check(CLI::ExistingFile);
   sub.add_option("--set", o.overrides, "Override: NODE.PARAM[.SUB]=VALUE, NODE.rate=HZ, seed=N, duration=S")
       ->take_all();
+  sub.add_option("--fault", o.faults,
+                 "Inject a fault (repeatable): node=N,kind=K[,port=P][,at=S][,duration=S][,rate=HZ][,periods=N]; "
+                 "kinds throw_in_configure, throw_in_step, stall, nan_output, stop_publishing, wrong_rate, delay")
+      ->take_all();
   sub.add_option("--plugin-path", o.plugin_path, "Extra plugin directory, searched first");
 }
 
@@ -70,7 +74,7 @@ std::string deployment_text(const ValidatedGraph& g) {
 }
 
 Loaded load(const GraphOptions& o) {
-  GraphSpec spec = parse_graph(o.graph, o.overrides);
+  GraphSpec spec = parse_graph(o.graph, o.overrides, o.faults);
   std::vector<fs::path> path(o.plugin_path.begin(), o.plugin_path.end());
   path.insert(path.end(), spec.plugin_path.begin(), spec.plugin_path.end());
   for (auto& p : PluginLoader::default_search_path()) path.push_back(p);
@@ -161,6 +165,12 @@ void print_run_result(const RunResult& result, int signal_number) {
     for (const NodeStats& n : result.nodes)
       std::cerr << "  " << n.name << ": " << n.steps << " steps, " << n.overruns << " overruns, worst latency "
                 << n.worst_latency_s * 1e3 << " ms\n";
+  for (const FaultRecord& f : result.faults)
+    std::cerr << "  injected fault: " << f.spec.str()
+              << (f.fired_at_s ? ", acted from t = " + format_fixed(*f.fired_at_s, 3) + " s (" +
+                                     std::to_string(f.affected) + "x)"
+                               : std::string(", never acted"))
+              << "\n";
   const LogReport& logs = result.logs;
   if (logs.incomplete)
     std::cerr << "logs INCOMPLETE: " << logs.errors.size() << " problem(s), "

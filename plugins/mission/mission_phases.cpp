@@ -145,6 +145,16 @@ void MissionPhases::safety_checks(Time t) {
   if (goal_sequence_ > 0 && planner_.goal_sequence == goal_sequence_ && planner_.state == PlannerStatus::kFailed)
     return abort(t, "the planner failed on goal " + std::to_string(goal_sequence_) + " (solver status " +
                         std::to_string(planner_.solver_status) + ")");
+  if (!planner_finite_) return abort(t, "the planner reports non-finite numbers (time to go, cost or planned tip)");
+  if (planner_timeout_s_ > 0 && last_planner_ >= 0 && to_seconds(t - last_planner_) > planner_timeout_s_)
+    return abort(t, "the planner missed its deadline: no status for " +
+                        osprey::format_significant(to_seconds(t - last_planner_), 3) + " s (planner_timeout_s " +
+                        osprey::format_significant(planner_timeout_s_, 3) + ")");
+  if (phase_ == kApproach && object_timeout_s_ > 0 && last_object_ >= 0 &&
+      to_seconds(t - last_object_) > object_timeout_s_)
+    return abort(t, "the object estimate is stale: none for " +
+                        osprey::format_significant(to_seconds(t - last_object_), 3) + " s (object_timeout_s " +
+                        osprey::format_significant(object_timeout_s_, 3) + ")");
   // An object that drops off its stand before it is held is a failed grasp, not a target to chase.
   if ((phase_ == kApproach || phase_ == kGrasp) && !held_ && object_.z() < object_on_stand_.z() - lost_m_)
     return abort(t, "the object fell off its stand (" +

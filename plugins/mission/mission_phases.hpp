@@ -82,7 +82,13 @@ class MissionPhases : public Component {
          close_s_ = 1;
   double lift_ = 0.3, retrieve_s_ = 1.5, place_s_ = 3, place_tol_ = 0.05, release_s_ = 1, land_s_ = 3;
   double base_tol_ = 0.1, max_tilt_deg_ = 45, lost_m_ = 0.1, retarget_m_ = 0.03, phase_timeout_s_ = 15;
-  double stale_s_ = 0.2, abort_hold_s_ = 2;
+  double stale_s_ = 0.2, abort_hold_s_ = 2, planner_timeout_s_ = 0.5;
+  bool planner_finite_ = true;
+  std::uint64_t planner_received_ = 0;
+  Time last_planner_ = -1;  ///< when the last planner status arrived (-1: none yet)
+  double object_timeout_s_ = 0;
+  std::uint64_t object_received_ = 0;
+  Time last_object_ = -1;  ///< when the last object estimate arrived (-1: none yet)
   bool stop_when_done_ = true;
 
   int phase_ = kWait, aborted_in_ = kWait;

@@ -112,6 +112,14 @@ class PickAndPlace final : public MissionPhases {
         ParamSpec::real("stale_timeout_s", 0.2)
             .range(0.0, 60)
             .describe("abort when the state is invalid this long [s]"),
+        ParamSpec::real("planner_timeout_s", 0.5)
+            .range(0.0, 60)
+            .describe("deadline of the planner's status (input `planner`, every planner step): none for this long "
+                      "aborts to a hover [s]; 0: no deadline"),
+        ParamSpec::real("object_timeout_s", 0.0)
+            .range(0.0, 60)
+            .describe("approach: abort to a hover when the object estimate (input `object`) is older than this, e.g. "
+                      "a camera that stopped [s]; 0: no check (a ground-truth object pose never stops)"),
         ParamSpec::real("abort_hold_s", 2.0)
             .range(0.0, 60)
             .describe("hover this long after an abort, then end the run [s]"),
@@ -171,6 +179,8 @@ class PickAndPlace final : public MissionPhases {
     retarget_m_ = p.get_double("retarget_m");
     phase_timeout_s_ = p.get_double("phase_timeout_s");
     stale_s_ = p.get_double("stale_timeout_s");
+    planner_timeout_s_ = p.get_double("planner_timeout_s");
+    object_timeout_s_ = p.get_double("object_timeout_s");
     abort_hold_s_ = p.get_double("abort_hold_s");
     stop_when_done_ = p.get_bool("stop_when_done");
     link_timeout_ = osprey::from_seconds(p.get_double("link_timeout_s"));
@@ -221,11 +231,23 @@ class PickAndPlace final : public MissionPhases {
       object_ = o->position;
       have_object_ = true;
     }
+    if (const std::uint64_t n = object_in_.received(); n != object_received_) {
+      object_received_ = n;
+      last_object_ = t;
+    }
     if (auto g = gripper_in_.latest()) {
       held_ = g->held;
       have_gripper_ = true;
     }
-    if (auto pl = planner_in_.latest()) planner_ = *pl;
+    if (auto pl = planner_in_.latest()) {
+      planner_ = *pl;
+      // A status with non-finite numbers is a planner that computes garbage (its reference too).
+      planner_finite_ = std::isfinite(pl->time_to_go_s) && std::isfinite(pl->cost) && pl->planned_tip.allFinite();
+    }
+    if (const std::uint64_t n = planner_in_.received(); n != planner_received_) {
+      planner_received_ = n;
+      last_planner_ = t;
+    }
     if (auto v = vehicle_in_.latest()) vehicle_holds_ = v->holds();
     while (auto c = command_in_.take())
       if (c->command == osprey::msg::MissionCommand::kResume) resume_requested_ = true;

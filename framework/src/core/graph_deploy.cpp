@@ -170,6 +170,7 @@ GraphSpec process_spec(const ValidatedGraph& g, const std::string& process) {
   std::erase_if(s.connections, [&](const ConnectionSpec& c) { return !local(c.from.node) || !local(c.to.node); });
   std::erase_if(s.record, [&](const auto& r) { return !local(r.first.node); });
   std::erase_if(s.summary, [&](const auto& e) { return !local(e.second.first.node); });
+  std::erase_if(s.faults, [&](const FaultSpec& f) { return !local(f.node); });
   for (const Bridge& b : g.bridges)
     if (b.to_process == process) s.external_inputs.push_back(b.connection.to);
   // The process's own deploy section names only its nodes, so that validation passes.

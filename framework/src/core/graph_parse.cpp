@@ -17,8 +17,9 @@ using yaml::require_key;
 using yaml::require_positive;
 using yaml::require_string;
 
-const std::vector<std::string> kTopKeys = {"osprey",  "name",  "description", "seed",   "duration", "plugin_path",
-                                           "include", "nodes", "connections", "record", "summary",  "deploy"};
+const std::vector<std::string> kTopKeys = {"osprey",      "name",    "description", "seed",        "duration",
+                                           "plugin_path", "include", "nodes",       "connections", "record",
+                                           "summary",     "deploy",  "faults"};
 const std::vector<std::string> kNodeKeys = {"name", "plugin", "rate", "log_level", "params", "doc"};
 const std::vector<std::string> kConnectionKeys = {"from", "to", "depth", "qos", "replace"};
 const std::vector<std::string> kDeployKeys = {"domain", "vehicle_id", "processes", "clock", "failsafe", "security"};
@@ -216,6 +217,7 @@ class Parser {
     if (const Value* d = root.find("deploy")) spec.deploy = parse_deploy(*d);
     if (const Value* rec = root.find("record")) parse_record(*rec);
     if (const Value* sum = root.find("summary")) parse_summary(*sum);
+    if (const Value* f = root.find("faults")) parse_faults(*f, false);
     includes_.leave();
   }
 
@@ -233,8 +235,12 @@ class Parser {
         spec.seed = seed(value, "seed");
       } else if (key == "duration") {
         spec.duration_s = yaml::require_duration(value, "duration");
+      } else if (key == "faults") {
+        value.set_where(where);
+        parse_faults(value, true);
       } else {
-        throw InputError(where, "override '" + key + "' must be NODE.PARAM=VALUE, NODE.rate=HZ, seed=N or duration=S");
+        throw InputError(
+            where, "override '" + key + "' must be NODE.PARAM=VALUE, NODE.rate=HZ, seed=N, duration=S or faults=[...]");
       }
       return;
     }
@@ -329,6 +335,14 @@ class Parser {
     }
   }
 
+  /// `faults:` entries add to the included files'; `--set faults=[...]` replaces them all.
+  void parse_faults(const Value& faults, bool replace) {
+    if (!faults.is_list())
+      throw InputError(faults.where(), "'faults' must be a list of {node, kind, port, at, duration, ...}");
+    if (replace) spec.faults.clear();
+    for (const Value& f : faults.as_list()) spec.faults.push_back(parse_fault(f));
+  }
+
   void parse_summary(const Value& sum) {
     if (!sum.is_map()) throw InputError(sum.where(), "'summary' must be a map {KEY: NODE.REPORT, ...}");
     for (const auto& [key, ref] : sum.as_map()) {
@@ -365,7 +379,8 @@ void set_failsafe_params(Parser& parser) {
 
 }  // namespace
 
-GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& overrides) {
+GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& overrides,
+                      const std::vector<std::string>& fault_options) {
   Parser parser;
   parser.parse_file(file, SourceLocation{});
   parser.spec.file = fs::weakly_canonical(file);
@@ -373,6 +388,7 @@ GraphSpec parse_graph(const fs::path& file, const std::vector<std::string>& over
   for (yaml::Override& o : yaml::parse_overrides(overrides, "controller.kp=2.0"))
     parser.apply_override(o.path, std::move(o.value), o.where);
   set_failsafe_params(parser);
+  for (FaultSpec& f : parse_fault_options(fault_options)) parser.spec.faults.push_back(std::move(f));
   return std::move(parser.spec);
 }
 

@@ -237,6 +237,7 @@ ValidatedGraph validate_graph(GraphSpec spec, PluginLoader& loader) {
   graph_detail::validate_required_inputs(v);
   graph_detail::validate_records(v);
   graph_detail::validate_summary(v);
+  graph_detail::validate_faults(v);
   graph_detail::throw_errors(v.errors);
   graph_detail::order_steps(g, v.successors);
   return g;

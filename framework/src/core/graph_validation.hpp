@@ -36,4 +36,8 @@ struct Validation {
 /// and a bridge (with an IDL type) for every connection between processes.
 void validate_deploy(Validation& v);
 
+/// `faults:`: known nodes, output ports of the port kinds (a type nan_output can poison, a rate
+/// below the node's), no fault that starts after the run (graph_faults.cpp).
+void validate_faults(Validation& v);
+
 }  // namespace osprey::graph_detail

@@ -1,5 +1,7 @@
 #include "node_set.hpp"
 
+#include <algorithm>
+
 #include "osprey/check.hpp"
 #include "osprey/core/plugin_loader.hpp"
 
@@ -29,8 +31,11 @@ std::string log_level_of(const NodeSpec& spec, const RunOptions& options) {
   return level;
 }
 
-void configure(Node& n) {
+void configure(Node& n, const std::vector<FaultRecord>& faults) {
   try {
+    for (const FaultRecord& f : faults)
+      if (f.spec.kind == FaultKind::ThrowInConfigure && f.spec.node == n.resolved->spec->name)
+        throw std::runtime_error("injected fault " + f.spec.str() + " (" + f.spec.where.str() + ")");
     n.component->configure(Params(n.resolved->params), *n.context);
   } catch (const InputError& e) {
     throw InputError(describe(n) + ": " + e.what());
@@ -46,7 +51,10 @@ std::string describe(const Node& n) {
   return "node '" + n.resolved->spec->name + "' (plugin '" + n.resolved->plugin->descriptor->name + "')";
 }
 
-NodeSet::NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options) {
+NodeSet::NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options,
+                 bool inject_faults) {
+  if (inject_faults)
+    for (const FaultSpec& f : graph.spec.faults) fault_records_.push_back(FaultRecord{f, std::nullopt, 0});
   nodes_.resize(graph.nodes.size());
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
     Node& n = nodes_[i];
@@ -58,7 +66,37 @@ NodeSet::NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shar
     n.stats.plugin = spec.plugin;
     RawPluginObject raw = loader.create(spec.plugin, Component::kInterfaceName, Component::kInterfaceVersion);
     n.component = PluginPtr<Component>(static_cast<Component*>(raw.object), PluginDeleter<Component>{raw.library});
-    configure(n);
+    configure(n, fault_records_);
+  }
+  add_faults(shared);
+}
+
+void NodeSet::add_faults(Shared& shared) {
+  for (FaultRecord& f : fault_records_) {
+    if (f.spec.kind == FaultKind::ThrowInConfigure) {
+      f.fired_at_s = 0.0;
+      f.affected = 1;
+      continue;
+    }
+    Node& n = find(f.spec.node);
+    if (!n.faults) n.faults = std::make_unique<NodeFaults>(shared, n.context->logger());
+    if (!fault_acts_on_port(f.spec.kind)) {
+      n.faults->add(f);
+      continue;
+    }
+    const PluginDescriptor& d = *n.resolved->plugin->descriptor;
+    for (const PortSpec& p : d.ports) {
+      if (p.direction != PortDirection::Output || (!f.spec.port.empty() && p.name != f.spec.port)) continue;
+      auto& gates = n.faults->gates;
+      auto it = std::find_if(gates.begin(), gates.end(), [&](const auto& g) { return g->port_name() == p.name; });
+      if (it == gates.end()) {
+        auto* port = dynamic_cast<OutputBase*>(n.component->find_port(p.name));
+        OSPREY_DEMAND(port != nullptr, "validated graph names no output " + f.spec.node + "." + p.name);
+        gates.push_back(std::make_unique<PortGate>(*port, *n.resolved, shared, n.context->logger()));
+        it = gates.end() - 1;
+      }
+      (*it)->add(f);
+    }
   }
 }
 
@@ -69,6 +107,7 @@ NodeSet::~NodeSet() {
     if (n.component)
       for (PortBase* p : n.component->ports())
         if (auto* in = dynamic_cast<InputBase*>(p)) in->clear();
+  for (Node& n : nodes_) n.faults.reset();  // delayed messages, before their libraries go
   for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) it->component.reset();
 }
 
@@ -93,6 +132,9 @@ InputBase& NodeSet::input(const PortRef& ref, std::string_view type) {
 }
 
 OutputBase& NodeSet::output(const PortRef& ref, std::string_view type) {
+  if (const Node& n = find(ref.node); n.faults)
+    for (const auto& g : n.faults->gates)
+      if (g->port_name() == ref.port) return g->output();
   auto* out = dynamic_cast<OutputBase*>(find(ref.node).component->find_port(ref.port));
   OSPREY_DEMAND(out && (type.empty() || out->type().name == type), "validated graph names no output " + ref.str());
   return *out;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fault_injector.hpp"
 #include "osprey/component.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/runtime.hpp"
@@ -21,6 +22,7 @@ struct Node {
   PluginPtr<Component> component;
   NodeStats stats;
   double total_step_s = 0.0;
+  std::unique_ptr<NodeFaults> faults;  ///< null without injected faults (the executors skip them)
 };
 
 /// "node 'NAME' (plugin 'PLUGIN')", for messages.
@@ -31,7 +33,9 @@ class NodeSet {
   /// Creates every node of `graph` (declaration order), checks its member ports against its
   /// descriptor and configures it (DoConfigure; nothing is activated). Throws InputError (bad
   /// input found by a plugin) or std::runtime_error (plugin failure), both naming the node.
-  NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options);
+  /// `inject_faults`: the graph's `faults:` act (a run), or not (`osprey check`'s dry run).
+  NodeSet(const ValidatedGraph& graph, PluginLoader& loader, Shared& shared, const RunOptions& options,
+          bool inject_faults = false);
   ~NodeSet();
   NodeSet(const NodeSet&) = delete;
   NodeSet& operator=(const NodeSet&) = delete;
@@ -44,13 +48,19 @@ class NodeSet {
   Node& at(int index) { return nodes_[static_cast<std::size_t>(index)]; }
   /// The node the validated graph names (a name it does not know is a bug here, not bad input).
   Node& find(const std::string& name);
+  /// What the injected faults did so far (one per graph.spec.faults entry when injected).
+  const std::vector<FaultRecord>& fault_records() const { return fault_records_; }
   /// Ports the validated graph names (check_ports made the components match their descriptors):
   /// a missing one, or one of another type (`type` non-empty), is a broken invariant.
   InputBase& input(const PortRef& ref, std::string_view type = {});
+  /// A faulted output is its PortGate's output: what readers, the recorder and bridges see.
   OutputBase& output(const PortRef& ref, std::string_view type = {});
 
  private:
-  std::vector<Node> nodes_;  // declaration order
+  void add_faults(Shared& shared);
+
+  std::vector<Node> nodes_;                 // declaration order
+  std::vector<FaultRecord> fault_records_;  // never resized after construction: NodeFaults point into it
 };
 
 }  // namespace osprey::run

@@ -56,7 +56,10 @@ class RealTimeExecutor {
 
   bool step(Node& n) {
     try {
+      const Time t = shared_.now();
+      if (n.faults) n.faults->before_step(t);  // real time: a stall blocks here
       n.component->step(shared_.now());
+      if (n.faults) n.faults->after_step(shared_.now());
       return true;
     } catch (const std::exception& e) {
       std::lock_guard lock(failure_mutex_);

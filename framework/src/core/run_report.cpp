@@ -27,6 +27,31 @@ nlohmann::ordered_json value_to_json(const Value& v) {
   return nullptr;
 }
 
+namespace {
+
+/// run.json "faults": what each injected fault did (docs/reliability.md, "Fault injection").
+nlohmann::ordered_json faults_to_json(const std::vector<FaultRecord>& faults) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const FaultRecord& f : faults) {
+    nlohmann::ordered_json e;
+    e["node"] = f.spec.node;
+    if (!f.spec.port.empty()) e["port"] = f.spec.port;
+    e["kind"] = std::string(fault_kind_name(f.spec.kind));
+    e["at_s"] = f.spec.at_s;
+    e["duration_s"] = f.spec.duration_s ? nlohmann::ordered_json(*f.spec.duration_s) : nlohmann::ordered_json();
+    if (f.spec.kind == FaultKind::WrongRate) e["rate_hz"] = f.spec.rate_hz;
+    if (f.spec.kind == FaultKind::Delay) e["periods"] = f.spec.periods;
+    e["where"] = f.spec.where.str();
+    e["fired"] = f.fired_at_s.has_value();
+    e["fired_at_s"] = f.fired_at_s ? nlohmann::ordered_json(*f.fired_at_s) : nlohmann::ordered_json();
+    e["affected"] = f.affected;
+    list.push_back(e);
+  }
+  return list;
+}
+
+}  // namespace
+
 std::string run_result_to_json(const RunResult& r, const std::string& graph_name) {
   nlohmann::ordered_json j;
   j["graph"] = graph_name;
@@ -58,6 +83,7 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   logs["rows_buffer_full"] = r.logs.rows_buffer_full;
   logs["errors"] = r.logs.errors;
   j["logs"] = logs;
+  if (!r.faults.empty()) j["faults"] = faults_to_json(r.faults);
   return j.dump(2) + "\n";
 }
 

@@ -45,7 +45,7 @@ Runtime::Runtime(ValidatedGraph graph, PluginLoader& loader, RunOptions options)
   m.graph = std::move(graph);
   m.options = std::move(options);
   prepare(m.shared, m.graph, loader, m.options);
-  m.nodes = std::make_unique<run::NodeSet>(m.graph, loader, m.shared, m.options);
+  m.nodes = std::make_unique<run::NodeSet>(m.graph, loader, m.shared, m.options, true);
   m.nodes->connect(m.graph.spec.connections);
   if (!m.options.process.empty() && m.graph.spec.deploy)
     m.deployment = std::make_unique<dds::Deployment>(m.graph, *m.nodes, m.shared, m.options);
@@ -58,9 +58,8 @@ void Runtime::Impl::open_recorder() {
   ro.on_write_error = [this](const std::string& message) { shared.log_problem("recorder: " + message); };
   ro.on_notice = [this](const std::string& message) { shared.log_logger->info("recorder: {}", message); };
   recorder = std::make_unique<Recorder>(options.output_dir / "log", std::move(ro));
-  for (const PortRef& r : graph.recorded)
-    if (auto* out = dynamic_cast<OutputBase*>(nodes->find(r.node).component->find_port(r.port)))
-      recorder->add(*out, r.str());
+  // A faulted output is recorded as its readers see it (NodeSet::output: its gate's).
+  for (const PortRef& r : graph.recorded) recorder->add(nodes->output(r), r.str());
 }
 
 Runtime::~Runtime() {
@@ -127,6 +126,7 @@ void Runtime::Impl::collect(RunResult& result) {
     result.reports = shared.reports;
   }
   if (deployment) result.reports.set("dds", deployment->report());
+  result.faults = nodes->fault_records();
 }
 
 void Runtime::Impl::finish_logs(RunResult& result) {

@@ -80,7 +80,9 @@ class SimExecutor {
   bool step_node(int position, Time t) {
     Node& n = nodes_.at(graph_.step_order[static_cast<std::size_t>(position)]);
     try {
+      if (n.faults && !n.faults->before_step(t)) return true;  // stalled: no step
       n.component->step(t);
+      if (n.faults) n.faults->after_step(t);
     } catch (const std::exception& e) {
       result_.success = false;
       result_.failed_node = n.resolved->spec->name;

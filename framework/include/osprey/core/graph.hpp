@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "osprey/context.hpp"
+#include "osprey/core/faults.hpp"
 #include "osprey/dds/qos_spec.hpp"
 #include "osprey/descriptor.hpp"
 #include "osprey/time.hpp"
@@ -96,13 +97,17 @@ struct GraphSpec {
   /// (PortRef::port holds the report key). In file order.
   std::vector<std::pair<std::string, std::pair<PortRef, SourceLocation>>> summary;
   std::optional<DeploySpec> deploy;
+  /// `faults:` and `--fault` (osprey/core/faults.hpp), in file order, then the command line's.
+  std::vector<FaultSpec> faults;
   /// Inputs fed from outside the graph (DDS bridges of one deployed process): count as connected.
   std::vector<PortRef> external_inputs;
 };
 
 /// Parses `file` and its includes and applies `overrides` ("node.param[.sub]=value", or
-/// "seed=..", "duration=..", "node.rate=..", "node.log_level=.."). Throws InputError.
-GraphSpec parse_graph(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+/// "seed=..", "duration=..", "node.rate=..", "node.log_level=..", "faults=[...]"), then adds the
+/// `--fault` texts (`fault_options`, parse_fault_options). Throws InputError.
+GraphSpec parse_graph(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
+                      const std::vector<std::string>& fault_options = {});
 
 struct ResolvedNode {
   const NodeSpec* spec = nullptr;

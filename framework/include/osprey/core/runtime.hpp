@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "osprey/core/faults.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/value.hpp"
 
@@ -72,6 +73,8 @@ struct RunResult {
   std::vector<NodeStats> nodes;
   Value reports = Value::make_map();  ///< {node: {key: value}} from Context::report
   LogReport logs;
+  /// The graph's injected faults (`faults:`, `--fault`) and what each did, in the graph's order.
+  std::vector<FaultRecord> faults;
 };
 
 class Runtime {
@@ -109,7 +112,8 @@ class Runtime {
 void configure_dry_run(const ValidatedGraph& graph, PluginLoader& loader, const RunOptions& options);
 
 /// {"graph", "success", "stop_reason", "logs_incomplete", "sim_time_s", "wall_time_s", "nodes": [...],
-/// "reports", "logs": {...}}.
+/// "reports", "logs": {...}}, and with injected faults "faults": [{"node", "port", "kind", "at_s",
+/// "duration_s", "where", "fired", "fired_at_s", "affected"}, ...].
 std::string run_result_to_json(const RunResult& result, const std::string& graph_name);
 
 /// The run's summary.json: graph, success, stop_reason, logs_incomplete, sim_time_s, wall_time_s, then every
