@@ -15,6 +15,7 @@ option(OSPREY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(OSPREY_BUILD_TESTS "Build the test suite" ON)
 option(OSPREY_BUILD_BENCH "Build the benchmarks" ON)
 option(OSPREY_WERROR "Treat warnings in project code as errors" ON)
+option(OSPREY_FUZZ "Build the libFuzzer targets of fuzz/ (clang; everything with ASan and UBSan)" OFF)
 
 find_program(OSPREY_CCACHE ccache)
 if(OSPREY_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -34,6 +35,16 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(OspreyCompileOptions)
+if(OSPREY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OSPREY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # Every object (framework, plugins, generated DDS types) gets the coverage instrumentation and the
+  # sanitizers; only the fuzz executables link libFuzzer itself (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
@@ -49,6 +60,7 @@ add_subdirectory(interfaces)
 add_subdirectory(framework)
 include(cmake/OspreyPlugin.cmake)
 add_subdirectory(plugins)
+add_subdirectory(fuzz)
 
 if(OSPREY_BUILD_TESTS)
   enable_testing()

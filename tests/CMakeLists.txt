@@ -168,3 +168,11 @@ add_dependencies(osprey_vision_tests osprey osprey_plugin_led_markers osprey_plu
                  osprey_plugin_camera_folder osprey_plugin_camera_v4l2)
 gtest_discover_tests(osprey_vision_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
+
+# The fuzz targets' regression inputs and seed corpora through the Release parsers (fuzz/README.md).
+add_executable(osprey_fuzz_regression_tests ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions/fuzz_regressions_test.cpp)
+target_include_directories(osprey_fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(osprey_fuzz_regression_tests PRIVATE osprey_fuzz_targets osprey_compile_options GTest::gtest_main)
+target_compile_definitions(osprey_fuzz_regression_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(osprey_fuzz_regression_tests osprey_plugin_quadrotor_arm osprey_plugin_camera_folder)
+gtest_discover_tests(osprey_fuzz_regression_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

@@ -8,12 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,6 +17,7 @@
 #include "osprey/families/node_families.hpp"
 #include "osprey/messages/camera.hpp"
 #include "osprey/plugin.hpp"
+#include "recorded_frames.hpp"
 
 namespace osprey::camera_folder {
 namespace {
@@ -69,7 +66,7 @@ class CameraFolder final : public osprey::HardwareDriver {
     if (files_.empty())
       throw InputError(p.where("folder"), "parameter 'folder': no image files in '" + folder.string() + "'");
     const fs::path stamps = folder / "timestamps.csv";
-    if (fs::exists(stamps)) read_stamps(stamps);
+    if (fs::exists(stamps)) offsets_ = read_frame_offsets(stamps, files_);
     loop_ = p.get_bool("loop");
     stop_at_end_ = p.get_bool("stop_at_end");
     exposure_ = p.get_double("exposure_s");
@@ -100,12 +97,10 @@ class CameraFolder final : public osprey::HardwareDriver {
     f->sequence = sequence_;
     f->camera = camera_;
     f->exposure_s = exposure_;
-    f->image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-    if (f->image.empty() || f->image.cols != camera_.width || f->image.rows != camera_.height) {
-      if (bad_++ == 0)
-        log().warn(file.string() + ": " +
-                   (f->image.empty() ? "cannot decode the image" : "the image size differs from the calibration") +
-                   "; skipped");
+    std::string problem;
+    f->image = decode_frame(file, camera_, problem);
+    if (f->image.empty()) {
+      if (bad_++ == 0) log().warn(file.string() + ": " + problem + "; skipped");
       return;
     }
     ++sequence_;
@@ -118,43 +113,6 @@ class CameraFolder final : public osprey::HardwareDriver {
   }
 
  private:
-  void read_stamps(const fs::path& file) {
-    std::ifstream in(file);
-    std::map<std::string, double> stamps;
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      if (line.empty() || line[0] == '#') continue;
-      const std::size_t comma = line.find(',');
-      const std::string name = line.substr(0, comma);
-      double s = 0;
-      try {
-        if (comma == std::string::npos) throw std::invalid_argument("no comma");
-        std::size_t used = 0;
-        s = std::stod(line.substr(comma + 1), &used);
-      } catch (const std::exception&) {
-        if (number == 1) continue;  // a header
-        throw InputError(SourceLocation{file.string(), number, 1}, "expected 'file,stamp_s', got '" + line + "'");
-      }
-      if (!std::isfinite(s)) throw InputError(SourceLocation{file.string(), number, 1}, "stamp_s must be finite");
-      stamps[name] = s;
-    }
-    double first = 0, previous = -1e300;
-    for (std::size_t i = 0; i < files_.size(); ++i) {
-      const auto it = stamps.find(files_[i].filename().string());
-      if (it == stamps.end())
-        throw InputError(file.string() + ": no timestamp for '" + files_[i].filename().string() +
-                         "' (every image of the folder needs a line 'file,stamp_s')");
-      if (i == 0) first = it->second;
-      if (it->second <= previous)
-        throw InputError(file.string() + ": timestamps must increase in file-name order ('" +
-                         files_[i].filename().string() + "')");
-      previous = it->second;
-      offsets_.push_back(from_seconds(it->second - first));
-    }
-  }
-
   osprey::OutputPort<osprey::msg::CameraFrame> frame_{*this, "frame",
                                                       "recorded frames; stamp = first step + recorded offset"};
   CameraModel camera_;

@@ -338,7 +338,8 @@ class Parser {
                                           to_display_string(ref));
       const std::string& r = ref.as_string();
       const auto dot = r.find('.');
-      std::erase_if(spec.summary, [&](const auto& e) { return e.first == key; });  // an include's entry is replaced
+      const std::string& name = key;  // clang 14 does not capture structured bindings
+      std::erase_if(spec.summary, [&](const auto& e) { return e.first == name; });  // an include's entry is replaced
       spec.summary.push_back({key, {PortRef{r.substr(0, dot), r.substr(dot + 1)}, ref.where()}});
     }
   }

@@ -1,0 +1,2 @@
+not: [a calibration
+# expect: not_a_calibration.yaml

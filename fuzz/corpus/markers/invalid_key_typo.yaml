@@ -1,0 +1,2 @@
+# expect: key_typo.yaml:2:1: unknown key 'ledz' in the marker set (did you mean 'leds'?)
+ledz: []
