@@ -28,6 +28,8 @@ def copy_yaml(target, *folders):
     d = reset(target)
     for folder in folders:
         for f in sorted((ROOT / folder).glob("*.yaml")):
+            if f.name == "alias_bomb.yaml":  # 10+ s under ASan at the 10^6-value limit: tests/invalid has it
+                continue
             prefix = "invalid_" if "invalid" in folder else ""
             shutil.copy(f, d / (prefix + f.name))
     return d
@@ -46,6 +48,8 @@ def models():
     sources = sorted((ROOT / "configs/models").glob("*.yaml")) + sorted((ROOT / "tests/data/models").glob("*.yaml"))
     sources += sorted((ROOT / "tests/invalid/models").glob("*.yaml"))
     for f in sources:
+        if f.name == "alias_bomb.yaml":
+            continue
         text = f.read_text()
         m = re.search(r"^urdf:\s*(\S+)", text, re.M)
         urdf = (f.parent / m.group(1)) if m else None

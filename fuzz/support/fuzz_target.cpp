@@ -16,9 +16,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The scratch folder's base, never destroyed: the atexit handler that removes it runs after the
+// destructors of function-local statics constructed later than its registration.
+const fs::path* scratch_base = nullptr;
+
 void remove_scratch() {
   std::error_code ignored;
-  fs::remove_all(scratch_dir().parent_path(), ignored);  // the links to configs/ go, not their targets
+  if (scratch_base) fs::remove_all(*scratch_base, ignored);  // the links to configs/ go, not their targets
 }
 
 }  // namespace
@@ -31,6 +35,7 @@ const fs::path& scratch_dir() {
     // ../models/x.yaml from an input resolves as it does from a file of configs/<folder>/.
     for (const auto& e : fs::directory_iterator(fs::path(OSPREY_SOURCE_DIR) / "configs"))
       if (e.is_directory()) fs::create_directory_symlink(e.path(), base / e.path().filename());
+    scratch_base = new fs::path(base);
     std::atexit(remove_scratch);
     return base / "input";
   }();

@@ -47,6 +47,10 @@ OSPREY_FUZZ_TARGET(dds_sample) {
   const dds_topic_descriptor_t& desc = codec.descriptor();
   std::uint32_t offset = 0;
   if (!dds_stream_normalize_data(payload.data(), &offset, size, swap, version, desc.m_ops)) return;
+  // Cyclone 0.10.2 accepts an XCDR2 array of 8-byte values that runs past the end (offset > size;
+  // an Imu of 44..55 bytes for its 56) and dds_stream_read then reads beyond the buffer: a defect of
+  // Cyclone's, not of the codec (fuzz/README.md). Refused here as a correct normalize would.
+  if (offset > size) return;
   dds_istream_t is;
   dds_istream_init(&is, size, payload.data(), version);
   std::vector<char> sample(desc.m_size, 0);

@@ -64,7 +64,11 @@ void camera_folder_seeds(const std::filesystem::path& out) {
     cv::randu(image, 0, type == CV_16UC1 ? 65535 : 255);
     for (const char* ext : {".png", ".jpg", ".bmp", ".tif", ".pgm", ".ppm"}) {
       std::vector<unsigned char> bytes;
-      if (!cv::imencode(ext, image, bytes)) continue;  // e.g. 16 bits as .bmp
+      try {
+        if (!cv::imencode(ext, image, bytes)) continue;
+      } catch (const cv::Exception&) {  // a depth or channel count the format does not store
+        continue;
+      }
       const std::string name = "64x48_" + std::to_string(type) + ext;
       std::ofstream(out / name, std::ios::binary) << std::string(bytes.begin(), bytes.end()) << stamps;
     }

@@ -1,11 +1,14 @@
 #include "osprey/core/yaml_value.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
+#include <vector>
 
 #include "osprey/core/limits.hpp"
 #include "osprey/core/text.hpp"
@@ -163,19 +166,53 @@ Value convert(const YAML::Node& node, const std::string& origin, Budget& budget)
   return Value();
 }
 
+/// The start of each document the parser reads (nothing else: the node tree is built by YAML::Load).
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// Refuses a text of more than one document. At most two documents are read: yaml-cpp 0.7's
+/// YAML::LoadAll loops forever, allocating a null document per turn, on a token no document
+/// consumes (a ',' at the top level: `,'\nab` exhausted the memory; upstream yaml-cpp PR 1319),
+/// and so would any loop over HandleNextDocument. A second document that starts where the first
+/// did is that case: a syntax error at that character. Returns whether there is a document at all.
+bool check_single_document(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts events;
+  if (!parser.HandleNextDocument(events)) return false;
+  if (!parser.HandleNextDocument(events)) return true;
+  const YAML::Mark& second = events.starts.back();
+  if (events.starts.size() == 2 && events.starts[0].pos == second.pos) {
+    const std::size_t at = static_cast<std::size_t>(std::max(second.pos, 0));
+    throw InputError(location(origin, second),
+                     "YAML syntax error: unexpected '" +
+                         (at < text.size() ? text.substr(at, 1) : std::string("end of file")) +
+                         "' (not the start of a value)");
+  }
+  throw InputError(location(origin, second), "a second YAML document ('---'); a file holds exactly one document");
+}
+
 Value parse(std::string_view text, const std::string& origin) {
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
-    if (documents.size() > 1)
-      throw InputError(location(origin, documents[1].Mark()),
-                       "a second YAML document ('---'); a file holds exactly one document");
-    if (documents.empty()) {
+    const std::string whole(text);
+    if (!check_single_document(whole, origin)) {
       Value v;
       v.set_where(SourceLocation{origin, 1, 1});
       return v;
     }
     Budget budget;
-    return convert(documents[0], origin, budget);
+    return convert(YAML::Load(whole), origin, budget);
   } catch (const YAML::Exception& e) {
     throw InputError(location(origin, e.mark), "YAML syntax error: " + e.msg);
   }

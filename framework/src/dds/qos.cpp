@@ -92,7 +92,7 @@ Qos::Qos() : qos_(dds_create_qos()) {}
 Qos::Qos(const QosSpec& s) : Qos() {
   dds_qset_reliability(
       qos_, s.reliability == QosSpec::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
-      DDS_MSECS(100));
+      kMaxBlockingTime);
   if (s.history_depth == 0) {
     dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
   } else {
