@@ -57,7 +57,7 @@ TEST_P(FuzzTarget, SeedCorpusGivesACleanOutcome) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzTarget, ::testing::ValuesIn(target_names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 TEST(FuzzTargets, EveryTargetFileIsRegistered) {
   std::vector<std::string> files;
