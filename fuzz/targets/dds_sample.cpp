@@ -42,6 +42,7 @@ OSPREY_FUZZ_TARGET(dds_sample) {
       xcdr_version(static_cast<unsigned char>(input[1]), static_cast<unsigned char>(input[2]), big_endian);
   if (version == 0) return;
   std::vector<char> payload(input.begin() + 5, input.end());  // normalize works in place
+  payload.reserve(1);  // Cyclone's stream functions take non-null buffers, empty or not
   const std::uint32_t size = static_cast<std::uint32_t>(payload.size());
   const bool swap = big_endian != (DDSRT_ENDIAN == DDSRT_BIG_ENDIAN);
   const dds_topic_descriptor_t& desc = codec.descriptor();

@@ -56,8 +56,10 @@ TEST_P(FuzzTarget, SeedCorpusGivesACleanOutcome) {
   replay(GetParam(), dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzTarget, ::testing::ValuesIn(target_names()),
-                         [](const auto& info) { return info.param; });
+std::string target_name(const ::testing::TestParamInfo<std::string>& target) { return target.param; }
+
+// The generator runs when the tests are registered (after every target's static registration).
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzTarget, ::testing::ValuesIn(target_names()), target_name);
 
 TEST(FuzzTargets, EveryTargetFileIsRegistered) {
   std::vector<std::string> files;

@@ -166,19 +166,30 @@ Value convert(const YAML::Node& node, const std::string& origin, Budget& budget)
   return Value();
 }
 
-/// The start of each document the parser reads (nothing else: the node tree is built by YAML::Load).
-class DocumentStarts final : public YAML::EventHandler {
+/// Where each document's root node starts (nothing else: the node tree is built by YAML::Load).
+class DocumentRoots final : public YAML::EventHandler {
  public:
-  std::vector<YAML::Mark> starts;
-  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  std::vector<YAML::Mark> roots;
+  void OnDocumentStart(const YAML::Mark&) override { root_next_ = true; }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { node(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark);
+  }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark);
+  }
   void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (root_next_) roots.push_back(mark);
+    root_next_ = false;
+  }
+  bool root_next_ = false;
 };
 
 /// Refuses a text of more than one document. At most two documents are read: yaml-cpp 0.7's
@@ -189,11 +200,11 @@ class DocumentStarts final : public YAML::EventHandler {
 bool check_single_document(const std::string& text, const std::string& origin) {
   std::istringstream in(text);
   YAML::Parser parser(in);
-  DocumentStarts events;
+  DocumentRoots events;
   if (!parser.HandleNextDocument(events)) return false;
   if (!parser.HandleNextDocument(events)) return true;
-  const YAML::Mark& second = events.starts.back();
-  if (events.starts.size() == 2 && events.starts[0].pos == second.pos) {
+  const YAML::Mark second = events.roots.size() == 2 ? events.roots[1] : YAML::Mark::null_mark();
+  if (events.roots.size() == 2 && events.roots[0].pos == second.pos) {
     const std::size_t at = static_cast<std::size_t>(std::max(second.pos, 0));
     throw InputError(location(origin, second),
                      "YAML syntax error: unexpected '" +

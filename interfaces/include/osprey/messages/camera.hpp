@@ -55,6 +55,11 @@ inline CameraModel load_camera_model(const std::filesystem::path& file) {
   } catch (const cv::Exception& e) {
     throw InputError(name + ": not a valid OpenCV calibration file (" + e.err + ")");
   }
+  // fs[field] asserts (cv::Exception) on a document that is not a map (found by fuzz/targets/camera.cpp).
+  if (!fs.root().isMap())
+    throw InputError(name +
+                     ": a camera calibration must be a map with fields image_width, image_height, "
+                     "camera_matrix, distortion_coefficients");
   auto node = [&](const char* field) {
     cv::FileNode n = fs[field];
     if (n.empty() || n.isNone())
