@@ -9,6 +9,7 @@
 // fuzz-options: -max_len=4096
 #include <dds/ddsi/ddsi_cdrstream.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -41,16 +42,20 @@ OSPREY_FUZZ_TARGET(dds_sample) {
   const std::uint32_t version =
       xcdr_version(static_cast<unsigned char>(input[1]), static_cast<unsigned char>(input[2]), big_endian);
   if (version == 0) return;
-  std::vector<char> payload(input.begin() + 5, input.end());  // normalize works in place
-  payload.reserve(1);  // Cyclone's stream functions take non-null buffers, empty or not
-  const std::uint32_t size = static_cast<std::uint32_t>(payload.size());
+  // Normalize works in place. kSlack zero bytes follow the sample: Cyclone's defect below also
+  // byte-swaps (writes) past the end, which would corrupt the heap outside ASan's view.
+  constexpr std::size_t kSlack = 64;
+  const std::uint32_t size = static_cast<std::uint32_t>(input.size() - 5);
+  std::vector<char> payload(size + kSlack, 0);
+  std::copy(input.begin() + 5, input.end(), payload.begin());
   const bool swap = big_endian != (DDSRT_ENDIAN == DDSRT_BIG_ENDIAN);
   const dds_topic_descriptor_t& desc = codec.descriptor();
   std::uint32_t offset = 0;
   if (!dds_stream_normalize_data(payload.data(), &offset, size, swap, version, desc.m_ops)) return;
   // Cyclone 0.10.2 accepts an XCDR2 array of 8-byte values that runs past the end (offset > size;
-  // an Imu of 44..55 bytes for its 56) and dds_stream_read then reads beyond the buffer: a defect of
-  // Cyclone's, not of the codec (fuzz/README.md). Refused here as a correct normalize would.
+  // an Imu of 44..55 bytes for its 56), byte-swapping it in place when the sample is big-endian,
+  // and dds_stream_read then reads beyond the buffer: a defect of Cyclone's, not of the codec
+  // (fuzz/README.md). Refused here as a correct normalize would.
   if (offset > size) return;
   dds_istream_t is;
   dds_istream_init(&is, size, payload.data(), version);

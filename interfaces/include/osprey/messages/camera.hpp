@@ -77,9 +77,18 @@ inline CameraModel load_camera_model(const std::filesystem::path& file) {
     return v;
   };
   auto matrix = [&](const char* field) {
+    // The shape is checked before OpenCV allocates rows x cols (a mangled 'cols' asked for 48 GB:
+    // fuzz/targets/camera.cpp); the matrices read here are at most 16 x 16.
+    const cv::FileNode n = node(field);
+    const auto dimension = [&](const char* key) { return n[key].isInt() ? static_cast<int>(n[key]) : 0; };
+    if (!n.isMap() || dimension("rows") < 1 || dimension("rows") > 16 || dimension("cols") < 1 ||
+        dimension("cols") > 16 || !n["data"].isSeq() ||
+        n["data"].size() != static_cast<std::size_t>(dimension("rows") * dimension("cols")))
+      throw InputError(name + ": field '" + field +
+                       "' is not an !!opencv-matrix with rows and cols (1 to 16), dt and rows x cols data values");
     cv::Mat m;
     try {
-      node(field) >> m;
+      n >> m;
     } catch (const cv::Exception& e) {
       throw InputError(name + ": field '" + field + "' is not an !!opencv-matrix (" + e.err + ")");
     }
