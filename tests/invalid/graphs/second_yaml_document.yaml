@@ -1,4 +1,4 @@
-# expect: second_yaml_document.yaml:6:1: a second YAML document ('---')
+# expect: second_yaml_document.yaml:7:1: a second YAML document ('---')
 osprey: 1
 duration: 1
 nodes:
