@@ -1,6 +1,7 @@
 // osprey scenario FILE: M seeded randomized runs of one or more graph variants, in parallel
 // processes, tabulated from each run's summary.json (docs/scenarios.md). The runner is
 // osprey::scenario (framework/include/osprey/scenario/); this file is its command line.
+#include <atomic>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -9,6 +10,7 @@
 #include "numbers.hpp"
 #include "osprey/scenario/runner.hpp"
 #include "osprey/scenario/scenario.hpp"
+#include "stop_signals.hpp"
 
 namespace osprey::cli {
 namespace {
@@ -30,7 +32,19 @@ int scenario(const Args& a) {
   options.out = a.out.empty() ? fs::path("out") / s.name : fs::path(a.out);
   options.parallel = a.parallel;
   options.progress = &std::cerr;
+  // SIGINT or SIGTERM: no further run starts, the running ones get the signal and stop cleanly,
+  // and the tables cover the runs that started; exit 128 + the signal (a second one: at once).
+  std::atomic<int> stop{0};
+  StopSignals signals;
+  signals.attach([&stop](int signal_number) { stop.store(signal_number); });
+  options.stop = &stop;
   const scenario::ScenarioResult result = scenario::run_scenario(s, options, std::cout);
+  signals.attach(std::function<void(int)>());
+  if (result.stopped_by != 0) {
+    std::cerr << "scenario stopped by " << signal_name(result.stopped_by) << ": the tables cover the "
+              << result.jobs.size() << " run(s) that started\n";
+    return 128 + result.stopped_by;
+  }
   return result.without_summary() == 0 ? 0 : 1;
 }
 

@@ -66,14 +66,19 @@ void StopSignals::watch() {
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0 || byte == 0) return;
     std::lock_guard lock(mutex_);
-    if (runtime_) runtime_->request_stop("stopped by " + signal_name(byte));
+    if (on_signal_) on_signal_(byte);
   }
 }
 
 void StopSignals::attach(Runtime* runtime) {
+  if (!runtime) return attach(std::function<void(int)>());
+  attach([runtime](int signal_number) { runtime->request_stop("stopped by " + signal_name(signal_number)); });
+}
+
+void StopSignals::attach(std::function<void(int)> on_signal) {
   std::lock_guard lock(mutex_);
-  runtime_ = runtime;
-  if (runtime_ && first_signal.load() != 0) runtime_->request_stop("stopped by " + signal_name(first_signal.load()));
+  on_signal_ = std::move(on_signal);
+  if (on_signal_ && first_signal.load() != 0) on_signal_(first_signal.load());
 }
 
 int StopSignals::received() const { return first_signal.load(); }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <csignal>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,6 +29,9 @@ class StopSignals {
 
   /// The run a signal stops (nullptr: none). A signal that came before is passed on now.
   void attach(Runtime* runtime);
+  /// What a signal does (an empty function: nothing), called with its number on the watcher
+  /// thread. A signal that came before is passed on now.
+  void attach(std::function<void(int)> on_signal);
   /// The first signal received (SIGINT, SIGTERM), 0 if none.
   int received() const;
 
@@ -37,8 +41,8 @@ class StopSignals {
   int pipe_[2] = {-1, -1};
   struct sigaction old_int_ {};
   struct sigaction old_term_ {};
-  std::mutex mutex_;  // guards runtime_
-  Runtime* runtime_ = nullptr;
+  std::mutex mutex_;  // guards on_signal_
+  std::function<void(int)> on_signal_;
   std::thread watcher_;
 };
 

@@ -129,9 +129,53 @@ TEST(LogFaults, SigkillAtTwentySeededMomentsLeavesEveryLogReadableToItsLastFlush
       EXPECT_LE(last_s, run_time_s) << file;
       if (!log.rows.empty()) worst_gap_s = std::max(worst_gap_s, run_time_s - last_s);
     }
+    // osprey.log: whole lines only (its sink writes each line with one write(2)).
+    const std::string text = read_file(out / "osprey.log");
+    if (!text.empty()) {
+      EXPECT_EQ(text.back(), '\n');
+    }
   }
   RecordProperty("worst_gap_before_kill_s", std::to_string(worst_gap_s));
   std::cout << "rows end at most " << worst_gap_s << " s before the kill\n";
+}
+
+// `osprey scenario` stopped by a signal: no further run starts, the running ones get the signal
+// once (each writes its summary.json), the tables cover the runs that started, exit 128 + N.
+TEST(LogFaults, ASignalStopsAScenarioAndItsRunsCleanly) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    TempDir dir;
+    // The mock demo without recording, long enough (about 10 s of wall time each) to be stopped.
+    std::string graph = read_file(source_path("configs/graphs/demo_mock.yaml"));
+    graph.replace(graph.find("record: all"), 11, "record: []");
+    dir.write("demo.yaml", graph);
+    dir.write("stop.yaml",
+              "osprey_scenario: 1\nname: stop\nruns: 6\nseed: 1\nparallel: 2\n"
+              "duration: 15000\nvariants:\n  - {name: demo, graph: demo.yaml}\n");
+    const fs::path out = dir.path() / "out";
+    ChildProcess parent({OSPREY_CLI, "scenario", (dir.path() / "stop.yaml").string(), "--out", out.string()}, {},
+                        (dir.path() / "scenario.txt").string());
+    // Both first runs handle signals: `osprey run` installs its handlers before it opens
+    // osprey.log (and none has finished: about 10 s each).
+    wait_for_file(out / "runs" / "demo" / "0" / "osprey.log");
+    wait_for_file(out / "runs" / "demo" / "1" / "osprey.log");
+    std::this_thread::sleep_for(milliseconds(100));
+    parent.signal(sig);
+    const std::optional<int> exit_code = parent.wait(milliseconds(30000));
+    const std::string output = read_file(dir.path() / "scenario.txt");
+    ASSERT_TRUE(exit_code.has_value()) << output;
+    EXPECT_EQ(*exit_code, 128 + sig) << output;
+    EXPECT_NE(output.find("the tables cover the 2 run(s) that started"), std::string::npos) << output;
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(fs::exists(out / "runs" / "demo" / std::to_string(i)), i < 2) << i;
+    for (int i = 0; i < 2; ++i) {
+      const nlohmann::json summary = read_json(out / "runs" / "demo" / std::to_string(i) / "summary.json");
+      ASSERT_TRUE(summary.is_object()) << i;
+      const std::string reason = std::string("stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM");
+      EXPECT_EQ(summary["stop_reason"].get<std::string>().rfind(reason, 0), 0u) << summary["stop_reason"];
+    }
+    const std::string table = read_file(out / "results.csv");
+    EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;  // the header and two runs
+  }
 }
 
 /// `sh -c SCRIPT` in a user and mount namespace of its own (root there, able to mount a tmpfs);

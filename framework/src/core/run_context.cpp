@@ -1,6 +1,5 @@
 #include "run_context.hpp"
 
-#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <algorithm>
@@ -54,8 +53,10 @@ void open_log_sinks(Shared& shared, const RunOptions& options) {
       failure = "cannot create it: " + ec.message();
     } else {
       try {
-        auto file_sink =
-            std::make_shared<spdlog::sinks::basic_file_sink_mt>((options.output_dir / "osprey.log").string(), true);
+        // A write error is a log problem (reported once); the error handler runs on the logging
+        // thread and only queues the line.
+        auto file_sink = std::make_shared<LineFileSink>(options.output_dir / "osprey.log",
+                                                        [&shared](const std::string& m) { shared.log_problem(m); });
         file_sink->set_pattern("[%l] [%n] %v");
         shared.sinks.push_back(file_sink);
       } catch (const spdlog::spdlog_ex& e) {
@@ -63,7 +64,7 @@ void open_log_sinks(Shared& shared, const RunOptions& options) {
       }
     }
   }
-  shared.log_logger = std::make_shared<spdlog::logger>("logs", shared.sinks.begin(), shared.sinks.end());
+  shared.log_logger = shared.make_logger("logs");
   // A sink that fails while a problem is reported: recorded (log_problem logs only the first).
   shared.log_logger->set_error_handler([&shared](const std::string& m) { shared.log_problem(m); });
   if (!failure.empty()) {
@@ -123,7 +124,7 @@ ContextImpl::ContextImpl(std::string name, Shared& shared, spdlog::level::level_
       level_(level),
       rate_hz_(rate_hz),
       reports_(reports) {
-  auto logger = std::make_shared<spdlog::logger>(name_, shared.sinks.begin(), shared.sinks.end());
+  auto logger = shared.make_logger(name_);
   logger->set_level(level);
   // osprey.log on a full disk: reported once, and the node goes on (spdlog calls this instead of
   // throwing).

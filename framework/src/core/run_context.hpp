@@ -19,6 +19,7 @@
 #include "osprey/descriptor.hpp"
 #include "osprey/logger.hpp"
 #include "osprey/value.hpp"
+#include "text_log.hpp"
 
 namespace osprey {
 
@@ -51,6 +52,11 @@ struct Shared {
   bool output_failed = false;
   /// Reports the run's log problems ("logs" logger, on the run's sinks).
   std::shared_ptr<spdlog::logger> log_logger;
+  /// The thread that writes every logger's lines to `sinks` (declared after them: destroyed
+  /// first, it writes what is still queued while the sinks are there).
+  TextLog text_log;
+  /// A logger of this run named `name`: on `sinks`, queueing to `text_log` (never waits).
+  std::shared_ptr<spdlog::logger> make_logger(std::string name) { return text_log.make_logger(std::move(name), sinks); }
 
   /// A log that lost data (a file that cannot be written, rows not recorded): kept for run.json;
   /// the first one is logged when it happens. Repeats are dropped.

@@ -81,6 +81,7 @@ std::string run_result_to_json(const RunResult& r, const std::string& graph_name
   logs["rows_written"] = r.logs.rows_written;
   logs["rows_write_failed"] = r.logs.rows_write_failed;
   logs["rows_buffer_full"] = r.logs.rows_buffer_full;
+  logs["log_lines_dropped"] = r.logs.log_lines_dropped;
   logs["errors"] = r.logs.errors;
   j["logs"] = logs;
   if (!r.faults.empty()) j["faults"] = faults_to_json(r.faults);

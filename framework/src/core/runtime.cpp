@@ -137,7 +137,15 @@ void Runtime::Impl::finish_logs(RunResult& result) {
     logs.rows_write_failed = s.rows_write_failed;
     logs.rows_buffer_full = s.rows_buffer_full;
   }
-  shared.log_logger->flush();  // osprey.log's buffered lines; a failure becomes a problem
+  // Every line logged so far written and osprey.log synced; a failure becomes a problem.
+  shared.log_logger->flush();
+  if (!shared.text_log.drain()) shared.log_problem("the logging thread did not write its queued lines within 5 s");
+  logs.log_lines_dropped = shared.text_log.dropped();
+  if (logs.log_lines_dropped > 0)
+    shared.log_problem(std::to_string(logs.log_lines_dropped) + " text-log line(s) dropped: more than " +
+                       std::to_string(run::TextLog::kQueueLines) + " were waiting for the logging thread");
+  // A problem reported just now is logged too: wait for it.
+  shared.text_log.drain();
   logs.errors = shared.log_problems();
   const std::uint64_t lost = logs.rows_write_failed + logs.rows_buffer_full;
   logs.incomplete = shared.output_failed || lost > 0 || !logs.errors.empty();

@@ -23,7 +23,7 @@ std::int64_t system_now() {
 
 Deployment::Deployment(const ValidatedGraph& graph, run::NodeSet& nodes, run::Shared& shared, const RunOptions& options)
     : graph_(graph), shared_(shared), process_(options.process) {
-  auto logger = std::make_shared<spdlog::logger>("dds", shared.sinks.begin(), shared.sinks.end());
+  auto logger = shared.make_logger("dds");
   logger_ = logger;
   NetworkConfig config = network_config_or_loopback(options.dds_config);
   if (const auto& security = graph.spec.deploy->security) {

@@ -3,10 +3,12 @@
 #include "osprey/scenario/runner.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <ostream>
 #include <random>
@@ -70,8 +72,15 @@ pid_t spawn(Job& job) {
   const std::string log = (job.out / "stderr.txt").string();
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // A process group of its own: a terminal's SIGINT goes to the runner's group only, and the
+  // runner passes one signal on (a second one would make `osprey run` exit at once).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, job.args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, job.args[0].c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + job.args[0] + ": " + std::strerror(rc));
   return pid;
@@ -104,18 +113,29 @@ std::vector<Job> plan_jobs(const Scenario& s, const fs::path& out, const fs::pat
   return jobs;
 }
 
-std::vector<int> run_jobs(std::vector<Job>& jobs, int parallel, std::ostream* progress) {
+std::vector<int> run_jobs(std::vector<Job>& jobs, int parallel, std::ostream* progress, const std::atomic<int>* stop) {
   const std::size_t limit = static_cast<std::size_t>(std::max(1, parallel));
   std::size_t next = 0, done = 0;
   std::map<pid_t, std::size_t> running;
   std::vector<int> exit_codes(jobs.size(), -1);
-  while (done < jobs.size()) {
-    while (running.size() < limit && next < jobs.size()) {
+  int passed_on = 0;  // the stop signal, once sent to the running jobs
+  const auto stop_signal = [stop] { return stop ? stop->load() : 0; };
+  while (done < next || (next < jobs.size() && stop_signal() == 0)) {
+    while (running.size() < limit && next < jobs.size() && stop_signal() == 0) {
       running[spawn(jobs[next])] = next;
       ++next;
     }
+    if (const int sig = stop_signal(); sig != 0 && passed_on == 0) {
+      passed_on = sig;
+      for (const auto& [pid, index] : running) ::kill(pid, sig);
+    }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    // Without a stop to watch, wait; with one, look every 20 ms.
+    const pid_t pid = waitpid(-1, &status, stop ? WNOHANG : 0);
+    if (pid == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
     if (pid < 0) break;
     auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -125,6 +145,14 @@ std::vector<int> run_jobs(std::vector<Job>& jobs, int parallel, std::ostream* pr
     if (progress) *progress << "\r  " << done << "/" << jobs.size() << " runs finished" << std::flush;
   }
   if (progress) *progress << "\n";
+  if (next < jobs.size()) {  // stopped: the jobs that never started are not part of the result
+    for (std::size_t i = next; i < jobs.size(); ++i) {
+      std::error_code ignored;
+      fs::remove_all(jobs[i].out, ignored);
+    }
+    jobs.resize(next);
+    exit_codes.resize(next);
+  }
   return exit_codes;
 }
 
@@ -145,7 +173,8 @@ ScenarioResult run_scenario(const Scenario& s, const RunOptions& options, std::o
     *options.progress << "scenario " << s.name << ": " << result.jobs.size() << " runs (" << s.runs << " x "
                       << s.variants.size() << " variants) on " << parallel << " processes -> " << result.out.string()
                       << "\n";
-  result.exit_codes = run_jobs(result.jobs, parallel, options.progress);
+  result.exit_codes = run_jobs(result.jobs, parallel, options.progress, options.stop);
+  result.stopped_by = options.stop ? options.stop->load() : 0;
   result.variants = tabulate(s, result.jobs, result.exit_codes, result.out);
   write_tables(s, result.variants, result.out, report);
   return result;

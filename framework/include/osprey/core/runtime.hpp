@@ -58,6 +58,7 @@ struct LogReport {
   std::uint64_t rows_written = 0;       ///< recorded CSV rows on disk
   std::uint64_t rows_write_failed = 0;  ///< rows lost to a file that could not be written
   std::uint64_t rows_buffer_full = 0;   ///< rows dropped because the recorder's writer fell behind
+  std::uint64_t log_lines_dropped = 0;  ///< text-log lines dropped because the logging thread fell behind
   /// Every problem, in order; the first write error was reported when it happened.
   std::vector<std::string> errors;
 };

@@ -2,6 +2,7 @@
 // parallel processes, and tabulate their summary.json files (docs/scenarios.md).
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
@@ -43,6 +44,8 @@ struct ScenarioResult {
 
   /// Runs without a summary, over all variants: nonzero makes `osprey scenario` exit 1.
   int without_summary() const;
+  /// The signal that stopped the scenario (RunOptions::stop), 0 if it ran to its end.
+  int stopped_by = 0;
 };
 
 struct RunOptions {
@@ -50,15 +53,22 @@ struct RunOptions {
   std::filesystem::path out;         ///< output folder (created)
   int parallel = 0;                  ///< processes; 0: the scenario's, else the core count
   std::ostream* progress = nullptr;  ///< progress lines ("3/8 runs finished"), or none
+  /// When it becomes nonzero (a signal number: `osprey scenario` sets it on SIGINT or SIGTERM),
+  /// no further run starts and every running one is sent that signal (each stops cleanly and
+  /// writes its summary.json); the tables cover the runs that started. nullptr: never.
+  const std::atomic<int>* stop = nullptr;
 };
 
 /// The jobs of a scenario: run i of every variant sees the same draws, from a generator seeded by
 /// seed + i, and graph seed seed + i. Creates each job's folder under `out`/runs.
 std::vector<Job> plan_jobs(const Scenario& s, const std::filesystem::path& out,
                            const std::filesystem::path& executable);
-/// Runs the jobs, at most `parallel` at a time, each with stdout and stderr to its stderr.txt;
-/// returns the exit codes.
-std::vector<int> run_jobs(std::vector<Job>& jobs, int parallel, std::ostream* progress);
+/// Runs the jobs, at most `parallel` at a time, each with stdout and stderr to its stderr.txt and
+/// in a process group of its own (a terminal's Ctrl-C reaches only the runner, which passes it on
+/// once); returns the exit codes. On `stop` (RunOptions::stop) the jobs not started are removed
+/// from `jobs` (and their folders), so the result covers the started ones.
+std::vector<int> run_jobs(std::vector<Job>& jobs, int parallel, std::ostream* progress,
+                          const std::atomic<int>* stop = nullptr);
 /// Reads every job's summary.json into per-variant stats and writes `out`/results.csv (one row
 /// per run).
 std::vector<VariantStats> tabulate(const Scenario& s, const std::vector<Job>& jobs, const std::vector<int>& exit_codes,
