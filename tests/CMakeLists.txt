@@ -63,6 +63,8 @@ target_link_libraries(osprey_link_emulator PRIVATE osprey_compile_options)
 file(GLOB OSPREY_DDS_MISSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_mission_*_test.cpp)
 add_executable(osprey_dds_mission_tests ${OSPREY_DDS_MISSION_TEST_SOURCES})
 target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_compile_options GTest::gtest_main nlohmann_json::nlohmann_json)
+# The secured mission's intruders (tests/dds/intruder.hpp) are DDS participants of the test itself.
+target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_framework CycloneDDS::ddsc)
 target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            OSPREY_CLI="$<TARGET_FILE:osprey>" OSPREY_LINK_EMULATOR="$<TARGET_FILE:osprey_link_emulator>"
                            $<$<BOOL:${OSPREY_SANITIZE}>:OSPREY_SANITIZE_BUILD>)

@@ -59,9 +59,10 @@ std::string deployment_text(const ValidatedGraph& g) {
   for (const Bridge& b : g.bridges)
     out += "    " + b.connection.from.str() + " (" + b.from_process + ") -> " + b.connection.to.str() + " (" +
            b.to_process + "): " + b.topic + " [" + b.type + "; " + dds::to_string(b.connection.qos) + "]\n";
-  out += "  heartbeats every " + format_significant(d.failsafe.heartbeat_period_s) + " s on " +
-         dds::link_topic(g.spec.name, d.vehicle_id) + ", a peer is lost after " +
-         format_significant(d.failsafe.timeout_s) + " s\n";
+  out += "  heartbeats every " + format_significant(d.failsafe.heartbeat_period_s) +
+         " s, one topic per process, a peer is lost after " + format_significant(d.failsafe.timeout_s) + " s\n";
+  for (const auto& [process, nodes] : d.processes)
+    out += "    process '" + process + "': " + dds::link_topic(g.spec.name, d.vehicle_id, process) + "\n";
   if (!d.clock.empty()) out += "  clock: process '" + d.clock + "' (the others adopt it)\n";
   if (!d.failsafe.node.empty()) out += "  failsafe: node '" + d.failsafe.node + "', action " + d.failsafe.action + "\n";
   if (d.security)

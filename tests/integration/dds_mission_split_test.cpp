@@ -11,7 +11,9 @@
 
 #include "../dds/dds_test_support.hpp"
 #include "../dds/deployed_mission.hpp"
+#include "../dds/intruder.hpp"
 #include "../dds/security_files.hpp"
+#include "osprey/messages/mission.hpp"
 
 namespace osprey::test {
 namespace {
@@ -49,17 +51,51 @@ TEST(DdsMissionSplit, GroundAndAirProcessesPickAndPlaceLikeOneProcess) {
 }
 
 // The same mission under DDS Security (tests/dds/graphs/secure_split.yaml, docs/security.md):
-// identities, governance and permissions from `scripts/osprey-dev certs` (valid one day).
-TEST(DdsMissionSplit, SecuredGroundAndAirPickAndPlace) {
+// identities, governance and permissions from `scripts/osprey-dev certs` (valid one day). While it
+// flies, four intruders send the vehicle "mission finished" (MissionCommand 2, which ends the
+// vehicle's run) on the mission's command topic to it: no identity, an identity of another CA, a
+// valid identity whose permissions lack the topic, and that identity with permissions of its own
+// making (signed by another permissions CA). The vehicle acts on none of them (it flies the
+// mission to the end, and ends on the ground's command) and logs each refusal it sees.
+TEST(DdsMissionSplit, SecuredGroundAndAirPickAndPlaceWhileIntrudersCommandTheVehicle) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
   const std::string graph = std::string(OSPREY_SOURCE_DIR) + "/tests/dds/graphs/secure_split.yaml";
-  TempDir certs;
-  auto env = deploy_env(kDomainMissionSecure, unique_vehicle("secure"));
-  env.push_back("OSPREY_SECURITY_DIR=" + certs.path().string());
-  const CommandResult made = make_security_files(graph, certs.path(), env);
+  TempDir dir;
+  const auto certs = dir.path() / "certs", rogue = dir.path() / "rogue", forged = dir.path() / "forged";
+  const std::string vehicle = unique_vehicle("secure");
+  auto env = deploy_env(kDomainMissionSecure, vehicle);
+  env.push_back("OSPREY_SECURITY_DIR=" + certs.string());
+  const CommandResult made = make_security_files(graph, certs, env, "--observer observer");
   ASSERT_EQ(made.exit_code, 0) << made.output;
+  auto rogue_env = env;
+  rogue_env.back() = "OSPREY_SECURITY_DIR=" + rogue.string();
+  const CommandResult other = make_security_files(graph, rogue, rogue_env);
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  const std::string command_topic = "osprey/sim_pick_and_place_split_secure/" + vehicle + "/mission/vehicle_command";
+  const CommandResult forging = forge_permissions(certs, rogue, "observer", {command_topic}, forged);
+  ASSERT_EQ(forging.exit_code, 0) << forging.output;
+
   DeployedProcess air("air", env, {}, {}, graph);
   DeployedProcess ground("ground", env, {}, {}, graph);
+  ASSERT_TRUE(ground.wait_for_log("adopted the clock of process 'air'", 60s)) << ground.log() << air.log();
+  msg::MissionCommand finished;
+  finished.command = msg::MissionCommand::kFinished;
+  dds::QosSpec qos;
+  qos.history_depth = 8;
+  const auto attack = [&](const std::optional<dds::SecurityFiles>& identity) {
+    return intrude(kDomainMissionSecure, command_topic, identity, finished, qos, 2s, 20);
+  };
+  const Intrusion plain = attack(std::nullopt);
+  const Intrusion other_ca = attack(dds::identity_files(rogue, "ground"));
+  const Intrusion observer = attack(dds::identity_files(certs, "observer"));
+  const Intrusion lying = attack(dds::identity_files(forged, "observer"));
+  EXPECT_EQ(plain.matched, 0u);
+  EXPECT_EQ(other_ca.matched, 0u);
+  EXPECT_FALSE(observer.writer_created);
+  EXPECT_NE(observer.refusal.find("dds_create_writer"), std::string::npos) << observer.refusal;
+  EXPECT_TRUE(lying.writer_created) << lying.refusal;
+  EXPECT_EQ(lying.matched, 0u);
+
   ASSERT_EQ(ground.wait(60s), 0) << ground.log();
   ASSERT_EQ(air.wait(20s), 0) << air.log();
   const auto g = ground.summary(), a = air.summary();
@@ -68,17 +104,23 @@ TEST(DdsMissionSplit, SecuredGroundAndAirPickAndPlace) {
   EXPECT_LT(g["placement_error_m"].get<double>(), 0.05);
   EXPECT_EQ(g["stop_reason"], "mission: mission complete");
   EXPECT_EQ(g["link"]["air"]["losses"], 0) << g.dump(2);
+  // The vehicle ended on the ground's command after the object lay on the pad, never before.
   EXPECT_EQ(a["stop_reason"], "failsafe: the mission ended (command 2 from the ground)") << a.dump(2);
   EXPECT_EQ(a["failsafe_holds"], 0);
+  EXPECT_EQ(a["object_held"], false);
   EXPECT_LT(a["object_distance_to_place"].get<double>(), 0.05);
   EXPECT_NE(air.log().find("DDS Security (encrypt): identity 'air'"), std::string::npos) << air.log();
   EXPECT_NE(ground.log().find("DDS Security (encrypt): identity 'ground'"), std::string::npos) << ground.log();
+  // The vehicle's log names the refusals it saw: the unauthenticated participant, the other CA's
+  // identity (when the vehicle validates its certificate first) and the forged permissions.
+  EXPECT_NE(air.log().find("it is not authenticated (no identity"), std::string::npos) << air.log();
+  EXPECT_NE(air.log().find("its permissions document does not verify"), std::string::npos) << air.log();
   // The resume command of a secured deployment needs the ground's identity.
-  CommandResult refused = run_shell("env OSPREY_SECURITY_DIR=" + certs.path().string() + " " + OSPREY_CLI +
+  CommandResult refused = run_shell("env OSPREY_SECURITY_DIR=" + certs.string() + " " + OSPREY_CLI +
                                     " mission resume " + graph + " --wait 1");
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   EXPECT_NE(refused.output.find("give --identity DIR/NAME"), std::string::npos) << refused.output;
-  EXPECT_NE(refused.output.find(certs.path().string() + "/ground"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find(certs.string() + "/ground"), std::string::npos) << refused.output;
 }
 
 TEST(DdsMissionSplit, KilledGroundHoldsOnBoardAndARestartedGroundResumes) {

@@ -13,8 +13,10 @@
 
 #include "../dds/child_process.hpp"
 #include "../dds/dds_test_support.hpp"
+#include "../dds/intruder.hpp"
 #include "../dds/security_files.hpp"
 #include "osprey/dds/error.hpp"
+#include "osprey/dds/heartbeat.hpp"
 #include "osprey/dds/message_endpoint.hpp"
 #include "osprey/dds/security.hpp"
 #include "osprey/messages/vector.hpp"
@@ -32,9 +34,12 @@ struct SecuredDeployment {
   test::TempDir dir;
   std::string vehicle;
   std::vector<std::string> env;
-  std::filesystem::path certs, rogue;
+  std::filesystem::path certs, rogue, forged;
   explicit SecuredDeployment(const std::string& name)
-      : vehicle(test::unique_vehicle(name)), certs(dir.path() / "certs"), rogue(dir.path() / "rogue") {
+      : vehicle(test::unique_vehicle(name)),
+        certs(dir.path() / "certs"),
+        rogue(dir.path() / "rogue"),
+        forged(dir.path() / "forged") {
     env = {"OSPREY_DDS_TEST_VEHICLE=" + vehicle, "OSPREY_DDS_TEST_SECURITY=" + certs.string(),
            "OSPREY_DDS_TEST_DOMAIN=" + std::to_string(test::kDomainSecurity)};
   }
@@ -45,6 +50,9 @@ struct SecuredDeployment {
     rogue_env[1] = "OSPREY_DDS_TEST_SECURITY=" + rogue.string();
     const auto other = test::make_security_files(kGraph, rogue, rogue_env);
     ASSERT_EQ(other.exit_code, 0) << other.output;
+    // The observer (real identity, may write nothing) with permissions of its own making.
+    const auto made_forged = test::forge_permissions(certs, rogue, "observer", {topic(), heartbeat("air")}, forged);
+    ASSERT_EQ(made_forged.exit_code, 0) << made_forged.output;
   }
   test::CommandResult check() const {
     std::string cmd = "env";
@@ -52,6 +60,9 @@ struct SecuredDeployment {
     return test::run_shell(cmd + " " + OSPREY_CLI + " check " + kGraph);
   }
   std::string topic() const { return "osprey/dds_secure_two_process/" + vehicle + "/source/out"; }
+  std::string heartbeat(const std::string& process) const {
+    return "osprey/dds_secure_two_process/" + vehicle + "/_link/" + process;
+  }
 };
 
 struct Process {
@@ -68,25 +79,24 @@ struct Process {
   nlohmann::json result() const { return nlohmann::json::parse(test::read_file(dir.path() / "run.json")); }
 };
 
-/// Writes 50 vectors of 9.0 on `topic` as identity `identity` (none: an unsecured participant),
-/// after waiting up to 2 s for the vehicle's reader; returns the readers it matched.
-std::uint32_t intrude(const std::string& topic, const std::optional<dds::SecurityFiles>& identity) {
-  dds::NetworkConfig config = dds::loopback_config();
-  config.security = identity;
-  const dds::Participant participant(test::kDomainSecurity, config);
+/// 50 vectors of 9.0 on `topic` as `identity` (none: an unsecured participant), after waiting up to
+/// 2 s for the vehicle's reader.
+test::Intrusion intrude(const std::string& topic, const std::optional<dds::SecurityFiles>& identity) {
   dds::QosSpec qos;
   qos.history_depth = 10;
-  const dds::MessageWriter writer(participant, topic, msg::Vector::kTypeName, qos);
-  writer.writer().wait_for_readers(1, 2s);
-  const std::uint32_t matched = writer.writer().matched_readers();
   msg::Vector v;
   v.data = {9.0, 9.0, 9.0};
-  for (int i = 0; i < 50; ++i) {
-    v.stamp = i;
-    writer.write(&v);
-    std::this_thread::sleep_for(2ms);
+  return test::intrude(test::kDomainSecurity, topic, identity, v, qos, 2s);
+}
+
+/// Polls `log` until it contains `text`.
+bool wait_for(const std::function<std::string()>& log, const std::string& text, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (log().find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(20ms);
   }
-  return matched;
+  return false;
 }
 
 TEST(DdsSecurity, SecuredProcessesExchangeMessagesAndIntrudersReachNothing) {
@@ -97,28 +107,100 @@ TEST(DdsSecurity, SecuredProcessesExchangeMessagesAndIntrudersReachNothing) {
   EXPECT_NE(checked.output.find("security: encrypt"), std::string::npos) << checked.output;
   Process air("air", d.env);
   Process ground("ground", d.env);
+  ASSERT_TRUE(wait_for([&] { return air.log(); }, "-> sink.in", 20s)) << air.log();
   // No identity, and an identity of another CA: never authenticated, so never matched.
-  EXPECT_EQ(intrude(d.topic(), std::nullopt), 0u);
-  EXPECT_EQ(intrude(d.topic(), dds::identity_files(d.rogue, "ground")), 0u);
+  EXPECT_EQ(intrude(d.topic(), std::nullopt).matched, 0u);
+  EXPECT_EQ(intrude(d.topic(), dds::identity_files(d.rogue, "ground")).matched, 0u);
   // A valid identity whose permissions do not grant the topic: its own participant refuses the
-  // writer, and the vehicle would refuse the remote writer the same way.
-  try {
-    intrude(d.topic(), dds::identity_files(d.certs, "observer"));
-    ADD_FAILURE() << "a writer without the permission was created";
-  } catch (const dds::DdsError& e) {
-    EXPECT_NE(std::string(e.what()).find("dds_create_writer"), std::string::npos) << e.what();
-  }
+  // writer.
+  const test::Intrusion observer = intrude(d.topic(), dds::identity_files(d.certs, "observer"));
+  EXPECT_FALSE(observer.writer_created);
+  EXPECT_NE(observer.refusal.find("dds_create_writer"), std::string::npos) << observer.refusal;
+  // The same identity lying about its permissions (it grants itself the topic, signed by another
+  // permissions CA): its participant writes, the vehicle never matches it.
+  const test::Intrusion forged = intrude(d.topic(), dds::identity_files(d.forged, "observer"));
+  EXPECT_TRUE(forged.writer_created) << forged.refusal;
+  EXPECT_EQ(forged.matched, 0u);
   ASSERT_EQ(air.wait(), 0) << air.log();
   ASSERT_EQ(ground.wait(), 0) << ground.log();
   const auto a = air.result(), g = ground.result();
   const auto received = a["reports"]["dds"][d.topic()]["received"].get<int>();
   EXPECT_GE(received, 20) << a.dump(2);
-  // Every sample the vehicle took came from the ground, and the last was the ground's 1.0.
+  // Every sample the vehicle took came from the ground, and the last was the ground's 1.0: it never
+  // acted on an intruder's 9.0.
   EXPECT_LE(received, g["reports"]["dds"][d.topic()]["written"].get<int>()) << a.dump(2) << g.dump(2);
   EXPECT_EQ(a["reports"]["sink"]["last"], nlohmann::json::parse("[1.0, 1.0, 1.0]"));
   EXPECT_NE(air.log().find("DDS Security (encrypt): identity 'air'"), std::string::npos) << air.log();
-  // The vehicle logs (Cyclone's message) the handshake it refused to the other CA's identity.
+  // The vehicle logs each refusal: the unauthenticated participant (osprey, from Cyclone's
+  // discovery trace), the other CA's identity and the forged permissions (Cyclone, and osprey).
+  EXPECT_NE(air.log().find("it is not authenticated (no identity"), std::string::npos) << air.log();
   EXPECT_NE(air.log().find("handshake reply failed: Certificate not valid"), std::string::npos) << air.log();
+  EXPECT_NE(air.log().find("refused a participant's identity (handshake failed, it is never matched)"),
+            std::string::npos)
+      << air.log();
+  EXPECT_NE(air.log().find("its permissions document does not verify with this process's permissions CA"),
+            std::string::npos)
+      << air.log();
+}
+
+// Heartbeats are per process (osprey/<graph>/<vehicle>/_link/<process>): the permissions let each
+// process write its own topic only, and a heartbeat on a process's topic under another name counts
+// for no one.
+TEST(DdsSecurity, AProcessCannotSendAnothersHeartbeat) {
+  SecuredDeployment d("heartbeat");
+  ASSERT_NO_FATAL_FAILURE(d.make_files());
+  // Each process publishes its own heartbeat topic only (osprey deploy-topics, which the
+  // permissions come from).
+  std::string cmd = "env";
+  for (const auto& e : d.env) cmd += " '" + e + "'";
+  const auto listing = test::run_shell(cmd + " " + OSPREY_CLI + " deploy-topics " + kGraph);
+  ASSERT_EQ(listing.exit_code, 0) << listing.output;
+  const auto air_at = listing.output.find("process air\n"), ground_at = listing.output.find("process ground\n");
+  ASSERT_NE(air_at, std::string::npos) << listing.output;
+  ASSERT_NE(ground_at, std::string::npos) << listing.output;
+  const auto section = [&](std::size_t at) {
+    const auto next = listing.output.find("process ", at + 1);
+    return listing.output.substr(at, next == std::string::npos ? std::string::npos : next - at);
+  };
+  EXPECT_NE(section(air_at).find("publish " + d.heartbeat("air") + "\n"), std::string::npos) << listing.output;
+  EXPECT_EQ(section(air_at).find("publish " + d.heartbeat("ground")), std::string::npos) << listing.output;
+  EXPECT_NE(section(ground_at).find("publish " + d.heartbeat("ground") + "\n"), std::string::npos) << listing.output;
+  EXPECT_EQ(section(ground_at).find("publish " + d.heartbeat("air")), std::string::npos) << listing.output;
+  Process air("air", d.env);
+  Process ground("ground", d.env);
+  ASSERT_TRUE(wait_for([&] { return ground.log(); }, "-> DDS topic", 20s)) << ground.log();
+  dds::QosSpec qos;
+  qos.reliability = dds::QosSpec::Reliability::kBestEffort;
+  qos.history_depth = 1;
+  dds::Heartbeat h;
+  h.process = "air";
+  // The ground's own identity may not write the air's heartbeat topic: refused by its participant.
+  const test::Intrusion own = test::intrude(test::kDomainSecurity, d.heartbeat("air"),
+                                            dds::identity_files(d.certs, "ground"), h, qos, 2s);
+  EXPECT_FALSE(own.writer_created);
+  EXPECT_NE(own.refusal.find("dds_create_writer"), std::string::npos) << own.refusal;
+  // An identity whose permissions (signed by another permissions CA) grant it the air's topic:
+  // the ground never matches it.
+  const test::Intrusion forged = test::intrude(test::kDomainSecurity, d.heartbeat("air"),
+                                               dds::identity_files(d.forged, "observer"), h, qos, 2s);
+  EXPECT_TRUE(forged.writer_created) << forged.refusal;
+  EXPECT_EQ(forged.matched, 0u);
+  // The ground's identity on its own topic, claiming to be the air: DDS lets it write, the air's
+  // link monitor drops it and says so.
+  const test::Intrusion claim = test::intrude(test::kDomainSecurity, d.heartbeat("ground"),
+                                              dds::identity_files(d.certs, "ground"), h, qos, 5s);
+  EXPECT_TRUE(claim.writer_created) << claim.refusal;
+  EXPECT_EQ(claim.matched, 1u);
+  ASSERT_EQ(air.wait(), 0) << air.log();
+  ASSERT_EQ(ground.wait(), 0) << ground.log();
+  const auto a = air.result(), g = ground.result();
+  EXPECT_NE(air.log().find("dropped a heartbeat claiming process 'air' on the heartbeat topic of process 'ground'"),
+            std::string::npos)
+      << air.log();
+  EXPECT_GT(a["reports"]["dds"]["link"]["ground"]["impostor_heartbeats"].get<int>(), 0) << a.dump(2);
+  EXPECT_GT(g["reports"]["dds"]["link"]["air"]["heartbeats"].get<int>(), 0) << g.dump(2);
+  EXPECT_FALSE(g["reports"]["dds"]["link"]["air"].contains("impostor_heartbeats")) << g.dump(2);
+  EXPECT_NE(ground.log().find("its permissions document does not verify"), std::string::npos) << ground.log();
 }
 
 // The control for the test above: the same intrusion under the ground's own identity reaches the
@@ -128,7 +210,7 @@ TEST(DdsSecurity, TheGroundsOwnIdentityDoesReachTheVehicle) {
   ASSERT_NO_FATAL_FAILURE(d.make_files());
   Process air("air", d.env);
   Process ground("ground", d.env);
-  EXPECT_EQ(intrude(d.topic(), dds::identity_files(d.certs, "ground")), 1u);
+  EXPECT_EQ(intrude(d.topic(), dds::identity_files(d.certs, "ground")).matched, 1u);
   ASSERT_EQ(air.wait(), 0) << air.log();
   ASSERT_EQ(ground.wait(), 0) << ground.log();
   const auto a = air.result(), g = ground.result();
@@ -217,6 +299,15 @@ TEST(DdsSecurity, CheckNamesEachBrokenFile) {
         });
       },
       "grant 'ground' does not allow publishing '" + d.topic() + "', which it writes");
+  // Heartbeats are per process: a grant that lets the ground send the air's is refused.
+  expect_check_refuses(
+      d,
+      [&](const auto& dir) {
+        resign_ground(dir, [&](std::string& xml) {
+          xml.insert(xml.find("<topics>") + std::string("<topics>").size(), "<topic>" + d.heartbeat("air") + "</topic>");
+        });
+      },
+      "allows publishing '" + d.heartbeat("air") + "', which only another process of the deployment writes");
 }
 
 }  // namespace

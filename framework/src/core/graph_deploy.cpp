@@ -113,13 +113,14 @@ std::vector<ProcessTopics> deploy_topics(const ValidatedGraph& g) {
   std::vector<ProcessTopics> out;
   if (!g.spec.deploy) return out;
   const DeploySpec& d = *g.spec.deploy;
-  const std::string heartbeat = dds::link_topic(g.spec.name, d.vehicle_id);
   const std::string command = dds::mission_command_topic(g.spec.name, d.vehicle_id);
-  std::set<std::string> every = {heartbeat};
+  std::set<std::string> every;
+  for (const auto& [process, members] : d.processes) every.insert(dds::link_topic(g.spec.name, d.vehicle_id, process));
   if (d.failsafe.command) every.insert(command);
   for (const Bridge& b : g.bridges) every.insert(b.topic);
   for (const auto& [process, members] : d.processes) {
-    std::set<std::string> publish = {heartbeat};
+    // A process's heartbeats go on its own topic, which no other process may write.
+    std::set<std::string> publish = {dds::link_topic(g.spec.name, d.vehicle_id, process)};
     for (const Bridge& b : g.bridges)
       if (b.from_process == process) publish.insert(b.topic);
     // The resume command comes from the operator of the process that runs its node, under that

@@ -29,6 +29,7 @@ Deployment::Deployment(const ValidatedGraph& graph, run::NodeSet& nodes, run::Sh
   if (const auto& security = graph.spec.deploy->security) {
     config.security = identity_files(security->dir, process_);
     logger_->info("DDS Security ({}): identity '{}' of {}", security->protection, process_, security->dir.string());
+    security_events_ = std::make_unique<SecurityEventLog>([logger](const std::string& e) { logger->warn("{}", e); });
   }
   run::Shared* s = &shared;
   bridges_ = std::make_unique<BridgeSet>(
@@ -47,14 +48,17 @@ Deployment::~Deployment() = default;
 void Deployment::add_link_monitor(run::NodeSet& nodes) {
   const DeploySpec& deploy = *graph_.spec.deploy;
   LinkMonitor::Options link;
-  link.topic = link_topic(graph_.spec.name, deploy.vehicle_id);
+  link.topic = link_topic(graph_.spec.name, deploy.vehicle_id, process_);
   link.process = process_;
+  for (const auto& [name, members] : deploy.processes)
+    if (name != process_) link.peer_topics.emplace(name, link_topic(graph_.spec.name, deploy.vehicle_id, name));
   link.timeout_s = deploy.failsafe.timeout_s;
   link.period_s = deploy.failsafe.heartbeat_period_s;
   auto logger = logger_;
   LinkMonitor& monitor = bridges_->add_link_monitor(link, [logger](const std::string& i) { logger->info("{}", i); });
   logger_->info("heartbeats on DDS topic {} every {} s, peers lost after {} s", link.topic, link.period_s,
                 link.timeout_s);
+  for (const auto& [name, topic] : link.peer_topics) logger_->info("heartbeats of '{}' on DDS topic {}", name, topic);
   // A link input gets the heartbeats of the processes its node exchanges messages with (all
   // others if it exchanges none): a third process must not keep a lost vehicle's link fresh.
   const auto watch = [&](InputBase& in, const std::string& node, const std::string& what) {

@@ -12,6 +12,7 @@
 #include "../core/node_set.hpp"
 #include "../core/run_context.hpp"
 #include "bridge_set.hpp"
+#include "security_events.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/runtime.hpp"
 #include "osprey/value.hpp"
@@ -52,6 +53,7 @@ class Deployment {
   run::Shared& shared_;
   std::string process_;
   std::shared_ptr<spdlog::logger> logger_;
+  std::unique_ptr<SecurityEventLog> security_events_;  // before bridges_: outlives the participant
   std::unique_ptr<BridgeSet> bridges_;
 };
 

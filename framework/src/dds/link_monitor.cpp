@@ -41,9 +41,10 @@ LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log in
       info_(std::move(info)),
       warn_(std::move(warn)),
       writer_(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos()) {
-  reader_ = std::make_unique<MessageReader>(
-      participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos(), IncompatibleQosHandler{},
-      [this](std::shared_ptr<const void> m) { on_heartbeat(*static_cast<const Heartbeat*>(m.get())); });
+  for (const auto& [peer, topic] : options_.peer_topics)
+    readers_.push_back(std::make_unique<MessageReader>(
+        participant, topic, Heartbeat::kTypeName, heartbeat_qos(), IncompatibleQosHandler{},
+        [this, peer = peer](std::shared_ptr<const void> m) { on_heartbeat(peer, *static_cast<const Heartbeat*>(m.get())); }));
 }
 
 LinkMonitor::~LinkMonitor() {
@@ -53,7 +54,7 @@ LinkMonitor::~LinkMonitor() {
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
-  reader_.reset();  // no listener calls after this
+  readers_.clear();  // no listener calls after this
 }
 
 void LinkMonitor::add_link_input(InputBase& input, std::vector<std::string> peers) {
@@ -66,8 +67,21 @@ void LinkMonitor::follow_status(OutputBase& status) {
   status.add_tap(*status_tap_);
 }
 
-void LinkMonitor::on_heartbeat(const Heartbeat& h) {
-  if (h.process == options_.process) return;
+void LinkMonitor::on_heartbeat(const std::string& topic_process, const Heartbeat& h) {
+  if (h.process != topic_process) {
+    // Only `topic_process` may write its topic (under DDS Security its permissions say so): a
+    // heartbeat there under another name is an impostor's, and never counts for that name.
+    std::uint64_t seen = 0;
+    {
+      std::lock_guard lock(mutex_);
+      seen = ++impostors_[topic_process];
+    }
+    if (seen == 1 && warn_)
+      warn_("dropped a heartbeat claiming process '" + h.process + "' on the heartbeat topic of process '" +
+            topic_process + "' (" + options_.peer_topics.at(topic_process) + "): a heartbeat counts only on its " +
+            "own process's topic");
+    return;
+  }
   const auto now = SteadyClock::now();
   bool came_up = false;
   {
@@ -187,6 +201,8 @@ Value LinkMonitor::report() const {
     e.set("heartbeats", Value::from_int(static_cast<std::int64_t>(p.heartbeats)));
     e.set("losses", Value::from_int(static_cast<std::int64_t>(p.losses)));
     e.set("last_heartbeat_age_s", Value::from_double(std::chrono::duration<double>(t - p.last_seen).count()));
+    if (auto it = impostors_.find(name); it != impostors_.end())
+      e.set("impostor_heartbeats", Value::from_int(static_cast<std::int64_t>(it->second)));
     r.set(name, std::move(e));
   }
   return r;

@@ -1,5 +1,8 @@
 // Liveliness between the processes of one deployment (docs/dds.md, "Failsafe"): every process
-// writes a Heartbeat every period on one topic per vehicle and watches the others' heartbeats.
+// writes a Heartbeat every period on its own topic (osprey/<graph>/<vehicle_id>/_link/<process>)
+// and watches the topics of the others. One topic per process lets DDS Security's permissions
+// bind a heartbeat to the process's identity; a heartbeat whose `process` is not its topic's
+// process is dropped and logged (a permitted writer claiming another's name).
 // A peer is lost after `timeout_s` without one and up again with the next. The peers' heartbeats
 // are also handed to local inputs (msg::Scalar: stamp = arrival on this process's clock, value =
 // the sender's mode), so that an on-board failsafe node can time out on them itself. The
@@ -31,8 +34,10 @@ namespace osprey::dds {
 class LinkMonitor {
  public:
   struct Options {
-    std::string topic;    ///< osprey/<graph>/<vehicle_id>/_link/heartbeat
+    std::string topic;    ///< this process's heartbeats: osprey/<graph>/<vehicle_id>/_link/<process>
     std::string process;  ///< this process's deploy name
+    /// The other processes of the deployment and their heartbeat topics.
+    std::map<std::string, std::string> peer_topics;
     double timeout_s = 1.0;
     double period_s = 0.1;
   };
@@ -62,7 +67,8 @@ class LinkMonitor {
   /// Starts heartbeats (stamped by `now`, carrying `epoch`; after announce(): from now on), the
   /// loss watchdog and the delivery of heartbeats to the link inputs.
   void start(std::function<Time()> now, std::int64_t epoch);
-  /// {peer: {state: up | lost, mode: normal | hold, heartbeats, losses, last_heartbeat_age_s}}.
+  /// {peer: {state: up | lost, mode: normal | hold, heartbeats, losses, last_heartbeat_age_s}};
+  /// a peer on whose topic heartbeats under another name came also has `impostor_heartbeats`.
   Value report() const;
 
  private:
@@ -74,13 +80,13 @@ class LinkMonitor {
     bool up = false;
   };
   struct StatusTap;
-  void on_heartbeat(const Heartbeat& h);
+  void on_heartbeat(const std::string& topic_process, const Heartbeat& h);
   void run();
 
   Options options_;
   Log info_, warn_;
   MessageWriter writer_;
-  std::unique_ptr<MessageReader> reader_;
+  std::vector<std::unique_ptr<MessageReader>> readers_;
   struct LinkInput {
     InputBase* input;
     std::vector<std::string> peers;  // empty: every other process
@@ -95,6 +101,7 @@ class LinkMonitor {
   std::int64_t epoch_ = 0;
   std::condition_variable changed_;
   std::map<std::string, Peer> peers_;
+  std::map<std::string, std::uint64_t> impostors_;  // heartbeats on a peer's topic under another name
   bool stopping_ = false;
   std::thread thread_;
 };

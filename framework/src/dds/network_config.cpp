@@ -6,6 +6,7 @@
 #include "osprey/core/text.hpp"
 #include "osprey/core/yaml_value.hpp"
 #include "osprey/value.hpp"
+#include "security_events.hpp"
 
 namespace osprey::dds {
 namespace {
@@ -131,7 +132,9 @@ std::string to_cyclone_xml(const NetworkConfig& c) {
   // write fails at once. So the watermark sits above what a keep-last writer can hold unacked.
   xml += "<Internal><Watermarks><WhcHigh>" + std::string(kWhcHigh) + "</WhcHigh><WhcHighInit>" + std::string(kWhcHigh) +
          "</WhcHighInit></Watermarks><MaxSampleSize>" + std::string(kMaxSampleSize) + "</MaxSampleSize></Internal>";
-  if (c.security) xml += security_xml(*c.security);
+  // A secured domain traces discovery into the sink of security_events.cpp: that is where Cyclone
+  // says it refused an unauthenticated participant.
+  if (c.security) xml += security_xml(*c.security) + security_trace_xml();
   xml += "</Domain></CycloneDDS>";
   return xml;
 }

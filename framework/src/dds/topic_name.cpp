@@ -22,8 +22,8 @@ std::string connection_topic(std::string_view graph, std::string_view vehicle_id
          topic_component(port);
 }
 
-std::string link_topic(std::string_view graph, std::string_view vehicle_id) {
-  return connection_topic(graph, vehicle_id, "_link", "heartbeat");
+std::string link_topic(std::string_view graph, std::string_view vehicle_id, std::string_view process) {
+  return connection_topic(graph, vehicle_id, "_link", process);
 }
 
 std::string mission_command_topic(std::string_view graph, std::string_view vehicle_id) {

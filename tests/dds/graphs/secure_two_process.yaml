@@ -4,7 +4,7 @@
 # environment (the benchmark's secured round trip uses this graph's identities on domain 143).
 osprey: 1
 name: dds_secure_two_process
-duration: 3.0
+duration: 10.0  # long enough for the intruders of dds_security_test.cpp to try while both run
 nodes:
   - {name: source, plugin: mock_source, rate: 50, params: {size: 3, waveform: constant, offset: 1.0}}
   - {name: sink, plugin: mock_sink, rate: 50, params: {expect_min_messages: 20}}

@@ -16,10 +16,11 @@ std::string topic_component(std::string_view part);
 std::string connection_topic(std::string_view graph, std::string_view vehicle_id, std::string_view node,
                              std::string_view port);
 
-/// The deployment's own topics: heartbeats ("osprey/<graph>/<vehicle_id>/_link/heartbeat") and
-/// the mission commands of `osprey mission resume` (".../_mission/command", reliable, keep last
-/// kMissionCommandDepth).
-std::string link_topic(std::string_view graph, std::string_view vehicle_id);
+/// The deployment's own topics: the heartbeats of process `process`
+/// ("osprey/<graph>/<vehicle_id>/_link/<process>": one topic per process, so that DDS Security's
+/// permissions say which process may send which heartbeat) and the mission commands of
+/// `osprey mission resume` (".../_mission/command", reliable, keep last kMissionCommandDepth).
+std::string link_topic(std::string_view graph, std::string_view vehicle_id, std::string_view process);
 std::string mission_command_topic(std::string_view graph, std::string_view vehicle_id);
 inline constexpr int kMissionCommandDepth = 8;
 
