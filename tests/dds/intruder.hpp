@@ -64,9 +64,9 @@ inline CommandResult forge_permissions(const std::filesystem::path& certs, const
                                        const std::filesystem::path& out) {
   namespace fs = std::filesystem;
   fs::create_directories(out);
-  for (const std::string f : {"identity_ca.pem", name + ".cert.pem", name + ".key.pem"})
+  for (const std::string& f : std::vector<std::string>{"identity_ca.pem", name + ".cert.pem", name + ".key.pem"})
     fs::copy_file(certs / f, out / f, fs::copy_options::overwrite_existing);
-  for (const std::string f : {"permissions_ca.pem", "governance.p7s"})
+  for (const std::string& f : std::vector<std::string>{"permissions_ca.pem", "governance.p7s"})
     fs::copy_file(rogue / f, out / f, fs::copy_options::overwrite_existing);
   std::string xml = read_file(certs / "ca" / (name + ".permissions.xml"));
   std::string publish = "<publish><topics>";
