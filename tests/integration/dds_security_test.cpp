@@ -175,20 +175,20 @@ TEST(DdsSecurity, AProcessCannotSendAnothersHeartbeat) {
   dds::Heartbeat h;
   h.process = "air";
   // The ground's own identity may not write the air's heartbeat topic: refused by its participant.
-  const test::Intrusion own = test::intrude(test::kDomainSecurity, d.heartbeat("air"),
-                                            dds::identity_files(d.certs, "ground"), h, qos, 2s);
+  const test::Intrusion own =
+      test::intrude(test::kDomainSecurity, d.heartbeat("air"), dds::identity_files(d.certs, "ground"), h, qos, 2s);
   EXPECT_FALSE(own.writer_created);
   EXPECT_NE(own.refusal.find("dds_create_writer"), std::string::npos) << own.refusal;
   // An identity whose permissions (signed by another permissions CA) grant it the air's topic:
   // the ground never matches it.
-  const test::Intrusion forged = test::intrude(test::kDomainSecurity, d.heartbeat("air"),
-                                               dds::identity_files(d.forged, "observer"), h, qos, 2s);
+  const test::Intrusion forged =
+      test::intrude(test::kDomainSecurity, d.heartbeat("air"), dds::identity_files(d.forged, "observer"), h, qos, 2s);
   EXPECT_TRUE(forged.writer_created) << forged.refusal;
   EXPECT_EQ(forged.matched, 0u);
   // The ground's identity on its own topic, claiming to be the air: DDS lets it write, the air's
   // link monitor drops it and says so.
-  const test::Intrusion claim = test::intrude(test::kDomainSecurity, d.heartbeat("ground"),
-                                              dds::identity_files(d.certs, "ground"), h, qos, 5s);
+  const test::Intrusion claim =
+      test::intrude(test::kDomainSecurity, d.heartbeat("ground"), dds::identity_files(d.certs, "ground"), h, qos, 5s);
   EXPECT_TRUE(claim.writer_created) << claim.refusal;
   EXPECT_EQ(claim.matched, 1u);
   ASSERT_EQ(air.wait(), 0) << air.log();
@@ -304,7 +304,8 @@ TEST(DdsSecurity, CheckNamesEachBrokenFile) {
       d,
       [&](const auto& dir) {
         resign_ground(dir, [&](std::string& xml) {
-          xml.insert(xml.find("<topics>") + std::string("<topics>").size(), "<topic>" + d.heartbeat("air") + "</topic>");
+          xml.insert(xml.find("<topics>") + std::string("<topics>").size(),
+                     "<topic>" + d.heartbeat("air") + "</topic>");
         });
       },
       "allows publishing '" + d.heartbeat("air") + "', which only another process of the deployment writes");

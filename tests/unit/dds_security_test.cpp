@@ -119,39 +119,44 @@ TEST(DdsSecurityDocuments, PermissionsMustGrantExactlyWhatTheProcessWrites) {
 // each, naming the participant by what its SPDP announced; repeats are not logged again.
 TEST(DdsSecurityEvents, RefusalsInCyclonesTraceBecomeOneLinePerParticipant) {
   dds::SecurityEventParser p;
-  EXPECT_FALSE(p.line("SPDP ST0 110584a:3331086e:62a89615:1c1 bes fc3f NEW (0x00000000-0x0000002c-0x00000000-"
-                      "0x00000000-0x00000000 vm/0.10.2/Linux/Linux) (data udp/127.0.0.1:44913@1 meta "
-                      "udp/127.0.0.1:44912@1) QOS={property_list={1:\"__ProcessName\":\"intruder\",1:\"__Pid\":"
-                      "\"10438\",1:\"__Hostname\":\"vm\"}:{}}\n"));
-  const auto plain =
-      p.line("Non secure remote writer 110584a:3331086e:62a89615:3c2 is not allowed.connect_proxy_writer_with_reader "
-             "(pwr 110584a:3331086e:62a89615:3c2) with (rd e6d22d2b:b189e5e9:2076dbf2:3c7) not allowed by security");
+  EXPECT_FALSE(
+      p.line("SPDP ST0 110584a:3331086e:62a89615:1c1 bes fc3f NEW (0x00000000-0x0000002c-0x00000000-"
+             "0x00000000-0x00000000 vm/0.10.2/Linux/Linux) (data udp/127.0.0.1:44913@1 meta "
+             "udp/127.0.0.1:44912@1) QOS={property_list={1:\"__ProcessName\":\"intruder\",1:\"__Pid\":"
+             "\"10438\",1:\"__Hostname\":\"vm\"}:{}}\n"));
+  const auto plain = p.line(
+      "Non secure remote writer 110584a:3331086e:62a89615:3c2 is not allowed.connect_proxy_writer_with_reader "
+      "(pwr 110584a:3331086e:62a89615:3c2) with (rd e6d22d2b:b189e5e9:2076dbf2:3c7) not allowed by security");
   ASSERT_TRUE(plain);
   EXPECT_TRUE(contains(*plain,
                        "DDS Security refused participant 110584a:3331086e:62a89615 (process 'intruder', pid 10438, "
                        "host 'vm'): it is not authenticated"))
       << *plain;
-  EXPECT_FALSE(p.line("Non secure remote reader 110584a:3331086e:62a89615:4c7 is not allowed.connect_writer_with_"
-                      "proxy_reader (wr e6d22d2b:b189e5e9:2076dbf2:4c2) with (prd 110584a:3331086e:62a89615:4c7) "
-                      "not allowed by security"));
+  EXPECT_FALSE(
+      p.line("Non secure remote reader 110584a:3331086e:62a89615:4c7 is not allowed.connect_writer_with_"
+             "proxy_reader (wr e6d22d2b:b189e5e9:2076dbf2:4c2) with (prd 110584a:3331086e:62a89615:4c7) "
+             "not allowed by security"));
   const auto permissions = p.line(
       "Could not get remote participant f46ab8c6:436f6484:b27259ee:1c1 permissions from plugin: Failed to parse "
       "PKCS7 SMIME document: C0465DCFC87F0000:error:10800075:PKCS7 routines:PKCS7_verify:certificate verify "
       "error:../crypto/pkcs7/pk7_smime.c:291:Verify error: self-signed certificate\n");
   ASSERT_TRUE(permissions);
-  EXPECT_TRUE(contains(*permissions, "DDS Security refused participant f46ab8c6:436f6484:b27259ee: its permissions "
-                                     "document does not verify"))
+  EXPECT_TRUE(contains(*permissions,
+                       "DDS Security refused participant f46ab8c6:436f6484:b27259ee: its permissions "
+                       "document does not verify"))
       << *permissions;
   EXPECT_TRUE(contains(*permissions, "Verify error: self-signed certificate")) << *permissions;
   const auto certificate = p.line(
       "Begin handshake reply failed: Certificate not valid: error: certificate signature failure; subject: "
       "/C=NL/O=osprey test/CN=b(code: 200)");
   ASSERT_TRUE(certificate);
-  EXPECT_TRUE(contains(*certificate, "refused a participant's identity (handshake failed, it is never matched): "
-                                     "Certificate not valid"))
+  EXPECT_TRUE(contains(*certificate,
+                       "refused a participant's identity (handshake failed, it is never matched): "
+                       "Certificate not valid"))
       << *certificate;
-  EXPECT_FALSE(p.line("handshake (lguid=e6d22d2b:b189e5e9:2076dbf2:1c1 rguid=f46ab8c6:436f6484:b27259ee:1c1) "
-                      "processed"));
+  EXPECT_FALSE(
+      p.line("handshake (lguid=e6d22d2b:b189e5e9:2076dbf2:1c1 rguid=f46ab8c6:436f6484:b27259ee:1c1) "
+             "processed"));
   EXPECT_FALSE(p.line("broadcasted SPDP packet -> answering"));
 }
 

@@ -12,10 +12,10 @@
 #include "../core/node_set.hpp"
 #include "../core/run_context.hpp"
 #include "bridge_set.hpp"
-#include "security_events.hpp"
 #include "osprey/core/graph.hpp"
 #include "osprey/core/runtime.hpp"
 #include "osprey/value.hpp"
+#include "security_events.hpp"
 
 namespace osprey::dds {
 

@@ -42,9 +42,11 @@ LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log in
       warn_(std::move(warn)),
       writer_(participant, options_.topic, Heartbeat::kTypeName, heartbeat_qos()) {
   for (const auto& [peer, topic] : options_.peer_topics)
-    readers_.push_back(std::make_unique<MessageReader>(
-        participant, topic, Heartbeat::kTypeName, heartbeat_qos(), IncompatibleQosHandler{},
-        [this, peer = peer](std::shared_ptr<const void> m) { on_heartbeat(peer, *static_cast<const Heartbeat*>(m.get())); }));
+    readers_.push_back(std::make_unique<MessageReader>(participant, topic, Heartbeat::kTypeName, heartbeat_qos(),
+                                                       IncompatibleQosHandler{},
+                                                       [this, peer = peer](std::shared_ptr<const void> m) {
+                                                         on_heartbeat(peer, *static_cast<const Heartbeat*>(m.get()));
+                                                       }));
 }
 
 LinkMonitor::~LinkMonitor() {

@@ -28,7 +28,7 @@ class SecurityEventParser {
 
  private:
   std::string describe(const std::string& prefix) const;
-  std::map<std::string, std::string> described_;      // GUID prefix -> "process 'p', pid 1, host 'h'"
+  std::map<std::string, std::string> described_;            // GUID prefix -> "process 'p', pid 1, host 'h'"
   std::set<std::pair<std::string, std::string>> reported_;  // (GUID prefix, reason kind)
 };
 
