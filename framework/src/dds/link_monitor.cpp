@@ -44,7 +44,7 @@ LinkMonitor::LinkMonitor(const Participant& participant, Options options, Log in
   for (const auto& [peer, topic] : options_.peer_topics)
     readers_.push_back(std::make_unique<MessageReader>(participant, topic, Heartbeat::kTypeName, heartbeat_qos(),
                                                        IncompatibleQosHandler{},
-                                                       [this, peer = peer](std::shared_ptr<const void> m) {
+                                                       [this, peer = peer](const std::shared_ptr<const void>& m) {
                                                          on_heartbeat(peer, *static_cast<const Heartbeat*>(m.get()));
                                                        }));
 }

@@ -71,25 +71,23 @@ std::optional<std::string> SecurityEventParser::line(std::string_view text) {
     return std::nullopt;
   }
   std::string prefix, kind, why;
-  if (std::string_view g = guid_after(text, "Non secure remote writer "); !g.empty()) {
-    prefix = prefix_of(g);
+  std::string_view unsecured = guid_after(text, "Non secure remote writer ");
+  if (unsecured.empty()) unsecured = guid_after(text, "Non secure remote reader ");
+  const std::string_view permissions = guid_after(text, "Could not get remote participant ");
+  std::size_t handshake = text.find("handshake reply failed: ");
+  if (handshake == std::string_view::npos) handshake = text.find("handshake request failed: ");
+  if (!unsecured.empty()) {
+    prefix = prefix_of(unsecured);
     kind = "unauthenticated";
-  } else if (g = guid_after(text, "Non secure remote reader "); !g.empty()) {
-    prefix = prefix_of(g);
-    kind = "unauthenticated";
-  } else if (g = guid_after(text, "Could not get remote participant "); !g.empty()) {
-    prefix = prefix_of(g);
+  } else if (!permissions.empty()) {
+    prefix = prefix_of(permissions);
     kind = "permissions";
-    const auto colon = text.find(": ", text.find(g));
+    const auto colon = text.find(": ", text.find(permissions));
     why = colon == std::string_view::npos ? std::string() : untrusted(text.substr(colon + 2), 200);
-  } else if (const auto at = text.find("handshake reply failed: "); at != std::string_view::npos) {
-    // No GUID in this line: the certificate's subject names the participant.
+  } else if (handshake != std::string_view::npos) {
+    // No GUID in this line: the certificate's subject (in the reason) names the participant.
     kind = "certificate";
-    why = untrusted(text.substr(at + 24), 200);
-    prefix = why;
-  } else if (const auto at2 = text.find("handshake request failed: "); at2 != std::string_view::npos) {
-    kind = "certificate";
-    why = untrusted(text.substr(at2 + 26), 200);
+    why = untrusted(text.substr(text.find("failed: ", handshake) + 8), 200);
     prefix = why;
   } else {
     return std::nullopt;
