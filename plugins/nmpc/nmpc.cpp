@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -321,7 +322,17 @@ class Nmpc final : public osprey::Component {
     budget.max_iterations = iterations;
     if (context().real_time() && max_solve_time_s_ > 0) budget.max_time_s = max_solve_time_s_;
     const auto start = std::chrono::steady_clock::now();
-    const osprey::SolverStatistics stats = solver_->solve(loaded_->problem, warm, budget, trial_);
+    osprey::SolverStatistics stats;
+    try {
+      stats = solver_->solve(loaded_->problem, warm, budget, trial_);
+    } catch (const std::exception& e) {
+      // A solver that throws fails this solve like one that diverges: the last good plan stays in
+      // force and the status says so; the node (and the vehicle's control loop) goes on.
+      stats.status = osprey::SolverStatus::Diverged;
+      stats.message = std::string("threw: ") + e.what();
+      trial_.x.clear();
+      trial_.u.clear();
+    }
     solve_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     ++solves_this_goal_;
     last_iterations_ = stats.iterations;

@@ -144,6 +144,34 @@ TEST(FaultInjection, NonFinitePlannerOutputKeepsTheLastGoodPlanAndTheMissionAbor
   expect_holds_or_lands(r, 1.0);
 }
 
+// A fault inside the planner's solver (the faulty_solver wrapper around the real stagewise_newton,
+// plugins/mock): from solve 120 on (in the approach, about 3 s) every solve diverges, returns a
+// NaN state, or throws. The nmpc keeps the last good reference and reports failures; the mission
+// aborts to a hover on the failed planner status; nothing non-finite reaches the motors.
+TEST(FaultInjection, ASolverThatFailsKeepsTheLastGoodPlanAndTheMissionAbortsToAHover) {
+  for (const std::string fault : {"diverge", "nan", "throw"}) {
+    SCOPED_TRACE(fault);
+    FaultRun r;
+    run_faulted(r,
+                "--set 'planner.solver={plugin: faulty_solver, params: {solver: {plugin: stagewise_newton}, "
+                "fault: " +
+                    fault + ", from_solve: 120}}'");
+    EXPECT_EQ(r.cli.exit_code, 1) << r.cli.output;
+    EXPECT_EQ(r.summary["grasped"], false) << r.summary.dump(2);
+    EXPECT_EQ(r.summary["aborted_in"], "approach") << r.summary.dump(2);
+    EXPECT_NE(r.summary["abort_reason"].get<std::string>().find("planner"), std::string::npos) << r.summary.dump(2);
+    EXPECT_GT(r.summary["nmpc_failures"].get<int>(), 0) << r.summary.dump(2);
+    EXPECT_TRUE(r.run["failed_node"].is_null() || r.run["failed_node"] == "") << r.run.dump(2);
+    EXPECT_EQ(r.run["reports"]["controller"]["failsafe_steps"], 0);
+    const std::string log = read_file(r.dir.path() / "osprey.log");
+    EXPECT_NE(log.find("the last good reference stays in force"), std::string::npos);
+    EXPECT_NE(log.find(fault == "throw" ? "threw: injected solver fault" : "injected fault '" + fault + "'"),
+              std::string::npos);
+    expect_finite_actuators(r);
+    expect_holds_or_lands(r, 1.0);
+  }
+}
+
 TEST(FaultInjection, AControllerThatThrowsStopsTheGraphCleanlyNamingNodeAndPlugin) {
   FaultRun r;
   run_faulted(r, "--fault node=controller,kind=throw_in_step,at=3");

@@ -60,8 +60,8 @@ TEST(TextLog, DrainWaitsForEveryQueuedLine) {
   std::vector<std::string> errors;
   {
     TextLog log;
-    auto sink = std::make_shared<LineFileSink>(dir.path() / "osprey.log",
-                                               [&](const std::string& e) { errors.push_back(e); });
+    auto sink =
+        std::make_shared<LineFileSink>(dir.path() / "osprey.log", [&](const std::string& e) { errors.push_back(e); });
     sink->set_pattern("%v");
     auto logger = log.make_logger("node", {sink});
     for (int i = 0; i < 1000; ++i) logger->info("line {}", i);
