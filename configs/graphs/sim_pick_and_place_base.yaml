@@ -71,6 +71,7 @@ summary:
 connections:
   - {from: plant.mocap_pose, to: estimator.mocap}
   - {from: plant.imu, to: estimator.imu, depth: 4}   # 1 kHz IMU into a 250 Hz estimator
+  - {from: plant.imu, to: controller.imu, depth: 4}  # the controller's inertial descent when the state is lost
   - {from: plant.joint_state, to: estimator.joints}
   - {from: plant.joint_state, to: arm.joints}
   - {from: estimator.state, to: controller.state}

@@ -1,1 +1,1 @@
-osprey_add_plugin(feedback_linearization SOURCES feedback_linearization.cpp)
+osprey_add_plugin(feedback_linearization SOURCES feedback_linearization.cpp inertial_descent.cpp)

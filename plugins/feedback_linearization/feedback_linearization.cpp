@@ -22,10 +22,12 @@
 #include <optional>
 #include <string>
 
+#include "inertial_descent.hpp"
 #include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/imu.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/multibody/model.hpp"
@@ -107,6 +109,19 @@ class FeedbackLinearization final : public osprey::Controller {
             .range(0, 1.5)
             .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors "
                       "at minimum)"),
+        ParamSpec::real("descent_speed", 0.5)
+            .range(0.05, 3)
+            .describe("inertial descent (state lost, `imu` alive): vertical speed [m/s]"),
+        ParamSpec::real("descent_retreat_m", 0.5)
+            .range(0, 5)
+            .describe("inertial descent: back off this far against the heading before descending (the arm reaches "
+                      "forward) [m]"),
+        ParamSpec::real("imu_timeout_s", 0.05)
+            .range(1e-3, 1)
+            .describe("inertial descent: the IMU counts as stopped without a sample for this long [s]"),
+        ParamSpec::real("touchdown_accel", 5.0)
+            .range(0.5, 100)
+            .describe("inertial descent: a specific force above gravity by this is the touchdown impact [m/s^2]"),
     };
     d.reports = {
         {"references_received", "reference trajectories received"},
@@ -114,6 +129,8 @@ class FeedbackLinearization final : public osprey::Controller {
         {"saturated_steps", "steps whose rotor command saturated"},
         {"stale_steps", "steps without a fresh state estimate"},
         {"failsafe_steps", "steps in the failsafe (no usable reference or state)"},
+        {"descent_steps", "failsafe steps flown as the inertial descent (hold, descend, idle)"},
+        {"touchdown_s", "time of the inertial descent's touchdown (rotors idle) [s], -1 if none"},
     };
     return d;
   }
@@ -148,6 +165,15 @@ class FeedbackLinearization final : public osprey::Controller {
     state_timeout_ = osprey::from_seconds(p.get_double("state_timeout_s"));
     stale_hold_ = osprey::from_seconds(p.get_double("stale_hold_s"));
     failsafe_ratio_ = p.get_double("failsafe_thrust_ratio");
+    InertialDescentParameters descent;
+    descent.gravity = gravity_;
+    descent.descent_speed = p.get_double("descent_speed");
+    descent.hold_s = p.get_double("stale_hold_s");
+    descent.imu_timeout_s = p.get_double("imu_timeout_s");
+    descent.touchdown_accel = p.get_double("touchdown_accel");
+    descent.retreat = p.get_double("descent_retreat_m");
+    descent_.emplace(descent);
+    idle_u_ = m.control_lower_bound().head(nr_);
 
     data_.emplace(m.create_data());
     r_.setZero(n_);
@@ -179,8 +205,9 @@ class FeedbackLinearization final : public osprey::Controller {
     have_step_ = true;
     last_step_ = t;
     read_references(t);
+    while (auto m = imu_.take()) descent_->add_imu(m->stamp, m->angular_velocity, m->linear_acceleration);
     const std::shared_ptr<const osprey::msg::MultibodyState> s = state_.latest();
-    if (!s || !usable(*s, t)) {
+    if (!s || !usable(*s, t) || descent_->phase() == InertialDescent::Phase::Idle) {
       hold_or_failsafe(t);
       return;
     }
@@ -188,6 +215,7 @@ class FeedbackLinearization final : public osprey::Controller {
       log().info("state valid again: tracking");
       invalid_ = false;
       in_failsafe_ = false;
+      in_descent_ = false;
     }
     const mb::Model& m = *model_;
     mb::Data& data = *data_;
@@ -199,6 +227,7 @@ class FeedbackLinearization final : public osprey::Controller {
     const Vector3d omega = v_.head<3>();
     const Vector3d v_world = R * v_.segment<3>(3);
     last_r_ = r_;
+    descent_->anchor(t, R, p, v_world, omega);
 
     const osprey::msg::ReferenceTrajectory* ref = sample_reference_at(t, p, R);
     const osprey::ConstStateView x_ref(sample_.x);
@@ -315,6 +344,8 @@ class FeedbackLinearization final : public osprey::Controller {
     report("saturated_steps", saturated_steps_);
     report("stale_steps", stale_steps_);
     report("failsafe_steps", failsafe_steps_);
+    report("descent_steps", descent_steps_);
+    context().report("touchdown_s", osprey::Value::from_double(touchdown_s_));
   }
 
  private:
@@ -329,16 +360,21 @@ class FeedbackLinearization final : public osprey::Controller {
     });
   }
 
-  /// The state is missing, invalid or old: repeat the last command for stale_hold_s, then the
-  /// failsafe (level-hover wrench at the last joint angles, scaled by failsafe_thrust_ratio).
-  /// Before the first command nothing is published.
+  /// The state is missing, invalid or old. With the IMU alive: the inertial descent (fly_descent).
+  /// Without: repeat the last command for stale_hold_s, then the failsafe (level-hover wrench at
+  /// the last joint angles, scaled by failsafe_thrust_ratio). Before the first command nothing is
+  /// published.
   void hold_or_failsafe(osprey::Time t) {
     if (!have_command_) return;
     ++stale_steps_;
     if (!invalid_) {
       invalid_ = true;
       invalid_since_ = t;
-      log().warn("state invalid or older than state_timeout_s: repeating the last command");
+      if (!descent_->available(t)) log().warn("state invalid or older than state_timeout_s: repeating the last command");
+    }
+    if (descent_->available(t)) {
+      fly_descent(t);
+      return;
     }
     if (t - invalid_since_ <= stale_hold_) {
       publish_allocated(t, last_u_);
@@ -355,6 +391,50 @@ class FeedbackLinearization final : public osprey::Controller {
     }
     ++failsafe_steps_;
     publish(t, failsafe_w_, failsafe_u_);
+  }
+
+  /// One step of the inertial descent (inertial_descent.hpp): the geometric attitude law above on
+  /// the IMU's attitude and rate, level with the last heading, the descent's acceleration as a_fb
+  /// about the level-hover wrench at the last joint angles (the arm's gravity torque included),
+  /// the attitude integral kept as it was; at touchdown the rotors at their minimum.
+  void fly_descent(osprey::Time t) {
+    ++failsafe_steps_;
+    ++descent_steps_;
+    const mb::Model& m = *model_;
+    mb::Data& data = *data_;
+    if (!in_descent_) {
+      in_descent_ = true;
+      log().warn("state lost, IMU alive: inertial descent (hold the height for stale_hold_s, descend at "
+                 "descent_speed, rotors idle at touchdown)");
+      m.compute_bias(data, Matrix3d::Identity(), last_r_, zero_v_);
+      descent_hover_ = data.bias().head<6>();
+    }
+    const InertialDescent::Command& c = descent_->step(t, -ki_.z() * integral_.z());
+    if (c.idle) {
+      if (touchdown_s_ < 0) {
+        touchdown_s_ = osprey::to_seconds(t);
+        static constexpr const char* kWhy[] = {"", "impact", "vertical speed stopped", "expected time reached"};
+        log().warn(std::string("inertial descent: touchdown (") +
+                   kWhy[static_cast<int>(descent_->touchdown())] + "): rotors idle");
+      }
+      publish(t, Eigen::Vector4d::Zero(), idle_u_);
+      return;
+    }
+    const Matrix3d R = descent_->attitude();
+    const Vector3d omega = descent_->angular_velocity();
+    const Vector3d F = mass_ * (c.acceleration + Vector3d(0.0, 0.0, gravity_));
+    const Matrix3d R_yaw = Eigen::AngleAxisd(c.yaw, Vector3d::UnitZ()).toRotationMatrix();
+    const Matrix3d R_d = desired_attitude(F, R_yaw);
+    const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
+    const Vector3d alpha = -kR_.cwiseProduct(e_R) - kw_.cwiseProduct(omega) - kiR_.cwiseProduct(attitude_integral_);
+    m.compute_mass_matrix(data, last_r_);
+    const auto M6 = data.mass_matrix().topLeftCorner<6, 6>();
+    const Vector3d tau = descent_hover_.head<3>() + M6.topLeftCorner<3, 3>() * alpha +
+                         M6.topRightCorner<3, 3>() * (R.transpose() * c.acceleration);
+    const double T = std::max(0.0, F.dot(R.col(2)) + M6.block<1, 3>(5, 0).dot(alpha));
+    const Eigen::Vector4d w(T, tau.x(), tau.y(), tau.z());
+    if (allocation_->allocate(w, u_).saturated) ++saturated_steps_;
+    publish(t, w, u_);
   }
 
   void publish_allocated(osprey::Time t, const VectorXd& u) {
@@ -383,6 +463,8 @@ class FeedbackLinearization final : public osprey::Controller {
   osprey::InputPort<osprey::msg::MultibodyState> state_{*this, "state", "estimated state x", osprey::Need::Required};
   osprey::InputPort<osprey::msg::ReferenceTrajectory> reference_{*this, "reference",
                                                                  "trajectory to track (states and controls)"};
+  osprey::InputPort<osprey::msg::Imu> imu_{
+      *this, "imu", "body-frame angular velocity and specific force: the inertial descent when the state is lost"};
   osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors", "rotor speeds squared, model rotor order"};
   osprey::OutputPort<osprey::msg::Vector> wrench_{
       *this, "wrench", "commanded (torque[3], force[3]) then allocated (torque[3], force[3]) on the base, body axes"};
@@ -409,6 +491,12 @@ class FeedbackLinearization final : public osprey::Controller {
   VectorXd r_, v_, r_ref_, v_ref_, zero_v_, last_r_;
   VectorXd u_, last_u_, failsafe_u_;
   Eigen::Vector4d failsafe_w_ = Eigen::Vector4d::Zero();
+  std::optional<InertialDescent> descent_;
+  VectorXd idle_u_;
+  Eigen::Matrix<double, 6, 1> descent_hover_ = Eigen::Matrix<double, 6, 1>::Zero();
+  bool in_descent_ = false;
+  std::int64_t descent_steps_ = 0;
+  double touchdown_s_ = -1.0;
   bool hold_set_ = false;
   Vector3d hold_p_ = Vector3d::Zero();
   double hold_yaw_ = 0.0;
