@@ -34,6 +34,11 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
                              OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
+# The controller's inertial descent, a plugin-internal class: its source is compiled in.
+if(TARGET osprey_inertial_descent_allocation_test)
+  target_sources(osprey_inertial_descent_allocation_test
+                 PRIVATE ${PROJECT_SOURCE_DIR}/plugins/feedback_linearization/inertial_descent.cpp)
+endif()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 # Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.

@@ -53,6 +53,7 @@ void InertialDescent::anchor(Time t, const Matrix3d& R, const Vector3d& p, const
   }
   R_ = R;
   p_ = p;
+  peak_specific_force_ = 0.0;
   anchored_ = true;
   anchor_time_ = t;
   phase_ = Phase::Off;
