@@ -21,6 +21,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "inertial_descent.hpp"
 #include "osprey/families/node_families.hpp"
@@ -109,19 +111,6 @@ class FeedbackLinearization final : public osprey::Controller {
             .range(0, 1.5)
             .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors "
                       "at minimum)"),
-        ParamSpec::real("descent_speed", 0.5)
-            .range(0.05, 3)
-            .describe("inertial descent (state lost, `imu` alive): vertical speed [m/s]"),
-        ParamSpec::real("descent_retreat_m", 0.5)
-            .range(0, 5)
-            .describe("inertial descent: back off this far against the heading before descending (the arm reaches "
-                      "forward) [m]"),
-        ParamSpec::real("imu_timeout_s", 0.05)
-            .range(1e-3, 1)
-            .describe("inertial descent: the IMU counts as stopped without a sample for this long [s]"),
-        ParamSpec::real("touchdown_accel", 5.0)
-            .range(0.5, 100)
-            .describe("inertial descent: a specific force above gravity by this is the touchdown impact [m/s^2]"),
     };
     d.reports = {
         {"references_received", "reference trajectories received"},
@@ -129,10 +118,32 @@ class FeedbackLinearization final : public osprey::Controller {
         {"saturated_steps", "steps whose rotor command saturated"},
         {"stale_steps", "steps without a fresh state estimate"},
         {"failsafe_steps", "steps in the failsafe (no usable reference or state)"},
-        {"descent_steps", "failsafe steps flown as the inertial descent (hold, descend, idle)"},
-        {"touchdown_s", "time of the inertial descent's touchdown (rotors idle) [s], -1 if none"},
     };
+    describe_descent(d);
     return d;
+  }
+
+  /// The inertial descent's parameters and reports (inertial_descent.hpp).
+  static void describe_descent(osprey::PluginDescriptor& d) {
+    using osprey::ParamSpec;
+    for (ParamSpec& spec : std::vector<ParamSpec>{
+             ParamSpec::real("descent_speed", 0.5)
+                 .range(0.05, 3)
+                 .describe("inertial descent (state lost, `imu` alive): vertical speed [m/s]"),
+             ParamSpec::real("descent_retreat_m", 0.5)
+                 .range(0, 5)
+                 .describe("inertial descent: back off this far against the heading before descending (the arm reaches "
+                           "forward) [m]"),
+             ParamSpec::real("imu_timeout_s", 0.05)
+                 .range(1e-3, 1)
+                 .describe("inertial descent: the IMU counts as stopped without a sample for this long [s]"),
+             ParamSpec::real("touchdown_accel", 5.0)
+                 .range(0.5, 100)
+                 .describe("inertial descent: a specific force above gravity by this is the touchdown impact [m/s^2]"),
+         })
+      d.params.push_back(std::move(spec));
+    d.reports.push_back({"descent_steps", "failsafe steps flown as the inertial descent (hold, descend, idle)"});
+    d.reports.push_back({"touchdown_s", "time of the inertial descent's touchdown (rotors idle) [s], -1 if none"});
   }
 
  protected:
@@ -370,7 +381,8 @@ class FeedbackLinearization final : public osprey::Controller {
     if (!invalid_) {
       invalid_ = true;
       invalid_since_ = t;
-      if (!descent_->available(t)) log().warn("state invalid or older than state_timeout_s: repeating the last command");
+      if (!descent_->available(t))
+        log().warn("state invalid or older than state_timeout_s: repeating the last command");
     }
     if (descent_->available(t)) {
       fly_descent(t);
@@ -404,8 +416,9 @@ class FeedbackLinearization final : public osprey::Controller {
     mb::Data& data = *data_;
     if (!in_descent_) {
       in_descent_ = true;
-      log().warn("state lost, IMU alive: inertial descent (hold the height for stale_hold_s, descend at "
-                 "descent_speed, rotors idle at touchdown)");
+      log().warn(
+          "state lost, IMU alive: inertial descent (hold the height for stale_hold_s, descend at "
+          "descent_speed, rotors idle at touchdown)");
       m.compute_bias(data, Matrix3d::Identity(), last_r_, zero_v_);
       descent_hover_ = data.bias().head<6>();
     }
@@ -414,8 +427,8 @@ class FeedbackLinearization final : public osprey::Controller {
       if (touchdown_s_ < 0) {
         touchdown_s_ = osprey::to_seconds(t);
         static constexpr const char* kWhy[] = {"", "impact", "vertical speed stopped", "expected time reached"};
-        log().warn(std::string("inertial descent: touchdown (") +
-                   kWhy[static_cast<int>(descent_->touchdown())] + "): rotors idle");
+        log().warn(std::string("inertial descent: touchdown (") + kWhy[static_cast<int>(descent_->touchdown())] +
+                   "): rotors idle");
       }
       publish(t, Eigen::Vector4d::Zero(), idle_u_);
       return;

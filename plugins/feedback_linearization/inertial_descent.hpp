@@ -39,27 +39,27 @@
 namespace osprey::feedback_linearization {
 
 struct InertialDescentParameters {
-  double gravity = 9.81;                    ///< [m/s^2], along -z of the world
-  double descent_speed = 0.5;               ///< [m/s]
-  double hold_s = 0.5;                      ///< height hold before the descent [s]
-  double retreat = 0.5;                     ///< back off this far against the heading before descending [m]
-  double retreat_tolerance = 0.05;          ///< at the retreat point within this [m] ...
-  double retreat_timeout_s = 3.0;           ///< ... or after hold_s + this: descend [s]
-  double position_gain = 4.0;               ///< horizontal position loop [1/s^2]
-  double horizontal_velocity_gain = 4.0;    ///< horizontal velocity loop [1/s]
-  double velocity_gain = 2.5;               ///< vertical velocity loop [1/s]
-  double velocity_integral_gain = 1.0;      ///< vertical velocity loop, integral [1/s^2]
-  double max_vertical_acceleration = 3.0;   ///< bound of the commanded vertical acceleration [m/s^2]
-  double max_tilt = 0.12;                   ///< bound of the braking tilt [rad]
-  double speed_ramp = 1.0;                  ///< slope of the vertical speed set-point [m/s^2]
-  double observer_velocity_gain = 4.0;      ///< complementary filter on the estimate's velocity [1/s]
-  double observer_bias_gain = 4.0;          ///< its accelerometer bias gain [1/s^2]
-  double imu_timeout_s = 0.05;              ///< the IMU counts as stopped after this [s]
-  double touchdown_accel = 5.0;             ///< impact: specific force above gravity by this [m/s^2]
-  double touchdown_time_factor = 1.5;       ///< expected descent time x this ...
-  double touchdown_time_margin_s = 1.0;     ///< ... + this: then idle [s]
-  double rest_speed = 0.15;                 ///< a stop: |v_z| below this ... [m/s]
-  double rest_time_s = 0.3;                 ///< ... this long [s]
+  double gravity = 9.81;                   ///< [m/s^2], along -z of the world
+  double descent_speed = 0.5;              ///< [m/s]
+  double hold_s = 0.5;                     ///< height hold before the descent [s]
+  double retreat = 0.5;                    ///< back off this far against the heading before descending [m]
+  double retreat_tolerance = 0.05;         ///< at the retreat point within this [m] ...
+  double retreat_timeout_s = 3.0;          ///< ... or after hold_s + this: descend [s]
+  double position_gain = 4.0;              ///< horizontal position loop [1/s^2]
+  double horizontal_velocity_gain = 4.0;   ///< horizontal velocity loop [1/s]
+  double velocity_gain = 2.5;              ///< vertical velocity loop [1/s]
+  double velocity_integral_gain = 1.0;     ///< vertical velocity loop, integral [1/s^2]
+  double max_vertical_acceleration = 3.0;  ///< bound of the commanded vertical acceleration [m/s^2]
+  double max_tilt = 0.12;                  ///< bound of the braking tilt [rad]
+  double speed_ramp = 1.0;                 ///< slope of the vertical speed set-point [m/s^2]
+  double observer_velocity_gain = 4.0;     ///< complementary filter on the estimate's velocity [1/s]
+  double observer_bias_gain = 4.0;         ///< its accelerometer bias gain [1/s^2]
+  double imu_timeout_s = 0.05;             ///< the IMU counts as stopped after this [s]
+  double touchdown_accel = 5.0;            ///< impact: specific force above gravity by this [m/s^2]
+  double touchdown_time_factor = 1.5;      ///< expected descent time x this ...
+  double touchdown_time_margin_s = 1.0;    ///< ... + this: then idle [s]
+  double rest_speed = 0.15;                ///< a stop: |v_z| below this ... [m/s]
+  double rest_time_s = 0.3;                ///< ... this long [s]
 };
 
 class InertialDescent {
