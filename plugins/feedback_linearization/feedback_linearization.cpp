@@ -238,7 +238,7 @@ class FeedbackLinearization final : public osprey::Controller {
     const Vector3d omega = v_.head<3>();
     const Vector3d v_world = R * v_.segment<3>(3);
     last_r_ = r_;
-    descent_->anchor(t, R, p, v_world, omega);
+    descent_->anchor(s->stamp, t, R, p, v_world, omega);
 
     const osprey::msg::ReferenceTrajectory* ref = sample_reference_at(t, p, R);
     const osprey::ConstStateView x_ref(sample_.x);

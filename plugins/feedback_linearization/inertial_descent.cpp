@@ -17,6 +17,8 @@ using Eigen::Vector3d;
 constexpr double kMaxImuStep = 0.05;
 /// Low-pass weight of one anchor for the gyro bias.
 constexpr double kGyroBiasWeight = 0.05;
+/// After a specific-force spike, the dead-reckoned descent must stop within this to be an impact [s].
+constexpr double kImpactWindow = 0.1;
 
 Matrix3d orthonormalized(const Matrix3d& R) { return Eigen::Quaterniond(R).normalized().toRotationMatrix(); }
 
@@ -39,23 +41,26 @@ void InertialDescent::add_imu(Time t, const Vector3d& angular_velocity, const Ve
   v_ += dt * a;
 }
 
-void InertialDescent::anchor(Time t, const Matrix3d& R, const Vector3d& p, const Vector3d& v, const Vector3d& omega) {
-  if (phase_ == Phase::Idle) return;  // landed blind: stays down
+void InertialDescent::anchor(Time stamp, Time now, const Matrix3d& R, const Vector3d& p, const Vector3d& v,
+                             const Vector3d& omega) {
+  if (phase_ == Phase::Idle) return;               // landed blind: stays down
+  if (anchored_ && stamp <= anchor_time_) return;  // the same estimate again (a stalled estimator)
+  const bool this_step = stamp == now;             // the estimator saw the same IMU samples
   if (anchored_ && have_imu_) {
-    const double dt = std::clamp(to_seconds(t - anchor_time_), 0.0, kMaxImuStep);
+    const double dt = std::clamp(to_seconds(stamp - anchor_time_), 0.0, kMaxImuStep);
     const Vector3d e = v_ - v;
     v_ -= std::min(1.0, params_.observer_velocity_gain * dt) * e;
     accel_bias_ += (params_.observer_bias_gain * dt) * e;
-    gyro_bias_ += kGyroBiasWeight * ((gyro_ - omega) - gyro_bias_);
+    if (this_step) gyro_bias_ += kGyroBiasWeight * ((gyro_ - omega) - gyro_bias_);
   } else {
     v_ = v;
-    if (have_imu_) gyro_bias_ = gyro_ - omega;
+    if (have_imu_ && this_step) gyro_bias_ = gyro_ - omega;
   }
   R_ = R;
   p_ = p;
   peak_specific_force_ = 0.0;
   anchored_ = true;
-  anchor_time_ = t;
+  anchor_time_ = stamp;
   phase_ = Phase::Off;
   touchdown_ = Touchdown::None;
 }
@@ -73,6 +78,7 @@ const InertialDescent::Command& InertialDescent::step(Time t, double vertical_in
     speed_setpoint_ = v_.z();
     integral_ = vertical_integral;
     armed_for_rest_ = false;
+    impact_seen_ = false;
     command_.yaw = std::atan2(R_(1, 0), R_(0, 0));
     // Back off against the heading: the arm reaches forward, what it may touch is in front.
     target_ = p_.head<2>() - k.retreat * Eigen::Vector2d(std::cos(command_.yaw), std::sin(command_.yaw));
@@ -90,7 +96,13 @@ const InertialDescent::Command& InertialDescent::step(Time t, double vertical_in
         t + from_seconds(k.touchdown_time_factor * height / k.descent_speed + k.touchdown_time_margin_s);
   }
   if (phase_ == Phase::Descend) {
+    // An impact is a spike that stopped the descent: the arm's reaction on the base (a servo's
+    // torque step) also gives a spike of one or two samples, but no change of velocity.
     if (peak_specific_force_ > k.gravity + k.touchdown_accel) {
+      impact_since_ = t;
+      impact_seen_ = true;
+    }
+    if (impact_seen_ && to_seconds(t - impact_since_) <= kImpactWindow && v_.z() > -k.rest_speed) {
       touchdown_ = Touchdown::Impact;
     } else if (t >= expected_touchdown_) {
       touchdown_ = Touchdown::Timeout;

@@ -23,7 +23,8 @@
 //                     forward: what it was about to touch is in front, the way it came is clear);
 //   descend:          the retreat point held, the vertical set-point ramped to -descent_speed (its slope fed forward); touchdown is expected within
 //                     touchdown_time_factor x (last known height / descent_speed) + margin;
-//   idle:             on an impact (specific force above gravity + touchdown_accel), on a stop
+//   idle:             on an impact (specific force above gravity + touchdown_accel, and the
+//                     dead-reckoned descent stopped within 0.1 s: not an arm's reaction), on a stop
 //                     (|v_z| < rest_speed for rest_time_s after it descended), or at the expected
 //                     time. Idle is latched: a vehicle that landed blind stays down.
 // The ground is z = 0 of the world frame (the mocap frame's floor).
@@ -80,9 +81,11 @@ class InertialDescent {
   /// One IMU sample (IMU frame = base link frame). Samples must come in increasing time and be
   /// finite; others are ignored.
   void add_imu(Time t, const Eigen::Vector3d& angular_velocity, const Eigen::Vector3d& specific_force);
-  /// A valid estimate at t: attitude R (base to world), position p, world velocity v, body rate
-  /// omega. Anchors the observer; ends a descent that had not reached idle.
-  void anchor(Time t, const Eigen::Matrix3d& R, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+  /// A valid estimate stamped `stamp`, seen at `now`: attitude R (base to world), position p,
+  /// world velocity v, body rate omega. A new estimate (a later stamp) anchors the observer and
+  /// ends a descent that had not reached idle; the same one again is ignored. The gyro bias is
+  /// learned only from an estimate of this step (stamp == now: the same IMU samples).
+  void anchor(Time stamp, Time now, const Eigen::Matrix3d& R, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
               const Eigen::Vector3d& omega);
   /// Whether a descent can fly at t: anchored once, and an IMU sample within imu_timeout_s.
   bool available(Time t) const;
@@ -103,8 +106,9 @@ class InertialDescent {
 
  private:
   InertialDescentParameters params_;
-  bool anchored_ = false, have_imu_ = false, armed_for_rest_ = false;
-  Time imu_time_ = 0, anchor_time_ = 0, start_ = 0, last_step_ = 0, expected_touchdown_ = 0, rest_since_ = 0;
+  bool anchored_ = false, have_imu_ = false, armed_for_rest_ = false, impact_seen_ = false;
+  Time imu_time_ = 0, anchor_time_ = 0, start_ = 0, last_step_ = 0, impact_since_ = 0, expected_touchdown_ = 0,
+       rest_since_ = 0;
   Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero(), v_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_ = Eigen::Vector3d::Zero(), accel_ = Eigen::Vector3d::Zero();

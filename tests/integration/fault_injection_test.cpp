@@ -98,11 +98,83 @@ TruthMotion truth_motion(const TopicLog& truth, const std::vector<double>& row) 
   return {r20 * row[nu] + r21 * row[nu + 1] + r22 * row[nu + 2], std::acos(std::clamp(r22, -1.0, 1.0))};
 }
 
+/// The controller's landing on the IMU alone after the state was lost at `at` (inertial descent,
+/// plugins/feedback_linearization, docs/reliability.md), asserted from the logs: descent speed,
+/// touchdown speed (truth), tilt, finite commands, idle rotors and the base at rest on the ground;
+/// with `steady` (the mission aborted: the planner holds) also the descent at 0.5 m/s in its
+/// steady part and the arm's command held.
+void expect_lands_on_the_imu(const FaultRun& r, double at, bool steady) {
+  const nlohmann::json& controller = r.run["reports"]["controller"];
+  EXPECT_GT(controller["descent_steps"].get<int>(), 0) << controller.dump();
+  const double touchdown = controller["touchdown_s"].get<double>();
+  EXPECT_GT(touchdown, at + 2.0) << controller.dump();
+  EXPECT_LT(touchdown, at + 7.0) << controller.dump();
+  expect_finite_actuators(r);
+
+  // From the fault to touchdown: level within 10 degrees, never faster down than 0.7 m/s,
+  // and (`steady`) in the steady part of the descent (from 1 s after it reached 0.45 m/s down to
+  // 0.2 s before touchdown) at 0.5 m/s within 0.05.
+  const TopicLog truth = r.log("plant.truth_state");
+  const std::size_t z = truth.column("x.2");
+  double max_down = 0, max_tilt = 0, z_at_fault = 0, touchdown_speed = 0, fast_since = -1;
+  for (const auto& row : truth.rows) {
+    const double t = row[0] * 1e-9;
+    const TruthMotion m = truth_motion(truth, row);
+    if (t <= at) z_at_fault = row[z];
+    if (t < at || t > touchdown) continue;
+    max_down = std::max(max_down, -m.vz);
+    max_tilt = std::max(max_tilt, m.tilt);
+    if (t >= touchdown - 0.1) touchdown_speed = std::max(touchdown_speed, -m.vz);
+    if (fast_since < 0 && -m.vz > 0.45) fast_since = t;
+    if (steady && fast_since > 0 && t > fast_since + 1.0 && t < touchdown - 0.2) {
+      EXPECT_NEAR(-m.vz, 0.5, 0.05) << "t = " << t;
+    }
+  }
+  if (steady) {
+    EXPECT_GT(fast_since, 0);
+  }
+  EXPECT_LT(max_down, 0.7);
+  EXPECT_LT(touchdown_speed, 0.7);
+  EXPECT_GT(touchdown_speed, 0.3);  // it touched down descending, not hovering
+  EXPECT_LT(max_tilt, 10.0 * std::numbers::pi / 180.0);
+  EXPECT_GT(z_at_fault, 0.9);
+
+  // After touchdown: the rotors at their minimum (0 for this model's rotors) to the end of the
+  // run, the base on the ground at rest (it lies on the arm and a rotor disc: no landing legs).
+  const TopicLog rotors = r.log("controller.rotors");
+  std::size_t idle_rows = 0;
+  for (const auto& row : rotors.rows) {
+    if (row[0] * 1e-9 < touchdown) continue;
+    ++idle_rows;
+    for (std::size_t c = 1; c < row.size(); ++c) ASSERT_EQ(row[c], 0.0) << "t = " << row[0] * 1e-9;
+  }
+  EXPECT_GT(idle_rows, 250u);  // more than a second of idle
+  for (const auto& row : truth.rows) {
+    if (row[0] * 1e-9 < truth.rows.back()[0] * 1e-9 - 1.0) continue;
+    EXPECT_LT(row[z], 0.15) << "t = " << row[0] * 1e-9;
+    EXPECT_LT(std::abs(truth_motion(truth, row).vz), 0.02) << "t = " << row[0] * 1e-9;
+  }
+
+  // The arm holds its joints: its command after the fault stays where it was.
+  if (!steady) return;
+  const TopicLog arm = r.log("arm.command");
+  const std::size_t q0 = arm.column("position.0");
+  std::vector<double> held;
+  for (const auto& row : arm.rows) {
+    if (row[0] * 1e-9 <= at) {
+      held = {row[q0], row[q0 + 1]};
+      continue;
+    }
+    ASSERT_EQ(held.size(), 2u);
+    for (std::size_t j = 0; j < 2; ++j) EXPECT_NEAR(row[q0 + j], held[j], 0.1) << "t = " << row[0] * 1e-9;
+  }
+}
+
 /// Mocap stops at 3 s (1.1 m before the stand, flying toward it at 0.6 m/s) and at 4 s (the
 /// gripper 10 cm from the object, over the stand): the estimate goes stale, the mission aborts,
-/// and the controller lands on the IMU alone (inertial descent, plugins/feedback_linearization):
-/// it backs off 0.5 m, descends at 0.5 m/s and cuts the rotors at touchdown. The mission's hold
-/// after the abort is lengthened so that the run lasts past the landing.
+/// and the controller lands on the IMU alone: it backs off 0.5 m, descends at 0.5 m/s and cuts the
+/// rotors at touchdown. The mission's hold after the abort is lengthened so that the run lasts
+/// past the landing.
 TEST(FaultInjection, MocapThatStopsMarksTheEstimateStaleAndTheVehicleLandsOnTheImu) {
   for (const double at : {3.0, 4.0}) {
     SCOPED_TRACE("mocap stops at " + std::to_string(at) + " s");
@@ -119,68 +191,21 @@ TEST(FaultInjection, MocapThatStopsMarksTheEstimateStaleAndTheVehicleLandsOnTheI
       if (row[0] > (at + 0.3) * 1e9) {
         EXPECT_EQ(row[valid], 0.0) << "t = " << row[0] * 1e-9;
       }
-    const nlohmann::json& controller = r.run["reports"]["controller"];
-    EXPECT_GT(controller["descent_steps"].get<int>(), 0) << controller.dump();
-    const double touchdown = controller["touchdown_s"].get<double>();
-    EXPECT_GT(touchdown, at + 2.0) << controller.dump();
-    EXPECT_LT(touchdown, at + 7.0) << controller.dump();
-    expect_finite_actuators(r);
-
-    // From the fault to touchdown: level within 10 degrees, never faster down than 0.7 m/s,
-    // and in the steady part of the descent (from 1 s after it reached 0.45 m/s down to 0.2 s
-    // before touchdown) at 0.5 m/s within 0.05.
-    const TopicLog truth = r.log("plant.truth_state");
-    const std::size_t z = truth.column("x.2");
-    double max_down = 0, max_tilt = 0, z_at_fault = 0, touchdown_speed = 0, fast_since = -1;
-    for (const auto& row : truth.rows) {
-      const double t = row[0] * 1e-9;
-      const TruthMotion m = truth_motion(truth, row);
-      if (t <= at) z_at_fault = row[z];
-      if (t < at || t > touchdown) continue;
-      max_down = std::max(max_down, -m.vz);
-      max_tilt = std::max(max_tilt, m.tilt);
-      if (t >= touchdown - 0.1) touchdown_speed = std::max(touchdown_speed, -m.vz);
-      if (fast_since < 0 && -m.vz > 0.45) fast_since = t;
-      if (fast_since > 0 && t > fast_since + 1.0 && t < touchdown - 0.2) {
-        EXPECT_NEAR(-m.vz, 0.5, 0.05) << "t = " << t;
-      }
-    }
-    EXPECT_GT(fast_since, 0);
-    EXPECT_LT(max_down, 0.7);
-    EXPECT_LT(touchdown_speed, 0.7);
-    EXPECT_GT(touchdown_speed, 0.3);  // it touched down descending, not hovering
-    EXPECT_LT(max_tilt, 10.0 * std::numbers::pi / 180.0);
-    EXPECT_GT(z_at_fault, 0.9);
-
-    // After touchdown: the rotors at their minimum (0 for this model's rotors) to the end of the
-    // run, the base on the ground at rest (it lies on the arm and a rotor disc: no landing legs).
-    const TopicLog rotors = r.log("controller.rotors");
-    std::size_t idle_rows = 0;
-    for (const auto& row : rotors.rows) {
-      if (row[0] * 1e-9 < touchdown) continue;
-      ++idle_rows;
-      for (std::size_t c = 1; c < row.size(); ++c) ASSERT_EQ(row[c], 0.0) << "t = " << row[0] * 1e-9;
-    }
-    EXPECT_GT(idle_rows, 250u);  // more than a second of idle
-    for (const auto& row : truth.rows) {
-      if (row[0] * 1e-9 < truth.rows.back()[0] * 1e-9 - 1.0) continue;
-      EXPECT_LT(row[z], 0.15) << "t = " << row[0] * 1e-9;
-      EXPECT_LT(std::abs(truth_motion(truth, row).vz), 0.02) << "t = " << row[0] * 1e-9;
-    }
-
-    // The arm holds its joints: its command after the fault stays where it was.
-    const TopicLog arm = r.log("arm.command");
-    const std::size_t q0 = arm.column("position.0");
-    std::vector<double> held;
-    for (const auto& row : arm.rows) {
-      if (row[0] * 1e-9 <= at) {
-        held = {row[q0], row[q0 + 1]};
-        continue;
-      }
-      ASSERT_EQ(held.size(), 2u);
-      for (std::size_t j = 0; j < 2; ++j) EXPECT_NEAR(row[q0 + j], held[j], 0.1) << "t = " << row[0] * 1e-9;
-    }
+    expect_lands_on_the_imu(r, at, true);
   }
+}
+
+/// An estimator that stops stepping (sim-time stall to the end): its last state, still marked
+/// valid, gets older than the controller's state_timeout_s (0.1 s) and the controller lands on
+/// its own IMU dead reckoning, anchored to that last state. (The planner goes on planning from the
+/// frozen state, so the arm's reference moves: the descent's impact check must not take the arm's
+/// reaction on the base for a touchdown.)
+TEST(FaultInjection, AStalledEstimatorLeavesTheControllerLandingOnTheImu) {
+  FaultRun r;
+  run_faulted(r, "--set mission.abort_hold_s=8 --fault node=estimator,kind=stall,at=3,duration=30");
+  EXPECT_EQ(r.cli.exit_code, 1) << r.cli.output;
+  expect_fired(r, "stall", 3.0);
+  expect_lands_on_the_imu(r, 3.0, false);
 }
 
 TEST(FaultInjection, ImuThatStopsMarksTheEstimateStaleAndTheVehicleHoldsOrLands) {

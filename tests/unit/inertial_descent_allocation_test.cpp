@@ -66,7 +66,7 @@ struct Flight {
       descent.add_imu(t, kGyroBias, a + Vector3d(0, 0, kGravity) + kAccelBias);
     }
     if (estimate_valid) {
-      descent.anchor(t, Eigen::Matrix3d::Identity(), p, v, Vector3d::Zero());
+      descent.anchor(t, t, Eigen::Matrix3d::Identity(), p, v, Vector3d::Zero());
       allocations += ::osprey::test::allocation_count() - before;
       return;
     }
