@@ -28,6 +28,7 @@ void Parser::resolve_failure(bool valid_frame_inside) {
   switch (failure_) {
     case Failure::None: break;
     case Failure::BadCrc: ++(valid_frame_inside ? stats_.truncated : stats_.bad_crc); break;
+    case Failure::Truncated: ++stats_.truncated; break;
     case Failure::UnknownMessage: ++stats_.unknown_message; break;
     case Failure::UnknownIncompatFlags: ++stats_.unknown_incompat_flags; break;
   }
@@ -57,7 +58,7 @@ void Parser::fail(Failure kind, std::size_t claimed_length) {
 
 const Frame* Parser::next(std::span<const std::uint8_t>& input) {
   while (true) {
-    if (const Frame* frame = scan()) return frame;
+    if (const Frame* frame = scan(false)) return frame;
     if (input.empty()) return nullptr;
     const std::size_t n = std::min(input.size(), buffer_.size() - size_);
     std::memcpy(buffer_.data() + size_, input.data(), n);
@@ -66,19 +67,14 @@ const Frame* Parser::next(std::span<const std::uint8_t>& input) {
   }
 }
 
-void Parser::end_of_input() {
-  // The cover of a failed candidate ends with the input; a partial frame left is truncated.
-  if (failure_ != Failure::None) resolve_failure(false);
-  if (size_ == 0) return;
-  if (buffer_[0] == kStxV2 || buffer_[0] == kStxV1) {
-    ++stats_.truncated;
-  } else {
-    stats_.garbage_bytes += size_;
-  }
-  size_ = 0;
+const Frame* Parser::finish() {
+  if (const Frame* frame = scan(true)) return frame;
+  // The buffer is empty: a failure whose claimed bytes never all came ends here.
+  resolve_failure(false);
+  return nullptr;
 }
 
-const Frame* Parser::scan() {
+const Frame* Parser::scan(bool at_end) {
   while (size_ > 0) {
     const std::uint8_t* b = buffer_.data();
     if (b[0] != kStxV2 && b[0] != kStxV1) {
@@ -89,7 +85,11 @@ const Frame* Parser::scan() {
     }
     const bool v2 = b[0] == kStxV2;
     const std::size_t header_length = v2 ? kHeaderLengthV2 : kHeaderLengthV1;
-    if (size_ < header_length) return nullptr;
+    if (size_ < header_length) {
+      if (!at_end) return nullptr;
+      fail(Failure::Truncated, size_);
+      continue;
+    }
     const std::size_t payload_length = b[1];
     const std::uint8_t incompat = v2 ? b[2] : 0;
     const bool is_signed = (incompat & kIncompatSigned) != 0;
@@ -106,7 +106,11 @@ const Frame* Parser::scan() {
       fail(Failure::UnknownMessage, length);
       continue;
     }
-    if (size_ < length) return nullptr;
+    if (size_ < length) {
+      if (!at_end) return nullptr;
+      fail(Failure::Truncated, length);
+      continue;
+    }
     const std::size_t crc_at = header_length + payload_length;
     std::uint16_t crc = crc_accumulate(b + 1, crc_at - 1);
     crc = crc_accumulate(info->crc_extra, crc);

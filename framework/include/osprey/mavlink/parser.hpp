@@ -6,7 +6,7 @@
 //   std::span<const std::uint8_t> rest(bytes, n);
 //   while (const osprey::mavlink::Frame* frame = parser.next(rest))
 //     if (auto hb = osprey::mavlink::decode<osprey::mavlink::Heartbeat>(*frame)) ...
-//   parser.end_of_input();  // after each UDP datagram: an unfinished frame there is truncated
+//   while (const osprey::mavlink::Frame* frame = parser.finish()) ...  // after each UDP datagram
 #pragma once
 
 #include <array>
@@ -62,18 +62,22 @@ class Parser {
   /// second byte, so a valid frame inside garbage or after a truncated frame is still found.
   const Frame* next(std::span<const std::uint8_t>& input);
 
-  /// Ends the input (a UDP datagram, a closed stream): a partial frame is counted truncated and
-  /// dropped.
-  void end_of_input();
+  /// Ends the input (a UDP datagram, a closed stream): returns the frames still complete in the
+  /// buffer, one per call, then nullptr. A partial frame is counted truncated and rescanned from its
+  /// second byte, so the frames after a truncated one in the same datagram are still delivered.
+  /// (In a stream, without finish(), a truncated frame holds the frames behind it back until its
+  /// claimed length has arrived: at most kMaxFrameLength bytes.)
+  const Frame* finish();
 
   const ParserStats& stats() const { return stats_; }
   /// Forgets the buffered bytes (not the stats, nor the signing streams).
   void reset();
 
  private:
-  enum class Failure { None, BadCrc, UnknownMessage, UnknownIncompatFlags };
-  /// A frame from the buffer's front, or nullptr when more bytes are needed.
-  const Frame* scan();
+  enum class Failure { None, BadCrc, Truncated, UnknownMessage, UnknownIncompatFlags };
+  /// A frame from the buffer's front, or nullptr when more bytes are needed. `at_end`: no more
+  /// bytes come (finish()), so a partial frame is a truncated one.
+  const Frame* scan(bool at_end);
   /// Drops `n` bytes from the buffer's front; `garbage`: count those not inside a failed frame.
   void drop(std::size_t n, bool garbage);
   /// A candidate frame at the front failed: its bytes are covered (not garbage) and rescanned.

@@ -39,7 +39,7 @@ class ByteTransport {
 
   /// Reads what is available now into `buffer`, without waiting: the byte count, 0 when there is
   /// nothing. A datagram transport returns one whole datagram per call (a frame boundary: call the
-  /// parser's end_of_input() after it when message_boundaries()).
+  /// parser's finish() after it when message_boundaries()).
   virtual std::size_t read(std::span<std::uint8_t> buffer) = 0;
   /// Writes `bytes` (one frame) without waiting: true when the whole of it was queued; false when
   /// it was dropped (counted in stats().writes_dropped), never a partial frame on a datagram
