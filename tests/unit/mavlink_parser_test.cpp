@@ -274,7 +274,8 @@ TEST(MavlinkParserProperty, MutatedFramesNeverYieldABadChecksumAndTheNextValidFr
   mav::Encoder encoder(1, 1);
   const auto frames = every_message(encoder);
   for (int round = 0; round < 2000; ++round) {
-    Bytes stream = concat(frames);
+    const Bytes original = concat(frames);
+    Bytes stream = original;
     const int mutations = 1 + static_cast<int>(rng() % 8);
     for (int m = 0; m < mutations; ++m) {
       const std::size_t at = rng() % stream.size();
@@ -285,6 +286,7 @@ TEST(MavlinkParserProperty, MutatedFramesNeverYieldABadChecksumAndTheNextValidFr
         default: stream.insert(stream.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(rng()));
       }
     }
+    const bool damaged = stream != original;
     mav::Encoder sentinel_encoder(99, 99);
     const Bytes sentinel = frame_of(mavlink_sample<mav::Timesync>(round), sentinel_encoder);
     stream.insert(stream.end(), sentinel.begin(), sentinel.end());
@@ -297,7 +299,9 @@ TEST(MavlinkParserProperty, MutatedFramesNeverYieldABadChecksumAndTheNextValidFr
     for (const auto& f : parsed.raw) found = found || f == sentinel;
     ASSERT_TRUE(found) << "round " << round;
     EXPECT_EQ(parser.stats().frames, parsed.raw.size());
-    EXPECT_GE(parser.stats().refused_frames() + parser.stats().garbage_bytes, 1u);  // the damage was counted
+    if (damaged) {
+      EXPECT_GE(parser.stats().refused_frames() + parser.stats().garbage_bytes, 1u) << "round " << round;
+    }
   }
 }
 
