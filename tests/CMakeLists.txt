@@ -176,3 +176,11 @@ target_link_libraries(osprey_fuzz_regression_tests PRIVATE osprey_fuzz_targets o
 target_compile_definitions(osprey_fuzz_regression_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(osprey_fuzz_regression_tests osprey_plugin_quadrotor_arm osprey_plugin_camera_folder)
 gtest_discover_tests(osprey_fuzz_regression_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# The MAVLink codec against node-mavlink over UDP on 127.0.0.1 (peers/mavlink/README.md): Node.js
+# and the peer's npm packages (scripts/osprey-dev deps); skips, saying so, when node is absent.
+add_executable(osprey_mavlink_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/mavlink/node_peer_test.cpp)
+target_link_libraries(osprey_mavlink_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(osprey_mavlink_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(osprey_mavlink_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
