@@ -3,7 +3,7 @@
 
 Usage: fuzz/seed_corpus.py [DDS_SEEDS_TOOL]. Files are named after their source; the layout of a
 multi-part input (GRAPH #%% INCLUDED #%% OVERRIDES, MODEL #%% URDF, ...) is the targets' own.
-The dds_sample and camera_folder seeds are written by the fuzz build's tool (default
+The dds_sample, camera_folder and mavlink seeds are written by the fuzz build's tool (default
 build-fuzz/bin/osprey_fuzz_seeds, fuzz/tools/fuzz_seeds.cpp).
 """
 import pathlib
@@ -110,9 +110,10 @@ def main():
     if tool.is_file():
         from_tool(tool, "dds_sample", "dds")
         from_tool(tool, "camera_folder", "camera_folder")
+        from_tool(tool, "mavlink", "mavlink")
         (CORPUS / "camera_folder" / "no_image").write_text(SEP + "file,stamp_s\nframe.png,0\nframe2.png,1e300\n")
     else:
-        print(f"{tool} not built: the dds_sample and camera_folder seeds are kept", file=sys.stderr)
+        print(f"{tool} not built: the dds_sample, camera_folder and mavlink seeds are kept", file=sys.stderr)
 
 
 if __name__ == "__main__":

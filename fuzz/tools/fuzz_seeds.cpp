@@ -4,6 +4,8 @@
 //        and XCDR2 big-endian): TYPE, 4-byte encapsulation header, payload (targets/dds_sample.cpp).
 //   camera_folder: small images in every format the folder camera reads, mono and colour, 8 and 16
 //        bits, followed by a timestamps.csv (targets/camera_folder.cpp).
+//   mavlink: every message of the codec as a v2, a signed v2 and (ids below 256) a v1 frame, and
+//        streams of them all read in small pieces, behind the mode byte (targets/mavlink.cpp).
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <cstdio>
@@ -15,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "../../tests/support/mavlink_samples.hpp"
 #include "osprey/dds/codec.hpp"
+#include "osprey/mavlink/encoder.hpp"
 
 namespace {
 
@@ -77,16 +81,49 @@ void camera_folder_seeds(const std::filesystem::path& out) {
 
 }  // namespace
 
+void mavlink_seeds(const std::filesystem::path& out) {
+  namespace mav = osprey::mavlink;
+  const auto key = mav::SigningKey::from_passphrase("osprey fuzz");  // the target's key
+  std::string all, all_signed;
+  const auto write = [&](const std::string& name, char mode, const std::string& bytes) {
+    std::ofstream(out / name, std::ios::binary) << mode << bytes;
+  };
+  std::uint64_t timestamp = 1000;
+  mav::for_each_message_type([&]<class M>() {
+    const M m = osprey::test::mavlink_sample<M>(1);
+    std::array<std::uint8_t, mav::kMaxFrameLength> f{};
+    mav::Encoder encoder(1, 1);
+    std::string v2(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(encoder.encode(m, f)));
+    encoder.enable_signing(key, 1);
+    std::string signed_v2(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(encoder.encode_at(m, f, ++timestamp)));
+    const std::string name(M::kInfo.name);
+    write(name + "_v2", 0, v2);
+    write(name + "_signed", 1, signed_v2);
+    if constexpr (M::kInfo.id < 256) {
+      const auto payload = osprey::test::mavlink_payload(m);
+      const std::size_t n = mav::encode_frame_v1(M::kInfo, {0, 1, 1}, payload.data(), f);
+      write(name + "_v1", 0, std::string(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(n)));
+    }
+    all += v2;
+    all_signed += signed_v2;
+  });
+  write("stream_all_read_8", 14, all);
+  write("stream_all_signed_read_1", 1, all_signed);
+  write("stream_garbage_between", 0, "\x01\x02\xfd" + all.substr(0, 200) + "\xfe\x09" + all.substr(200));
+}
+
 int main(int argc, char** argv) {
   const std::string what = argc == 3 ? argv[1] : "";
-  if (what != "dds" && what != "camera_folder") {
-    std::fprintf(stderr, "usage: %s dds|camera_folder OUTDIR\n", argv[0]);
+  if (what != "dds" && what != "camera_folder" && what != "mavlink") {
+    std::fprintf(stderr, "usage: %s dds|camera_folder|mavlink OUTDIR\n", argv[0]);
     return 2;
   }
   const std::filesystem::path out = argv[2];
   std::filesystem::create_directories(out);
   if (what == "dds")
     dds_seeds(out);
+  else if (what == "mavlink")
+    mavlink_seeds(out);
   else
     camera_folder_seeds(out);
   return 0;
