@@ -2,7 +2,7 @@
 // Input: one mode byte, then the byte stream. Mode bit 0: signing required (a fixed key); bits 1..7:
 // the read size (1 + mode >> 1 bytes per next() call). Findings besides crashes: a delivered frame
 // whose checksum is wrong, a decoded message that does not encode and parse back to the same
-// payload, and a valid frame after the input that the parser does not find (no resynchronisation).
+// payload, and valid frames after the input that the parser does not find (no resynchronisation).
 // fuzz-options: -max_len=4096
 #include <algorithm>
 #include <string>
@@ -51,17 +51,25 @@ OSPREY_FUZZ_TARGET(mavlink) {
     std::span<const std::uint8_t> chunk(bytes + at, std::min(step, size - at));
     while (const mav::Frame* f = parser.next(chunk)) check(*f);
   }
-  // Then a valid frame (after enough zeros to end any frame the input began): it must be found.
-  mav::Encoder encoder(250, 250);
-  if (config.signing_key) encoder.enable_signing(key, 0xEE);
-  std::array<std::uint8_t, 2 * mav::kMaxFrameLength> tail{};
-  const std::size_t n = encoder.encode_at(mav::Heartbeat{}, tail, 0xFFFFFFFFFFFFull);  // newest timestamp
-  std::span<const std::uint8_t> rest(tail.data(), n + mav::kMaxFrameLength);
-  bool found = false;
+  // Then two valid frames (and enough zeros to end any frame the input began). The second must be
+  // found; with signing required the first too. (Without a key the parser cannot check a signature,
+  // so a signed frame cut short in its signature takes the next frame's first 13 bytes for one.)
+  mav::Encoder first(250, 250), second(250, 251);
+  if (config.signing_key) {
+    first.enable_signing(key, 0xEE);
+    second.enable_signing(key, 0xEE);
+  }
+  std::array<std::uint8_t, 3 * mav::kMaxFrameLength> tail{};
+  const std::size_t n1 = first.encode_at(mav::Heartbeat{}, tail, 0xFFFFFFFFFFFFull);  // newest timestamps
+  const std::size_t n2 = second.encode_at(mav::Heartbeat{}, std::span(tail).subspan(n1), 0xFFFFFFFFFFFFull);
+  std::span<const std::uint8_t> rest(tail.data(), n1 + n2 + mav::kMaxFrameLength);
+  bool found_first = false, found_second = false;
   while (const mav::Frame* f = parser.next(rest)) {
     check(*f);
-    found = found || (f->system_id == 250 && f->component_id == 250 && f->raw_length == n);
+    found_first = found_first || (f->system_id == 250 && f->component_id == 250 && f->raw_length == n1);
+    found_second = found_second || (f->system_id == 250 && f->component_id == 251 && f->raw_length == n2);
   }
   while (const mav::Frame* f = parser.finish()) check(*f);
-  if (!found) throw Finding("the parser did not resynchronise on a valid frame after the input");
+  if (!found_second || (config.signing_key && !found_first))
+    throw Finding("the parser did not resynchronise on a valid frame after the input");
 }

@@ -232,6 +232,27 @@ TEST(MavlinkParser, SigningRefusesUnsignedBadlySignedAndReplayedFrames) {
   EXPECT_EQ(accepted.ids.size(), 3u);
 }
 
+TEST(MavlinkParser, SignatureCutShortDoesNotSwallowTheNextFrame) {
+  // The checksum does not cover the signature: a frame cut in its signature has a valid checksum,
+  // and its claimed trailer runs into the next frame (the fuzz target's first finding).
+  const auto key = mav::SigningKey::from_passphrase("right");
+  mav::Encoder encoder(1, 1);
+  encoder.enable_signing(key, 3);
+  const Bytes cut_source = frame_of(mavlink_sample<mav::MessageInterval>(1), encoder);
+  const Bytes cut(cut_source.begin(), cut_source.end() - 1);
+  const Bytes next = frame_of(mavlink_sample<mav::Heartbeat>(2), encoder);
+  mav::Parser parser(mav::ParserConfig{.signing_key = key});
+  EXPECT_EQ(feed(parser, concat({cut, next})).raw, (std::vector<Bytes>{next}));
+  EXPECT_EQ(parser.stats().truncated, 1u);
+  EXPECT_EQ(parser.stats().bad_signature, 0u);
+  // A wrong signature without a frame inside it is a bad signature.
+  Bytes forged = frame_of(mavlink_sample<mav::Heartbeat>(3), encoder);
+  forged.back() ^= 0x01;
+  feed(parser, concat({forged, frame_of(mavlink_sample<mav::Heartbeat>(4), encoder)}));
+  EXPECT_EQ(parser.stats().bad_signature, 1u);
+  EXPECT_EQ(parser.stats().frames, 2u);
+}
+
 TEST(MavlinkParser, SigningStreamsAreBounded) {
   const auto key = mav::SigningKey::from_passphrase("k");
   mav::Parser parser(mav::ParserConfig{.signing_key = key});

@@ -29,6 +29,7 @@ void Parser::resolve_failure(bool valid_frame_inside) {
     case Failure::None: break;
     case Failure::BadCrc: ++(valid_frame_inside ? stats_.truncated : stats_.bad_crc); break;
     case Failure::Truncated: ++stats_.truncated; break;
+    case Failure::BadSignature: ++(valid_frame_inside ? stats_.truncated : stats_.bad_signature); break;
     case Failure::UnknownMessage: ++stats_.unknown_message; break;
     case Failure::UnknownIncompatFlags: ++stats_.unknown_incompat_flags; break;
   }
@@ -118,9 +119,15 @@ const Frame* Parser::scan(bool at_end) {
       fail(Failure::BadCrc, length);
       continue;
     }
-    // A frame with a valid checksum: a failed candidate that covers it was cut short by it.
+    const Verdict verdict = check_signature(length, is_signed);
+    if (verdict == Verdict::RescanFrame) {
+      fail(Failure::BadSignature, length);
+      continue;
+    }
+    // A frame with a valid checksum (and signature): a failed candidate that covers it was cut
+    // short by it.
     if (failure_ != Failure::None) resolve_failure(true);
-    if (!check_signature(length, is_signed)) {
+    if (verdict == Verdict::RefuseFrame) {
       drop(length, false);
       continue;
     }
@@ -156,19 +163,16 @@ const Frame* Parser::scan(bool at_end) {
   return nullptr;
 }
 
-bool Parser::check_signature(std::size_t length, bool is_signed) {
-  if (!config_.signing_key) return true;
+Parser::Verdict Parser::check_signature(std::size_t length, bool is_signed) {
+  if (!config_.signing_key) return Verdict::Accept;
   if (!is_signed) {
     ++stats_.unsigned_refused;
-    return false;
+    return Verdict::RefuseFrame;
   }
   const std::uint8_t* b = buffer_.data();
   const std::size_t signed_length = length - 6;
   const auto expected = compute_signature(*config_.signing_key, {b, signed_length});
-  if (!std::equal(expected.begin(), expected.end(), b + signed_length)) {
-    ++stats_.bad_signature;
-    return false;
-  }
+  if (!std::equal(expected.begin(), expected.end(), b + signed_length)) return Verdict::RescanFrame;
   const std::uint8_t* s = b + length - kSignatureLength;
   std::uint64_t timestamp = 0;
   for (std::size_t i = 0; i < 6; ++i) timestamp |= static_cast<std::uint64_t>(s[1 + i]) << (8 * i);
@@ -178,17 +182,17 @@ bool Parser::check_signature(std::size_t length, bool is_signed) {
     if (stream.link_id != link_id || stream.system_id != system_id || stream.component_id != component_id) continue;
     if (timestamp <= stream.timestamp) {
       ++stats_.replayed;
-      return false;
+      return Verdict::RefuseFrame;
     }
     stream.timestamp = timestamp;
-    return true;
+    return Verdict::Accept;
   }
   if (stream_count_ == streams_.size()) {
     ++stats_.streams_full;
-    return false;
+    return Verdict::RefuseFrame;
   }
   streams_[stream_count_++] = Stream{link_id, system_id, component_id, timestamp};
-  return true;
+  return Verdict::Accept;
 }
 
 }  // namespace osprey::mavlink

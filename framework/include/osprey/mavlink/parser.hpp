@@ -31,7 +31,8 @@ struct ParserStats {
   std::uint64_t unknown_message = 0;         ///< ids not in the parser's table (no CRC_EXTRA to check)
   std::uint64_t unknown_incompat_flags = 0;  ///< v2 frames with INCOMPAT_FLAGS bits other than signed
   std::uint64_t unsigned_refused = 0;  ///< signing required: frames without a signature (v1 included)
-  std::uint64_t bad_signature = 0;     ///< signing required: signature does not match the key
+  std::uint64_t bad_signature = 0;     ///< signing required: signature does not match the key (a
+                                       ///< valid frame inside it makes it a truncated one instead)
   std::uint64_t replayed = 0;  ///< signing required: timestamp not newer than the stream's last
   std::uint64_t streams_full = 0;  ///< signing required: a new stream while kMaxSigningStreams are tracked
 
@@ -74,7 +75,8 @@ class Parser {
   void reset();
 
  private:
-  enum class Failure { None, BadCrc, Truncated, UnknownMessage, UnknownIncompatFlags };
+  enum class Failure { None, BadCrc, Truncated, BadSignature, UnknownMessage, UnknownIncompatFlags };
+  enum class Verdict { Accept, RefuseFrame, RescanFrame };
   /// A frame from the buffer's front, or nullptr when more bytes are needed. `at_end`: no more
   /// bytes come (finish()), so a partial frame is a truncated one.
   const Frame* scan(bool at_end);
@@ -83,8 +85,11 @@ class Parser {
   /// A candidate frame at the front failed: its bytes are covered (not garbage) and rescanned.
   void fail(Failure kind, std::size_t claimed_length);
   void resolve_failure(bool valid_frame_inside);
-  /// Signing checks of a frame with a valid CRC at the buffer's front; false if refused (counted).
-  bool check_signature(std::size_t length, bool is_signed);
+  /// Signing checks of a frame with a valid CRC at the buffer's front. RefuseFrame (counted): its
+  /// bytes are all checked (unsigned, replayed), skip it whole. RescanFrame: the signature does not
+  /// match, which is also what a frame cut short in its signature looks like, since the checksum
+  /// does not cover the signature: a failure, rescanned from its second byte.
+  Verdict check_signature(std::size_t length, bool is_signed);
 
   struct Stream {
     std::uint8_t link_id = 0, system_id = 0, component_id = 0;
