@@ -2,10 +2,11 @@
 // signature is written by hand from the MAVLink specification (Debian packages no MAVLink library).
 #include "osprey/mavlink/signing.hpp"
 
-#include <openssl/evp.h>
+// The SHA256_* functions (see sha256() below).
+#define OPENSSL_SUPPRESS_DEPRECATED
+#include <openssl/sha.h>
 
 #include <cctype>
-#include <memory>
 #include <string>
 
 #include "osprey/check.hpp"
@@ -18,36 +19,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// One digest context per thread, created once: signing a frame allocates nothing after the first.
-class Sha256 {
- public:
-  Sha256() : md_(EVP_MD_fetch(nullptr, "SHA256", nullptr)), ctx_(EVP_MD_CTX_new()) {
-    OSPREY_DEMAND(md_ != nullptr && ctx_ != nullptr, "OpenSSL has no SHA-256");
-  }
-  ~Sha256() {
-    EVP_MD_CTX_free(ctx_);
-    EVP_MD_free(md_);
-  }
-  Sha256(const Sha256&) = delete;
-  Sha256& operator=(const Sha256&) = delete;
-
-  std::array<std::uint8_t, 32> digest(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b) {
-    std::array<std::uint8_t, 32> out{};
-    unsigned int n = 0;
-    const bool ok = EVP_DigestInit_ex(ctx_, md_, nullptr) == 1 && EVP_DigestUpdate(ctx_, a.data(), a.size()) == 1 &&
-                    EVP_DigestUpdate(ctx_, b.data(), b.size()) == 1 && EVP_DigestFinal_ex(ctx_, out.data(), &n) == 1;
-    OSPREY_DEMAND(ok && n == out.size(), "OpenSSL SHA-256 failed");
-    return out;
-  }
-
- private:
-  EVP_MD* md_;
-  EVP_MD_CTX* ctx_;
-};
-
-Sha256& sha256() {
-  thread_local Sha256 instance;
-  return instance;
+/// SHA-256 of `a` then `b`. OpenSSL's SHA256_* functions keep their state in a struct on the stack:
+/// signing or checking a frame allocates nothing. (OpenSSL 3's EVP_DigestInit_ex allocates a
+/// provider context for every digest, even on a reused EVP_MD_CTX: one malloc per frame, measured
+/// by tests/unit/mavlink_allocation_test.cpp; the SHA256_* functions are deprecated in OpenSSL 3.0
+/// but supported through 3.x, hence OPENSSL_SUPPRESS_DEPRECATED above.)
+std::array<std::uint8_t, 32> sha256(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b) {
+  std::array<std::uint8_t, 32> out{};
+  SHA256_CTX ctx;
+  const bool ok = SHA256_Init(&ctx) == 1 && SHA256_Update(&ctx, a.data(), a.size()) == 1 &&
+                  SHA256_Update(&ctx, b.data(), b.size()) == 1 && SHA256_Final(out.data(), &ctx) == 1;
+  OSPREY_DEMAND(ok, "OpenSSL SHA-256 failed");
+  return out;
 }
 
 int hex_value(char c) {
@@ -61,7 +44,7 @@ int hex_value(char c) {
 
 SigningKey SigningKey::from_passphrase(std::string_view passphrase) {
   SigningKey key;
-  key.bytes = sha256().digest({reinterpret_cast<const std::uint8_t*>(passphrase.data()), passphrase.size()}, {});
+  key.bytes = sha256({reinterpret_cast<const std::uint8_t*>(passphrase.data()), passphrase.size()}, {});
   return key;
 }
 
@@ -97,7 +80,7 @@ SigningKey load_signing_key(const fs::path& file) {
 }
 
 std::array<std::uint8_t, 6> compute_signature(const SigningKey& key, std::span<const std::uint8_t> signed_bytes) {
-  const auto digest = sha256().digest(key.bytes, signed_bytes);
+  const auto digest = sha256(key.bytes, signed_bytes);
   std::array<std::uint8_t, 6> out{};
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = digest[i];
   return out;
