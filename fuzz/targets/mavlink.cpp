@@ -51,18 +51,21 @@ OSPREY_FUZZ_TARGET(mavlink) {
     std::span<const std::uint8_t> chunk(bytes + at, std::min(step, size - at));
     while (const mav::Frame* f = parser.next(chunk)) check(*f);
   }
-  // Then two valid frames (and enough zeros to end any frame the input began). The second must be
-  // found; with signing required the first too. (Without a key the parser cannot check a signature,
-  // so a signed frame cut short in its signature takes the next frame's first 13 bytes for one.)
+  // Then two valid frames, each followed by kMaxFrameLength zeros, so that no frame the input began
+  // reaches the second. The second must be found; with signing required the first too. (Without a
+  // key, a frame the input began whose checksum matches by chance (1 in 65536) is a valid frame
+  // and may cover the first, and so may a signed frame cut short in its signature, whose trailer
+  // the parser cannot check.)
   mav::Encoder first(250, 250), second(250, 251);
   if (config.signing_key) {
     first.enable_signing(key, 0xEE);
     second.enable_signing(key, 0xEE);
   }
-  std::array<std::uint8_t, 3 * mav::kMaxFrameLength> tail{};
-  const std::size_t n1 = first.encode_at(mav::Heartbeat{}, tail, 0xFFFFFFFFFFFFull);  // newest timestamps
-  const std::size_t n2 = second.encode_at(mav::Heartbeat{}, std::span(tail).subspan(n1), 0xFFFFFFFFFFFFull);
-  std::span<const std::uint8_t> rest(tail.data(), n1 + n2 + mav::kMaxFrameLength);
+  std::array<std::uint8_t, 4 * mav::kMaxFrameLength> tail{};
+  const std::size_t n1 = first.encode_at(mav::Heartbeat{}, tail, 0xFFFFFFFFFFFEull);  // the newest timestamps
+  const std::size_t at2 = n1 + mav::kMaxFrameLength;
+  const std::size_t n2 = second.encode_at(mav::Heartbeat{}, std::span(tail).subspan(at2), 0xFFFFFFFFFFFFull);
+  std::span<const std::uint8_t> rest(tail.data(), at2 + n2 + mav::kMaxFrameLength);
   bool found_first = false, found_second = false;
   while (const mav::Frame* f = parser.next(rest)) {
     check(*f);

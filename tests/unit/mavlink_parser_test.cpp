@@ -253,6 +253,25 @@ TEST(MavlinkParser, SignatureCutShortDoesNotSwallowTheNextFrame) {
   EXPECT_EQ(parser.stats().frames, 2u);
 }
 
+TEST(MavlinkParser, RefusedUnsignedFrameIsRescannedForTheFramesInsideIt) {
+  // Garbage whose checksum matches by chance looks like an unsigned frame; refusing it must not
+  // lose the signed frame it happens to cover (the fuzz target's second finding).
+  const auto key = mav::SigningKey::from_passphrase("right");
+  mav::Encoder encoder(1, 1);
+  encoder.enable_signing(key, 3);
+  const Bytes inner = frame_of(mavlink_sample<mav::Heartbeat>(1), encoder);
+  Bytes outer = {mav::kStxV2, static_cast<std::uint8_t>(inner.size() + 4), 0, 0, 0, 9, 9, 0, 0, 0, 1, 2};
+  outer.insert(outer.end(), inner.begin(), inner.end());
+  outer.insert(outer.end(), {3, 4, 0, 0});
+  fix_checksum(outer, mav::Heartbeat::kInfo.crc_extra);
+  mav::Parser open;
+  EXPECT_EQ(feed(open, outer).ids.size(), 1u);  // without a key, the outer frame is valid
+  mav::Parser parser(mav::ParserConfig{.signing_key = key});
+  EXPECT_EQ(feed(parser, outer).raw, (std::vector<Bytes>{inner}));
+  EXPECT_EQ(parser.stats().unsigned_refused, 1u);
+  EXPECT_EQ(parser.stats().refused_frames(), 1u);
+}
+
 TEST(MavlinkParser, SigningStreamsAreBounded) {
   const auto key = mav::SigningKey::from_passphrase("k");
   mav::Parser parser(mav::ParserConfig{.signing_key = key});

@@ -30,6 +30,7 @@ void Parser::resolve_failure(bool valid_frame_inside) {
     case Failure::BadCrc: ++(valid_frame_inside ? stats_.truncated : stats_.bad_crc); break;
     case Failure::Truncated: ++stats_.truncated; break;
     case Failure::BadSignature: ++(valid_frame_inside ? stats_.truncated : stats_.bad_signature); break;
+    case Failure::Unsigned: ++stats_.unsigned_refused; break;
     case Failure::UnknownMessage: ++stats_.unknown_message; break;
     case Failure::UnknownIncompatFlags: ++stats_.unknown_incompat_flags; break;
   }
@@ -120,8 +121,8 @@ const Frame* Parser::scan(bool at_end) {
       continue;
     }
     const Verdict verdict = check_signature(length, is_signed);
-    if (verdict == Verdict::RescanFrame) {
-      fail(Failure::BadSignature, length);
+    if (verdict == Verdict::RescanBadSignature || verdict == Verdict::RescanUnsigned) {
+      fail(verdict == Verdict::RescanUnsigned ? Failure::Unsigned : Failure::BadSignature, length);
       continue;
     }
     // A frame with a valid checksum (and signature): a failed candidate that covers it was cut
@@ -165,14 +166,11 @@ const Frame* Parser::scan(bool at_end) {
 
 Parser::Verdict Parser::check_signature(std::size_t length, bool is_signed) {
   if (!config_.signing_key) return Verdict::Accept;
-  if (!is_signed) {
-    ++stats_.unsigned_refused;
-    return Verdict::RefuseFrame;
-  }
+  if (!is_signed) return Verdict::RescanUnsigned;
   const std::uint8_t* b = buffer_.data();
   const std::size_t signed_length = length - 6;
   const auto expected = compute_signature(*config_.signing_key, {b, signed_length});
-  if (!std::equal(expected.begin(), expected.end(), b + signed_length)) return Verdict::RescanFrame;
+  if (!std::equal(expected.begin(), expected.end(), b + signed_length)) return Verdict::RescanBadSignature;
   const std::uint8_t* s = b + length - kSignatureLength;
   std::uint64_t timestamp = 0;
   for (std::size_t i = 0; i < 6; ++i) timestamp |= static_cast<std::uint64_t>(s[1 + i]) << (8 * i);

@@ -75,8 +75,8 @@ class Parser {
   void reset();
 
  private:
-  enum class Failure { None, BadCrc, Truncated, BadSignature, UnknownMessage, UnknownIncompatFlags };
-  enum class Verdict { Accept, RefuseFrame, RescanFrame };
+  enum class Failure { None, BadCrc, Truncated, BadSignature, Unsigned, UnknownMessage, UnknownIncompatFlags };
+  enum class Verdict { Accept, RefuseFrame, RescanUnsigned, RescanBadSignature };
   /// A frame from the buffer's front, or nullptr when more bytes are needed. `at_end`: no more
   /// bytes come (finish()), so a partial frame is a truncated one.
   const Frame* scan(bool at_end);
@@ -85,10 +85,12 @@ class Parser {
   /// A candidate frame at the front failed: its bytes are covered (not garbage) and rescanned.
   void fail(Failure kind, std::size_t claimed_length);
   void resolve_failure(bool valid_frame_inside);
-  /// Signing checks of a frame with a valid CRC at the buffer's front. RefuseFrame (counted): its
-  /// bytes are all checked (unsigned, replayed), skip it whole. RescanFrame: the signature does not
-  /// match, which is also what a frame cut short in its signature looks like, since the checksum
-  /// does not cover the signature: a failure, rescanned from its second byte.
+  /// Signing checks of a frame with a valid CRC at the buffer's front. RefuseFrame (counted): a
+  /// valid signature (replayed, streams full), so a real frame: skip it whole. The others are
+  /// failures rescanned from their second byte: a signature that does not match is also what a
+  /// frame cut short in its signature looks like (the checksum does not cover the signature), and
+  /// an unsigned frame refused costs nothing to rescan, which keeps a valid frame after a garbage
+  /// one whose checksum matched by chance.
   Verdict check_signature(std::size_t length, bool is_signed);
 
   struct Stream {
