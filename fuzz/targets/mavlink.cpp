@@ -20,7 +20,8 @@ using osprey::fuzz::Finding;
 void check(const mav::Frame& f) {
   const std::size_t header = f.version == 2 ? mav::kHeaderLengthV2 : mav::kHeaderLengthV1;
   const std::uint8_t* b = f.raw.data();
-  const std::uint16_t crc = mav::crc_accumulate(f.info->crc_extra, mav::crc_accumulate(b + 1, header + f.payload_length - 1));
+  const std::uint16_t crc =
+      mav::crc_accumulate(f.info->crc_extra, mav::crc_accumulate(b + 1, header + f.payload_length - 1));
   if (b[header + f.payload_length] != (crc & 0xFF) || b[header + f.payload_length + 1] != (crc >> 8))
     throw Finding("a frame with a wrong checksum was delivered (id " + std::to_string(f.message_id) + ")");
   mav::for_each_message_type([&]<class M>() {
@@ -30,7 +31,8 @@ void check(const mav::Frame& f) {
     std::span<const std::uint8_t> again(out.data(), encoder.encode(*mav::decode<M>(f), out));
     mav::Parser parser;
     const mav::Frame* back = parser.next(again);
-    if (back == nullptr || !std::equal(back->payload.begin(), back->payload.begin() + M::kInfo.max_length, f.payload.begin()))
+    if (back == nullptr ||
+        !std::equal(back->payload.begin(), back->payload.begin() + M::kInfo.max_length, f.payload.begin()))
       throw Finding(std::string(M::kInfo.name) + " does not encode and parse back to its payload");
   });
 }

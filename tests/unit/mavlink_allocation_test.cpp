@@ -5,8 +5,8 @@
 #include <array>
 #include <vector>
 
-#include "allocation_counter.hpp"
 #include "../support/mavlink_samples.hpp"
+#include "allocation_counter.hpp"
 #include "osprey/mavlink/encoder.hpp"
 #include "osprey/mavlink/parser.hpp"
 #include "osprey/transport/udp.hpp"
@@ -51,8 +51,7 @@ TEST(MavlinkAllocation, UdpReadsAndWritesAllocateNothing) {
   std::size_t got = 0;
   for (int i = 0; i < 100; ++i) {
     ASSERT_TRUE(b.write(frame));
-    while (a.wait_readable(std::chrono::milliseconds(1000)) && (got += a.read(buffer)) % 64 != 0) {
-    }
+    while (a.wait_readable(std::chrono::milliseconds(1000)) && (got += a.read(buffer)) % 64 != 0) {}
   }
   EXPECT_EQ(allocation_count() - before, 0);
   EXPECT_EQ(got, 6400u);

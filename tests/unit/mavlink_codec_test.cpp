@@ -20,7 +20,6 @@ using osprey::test::mavlink_sample;
 
 namespace {
 
-
 /// Parses `bytes` whole; copies of the frames.
 std::vector<mav::Frame> parse_all(mav::Parser& parser, std::span<const std::uint8_t> bytes) {
   std::vector<mav::Frame> out;
@@ -43,14 +42,22 @@ TEST(MavlinkMessages, TableMatchesTheCommonDialect) {
     int extra, base, max;
   };
   const std::vector<Row> expected = {
-      {"HEARTBEAT", 0, 50, 9, 9},           {"SYS_STATUS", 1, 124, 31, 43},
-      {"SET_MODE", 11, 89, 6, 6},           {"ATTITUDE_QUATERNION", 31, 246, 32, 48},
-      {"LOCAL_POSITION_NED", 32, 185, 28, 28}, {"COMMAND_LONG", 76, 152, 33, 33},
-      {"COMMAND_ACK", 77, 143, 3, 10},      {"SET_ATTITUDE_TARGET", 82, 49, 39, 51},
-      {"ATTITUDE_TARGET", 83, 22, 37, 37},  {"HIGHRES_IMU", 105, 93, 62, 63},
-      {"TIMESYNC", 111, 34, 16, 18},        {"BATTERY_STATUS", 147, 154, 36, 54},
-      {"MESSAGE_INTERVAL", 244, 95, 6, 6},  {"EXTENDED_SYS_STATE", 245, 130, 2, 2},
-      {"STATUSTEXT", 253, 83, 51, 54},      {"ODOMETRY", 331, 91, 230, 233},
+      {"HEARTBEAT", 0, 50, 9, 9},
+      {"SYS_STATUS", 1, 124, 31, 43},
+      {"SET_MODE", 11, 89, 6, 6},
+      {"ATTITUDE_QUATERNION", 31, 246, 32, 48},
+      {"LOCAL_POSITION_NED", 32, 185, 28, 28},
+      {"COMMAND_LONG", 76, 152, 33, 33},
+      {"COMMAND_ACK", 77, 143, 3, 10},
+      {"SET_ATTITUDE_TARGET", 82, 49, 39, 51},
+      {"ATTITUDE_TARGET", 83, 22, 37, 37},
+      {"HIGHRES_IMU", 105, 93, 62, 63},
+      {"TIMESYNC", 111, 34, 16, 18},
+      {"BATTERY_STATUS", 147, 154, 36, 54},
+      {"MESSAGE_INTERVAL", 244, 95, 6, 6},
+      {"EXTENDED_SYS_STATE", 245, 130, 2, 2},
+      {"STATUSTEXT", 253, 83, 51, 54},
+      {"ODOMETRY", 331, 91, 230, 233},
   };
   const auto& table = mav::common_messages();
   ASSERT_EQ(table.size(), expected.size());

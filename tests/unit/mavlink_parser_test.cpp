@@ -204,8 +204,8 @@ TEST(MavlinkParser, SigningRefusesUnsignedBadlySignedAndReplayedFrames) {
   mav::Encoder good(1, 1), wrong(1, 1), plain(1, 1);
   good.enable_signing(key, 3);
   wrong.enable_signing(mav::SigningKey::from_passphrase("wrong"), 3);
-  const Bytes signed1 = frame_of(mavlink_sample<mav::Heartbeat>(1), good);   // timestamp 1000
-  const Bytes signed2 = frame_of(mavlink_sample<mav::Heartbeat>(2), good);   // timestamp 1001
+  const Bytes signed1 = frame_of(mavlink_sample<mav::Heartbeat>(1), good);  // timestamp 1000
+  const Bytes signed2 = frame_of(mavlink_sample<mav::Heartbeat>(2), good);  // timestamp 1001
   const Bytes bad = frame_of(mavlink_sample<mav::Heartbeat>(1), wrong);
   const Bytes unsigned_frame = frame_of(mavlink_sample<mav::Heartbeat>(1), plain);
   std::array<std::uint8_t, mav::kMaxFrameLength> v1{};
@@ -320,8 +320,8 @@ TEST(MavlinkParserProperty, MutatedFramesNeverYieldABadChecksumAndTheNextValidFr
     for (int m = 0; m < mutations; ++m) {
       const std::size_t at = rng() % stream.size();
       switch (rng() % 4) {
-        case 0: stream[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;   // bit flip
-        case 1: stream[at] = static_cast<std::uint8_t>(rng()); break;               // byte
+        case 0: stream[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;      // bit flip
+        case 1: stream[at] = static_cast<std::uint8_t>(rng()); break;                   // byte
         case 2: stream.erase(stream.begin() + static_cast<std::ptrdiff_t>(at)); break;  // deletion
         default: stream.insert(stream.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(rng()));
       }

@@ -55,7 +55,8 @@ SigningKey load_signing_key(const fs::path& file) {
   if (fs::is_regular_file(status)) {
     const std::uintmax_t size = fs::file_size(file, ec);
     if (!ec && size > kMaxSigningKeyFileBytes)
-      throw InputError(named + " is " + std::to_string(size) + " bytes; a key file holds 64 hexadecimal digits (at most " +
+      throw InputError(named + " is " + std::to_string(size) +
+                       " bytes; a key file holds 64 hexadecimal digits (at most " +
                        std::to_string(kMaxSigningKeyFileBytes) + " bytes)");
   }
   // Existence, regular file, size bound and read errors: the input layer's checks and texts.
@@ -66,12 +67,14 @@ SigningKey load_signing_key(const fs::path& file) {
   for (char c : text) {
     if (std::isspace(static_cast<unsigned char>(c)) != 0) continue;
     if (hex_value(c) < 0)
-      throw InputError(named + ": expected 64 hexadecimal digits (the 32-byte key, e.g. from `openssl rand -hex 32`), "
+      throw InputError(named +
+                       ": expected 64 hexadecimal digits (the 32-byte key, e.g. from `openssl rand -hex 32`), "
                        "found a character that is not one");
     digits += c;
   }
   if (digits.size() != 64)
-    throw InputError(named + ": expected 64 hexadecimal digits (the 32-byte key, e.g. from `openssl rand -hex 32`), found " +
+    throw InputError(named +
+                     ": expected 64 hexadecimal digits (the 32-byte key, e.g. from `openssl rand -hex 32`), found " +
                      std::to_string(digits.size()));
   SigningKey key;
   for (std::size_t i = 0; i < 32; ++i)
@@ -94,7 +97,8 @@ SigningClock::SigningClock() : steady_origin_(std::chrono::steady_clock::now()) 
 }
 
 std::uint64_t SigningClock::next() {
-  const auto elapsed = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - steady_origin_);
+  const auto elapsed =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - steady_origin_);
   std::uint64_t t = origin_ + static_cast<std::uint64_t>(elapsed.count() / 10);
   if (t <= last_) t = last_ + 1;
   last_ = t & 0xFFFFFFFFFFFFull;

@@ -19,10 +19,24 @@ namespace osprey::transport {
 namespace {
 
 constexpr std::array<std::pair<unsigned, speed_t>, 18> kSpeeds{{
-    {9600, B9600},     {19200, B19200},     {38400, B38400},     {57600, B57600},     {115200, B115200},
-    {230400, B230400}, {460800, B460800},   {500000, B500000},   {576000, B576000},   {921600, B921600},
-    {1000000, B1000000}, {1152000, B1152000}, {1500000, B1500000}, {2000000, B2000000}, {2500000, B2500000},
-    {3000000, B3000000}, {3500000, B3500000}, {4000000, B4000000},
+    {9600, B9600},
+    {19200, B19200},
+    {38400, B38400},
+    {57600, B57600},
+    {115200, B115200},
+    {230400, B230400},
+    {460800, B460800},
+    {500000, B500000},
+    {576000, B576000},
+    {921600, B921600},
+    {1000000, B1000000},
+    {1152000, B1152000},
+    {1500000, B1500000},
+    {2000000, B2000000},
+    {2500000, B2500000},
+    {3000000, B3000000},
+    {3500000, B3500000},
+    {4000000, B4000000},
 }};
 
 std::string speed_list() {
@@ -50,7 +64,8 @@ SerialUrl parse_serial_url(std::string_view url) {
   if (colon == std::string_view::npos) bad_url(url, "no ':BAUD' after the device");
   SerialUrl out;
   out.device = std::string(rest.substr(0, colon));
-  if (out.device.empty() || out.device[0] != '/') bad_url(url, "the device must be an absolute path such as /dev/ttyACM0");
+  if (out.device.empty() || out.device[0] != '/')
+    bad_url(url, "the device must be an absolute path such as /dev/ttyACM0");
   const std::string_view baud_text = rest.substr(colon + 1);
   const auto [end, ec] = std::from_chars(baud_text.data(), baud_text.data() + baud_text.size(), out.baud);
   if (baud_text.empty() || ec != std::errc() || end != baud_text.data() + baud_text.size())

@@ -77,10 +77,12 @@ UdpTransport::UdpTransport(std::string_view url) : url_(url) {
     ::close(fd_);
     fd_ = -1;
     std::string hint;
-    if (error == EADDRINUSE) hint = " (another program, or another osprey process, is bound to it: `ss -ulpn` shows which)";
+    if (error == EADDRINUSE)
+      hint = " (another program, or another osprey process, is bound to it: `ss -ulpn` shows which)";
     if (error == EADDRNOTAVAIL) hint = " (no local interface has that address)";
     if (error == EACCES) hint = " (ports below 1024 need privileges: use a higher port)";
-    throw InputError("UDP '" + url_ + "': cannot bind " + endpoint_text(parsed.bind) + ": " + std::strerror(error) + hint);
+    throw InputError("UDP '" + url_ + "': cannot bind " + endpoint_text(parsed.bind) + ": " + std::strerror(error) +
+                     hint);
   }
   if (parsed.has_remote) {
     remote_ = parsed.remote;
@@ -108,8 +110,8 @@ std::size_t UdpTransport::read(std::span<std::uint8_t> buffer) {
   while (true) {
     sockaddr_in from{};
     socklen_t from_length = sizeof from;
-    const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_TRUNC, reinterpret_cast<sockaddr*>(&from),
-                                 &from_length);
+    const ssize_t n =
+        ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &from_length);
     if (n < 0) {
       if (errno == EINTR) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.read_errors;

@@ -4,9 +4,9 @@
 // signature checked) and node-mavlink -> osprey (node-mavlink re-encodes what it decoded as a v2, a
 // signed v2 and a v1 frame; osprey decodes them, and the v2 frames must be byte for byte the ones
 // osprey made). Needs Node.js and `scripts/osprey-dev deps` (npm ci here); skips only without node.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <arpa/inet.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -124,8 +124,7 @@ class NodePeer : public ::testing::Test {
     std::span<const std::uint8_t> in(datagram);
     std::optional<mav::Frame> frame;
     if (const mav::Frame* f = parser.next(in)) frame = *f;
-    while (parser.finish() != nullptr) {
-    }
+    while (parser.finish() != nullptr) {}
     return frame;
   }
 

@@ -45,9 +45,9 @@ struct Frame {
   std::uint8_t payload_length = 0;    ///< as on the wire (v2: trailing zeros truncated)
   /// The payload, zero-padded to 255 bytes: a truncated payload reads as its full length.
   std::array<std::uint8_t, kMaxPayloadLength> payload{};
-  bool is_signed = false;            ///< carries a signature (checked only when the parser has a key)
-  std::uint8_t link_id = 0;          ///< signature's link id (signed frames)
-  std::uint64_t timestamp = 0;       ///< signature's timestamp [10 us since 2015-01-01] (signed frames)
+  bool is_signed = false;                           ///< carries a signature (checked only when the parser has a key)
+  std::uint8_t link_id = 0;                         ///< signature's link id (signed frames)
+  std::uint64_t timestamp = 0;                      ///< signature's timestamp [10 us since 2015-01-01] (signed frames)
   std::array<std::uint8_t, kMaxFrameLength> raw{};  ///< the frame's bytes as received
   std::size_t raw_length = 0;
 

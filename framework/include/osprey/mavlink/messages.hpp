@@ -57,7 +57,7 @@ struct SysStatus {
   std::uint16_t errors_count2 = 0;
   std::uint16_t errors_count3 = 0;
   std::uint16_t errors_count4 = 0;
-  std::int8_t battery_remaining = 0;  ///< [%], -1 unknown
+  std::int8_t battery_remaining = 0;                           ///< [%], -1 unknown
   std::uint32_t onboard_control_sensors_present_extended = 0;  ///< extension
   std::uint32_t onboard_control_sensors_enabled_extended = 0;  ///< extension
   std::uint32_t onboard_control_sensors_health_extended = 0;   ///< extension
@@ -70,17 +70,17 @@ struct SysStatus {
 /// BATTERY_STATUS (147): one battery's cells, current, consumption and state.
 struct BatteryStatus {
   static constexpr MessageInfo kInfo{147, "BATTERY_STATUS", 154, 36, 54};
-  std::int32_t current_consumed = 0;       ///< [mAh], -1 unknown
-  std::int32_t energy_consumed = 0;        ///< [hJ], -1 unknown
-  std::int16_t temperature = 0;            ///< [cdegC], INT16_MAX unknown
+  std::int32_t current_consumed = 0;         ///< [mAh], -1 unknown
+  std::int32_t energy_consumed = 0;          ///< [hJ], -1 unknown
+  std::int16_t temperature = 0;              ///< [cdegC], INT16_MAX unknown
   std::array<std::uint16_t, 10> voltages{};  ///< [mV] cells 1..10, UINT16_MAX unused
-  std::int16_t current_battery = 0;        ///< [cA], -1 unknown
+  std::int16_t current_battery = 0;          ///< [cA], -1 unknown
   std::uint8_t id = 0;
-  std::uint8_t battery_function = 0;  ///< MAV_BATTERY_FUNCTION
-  std::uint8_t type = 0;              ///< MAV_BATTERY_TYPE
-  std::int8_t battery_remaining = 0;  ///< [%], -1 unknown
-  std::int32_t time_remaining = 0;    ///< [s] extension, 0 unknown
-  std::uint8_t charge_state = 0;      ///< MAV_BATTERY_CHARGE_STATE, extension
+  std::uint8_t battery_function = 0;            ///< MAV_BATTERY_FUNCTION
+  std::uint8_t type = 0;                        ///< MAV_BATTERY_TYPE
+  std::int8_t battery_remaining = 0;            ///< [%], -1 unknown
+  std::int32_t time_remaining = 0;              ///< [s] extension, 0 unknown
+  std::uint8_t charge_state = 0;                ///< MAV_BATTERY_CHARGE_STATE, extension
   std::array<std::uint16_t, 4> voltages_ext{};  ///< [mV] cells 11..14, extension
   std::uint8_t mode = 0;                        ///< MAV_BATTERY_MODE, extension
   std::uint32_t fault_bitmask = 0;              ///< MAV_BATTERY_FAULT bits, extension
@@ -104,12 +104,12 @@ struct CommandLong {
 /// COMMAND_ACK (77): the result of a command.
 struct CommandAck {
   static constexpr MessageInfo kInfo{77, "COMMAND_ACK", 143, 3, 10};
-  std::uint16_t command = 0;  ///< MAV_CMD acknowledged
-  std::uint8_t result = 0;    ///< MAV_RESULT
-  std::uint8_t progress = 0;  ///< [%] extension (MAV_RESULT_IN_PROGRESS), 255 unknown
-  std::int32_t result_param2 = 0;      ///< extension
-  std::uint8_t target_system = 0;      ///< extension
-  std::uint8_t target_component = 0;   ///< extension
+  std::uint16_t command = 0;          ///< MAV_CMD acknowledged
+  std::uint8_t result = 0;            ///< MAV_RESULT
+  std::uint8_t progress = 0;          ///< [%] extension (MAV_RESULT_IN_PROGRESS), 255 unknown
+  std::int32_t result_param2 = 0;     ///< extension
+  std::uint8_t target_system = 0;     ///< extension
+  std::uint8_t target_component = 0;  ///< extension
   OSPREY_FIELDS(command, result, progress, result_param2, target_system, target_component)
 };
 
@@ -126,14 +126,14 @@ struct SetMode {
 /// [rad/s] with collective thrust (0..1) or thrust_body (FRD, -1..1, THRUST_BODY_SET).
 struct SetAttitudeTarget {
   static constexpr MessageInfo kInfo{82, "SET_ATTITUDE_TARGET", 49, 39, 51};
-  std::uint32_t time_boot_ms = 0;      ///< [ms]
-  std::array<float, 4> q{1, 0, 0, 0};  ///< (w, x, y, z)
+  std::uint32_t time_boot_ms = 0;                                    ///< [ms]
+  std::array<float, 4> q{1, 0, 0, 0};                                ///< (w, x, y, z)
   float body_roll_rate = 0, body_pitch_rate = 0, body_yaw_rate = 0;  ///< [rad/s] FRD
-  float thrust = 0;                                                   ///< collective, 0..1
+  float thrust = 0;                                                  ///< collective, 0..1
   std::uint8_t target_system = 0;
   std::uint8_t target_component = 0;
-  std::uint8_t type_mask = 0;              ///< ATTITUDE_TARGET_TYPEMASK bits (ignore flags)
-  std::array<float, 3> thrust_body{};      ///< FRD, -1..1, extension
+  std::uint8_t type_mask = 0;          ///< ATTITUDE_TARGET_TYPEMASK bits (ignore flags)
+  std::array<float, 3> thrust_body{};  ///< FRD, -1..1, extension
   OSPREY_FIELDS(time_boot_ms, q, body_roll_rate, body_pitch_rate, body_yaw_rate, thrust, target_system,
                 target_component, type_mask, thrust_body)
 };
@@ -170,10 +170,10 @@ struct LocalPositionNed {
 /// ODOMETRY (331, MAVLink 2 only): pose, twist and covariances (mocap into PX4, or its estimate).
 struct Odometry {
   static constexpr MessageInfo kInfo{331, "ODOMETRY", 91, 230, 233};
-  std::uint64_t time_usec = 0;         ///< [us]
-  float x = 0, y = 0, z = 0;           ///< [m] in frame_id
-  std::array<float, 4> q{1, 0, 0, 0};  ///< (w, x, y, z), frame_id -> child_frame_id
-  float vx = 0, vy = 0, vz = 0;        ///< [m/s] in child_frame_id
+  std::uint64_t time_usec = 0;                        ///< [us]
+  float x = 0, y = 0, z = 0;                          ///< [m] in frame_id
+  std::array<float, 4> q{1, 0, 0, 0};                 ///< (w, x, y, z), frame_id -> child_frame_id
+  float vx = 0, vy = 0, vz = 0;                       ///< [m/s] in child_frame_id
   float rollspeed = 0, pitchspeed = 0, yawspeed = 0;  ///< [rad/s]
   std::array<float, 21> pose_covariance{};            ///< upper triangle row-major; NaN first: unknown
   std::array<float, 21> velocity_covariance{};
@@ -202,8 +202,8 @@ struct HighresImu {
 /// TIMESYNC (111): clock synchronisation; tc1 = 0 in a request, the receiver's time [ns] in the reply.
 struct Timesync {
   static constexpr MessageInfo kInfo{111, "TIMESYNC", 34, 16, 18};
-  std::int64_t tc1 = 0;  ///< [ns]
-  std::int64_t ts1 = 0;  ///< [ns]
+  std::int64_t tc1 = 0;               ///< [ns]
+  std::int64_t ts1 = 0;               ///< [ns]
   std::uint8_t target_system = 0;     ///< extension
   std::uint8_t target_component = 0;  ///< extension
   OSPREY_FIELDS(tc1, ts1, target_system, target_component)
@@ -223,8 +223,8 @@ struct Statustext {
   static constexpr MessageInfo kInfo{253, "STATUSTEXT", 83, 51, 54};
   std::uint8_t severity = 0;
   std::array<char, 50> text{};
-  std::uint16_t id = 0;         ///< extension
-  std::uint8_t chunk_seq = 0;   ///< extension
+  std::uint16_t id = 0;        ///< extension
+  std::uint8_t chunk_seq = 0;  ///< extension
   OSPREY_FIELDS(severity, text, id, chunk_seq)
 
   /// `text` up to its first NUL (all 50 characters when there is none).

@@ -23,18 +23,18 @@ namespace osprey::mavlink {
 
 /// What the parser refused, by kind. A frame is counted once, under the first check it fails.
 struct ParserStats {
-  std::uint64_t frames = 0;         ///< frames delivered
-  std::uint64_t v1_frames = 0;      ///< of which MAVLink 1 frames
-  std::uint64_t garbage_bytes = 0;  ///< bytes outside any frame (no start byte, or between frames)
-  std::uint64_t bad_crc = 0;        ///< complete frames whose checksum (with CRC_EXTRA) is wrong
-  std::uint64_t truncated = 0;      ///< frames cut short: a valid frame starts inside, or the input ends
+  std::uint64_t frames = 0;                  ///< frames delivered
+  std::uint64_t v1_frames = 0;               ///< of which MAVLink 1 frames
+  std::uint64_t garbage_bytes = 0;           ///< bytes outside any frame (no start byte, or between frames)
+  std::uint64_t bad_crc = 0;                 ///< complete frames whose checksum (with CRC_EXTRA) is wrong
+  std::uint64_t truncated = 0;               ///< frames cut short: a valid frame starts inside, or the input ends
   std::uint64_t unknown_message = 0;         ///< ids not in the parser's table (no CRC_EXTRA to check)
   std::uint64_t unknown_incompat_flags = 0;  ///< v2 frames with INCOMPAT_FLAGS bits other than signed
-  std::uint64_t unsigned_refused = 0;  ///< signing required: frames without a signature (v1 included)
-  std::uint64_t bad_signature = 0;     ///< signing required: signature does not match the key (a
-                                       ///< valid frame inside it makes it a truncated one instead)
-  std::uint64_t replayed = 0;  ///< signing required: timestamp not newer than the stream's last
-  std::uint64_t streams_full = 0;  ///< signing required: a new stream while kMaxSigningStreams are tracked
+  std::uint64_t unsigned_refused = 0;        ///< signing required: frames without a signature (v1 included)
+  std::uint64_t bad_signature = 0;           ///< signing required: signature does not match the key (a
+                                             ///< valid frame inside it makes it a truncated one instead)
+  std::uint64_t replayed = 0;                ///< signing required: timestamp not newer than the stream's last
+  std::uint64_t streams_full = 0;            ///< signing required: a new stream while kMaxSigningStreams are tracked
 
   /// Every refused frame (not the garbage bytes).
   std::uint64_t refused_frames() const {

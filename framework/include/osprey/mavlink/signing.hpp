@@ -48,7 +48,7 @@ class SigningClock {
   std::uint64_t next();
 
  private:
-  std::uint64_t origin_ = 0;                           ///< timestamp at steady_origin_
+  std::uint64_t origin_ = 0;  ///< timestamp at steady_origin_
   std::chrono::steady_clock::time_point steady_origin_;
   std::uint64_t last_ = 0;
 };

@@ -14,7 +14,7 @@ namespace osprey::transport {
 
 /// The parts of a udp:// URL.
 struct UdpUrl {
-  sockaddr_in bind{};    ///< where the socket binds (port 0: an ephemeral port, see local_port())
+  sockaddr_in bind{};  ///< where the socket binds (port 0: an ephemeral port, see local_port())
   bool has_remote = false;
   sockaddr_in remote{};  ///< where writes go until a datagram arrives from elsewhere
 };
