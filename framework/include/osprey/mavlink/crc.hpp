@@ -3,6 +3,7 @@
 // packages no MAVLink library, and this codec takes no code from other projects.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -18,9 +19,20 @@ constexpr std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) {
                                     (static_cast<std::uint16_t>(tmp) << 3) ^ (tmp >> 4));
 }
 
+namespace detail {
+/// crc_accumulate(b, crc) == (crc >> 8) ^ kCrcTable[(b ^ crc) & 0xFF]: the byte step above with
+/// crc = 0, tabulated: one table lookup per byte instead of the shifts.
+inline constexpr auto kCrcTable = [] {
+  std::array<std::uint16_t, 256> table{};
+  for (unsigned i = 0; i < 256; ++i) table[i] = crc_accumulate(static_cast<std::uint8_t>(i), 0);
+  return table;
+}();
+}  // namespace detail
+
 /// `crc` with `size` bytes accumulated.
 constexpr std::uint16_t crc_accumulate(const std::uint8_t* bytes, std::size_t size, std::uint16_t crc = kCrcInit) {
-  for (std::size_t i = 0; i < size; ++i) crc = crc_accumulate(bytes[i], crc);
+  for (std::size_t i = 0; i < size; ++i)
+    crc = static_cast<std::uint16_t>((crc >> 8) ^ detail::kCrcTable[(bytes[i] ^ crc) & 0xFF]);
   return crc;
 }
 
