@@ -175,6 +175,24 @@ TEST(MavlinkRoundTrip, EveryMessageV2UnsignedSignedAndV1) {
   });
 }
 
+TEST(MavlinkRoundTrip, VisitCallsTheFramesMessageType) {
+  mav::Encoder encoder(1, 1);
+  std::array<std::uint8_t, mav::kMaxFrameLength> out{};
+  mav::Parser parser;
+  std::vector<std::string> seen;
+  mav::for_each_message_type([&]<class M>() {
+    const auto frames = parse_all(parser, {out.data(), encoder.encode(mavlink_sample<M>(2), out)});
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_TRUE(mav::visit(frames[0], [&]<class Seen>(const Seen& message) {
+      seen.emplace_back(Seen::kInfo.name);
+      EXPECT_EQ(mavlink_payload(message), mavlink_payload(mavlink_sample<M>(2)));
+    }));
+  });
+  EXPECT_EQ(seen.size(), 16u);
+  EXPECT_EQ(seen.front(), "HEARTBEAT");
+  EXPECT_EQ(seen.back(), "MESSAGE_INTERVAL");
+}
+
 TEST(MavlinkRoundTrip, StatustextKeepsFiftyCharactersWithoutNul) {
   mav::Statustext text;
   text.severity = 6;

@@ -67,4 +67,19 @@ std::optional<M> decode(const Frame& frame) {
   return message;
 }
 
+/// Decodes `frame` as whichever message of messages.hpp it holds and calls `f(message)` (a generic
+/// lambda, or an overload set with one call operator per message handled); false when the frame
+/// holds none of them (a message of a larger table given to the parser).
+template <class F>
+bool visit(const Frame& frame, F&& f) {
+  bool found = false;
+  for_each_message_type([&]<class M>() {
+    if (!found && frame.message_id == M::kInfo.id) {
+      found = true;
+      f(*decode<M>(frame));
+    }
+  });
+  return found;
+}
+
 }  // namespace osprey::mavlink
