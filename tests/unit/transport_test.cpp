@@ -17,6 +17,7 @@
 #include "osprey/mavlink/encoder.hpp"
 #include "osprey/mavlink/parser.hpp"
 #include "osprey/transport/byte_transport.hpp"
+#include "osprey/transport/pty.hpp"
 #include "osprey/transport/serial.hpp"
 #include "osprey/transport/udp.hpp"
 #include "osprey/value.hpp"
@@ -178,4 +179,19 @@ TEST(TransportSerial, MissingForbiddenAndNonSerialDevicesAreInputErrors) {
   osprey::test::TempDir dir;
   const auto file = dir.write("not_a_tty", "x");
   EXPECT_CONTAINS(open_error("serial://" + file.string() + ":57600"), "is not a serial device");
+}
+
+TEST(TransportPty, AnEmulatorsPtyIsADriversSerialPort) {
+  // The emulator's side: a pty pair; the driver's side: the slave as serial://PATH:BAUD.
+  osprey::transport::PtyTransport emulator;
+  EXPECT_EQ(emulator.url(), "pty://" + emulator.slave_path());
+  auto driver = tr::open_transport("serial://" + emulator.slave_path() + ":921600");
+  mav::Encoder autopilot(1, 1), companion(255, 191);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(emulator.write(frame_of_heartbeat(autopilot)));
+  mav::Parser at_driver, at_emulator;
+  EXPECT_EQ(receive(*driver, at_driver, 3).size(), 3u);
+  ASSERT_TRUE(driver->write(frame_of_heartbeat(companion)));
+  EXPECT_EQ(receive(emulator, at_emulator, 1), (std::vector<std::uint32_t>{0}));
+  std::array<std::uint8_t, 64> buffer{};
+  EXPECT_EQ(emulator.read(buffer), 0u);  // nothing more, and no wait
 }

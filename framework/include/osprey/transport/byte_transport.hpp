@@ -7,6 +7,9 @@
 //   udp://127.0.0.1:14580?remote=127.0.0.1:14540   bind, and send to the remote from the start
 //   serial:///dev/ttyACM0:921600                   a serial device at 921600 baud, 8N1, raw, no flow control
 //
+// and, created rather than opened, a pseudo-terminal's master end (osprey/transport/pty.hpp) whose
+// slave an emulator offers as a serial port.
+//
 // Nothing here blocks and nothing allocates per read or write after opening.
 #pragma once
 

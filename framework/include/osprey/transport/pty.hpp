@@ -1,0 +1,38 @@
+// A pseudo-terminal pair (osprey/transport/byte_transport.hpp): the master end as a non-blocking
+// transport, and the slave end's path for the other side to open as a serial port
+// (serial://PATH:BAUD). For emulators (an autopilot on a "serial port" in software-in-the-loop) and
+// tests; Linux openpty(3).
+#pragma once
+
+#include <string>
+
+#include "osprey/transport/byte_transport.hpp"
+
+namespace osprey::transport {
+
+class PtyTransport final : public ByteTransport {
+ public:
+  /// Creates the pair; the slave is set raw (no echo, no line editing) until its opener configures
+  /// it. Throws InputError when the system has no pseudo-terminal left.
+  PtyTransport();
+  ~PtyTransport() override;
+
+  std::size_t read(std::span<std::uint8_t> buffer) override;
+  bool write(std::span<const std::uint8_t> bytes) override;
+  bool message_boundaries() const override { return false; }
+  int native_handle() const override { return master_; }
+  /// "pty:///dev/pts/N" (for messages).
+  const std::string& url() const override { return url_; }
+  const TransportStats& stats() const override { return stats_; }
+  /// The slave's path (/dev/pts/N): the other side opens serial://PATH:BAUD.
+  const std::string& slave_path() const { return slave_path_; }
+
+ private:
+  int master_ = -1;
+  int slave_ = -1;  ///< held open so that the master never sees a hang-up while no one has the slave
+  std::string slave_path_;
+  std::string url_;
+  TransportStats stats_;
+};
+
+}  // namespace osprey::transport
