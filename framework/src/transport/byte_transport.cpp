@@ -2,12 +2,14 @@
 #include "osprey/transport/byte_transport.hpp"
 
 #include <poll.h>
+#include <unistd.h>
 
 #include <cerrno>
 
 #include "osprey/transport/serial.hpp"
 #include "osprey/transport/udp.hpp"
 #include "osprey/value.hpp"
+#include "stream_io.hpp"
 
 namespace osprey::transport {
 
@@ -18,6 +20,32 @@ bool ByteTransport::wait_readable(std::chrono::milliseconds timeout) {
     const int n = ::poll(&p, 1, ms);
     if (n < 0 && errno == EINTR) continue;
     return n > 0 && (p.revents & POLLIN) != 0;
+  }
+}
+
+std::size_t read_stream(int fd, std::span<std::uint8_t> buffer, TransportStats& stats) {
+  while (true) {
+    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats.read_errors;
+      return 0;
+    }
+    if (n > 0) ++stats.reads;
+    stats.bytes_read += static_cast<std::size_t>(n);
+    return static_cast<std::size_t>(n);
+  }
+}
+
+bool write_stream(int fd, std::span<const std::uint8_t> bytes, TransportStats& stats) {
+  while (true) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0 && errno == EINTR) continue;
+    const std::size_t written = n > 0 ? static_cast<std::size_t>(n) : 0;
+    stats.bytes_written += written;
+    if (written == bytes.size()) return true;
+    ++stats.writes_dropped;
+    return false;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "osprey/value.hpp"
+#include "stream_io.hpp"
 
 namespace osprey::transport {
 
@@ -31,30 +32,8 @@ PtyTransport::~PtyTransport() {
   if (master_ >= 0) ::close(master_);
 }
 
-std::size_t PtyTransport::read(std::span<std::uint8_t> buffer) {
-  while (true) {
-    const ssize_t n = ::read(master_, buffer.data(), buffer.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.read_errors;
-      return 0;
-    }
-    if (n > 0) ++stats_.reads;
-    stats_.bytes_read += static_cast<std::size_t>(n);
-    return static_cast<std::size_t>(n);
-  }
-}
+std::size_t PtyTransport::read(std::span<std::uint8_t> buffer) { return read_stream(master_, buffer, stats_); }
 
-bool PtyTransport::write(std::span<const std::uint8_t> bytes) {
-  while (true) {
-    const ssize_t n = ::write(master_, bytes.data(), bytes.size());
-    if (n < 0 && errno == EINTR) continue;
-    const std::size_t written = n > 0 ? static_cast<std::size_t>(n) : 0;
-    stats_.bytes_written += written;
-    if (written == bytes.size()) return true;
-    ++stats_.writes_dropped;
-    return false;
-  }
-}
+bool PtyTransport::write(std::span<const std::uint8_t> bytes) { return write_stream(master_, bytes, stats_); }
 
 }  // namespace osprey::transport

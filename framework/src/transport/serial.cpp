@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "osprey/value.hpp"
+#include "stream_io.hpp"
 
 namespace osprey::transport {
 
@@ -131,32 +132,8 @@ SerialTransport::~SerialTransport() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::size_t SerialTransport::read(std::span<std::uint8_t> buffer) {
-  while (true) {
-    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.read_errors;
-      return 0;
-    }
-    if (n > 0) ++stats_.reads;
-    stats_.bytes_read += static_cast<std::size_t>(n);
-    return static_cast<std::size_t>(n);
-  }
-}
+std::size_t SerialTransport::read(std::span<std::uint8_t> buffer) { return read_stream(fd_, buffer, stats_); }
 
-bool SerialTransport::write(std::span<const std::uint8_t> bytes) {
-  while (true) {
-    const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
-    if (n < 0 && errno == EINTR) continue;
-    const std::size_t written = n > 0 ? static_cast<std::size_t>(n) : 0;
-    stats_.bytes_written += written;
-    if (written == bytes.size()) return true;
-    // The kernel's buffer is full (the link is slower than the sender): the rest is dropped, and
-    // the far end's parser resynchronises on the next frame.
-    ++stats_.writes_dropped;
-    return false;
-  }
-}
+bool SerialTransport::write(std::span<const std::uint8_t> bytes) { return write_stream(fd_, bytes, stats_); }
 
 }  // namespace osprey::transport
