@@ -123,13 +123,40 @@ Value load_document(const fs::path& file, const Format& format, const SourceLoca
   return root;
 }
 
+namespace {
+
+// OpenCV 4.6's YAML reader (cv::FileStorage, the one Debian 12 ships) misreads a mapping key that
+// begins with ':' and follows a space, such as the indented `   :cols: 3` (a valid YAML plain
+// scalar, which yaml-cpp accepts): looking for the key's end it scans back over the spaces before
+// the ':' past the key's start, and constructs the key as a std::string of negative length
+// (std::length_error escaped load_camera_model; fuzz/targets/camera.cpp). OpenCV's later releases
+// check for the empty key first. No calibration field begins with ':': refuse such a key here,
+// naming it and where it is, before OpenCV reads the file.
+void check_opencv_keys(const Value& node, const std::string& field) {
+  if (node.is_map()) {
+    for (const auto& [key, value] : node.as_map()) {
+      const std::string path = field.empty() ? key : field + "." + key;
+      if (!key.empty() && key.front() == ':')
+        throw InputError(value.key_where(), "field '" + path +
+                                                "': a key may not begin with ':' (OpenCV's calibration reader "
+                                                "cannot read it; write 'key: value')");
+      check_opencv_keys(value, path);
+    }
+  } else if (node.is_list()) {
+    const auto& items = node.as_list();
+    for (std::size_t i = 0; i < items.size(); ++i) check_opencv_keys(items[i], field + "[" + std::to_string(i) + "]");
+  }
+}
+
+}  // namespace
+
 void check_calibration_file(const fs::path& file) {
   std::string text = read_input_file(file, Format{"camera calibration", ""});
   const std::size_t start = text.find_first_not_of(" \t\r\n");
   if (start != std::string::npos && text[start] == '<') return;  // OpenCV XML: FileStorage's own parser
   // OpenCV writes "%YAML:1.0", which is not a YAML 1.2 directive: blank it, keeping the lines.
   if (text.rfind("%YAML:", 0) == 0) text.replace(0, text.find('\n'), std::string());
-  load_yaml_string(text, file.string());
+  check_opencv_keys(load_yaml_string(text, file.string()), "");
 }
 
 Value IncludeStack::enter(const fs::path& file, const SourceLocation& included_at) {

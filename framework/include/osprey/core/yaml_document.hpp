@@ -37,8 +37,9 @@ Value load_document(const std::filesystem::path& file, const Format& format, con
 
 /// The checks of this layer for a camera calibration, which OpenCV's cv::FileStorage then reads
 /// (load_camera_model, osprey/messages/camera.hpp): a regular file within kMaxFileBytes and, for
-/// OpenCV YAML (not XML), a document without duplicate keys or alias bombs. Throws InputError
-/// naming the file (and line).
+/// OpenCV YAML (not XML), a document without duplicate keys, alias bombs or keys that OpenCV's
+/// reader misreads (one that begins with ':'). Throws InputError naming the file (and line, and
+/// the field).
 void check_calibration_file(const std::filesystem::path& file);
 
 /// The files being read, outermost first: include depth and cycle checks for formats with includes.

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -54,6 +55,13 @@ inline CameraModel load_camera_model(const std::filesystem::path& file) {
       throw InputError(name + ": cannot read the camera calibration (expected OpenCV YAML, e.g. '%YAML:1.0')");
   } catch (const cv::Exception& e) {
     throw InputError(name + ": not a valid OpenCV calibration file (" + e.err + ")");
+  } catch (const std::length_error&) {
+    // OpenCV 4.6's YAML reader builds a key of negative length from a key that begins with ':'
+    // after a space (`   :cols: 3`). osprey::yaml::check_calibration_file refuses that first,
+    // naming the line; a caller that skipped it still gets an input error, not the bare exception.
+    throw InputError(name +
+                     ": not a valid OpenCV calibration file (OpenCV's reader failed on a key; does one begin "
+                     "with ':'?)");
   }
   // fs[field] asserts (cv::Exception) on a document that is not a map (found by fuzz/targets/camera.cpp).
   if (!fs.root().isMap())
