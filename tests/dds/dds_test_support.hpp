@@ -17,6 +17,7 @@ inline constexpr std::uint32_t kDomainCodec = 101;
 inline constexpr std::uint32_t kDomainQos = 102;
 inline constexpr std::uint32_t kDomainPubSub = 103;
 inline constexpr std::uint32_t kDomainConfig = 104;
+inline constexpr std::uint32_t kDomainXcdr = 105;
 inline constexpr std::uint32_t kDomainIntegration = 121;
 inline constexpr std::uint32_t kDomainDeploy = 122;
 inline constexpr std::uint32_t kDomainMissionSplit = 123;
