@@ -34,11 +34,16 @@ set(OSPREY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/osprey)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
-include(OspreyCompileOptions)
 if(OSPREY_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "OSPREY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
+  # The fuzz configuration is also a sanitizer build: its tests (what `osprey-dev sanitize unit`
+  # and CI run) are configured as under OSPREY_SANITIZE (no allocation counter, sanitized SDK).
+  set(OSPREY_SANITIZE ON)
+endif()
+include(OspreyCompileOptions)
+if(OSPREY_FUZZ)
   # Every object (framework, plugins, generated DDS types) gets the coverage instrumentation and the
   # sanitizers; only the fuzz executables link libFuzzer itself (fuzz/CMakeLists.txt).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined

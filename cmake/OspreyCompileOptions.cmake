@@ -17,5 +17,8 @@ if(OSPREY_SANITIZE)
   target_link_options(osprey_compile_options INTERFACE -fsanitize=address,undefined)
   # ASan instrumentation makes GCC 12 report -Wmaybe-uninitialized inside libstdc++ (std::regex,
   # std::function) that the same code does not produce without it; keep -Werror meaningful.
-  target_compile_options(osprey_compile_options INTERFACE -Wno-maybe-uninitialized)
+  # (clang has no such warning, and refuses the option.)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(osprey_compile_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
