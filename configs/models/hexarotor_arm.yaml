@@ -29,3 +29,8 @@ joint_torque_limits:
   shoulder: 4.0  # [N m] Dynamixel MX-64-class servo (6 N m stall), derated
   elbow: 2.5     # [N m] MX-28 class
   wrist: 1.5     # [N m] AX-12A class
+thrust_curve:
+  # PX4's thrust model (docs/frames.md): throttle u in [0, 1] gives the fraction (1 - f) u + f u^2
+  # of the thrust at max_speed (u = 1 is max_speed). 0.3 is typical of an ESC without RPM control;
+  # measure it on a thrust stand, and set PX4's THR_MDL_FAC to the same value.
+  thr_mdl_fac: 0.3

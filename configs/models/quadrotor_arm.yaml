@@ -35,3 +35,8 @@ joint_torque_limits:
   # Holding torques with the arm straight out: 0.49 N m (joint 1), 0.18 N m (joint 2).
   joint_1: 2.5   # [N m] stall torque of a Dynamixel MX-28-class servo at 12 V
   joint_2: 1.5   # [N m] stall torque of a Dynamixel AX-12A-class servo at 12 V
+thrust_curve:
+  # PX4's thrust model (docs/frames.md): throttle u in [0, 1] gives the fraction (1 - f) u + f u^2
+  # of the thrust at max_speed (u = 1 is max_speed). 0.3 is typical of an ESC without RPM control;
+  # measure it on a thrust stand, and set PX4's THR_MDL_FAC to the same value.
+  thr_mdl_fac: 0.3

@@ -302,6 +302,18 @@ void read_joint_torque_limits(const YamlReader& y, const Value& root, RobotDescr
   }
 }
 
+/// PX4's thrust curve factor (thrust_curve.thr_mdl_fac), 0 when the section is absent.
+void read_thrust_curve(const YamlReader& y, const Value& root, RobotDescription& d) {
+  const Value* curve = yaml::find_given(root, "thrust_curve");
+  if (!curve) return;
+  if (!curve->is_map()) y.fail(*curve, "'thrust_curve' must be a map with the key thr_mdl_fac");
+  y.check_keys(*curve, {"thr_mdl_fac"}, "thrust_curve");
+  const Value& factor = y.require_key(*curve, "thr_mdl_fac", "thrust_curve");
+  d.thrust_curve_factor = y.number(factor, "thr_mdl_fac");
+  if (!(d.thrust_curve_factor >= 0.0 && d.thrust_curve_factor <= 1.0))
+    y.fail(factor, "'thr_mdl_fac' (PX4's THR_MDL_FAC) must be in [0, 1], got " + to_display_string(factor));
+}
+
 }  // namespace
 
 RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::string& base_link) {
@@ -351,7 +363,9 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
   } catch (const InputError& e) {
     throw ModelError(e.what());
   }
-  y.check_keys(root, {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits"},
+  y.check_keys(root,
+               {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits",
+                "thrust_curve"},
                "the model file");
   const Value& urdf_node = y.require_key(root, "urdf", "the model file");
   const std::filesystem::path urdf_path = yaml_file.parent_path() / y.string_value(urdf_node, "urdf");
@@ -375,6 +389,7 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
   }
   read_rotors(y, root, d);
   read_joint_torque_limits(y, root, d);
+  read_thrust_curve(y, root, d);
   return d;
 }
 

@@ -107,6 +107,9 @@ void validate_rotors(const RobotDescription& d) {
       fail(d, rotor + "speeds must satisfy 0 <= min_speed < max_speed < inf");
     }
   }
+  if (!(d.thrust_curve_factor >= 0.0 && d.thrust_curve_factor <= 1.0))
+    fail(d, "thrust_curve.thr_mdl_fac (PX4's THR_MDL_FAC) must be in [0, 1], got " +
+                std::to_string(d.thrust_curve_factor));
 }
 
 /// Checks the frames (valid bodies, unique names) and returns the tip frame's index.

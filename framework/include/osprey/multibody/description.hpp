@@ -82,6 +82,10 @@ struct RobotDescription {
   std::vector<FrameDescription> frames;
   std::vector<RotorDescription> rotors;
   std::string tip_frame;  ///< name of the gripper tip frame; must be one of `frames`
+  /// PX4's thrust curve factor THR_MDL_FAC, f in [0, 1]: a rotor commanded to the normalised
+  /// throttle u in [0, 1] gives the fraction (1 - f) u + f u^2 of its thrust at max_speed
+  /// (osprey/multibody/thrust_curve.hpp). 0, PX4's default, is a linear curve.
+  double thrust_curve_factor = 0.0;
 };
 
 }  // namespace osprey::multibody

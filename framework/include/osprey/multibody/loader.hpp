@@ -16,6 +16,8 @@
 //     - {name: front, position: [0.25, 0, 0], spin: 1}
 //   joint_torque_limits:           # optional per joint; else the URDF <limit effort> if > 0
 //     joint_1: 2.5
+//   thrust_curve:                  # optional: PX4's thrust model of the rotors
+//     thr_mdl_fac: 0.3             # PX4 THR_MDL_FAC in [0, 1] (default 0, linear); u = 1 is max_speed
 //
 // Every error is a ModelError whose message starts with "file:line:column:" (YAML) or "file:"
 // (URDF), says what was expected and, for a wrong name, suggests the nearest valid one.
