@@ -26,13 +26,16 @@
 #include "osprey/geometry/lie.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/messages/vector.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/multibody/model_param.hpp"
+#include "osprey/multibody/thrust_curve.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/reference_sampler.hpp"
 #include "osprey/state_view.hpp"
+#include "attitude_setpoint.hpp"
 #include "rotor_allocation.hpp"
 
 namespace osprey::feedback_linearization {
@@ -107,6 +110,9 @@ class FeedbackLinearization final : public osprey::Controller {
             .range(0, 1.5)
             .describe("failsafe: level-hover wrench at the last joint angles scaled by this (< 1 descends; 0 = rotors "
                       "at minimum)"),
+        ParamSpec::boolean("publish_attitude_setpoint", false)
+            .describe("publish attitude_setpoint even when no input is connected to it (to record it); it is always "
+                      "published when connected"),
     };
     d.reports = {
         {"references_received", "reference trajectories received"},
@@ -135,6 +141,12 @@ class FeedbackLinearization final : public osprey::Controller {
     } catch (const std::invalid_argument& e) {
       throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
     }
+    try {
+      setpoint_.emplace(mb::ThrustCurve::collective(m), rotor_block_.row(5).transpose());
+    } catch (const std::invalid_argument& e) {
+      throw osprey::InputError(p.where("model"), std::string("parameter 'model': ") + e.what());
+    }
+    publish_setpoint_ = p.get_bool("publish_attitude_setpoint");
     kp_ = vector3(p.get_doubles("kp_position"));
     kd_ = vector3(p.get_doubles("kd_velocity"));
     ki_ = vector3(p.get_doubles("ki_position"));
@@ -166,6 +178,7 @@ class FeedbackLinearization final : public osprey::Controller {
     osprey::msg::Vector wrench;
     wrench.data.assign(12, 0.0);
     wrench_pool_.emplace(wrench);
+    setpoint_pool_.emplace(osprey::msg::VehicleAttitudeSetpoint{});
   }
 
   void DoActivate() override {
@@ -227,6 +240,7 @@ class FeedbackLinearization final : public osprey::Controller {
 
     // ---- attitude: desired frame from the force direction and the reference heading ----
     const Matrix3d R_d = desired_attitude(F, R_ref);
+    setpoint_->set_desired(R_d, R_d.transpose() * R_ref * omega_ref);
     const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
     const Vector3d e_w = omega - R.transpose() * R_ref * omega_ref;
     // Attitude integral, its term bounded by attitude_integral_limit (no windup behind a saturated
@@ -362,6 +376,11 @@ class FeedbackLinearization final : public osprey::Controller {
     rotors->stamp = t;
     rotors->speeds_squared = u;
     rotors_.publish(std::shared_ptr<const osprey::msg::RotorCommand>(std::move(rotors)));
+    if (publish_setpoint_ || attitude_setpoint_.subscriber_count() > 0) {
+      auto setpoint = setpoint_pool_->acquire();
+      setpoint_->fill(t, u, in_failsafe_, *setpoint);
+      attitude_setpoint_.publish(std::shared_ptr<const osprey::msg::VehicleAttitudeSetpoint>(std::move(setpoint)));
+    }
   }
 
   void publish(osprey::Time t, const Eigen::Vector4d& w, const VectorXd& u) {
@@ -386,12 +405,19 @@ class FeedbackLinearization final : public osprey::Controller {
   osprey::OutputPort<osprey::msg::RotorCommand> rotors_{*this, "rotors", "rotor speeds squared, model rotor order"};
   osprey::OutputPort<osprey::msg::Vector> wrench_{
       *this, "wrench", "commanded (torque[3], force[3]) then allocated (torque[3], force[3]) on the base, body axes"};
+  osprey::OutputPort<osprey::msg::VehicleAttitudeSetpoint> attitude_setpoint_{
+      *this, "attitude_setpoint",
+      "desired attitude (world ENU <- base link), body rates and collective thrust (N, and 0..1 through the thrust "
+      "curve) for an autopilot's attitude loop"};
 
   std::optional<mb::Model> model_;
   std::optional<mb::Data> data_;
   std::optional<RotorAllocation> allocation_;
   std::optional<MessagePool<osprey::msg::RotorCommand>> rotors_pool_;
   std::optional<MessagePool<osprey::msg::Vector>> wrench_pool_;
+  std::optional<AttitudeSetpointOutput> setpoint_;
+  std::optional<MessagePool<osprey::msg::VehicleAttitudeSetpoint>> setpoint_pool_;
+  bool publish_setpoint_ = false;
   int n_ = 0, nr_ = 0, nx_ = 0, nv_ = 0, nu_ = 0;
   double mass_ = 0.0, gravity_ = 9.81;
   Eigen::MatrixXd rotor_block_;

@@ -11,6 +11,7 @@
 #include "osprey/dds/heartbeat.hpp"
 #include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
@@ -39,6 +40,15 @@ msg::Pose pose() {
   m.stamp = 123456789012;
   m.position = {1.5, -2.25, 1e-300};
   m.orientation = {0.5, -0.5, 0.5, 0.5};
+  return m;
+}
+msg::VehicleAttitudeSetpoint attitude_setpoint() {
+  msg::VehicleAttitudeSetpoint m;
+  m.stamp = 14;
+  m.orientation = {0.5, 0.5, -0.5, 0.5};
+  m.body_rates = {0.1, -0.2, 3.5};
+  m.thrust = 0.4142;
+  m.thrust_n = 17.25;
   return m;
 }
 msg::Imu imu() {
@@ -214,7 +224,12 @@ TEST(DdsCodec, EveryTypeConvertsToItsIdlTypeAndBackExactly) {
   expect_conversion_round_trip(vector());
   expect_conversion_round_trip(scalar());
   expect_conversion_round_trip(heartbeat());
-  EXPECT_EQ(dds::codec_type_names().size(), 18u);
+  expect_conversion_round_trip(attitude_setpoint());
+  EXPECT_EQ(dds::codec_type_names().size(), 19u);
+  // The fuzz corpus selects a type by its index in this (sorted) list: a new type sorts last, so
+  // the existing seeds and regression inputs keep their types (fuzz/targets/dds_sample.cpp).
+  EXPECT_EQ(dds::codec_type_names().back(), "osprey.msg.VehicleAttitudeSetpoint");
+  EXPECT_EQ(dds::codec_type_names()[4], "osprey.msg.Imu");
 }
 
 TEST(DdsCodec, EmptySequencesRoundTrip) {
@@ -311,6 +326,7 @@ TEST(DdsCodec, EveryTypeSurvivesSerialization) {
   expect_dds_round_trip(participant, vector());
   expect_dds_round_trip(participant, scalar());
   expect_dds_round_trip(participant, heartbeat());
+  expect_dds_round_trip(participant, attitude_setpoint());
 }
 
 TEST(DdsCodec, ReaderCountsAndSkipsInvalidSamples) {

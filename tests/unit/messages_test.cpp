@@ -7,6 +7,7 @@
 
 #include "osprey/message.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
@@ -59,6 +60,17 @@ TEST(Messages, CsvHeaderAndRowAgree) {
   for (const auto& [hh, rr] : {csv(msg::Imu{}), csv(msg::JointState{}), csv(msg::RotorCommand{}),
                                csv(msg::GripperCommand{}), csv(msg::GripperState{}), csv(msg::MultibodyState{})})
     EXPECT_EQ(columns(hh), columns(rr)) << hh;
+}
+
+TEST(Messages, AttitudeSetpointRecordsNamedColumns) {
+  msg::VehicleAttitudeSetpoint sp;
+  sp.body_rates = {0.1, 0.2, 0.3};
+  sp.thrust = 0.5;
+  sp.thrust_n = 20.0;
+  auto [h, r] = csv(sp);
+  EXPECT_EQ(h, ",orientation.0,orientation.1,orientation.2,orientation.3,body_rates.0,body_rates.1,body_rates.2,thrust,"
+               "thrust_n");
+  EXPECT_EQ(r, ",1,0,0,0,0.1,0.2,0.3,0.5,20");
 }
 
 TEST(Messages, FailsafeStatusAndMissionCommandRecordNamedColumns) {

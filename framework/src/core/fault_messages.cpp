@@ -7,6 +7,7 @@
 #include "osprey/check.hpp"
 #include "osprey/message.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
 #include "osprey/messages/detection.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
@@ -73,7 +74,7 @@ Poison poison_of(std::string_view type_name) {
   return find_poison<msg::RotorCommand, msg::RotorState, msg::JointCommand, msg::Detection, msg::FailsafeStatus,
                      msg::GripperCommand, msg::GripperState, msg::Imu, msg::JointState, msg::MissionStatus,
                      msg::MissionCommand, msg::ManipulationGoal, msg::PlannerStatus, msg::Pose, msg::MultibodyState,
-                     msg::ReferenceTrajectory, msg::Vector, msg::Scalar>(type_name);
+                     msg::ReferenceTrajectory, msg::Vector, msg::Scalar, msg::VehicleAttitudeSetpoint>(type_name);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "idl/osprey/actuators.h"
+#include "idl/osprey/attitude_setpoint.h"
 #include "idl/osprey/failsafe.h"
 #include "idl/osprey/gripper.h"
 #include "idl/osprey/heartbeat.h"
@@ -23,6 +24,7 @@
 #include "osprey/dds/error.hpp"
 #include "osprey/dds/heartbeat.hpp"
 #include "osprey/messages/actuators.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
@@ -256,6 +258,15 @@ void bind(const B& b, msg::FailsafeStatus& m, osprey_msg_FailsafeStatus& c) {
 }
 
 template <class B>
+void bind(const B& b, msg::VehicleAttitudeSetpoint& m, osprey_msg_VehicleAttitudeSetpoint& c) {
+  b.value(m.stamp, c.stamp);
+  b.array(m.orientation, c.orientation);
+  b.array(m.body_rates, c.body_rates);
+  b.value(m.thrust, c.thrust);
+  b.value(m.thrust_n, c.thrust_n);
+}
+
+template <class B>
 void bind(const B& b, msg::Vector& m, osprey_msg_Vector& c) {
   b.value(m.stamp, c.stamp);
   b.sequence(m.data, c.data, "data");
@@ -399,6 +410,8 @@ const Registry& registry() {
     add<msg::MissionCommand, osprey_msg_MissionCommand>(out, osprey_msg_MissionCommand_desc);
     add<msg::FailsafeStatus, osprey_msg_FailsafeStatus>(out, osprey_msg_FailsafeStatus_desc);
     add<msg::Vector, osprey_msg_Vector>(out, osprey_msg_Vector_desc);
+    add<msg::VehicleAttitudeSetpoint, osprey_msg_VehicleAttitudeSetpoint>(out,
+                                                                         osprey_msg_VehicleAttitudeSetpoint_desc);
     add<msg::Scalar, osprey_msg_Scalar>(out, osprey_msg_Scalar_desc);
     add<Heartbeat, osprey_msg_Heartbeat>(out, osprey_msg_Heartbeat_desc);
     return out;

@@ -1,0 +1,60 @@
+// The tracking controller's attitude-and-thrust output (msg::VehicleAttitudeSetpoint), for an
+// autopilot that closes its own attitude and rate loops (PX4 offboard, SET_ATTITUDE_TARGET):
+//   attitude   R_d, the desired frame of the control law: b3 along the desired force F_d, the
+//              heading from the reference (the attitude the rotor allocation's thrust, along the
+//              base z axis, needs to produce F_d);
+//   body rates R_d^T R_ref omega_ref, the reference's angular velocity in the desired frame;
+//   thrust     the allocated collective along the base z axis, e_z . B_r u (what the rotor speeds
+//              produce, so saturation shows), in newtons and normalised by the vehicle's thrust
+//              curve (PX4's THR_MDL_FAC, osprey/multibody/thrust_curve.hpp).
+// While the controller is in its failsafe (no state), the attitude is level with the last heading
+// and the rates zero; while it repeats its last command, the setpoint repeats too.
+// Nothing allocates after construction.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "osprey/geometry/lie.hpp"
+#include "osprey/messages/attitude_setpoint.hpp"
+#include "osprey/multibody/thrust_curve.hpp"
+
+namespace osprey::feedback_linearization {
+
+class AttitudeSetpointOutput {
+ public:
+  /// `thrust_row`: e_z^T of the rotors' force rows of B (k_t a_i . e_z per speed squared).
+  AttitudeSetpointOutput(const multibody::ThrustCurve& curve, const Eigen::VectorXd& thrust_row)
+      : curve_(curve), thrust_row_(thrust_row) {}
+
+  /// The tracking law's desired frame and rates (called every tracking step).
+  void set_desired(const Eigen::Matrix3d& R_d, const Eigen::Vector3d& body_rates) {
+    R_d_ = R_d;
+    rates_ = body_rates;
+  }
+
+  /// The setpoint for the rotor speeds squared `u` at time t; `failsafe`: level at R_d's heading.
+  void fill(Time t, const Eigen::VectorXd& u, bool failsafe, msg::VehicleAttitudeSetpoint& out) const {
+    out.stamp = t;
+    if (failsafe) {
+      const double yaw = std::atan2(R_d_(1, 0), R_d_(0, 0));
+      out.orientation = Eigen::Vector4d(std::cos(0.5 * yaw), 0.0, 0.0, std::sin(0.5 * yaw));
+      out.body_rates.setZero();
+    } else {
+      out.orientation = geometry::wxyz_from_rotation(R_d_);
+      out.body_rates = rates_;
+    }
+    out.thrust_n = thrust_row_.dot(u);
+    out.thrust = curve_.command(out.thrust_n);
+  }
+
+  const multibody::ThrustCurve& curve() const { return curve_; }
+
+ private:
+  multibody::ThrustCurve curve_;
+  Eigen::VectorXd thrust_row_;
+  Eigen::Matrix3d R_d_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d rates_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace osprey::feedback_linearization
