@@ -36,7 +36,8 @@ joint_torque_limits:
   joint_1: 2.5   # [N m] stall torque of a Dynamixel MX-28-class servo at 12 V
   joint_2: 1.5   # [N m] stall torque of a Dynamixel AX-12A-class servo at 12 V
 thrust_curve:
-  # PX4's thrust model (docs/frames.md): throttle u in [0, 1] gives the fraction (1 - f) u + f u^2
-  # of the thrust at max_speed (u = 1 is max_speed). 0.3 is typical of an ESC without RPM control;
-  # measure it on a thrust stand, and set PX4's THR_MDL_FAC to the same value.
+  # PX4's thrust model (docs/frames.md): the collective thrust setpoint u in [0, 1] gives the
+  # fraction (1 - f) u + f u^2 of the thrust at max_speed (u = 1 is max_speed). 0.3 is typical of
+  # an ESC without RPM control; measure it on a thrust stand. osprey compensates it, so PX4's own
+  # THR_MDL_FAC must then stay 0 (its default); with PX4 compensating instead, put 0 here.
   thr_mdl_fac: 0.3
