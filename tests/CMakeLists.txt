@@ -16,6 +16,7 @@ target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJEC
 # osprey/testing/central_difference.hpp (header-only)
 target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
+target_link_libraries(osprey_unit_tests PRIVATE osprey_px4_autopilot_control)  # unit/px4_autopilot_control_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Each counts heap allocations with osprey::allocation_counter (every malloc, Eigen's included):

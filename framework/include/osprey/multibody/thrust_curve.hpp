@@ -7,8 +7,9 @@
 // throttle u = 1 is max_speed: F_max = sum_i k_t,i (a_i . e_z) max_speed_i^2 for the collective
 // (thrust along the base z axis; n k_t max_speed^2 for n rotors along z), k_t max_speed^2 for one
 // rotor, and a rotor at throttle u turns at Omega^2 = max_speed^2 ((1 - f) u + f u^2).
-// The factor comes from the model YAML's thrust_curve.thr_mdl_fac; set PX4's THR_MDL_FAC to the
-// same value (docs/frames.md, configs/models/). Allocation-free; use it in control steps.
+// The factor comes from the model YAML's thrust_curve.thr_mdl_fac. Compensate the curve on one side
+// only: with a non-zero factor here PX4's own THR_MDL_FAC stays 0 (docs/frames.md).
+// Allocation-free; use it in control steps.
 #pragma once
 
 #include "osprey/multibody/model.hpp"
