@@ -35,6 +35,9 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
                              OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
+if(TARGET osprey_px4_autopilot_allocation_test)
+  target_link_libraries(osprey_px4_autopilot_allocation_test PRIVATE osprey_px4_autopilot_control)
+endif()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 # Vision tests (OpenCV) get their own executable, osprey_vision_tests, below.

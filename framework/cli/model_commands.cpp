@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "osprey/multibody/loader.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/multibody/thrust_curve.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::cli {
@@ -143,6 +144,9 @@ int info(const ModelArgs& a) {
                       {"min_speed", r.min_speed},
                       {"max_speed", r.max_speed}});
   j["rotors"] = rotors;
+  // PX4's thrust curve of the collective (docs/frames.md): THR_MDL_FAC and the thrust at full throttle.
+  const mb::ThrustCurve curve = mb::ThrustCurve::collective(m);
+  j["thrust_curve"] = {{"thr_mdl_fac", curve.factor()}, {"max_thrust", curve.max_thrust()}};
   j["B"] = rows(m.control_matrix());
   j["u_min"] = vec(m.control_lower_bound());
   j["u_max"] = vec(m.control_upper_bound());

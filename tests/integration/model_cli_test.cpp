@@ -40,6 +40,8 @@ TEST(ModelCli, InfoGivesSizesMassesAndTheControlMatrix) {
   EXPECT_EQ(j["B"].size(), 8u);
   EXPECT_EQ(j["rotors"].size(), 4u);
   EXPECT_EQ(j["tip_frame"], "gripper_tip");
+  EXPECT_EQ(j["thrust_curve"]["thr_mdl_fac"].get<double>(), 0.3);
+  EXPECT_NEAR(j["thrust_curve"]["max_thrust"].get<double>(), 4 * 1.4e-5 * 1070.0 * 1070.0, 1e-12);
   for (const auto& name : {"hexarotor_arm", "quadrotor"}) {
     const Json k = run_json(std::string("model info --model ") + model_path(name));
     EXPECT_EQ(k["nu"].get<int>(), k["rotors"].size() + (k["nv"].get<int>() - 6)) << name;

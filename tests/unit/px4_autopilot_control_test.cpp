@@ -47,7 +47,7 @@ struct Flight {
   }
   VehicleAttitude attitude() const {
     VehicleAttitude a;
-    a.q = px4::ned_frd_from_enu_flu(geometry::wxyz_from_rotation(x.g.R));
+    a.q = px4::ned_frd_quaternion_from_enu_flu(geometry::wxyz_from_rotation(x.g.R));
     a.rates = px4::frd_from_flu(x.v.head<3>());
     return a;
   }

@@ -56,14 +56,14 @@ TEST(Px4Frames, BodyVectorsFlipYAndZ) {
 TEST(Px4Frames, LevelFacingNorthIsPx4Identity) {
   // osprey yaw 90 deg (x_B along North) is PX4's yaw 0: the identity quaternion.
   const Eigen::Vector4d q_osprey(std::cos(kPi / 4), 0.0, 0.0, std::sin(kPi / 4));
-  const Eigen::Vector4d q_px4 = ned_frd_from_enu_flu(q_osprey);
+  const Eigen::Vector4d q_px4 = ned_frd_quaternion_from_enu_flu(q_osprey);
   expect_same_attitude(q_px4, Eigen::Vector4d(1, 0, 0, 0), kTol);
-  expect_same_attitude(enu_flu_from_ned_frd(Eigen::Vector4d(1, 0, 0, 0)), q_osprey, kTol);
+  expect_same_attitude(enu_flu_quaternion_from_ned_frd(Eigen::Vector4d(1, 0, 0, 0)), q_osprey, kTol);
 }
 
 TEST(Px4Frames, LevelFacingEastIsPx4Yaw90) {
   // osprey identity (x_B East) is PX4 yaw +90 deg (clockwise from North seen from above).
-  const Eigen::Vector4d q_px4 = ned_frd_from_enu_flu(Eigen::Vector4d(1, 0, 0, 0));
+  const Eigen::Vector4d q_px4 = ned_frd_quaternion_from_enu_flu(Eigen::Vector4d(1, 0, 0, 0));
   expect_same_attitude(q_px4, Eigen::Vector4d(std::cos(kPi / 4), 0, 0, std::sin(kPi / 4)), kTol);
   // yaw_NED = pi/2 - yaw_ENU over a few headings.
   for (const double yaw_enu : {-2.5, -1.0, 0.0, 0.3, 1.2, 3.0}) {
@@ -77,7 +77,7 @@ TEST(Px4Frames, PitchUpAndRollRight) {
   // Facing North, nose up by 0.3 rad: osprey turns about its left axis by -0.3, PX4's pitch is +0.3.
   const double a = 0.3;
   const Matrix3 nose_up = rot(Vector3::UnitZ(), kPi / 2) * rot(Vector3::UnitY(), -a);
-  expect_same_attitude(ned_frd_from_enu_flu(wxyz(nose_up)), Eigen::Vector4d(std::cos(a / 2), 0, std::sin(a / 2), 0));
+  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(nose_up)), Eigen::Vector4d(std::cos(a / 2), 0, std::sin(a / 2), 0));
   // The nose (body x) points up in both: +z ENU, -z NED.
   EXPECT_NEAR((nose_up * Vector3::UnitX()).z(), std::sin(a), kTol);
   EXPECT_NEAR((ned_frd_from_enu_flu(nose_up) * Vector3::UnitX()).z(), -std::sin(a), kTol);
@@ -86,10 +86,10 @@ TEST(Px4Frames, PitchUpAndRollRight) {
   const double b = 0.2;
   const Matrix3 roll_right = rot(Vector3::UnitZ(), kPi / 2) * rot(Vector3::UnitX(), b);
   EXPECT_NEAR((roll_right * Vector3::UnitY()).z(), std::sin(b), kTol);
-  expect_same_attitude(ned_frd_from_enu_flu(wxyz(roll_right)), Eigen::Vector4d(std::cos(b / 2), std::sin(b / 2), 0, 0));
+  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(roll_right)), Eigen::Vector4d(std::cos(b / 2), std::sin(b / 2), 0, 0));
   // And back.
-  expect_same_attitude(enu_flu_from_ned_frd(wxyz(euler(b, 0, 0))), wxyz(roll_right));
-  expect_same_attitude(enu_flu_from_ned_frd(wxyz(euler(0, a, 0))), wxyz(nose_up));
+  expect_same_attitude(enu_flu_quaternion_from_ned_frd(wxyz(euler(b, 0, 0))), wxyz(roll_right));
+  expect_same_attitude(enu_flu_quaternion_from_ned_frd(wxyz(euler(0, a, 0))), wxyz(nose_up));
 }
 
 TEST(Px4Frames, QuaternionAndMatrixMapsAgree) {
@@ -99,11 +99,11 @@ TEST(Px4Frames, QuaternionAndMatrixMapsAgree) {
     const Eigen::Vector4d q = Eigen::Vector4d(n(rng), n(rng), n(rng), n(rng)).normalized();
     const Matrix3 R = matrix(q);
     // The quaternion map is the matrix map.
-    EXPECT_TRUE(matrix(ned_frd_from_enu_flu(q)).isApprox(ned_frd_from_enu_flu(R), 1e-13));
-    EXPECT_TRUE(matrix(enu_flu_from_ned_frd(q)).isApprox(enu_flu_from_ned_frd(R), 1e-13));
+    EXPECT_TRUE(matrix(ned_frd_quaternion_from_enu_flu(q)).isApprox(ned_frd_from_enu_flu(R), 1e-13));
+    EXPECT_TRUE(matrix(enu_flu_quaternion_from_ned_frd(q)).isApprox(enu_flu_from_ned_frd(R), 1e-13));
     // Round trips, exact up to rounding and without a sign flip.
-    EXPECT_LT((enu_flu_from_ned_frd(ned_frd_from_enu_flu(q)) - q).norm(), 1e-15);
-    EXPECT_LT((ned_frd_from_enu_flu(enu_flu_from_ned_frd(q)) - q).norm(), 1e-15);
+    EXPECT_LT((enu_flu_quaternion_from_ned_frd(ned_frd_quaternion_from_enu_flu(q)) - q).norm(), 1e-15);
+    EXPECT_LT((ned_frd_quaternion_from_enu_flu(enu_flu_quaternion_from_ned_frd(q)) - q).norm(), 1e-15);
     EXPECT_TRUE(enu_flu_from_ned_frd(ned_frd_from_enu_flu(R)).isApprox(R, 1e-15));
     // A body vector seen in the world is the same physical vector in either convention.
     const Vector3 v_body(n(rng), n(rng), n(rng));

@@ -40,15 +40,15 @@ Matrix3 enu_flu_from_ned_frd(const Matrix3& R) { return ned_from_enu_matrix() * 
 
 // q_T and q_S are their own inverses up to sign (rotations by pi), so both directions are the
 // same sandwich; the signs cancel: q_T (q_T q q_S) q_S = (-1)(-1) q.
-Eigen::Vector4d ned_frd_from_enu_flu(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
+Eigen::Vector4d ned_frd_quaternion_from_enu_flu(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
 
-Eigen::Vector4d enu_flu_from_ned_frd(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
+Eigen::Vector4d enu_flu_quaternion_from_ned_frd(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
 
 Odometry odometry_from_state(const Vector3& position_world, const Eigen::Vector4d& q_world_base,
                              const Vector3& angular_velocity_base, const Vector3& linear_velocity_base) {
   Odometry o;
   o.position_ned = ned_from_enu(position_world);
-  o.q_ned_frd = ned_frd_from_enu_flu(q_world_base);
+  o.q_ned_frd = ned_frd_quaternion_from_enu_flu(q_world_base);
   o.velocity_frd = frd_from_flu(linear_velocity_base);
   o.angular_velocity_frd = frd_from_flu(angular_velocity_base);
   return o;
@@ -57,7 +57,7 @@ Odometry odometry_from_state(const Vector3& position_world, const Eigen::Vector4
 void state_from_odometry(const Odometry& o, Vector3& position_world, Eigen::Vector4d& q_world_base,
                          Vector3& angular_velocity_base, Vector3& linear_velocity_base) {
   position_world = enu_from_ned(o.position_ned);
-  q_world_base = enu_flu_from_ned_frd(o.q_ned_frd);
+  q_world_base = enu_flu_quaternion_from_ned_frd(o.q_ned_frd);
   angular_velocity_base = flu_from_frd(o.angular_velocity_frd);
   linear_velocity_base = flu_from_frd(o.velocity_frd);
 }

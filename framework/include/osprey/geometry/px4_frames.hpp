@@ -59,10 +59,11 @@ Matrix3 ned_frd_from_enu_flu(const Matrix3& R_world_base);
 /// R_WB = T R_NF S.
 Matrix3 enu_flu_from_ned_frd(const Matrix3& R_ned_frd);
 /// q_NF = q_T q_WB q_S, both (w, x, y, z): osprey's quaternion -> PX4's (SET_ATTITUDE_TARGET.q).
-/// Linear in q: a non-unit input gives the same-norm output.
-Eigen::Vector4d ned_frd_from_enu_flu(const Eigen::Vector4d& q_world_base);
+/// Linear in q: a non-unit input gives the same-norm output. (Named apart from the matrix maps so
+/// that an Eigen expression argument is never ambiguous.)
+Eigen::Vector4d ned_frd_quaternion_from_enu_flu(const Eigen::Vector4d& q_world_base);
 /// q_WB = q_T q_NF q_S (the inverse map).
-Eigen::Vector4d enu_flu_from_ned_frd(const Eigen::Vector4d& q_ned_frd);
+Eigen::Vector4d enu_flu_quaternion_from_ned_frd(const Eigen::Vector4d& q_ned_frd);
 
 // ---- ODOMETRY (id 331) without its covariances --------------------------------------------------
 
