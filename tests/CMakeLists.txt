@@ -17,6 +17,7 @@ target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJEC
 target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
 target_link_libraries(osprey_unit_tests PRIVATE osprey_px4_autopilot_control)  # unit/px4_autopilot_control_test.cpp
+target_link_libraries(osprey_unit_tests PRIVATE spdlog::spdlog fmt::fmt)  # unit/text_log_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Each counts heap allocations with osprey::allocation_counter (every malloc, Eigen's included):
@@ -37,6 +38,11 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
 endforeach()
 if(TARGET osprey_px4_autopilot_allocation_test)
   target_link_libraries(osprey_px4_autopilot_allocation_test PRIVATE osprey_px4_autopilot_control)
+endif()
+# The controller's inertial descent, a plugin-internal class: its source is compiled in.
+if(TARGET osprey_inertial_descent_allocation_test)
+  target_sources(osprey_inertial_descent_allocation_test
+                 PRIVATE ${PROJECT_SOURCE_DIR}/plugins/feedback_linearization/inertial_descent.cpp)
 endif()
 
 file(GLOB OSPREY_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
@@ -67,6 +73,8 @@ target_link_libraries(osprey_link_emulator PRIVATE osprey_compile_options)
 file(GLOB OSPREY_DDS_MISSION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_mission_*_test.cpp)
 add_executable(osprey_dds_mission_tests ${OSPREY_DDS_MISSION_TEST_SOURCES})
 target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_compile_options GTest::gtest_main nlohmann_json::nlohmann_json)
+# The secured mission's intruders (tests/dds/intruder.hpp) are DDS participants of the test itself.
+target_link_libraries(osprey_dds_mission_tests PRIVATE osprey_framework CycloneDDS::ddsc)
 target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            OSPREY_CLI="$<TARGET_FILE:osprey>" OSPREY_LINK_EMULATOR="$<TARGET_FILE:osprey_link_emulator>"
                            $<$<BOOL:${OSPREY_SANITIZE}>:OSPREY_SANITIZE_BUILD>)
@@ -180,3 +188,11 @@ target_link_libraries(osprey_fuzz_regression_tests PRIVATE osprey_fuzz_targets o
 target_compile_definitions(osprey_fuzz_regression_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(osprey_fuzz_regression_tests osprey_plugin_quadrotor_arm osprey_plugin_camera_folder)
 gtest_discover_tests(osprey_fuzz_regression_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# The MAVLink codec against node-mavlink over UDP on 127.0.0.1 (peers/mavlink/README.md): Node.js
+# and the peer's npm packages (scripts/osprey-dev deps); skips, saying so, when node is absent.
+add_executable(osprey_mavlink_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/mavlink/node_peer_test.cpp)
+target_link_libraries(osprey_mavlink_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(osprey_mavlink_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(osprey_mavlink_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
