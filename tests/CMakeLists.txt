@@ -16,6 +16,7 @@ target_compile_definitions(osprey_unit_tests PRIVATE OSPREY_SOURCE_DIR="${PROJEC
 # osprey/testing/central_difference.hpp (header-only)
 target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
+target_link_libraries(osprey_unit_tests PRIVATE osprey_px4_autopilot_control)  # unit/px4_autopilot_control_test.cpp
 target_link_libraries(osprey_unit_tests PRIVATE spdlog::spdlog fmt::fmt)  # unit/text_log_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -35,6 +36,9 @@ foreach(source ${OSPREY_ALLOCATION_TEST_SOURCES})
                              OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(osprey_${stem} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
+if(TARGET osprey_px4_autopilot_allocation_test)
+  target_link_libraries(osprey_px4_autopilot_allocation_test PRIVATE osprey_px4_autopilot_control)
+endif()
 # The controller's inertial descent, a plugin-internal class: its source is compiled in.
 if(TARGET osprey_inertial_descent_allocation_test)
   target_sources(osprey_inertial_descent_allocation_test
