@@ -11,6 +11,7 @@
 #include "osprey/mavlink/crc.hpp"
 #include "osprey/mavlink/encoder.hpp"
 #include "osprey/mavlink/parser.hpp"
+#include "osprey/mavlink/px4.hpp"
 #include "osprey/value.hpp"
 
 namespace mav = osprey::mavlink;
@@ -246,3 +247,23 @@ TEST(MavlinkSigning, ClockIsStrictlyIncreasingAndSince2015) {
     last = t;
   }
 }
+
+namespace osprey::mavlink::px4 {
+namespace {
+
+TEST(Px4Modes, CustomModesPackAsPx4sHeartbeatShowsThem) {
+  EXPECT_EQ(custom_mode(MainMode::Offboard), 393216u);  // 6 << 16, the documented value
+  EXPECT_EQ(mode_name(393216u), "OFFBOARD");
+  EXPECT_EQ(mode_name(custom_mode(MainMode::Auto, AutoSubMode::Loiter)), "AUTO.LOITER");
+  EXPECT_EQ(mode_name(custom_mode(MainMode::Auto, AutoSubMode::Land)), "AUTO.LAND");
+  EXPECT_EQ(main_mode(custom_mode(MainMode::Auto, AutoSubMode::Land)), MainMode::Auto);
+  EXPECT_EQ(sub_mode(custom_mode(MainMode::Auto, AutoSubMode::Land)), AutoSubMode::Land);
+  EXPECT_EQ(mode_name(0x00090000u), "mode 0x00090000");
+  EXPECT_EQ(result_name(2), "DENIED");
+  EXPECT_EQ(result_name(42), "result 42");
+  EXPECT_EQ(system_state_name(4), "ACTIVE");
+  EXPECT_EQ(landed_state_name(2), "IN_AIR");
+}
+
+}  // namespace
+}  // namespace osprey::mavlink::px4
