@@ -35,5 +35,6 @@ void add_solve_commands(CLI::App& app, Action& selected);     // solve
 void add_scenario_commands(CLI::App& app, Action& selected);  // scenario
 void add_vision_commands(CLI::App& app, Action& selected);    // vision detect
 void add_dds_commands(CLI::App& app, Action& selected);       // topics, echo (DDS introspection)
+void add_px4_commands(CLI::App& app, Action& selected);       // px4 status / listen (MAVLink bring-up)
 
 }  // namespace osprey::cli
