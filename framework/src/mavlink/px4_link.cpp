@@ -19,11 +19,6 @@ bool finite(const Eigen::MatrixBase<D>& v) {
   return v.allFinite();
 }
 
-/// The MAV_RESULTs that end a command as refused (IN_PROGRESS keeps it waiting).
-bool refused(int result) {
-  return result != static_cast<int>(Result::Accepted) && result != static_cast<int>(Result::InProgress);
-}
-
 LinkEvent event(LinkEvent::Kind kind, const CommandOutcome* command = nullptr, int engage_state = 0,
                 std::string_view text = {}, int severity = 0) {
   LinkEvent e;
@@ -272,9 +267,12 @@ void Link::complete(int result, Time now) {
       ++stats_.commands_refused;
     // The STATUSTEXT PX4 sends with a refusal ("Arming denied: ...") may come just before the ACK
     // or just after it: take one received since the command was first sent, or wait a little.
+    // A timeout is reported at once, with a text received while it was tried, if any.
     if (last_text_time_ >= current_first_sent_) {
       const std::string_view text = last_text_.text_view();
       std::copy_n(text.data(), text.size(), last_command_.text.data());
+      report_outcome();
+    } else if (result == AutopilotStatus::kResultTimeout) {
       report_outcome();
     } else {
       outcome_waiting_text_ = true;
