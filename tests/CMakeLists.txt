@@ -56,7 +56,8 @@ target_compile_definitions(osprey_integration_tests PRIVATE
   OSPREY_CLI="$<TARGET_FILE:osprey>"
   OSPREY_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 target_include_directories(osprey_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/testing/include)
-add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plugin_camera_synthetic osprey_plugin_led_markers)
+add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plugin_camera_synthetic osprey_plugin_led_markers
+                 osprey_plugin_px4)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
