@@ -34,18 +34,18 @@ namespace {
 namespace mav = osprey::mavlink;
 namespace px4 = osprey::mavlink::px4;
 using osprey::InputError;
-using osprey::msg::AutopilotCommand;
-using osprey::msg::AutopilotStatus;
+using osprey::msg::VehicleCommand;
+using osprey::msg::VehicleStatus;
 
 const char* state_name(int s) {
   switch (s) {
-    case AutopilotStatus::kIdle: return "idle";
-    case AutopilotStatus::kStreaming: return "streaming";
-    case AutopilotStatus::kSettingMode: return "setting OFFBOARD";
-    case AutopilotStatus::kArming: return "arming";
-    case AutopilotStatus::kEngaged: return "engaged (armed, OFFBOARD)";
-    case AutopilotStatus::kFailed: return "failed";
-    case AutopilotStatus::kDisengaged: return "disengaged";
+    case VehicleStatus::kIdle: return "idle";
+    case VehicleStatus::kStreaming: return "streaming";
+    case VehicleStatus::kSettingMode: return "setting OFFBOARD";
+    case VehicleStatus::kArming: return "arming";
+    case VehicleStatus::kEngaged: return "engaged (armed, OFFBOARD)";
+    case VehicleStatus::kFailed: return "failed";
+    case VehicleStatus::kDisengaged: return "disengaged";
     default: return "unknown";
   }
 }
@@ -193,10 +193,10 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
     link_->poll(t);
     while (const auto c = command_.take()) {
       switch (c->command) {
-        case AutopilotCommand::kEngage: link_->request_engage(t); break;
-        case AutopilotCommand::kArm: link_->arm(t); break;
-        case AutopilotCommand::kDisarm: link_->disarm(t); break;
-        case AutopilotCommand::kLand: link_->land(t); break;
+        case VehicleCommand::kEngage: link_->request_engage(t); break;
+        case VehicleCommand::kArm: link_->arm(t); break;
+        case VehicleCommand::kDisarm: link_->disarm(t); break;
+        case VehicleCommand::kLand: link_->land(t); break;
         default: context().logger().warn("unknown autopilot command " + std::to_string(c->command) + " ignored");
       }
     }
@@ -219,10 +219,10 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
     auto pose = pose_pool_.acquire();
     if (link_->take_pose(*pose)) attitude_.publish(std::shared_ptr<const osprey::msg::Pose>(std::move(pose)));
     auto b = battery_pool_.acquire();
-    if (link_->take_battery(*b)) battery_.publish(std::shared_ptr<const osprey::msg::BatteryState>(std::move(b)));
+    if (link_->take_battery(*b)) battery_.publish(std::shared_ptr<const osprey::msg::VehicleBattery>(std::move(b)));
     auto s = status_pool_.acquire();
     link_->status(*s, t);
-    autopilot_.publish(std::shared_ptr<const AutopilotStatus>(std::move(s)));
+    autopilot_.publish(std::shared_ptr<const VehicleStatus>(std::move(s)));
   }
 
   void DoDeactivate() override {
@@ -293,12 +293,12 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
       *this, "attitude_setpoint", "attitude, body rates, normalised thrust (osprey frames) -> SET_ATTITUDE_TARGET"};
   osprey::InputPort<osprey::msg::Pose> mocap_{*this, "mocap_pose",
                                               "base link pose from motion capture -> ODOMETRY (estimator MOCAP)"};
-  osprey::InputPort<AutopilotCommand> command_{*this, "command", "engage (OFFBOARD + ARM), arm, disarm, land"};
+  osprey::InputPort<VehicleCommand> command_{*this, "command", "engage (OFFBOARD + ARM), arm, disarm, land"};
   osprey::OutputPort<osprey::msg::Imu> imu_{*this, "imu", "HIGHRES_IMU in base link axes (FLU), osprey's clock"};
   osprey::OutputPort<osprey::msg::Pose> attitude_{
       *this, "attitude", "PX4's estimate: ATTITUDE_QUATERNION with LOCAL_POSITION_NED, world ENU, osprey's clock"};
-  osprey::OutputPort<osprey::msg::BatteryState> battery_{*this, "battery", "SYS_STATUS and BATTERY_STATUS"};
-  osprey::OutputPort<AutopilotStatus> autopilot_{
+  osprey::OutputPort<osprey::msg::VehicleBattery> battery_{*this, "battery", "SYS_STATUS and BATTERY_STATUS"};
+  osprey::OutputPort<VehicleStatus> autopilot_{
       *this, "autopilot", "link, mode, armed, offboard engagement, last command, clock offset; every step"};
 
   std::string url_;
@@ -310,8 +310,8 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
   std::string last_refusal_;
   osprey::MessagePool<osprey::msg::Imu> imu_pool_{osprey::msg::Imu{}};
   osprey::MessagePool<osprey::msg::Pose> pose_pool_{osprey::msg::Pose{}};
-  osprey::MessagePool<osprey::msg::BatteryState> battery_pool_{osprey::msg::BatteryState{}};
-  osprey::MessagePool<AutopilotStatus> status_pool_{AutopilotStatus{}};
+  osprey::MessagePool<osprey::msg::VehicleBattery> battery_pool_{osprey::msg::VehicleBattery{}};
+  osprey::MessagePool<VehicleStatus> status_pool_{VehicleStatus{}};
 };
 
 }  // namespace

@@ -19,7 +19,7 @@
 #include "osprey/transport/udp.hpp"
 
 namespace px4 = osprey::mavlink::px4;
-using osprey::msg::AutopilotStatus;
+using osprey::msg::VehicleStatus;
 using osprey::test::configure_error;
 using osprey::test::NodeHarness;
 using osprey::testing::AutopilotPeer;
@@ -53,9 +53,9 @@ TEST(Px4Driver, OverUdpEngagesPublishesAndReportsTheLinkLoss) {
   peer.start();
   NodeHarness node("px4", "{url: '" + peer.driver_url() + "', engage: auto, heartbeat_timeout: 2.0}");
   auto& setpoints = node.writer<osprey::msg::VehicleAttitudeSetpoint>("attitude_setpoint");
-  auto& status = node.reader<AutopilotStatus>("autopilot", 4);
+  auto& status = node.reader<VehicleStatus>("autopilot", 4);
   auto& imu = node.reader<osprey::msg::Imu>("imu", 4);
-  auto& battery = node.reader<osprey::msg::BatteryState>("battery", 4);
+  auto& battery = node.reader<osprey::msg::VehicleBattery>("battery", 4);
   node.activate();
   const auto start = Clock::now();
   const auto state = [&] {
@@ -63,7 +63,7 @@ TEST(Px4Driver, OverUdpEngagesPublishesAndReportsTheLinkLoss) {
     return s ? s->engage_state : -1;
   };
   ASSERT_TRUE(step_until(node, setpoints, start, std::chrono::seconds(20),
-                         [&] { return state() == AutopilotStatus::kEngaged && imu.latest() && battery.latest(); }))
+                         [&] { return state() == VehicleStatus::kEngaged && imu.latest() && battery.latest(); }))
       << "engage state " << state();
   const auto s = status.latest();
   EXPECT_TRUE(s->connected);
@@ -85,7 +85,7 @@ TEST(Px4Driver, OverUdpEngagesPublishesAndReportsTheLinkLoss) {
     return st && !st->connected;
   }));
   EXPECT_LT(Clock::now() - quiet, std::chrono::seconds(5));
-  EXPECT_EQ(status.latest()->engage_state, AutopilotStatus::kDisengaged);
+  EXPECT_EQ(status.latest()->engage_state, VehicleStatus::kDisengaged);
   EXPECT_EQ(status.latest()->link_losses, 1);
   node.deactivate();
   EXPECT_GT(node.report_int("setpoints_sent"), 250);
@@ -113,16 +113,16 @@ TEST(Px4Driver, ARefusedArmIsReportedWithItsCodeAndText) {
   });
   NodeHarness node("px4", "{url: '" + peer.driver_url() + "', engage: command}");
   auto& setpoints = node.writer<osprey::msg::VehicleAttitudeSetpoint>("attitude_setpoint");
-  auto& commands = node.writer<osprey::msg::AutopilotCommand>("command");
-  auto& status = node.reader<AutopilotStatus>("autopilot", 4);
+  auto& commands = node.writer<osprey::msg::VehicleCommand>("command");
+  auto& status = node.reader<VehicleStatus>("autopilot", 4);
   node.activate();
   const auto start = Clock::now();
-  osprey::msg::AutopilotCommand engage;
-  engage.command = osprey::msg::AutopilotCommand::kEngage;
+  osprey::msg::VehicleCommand engage;
+  engage.command = osprey::msg::VehicleCommand::kEngage;
   commands.publish(engage);
   ASSERT_TRUE(step_until(node, setpoints, start, std::chrono::seconds(20), [&] {
     const auto s = status.latest();
-    return s && s->engage_state == AutopilotStatus::kFailed && !node.warnings().empty();
+    return s && s->engage_state == VehicleStatus::kFailed && !node.warnings().empty();
   }));
   EXPECT_EQ(status.latest()->last_command, px4::kCmdComponentArmDisarm);
   EXPECT_EQ(status.latest()->last_result, 1);

@@ -12,6 +12,7 @@
 #include "osprey/dds/message_endpoint.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/attitude_setpoint.hpp"
+#include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
@@ -50,6 +51,39 @@ msg::VehicleAttitudeSetpoint attitude_setpoint() {
   m.thrust = 0.4142;
   m.thrust_n = 17.25;
   return m;
+}
+msg::VehicleStatus vehicle_status() {
+  msg::VehicleStatus m;
+  m.stamp = 21;
+  m.connected = true;
+  m.armed = true;
+  m.offboard = true;
+  m.custom_mode = 6 << 16;
+  m.system_status = 4;
+  m.landed_state = 2;
+  m.engage_state = msg::VehicleStatus::kEngaged;
+  m.last_command = 400;
+  m.last_result = msg::VehicleStatus::kResultTimeout;
+  m.commands_refused = 3;
+  m.link_losses = 2;
+  m.clock_synced = true;
+  m.clock_offset_s = -12.5;
+  m.heartbeat_age_s = 0.25;
+  return m;
+}
+msg::VehicleCommand vehicle_command() {
+  msg::VehicleCommand m;
+  m.stamp = 22;
+  m.command = msg::VehicleCommand::kLand;
+  return m;
+}
+msg::VehicleBattery vehicle_battery() {
+  msg::VehicleBattery m;
+  m.stamp = 23;
+  m.voltage_v = 16.2;
+  m.current_a = 3.1;
+  m.remaining = 0.87;
+  return m;  // consumed_mah unknown: NaN
 }
 msg::Imu imu() {
   msg::Imu m;
@@ -225,10 +259,14 @@ TEST(DdsCodec, EveryTypeConvertsToItsIdlTypeAndBackExactly) {
   expect_conversion_round_trip(scalar());
   expect_conversion_round_trip(heartbeat());
   expect_conversion_round_trip(attitude_setpoint());
-  EXPECT_EQ(dds::codec_type_names().size(), 19u);
+  expect_conversion_round_trip(vehicle_status());
+  expect_conversion_round_trip(vehicle_command());
+  expect_conversion_round_trip(vehicle_battery());
+  EXPECT_EQ(dds::codec_type_names().size(), 22u);
   // The fuzz corpus selects a type by its index in this (sorted) list: a new type sorts last, so
   // the existing seeds and regression inputs keep their types (fuzz/targets/dds_sample.cpp).
-  EXPECT_EQ(dds::codec_type_names().back(), "osprey.msg.VehicleAttitudeSetpoint");
+  EXPECT_EQ(dds::codec_type_names()[18], "osprey.msg.VehicleAttitudeSetpoint");
+  EXPECT_EQ(dds::codec_type_names().back(), "osprey.msg.VehicleStatus");
   EXPECT_EQ(dds::codec_type_names()[4], "osprey.msg.Imu");
 }
 
@@ -273,6 +311,9 @@ TEST(DdsCodec, InvalidEnumValuesFromTheNetworkAreRejected) {
   msg::FailsafeStatus status = failsafe_status();
   status.mode = 4;
   expect_rejected(status, "FailsafeStatus.mode = 4 is not in [0, 3]");
+  msg::VehicleCommand vc = vehicle_command();
+  vc.command = 5;
+  expect_rejected(vc, "VehicleCommand.command = 5 is not in [1, 4]");
 }
 
 TEST(DdsCodec, JsonListsStampAndEveryField) {
@@ -327,6 +368,9 @@ TEST(DdsCodec, EveryTypeSurvivesSerialization) {
   expect_dds_round_trip(participant, scalar());
   expect_dds_round_trip(participant, heartbeat());
   expect_dds_round_trip(participant, attitude_setpoint());
+  expect_dds_round_trip(participant, vehicle_status());
+  expect_dds_round_trip(participant, vehicle_command());
+  expect_dds_round_trip(participant, vehicle_battery());
 }
 
 TEST(DdsCodec, ReaderCountsAndSkipsInvalidSamples) {

@@ -16,7 +16,7 @@
 namespace mav = osprey::mavlink;
 namespace px4 = osprey::mavlink::px4;
 using osprey::Time;
-using osprey::msg::AutopilotStatus;
+using osprey::msg::VehicleStatus;
 using osprey::testing::MemoryLink;
 using osprey::testing::ScriptedAutopilot;
 
@@ -135,7 +135,7 @@ TEST(Px4Link, ReportsALinkLossWithinTheHeartbeatTimeoutAndRecovers) {
   EXPECT_LE(b.events.lost_at[0], 2 * kS + 3 * kS / 2 + b.dt);
   EXPECT_EQ(b.link.stats().link_losses, 1u);
   {
-    AutopilotStatus s;
+    VehicleStatus s;
     b.link.status(s, b.now);
     EXPECT_FALSE(s.connected);
     EXPECT_EQ(s.link_losses, 1);
@@ -153,8 +153,8 @@ TEST(Px4Link, EngagesOffboardOnlyAfterTheStreamThenArms) {
   b.setpoint_period = 20 * kMs;  // 50 Hz
   b.next_setpoint = 500 * kMs;
   b.link.request_engage(0);
-  EXPECT_EQ(b.link.engage_state(), AutopilotStatus::kStreaming);
-  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == AutopilotStatus::kEngaged; }));
+  EXPECT_EQ(b.link.engage_state(), VehicleStatus::kStreaming);
+  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == VehicleStatus::kEngaged; }));
   const auto sp_times = b.autopilot.times<mav::SetAttitudeTarget>();
   ASSERT_FALSE(sp_times.empty());
   Time mode_at = -1, arm_at = -1;
@@ -176,16 +176,16 @@ TEST(Px4Link, EngagesOffboardOnlyAfterTheStreamThenArms) {
   EXPECT_GT(arm_at, mode_at);                 // arming after OFFBOARD was accepted and shown
   EXPECT_TRUE(b.link.armed());
   EXPECT_TRUE(b.link.offboard());
-  const std::vector<int> expected{AutopilotStatus::kStreaming, AutopilotStatus::kSettingMode, AutopilotStatus::kArming,
-                                  AutopilotStatus::kEngaged};
+  const std::vector<int> expected{VehicleStatus::kStreaming, VehicleStatus::kSettingMode, VehicleStatus::kArming,
+                                  VehicleStatus::kEngaged};
   EXPECT_EQ(b.events.states, expected);
 
   // A pilot switching to POSCTL disengages, and nothing re-engages by itself.
   b.autopilot.custom_mode = px4::custom_mode(px4::MainMode::Posctl);
   const Time t = b.now;
-  ASSERT_TRUE(b.run(t + 3 * kS, [&] { return b.link.engage_state() == AutopilotStatus::kDisengaged; }));
+  ASSERT_TRUE(b.run(t + 3 * kS, [&] { return b.link.engage_state() == VehicleStatus::kDisengaged; }));
   b.run(b.now + 3 * kS);
-  EXPECT_EQ(b.link.engage_state(), AutopilotStatus::kDisengaged);
+  EXPECT_EQ(b.link.engage_state(), VehicleStatus::kDisengaged);
   EXPECT_EQ(commands_of(b.autopilot, px4::kCmdDoSetMode).size(), 1u);
 }
 
@@ -194,7 +194,7 @@ TEST(Px4Link, DoesNotEngageOnASetpointStreamSlowerThan2Hz) {
   b.setpoint_period = 600 * kMs;
   b.link.request_engage(0);
   b.run(8 * kS);
-  EXPECT_EQ(b.link.engage_state(), AutopilotStatus::kStreaming);
+  EXPECT_EQ(b.link.engage_state(), VehicleStatus::kStreaming);
   EXPECT_TRUE(commands_of(b.autopilot, px4::kCmdDoSetMode).empty());
   EXPECT_GT(b.link.stats().setpoints_sent, 10u);
 }
@@ -209,7 +209,7 @@ TEST(Px4Link, ARefusedArmIsReportedWithPx4sResultAndItsStatustext) {
     b.setpoint_period = 10 * kMs;
     b.link.request_engage(0);
     ASSERT_TRUE(b.run(10 * kS, [&] { return !b.events.outcomes.empty(); })) << text_first;
-    EXPECT_EQ(b.link.engage_state(), AutopilotStatus::kFailed);
+    EXPECT_EQ(b.link.engage_state(), VehicleStatus::kFailed);
     const px4::CommandOutcome& o = b.events.outcomes.front();
     EXPECT_EQ(o.command, px4::kCmdComponentArmDisarm);
     EXPECT_EQ(o.result, static_cast<int>(px4::Result::Denied));
@@ -217,7 +217,7 @@ TEST(Px4Link, ARefusedArmIsReportedWithPx4sResultAndItsStatustext) {
         << text_first;  // STATUSTEXT holds 50 characters
     EXPECT_EQ(b.link.stats().commands_refused, 1u);
     EXPECT_EQ(commands_of(b.autopilot, px4::kCmdComponentArmDisarm).size(), 1u);  // a refusal is not retried
-    AutopilotStatus s;
+    VehicleStatus s;
     b.link.status(s, b.now);
     EXPECT_EQ(s.last_command, px4::kCmdComponentArmDisarm);
     EXPECT_EQ(s.last_result, 2);
@@ -232,7 +232,7 @@ TEST(Px4Link, AnUnansweredCommandIsResentThenReportedAsTimedOut) {
   b.autopilot.scripts[px4::kCmdDoSetMode] = {100, 0, "", false};  // never answers
   b.setpoint_period = 10 * kMs;
   b.link.request_engage(0);
-  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == AutopilotStatus::kFailed; }));
+  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == VehicleStatus::kFailed; }));
   const auto cmds = b.autopilot.all<mav::CommandLong>();
   ASSERT_EQ(cmds.size(), 4u);  // 1 + 3 retries
   for (std::size_t i = 0; i < cmds.size(); ++i) EXPECT_EQ(cmds[i].confirmation, i);
@@ -241,7 +241,7 @@ TEST(Px4Link, AnUnansweredCommandIsResentThenReportedAsTimedOut) {
   // Failed 0.5 s after the last attempt, not later.
   EXPECT_LE(b.now - times.back(), 500 * kMs + 2 * b.dt);
   ASSERT_EQ(b.events.outcomes.size(), 1u);
-  EXPECT_EQ(b.events.outcomes[0].result, AutopilotStatus::kResultTimeout);
+  EXPECT_EQ(b.events.outcomes[0].result, VehicleStatus::kResultTimeout);
   EXPECT_EQ(b.events.outcomes[0].attempts, 4);
   EXPECT_EQ(b.link.stats().commands_timed_out, 1u);
 }
@@ -350,9 +350,9 @@ TEST(Px4Link, DisarmAndLandAreCommandsThatEndTheEngagement) {
   Bench b;
   b.setpoint_period = 10 * kMs;
   b.link.request_engage(0);
-  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == AutopilotStatus::kEngaged; }));
+  ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == VehicleStatus::kEngaged; }));
   b.link.land(b.now);
-  EXPECT_EQ(b.link.engage_state(), AutopilotStatus::kIdle);
+  EXPECT_EQ(b.link.engage_state(), VehicleStatus::kIdle);
   ASSERT_TRUE(b.run(b.now + 3 * kS, [&] {
     return px4::sub_mode(b.link.autopilot_heartbeat().custom_mode) == px4::AutoSubMode::Land;
   }));

@@ -8,6 +8,7 @@
 #include "osprey/message.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/attitude_setpoint.hpp"
+#include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/detection.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
@@ -74,7 +75,8 @@ Poison poison_of(std::string_view type_name) {
   return find_poison<msg::RotorCommand, msg::RotorState, msg::JointCommand, msg::Detection, msg::FailsafeStatus,
                      msg::GripperCommand, msg::GripperState, msg::Imu, msg::JointState, msg::MissionStatus,
                      msg::MissionCommand, msg::ManipulationGoal, msg::PlannerStatus, msg::Pose, msg::MultibodyState,
-                     msg::ReferenceTrajectory, msg::Vector, msg::Scalar, msg::VehicleAttitudeSetpoint>(type_name);
+                     msg::ReferenceTrajectory, msg::Vector, msg::Scalar, msg::VehicleAttitudeSetpoint,
+                     msg::VehicleStatus, msg::VehicleBattery>(type_name);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "idl/osprey/actuators.h"
 #include "idl/osprey/attitude_setpoint.h"
+#include "idl/osprey/autopilot.h"
 #include "idl/osprey/failsafe.h"
 #include "idl/osprey/gripper.h"
 #include "idl/osprey/heartbeat.h"
@@ -25,6 +26,7 @@
 #include "osprey/dds/heartbeat.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/attitude_setpoint.hpp"
+#include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/imu.hpp"
@@ -267,6 +269,41 @@ void bind(const B& b, msg::VehicleAttitudeSetpoint& m, osprey_msg_VehicleAttitud
 }
 
 template <class B>
+void bind(const B& b, msg::VehicleStatus& m, osprey_msg_VehicleStatus& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.connected, c.connected);
+  b.value(m.armed, c.armed);
+  b.value(m.offboard, c.offboard);
+  b.value(m.custom_mode, c.custom_mode);
+  b.value(m.system_status, c.system_status);
+  b.value(m.landed_state, c.landed_state);
+  b.choice(m.engage_state, c.engage_state, msg::VehicleStatus::kIdle, msg::VehicleStatus::kDisengaged,
+           "engage_state");
+  b.value(m.last_command, c.last_command);
+  b.value(m.last_result, c.last_result);
+  b.value(m.commands_refused, c.commands_refused);
+  b.value(m.link_losses, c.link_losses);
+  b.value(m.clock_synced, c.clock_synced);
+  b.value(m.clock_offset_s, c.clock_offset_s);
+  b.value(m.heartbeat_age_s, c.heartbeat_age_s);
+}
+
+template <class B>
+void bind(const B& b, msg::VehicleCommand& m, osprey_msg_VehicleCommand& c) {
+  b.value(m.stamp, c.stamp);
+  b.choice(m.command, c.command, msg::VehicleCommand::kEngage, msg::VehicleCommand::kLand, "command");
+}
+
+template <class B>
+void bind(const B& b, msg::VehicleBattery& m, osprey_msg_VehicleBattery& c) {
+  b.value(m.stamp, c.stamp);
+  b.value(m.voltage_v, c.voltage_v);
+  b.value(m.current_a, c.current_a);
+  b.value(m.remaining, c.remaining);
+  b.value(m.consumed_mah, c.consumed_mah);
+}
+
+template <class B>
 void bind(const B& b, msg::Vector& m, osprey_msg_Vector& c) {
   b.value(m.stamp, c.stamp);
   b.sequence(m.data, c.data, "data");
@@ -413,6 +450,9 @@ const Registry& registry() {
     add<msg::VehicleAttitudeSetpoint, osprey_msg_VehicleAttitudeSetpoint>(out,
                                                                          osprey_msg_VehicleAttitudeSetpoint_desc);
     add<msg::Scalar, osprey_msg_Scalar>(out, osprey_msg_Scalar_desc);
+    add<msg::VehicleStatus, osprey_msg_VehicleStatus>(out, osprey_msg_VehicleStatus_desc);
+    add<msg::VehicleCommand, osprey_msg_VehicleCommand>(out, osprey_msg_VehicleCommand_desc);
+    add<msg::VehicleBattery, osprey_msg_VehicleBattery>(out, osprey_msg_VehicleBattery_desc);
     add<Heartbeat, osprey_msg_Heartbeat>(out, osprey_msg_Heartbeat_desc);
     return out;
   }();

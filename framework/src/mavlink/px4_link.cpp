@@ -10,7 +10,7 @@ namespace osprey::mavlink::px4 {
 namespace {
 
 namespace frames = osprey::geometry::px4;
-using msg::AutopilotStatus;
+using msg::VehicleStatus;
 
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 
@@ -231,7 +231,7 @@ void Link::send_next_command(Time now) {
   if (in_flight_) {
     if (now < current_.deadline) return;
     if (current_.attempts > config_.command_retries) {
-      complete(AutopilotStatus::kResultTimeout, now);
+      complete(VehicleStatus::kResultTimeout, now);
       return;
     }
   } else {
@@ -261,7 +261,7 @@ void Link::complete(int result, Time now) {
     ++stats_.commands_accepted;
     emit(event(LinkEvent::Kind::CommandAccepted, &last_command_));
   } else {
-    if (result == AutopilotStatus::kResultTimeout)
+    if (result == VehicleStatus::kResultTimeout)
       ++stats_.commands_timed_out;
     else
       ++stats_.commands_refused;
@@ -272,7 +272,7 @@ void Link::complete(int result, Time now) {
       const std::string_view text = last_text_.text_view();
       std::copy_n(text.data(), text.size(), last_command_.text.data());
       report_outcome();
-    } else if (result == AutopilotStatus::kResultTimeout) {
+    } else if (result == VehicleStatus::kResultTimeout) {
       report_outcome();
     } else {
       outcome_waiting_text_ = true;
@@ -282,7 +282,7 @@ void Link::complete(int result, Time now) {
   if (awaiting_ack_ && last_command_.command == engage_command_) {
     awaiting_ack_ = false;
     if (result != static_cast<int>(Result::Accepted)) {
-      set_state(AutopilotStatus::kFailed);
+      set_state(VehicleStatus::kFailed);
     } else {
       state_since_ = now;  // the HEARTBEAT must show the effect within heartbeat_timeout from here
     }
@@ -291,7 +291,7 @@ void Link::complete(int result, Time now) {
 
 void Link::report_outcome() {
   outcome_waiting_text_ = false;
-  emit(event(last_command_.result == AutopilotStatus::kResultTimeout ? LinkEvent::Kind::CommandTimedOut
+  emit(event(last_command_.result == VehicleStatus::kResultTimeout ? LinkEvent::Kind::CommandTimedOut
                                                                       : LinkEvent::Kind::CommandRefused,
              &last_command_));
 }
@@ -308,9 +308,9 @@ void Link::request_message_rates() {
 
 void Link::request_engage(Time now) {
   const EngageState s = engage_state_;
-  if (s == AutopilotStatus::kIdle || s == AutopilotStatus::kFailed || s == AutopilotStatus::kDisengaged) {
+  if (s == VehicleStatus::kIdle || s == VehicleStatus::kFailed || s == VehicleStatus::kDisengaged) {
     state_since_ = now;
-    set_state(AutopilotStatus::kStreaming);
+    set_state(VehicleStatus::kStreaming);
   }
 }
 
@@ -328,7 +328,7 @@ void Link::disarm(Time, bool force) {
   c.param2 = force ? kForceArmMagic : 0.0f;
   queue_command(c);
   awaiting_ack_ = false;
-  set_state(AutopilotStatus::kIdle);
+  set_state(VehicleStatus::kIdle);
 }
 
 void Link::land(Time) {
@@ -340,7 +340,7 @@ void Link::land(Time) {
   c.param7 = kNaNf;
   queue_command(c);
   awaiting_ack_ = false;
-  set_state(AutopilotStatus::kIdle);
+  set_state(VehicleStatus::kIdle);
 }
 
 // ---- the periodic part -------------------------------------------------------------------------
@@ -383,10 +383,10 @@ void Link::lose_link() {
   }
   queue_size_ = 0;
   const EngageState s = engage_state_;
-  if (s == AutopilotStatus::kEngaged)
-    set_state(AutopilotStatus::kDisengaged);
-  else if (s == AutopilotStatus::kSettingMode || s == AutopilotStatus::kArming)
-    set_state(AutopilotStatus::kFailed);
+  if (s == VehicleStatus::kEngaged)
+    set_state(VehicleStatus::kDisengaged);
+  else if (s == VehicleStatus::kSettingMode || s == VehicleStatus::kArming)
+    set_state(VehicleStatus::kFailed);
 }
 
 void Link::set_state(EngageState state) {
@@ -399,16 +399,16 @@ void Link::advance_engagement(Time now) {
   const bool streaming = last_setpoint_ >= 0 && now - last_setpoint_ <= config_.setpoint_max_gap;
   if (!streaming) stream_since_ = -1;
   switch (engage_state_) {
-    case AutopilotStatus::kStreaming: {
+    case VehicleStatus::kStreaming: {
       if (!connected_ || !streaming || now - stream_since_ <= config_.setpoint_proof) return;
       if (offboard() && armed()) {
-        set_state(AutopilotStatus::kEngaged);
+        set_state(VehicleStatus::kEngaged);
       } else if (offboard()) {
         arm(now);
         engage_command_ = kCmdComponentArmDisarm;
         awaiting_ack_ = true;
         state_since_ = now;
-        set_state(AutopilotStatus::kArming);
+        set_state(VehicleStatus::kArming);
       } else {
         CommandLong c;
         c.command = kCmdDoSetMode;
@@ -418,33 +418,33 @@ void Link::advance_engagement(Time now) {
         engage_command_ = kCmdDoSetMode;
         awaiting_ack_ = true;
         state_since_ = now;
-        set_state(AutopilotStatus::kSettingMode);
+        set_state(VehicleStatus::kSettingMode);
       }
       return;
     }
-    case AutopilotStatus::kSettingMode:
-    case AutopilotStatus::kArming: {
+    case VehicleStatus::kSettingMode:
+    case VehicleStatus::kArming: {
       if (awaiting_ack_) return;  // the command's own timeout and retries bound this wait
-      const bool setting_mode = engage_state_ == AutopilotStatus::kSettingMode;
+      const bool setting_mode = engage_state_ == VehicleStatus::kSettingMode;
       if (setting_mode && offboard()) {
         if (armed()) {
-          set_state(AutopilotStatus::kEngaged);
+          set_state(VehicleStatus::kEngaged);
         } else {
           arm(now);
           engage_command_ = kCmdComponentArmDisarm;
           awaiting_ack_ = true;
           state_since_ = now;
-          set_state(AutopilotStatus::kArming);
+          set_state(VehicleStatus::kArming);
         }
       } else if (!setting_mode && armed() && offboard()) {
-        set_state(AutopilotStatus::kEngaged);
+        set_state(VehicleStatus::kEngaged);
       } else if (now - state_since_ > config_.heartbeat_timeout) {
-        set_state(AutopilotStatus::kFailed);  // accepted, but the HEARTBEAT never showed it
+        set_state(VehicleStatus::kFailed);  // accepted, but the HEARTBEAT never showed it
       }
       return;
     }
-    case AutopilotStatus::kEngaged:
-      if (!armed() || !offboard()) set_state(AutopilotStatus::kDisengaged);
+    case VehicleStatus::kEngaged:
+      if (!armed() || !offboard()) set_state(VehicleStatus::kDisengaged);
       return;
     default: return;
   }
@@ -518,7 +518,7 @@ Time Link::to_osprey_time(std::int64_t autopilot_ns, Time now) const {
   return std::min<Time>(autopilot_ns - clock_offset_ns_, now);
 }
 
-void Link::status(msg::AutopilotStatus& out, Time now) const {
+void Link::status(msg::VehicleStatus& out, Time now) const {
   out.stamp = now;
   out.connected = connected_;
   out.armed = armed();
@@ -556,7 +556,7 @@ bool Link::take_pose(msg::Pose& out) {
   return true;
 }
 
-bool Link::take_battery(msg::BatteryState& out) {
+bool Link::take_battery(msg::VehicleBattery& out) {
   if (!battery_fresh_) return false;
   out = battery_;
   battery_fresh_ = false;

@@ -21,7 +21,7 @@
 //     mocap msg::Pose, in PX4's frames (osprey/geometry/px4_frames.hpp, docs/frames.md);
 //   - telemetry to osprey messages stamped on osprey's clock (HIGHRES_IMU -> msg::Imu,
 //     ATTITUDE_QUATERNION + LOCAL_POSITION_NED -> msg::Pose, SYS_STATUS / BATTERY_STATUS ->
-//     msg::BatteryState, HEARTBEAT / EXTENDED_SYS_STATE -> msg::AutopilotStatus).
+//     msg::VehicleBattery, HEARTBEAT / EXTENDED_SYS_STATE -> msg::VehicleStatus).
 //
 // The MAVLink codec underneath is osprey's own (osprey/mavlink/, written by hand: Debian packages no
 // MAVLink library). Nothing here blocks or allocates after construction: poll() reads what the
@@ -110,7 +110,7 @@ struct AutopilotIdentity {
 /// The outcome of one command.
 struct CommandOutcome {
   std::uint16_t command = 0;  ///< MAV_CMD, 0 none yet
-  int result = 0;             ///< MAV_RESULT, or msg::AutopilotStatus::kResultTimeout
+  int result = 0;             ///< MAV_RESULT, or msg::VehicleStatus::kResultTimeout
   int attempts = 0;
   std::array<char, 51> text{};  ///< the STATUSTEXT that came with a refusal ("" none)
   std::string_view text_view() const { return {text.data(), std::char_traits<char>::length(text.data())}; }
@@ -134,7 +134,7 @@ class LinkEventSink {
 
 class Link {
  public:
-  /// The engagement (msg::AutopilotStatus::kIdle ...). request_engage() leaves Idle, Failed or
+  /// The engagement (msg::VehicleStatus::kIdle ...). request_engage() leaves Idle, Failed or
   /// Disengaged for Streaming; Streaming -> SettingMode once setpoints have streamed for more than
   /// setpoint_proof with no gap over setpoint_max_gap and the autopilot is connected (straight to
   /// Arming when it already is in OFFBOARD); SettingMode -> Arming once DO_SET_MODE is accepted and
@@ -186,7 +186,7 @@ class Link {
   /// the clocks are synchronised.
   Time to_osprey_time(std::int64_t autopilot_ns, Time now) const;
   /// The status message of now.
-  void status(msg::AutopilotStatus& out, Time now) const;
+  void status(msg::VehicleStatus& out, Time now) const;
   const LinkStats& stats() const { return stats_; }
   const Parser& parser() const { return parser_; }
   /// Frames received from the autopilot's system of message `id` (0 for an id not in the codec's table).
@@ -195,9 +195,9 @@ class Link {
   // ---- telemetry: the latest of each kind since it was last taken --------------------------------
   bool take_imu(msg::Imu& out);
   bool take_pose(msg::Pose& out);  ///< on each ATTITUDE_QUATERNION, with the last LOCAL_POSITION_NED
-  bool take_battery(msg::BatteryState& out);
-  /// The last BatteryState made (whether taken or not).
-  const msg::BatteryState& battery() const { return battery_; }
+  bool take_battery(msg::VehicleBattery& out);
+  /// The last VehicleBattery made (whether taken or not).
+  const msg::VehicleBattery& battery() const { return battery_; }
   int landed_state() const { return landed_state_; }
 
   /// Sends `message` now (counted); false when the transport dropped it.
@@ -280,7 +280,7 @@ class Link {
   std::int64_t clock_offset_rtt_ns_ = 0;
 
   // engagement
-  EngageState engage_state_ = msg::AutopilotStatus::kIdle;
+  EngageState engage_state_ = msg::VehicleStatus::kIdle;
   Time stream_since_ = -1;
   Time last_setpoint_ = -1;
   Time state_since_ = 0;
@@ -290,7 +290,7 @@ class Link {
   // telemetry
   msg::Imu imu_;
   msg::Pose pose_;
-  msg::BatteryState battery_;
+  msg::VehicleBattery battery_;
   bool imu_fresh_ = false, pose_fresh_ = false, battery_fresh_ = false;
   int landed_state_ = 0;
 };

@@ -13,8 +13,8 @@ namespace osprey::msg {
 
 /// The autopilot's link, mode and arming, the driver's offboard engagement and its last command.
 /// Mode and state numbers are MAVLink's and PX4's (osprey/mavlink/px4.hpp names them).
-struct AutopilotStatus {
-  static constexpr std::string_view kTypeName = "osprey.msg.AutopilotStatus";
+struct VehicleStatus {
+  static constexpr std::string_view kTypeName = "osprey.msg.VehicleStatus";
   // engage_state: the driver's offboard state machine (plugins/px4/README.md).
   static constexpr int kIdle = 0;         ///< not asked to engage (or landed / disarmed since)
   static constexpr int kStreaming = 1;    ///< asked; setpoints stream, not yet for long enough
@@ -47,8 +47,8 @@ struct AutopilotStatus {
 };
 
 /// A command to an autopilot driver.
-struct AutopilotCommand {
-  static constexpr std::string_view kTypeName = "osprey.msg.AutopilotCommand";
+struct VehicleCommand {
+  static constexpr std::string_view kTypeName = "osprey.msg.VehicleCommand";
   static constexpr int kEngage = 1;   ///< OFFBOARD then ARM, once the setpoints have streamed > 1 s
   static constexpr int kArm = 2;      ///< ARM only
   static constexpr int kDisarm = 3;   ///< DISARM (PX4 refuses in the air unless forced)
@@ -60,8 +60,8 @@ struct AutopilotCommand {
 };
 
 /// The main battery: what SYS_STATUS and BATTERY_STATUS report. NaN: unknown.
-struct BatteryState {
-  static constexpr std::string_view kTypeName = "osprey.msg.BatteryState";
+struct VehicleBattery {
+  static constexpr std::string_view kTypeName = "osprey.msg.VehicleBattery";
   Time stamp = 0;
   double voltage_v = std::numeric_limits<double>::quiet_NaN();
   double current_a = std::numeric_limits<double>::quiet_NaN();
