@@ -3,12 +3,17 @@
 // serial port. Frames per second are the items/s; the parse target is >= 1 M frames/s.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <string>
 #include <vector>
 
 #include "../tests/support/mavlink_samples.hpp"
 #include "osprey/mavlink/encoder.hpp"
 #include "osprey/mavlink/parser.hpp"
+#include "osprey/mavlink/px4_link.hpp"
+#include "osprey/transport/udp.hpp"
 
 namespace {
 
@@ -71,5 +76,45 @@ void BM_MavlinkParse(benchmark::State& state, bool sign) {
 }
 BENCHMARK_CAPTURE(BM_MavlinkParse, stream, false);
 BENCHMARK_CAPTURE(BM_MavlinkParse, stream_signed, true);
+
+// ---- The px4 driver's command path (issue 14) ----------------------------------------------------
+
+/// Controller output to UDP datagram sent: one VehicleAttitudeSetpoint through what the px4
+/// driver's step does with it (poll the socket, frame conversion, SET_ATTITUDE_TARGET encoding,
+/// sendto, the periodic part), on 127.0.0.1. Counters: the median and p99 of the per-command
+/// latency [us] (target: median <= 50 us). The receiving socket is drained outside the timing.
+void BM_Px4CommandLatency(benchmark::State& state) {
+  osprey::transport::UdpTransport sink("udp://127.0.0.1:0");
+  osprey::transport::UdpTransport driver("udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(sink.local_port()));
+  mav::px4::Link link(driver, mav::px4::LinkConfig{});
+  osprey::msg::VehicleAttitudeSetpoint sp;
+  sp.orientation = Eigen::Vector4d(0.9238795, 0.0, 0.0, 0.3826834);
+  sp.body_rates = Eigen::Vector3d(0.1, -0.2, 0.05);
+  sp.thrust = 0.45;
+  std::vector<double> latencies;
+  latencies.reserve(1 << 20);
+  std::array<std::uint8_t, 2048> drain{};
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const osprey::Time now = std::chrono::duration_cast<std::chrono::nanoseconds>(t0 - start).count();
+    link.poll(now);
+    link.send_setpoint(sp, now);
+    link.update(now);
+    const auto t1 = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(t1 - t0).count();
+    state.SetIterationTime(seconds);
+    if (latencies.size() < latencies.capacity()) latencies.push_back(seconds * 1e6);
+    while (sink.read(drain) > 0) {
+    }
+  }
+  if (latencies.empty()) return;
+  std::sort(latencies.begin(), latencies.end());
+  state.counters["median_us"] = latencies[latencies.size() / 2];
+  state.counters["p99_us"] = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
+  state.counters["sent"] = static_cast<double>(link.stats().setpoints_sent);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_Px4CommandLatency)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
