@@ -228,7 +228,8 @@ int listen(const Px4Args& a) {
 void add_common(CLI::App& sub, Px4Args& a) {
   sub.add_option("url", a.url, "udp://127.0.0.1:14540[?remote=HOST:PORT] or serial:///dev/ttyACM0:921600")
       ->required();
-  sub.add_option("--timeout", a.timeout_s, "Exit 1 when the autopilot does not answer within this many seconds (5)")
+  sub.add_option("--timeout", a.timeout_s,
+                 "Exit 1 when the autopilot does not answer within this many seconds (status 5, listen 10)")
       ->check(seconds_option(limits::kMaxWaitSeconds));
   sub.add_option("--signing-key", a.signing_key, "MAVLink 2 signing key file (64 hex digits)");
   sub.add_option("--system-id", a.system_id, "Our MAVLink system id (default 255, a ground station)")
