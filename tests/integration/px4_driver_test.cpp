@@ -140,6 +140,35 @@ TEST(Px4Driver, ARefusedArmIsReportedWithItsCodeAndText) {
   EXPECT_EQ(node.report_int("commands_refused"), 1);
 }
 
+TEST(Px4Driver, AnAutopilotThatNeverAnswersLeavesEveryStepShortAndIsReported) {
+  osprey::transport::UdpTransport silent("udp://127.0.0.1:0");  // bound, never answers
+  NodeHarness node("px4", "{url: 'udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(silent.local_port()) +
+                              "', engage: auto}");
+  auto& setpoints = node.writer<osprey::msg::VehicleAttitudeSetpoint>("attitude_setpoint");
+  auto& status = node.reader<VehicleStatus>("autopilot", 4);
+  node.activate();
+  const auto start = Clock::now();
+  Clock::duration longest{};
+  auto last = Clock::now();
+  step_until(node, setpoints, start, std::chrono::seconds(3), [&] {
+    const auto now = Clock::now();
+    longest = std::max(longest, now - last - std::chrono::milliseconds(4));
+    last = now;
+    return false;
+  });
+  // Nothing waited for the autopilot: no step took long (generous, for a loaded machine).
+  EXPECT_LT(longest, std::chrono::milliseconds(200));
+  const auto s = status.latest();
+  ASSERT_TRUE(s);
+  EXPECT_FALSE(s->connected);
+  EXPECT_EQ(s->heartbeat_age_s, -1.0);
+  EXPECT_EQ(s->engage_state, VehicleStatus::kStreaming);  // waits for a link to engage on
+  node.deactivate();
+  EXPECT_EQ(node.report_int("commands_sent"), 0);  // no command goes to nobody
+  EXPECT_GE(node.report_int("frames_sent"), 3);    // the companion HEARTBEAT, 1 Hz
+  EXPECT_GT(node.report_int("setpoints_sent"), 100);
+}
+
 TEST(Px4Driver, BadParametersAreInputErrorsNamingTheField) {
   EXPECT_CONTAINS(configure_error("px4", "{url: 'tcp://127.0.0.1:5760'}"), "url 'tcp://127.0.0.1:5760' is neither");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1'}"), "udp://127.0.0.1");
