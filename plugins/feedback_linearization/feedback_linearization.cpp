@@ -452,6 +452,7 @@ class FeedbackLinearization final : public osprey::Controller {
     const Vector3d F = mass_ * (c.acceleration + Vector3d(0.0, 0.0, gravity_));
     const Matrix3d R_yaw = Eigen::AngleAxisd(c.yaw, Vector3d::UnitZ()).toRotationMatrix();
     const Matrix3d R_d = desired_attitude(F, R_yaw);
+    setpoint_->set_desired(R_d, Vector3d::Zero());
     const Vector3d e_R = 0.5 * osprey::geometry::vee(R_d.transpose() * R - R.transpose() * R_d);
     const Vector3d alpha = -kR_.cwiseProduct(e_R) - kw_.cwiseProduct(omega) - kiR_.cwiseProduct(attitude_integral_);
     m.compute_mass_matrix(data, last_r_);

@@ -303,7 +303,7 @@ TEST(Px4Link, SetpointsInPx4FramesAndInvalidOnesNotSent) {
   auto sent = b.autopilot.all<mav::SetAttitudeTarget>();
   ASSERT_EQ(sent.size(), 1u);
   const auto& m = sent[0];
-  const Eigen::Vector4d q = osprey::geometry::px4::ned_frd_from_enu_flu(sp.orientation);
+  const Eigen::Vector4d q = osprey::geometry::px4::ned_frd_quaternion_from_enu_flu(sp.orientation);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(m.q[static_cast<std::size_t>(i)], q(i), 1e-6);
   const double yaw = std::atan2(2 * (m.q[0] * m.q[3] + m.q[1] * m.q[2]), 1 - 2 * (m.q[2] * m.q[2] + m.q[3] * m.q[3]));
   EXPECT_NEAR(std::abs(yaw), M_PI / 2, 1e-6);

@@ -105,7 +105,7 @@ void Link::handle(const Frame& frame, Time now) {
     case AttitudeQuaternion::kInfo.id: {
       const AttitudeQuaternion m = *decode<AttitudeQuaternion>(frame);
       pose_.stamp = to_osprey_time(static_cast<std::int64_t>(m.time_boot_ms) * 1'000'000, now);
-      Eigen::Vector4d q = frames::enu_flu_from_ned_frd(Eigen::Vector4d(m.q1, m.q2, m.q3, m.q4));
+      Eigen::Vector4d q = frames::enu_flu_quaternion_from_ned_frd(Eigen::Vector4d(m.q1, m.q2, m.q3, m.q4));
       const double norm = q.norm();
       if (!(norm > 1e-3) || !q.allFinite()) break;
       q /= norm;
@@ -459,7 +459,7 @@ bool Link::send_setpoint(const msg::VehicleAttitudeSetpoint& sp, Time now) {
   }
   SetAttitudeTarget m;
   m.time_boot_ms = static_cast<std::uint32_t>(((clock_synced_ ? now + clock_offset_ns_ : now) / 1'000'000) & 0xFFFFFFFFll);
-  const Eigen::Vector4d q = frames::ned_frd_from_enu_flu(sp.orientation.normalized());
+  const Eigen::Vector4d q = frames::ned_frd_quaternion_from_enu_flu(sp.orientation.normalized());
   for (int i = 0; i < 4; ++i) m.q[static_cast<std::size_t>(i)] = static_cast<float>(q(i));
   if (config_.send_body_rates) {
     const geometry::Vector3 w = frames::frd_from_flu(sp.body_rates);
@@ -491,7 +491,7 @@ bool Link::send_mocap(const msg::Pose& pose, Time now) {
   m.x = static_cast<float>(p.x());
   m.y = static_cast<float>(p.y());
   m.z = static_cast<float>(p.z());
-  const Eigen::Vector4d q = frames::ned_frd_from_enu_flu(pose.orientation.normalized());
+  const Eigen::Vector4d q = frames::ned_frd_quaternion_from_enu_flu(pose.orientation.normalized());
   for (int i = 0; i < 4; ++i) m.q[static_cast<std::size_t>(i)] = static_cast<float>(q(i));
   m.vx = m.vy = m.vz = kNaNf;  // mocap measures no velocity: unknown
   m.rollspeed = m.pitchspeed = m.yawspeed = kNaNf;
