@@ -18,6 +18,7 @@ target_include_directories(osprey_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/frame
 target_link_libraries(osprey_unit_tests PRIVATE CycloneDDS::ddsc)  # unit/dds_*_test.cpp
 target_link_libraries(osprey_unit_tests PRIVATE spdlog::spdlog fmt::fmt)  # unit/text_log_test.cpp
 target_link_libraries(osprey_unit_tests PRIVATE osprey_px4_autopilot_control)  # unit/px4_autopilot_control_test.cpp
+target_link_libraries(osprey_unit_tests PRIVATE osprey_px4_behavior)  # unit/px4_behavior_test.cpp
 gtest_discover_tests(osprey_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Each counts heap allocations with osprey::allocation_counter (every malloc, Eigen's included):
