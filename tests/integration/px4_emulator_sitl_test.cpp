@@ -6,7 +6,7 @@
 // Waits are for conditions, with generous timeouts (the machine may be loaded).
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -121,6 +121,16 @@ class Peer {
     }
     return false;
   }
+  /// Waits on the socket (no sleep: the reception time is the arrival's) until `condition`.
+  bool wait_reply(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+    const auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      transport_.wait_readable(1ms);
+      poll();
+      if (condition()) return true;
+    }
+    return false;
+  }
   /// Polls (and streams) for `duration`, calling `each` after every poll.
   void keep(std::chrono::milliseconds duration, const std::function<void()>& each) {
     const auto end = Clock::now() + duration;
@@ -158,6 +168,14 @@ class Peer {
   std::optional<mav::ExtendedSysState> extended;
   std::vector<mav::CommandAck> acks;
   std::vector<std::pair<std::string, Clock::time_point>> texts;
+  /// TIMESYNC replies: the emulator's time, our request time echoed, our time at reception [ns].
+  struct Sync {
+    std::int64_t tc1, ts1, received;
+  };
+  std::vector<Sync> timesync;
+  static std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  }
   bool streaming = false;
   double altitude = 1.0;
   std::size_t setpoints_sent = 0;
@@ -177,6 +195,8 @@ class Peer {
       extended = *e;
     } else if (auto k = mav::decode<mav::CommandAck>(f)) {
       acks.push_back(*k);
+    } else if (auto y = mav::decode<mav::Timesync>(f)) {
+      if (y->tc1 != 0) timesync.push_back({y->tc1, y->ts1, now_ns()});
     } else if (auto t = mav::decode<mav::Statustext>(f)) {
       texts.emplace_back(std::string(t->text_view()), Clock::now());
     }
@@ -253,6 +273,41 @@ void take_off(Peer& peer) {
   EXPECT_GT(min_h, 0.7);
   EXPECT_LT(max_h, 1.3);
   ASSERT_EQ(peer.extended->landed_state, static_cast<std::uint8_t>(px4::LandedState::InAir));
+}
+
+TEST(Px4EmulatorSitl, TimesyncGivesTheClockOffsetWithinAMillisecond) {
+  Peer peer;
+  Vehicle vehicle(peer, "hold");
+  ASSERT_TRUE(peer.wait([&] { return peer.heartbeat.has_value(); }, 15s)) << "no HEARTBEAT from the emulator";
+  for (int i = 0; i < 60; ++i) {
+    mav::Timesync request;
+    request.tc1 = 0;
+    request.ts1 = Peer::now_ns();
+    request.target_system = 1;
+    request.target_component = 1;
+    const std::size_t before = peer.timesync.size();
+    peer.send(request);
+    peer.wait_reply([&] { return peer.timesync.size() > before; }, 100ms);  // reads the reply at once
+    peer.keep(10ms, [] {});
+  }
+  ASSERT_GE(peer.timesync.size(), 30u);
+  // offset = emulator - peer, at the midpoint of the round trip; its error is at most RTT / 2.
+  std::vector<std::pair<std::int64_t, double>> samples;  // (rtt, offset) [ns]
+  for (const auto& y : peer.timesync)
+    samples.emplace_back(y.received - y.ts1, static_cast<double>(y.tc1) - 0.5 * static_cast<double>(y.ts1 + y.received));
+  std::sort(samples.begin(), samples.end());
+  ASSERT_GE(samples.size(), 5u);
+  const double best_rtt = static_cast<double>(samples[0].first);
+  EXPECT_LT(best_rtt, 2e6) << "best round trip [ns]";
+  // The five best round trips give offsets within 1 ms of each other.
+  double lo = samples[0].second, hi = samples[0].second;
+  for (std::size_t i = 1; i < 5; ++i) {
+    lo = std::min(lo, samples[i].second);
+    hi = std::max(hi, samples[i].second);
+  }
+  EXPECT_LT(hi - lo, 1e6) << "offset spread [ns]";
+  const RunResult& r = vehicle.stop();
+  EXPECT_GE(r.reports.find("autopilot")->find("timesync_replies")->as_int(), 30);
 }
 
 /// The run ended by the test's request (not by a failure), one failsafe, the setpoints counted.
