@@ -7,8 +7,9 @@
 //   thrust     the allocated collective along the base z axis, e_z . B_r u (what the rotor speeds
 //              produce, so saturation shows), in newtons and normalised by the vehicle's thrust
 //              curve (PX4's THR_MDL_FAC, osprey/multibody/thrust_curve.hpp).
-// While the controller is in its failsafe (no state), the attitude is level with the last heading
-// and the rates zero; while it repeats its last command, the setpoint repeats too.
+// While the controller repeats its last command, the setpoint repeats too; in the inertial descent
+// it is the descent's desired frame with zero rates; in the blind failsafe (no state, no IMU) it is
+// level at the last heading with zero rates.
 // Nothing allocates after construction.
 #pragma once
 
