@@ -42,7 +42,7 @@ std::array<float, 4> as_float4(const Eigen::Vector4d& q) {
   return {static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2]), static_cast<float>(q[3])};
 }
 
-std::string mode_text(MainMode main) {
+std::string_view mode_text(MainMode main) {
   switch (main) {
     case MainMode::Manual: return "Manual";
     case MainMode::Altctl: return "Altitude";
@@ -50,7 +50,7 @@ std::string mode_text(MainMode main) {
     case MainMode::Acro: return "Acro";
     case MainMode::Stabilized: return "Stabilized";
     case MainMode::Rattitude: return "Rattitude";
-    default: return "mode " + std::to_string(static_cast<int>(main));
+    default: return "this mode";
   }
 }
 
@@ -234,7 +234,7 @@ Result Px4Behavior::arm(bool arm, bool force, std::int64_t now) {
   if (arm) {
     if (armed_) return Result::Accepted;
     if (!force && !config_.refuse_arm.empty()) {
-      statustext(px4::Severity::Critical, "Arming denied: " + config_.refuse_arm);
+      statustext(px4::Severity::Critical, "Arming denied: ", config_.refuse_arm);
       return Result::Denied;
     }
     if (!force && custom_mode_ == kModeOffboard && !offboard_signal_ok(now)) {
@@ -265,7 +265,7 @@ Result Px4Behavior::set_mode(float base_mode, float main_f, float sub_f, std::in
   switch (main) {
     case MainMode::Offboard:
       if (!config_.refuse_offboard.empty()) {
-        statustext(px4::Severity::Critical, "Switching to Offboard denied: " + config_.refuse_offboard);
+        statustext(px4::Severity::Critical, "Switching to Offboard denied: ", config_.refuse_offboard);
         return Result::Denied;
       }
       if (custom_mode_ == kModeOffboard && !failsafe_) return Result::Accepted;
@@ -282,8 +282,7 @@ Result Px4Behavior::set_mode(float base_mode, float main_f, float sub_f, std::in
         failsafe_ = false;
         return Result::Accepted;
       }
-      statustext(px4::Severity::Critical, "Switching to " + px4::mode_name(px4::custom_mode(main, sub)) +
-                                              " is not supported by the emulator");
+      statustext(px4::Severity::Critical, "Switching to this AUTO mode is not supported by the emulator");
       return Result::Unsupported;
     case MainMode::Manual:
     case MainMode::Altctl:
@@ -291,7 +290,7 @@ Result Px4Behavior::set_mode(float base_mode, float main_f, float sub_f, std::in
     case MainMode::Acro:
     case MainMode::Stabilized:
     case MainMode::Rattitude:
-      statustext(px4::Severity::Critical, "Switching to " + mode_text(main) + " is currently not possible: no RC");
+      statustext(px4::Severity::Critical, mode_text(main), ": not possible without RC");
       return Result::Denied;
   }
   return Result::Unsupported;
@@ -331,10 +330,11 @@ void Px4Behavior::disarm(const char* why) {
   statustext(px4::Severity::Info, why);
 }
 
-void Px4Behavior::statustext(px4::Severity severity, const std::string& text) {
+void Px4Behavior::statustext(px4::Severity severity, std::string_view text, std::string_view more) {
   mav::Statustext m;
   m.severity = static_cast<std::uint8_t>(severity);
   m.set_text(text);
+  for (std::size_t i = 0; i < more.size() && text.size() + i < m.text.size(); ++i) m.text[text.size() + i] = more[i];
   m.id = 0;  // one chunk
   send(m);
 }

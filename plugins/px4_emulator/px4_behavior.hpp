@@ -18,6 +18,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "autopilot_control.hpp"
 #include "osprey/mavlink/frame.hpp"
@@ -146,7 +147,8 @@ class Px4Behavior {
   void enter(std::uint32_t mode);
   void disarm(const char* why);
   void emit(Stream s, std::int64_t now);
-  void statustext(mavlink::px4::Severity severity, const std::string& text);
+  /// One STATUSTEXT of `text` followed by `more` (cut at 50 characters), without allocating.
+  void statustext(mavlink::px4::Severity severity, std::string_view text, std::string_view more = {});
   template <class M>
   void send(const M& message) {
     const std::size_t n = encoder_.encode(message, buffer_);

@@ -203,7 +203,7 @@ TEST(Px4Behavior, EveryCommandIsAcknowledgedWithItsCode) {
   EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Unsupported));
   b.command(px4::kCmdDoSetMode, 1, 3, 0, 10 * kMs);  // POSCTL: needs RC
   EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied));
-  EXPECT_NE(b.sink.last<mav::Statustext>().text_view().find("Position"), std::string_view::npos);
+  EXPECT_EQ(b.sink.last<mav::Statustext>().text_view(), "Position: not possible without RC");
   b.command(px4::kCmdDoSetMode, 1, 4, 4, 10 * kMs);  // AUTO.MISSION
   EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Unsupported));
   b.command(px4::kCmdDoSetMode, 0, 6, 0, 10 * kMs);  // no CUSTOM_MODE_ENABLED
