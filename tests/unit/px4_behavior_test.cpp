@@ -427,6 +427,58 @@ TEST(Px4Behavior, AttitudeTargetEchoesTheSetpointFollowed) {
   EXPECT_NEAR(b.behavior.setpoint(b.estimate, kDt)->thrust, 0.4, 1e-6);
 }
 
+TEST(Px4Behavior, BodyRateSetpointsBecomeAnAttitudeAheadOfTheEstimate) {
+  Bench b;
+  take_off(b);
+  mav::SetAttitudeTarget s;
+  s.type_mask = px4::kIgnoreAttitude;
+  s.body_roll_rate = 1.3f;
+  s.body_pitch_rate = 0.0f;
+  s.body_yaw_rate = 0.4f;
+  s.thrust = 0.55f;
+  b.deliver(s, 3000 * kMs);
+  const auto sp = b.behavior.setpoint(b.estimate, kDt);
+  ASSERT_TRUE(sp);
+  // 1.3 rad/s over the roll gain 6.5 1/s: 0.2 rad of roll ahead of the (level) estimate.
+  EXPECT_NEAR(sp->q[0], std::cos(0.1), 1e-7);  // (1.3f)
+  EXPECT_NEAR(sp->q[1], std::sin(0.1), 1e-7);
+  EXPECT_NEAR(sp->yaw_rate, 0.4, 1e-6);
+  EXPECT_NEAR(sp->thrust, 0.55, 1e-6);
+  // Rates without the pitch rate are ignored as a whole.
+  s.type_mask = px4::kIgnoreAttitude | px4::kIgnoreBodyPitchRate;
+  const std::uint64_t ignored = b.behavior.counters().setpoints_ignored;
+  b.deliver(s, 3002 * kMs);
+  EXPECT_EQ(b.behavior.counters().setpoints_ignored, ignored + 1);
+}
+
+TEST(Px4Behavior, TelemetryCarriesTheEstimate) {
+  Bench b;
+  b.estimate.position_ned = Eigen::Vector3d(1.0, -2.0, -3.0);
+  b.estimate.velocity_ned = Eigen::Vector3d(0.1, 0.2, -0.3);
+  b.estimate.q = Eigen::Vector4d(std::cos(0.25), 0, 0, std::sin(0.25));  // 0.5 rad heading
+  b.estimate.rates_frd = Eigen::Vector3d(0.01, 0.02, 0.03);
+  b.estimate.velocity_frd = Eigen::Vector3d(0.4, 0.5, 0.6);
+  b.estimate.accel_frd = Eigen::Vector3d(0.0, 0.0, -9.81);
+  b.run(0, 100 * kMs);
+  const auto p = b.sink.last<mav::LocalPositionNed>();
+  EXPECT_FLOAT_EQ(p.x, 1.0f);
+  EXPECT_FLOAT_EQ(p.z, -3.0f);
+  EXPECT_FLOAT_EQ(p.vz, -0.3f);
+  EXPECT_EQ(p.time_boot_ms, 68u);  // 30 Hz on the 2 ms grid: at 0, 34, 68 ms
+  const auto q = b.sink.last<mav::AttitudeQuaternion>();
+  EXPECT_FLOAT_EQ(q.q4, static_cast<float>(std::sin(0.25)));
+  EXPECT_FLOAT_EQ(q.yawspeed, 0.03f);
+  const auto o = b.sink.last<mav::Odometry>();
+  EXPECT_EQ(o.frame_id, px4::kFrameLocalNed);
+  EXPECT_EQ(o.child_frame_id, px4::kFrameBodyFrd);
+  EXPECT_FLOAT_EQ(o.vx, 0.4f);
+  EXPECT_FLOAT_EQ(o.y, -2.0f);
+  EXPECT_TRUE(std::isnan(o.pose_covariance[0]));
+  const auto imu = b.sink.last<mav::HighresImu>();
+  EXPECT_FLOAT_EQ(imu.zacc, -9.81f);
+  EXPECT_EQ(imu.fields_updated, 0x3F);
+}
+
 TEST(Px4Behavior, MocapOdometryIsCountedInPx4Frames) {
   Bench b;
   mav::Odometry o;
