@@ -149,6 +149,11 @@ class Peer {
     const double x = attitude->q2, y = attitude->q3;
     return std::acos(std::clamp(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0));
   }
+  /// Heading of the last ATTITUDE_QUATERNION (NED, ZYX) [rad].
+  double yaw() const {
+    const double w = attitude->q1, x = attitude->q2, y = attitude->q3, z = attitude->q4;
+    return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+  }
   bool has_text(const std::string& text) const {
     for (const auto& t : texts)
       if (t.first == text) return true;
@@ -248,7 +253,9 @@ void take_off(Peer& peer) {
   EXPECT_EQ(peer.heartbeat->autopilot, px4::kAutopilotPx4);
   EXPECT_EQ(peer.heartbeat->custom_mode, kLoiter);
   ASSERT_EQ(peer.command_acked(px4::kCmdSetMessageInterval, 32, 20'000), 0) << "LOCAL_POSITION_NED at 50 Hz";
-  ASSERT_TRUE(peer.wait([&] { return peer.position.has_value(); }, 5s));
+  ASSERT_TRUE(peer.wait([&] { return peer.position.has_value() && peer.attitude.has_value(); }, 5s));
+  // The plant faces osprey's +x (East): PX4's heading 90 degrees.
+  EXPECT_NEAR(peer.yaw(), M_PI / 2, 0.05);
 
   // Offboard before the stream: refused.
   ASSERT_EQ(peer.command_acked(px4::kCmdDoSetMode, px4::kModeFlagCustomModeEnabled, 6),
@@ -270,6 +277,7 @@ void take_off(Peer& peer) {
     max_h = std::max(max_h, peer.height());
   });
   EXPECT_LT(max_tilt, 10.0 * M_PI / 180.0) << "attitude not held level";
+  EXPECT_NEAR(peer.yaw(), 0.0, 0.1) << "the setpoint's heading (north) not reached";
   EXPECT_GT(min_h, 0.7);
   EXPECT_LT(max_h, 1.3);
   ASSERT_EQ(peer.extended->landed_state, static_cast<std::uint8_t>(px4::LandedState::InAir));
