@@ -35,6 +35,15 @@ constexpr std::uint32_t kModeLand = px4::custom_mode(MainMode::Auto, AutoSubMode
 constexpr std::uint32_t kSensors = 1u | 2u | 4u | 8u | 1024u | 2048u | 4096u | 8192u | 16384u | 32768u;
 constexpr std::uint32_t kSensorPrearm = 268435456u;
 
+/// A command parameter as a whole number, or -1 when it is not one in [0, 2^24) (a message id, a
+/// mode): float-to-integer casts of untrusted values stay defined.
+std::int64_t whole(float v) {
+  if (!(v >= 0.0f && v < 16777216.0f) || v != std::floor(v)) return -1;
+  return static_cast<std::int64_t>(v);
+}
+
+std::optional<Stream> stream_param(float message_id);
+
 std::uint32_t time_boot_ms(std::int64_t now) { return static_cast<std::uint32_t>(now / 1'000'000); }
 std::uint64_t time_usec(std::int64_t now) { return static_cast<std::uint64_t>(now / 1'000); }
 
@@ -71,6 +80,16 @@ std::uint32_t stream_message_id(Stream s) {
   }
   return std::numeric_limits<std::uint32_t>::max();
 }
+
+namespace {
+/// The stream of a command's message-id parameter, if it is one.
+std::optional<Stream> stream_param(float message_id) {
+  const std::int64_t id = whole(message_id);
+  for (std::size_t i = 0; i < kStreamCount && id >= 0; ++i)
+    if (stream_message_id(static_cast<Stream>(i)) == static_cast<std::uint32_t>(id)) return static_cast<Stream>(i);
+  return std::nullopt;
+}
+}  // namespace
 
 std::optional<Stream> Px4Behavior::stream_of(std::uint32_t message_id) {
   for (std::size_t i = 0; i < kStreamCount; ++i)
@@ -154,8 +173,8 @@ void Px4Behavior::on_setpoint(const mav::SetAttitudeTarget& m, std::int64_t now)
       return;
     }
     rates = true;
-    body_rates = Vector3d(m.body_roll_rate, m.body_pitch_rate,
-                          (mask & px4::kIgnoreBodyYawRate) ? 0.0f : m.body_yaw_rate);
+    body_rates =
+        Vector3d(m.body_roll_rate, m.body_pitch_rate, (mask & px4::kIgnoreBodyYawRate) ? 0.0f : m.body_yaw_rate);
     if (!body_rates.allFinite()) {
       ++counters_.setpoints_ignored;
       return;
@@ -207,7 +226,7 @@ void Px4Behavior::on_command(const mav::CommandLong& c, std::uint8_t sys, std::u
       break;
     case px4::kCmdSetMessageInterval: r = set_interval(c.param1, c.param2); break;
     case kCmdGetMessageInterval:
-      if (const auto s = stream_of(static_cast<std::uint32_t>(c.param1)); s && c.param1 >= 0) {
+      if (const auto s = stream_param(c.param1)) {
         interval_reply = mav::MessageInterval{static_cast<std::int32_t>(interval_us(*s)),
                                               static_cast<std::uint16_t>(stream_message_id(*s))};
         r = Result::Accepted;
@@ -216,7 +235,7 @@ void Px4Behavior::on_command(const mav::CommandLong& c, std::uint8_t sys, std::u
       }
       break;
     case px4::kCmdRequestMessage:
-      if (const auto s = stream_of(static_cast<std::uint32_t>(c.param1)); s && c.param1 >= 0) {
+      if (const auto s = stream_param(c.param1)) {
         requested = s;
         r = Result::Accepted;
       } else {
@@ -259,9 +278,11 @@ Result Px4Behavior::arm(bool arm, bool force, std::int64_t now) {
 }
 
 Result Px4Behavior::set_mode(float base_mode, float main_f, float sub_f, std::int64_t now) {
-  if (!(static_cast<int>(base_mode) & px4::kModeFlagCustomModeEnabled)) return Result::Unsupported;
-  const auto main = static_cast<MainMode>(static_cast<int>(main_f));
-  const auto sub = static_cast<AutoSubMode>(static_cast<int>(sub_f));
+  const std::int64_t base = whole(base_mode), main_i = whole(main_f), sub_i = whole(sub_f);
+  if (base < 0 || !(base & px4::kModeFlagCustomModeEnabled)) return Result::Unsupported;
+  if (main_i < 0 || main_i > 255 || sub_i < 0 || sub_i > 255) return Result::Unsupported;
+  const auto main = static_cast<MainMode>(main_i);
+  const auto sub = static_cast<AutoSubMode>(sub_i);
   switch (main) {
     case MainMode::Offboard:
       if (!config_.refuse_offboard.empty()) {
@@ -297,9 +318,8 @@ Result Px4Behavior::set_mode(float base_mode, float main_f, float sub_f, std::in
 }
 
 Result Px4Behavior::set_interval(float message_id, float interval) {
-  if (!(message_id >= 0)) return Result::Denied;
-  const auto s = stream_of(static_cast<std::uint32_t>(message_id));
-  if (!s || !std::isfinite(interval)) return Result::Denied;
+  const auto s = stream_param(message_id);
+  if (!s || !std::isfinite(interval) || interval > 3.6e9f) return Result::Denied;  // at most an hour
   const std::size_t i = static_cast<std::size_t>(*s);
   if (interval == -1.0f) {
     intervals_[i] = -1;
@@ -416,7 +436,8 @@ std::optional<AttitudeThrustSetpoint> Px4Behavior::setpoint(const VehicleEstimat
                               offboard_rates_frd_.y() / config_.attitude_p.y(), 0.0);
       const Eigen::Quaterniond q_now(estimate.q[0], estimate.q[1], estimate.q[2], estimate.q[3]);
       Eigen::Quaterniond q_d = q_now.normalized();
-      if (rotation.norm() > 0) q_d = q_d * Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation.normalized()));
+      if (rotation.norm() > 0)
+        q_d = q_d * Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation.normalized()));
       sp.q = Eigen::Vector4d(q_d.w(), q_d.x(), q_d.y(), q_d.z());
       sp.yaw_rate = offboard_rates_frd_.z();
     }

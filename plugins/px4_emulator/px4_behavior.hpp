@@ -21,8 +21,8 @@
 #include <string_view>
 
 #include "autopilot_control.hpp"
-#include "osprey/mavlink/frame.hpp"
 #include "osprey/mavlink/encoder.hpp"
+#include "osprey/mavlink/frame.hpp"
 #include "osprey/mavlink/messages.hpp"
 #include "osprey/mavlink/px4.hpp"
 #include "position_control.hpp"
@@ -62,8 +62,8 @@ struct BatteryConfig {
   int cells = 4;
   double cell_full_v = 4.2, cell_empty_v = 3.5;  ///< [V] per cell at 100 % and 0 %
   double capacity_mah = 5000.0;
-  double idle_current_a = 0.5;   ///< disarmed
-  double hover_current_a = 15.0; ///< armed at the hover thrust; scales with thrust^1.5
+  double idle_current_a = 0.5;    ///< disarmed
+  double hover_current_a = 15.0;  ///< armed at the hover thrust; scales with thrust^1.5
 };
 
 struct Px4Config {
@@ -71,14 +71,14 @@ struct Px4Config {
   std::uint8_t component_id = 1;
   double offboard_loss_timeout_s = 1.0;  ///< COM_OF_LOSS_T
   OffboardLossAction loss_action = OffboardLossAction::Hold;
-  std::string refuse_arm;       ///< non-empty: arming is denied with this reason
-  std::string refuse_offboard;  ///< non-empty: switching to offboard is denied with this reason
-  double land_speed = 0.7;      ///< MPC_LAND_SPEED [m/s]
+  std::string refuse_arm;            ///< non-empty: arming is denied with this reason
+  std::string refuse_offboard;       ///< non-empty: switching to offboard is denied with this reason
+  double land_speed = 0.7;           ///< MPC_LAND_SPEED [m/s]
   double disarm_preflight_s = 10.0;  ///< COM_DISARM_PRFLT: disarm when armed this long without takeoff; 0 off
   double takeoff_height = 0.15;      ///< climbed this much above the arming point: in the air [m]
   /// Default interval per stream [us] (-1: off), Stream order.
   std::array<std::int64_t, kStreamCount> intervals_us{1'000'000, 1'000'000, 1'000'000, 1'000'000, 20'000,
-                                                       33'333,    33'333,    20'000,    100'000};
+                                                      33'333,    33'333,    20'000,    100'000};
   BatteryConfig battery;
   /// The control core's attitude P gains (AutopilotGains::attitude_p): body-rate setpoints are
   /// turned into an attitude ahead of the estimate by rate / P.
@@ -91,9 +91,9 @@ struct VehicleEstimate {
   Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();
   Eigen::Vector4d q = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  ///< LOCAL_NED <- BODY_FRD (w, x, y, z)
   Eigen::Vector3d rates_frd = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_frd = Eigen::Vector3d::Zero();  ///< body velocity (ODOMETRY)
+  Eigen::Vector3d velocity_frd = Eigen::Vector3d::Zero();        ///< body velocity (ODOMETRY)
   Eigen::Vector3d accel_frd = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< specific force (HIGHRES_IMU)
-  Eigen::Vector3d gyro_frd = Eigen::Vector3d::Zero();             ///< measured rates (HIGHRES_IMU)
+  Eigen::Vector3d gyro_frd = Eigen::Vector3d::Zero();            ///< measured rates (HIGHRES_IMU)
 };
 
 /// What the emulator counted (the plugin reports them).
@@ -167,7 +167,7 @@ class Px4Behavior {
   bool failsafe_ = false;
   mavlink::px4::LandedState landed_state_ = mavlink::px4::LandedState::OnGround;
   std::int64_t armed_at_ = 0;
-  double armed_altitude_ = 0.0;  ///< NED z when armed
+  double armed_altitude_ = 0.0;    ///< NED z when armed
   std::int64_t still_since_ = -1;  ///< AUTO.LAND: since when the vehicle has not been descending
 
   // offboard signal

@@ -14,13 +14,13 @@
 #include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/geometry/px4_frames.hpp"
+#include "osprey/mavlink/parser.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/multibody/model.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/multibody/thrust_curve.hpp"
-#include "osprey/mavlink/parser.hpp"
 #include "osprey/plugin.hpp"
 #include "osprey/state_view.hpp"
 #include "osprey/transport/byte_transport.hpp"
@@ -57,7 +57,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     d.params = {
         ParamSpec::path("model").describe("model YAML of the vehicle (thrust curve, allocation, mass, inertia)"),
         ParamSpec::string("url", std::string("udp://127.0.0.1:14580?remote=127.0.0.1:14540"))
-            .describe("MAVLink transport (osprey/transport): PX4 SITL's ports by default; replies go to the last sender"),
+            .describe(
+                "MAVLink transport (osprey/transport): PX4 SITL's ports by default; replies go to the last sender"),
         ParamSpec::integer("system_id", 1).range(1, 255).describe("MAVLink system id of the autopilot"),
         ParamSpec::integer("component_id", 1).range(1, 255).describe("MAVLink component id (1: autopilot)"),
         ParamSpec::real("gravity", 9.81).range(0, 100).describe("[m/s^2] (the hold controller's weight)"),
@@ -127,8 +128,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     c.system_id = static_cast<std::uint8_t>(p.get_int("system_id"));
     c.component_id = static_cast<std::uint8_t>(p.get_int("component_id"));
     c.offboard_loss_timeout_s = p.get_double("offboard_loss_timeout");
-    c.loss_action = p.get_string("offboard_loss_action") == "land" ? emu::OffboardLossAction::Land
-                                                                   : emu::OffboardLossAction::Hold;
+    c.loss_action =
+        p.get_string("offboard_loss_action") == "land" ? emu::OffboardLossAction::Land : emu::OffboardLossAction::Hold;
     c.refuse_arm = p.get_string("refuse_arm");
     c.refuse_offboard = p.get_string("refuse_offboard");
     c.land_speed = p.get_double("land_speed");
@@ -200,7 +201,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     c.report("landed_state",
              osprey::Value::from_string(px4::landed_state_name(static_cast<std::uint8_t>(behavior_->landed_state()))));
     if (transport_)
-      c.report("writes_dropped", osprey::Value::from_int(static_cast<std::int64_t>(transport_->stats().writes_dropped)));
+      c.report("writes_dropped",
+               osprey::Value::from_int(static_cast<std::int64_t>(transport_->stats().writes_dropped)));
     transport_.reset();
   }
 

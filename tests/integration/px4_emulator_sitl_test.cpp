@@ -267,8 +267,7 @@ void take_off(Peer& peer) {
   ASSERT_EQ(peer.command_acked(px4::kCmdComponentArmDisarm, 1), static_cast<std::uint8_t>(px4::Result::Accepted));
   ASSERT_TRUE(peer.wait([&] { return peer.armed() && peer.heartbeat->custom_mode == kOffboard; }, 3s));
 
-  ASSERT_TRUE(peer.wait([&] { return peer.height() > 0.8; }, 15s))
-      << "no lift-off: height " << peer.height() << " m";
+  ASSERT_TRUE(peer.wait([&] { return peer.height() > 0.8; }, 15s)) << "no lift-off: height " << peer.height() << " m";
   ASSERT_TRUE(peer.wait([&] { return std::abs(peer.height() - 1.0) < 0.15; }, 10s)) << "height " << peer.height();
   double max_tilt = 0, min_h = 10, max_h = -10;
   peer.keep(2000ms, [&] {
@@ -302,7 +301,8 @@ TEST(Px4EmulatorSitl, TimesyncGivesTheClockOffsetWithinAMillisecond) {
   // offset = emulator - peer, at the midpoint of the round trip; its error is at most RTT / 2.
   std::vector<std::pair<std::int64_t, double>> samples;  // (rtt, offset) [ns]
   for (const auto& y : peer.timesync)
-    samples.emplace_back(y.received - y.ts1, static_cast<double>(y.tc1) - 0.5 * static_cast<double>(y.ts1 + y.received));
+    samples.emplace_back(y.received - y.ts1,
+                         static_cast<double>(y.tc1) - 0.5 * static_cast<double>(y.ts1 + y.received));
   std::sort(samples.begin(), samples.end());
   ASSERT_GE(samples.size(), 5u);
   const double best_rtt = static_cast<double>(samples[0].first);

@@ -62,7 +62,8 @@ class Capture final : public FrameSink {
 
 /// The emulator with a companion (255/190) talking to it.
 struct Bench {
-  explicit Bench(Px4Config config = {}) : behavior(config, PositionControl(1.5, 9.81, multibody::ThrustCurve(0.3, 40.0)), sink) {}
+  explicit Bench(Px4Config config = {})
+      : behavior(config, PositionControl(1.5, 9.81, multibody::ThrustCurve(0.3, 40.0)), sink) {}
 
   template <class M>
   void deliver(const M& m, std::int64_t now, std::uint8_t sys = 255, std::uint8_t comp = 190) {
@@ -85,9 +86,7 @@ struct Bench {
     c.target_component = 1;
     deliver(c, now);
   }
-  void set_offboard(std::int64_t now) {
-    command(px4::kCmdDoSetMode, px4::kModeFlagCustomModeEnabled, 6, 0, now);
-  }
+  void set_offboard(std::int64_t now) { command(px4::kCmdDoSetMode, px4::kModeFlagCustomModeEnabled, 6, 0, now); }
   void arm(std::int64_t now, bool force = false) {
     command(px4::kCmdComponentArmDisarm, 1, force ? px4::kForceArmMagic : 0.0f, 0, now);
   }
@@ -241,6 +240,30 @@ TEST(Px4Behavior, EveryCommandIsAcknowledgedWithItsCode) {
   EXPECT_EQ(b.last_ack().command, px4::kCmdDoSetMode);
   EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Accepted));
   EXPECT_EQ(b.behavior.custom_mode(), kLand);
+}
+
+TEST(Px4Behavior, HostileCommandParametersAreRefused) {
+  Bench b;
+  const float nan = std::nanf("");
+  for (const float bad : {nan, -1.0f, 1e30f, -1e30f, 31.5f, INFINITY}) {
+    b.command(px4::kCmdSetMessageInterval, bad, 10'000, 0, 0);
+    EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied)) << bad;
+    b.command(px4::kCmdRequestMessage, bad, 0, 0, 0);
+    EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied)) << bad;
+    b.command(px4::kCmdDoSetMode, bad, 6, 0, 0);
+    EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Unsupported)) << bad;
+    b.command(px4::kCmdDoSetMode, 1, bad, 0, 0);
+    EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Unsupported)) << bad;
+    b.command(px4::kCmdComponentArmDisarm, bad, 0, 0, 0);
+    EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied)) << bad;
+  }
+  b.command(px4::kCmdSetMessageInterval, 31, 1e30f, 0, 0);
+  EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied));
+  b.command(px4::kCmdSetMessageInterval, 31, nan, 0, 0);
+  EXPECT_EQ(b.last_ack().result, static_cast<std::uint8_t>(px4::Result::Denied));
+  EXPECT_FALSE(b.behavior.armed());
+  EXPECT_EQ(b.behavior.custom_mode(), kLoiter);
+  EXPECT_EQ(b.behavior.interval_us(Stream::AttitudeQuaternion), 20'000);
 }
 
 TEST(Px4Behavior, HeartbeatCarriesPx4ModesAndFlags) {
