@@ -4,6 +4,7 @@
 // (px4_behavior.hpp: modes, arming, offboard rules and failsafe, commands, TIMESYNC, telemetry)
 // and closes its own attitude and rate loops and mixer on the plant (autopilot_control.hpp). The
 // plant's truth stands in for PX4's EKF. See README.md, with where it differs from PX4.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -159,11 +160,14 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
 
   void DoActivate() override {
     transport_ = osprey::transport::open_transport(url_);
-    boot_ = context().now();
     log().info("PX4 emulator on " + transport_->url());
   }
 
   void DoStep(Time t) override {
+    if (!booted_) {  // the boot clock starts at the first step, so that no time is negative
+      boot_ = t;
+      booted_ = true;
+    }
     read_plant();
     receive();
     const std::int64_t now = t - boot_;
@@ -244,11 +248,14 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
       const std::size_t n = transport_->read(rx_);
       if (n == 0) break;
       std::span<const std::uint8_t> input(rx_.data(), n);
-      while (const osprey::mavlink::Frame* f = parser_.next(input)) behavior_->handle(*f, context().now() - boot_);
+      while (const osprey::mavlink::Frame* f = parser_.next(input)) behavior_->handle(*f, boot_time());
       if (transport_->message_boundaries())
-        while (const osprey::mavlink::Frame* f = parser_.finish()) behavior_->handle(*f, context().now() - boot_);
+        while (const osprey::mavlink::Frame* f = parser_.finish()) behavior_->handle(*f, boot_time());
     }
   }
+
+  /// The autopilot's boot time now [ns] (the executor's clock since the first step).
+  std::int64_t boot_time() const { return std::max<std::int64_t>(0, context().now() - boot_); }
 
   osprey::InputPort<osprey::msg::MultibodyState> truth_{
       *this, "truth_state", "the plant's ground truth (the estimate PX4's EKF would give)", osprey::Need::Required};
@@ -268,6 +275,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   bool was_armed_ = false;
   double dt_ = 0.002;
   Time boot_ = 0;
+  bool booted_ = false;
   osprey::msg::RotorCommand command_;
 };
 

@@ -298,6 +298,11 @@ TEST(Px4EmulatorSitl, TimesyncGivesTheClockOffsetWithinAMillisecond) {
     peer.keep(10ms, [] {});
   }
   ASSERT_GE(peer.timesync.size(), 30u);
+  // tc1 is on the clock of the telemetry's time_boot_ms (one boot clock).
+  ASSERT_TRUE(peer.attitude.has_value());
+  EXPECT_NEAR(static_cast<double>(peer.timesync.back().tc1) * 1e-6, static_cast<double>(peer.attitude->time_boot_ms),
+              100.0);
+  EXPECT_GT(peer.timesync.front().tc1, 0);
   // offset = emulator - peer, at the midpoint of the round trip; its error is at most RTT / 2.
   std::vector<std::pair<std::int64_t, double>> samples;  // (rtt, offset) [ns]
   for (const auto& y : peer.timesync)
