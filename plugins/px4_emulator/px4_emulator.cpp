@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +27,7 @@
 #include "osprey/plugin.hpp"
 #include "osprey/state_view.hpp"
 #include "osprey/transport/byte_transport.hpp"
+#include "osprey/transport/pty.hpp"
 #include "position_control.hpp"
 #include "px4_behavior.hpp"
 
@@ -108,6 +111,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
         {"armed", "armed at the end"},
         {"landed_state", "MAV_LANDED_STATE name at the end"},
         {"writes_dropped", "frames the transport could not send"},
+        {"serial_device", "url pty: the pseudo-terminal the driver opens as its serial port"},
     };
     return d;
   }
@@ -122,8 +126,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
       reject(p, "model", e.what());
     }
     url_ = p.get_string("url");
-    if (url_.rfind("udp://", 0) != 0 && url_.rfind("serial://", 0) != 0)
-      reject(p, "url", "expected udp://HOST:PORT[?remote=HOST:PORT] or serial://DEVICE:BAUD, got '" + url_ + "'");
+    if (url_.rfind("udp://", 0) != 0 && url_.rfind("serial://", 0) != 0 && url_ != "pty")
+      reject(p, "url", "expected udp://HOST:PORT[?remote=HOST:PORT], serial://DEVICE:BAUD or pty, got '" + url_ + "'");
 
     emu::Px4Config c;
     c.system_id = static_cast<std::uint8_t>(p.get_int("system_id"));
@@ -159,7 +163,15 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   }
 
   void DoActivate() override {
-    transport_ = osprey::transport::open_transport(url_);
+    if (url_ == "pty") {
+      // An emulated serial port: the driver opens serial://<slave>:BAUD.
+      auto pty = std::make_unique<osprey::transport::PtyTransport>();
+      serial_device_ = pty->slave_path();
+      transport_ = std::move(pty);
+      write_device_file();
+    } else {
+      transport_ = osprey::transport::open_transport(url_);
+    }
     log().info("PX4 emulator on " + transport_->url());
   }
 
@@ -204,6 +216,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     c.report("armed", osprey::Value::from_bool(behavior_->armed()));
     c.report("landed_state",
              osprey::Value::from_string(px4::landed_state_name(static_cast<std::uint8_t>(behavior_->landed_state()))));
+    if (!serial_device_.empty()) c.report("serial_device", osprey::Value::from_string(serial_device_));
     if (transport_)
       c.report("writes_dropped",
                osprey::Value::from_int(static_cast<std::int64_t>(transport_->stats().writes_dropped)));
@@ -254,6 +267,17 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     }
   }
 
+  /// url pty: the slave's path in <out>/<node>.serial_device (for the driver's side to find).
+  void write_device_file() {
+    log().info("PX4 emulator on the serial port " + serial_device_);
+    const std::string& dir = context().output_dir();
+    if (dir.empty()) return;
+    const std::filesystem::path file = std::filesystem::path(dir) / (context().name() + ".serial_device");
+    std::ofstream out(file);
+    out << serial_device_ << "\n";
+    if (!out) log().warn("could not write " + file.string());
+  }
+
   /// The autopilot's boot time now [ns] (the executor's clock since the first step).
   std::int64_t boot_time() const { return std::max<std::int64_t>(0, context().now() - boot_); }
 
@@ -267,6 +291,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   std::optional<emu::AutopilotControl> control_;
   std::optional<emu::Px4Behavior> behavior_;
   std::string url_;
+  std::string serial_device_;
   std::unique_ptr<osprey::transport::ByteTransport> transport_;
   osprey::mavlink::Parser parser_;
   std::array<std::uint8_t, 2048> rx_{};

@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -42,26 +45,27 @@ constexpr std::uint32_t kLand = px4::custom_mode(px4::MainMode::Auto, px4::AutoS
 /// The companion's side: a UDP socket on a free port, the codec, what came back.
 class Peer {
  public:
-  Peer() : transport_("udp://127.0.0.1:0") {
+  explicit Peer(const std::string& url = "udp://127.0.0.1:0") : transport_(transport::open_transport(url)) {
     multibody::Model model(multibody::load_model(source_dir() / "configs/models/quadrotor_arm.yaml"));
     mass_ = model.total_mass();
     curve_.emplace(multibody::ThrustCurve::collective(model));
   }
-  std::uint16_t port() const { return transport_.local_port(); }
+  std::uint16_t port() const { return dynamic_cast<const transport::UdpTransport&>(*transport_).local_port(); }
 
   void poll() {
     std::array<std::uint8_t, 2048> buffer{};
-    while (const std::size_t n = transport_.read(buffer)) {
+    while (const std::size_t n = transport_->read(buffer)) {
       std::span<const std::uint8_t> in(buffer.data(), n);
       while (const mav::Frame* f = parser_.next(in)) take(*f);
-      while (const mav::Frame* f = parser_.finish()) take(*f);
+      if (transport_->message_boundaries())
+        while (const mav::Frame* f = parser_.finish()) take(*f);
     }
   }
   template <class M>
   void send(const M& m) {
     std::array<std::uint8_t, mav::kMaxFrameLength> buffer{};
     const std::size_t n = encoder_.encode(m, buffer);
-    transport_.write(std::span<const std::uint8_t>(buffer.data(), n));
+    transport_->write(std::span<const std::uint8_t>(buffer.data(), n));
   }
   void command(std::uint16_t cmd, float p1, float p2 = 0, float p3 = 0) {
     mav::CommandLong c;
@@ -125,7 +129,7 @@ class Peer {
   bool wait_reply(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
     const auto end = Clock::now() + timeout;
     while (Clock::now() < end) {
-      transport_.wait_readable(1ms);
+      transport_->wait_readable(1ms);
       poll();
       if (condition()) return true;
     }
@@ -207,7 +211,7 @@ class Peer {
     }
   }
 
-  transport::UdpTransport transport_;
+  std::unique_ptr<transport::ByteTransport> transport_;
   mav::Parser parser_;
   mav::Encoder encoder_{255, 190};
   Clock::time_point last_sent_{};
@@ -218,15 +222,16 @@ class Peer {
 /// sitl_vehicle.yaml in real time on another thread, the emulator sending to the peer's port.
 class Vehicle {
  public:
-  Vehicle(const Peer& peer, const std::string& loss_action) : loader_({built_plugins()}) {
+  Vehicle(const Peer& peer, const std::string& loss_action)
+      : Vehicle({"autopilot.url=udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(peer.port()),
+                 "autopilot.offboard_loss_action=" + loss_action}) {}
+  explicit Vehicle(std::vector<std::string> overrides, const std::filesystem::path& out = {})
+      : loader_({built_plugins()}) {
     RunOptions options;
     options.log_to_stderr = false;
     options.real_time = true;
-    const std::vector<std::string> overrides = {
-        "duration=120",
-        "autopilot.url=udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(peer.port()),
-        "autopilot.offboard_loss_action=" + loss_action,
-    };
+    options.output_dir = out;
+    overrides.push_back("duration=120");
     runtime_.emplace(validate_graph(parse_graph(source_dir() / "configs/graphs/sitl_vehicle.yaml", overrides), loader_),
                      loader_, options);
     thread_ = std::thread([this] { result_ = runtime_->run(); });
@@ -321,6 +326,30 @@ TEST(Px4EmulatorSitl, TimesyncGivesTheClockOffsetWithinAMillisecond) {
   EXPECT_LT(hi - lo, 1e6) << "offset spread [ns]";
   const RunResult& r = vehicle.stop();
   EXPECT_GE(r.reports.find("autopilot")->find("timesync_replies")->as_int(), 30);
+}
+
+TEST(Px4EmulatorSitl, AnswersOnAPseudoTerminalAsOnASerialPort) {
+  TempDir out;
+  Vehicle vehicle({"autopilot.url=pty"}, out.path());
+  const std::filesystem::path file = out.path() / "autopilot.serial_device";
+  const auto end = Clock::now() + 15s;
+  while (!std::filesystem::exists(file) && Clock::now() < end) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(std::filesystem::exists(file)) << "the emulator did not say where its serial port is";
+  std::string device;
+  std::ifstream(file) >> device;
+  ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u) << device;
+
+  Peer peer("serial://" + device + ":921600");
+  ASSERT_TRUE(peer.wait([&] { return peer.heartbeat.has_value(); }, 15s)) << "no HEARTBEAT on " << device;
+  EXPECT_EQ(peer.heartbeat->custom_mode, kLoiter);
+  ASSERT_EQ(peer.command_acked(px4::kCmdSetMessageInterval, 31, 10'000), 0);
+  const std::size_t before = peer.heartbeats;
+  ASSERT_TRUE(peer.wait([&] { return peer.heartbeats >= before + 2; }, 5s));
+  EXPECT_TRUE(peer.attitude.has_value());
+  const RunResult& r = vehicle.stop();
+  EXPECT_EQ(r.stop_reason.rfind("test done", 0), 0u) << r.stop_reason;
+  EXPECT_EQ(r.reports.find("autopilot")->find("serial_device")->as_string(), device);
+  EXPECT_EQ(r.reports.find("autopilot")->find("frames_refused")->as_int(), 0);
 }
 
 /// The run ended by the test's request (not by a failure), one failsafe, the setpoints counted.
