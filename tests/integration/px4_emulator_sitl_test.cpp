@@ -3,7 +3,9 @@
 // transport, free ports): the peer streams SET_ATTITUDE_TARGET with an altitude loop of its own on
 // LOCAL_POSITION_NED, switches to OFFBOARD and arms; the vehicle lifts off and holds its attitude;
 // when the peer stops, the emulator's failsafe holds (or lands and disarms) and does not re-engage.
-// Waits are for conditions, with generous timeouts (the machine may be loaded).
+// Also: TIMESYNC over loopback, and the link on a pseudo-terminal opened as a serial port with a
+// requested stream rate measured. Waits are for conditions, with generous timeouts (the machine
+// may be loaded).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -171,6 +173,7 @@ class Peer {
 
   std::optional<mav::Heartbeat> heartbeat;
   std::size_t heartbeats = 0;
+  std::size_t attitudes = 0;
   std::optional<mav::LocalPositionNed> position;
   std::optional<float> start_z;
   std::optional<mav::AttitudeQuaternion> attitude;
@@ -200,6 +203,7 @@ class Peer {
       if (!start_z) start_z = p->z;
     } else if (auto a = mav::decode<mav::AttitudeQuaternion>(f)) {
       attitude = *a;
+      ++attitudes;
     } else if (auto e = mav::decode<mav::ExtendedSysState>(f)) {
       extended = *e;
     } else if (auto k = mav::decode<mav::CommandAck>(f)) {
@@ -343,9 +347,18 @@ TEST(Px4EmulatorSitl, AnswersOnAPseudoTerminalAsOnASerialPort) {
   ASSERT_TRUE(peer.wait([&] { return peer.heartbeat.has_value(); }, 15s)) << "no HEARTBEAT on " << device;
   EXPECT_EQ(peer.heartbeat->custom_mode, kLoiter);
   ASSERT_EQ(peer.command_acked(px4::kCmdSetMessageInterval, 31, 10'000), 0);
-  const std::size_t before = peer.heartbeats;
-  ASSERT_TRUE(peer.wait([&] { return peer.heartbeats >= before + 2; }, 5s));
-  EXPECT_TRUE(peer.attitude.has_value());
+  // The requested 100 Hz, measured over 3 s of the receiver's clock (generous bounds: the machine
+  // may be loaded, and a late step drops what it cannot catch up).
+  peer.keep(200ms, [] {});
+  const std::size_t before = peer.heartbeats, attitudes = peer.attitudes;
+  const auto start = Clock::now();
+  peer.keep(3000ms, [] {});
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double rate = static_cast<double>(peer.attitudes - attitudes) / seconds;
+  EXPECT_GT(rate, 75.0) << "ATTITUDE_QUATERNION [Hz]";
+  EXPECT_LT(rate, 110.0) << "ATTITUDE_QUATERNION [Hz]";
+  EXPECT_GE(peer.heartbeats - before, 2u);
+  EXPECT_LE(peer.heartbeats - before, 4u);
   const RunResult& r = vehicle.stop();
   EXPECT_EQ(r.stop_reason.rfind("test done", 0), 0u) << r.stop_reason;
   EXPECT_EQ(r.reports.find("autopilot")->find("serial_device")->as_string(), device);
