@@ -28,6 +28,7 @@
 #include "osprey/state_view.hpp"
 #include "osprey/transport/byte_transport.hpp"
 #include "osprey/transport/pty.hpp"
+#include "osprey/transport/udp.hpp"
 #include "position_control.hpp"
 #include "px4_behavior.hpp"
 
@@ -128,6 +129,13 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     url_ = p.get_string("url");
     if (url_.rfind("udp://", 0) != 0 && url_.rfind("serial://", 0) != 0 && url_ != "pty")
       reject(p, "url", "expected udp://HOST:PORT[?remote=HOST:PORT], serial://DEVICE:BAUD or pty, got '" + url_ + "'");
+    if (url_.rfind("udp://", 0) == 0) {
+      try {
+        osprey::transport::parse_udp_url(url_);  // checked now; the socket opens at activation
+      } catch (const InputError& e) {
+        reject(p, "url", e.what());
+      }
+    }
 
     emu::Px4Config c;
     c.system_id = static_cast<std::uint8_t>(p.get_int("system_id"));
