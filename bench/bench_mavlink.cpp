@@ -105,8 +105,7 @@ void BM_Px4CommandLatency(benchmark::State& state) {
     const double seconds = std::chrono::duration<double>(t1 - t0).count();
     state.SetIterationTime(seconds);
     if (latencies.size() < latencies.capacity()) latencies.push_back(seconds * 1e6);
-    while (sink.read(drain) > 0) {
-    }
+    while (sink.read(drain) > 0) {}
   }
   if (latencies.empty()) return;
   std::sort(latencies.begin(), latencies.end());

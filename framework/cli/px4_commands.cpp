@@ -216,8 +216,8 @@ int listen(const Px4Args& a) {
     }
     if (a.count != 0 && printed >= a.count) break;
     if (since(start) - last_frame > from_seconds(a.timeout_s)) {
-      std::cerr << "error: "
-                << no_answer(a.url, a.timeout_s, printed == 0 ? "MAVLink frame" : "further MAVLink frame") << "\n";
+      std::cerr << "error: " << no_answer(a.url, a.timeout_s, printed == 0 ? "MAVLink frame" : "further MAVLink frame")
+                << "\n";
       return 1;
     }
     transport->wait_readable(std::chrono::milliseconds(20));
@@ -226,8 +226,7 @@ int listen(const Px4Args& a) {
 }
 
 void add_common(CLI::App& sub, Px4Args& a) {
-  sub.add_option("url", a.url, "udp://127.0.0.1:14540[?remote=HOST:PORT] or serial:///dev/ttyACM0:921600")
-      ->required();
+  sub.add_option("url", a.url, "udp://127.0.0.1:14540[?remote=HOST:PORT] or serial:///dev/ttyACM0:921600")->required();
   sub.add_option("--timeout", a.timeout_s,
                  "Exit 1 when the autopilot does not answer within this many seconds (status 5, listen 10)")
       ->check(seconds_option(limits::kMaxWaitSeconds));
@@ -243,9 +242,9 @@ void add_px4_commands(CLI::App& app, Action& selected) {
   CLI::App* px4_cmd = app.add_subcommand("px4", "PX4 bring-up over MAVLink: status, listen (docs/px4.md)");
   px4_cmd->require_subcommand(1);
   static Px4Args status_args;
-  CLI::App* status_cmd = add_command(*px4_cmd, "status",
-                                     "Print the autopilot's identity, mode, armed state, battery and message rates",
-                                     selected, [] { return status(status_args); });
+  CLI::App* status_cmd =
+      add_command(*px4_cmd, "status", "Print the autopilot's identity, mode, armed state, battery and message rates",
+                  selected, [] { return status(status_args); });
   add_common(*status_cmd, status_args);
   status_cmd->add_option("--window", status_args.window_s, "Seconds to measure the message rates (default 2)")
       ->check(seconds_option(limits::kMaxWaitSeconds));

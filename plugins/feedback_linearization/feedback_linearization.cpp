@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "attitude_setpoint.hpp"
 #include "inertial_descent.hpp"
 #include "osprey/families/node_families.hpp"
 #include "osprey/geometry/lie.hpp"
@@ -39,7 +40,6 @@
 #include "osprey/plugin.hpp"
 #include "osprey/reference_sampler.hpp"
 #include "osprey/state_view.hpp"
-#include "attitude_setpoint.hpp"
 #include "rotor_allocation.hpp"
 
 namespace osprey::feedback_linearization {

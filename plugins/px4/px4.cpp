@@ -73,7 +73,9 @@ std::string message_names() {
   return out;
 }
 
-osprey::Time seconds(const osprey::Params& p, std::string_view name) { return osprey::from_seconds(p.get_double(name)); }
+osprey::Time seconds(const osprey::Params& p, std::string_view name) {
+  return osprey::from_seconds(p.get_double(name));
+}
 
 class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSink {
  public:
@@ -93,11 +95,15 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
         ParamSpec::integer("component_id", 191).range(1, 255).describe("our component id (191: onboard computer)"),
         ParamSpec::integer("target_system", 0).range(0, 255).describe("the autopilot's system id; 0: the first heard"),
         ParamSpec::integer("target_component", 1).range(1, 255).describe("the autopilot's component id"),
-        ParamSpec::real("heartbeat_timeout", 1.5).range(0.5, 60).describe("link loss after this long without HEARTBEAT [s]"),
+        ParamSpec::real("heartbeat_timeout", 1.5)
+            .range(0.5, 60)
+            .describe("link loss after this long without HEARTBEAT [s]"),
         ParamSpec::real("command_timeout", 0.5).range(0.05, 10).describe("wait for a COMMAND_ACK per attempt [s]"),
         ParamSpec::integer("command_retries", 3).range(0, 10).describe("resends of an unanswered command"),
         ParamSpec::real("timesync_period", 1.0).range(0.05, 60).describe("between TIMESYNC requests [s]"),
-        ParamSpec::real("timesync_max_rtt", 0.2).range(0.001, 5).describe("longer TIMESYNC round trips are discarded [s]"),
+        ParamSpec::real("timesync_max_rtt", 0.2)
+            .range(0.001, 5)
+            .describe("longer TIMESYNC round trips are discarded [s]"),
         ParamSpec::map("rates").describe(
             "telemetry rates [Hz] to ask for, by MAVLink message name, over the defaults (HIGHRES_IMU 100, "
             "ATTITUDE_QUATERNION 100, LOCAL_POSITION_NED 50, SYS_STATUS 2, BATTERY_STATUS 1, EXTENDED_SYS_STATE 2); "
@@ -169,10 +175,9 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
     for (const auto& [name, value] : p.at("rates").as_map()) {
       const auto id = message_id(name);
       if (!id)
-        throw InputError(value.key_where(), "rates: '" + name + "' is not a MAVLink message osprey knows (" +
-                                                message_names() + ")");
-      if (!value.is_number() || !std::isfinite(value.as_double()) || value.as_double() < 0 ||
-          value.as_double() > 1000)
+        throw InputError(value.key_where(),
+                         "rates: '" + name + "' is not a MAVLink message osprey knows (" + message_names() + ")");
+      if (!value.is_number() || !std::isfinite(value.as_double()) || value.as_double() < 0 || value.as_double() > 1000)
         throw InputError(value.where(), "rates." + name + ": expected a rate in [0, 1000] Hz (0 stops the message)");
       bool replaced = false;
       for (auto& r : config_.message_rates)
@@ -271,11 +276,11 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
       case Kind::CommandRefused:
       case Kind::CommandTimedOut: {
         const px4::CommandOutcome& c = *e.command;
-        last_refusal_ = command_name(c.command) + ": " +
-                        (e.kind == Kind::CommandTimedOut ? "no COMMAND_ACK after " + std::to_string(c.attempts) +
-                                                               " attempts"
-                                                         : px4::result_name(static_cast<std::uint8_t>(c.result))) +
-                        (c.text_view().empty() ? "" : " (" + std::string(c.text_view()) + ")");
+        last_refusal_ =
+            command_name(c.command) + ": " +
+            (e.kind == Kind::CommandTimedOut ? "no COMMAND_ACK after " + std::to_string(c.attempts) + " attempts"
+                                             : px4::result_name(static_cast<std::uint8_t>(c.result))) +
+            (c.text_view().empty() ? "" : " (" + std::string(c.text_view()) + ")");
         log.error("autopilot command " + last_refusal_);
         break;
       }

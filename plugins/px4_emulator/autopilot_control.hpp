@@ -63,7 +63,7 @@ struct AttitudeThrustSetpoint {
 
 /// One step's result (valid until the next step).
 struct AutopilotOutput {
-  Eigen::VectorXd speeds_squared;                         ///< rotor commands [(rad/s)^2], model order
+  Eigen::VectorXd speeds_squared;                           ///< rotor commands [(rad/s)^2], model order
   Eigen::Vector3d rate_setpoint = Eigen::Vector3d::Zero();  ///< FRD [rad/s]
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();         ///< commanded body torque, FRD [N m]
   double force = 0.0;                                       ///< commanded collective force [N]

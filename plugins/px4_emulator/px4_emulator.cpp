@@ -184,11 +184,19 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   }
 
   void DoStep(Time t) override {
-    if (!booted_) {  // the boot clock starts at the first step, so that no time is negative
+    read_plant();
+    if (!estimate_ready_) {
+      // Booting: like PX4 before its estimator has aligned, no telemetry (and no attitude of
+      // identity that a companion could take for the vehicle's) until the plant's first state.
+      command_.speeds_squared.setZero();
+      command_.stamp = t;
+      rotor_command_.publish(command_);
+      return;
+    }
+    if (!booted_) {  // the boot clock starts at the first step with a state, so no time is negative
       boot_ = t;
       booted_ = true;
     }
-    read_plant();
     receive();
     const std::int64_t now = t - boot_;
     behavior_->update(now, estimate_, dt_);
@@ -239,6 +247,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   /// The plant's truth as PX4's estimate, and its IMU as PX4's sensors (FLU/ENU -> FRD/NED).
   void read_plant() {
     if (const auto s = truth_.latest(); s && s->x.size() >= 13) {
+      estimate_ready_ = true;
       const osprey::ConstStateView v(s->x);
       const Eigen::Vector3d p = v.position();
       const Eigen::Vector4d q = v.quaternion();
@@ -305,6 +314,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   std::array<std::uint8_t, 2048> rx_{};
   emu::VehicleEstimate estimate_;
   bool have_imu_ = false;
+  bool estimate_ready_ = false;  // the plant's first state arrived
   bool was_armed_ = false;
   double dt_ = 0.002;
   Time boot_ = 0;

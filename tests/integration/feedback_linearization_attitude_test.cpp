@@ -209,7 +209,8 @@ TEST(FeedbackLinearizationAttitude, RotorOutputIsTheSameWhetherTheSetpointIsConn
     loop.x.r = r0;
     loop.hover_arm = loop.model.hover_controls(loop.data, r0).tail(2);
     loop.reference.publish(accelerating_reference(loop, Vector3d(0, 0, 1), r0, 1.0, 2.0, 0.2));
-    loop.run(1.0, [] {}, 600 * kMs, 1400 * kMs);  // through the hold and the failsafe too
+    loop.run(
+        1.0, [] {}, 600 * kMs, 1400 * kMs);  // through the hold and the failsafe too
     (connect ? with : without) = loop.commands;
   }
   ASSERT_EQ(with.size(), without.size());
@@ -228,14 +229,17 @@ TEST(FeedbackLinearizationAttitude, HoldRepeatsAndFailsafeIsLevelAtTheHeading) {
   loop.run(1.0, [] {});
   const msg::VehicleAttitudeSetpoint tracking = *loop.last_setpoint;
   const double weight = loop.model.total_mass() * 9.81;
-  loop.run(1.5, [&] {
-    const msg::VehicleAttitudeSetpoint& sp = *loop.last_setpoint;
-    EXPECT_EQ(sp.stamp, loop.t);
-    if (loop.t <= 1200 * kMs) {  // repeating the last command: the same setpoint
-      EXPECT_EQ(sp.orientation, tracking.orientation);
-      EXPECT_EQ(sp.thrust, tracking.thrust);
-    }
-  }, 1000 * kMs, 2000 * kMs);
+  loop.run(
+      1.5,
+      [&] {
+        const msg::VehicleAttitudeSetpoint& sp = *loop.last_setpoint;
+        EXPECT_EQ(sp.stamp, loop.t);
+        if (loop.t <= 1200 * kMs) {  // repeating the last command: the same setpoint
+          EXPECT_EQ(sp.orientation, tracking.orientation);
+          EXPECT_EQ(sp.thrust, tracking.thrust);
+        }
+      },
+      1000 * kMs, 2000 * kMs);
   const msg::VehicleAttitudeSetpoint& sp = *loop.last_setpoint;
   EXPECT_LT((sp.orientation - Eigen::Vector4d(std::cos(yaw / 2), 0, 0, std::sin(yaw / 2))).norm(), 1e-6);
   EXPECT_EQ(sp.body_rates, Vector3d::Zero());

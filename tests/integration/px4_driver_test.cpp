@@ -35,8 +35,7 @@ bool step_until(NodeHarness& node, osprey::OutputPort<osprey::msg::VehicleAttitu
                 Clock::time_point start, std::chrono::seconds timeout, const std::function<bool()>& done) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    const osprey::Time t =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+    const osprey::Time t = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
     osprey::msg::VehicleAttitudeSetpoint sp;
     sp.stamp = t;
     sp.thrust = 0.4;
@@ -142,8 +141,8 @@ TEST(Px4Driver, ARefusedArmIsReportedWithItsCodeAndText) {
 
 TEST(Px4Driver, AnAutopilotThatNeverAnswersLeavesEveryStepShortAndIsReported) {
   osprey::transport::UdpTransport silent("udp://127.0.0.1:0");  // bound, never answers
-  NodeHarness node("px4", "{url: 'udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(silent.local_port()) +
-                              "', engage: auto}");
+  NodeHarness node(
+      "px4", "{url: 'udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(silent.local_port()) + "', engage: auto}");
   auto& setpoints = node.writer<osprey::msg::VehicleAttitudeSetpoint>("attitude_setpoint");
   auto& status = node.reader<VehicleStatus>("autopilot", 4);
   node.activate();

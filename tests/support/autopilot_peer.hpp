@@ -45,8 +45,8 @@ class AutopilotPeer {
     const auto start = std::chrono::steady_clock::now();
     Time next_fast = 0, next_slow = 0;
     while (running_) {
-      const Time now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
-                           .count();
+      const Time now =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
       autopilot_.serve(now);
       // Telemetry only once someone has spoken to us (UDP: we need its address).
       if (transport_.has_remote() && now >= next_fast) {

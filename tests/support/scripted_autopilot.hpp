@@ -70,7 +70,7 @@ class ScriptedAutopilot {
   struct CommandScript {
     int ignore_first = 0;  ///< attempts that get no answer
     std::uint8_t result = 0;
-    std::string text;             ///< a STATUSTEXT with a refusal
+    std::string text;              ///< a STATUSTEXT with a refusal
     bool text_before_ack = false;  ///< sent before the COMMAND_ACK (else after it)
   };
   struct Received {
@@ -81,9 +81,9 @@ class ScriptedAutopilot {
   explicit ScriptedAutopilot(transport::ByteTransport& t, std::uint8_t system_id = 1, std::uint8_t component_id = 1)
       : transport_(t), encoder_(system_id, component_id) {}
 
-  bool heartbeats = true;                 ///< sends its HEARTBEAT at 1 Hz
-  std::int64_t clock_offset_ns = 0;       ///< its clock - the caller's
-  Time reply_delay = 0;                   ///< every reply leaves this much later
+  bool heartbeats = true;                          ///< sends its HEARTBEAT at 1 Hz
+  std::int64_t clock_offset_ns = 0;                ///< its clock - the caller's
+  Time reply_delay = 0;                            ///< every reply leaves this much later
   std::map<std::uint16_t, CommandScript> scripts;  ///< default: ACCEPTED
   std::uint32_t custom_mode = mavlink::px4::custom_mode(mavlink::px4::MainMode::Posctl);
   bool armed = false;
@@ -105,8 +105,8 @@ class ScriptedAutopilot {
       hb.custom_mode = custom_mode;
       hb.base_mode = static_cast<std::uint8_t>(mavlink::px4::kModeFlagCustomModeEnabled |
                                                (armed ? mavlink::px4::kModeFlagSafetyArmed : 0));
-      hb.system_status = static_cast<std::uint8_t>(armed ? mavlink::px4::SystemState::Active
-                                                         : mavlink::px4::SystemState::Standby);
+      hb.system_status =
+          static_cast<std::uint8_t>(armed ? mavlink::px4::SystemState::Active : mavlink::px4::SystemState::Standby);
       send_now(hb);
       next_heartbeat_ = now + kNanosecondsPerSecond;
     }

@@ -69,8 +69,9 @@ TEST(Messages, AttitudeSetpointRecordsNamedColumns) {
   sp.thrust = 0.5;
   sp.thrust_n = 20.0;
   auto [h, r] = csv(sp);
-  EXPECT_EQ(h, ",orientation.0,orientation.1,orientation.2,orientation.3,body_rates.0,body_rates.1,body_rates.2,thrust,"
-               "thrust_n");
+  EXPECT_EQ(h,
+            ",orientation.0,orientation.1,orientation.2,orientation.3,body_rates.0,body_rates.1,body_rates.2,thrust,"
+            "thrust_n");
   EXPECT_EQ(r, ",1,0,0,0,0.1,0.2,0.3,0.5,20");
 }
 
@@ -80,8 +81,9 @@ TEST(Messages, VehicleStatusAndBatteryRecordNamedColumns) {
   st.custom_mode = 6 << 16;
   st.engage_state = msg::VehicleStatus::kEngaged;
   auto [h, r] = csv(st);
-  EXPECT_EQ(h, ",connected,armed,offboard,custom_mode,system_status,landed_state,engage_state,last_command,last_result,"
-               "commands_refused,link_losses,clock_synced,clock_offset_s,heartbeat_age_s");
+  EXPECT_EQ(h,
+            ",connected,armed,offboard,custom_mode,system_status,landed_state,engage_state,last_command,last_result,"
+            "commands_refused,link_losses,clock_synced,clock_offset_s,heartbeat_age_s");
   EXPECT_EQ(columns(h), columns(r));
   auto [bh, br] = csv(msg::VehicleBattery{});
   EXPECT_EQ(bh, ",voltage_v,current_a,remaining,consumed_mah");

@@ -16,8 +16,7 @@ namespace osprey::px4_emulator {
 namespace {
 
 TEST(Px4AutopilotAllocation, StepCurveAndFramesDoNotAllocate) {
-  const multibody::Model model(
-      multibody::load_model(osprey::test::source_dir() / "configs/models/quadrotor_arm.yaml"));
+  const multibody::Model model(multibody::load_model(osprey::test::source_dir() / "configs/models/quadrotor_arm.yaml"));
   AutopilotControl autopilot(model);
   const multibody::ThrustCurve curve = multibody::ThrustCurve::collective(model);
   VehicleAttitude state;
@@ -28,10 +27,11 @@ TEST(Px4AutopilotAllocation, StepCurveAndFramesDoNotAllocate) {
   double sum = 0;
   const long before = ::osprey::test::allocation_count();
   for (int k = 0; k < 100; ++k) {
-    const geometry::px4::Odometry o = geometry::px4::odometry_from_state(
-        Eigen::Vector3d(1, 2, 3), sp.q, state.rates, Eigen::Vector3d(0.5, 0, 0));
+    const geometry::px4::Odometry o =
+        geometry::px4::odometry_from_state(Eigen::Vector3d(1, 2, 3), sp.q, state.rates, Eigen::Vector3d(0.5, 0, 0));
     state.q = geometry::px4::ned_frd_quaternion_from_enu_flu(o.q_ned_frd);
-    sum += geometry::px4::enu_flu_from_ned_frd(geometry::px4::ned_frd_from_enu_flu(Eigen::Matrix3d(Eigen::Matrix3d::Identity())))(0, 0);
+    sum += geometry::px4::enu_flu_from_ned_frd(
+        geometry::px4::ned_frd_from_enu_flu(Eigen::Matrix3d(Eigen::Matrix3d::Identity())))(0, 0);
     sum += curve.command(curve.force(0.01 * k));
     sum += autopilot.step(state, sp, 1e-3).speeds_squared.sum();
   }

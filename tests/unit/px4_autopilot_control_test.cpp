@@ -41,8 +41,12 @@ Eigen::Vector4d px4_attitude(double roll, double pitch, double yaw) {
 
 /// The autopilot on the plant; the state handed over in PX4's frames.
 struct Flight {
-  explicit Flight(const std::string& name) : plant(model(name)), data(plant.create_data()), x(plant.neutral_state()),
-                                             autopilot(plant), u(VectorXd::Zero(plant.num_controls())) {
+  explicit Flight(const std::string& name)
+      : plant(model(name)),
+        data(plant.create_data()),
+        x(plant.neutral_state()),
+        autopilot(plant),
+        u(VectorXd::Zero(plant.num_controls())) {
     x.g.p = Vector3d(0, 0, 1);
   }
   VehicleAttitude attitude() const {
@@ -54,7 +58,8 @@ struct Flight {
   /// PX4's roll, pitch, yaw of the plant.
   Vector3d euler() const {
     const Matrix3d R = px4::ned_frd_from_enu_flu(x.g.R);
-    return Vector3d(std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+    return Vector3d(std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)),
+                    std::atan2(R(1, 0), R(0, 0)));
   }
   template <class F>
   void fly(double seconds, const AttitudeThrustSetpoint& sp, F&& each) {
@@ -139,11 +144,12 @@ TEST(Px4AutopilotControl, AttitudeLoopGivesPx4sRateSetpoints) {
   EXPECT_DOUBLE_EQ(r3.x(), 220.0 * kPi / 180.0);
   const Vector3d r4 = autopilot.rate_setpoint(px4_attitude(0, 0, 0), px4_attitude(0, 0, 0), 0.3);
   EXPECT_NEAR(r4.z(), 0.3, 1e-15);
-  EXPECT_THROW(AutopilotControl(m, [] {
-                 AutopilotGains g;
-                 g.yaw_weight = 1.5;
-                 return g;
-               }()),
+  EXPECT_THROW(AutopilotControl(m,
+                                [] {
+                                  AutopilotGains g;
+                                  g.yaw_weight = 1.5;
+                                  return g;
+                                }()),
                std::invalid_argument);
 }
 
@@ -162,8 +168,10 @@ TEST(Px4AutopilotControl, RollPitchAndYawStepsSettle) {
   f.fly(2.0, sp, [&] {
     const double roll = f.euler().x();
     peak = std::max(peak, roll);
-    if (std::abs(roll - 0.3) > 0.015) settled_at = -1;  // leaves the 5 % band: not settled yet
-    else if (settled_at < 0) settled_at = f.time - start;
+    if (std::abs(roll - 0.3) > 0.015)
+      settled_at = -1;  // leaves the 5 % band: not settled yet
+    else if (settled_at < 0)
+      settled_at = f.time - start;
   });
   EXPECT_GT(settled_at, 0.0);
   EXPECT_LT(settled_at, 0.8) << "5 % settling time of the roll step";

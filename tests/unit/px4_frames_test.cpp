@@ -15,7 +15,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTol = 1e-15;
 
-Matrix3 rot(const Vector3& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+Matrix3 rot(const Vector3& axis, double angle) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
 
 /// ZYX Euler angles (roll about x, pitch about y, yaw about z), as PX4 and osprey both write them.
 Matrix3 euler(double roll, double pitch, double yaw) {
@@ -77,7 +79,8 @@ TEST(Px4Frames, PitchUpAndRollRight) {
   // Facing North, nose up by 0.3 rad: osprey turns about its left axis by -0.3, PX4's pitch is +0.3.
   const double a = 0.3;
   const Matrix3 nose_up = rot(Vector3::UnitZ(), kPi / 2) * rot(Vector3::UnitY(), -a);
-  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(nose_up)), Eigen::Vector4d(std::cos(a / 2), 0, std::sin(a / 2), 0));
+  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(nose_up)),
+                       Eigen::Vector4d(std::cos(a / 2), 0, std::sin(a / 2), 0));
   // The nose (body x) points up in both: +z ENU, -z NED.
   EXPECT_NEAR((nose_up * Vector3::UnitX()).z(), std::sin(a), kTol);
   EXPECT_NEAR((ned_frd_from_enu_flu(nose_up) * Vector3::UnitX()).z(), -std::sin(a), kTol);
@@ -86,7 +89,8 @@ TEST(Px4Frames, PitchUpAndRollRight) {
   const double b = 0.2;
   const Matrix3 roll_right = rot(Vector3::UnitZ(), kPi / 2) * rot(Vector3::UnitX(), b);
   EXPECT_NEAR((roll_right * Vector3::UnitY()).z(), std::sin(b), kTol);
-  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(roll_right)), Eigen::Vector4d(std::cos(b / 2), std::sin(b / 2), 0, 0));
+  expect_same_attitude(ned_frd_quaternion_from_enu_flu(wxyz(roll_right)),
+                       Eigen::Vector4d(std::cos(b / 2), std::sin(b / 2), 0, 0));
   // And back.
   expect_same_attitude(enu_flu_quaternion_from_ned_frd(wxyz(euler(b, 0, 0))), wxyz(roll_right));
   expect_same_attitude(enu_flu_quaternion_from_ned_frd(wxyz(euler(0, a, 0))), wxyz(nose_up));

@@ -353,9 +353,8 @@ TEST(Px4Link, DisarmAndLandAreCommandsThatEndTheEngagement) {
   ASSERT_TRUE(b.run(10 * kS, [&] { return b.link.engage_state() == VehicleStatus::kEngaged; }));
   b.link.land(b.now);
   EXPECT_EQ(b.link.engage_state(), VehicleStatus::kIdle);
-  ASSERT_TRUE(b.run(b.now + 3 * kS, [&] {
-    return px4::sub_mode(b.link.autopilot_heartbeat().custom_mode) == px4::AutoSubMode::Land;
-  }));
+  ASSERT_TRUE(b.run(b.now + 3 * kS,
+                    [&] { return px4::sub_mode(b.link.autopilot_heartbeat().custom_mode) == px4::AutoSubMode::Land; }));
   b.link.disarm(b.now);
   ASSERT_TRUE(b.run(b.now + 3 * kS, [&] { return !b.link.armed(); }));
   EXPECT_EQ(commands_of(b.autopilot, px4::kCmdNavLand).size(), 1u);

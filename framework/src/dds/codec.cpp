@@ -277,8 +277,7 @@ void bind(const B& b, msg::VehicleStatus& m, osprey_msg_VehicleStatus& c) {
   b.value(m.custom_mode, c.custom_mode);
   b.value(m.system_status, c.system_status);
   b.value(m.landed_state, c.landed_state);
-  b.choice(m.engage_state, c.engage_state, msg::VehicleStatus::kIdle, msg::VehicleStatus::kDisengaged,
-           "engage_state");
+  b.choice(m.engage_state, c.engage_state, msg::VehicleStatus::kIdle, msg::VehicleStatus::kDisengaged, "engage_state");
   b.value(m.last_command, c.last_command);
   b.value(m.last_result, c.last_result);
   b.value(m.commands_refused, c.commands_refused);
@@ -447,8 +446,7 @@ const Registry& registry() {
     add<msg::MissionCommand, osprey_msg_MissionCommand>(out, osprey_msg_MissionCommand_desc);
     add<msg::FailsafeStatus, osprey_msg_FailsafeStatus>(out, osprey_msg_FailsafeStatus_desc);
     add<msg::Vector, osprey_msg_Vector>(out, osprey_msg_Vector_desc);
-    add<msg::VehicleAttitudeSetpoint, osprey_msg_VehicleAttitudeSetpoint>(out,
-                                                                         osprey_msg_VehicleAttitudeSetpoint_desc);
+    add<msg::VehicleAttitudeSetpoint, osprey_msg_VehicleAttitudeSetpoint>(out, osprey_msg_VehicleAttitudeSetpoint_desc);
     add<msg::Scalar, osprey_msg_Scalar>(out, osprey_msg_Scalar_desc);
     add<msg::VehicleStatus, osprey_msg_VehicleStatus>(out, osprey_msg_VehicleStatus_desc);
     add<msg::VehicleCommand, osprey_msg_VehicleCommand>(out, osprey_msg_VehicleCommand_desc);

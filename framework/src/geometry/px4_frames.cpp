@@ -8,10 +8,9 @@ namespace {
 
 /// Hamilton product a (x) b of quaternions stored (w, x, y, z).
 Eigen::Vector4d multiply(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-  return Eigen::Vector4d(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                         a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                         a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                         a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+  return Eigen::Vector4d(
+      a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+      a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
 }
 
 /// q_T (pi about (e_x + e_y)/sqrt 2) and q_S (pi about e_x).
@@ -40,9 +39,13 @@ Matrix3 enu_flu_from_ned_frd(const Matrix3& R) { return ned_from_enu_matrix() * 
 
 // q_T and q_S are their own inverses up to sign (rotations by pi), so both directions are the
 // same sandwich; the signs cancel: q_T (q_T q q_S) q_S = (-1)(-1) q.
-Eigen::Vector4d ned_frd_quaternion_from_enu_flu(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
+Eigen::Vector4d ned_frd_quaternion_from_enu_flu(const Eigen::Vector4d& q) {
+  return multiply(multiply(q_T(), q), q_S());
+}
 
-Eigen::Vector4d enu_flu_quaternion_from_ned_frd(const Eigen::Vector4d& q) { return multiply(multiply(q_T(), q), q_S()); }
+Eigen::Vector4d enu_flu_quaternion_from_ned_frd(const Eigen::Vector4d& q) {
+  return multiply(multiply(q_T(), q), q_S());
+}
 
 Odometry odometry_from_state(const Vector3& position_world, const Eigen::Vector4d& q_world_base,
                              const Vector3& angular_velocity_base, const Vector3& linear_velocity_base) {

@@ -34,8 +34,8 @@ LinkEvent event(LinkEvent::Kind kind, const CommandOutcome* command = nullptr, i
 
 std::vector<MessageRate> default_message_rates() {
   return {
-      {HighresImu::kInfo.id, 100.0},       {AttitudeQuaternion::kInfo.id, 100.0}, {LocalPositionNed::kInfo.id, 50.0},
-      {SysStatus::kInfo.id, 2.0},          {BatteryStatus::kInfo.id, 1.0},        {ExtendedSysState::kInfo.id, 2.0},
+      {HighresImu::kInfo.id, 100.0}, {AttitudeQuaternion::kInfo.id, 100.0}, {LocalPositionNed::kInfo.id, 50.0},
+      {SysStatus::kInfo.id, 2.0},    {BatteryStatus::kInfo.id, 1.0},        {ExtendedSysState::kInfo.id, 2.0},
   };
 }
 
@@ -67,8 +67,8 @@ void Link::handle(const Frame& frame, Time now) {
     // Adopt the first autopilot heard: a HEARTBEAT of the target component that is not a GCS or
     // another companion.
     const Heartbeat hb = *decode<Heartbeat>(frame);
-    if (frame.component_id == config_.target_component && hb.autopilot != kAutopilotInvalid &&
-        hb.type != kTypeGcs && hb.type != kTypeOnboardController)
+    if (frame.component_id == config_.target_component && hb.autopilot != kAutopilotInvalid && hb.type != kTypeGcs &&
+        hb.type != kTypeOnboardController)
       target_system_ = frame.system_id;
   }
   if (target_system_ == 0 || frame.system_id != target_system_) {
@@ -292,7 +292,7 @@ void Link::complete(int result, Time now) {
 void Link::report_outcome() {
   outcome_waiting_text_ = false;
   emit(event(last_command_.result == VehicleStatus::kResultTimeout ? LinkEvent::Kind::CommandTimedOut
-                                                                      : LinkEvent::Kind::CommandRefused,
+                                                                   : LinkEvent::Kind::CommandRefused,
              &last_command_));
 }
 
@@ -458,7 +458,8 @@ bool Link::send_setpoint(const msg::VehicleAttitudeSetpoint& sp, Time now) {
     return false;
   }
   SetAttitudeTarget m;
-  m.time_boot_ms = static_cast<std::uint32_t>(((clock_synced_ ? now + clock_offset_ns_ : now) / 1'000'000) & 0xFFFFFFFFll);
+  m.time_boot_ms =
+      static_cast<std::uint32_t>(((clock_synced_ ? now + clock_offset_ns_ : now) / 1'000'000) & 0xFFFFFFFFll);
   const Eigen::Vector4d q = frames::ned_frd_quaternion_from_enu_flu(sp.orientation.normalized());
   for (int i = 0; i < 4; ++i) m.q[static_cast<std::size_t>(i)] = static_cast<float>(q(i));
   if (config_.send_body_rates) {

@@ -363,10 +363,10 @@ RobotDescription load_model(const std::filesystem::path& yaml_file) {
   } catch (const InputError& e) {
     throw ModelError(e.what());
   }
-  y.check_keys(root,
-               {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits",
-                "thrust_curve"},
-               "the model file");
+  y.check_keys(
+      root,
+      {"name", "urdf", "base_link", "tip_link", "rotor_defaults", "rotors", "joint_torque_limits", "thrust_curve"},
+      "the model file");
   const Value& urdf_node = y.require_key(root, "urdf", "the model file");
   const std::filesystem::path urdf_path = yaml_file.parent_path() / y.string_value(urdf_node, "urdf");
   const std::string base_link = y.string_value(y.require_key(root, "base_link", "the model file"), "base_link");

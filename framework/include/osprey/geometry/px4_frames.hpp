@@ -70,10 +70,10 @@ Eigen::Vector4d enu_flu_quaternion_from_ned_frd(const Eigen::Vector4d& q_ned_frd
 /// The covariance-free content of a MAVLink ODOMETRY message with frame_id MAV_FRAME_LOCAL_NED and
 /// child_frame_id MAV_FRAME_BODY_FRD (how PX4 takes mocap, docs/frames.md).
 struct Odometry {
-  Vector3 position_ned = Vector3::Zero();                                    ///< x, y, z [m]
-  Eigen::Vector4d q_ned_frd = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);          ///< q (w, x, y, z)
-  Vector3 velocity_frd = Vector3::Zero();          ///< vx, vy, vz in BODY_FRD [m/s]
-  Vector3 angular_velocity_frd = Vector3::Zero();  ///< rollspeed, pitchspeed, yawspeed [rad/s]
+  Vector3 position_ned = Vector3::Zero();                           ///< x, y, z [m]
+  Eigen::Vector4d q_ned_frd = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  ///< q (w, x, y, z)
+  Vector3 velocity_frd = Vector3::Zero();                           ///< vx, vy, vz in BODY_FRD [m/s]
+  Vector3 angular_velocity_frd = Vector3::Zero();                   ///< rollspeed, pitchspeed, yawspeed [rad/s]
 };
 
 /// osprey's base state -> ODOMETRY: position in the world, q_WB, and the body-fixed twist

@@ -59,25 +59,25 @@ struct MessageRate {
 std::vector<MessageRate> default_message_rates();
 
 struct LinkConfig {
-  std::uint8_t system_id = 1;                          ///< ours: the vehicle's system id
-  std::uint8_t component_id = kCompOnboardComputer;    ///< ours: 191
+  std::uint8_t system_id = 1;                            ///< ours: the vehicle's system id
+  std::uint8_t component_id = kCompOnboardComputer;      ///< ours: 191
   std::uint8_t heartbeat_type = kTypeOnboardController;  ///< MAV_TYPE in our HEARTBEAT
-  std::uint8_t target_system = 0;                      ///< the autopilot's; 0: the first one heard
+  std::uint8_t target_system = 0;                        ///< the autopilot's; 0: the first one heard
   std::uint8_t target_component = kCompAutopilot;
-  Time heartbeat_period = kNanosecondsPerSecond;              ///< ours, 1 Hz
-  Time heartbeat_timeout = 3 * kNanosecondsPerSecond / 2;     ///< link loss after this without one
-  Time command_timeout = kNanosecondsPerSecond / 2;           ///< per attempt
-  int command_retries = 3;                                    ///< resends after the first attempt
-  Time timesync_period = kNanosecondsPerSecond;               ///< between TIMESYNC requests
-  Time timesync_max_rtt = kNanosecondsPerSecond / 5;          ///< longer round trips are discarded
-  Time setpoint_proof = kNanosecondsPerSecond;                ///< stream this long before OFFBOARD
-  Time setpoint_max_gap = kNanosecondsPerSecond / 2;          ///< a longer gap restarts the stream (2 Hz)
-  Time statustext_grace = kNanosecondsPerSecond / 5;          ///< wait for the text of a refusal
-  bool send_body_rates = true;  ///< SET_ATTITUDE_TARGET with the body-rate feed-forward (else ignored)
+  Time heartbeat_period = kNanosecondsPerSecond;           ///< ours, 1 Hz
+  Time heartbeat_timeout = 3 * kNanosecondsPerSecond / 2;  ///< link loss after this without one
+  Time command_timeout = kNanosecondsPerSecond / 2;        ///< per attempt
+  int command_retries = 3;                                 ///< resends after the first attempt
+  Time timesync_period = kNanosecondsPerSecond;            ///< between TIMESYNC requests
+  Time timesync_max_rtt = kNanosecondsPerSecond / 5;       ///< longer round trips are discarded
+  Time setpoint_proof = kNanosecondsPerSecond;             ///< stream this long before OFFBOARD
+  Time setpoint_max_gap = kNanosecondsPerSecond / 2;       ///< a longer gap restarts the stream (2 Hz)
+  Time statustext_grace = kNanosecondsPerSecond / 5;       ///< wait for the text of a refusal
+  bool send_body_rates = true;          ///< SET_ATTITUDE_TARGET with the body-rate feed-forward (else ignored)
   double mocap_position_std_m = 0.005;  ///< ODOMETRY pose covariance: position standard deviation
   double mocap_angle_std_rad = 0.01;    ///< and attitude
   std::vector<MessageRate> message_rates = default_message_rates();  ///< SET_MESSAGE_INTERVAL on connect
-  std::optional<SigningKey> signing_key;  ///< sign what we send and require signed frames
+  std::optional<SigningKey> signing_key;                             ///< sign what we send and require signed frames
   std::size_t max_reads_per_poll = 64;
 };
 

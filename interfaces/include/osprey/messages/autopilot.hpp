@@ -22,20 +22,20 @@ struct VehicleStatus {
   static constexpr int kArming = 3;       ///< ARM sent, waiting for ACK and HEARTBEAT
   static constexpr int kEngaged = 4;      ///< armed in OFFBOARD: the setpoints fly the vehicle
   static constexpr int kFailed = 5;       ///< a command was refused or timed out (last_result says which)
-  static constexpr int kDisengaged = 6;   ///< was engaged; the autopilot left OFFBOARD or disarmed, or the link was lost
+  static constexpr int kDisengaged = 6;  ///< was engaged; the autopilot left OFFBOARD or disarmed, or the link was lost
   /// last_result when a command timed out after its retries (no COMMAND_ACK): not a MAV_RESULT.
   static constexpr int kResultTimeout = -1;
 
   Time stamp = 0;
-  bool connected = false;         ///< an autopilot HEARTBEAT within the heartbeat timeout
-  bool armed = false;             ///< HEARTBEAT base_mode SAFETY_ARMED
-  bool offboard = false;          ///< PX4 main mode OFFBOARD
-  std::int64_t custom_mode = 0;   ///< HEARTBEAT.custom_mode (PX4: main mode << 16 | sub mode << 24)
-  int system_status = 0;          ///< MAV_STATE
-  int landed_state = 0;           ///< MAV_LANDED_STATE (EXTENDED_SYS_STATE), 0 unknown
-  int engage_state = kIdle;       ///< kIdle .. kDisengaged
-  int last_command = 0;           ///< MAV_CMD of the last command that completed, 0 none
-  int last_result = 0;            ///< its MAV_RESULT, or kResultTimeout
+  bool connected = false;             ///< an autopilot HEARTBEAT within the heartbeat timeout
+  bool armed = false;                 ///< HEARTBEAT base_mode SAFETY_ARMED
+  bool offboard = false;              ///< PX4 main mode OFFBOARD
+  std::int64_t custom_mode = 0;       ///< HEARTBEAT.custom_mode (PX4: main mode << 16 | sub mode << 24)
+  int system_status = 0;              ///< MAV_STATE
+  int landed_state = 0;               ///< MAV_LANDED_STATE (EXTENDED_SYS_STATE), 0 unknown
+  int engage_state = kIdle;           ///< kIdle .. kDisengaged
+  int last_command = 0;               ///< MAV_CMD of the last command that completed, 0 none
+  int last_result = 0;                ///< its MAV_RESULT, or kResultTimeout
   std::int64_t commands_refused = 0;  ///< refused or timed-out commands since activation
   std::int64_t link_losses = 0;       ///< heartbeat timeouts since activation
   bool clock_synced = false;          ///< a TIMESYNC offset estimate exists
@@ -49,10 +49,10 @@ struct VehicleStatus {
 /// A command to an autopilot driver.
 struct VehicleCommand {
   static constexpr std::string_view kTypeName = "osprey.msg.VehicleCommand";
-  static constexpr int kEngage = 1;   ///< OFFBOARD then ARM, once the setpoints have streamed > 1 s
-  static constexpr int kArm = 2;      ///< ARM only
-  static constexpr int kDisarm = 3;   ///< DISARM (PX4 refuses in the air unless forced)
-  static constexpr int kLand = 4;     ///< NAV_LAND: the autopilot lands on its own estimate
+  static constexpr int kEngage = 1;  ///< OFFBOARD then ARM, once the setpoints have streamed > 1 s
+  static constexpr int kArm = 2;     ///< ARM only
+  static constexpr int kDisarm = 3;  ///< DISARM (PX4 refuses in the air unless forced)
+  static constexpr int kLand = 4;    ///< NAV_LAND: the autopilot lands on its own estimate
   Time stamp = 0;
   int command = kEngage;
 
