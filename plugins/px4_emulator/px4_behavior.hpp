@@ -181,7 +181,6 @@ class Px4Behavior {
   // hold / land
   Eigen::Vector3d hold_position_ = Eigen::Vector3d::Zero();
   double hold_yaw_ = 0.0;
-  bool hold_reset_ = true;
 
   AttitudeThrustSetpoint applied_;  ///< echoed in ATTITUDE_TARGET
   std::uint8_t applied_mask_ = 0;
@@ -196,7 +195,6 @@ class Px4Behavior {
   double battery_current_ = 0.0;
   double consumed_mah_ = 0.0;
   std::optional<Eigen::Vector3d> mocap_position_;
-  std::uint16_t statustext_id_ = 0;
   Px4Counters counters_;
 };
 
