@@ -83,6 +83,9 @@ TEST(TransportUrl, ErrorsNameTheUrlAndTheExpectedForm) {
   EXPECT_TRUE(udp.has_remote);
   EXPECT_EQ(ntohs(udp.bind.sin_port), 14580);
   EXPECT_EQ(ntohs(udp.remote.sin_port), 14540);
+  // No host: loopback, never every interface unless the user names 0.0.0.0.
+  EXPECT_EQ(ntohl(tr::parse_udp_url("udp://:14540").bind.sin_addr.s_addr), INADDR_LOOPBACK);
+  EXPECT_EQ(ntohl(tr::parse_udp_url("udp://0.0.0.0:14540").bind.sin_addr.s_addr), INADDR_ANY);
 }
 
 TEST(TransportUdp, LoopbackBothWaysRepliesToTheLastSender) {

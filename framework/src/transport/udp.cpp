@@ -29,7 +29,9 @@ sockaddr_in parse_endpoint(std::string_view url, std::string_view text, const st
   std::string host(text.substr(0, colon));
   const std::string_view port_text = text.substr(colon + 1);
   if (host == "localhost") host = "127.0.0.1";
-  if (host.empty()) host = "0.0.0.0";
+  // No host given: loopback, as every server of osprey binds by default. Every interface only
+  // when the user names it (0.0.0.0).
+  if (host.empty()) host = "127.0.0.1";
   unsigned port = 0;
   const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
   if (port_text.empty() || ec != std::errc() || end != port_text.data() + port_text.size() || port > 65535)

@@ -1,5 +1,6 @@
 // A non-blocking UDP socket (osprey/transport/byte_transport.hpp): udp://BIND_HOST:PORT[?remote=HOST:PORT].
-// IPv4 numeric addresses (or "localhost"); nothing resolves names, so nothing blocks opening it.
+// IPv4 numeric addresses (or "localhost"; an empty host is 127.0.0.1, all interfaces only when
+// 0.0.0.0 is named); nothing resolves names, so nothing blocks opening it.
 #pragma once
 
 #include <netinet/in.h>
