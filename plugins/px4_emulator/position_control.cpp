@@ -12,11 +12,6 @@ PositionControl::PositionControl(double mass, double gravity, const multibody::T
                                  const PositionGains& gains)
     : mass_(mass), gravity_(gravity), curve_(curve), gains_(gains) {}
 
-double yaw_of(const Eigen::Vector4d& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
-
 AttitudeThrustSetpoint PositionControl::step(const PositionEstimate& estimate, const Vector3d& target, double yaw,
                                              double descend_speed, double dt) {
   Vector3d v_sp = gains_.position_p.cwiseProduct(target - estimate.position);

@@ -57,7 +57,4 @@ class PositionControl {
   double integral_z_ = 0.0;
 };
 
-/// The yaw (NED, ZYX Euler) of an attitude LOCAL_NED <- BODY_FRD.
-double yaw_of(const Eigen::Vector4d& q_ned_frd);
-
 }  // namespace osprey::px4_emulator

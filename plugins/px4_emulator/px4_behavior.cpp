@@ -1,5 +1,7 @@
 #include "px4_behavior.hpp"
 
+#include "osprey/geometry/lie.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -338,7 +340,7 @@ void Px4Behavior::enter(std::uint32_t mode) {
   custom_mode_ = mode;
   if (mode == kModeLoiter || mode == kModeLand) {
     hold_position_ = estimate_.position_ned;
-    hold_yaw_ = yaw_of(estimate_.q);
+    hold_yaw_ = geometry::yaw_from_wxyz(estimate_.q);
     position_.reset();
     still_since_ = -1;
   }
@@ -421,7 +423,7 @@ std::optional<AttitudeThrustSetpoint> Px4Behavior::setpoint(const VehicleEstimat
     return std::nullopt;
   }
   AttitudeThrustSetpoint sp;
-  const double yaw = yaw_of(estimate.q);
+  const double yaw = geometry::yaw_from_wxyz(estimate.q);
   const Eigen::Quaterniond level(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()));
   sp.q = Eigen::Vector4d(level.w(), level.x(), level.y(), level.z());  // idle on the ground
   std::uint8_t mask = px4::kIgnoreBodyRollRate | px4::kIgnoreBodyPitchRate | px4::kIgnoreBodyYawRate;

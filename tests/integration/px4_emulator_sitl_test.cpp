@@ -24,6 +24,7 @@
 #include "osprey/core/graph.hpp"
 #include "osprey/core/plugin_loader.hpp"
 #include "osprey/core/runtime.hpp"
+#include "osprey/geometry/lie.hpp"
 #include "osprey/mavlink/encoder.hpp"
 #include "osprey/mavlink/parser.hpp"
 #include "osprey/mavlink/px4.hpp"
@@ -157,8 +158,7 @@ class Peer {
   }
   /// Heading of the last ATTITUDE_QUATERNION (NED, ZYX) [rad].
   double yaw() const {
-    const double w = attitude->q1, x = attitude->q2, y = attitude->q3, z = attitude->q4;
-    return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+    return geometry::yaw_from_wxyz(Eigen::Vector4d(attitude->q1, attitude->q2, attitude->q3, attitude->q4));
   }
   bool has_text(const std::string& text) const {
     for (const auto& t : texts)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../support/scripted_autopilot.hpp"
+#include "osprey/geometry/lie.hpp"
 #include "osprey/geometry/px4_frames.hpp"
 #include "osprey/mavlink/px4_link.hpp"
 
@@ -305,7 +306,7 @@ TEST(Px4Link, SetpointsInPx4FramesAndInvalidOnesNotSent) {
   const auto& m = sent[0];
   const Eigen::Vector4d q = osprey::geometry::px4::ned_frd_quaternion_from_enu_flu(sp.orientation);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(m.q[static_cast<std::size_t>(i)], q(i), 1e-6);
-  const double yaw = std::atan2(2 * (m.q[0] * m.q[3] + m.q[1] * m.q[2]), 1 - 2 * (m.q[2] * m.q[2] + m.q[3] * m.q[3]));
+  const double yaw = osprey::geometry::yaw_from_wxyz(Eigen::Vector4d(m.q[0], m.q[1], m.q[2], m.q[3]));
   EXPECT_NEAR(std::abs(yaw), M_PI / 2, 1e-6);
   EXPECT_FLOAT_EQ(m.body_roll_rate, 0.1f);
   EXPECT_FLOAT_EQ(m.body_pitch_rate, -0.2f);

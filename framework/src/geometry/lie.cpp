@@ -270,6 +270,11 @@ Matrix3 rotation_from_wxyz(double w, double x, double y, double z) {
   return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
 }
 
+double yaw_from_wxyz(const Eigen::Vector4d& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
 Eigen::Vector4d wxyz_from_rotation(const Matrix3& R) {
   Eigen::Quaterniond q(R);
   q.normalize();

@@ -111,6 +111,9 @@ inline Vector6 operator-(const Pose& g_b, const Pose& g_a) { return lift(g_b, g_
 
 /// Rotation matrix from a quaternion given as (w, x, y, z); the quaternion is normalized first.
 Matrix3 rotation_from_wxyz(double w, double x, double y, double z);
+/// The heading (z-y-x Euler yaw, rotation about the world's third axis) of a quaternion
+/// (w, x, y, z) [rad, in (-pi, pi]]: in ENU about z up, in NED about z down.
+double yaw_from_wxyz(const Eigen::Vector4d& q);
 /// Unit quaternion (w, x, y, z) with w >= 0 from a rotation matrix.
 Eigen::Vector4d wxyz_from_rotation(const Matrix3& R);
 
