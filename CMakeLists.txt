@@ -59,6 +59,10 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(urdfdom REQUIRED)
+# TinyXML, urdfdom's own XML parser: the loader checks with it that the joints make a tree before
+# urdfdom links them (framework/src/multibody/urdf_text.hpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(interfaces)

@@ -15,7 +15,7 @@ target_include_directories(osprey_framework PUBLIC
 target_link_libraries(osprey_framework
   PUBLIC osprey::interfaces
   PRIVATE osprey_compile_options yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
-          Boost::filesystem urdfdom::urdfdom_model ${CMAKE_DL_LIBS} Threads::Threads)
+          Boost::filesystem urdfdom::urdfdom_model PkgConfig::TINYXML ${CMAKE_DL_LIBS} Threads::Threads)
 # DDS transport (docs/dds.md): the Cyclone DDS C API, and the C types idlc generates from
 # interfaces/idl/osprey/*.idl in a static library of their own (generated code is built with
 # Cyclone's warning level, not the project's). Targets that include osprey/dds/ link

@@ -325,6 +325,7 @@ RobotDescription load_urdf(const std::filesystem::path& urdf_file, const std::st
     reader.fail(std::string("cannot open URDF file: ") + e.what());
   }
   detail::check_urdf_numbers(reader.text, reader.file);
+  detail::check_urdf_tree(reader.text, reader.file);
   reader.urdf = urdf::parseURDF(reader.text);
   if (!reader.urdf) {
     reader.fail(

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <map>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
+
+#include <tinyxml.h>
 
 #include "osprey/multibody/model_error.hpp"
 
@@ -101,6 +104,64 @@ void check_urdf_numbers(const std::string& text, const std::string& file) {
         throw ModelError(file + ":" + std::to_string(line_at(text, at)) + ": " + owner + "<" + std::string(tag) + " " +
                          a + "> must be finite numbers, got '" + std::string(value) + "'");
     }
+  }
+}
+
+void check_urdf_tree(const std::string& text, const std::string& file) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  if (document.Error()) return;  // urdfdom refuses it before it links any link
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (!robot) return;
+  struct Edge {
+    std::string parent, joint;
+    int line = 0;
+  };
+  std::unordered_map<std::string, Edge> parent_of;  // child link -> its joint
+  const auto where = [&file](int line, const std::string& joint) {
+    return file + (line > 0 ? ":" + std::to_string(line) : "") + ": joint '" + joint + "': ";
+  };
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    const TiXmlElement* parent = joint->FirstChildElement("parent");
+    const TiXmlElement* child = joint->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (!name || !parent_link || !child_link) continue;  // urdfdom names what is missing
+    Edge edge{parent_link, name, joint->Row()};
+    if (edge.parent == child_link)
+      throw ModelError(where(edge.line, edge.joint) + "its parent and its child are the same link '" + edge.parent +
+                       "' (the joints must make the links a tree)");
+    const auto [it, inserted] = parent_of.emplace(child_link, edge);
+    if (!inserted)
+      throw ModelError(where(edge.line, edge.joint) + "link '" + std::string(child_link) +
+                       "' is already the child of joint '" + it->second.joint +
+                       "' (a link has one parent: the joints must make the links a tree)");
+  }
+  // Every chain of parents must end at a link that is no joint's child. Each link is walked once:
+  // `state` is false for the links of the chain being walked, true for those whose chain ends.
+  std::unordered_map<std::string, bool> state;
+  std::vector<std::string> path;
+  for (const auto& entry : parent_of) {
+    path.clear();
+    std::string at = entry.first;
+    while (true) {
+      if (const auto seen = state.find(at); seen != state.end()) {
+        if (!seen->second) {
+          const Edge& edge = parent_of.at(path.back());
+          throw ModelError(where(edge.line, edge.joint) + "the joints form a loop through link '" + at +
+                           "' (the joints must make the links a tree)");
+        }
+        break;
+      }
+      const auto it = parent_of.find(at);
+      if (it == parent_of.end()) break;  // a root
+      state.emplace(at, false);
+      path.push_back(at);
+      at = it->second.parent;
+    }
+    for (const std::string& link : path) state[link] = true;
   }
 }
 
