@@ -4,9 +4,14 @@
 //              heading from the reference (the attitude the rotor allocation's thrust, along the
 //              base z axis, needs to produce F_d);
 //   body rates R_d^T R_ref omega_ref, the reference's angular velocity in the desired frame;
-//   thrust     the allocated collective along the base z axis, e_z . B_r u (what the rotor speeds
-//              produce, so saturation shows), in newtons and normalised by the vehicle's thrust
-//              curve (PX4's THR_MDL_FAC, osprey/multibody/thrust_curve.hpp).
+//   thrust     the control law's collective thrust T along the base z axis, clamped into
+//              [0, F_max], in newtons and normalised by the vehicle's thrust curve (PX4's
+//              THR_MDL_FAC, osprey/multibody/thrust_curve.hpp). Not the collective of the
+//              allocated rotor speeds: the autopilot allocates itself, and where osprey's own
+//              allocation saturates (its attitude loop asking for torques the vehicle under PX4's
+//              attitude loop does not follow), it keeps the torques and raises the collective
+//              (SITL: a take-off that did not stop climbing). Without a control law's thrust (a
+//              repeated command, the failsafe's level hover) it is e_z . B_r u of the rotor speeds.
 // While the controller repeats its last command, the setpoint repeats too; in the inertial descent
 // it is the descent's desired frame with zero rates; in the blind failsafe (no state, no IMU) it is
 // level at the last heading with zero rates.
@@ -14,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "osprey/geometry/lie.hpp"
@@ -34,8 +40,9 @@ class AttitudeSetpointOutput {
     rates_ = body_rates;
   }
 
-  /// The setpoint for the rotor speeds squared `u` at time t; `failsafe`: level at R_d's heading.
-  void fill(Time t, const Eigen::VectorXd& u, bool failsafe, msg::VehicleAttitudeSetpoint& out) const {
+  /// The setpoint at time t for the control law's collective `thrust_n` [N] (NaN: that of the
+  /// rotor speeds squared `u`); `failsafe`: level at R_d's heading.
+  void fill(Time t, const Eigen::VectorXd& u, double thrust_n, bool failsafe, msg::VehicleAttitudeSetpoint& out) const {
     out.stamp = t;
     if (failsafe) {
       const double yaw = std::atan2(R_d_(1, 0), R_d_(0, 0));
@@ -45,7 +52,7 @@ class AttitudeSetpointOutput {
       out.orientation = geometry::wxyz_from_rotation(R_d_);
       out.body_rates = rates_;
     }
-    out.thrust_n = thrust_row_.dot(u);
+    out.thrust_n = std::isfinite(thrust_n) ? std::clamp(thrust_n, 0.0, curve_.max_thrust()) : thrust_row_.dot(u);
     out.thrust = curve_.command(out.thrust_n);
   }
 

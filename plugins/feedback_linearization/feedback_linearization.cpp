@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -465,20 +466,21 @@ class FeedbackLinearization final : public osprey::Controller {
     publish(t, w, u_);
   }
 
-  void publish_allocated(osprey::Time t, const VectorXd& u) {
+  /// `thrust_n`: the control law's collective [N] for the attitude setpoint; NaN: that of u.
+  void publish_allocated(osprey::Time t, const VectorXd& u, double thrust_n = std::numeric_limits<double>::quiet_NaN()) {
     auto rotors = rotors_pool_->acquire();
     rotors->stamp = t;
     rotors->speeds_squared = u;
     rotors_.publish(std::shared_ptr<const osprey::msg::RotorCommand>(std::move(rotors)));
     if (publish_setpoint_ || attitude_setpoint_.subscriber_count() > 0) {
       auto setpoint = setpoint_pool_->acquire();
-      setpoint_->fill(t, u, in_failsafe_, *setpoint);
+      setpoint_->fill(t, u, thrust_n, in_failsafe_, *setpoint);
       attitude_setpoint_.publish(std::shared_ptr<const osprey::msg::VehicleAttitudeSetpoint>(std::move(setpoint)));
     }
   }
 
   void publish(osprey::Time t, const Eigen::Vector4d& w, const VectorXd& u) {
-    publish_allocated(t, u);
+    publish_allocated(t, u, w[0]);
     auto wrench = wrench_pool_->acquire();
     wrench->stamp = t;
     double* d = wrench->data.data();

@@ -71,6 +71,10 @@ void MissionPhases::step_mission(Time t) {
       }
       break;
     case kAbort:
+      // With an autopilot that still flies the setpoints, the hover ends in its own landing.
+      if (to_seconds(t - phase_start_) >= abort_hold_s_ && autopilot_fed() &&
+          (autopilot_landing_ || (autopilot_.armed && autopilot_.offboard)) && !autopilot_landed(t))
+        break;
       if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_ && finish_vehicle(t)) {
         stop_sent_ = true;
         context().request_stop(false,
@@ -137,6 +141,7 @@ void MissionPhases::safety_checks(Time t) {
   if (tilt_deg_ > max_tilt_deg_)
     return abort(t, "tilt " + osprey::format_significant(tilt_deg_, 3) + " deg > max_tilt_deg " +
                         osprey::format_significant(max_tilt_deg_, 3));
+  if (const std::string problem = autopilot_problem(); !problem.empty()) return abort(t, problem);
   if (to_seconds(t - last_valid_state_) > stale_s_)
     return abort(t, "no valid state for " + osprey::format_significant(to_seconds(t - last_valid_state_), 3) + " s");
   if (to_seconds(t - phase_start_) > phase_timeout_s_)
@@ -235,6 +240,7 @@ void MissionPhases::correct_or_abort(Time t, double arrived, int kind, double er
 
 void MissionPhases::wait(Time t) {
   if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
+  if (autopilot_fed() && !autopilot_engaged(t)) return;
   mission_start_ = t;
   gripper(t, false);
   home_ = osprey::ConstStateView(x_).position();
@@ -346,7 +352,8 @@ void MissionPhases::land(Time t) {
   const double arrived = since_arrival(t);
   const double err = (osprey::ConstStateView(x_).position() - land_).norm();
   tip_error_ = err;
-  if (arrived >= 0 && err < base_tol_ && speed_ < 0.2) {
+  if (autopilot_landing_ || (arrived >= 0 && err < base_tol_ && speed_ < 0.2)) {
+    if (autopilot_fed() && !autopilot_landed(t)) return;
     enter(kDone, t);
     if (stop_when_done_ && !stop_sent_ && finish_vehicle(t)) {
       stop_sent_ = true;
@@ -356,6 +363,62 @@ void MissionPhases::land(Time t) {
     return;
   }
   correct_or_abort(t, arrived, ManipulationGoal::kBase, err, "land: base", "the landing point");
+}
+
+bool MissionPhases::autopilot_engaged(Time t) {
+  if (engage_from_ < 0) engage_from_ = t;
+  const double waited = to_seconds(t - engage_from_);
+  if (have_autopilot_ && autopilot_.engage_state == msg::VehicleStatus::kEngaged) {
+    context().logger().info("the autopilot is armed in OFFBOARD after " + osprey::format_significant(waited, 3) +
+                            " s: take-off");
+    return true;
+  }
+  if (have_autopilot_ && autopilot_.connected && !engage_sent_) {
+    engage_sent_ = true;
+    context().logger().info("asking the autopilot to engage (setpoints for > 1 s, OFFBOARD, arm)");
+    publish_autopilot_command(msg::VehicleCommand::kEngage, t);
+  }
+  if (engage_sent_ && autopilot_.engage_state == msg::VehicleStatus::kFailed) {
+    abort(t, "the autopilot did not engage: command " + std::to_string(autopilot_.last_command) +
+                 (autopilot_.last_result == msg::VehicleStatus::kResultTimeout
+                      ? " timed out"
+                      : " refused with MAV_RESULT " + std::to_string(autopilot_.last_result)) +
+                 " (the px4 driver's log has PX4's reason)");
+    return false;
+  }
+  if (waited > engage_timeout_s_)
+    abort(t, std::string(!have_autopilot_ || !autopilot_.connected ? "no autopilot connected"
+                                                                   : "the autopilot is not armed in OFFBOARD") +
+                 " after " + osprey::format_significant(engage_timeout_s_, 3) + " s (engage_timeout_s)");
+  return false;
+}
+
+std::string MissionPhases::autopilot_problem() const {
+  if (!autopilot_fed() || autopilot_landing_) return {};
+  if (!have_autopilot_ || !autopilot_.connected) return "the link to the autopilot is lost";
+  if (!autopilot_.offboard) return "the autopilot left OFFBOARD (custom mode " + std::to_string(autopilot_.custom_mode) + ")";
+  if (!autopilot_.armed) return "the autopilot disarmed";
+  return {};
+}
+
+bool MissionPhases::autopilot_landed(Time t) {
+  if (!autopilot_landing_) {
+    autopilot_landing_ = true;
+    landing_from_ = t;
+    context().logger().info("handing over to the autopilot's landing (NAV_LAND)");
+    publish_autopilot_command(msg::VehicleCommand::kLand, t);
+  }
+  if (have_autopilot_ && autopilot_.connected && !autopilot_.armed) {
+    context().logger().info("the autopilot landed and disarmed " +
+                            osprey::format_significant(to_seconds(t - landing_from_), 3) + " s after NAV_LAND");
+    return true;
+  }
+  if (to_seconds(t - landing_from_) > kLandingTimeout_s) {
+    context().logger().warn("the autopilot has not disarmed " + osprey::format_significant(kLandingTimeout_s, 3) +
+                            " s after NAV_LAND: the mission ends, the autopilot keeps the vehicle");
+    return true;
+  }
+  return false;
 }
 
 }  // namespace osprey::mission

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "osprey/component.hpp"
+#include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/mission.hpp"
 #include "osprey/messages/planning.hpp"
@@ -34,8 +35,14 @@ class MissionPhases : public Component {
   virtual void publish_goal(std::shared_ptr<const msg::ManipulationGoal> goal) = 0;
   virtual void publish_gripper_command(std::shared_ptr<const msg::GripperCommand> command) = 0;
   virtual void publish_vehicle_command(std::shared_ptr<const msg::MissionCommand> command) = 0;
+  /// A command to the autopilot's driver (msg::VehicleCommand kEngage, kLand).
+  virtual void publish_autopilot_command(int command, Time t) = 0;
   /// The deployment feeds input `link` with the vehicle's heartbeats.
   virtual bool link_fed() const = 0;
+  /// Input `autopilot` is connected to an autopilot driver's status (px4): the mission engages
+  /// the autopilot (OFFBOARD, arm) before the take-off, watches that it stays engaged, and lands
+  /// with the autopilot's own landing.
+  virtual bool autopilot_fed() const = 0;
   /// Input `vehicle` is connected to the vehicle's failsafe status.
   virtual bool vehicle_fed() const = 0;
 
@@ -67,6 +74,14 @@ class MissionPhases : public Component {
   void correct_or_abort(Time t, double arrived, int kind, double error, const std::string& what,
                         const std::string& where);
   void wait(Time t);
+  /// With an autopilot: asks it to engage and true once it is armed in OFFBOARD; aborts when it
+  /// refuses or does not answer within engage_timeout_s.
+  bool autopilot_engaged(Time t);
+  /// With an autopilot, in flight: the reason it no longer follows the setpoints, empty if it does.
+  std::string autopilot_problem() const;
+  /// Hands the vehicle to the autopilot's landing (NAV_LAND) once; true when it has disarmed on the
+  /// ground.
+  bool autopilot_landed(Time t);
   void take_off(Time t);
   void start_approach(Time t);
   /// A tip goal to the object's current grasp point, planned to arrive in `duration` seconds.
@@ -94,6 +109,14 @@ class MissionPhases : public Component {
   std::uint64_t object_received_ = 0;
   Time last_object_ = -1;  ///< when the last object estimate arrived (-1: none yet)
   bool stop_when_done_ = true;
+  double engage_timeout_s_ = 20.0;
+  msg::VehicleStatus autopilot_;    ///< the driver's last status (when autopilot_fed())
+  bool have_autopilot_ = false;
+  bool engage_sent_ = false;        ///< kEngage sent (once: the driver retries its commands itself)
+  Time engage_from_ = -1;           ///< when the mission started waiting for the engagement
+  bool autopilot_landing_ = false;  ///< kLand sent: the autopilot lands, setpoints are ignored
+  Time landing_from_ = -1;
+  static constexpr double kLandingTimeout_s = 30.0;
 
   int phase_ = kWait, aborted_in_ = kWait;
   Time now_ = 0, phase_start_ = 0, mission_start_ = -1, approach_start_ = 0, arrival_time_ = 0;

@@ -13,6 +13,7 @@
 #include "mission_phases.hpp"
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
 #include "osprey/messages/mission.hpp"
@@ -123,6 +124,10 @@ class PickAndPlace final : public MissionPhases {
         ParamSpec::real("abort_hold_s", 2.0)
             .range(0.0, 60)
             .describe("hover this long after an abort, then end the run [s]"),
+        ParamSpec::real("engage_timeout_s", 20.0)
+            .range(0.1, 600)
+            .describe("with an autopilot (input `autopilot`): abort when it is not armed in OFFBOARD this long after "
+                      "the mission asked it to engage [s]"),
         ParamSpec::boolean("stop_when_done", true).describe("end the run when the mission finishes or aborts"),
         ParamSpec::real("link_timeout_s", 1.0)
             .range(1e-3, 60)
@@ -183,6 +188,7 @@ class PickAndPlace final : public MissionPhases {
     object_timeout_s_ = p.get_double("object_timeout_s");
     abort_hold_s_ = p.get_double("abort_hold_s");
     stop_when_done_ = p.get_bool("stop_when_done");
+    engage_timeout_s_ = p.get_double("engage_timeout_s");
     link_timeout_ = osprey::from_seconds(p.get_double("link_timeout_s"));
   }
 
@@ -252,6 +258,10 @@ class PickAndPlace final : public MissionPhases {
     while (auto c = command_in_.take())
       if (c->command == osprey::msg::MissionCommand::kResume) resume_requested_ = true;
     while (link_in_.take()) last_link_ = t;
+    if (auto a = autopilot_in_.latest()) {
+      autopilot_ = *a;
+      have_autopilot_ = true;
+    }
   }
 
   void publish_status(Time t) {
@@ -275,7 +285,14 @@ class PickAndPlace final : public MissionPhases {
   void publish_vehicle_command(std::shared_ptr<const osprey::msg::MissionCommand> command) override {
     vehicle_command_.publish(std::move(command));
   }
+  void publish_autopilot_command(int command, Time t) override {
+    auto c = std::make_shared<osprey::msg::VehicleCommand>();
+    c->stamp = t;
+    c->command = command;
+    autopilot_command_.publish(std::move(c));
+  }
   bool link_fed() const override { return link_in_.connected(); }
+  bool autopilot_fed() const override { return autopilot_in_.connected(); }
   bool vehicle_fed() const override { return vehicle_in_.connected(); }
 
   osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated vehicle and arm state",
@@ -295,7 +312,13 @@ class PickAndPlace final : public MissionPhases {
       *this, "link",
       "the vehicle's heartbeats (fed by the deployed process, deploy.failsafe.link_inputs): none for link_timeout_s "
       "pauses the mission until the link is back and a resume command arrives"};
+  osprey::InputPort<osprey::msg::VehicleStatus> autopilot_in_{
+      *this, "autopilot",
+      "an autopilot driver's status (px4): the mission engages it before the take-off, aborts when it stops "
+      "following the setpoints, and lands with the autopilot's landing"};
   osprey::OutputPort<ManipulationGoal> goal_{*this, "goal", "goals for the planner"};
+  osprey::OutputPort<osprey::msg::VehicleCommand> autopilot_command_{
+      *this, "autopilot_command", "to the autopilot driver: engage (OFFBOARD, arm) before the take-off, land at the end"};
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command", "open / close"};
   osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status", "phase and live checks, every step"};
   osprey::OutputPort<osprey::msg::MissionCommand> vehicle_command_{

@@ -22,6 +22,7 @@
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/multibody/model.hpp"
+#include "osprey/format.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/multibody/thrust_curve.hpp"
 #include "osprey/plugin.hpp"
@@ -94,6 +95,9 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
         ParamSpec::real("attitude_target_rate", 10.0)
             .range(0, 1000)
             .describe("default ATTITUDE_TARGET (the setpoint followed) rate [Hz]; 0: off"),
+        ParamSpec::boolean("stop_when_landed", false)
+            .describe("end the run 3 s after the vehicle, having flown, is on the ground and disarmed (a SITL flight's "
+                      "vehicle process ends with the flight)"),
         ParamSpec::integer("battery_cells", 4).range(1, 10).describe("cells in series"),
         ParamSpec::real("battery_capacity", 5000.0).range(1, 1e6).describe("[mAh]"),
         ParamSpec::real("battery_hover_current", 15.0)
@@ -167,6 +171,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     const emu::PositionControl position(model_->total_mass(), g, control_->thrust_curve());
     behavior_.emplace(c, position, static_cast<emu::FrameSink&>(*this));
     dt_ = 1.0 / context().rate_hz();
+    stop_when_landed_ = p.get_bool("stop_when_landed");
     command_.speeds_squared = Eigen::VectorXd::Zero(model_->num_rotors());
   }
 
@@ -212,6 +217,21 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
       command_.speeds_squared.setZero();  // disarmed: motors stopped (the plant clamps to min_speed)
     }
     was_armed_ = behavior_->armed();
+    if (behavior_->landed_state() == osprey::mavlink::px4::LandedState::InAir) has_flown_ = true;
+    // The run ends a few seconds after the landing: the companion hears the disarmed HEARTBEAT
+    // (1 Hz) before the simulated vehicle, its motion capture with it, goes away.
+    const bool landed = has_flown_ && !was_armed_ && behavior_->landed_state() == osprey::mavlink::px4::LandedState::OnGround;
+    if (!landed) landed_at_ = -1;
+    if (stop_when_landed_ && landed && !stop_requested_) {
+      if (landed_at_ < 0) {
+        landed_at_ = t;
+        log().info("the vehicle flew, landed and disarmed: the run ends in " +
+                   osprey::format_significant(kStopLinger_s, 2) + " s (stop_when_landed)");
+      } else if (osprey::to_seconds(t - landed_at_) >= kStopLinger_s) {
+        stop_requested_ = true;
+        context().request_stop(true, "px4_emulator: the vehicle landed and disarmed after its flight");
+      }
+    }
     command_.stamp = t;
     rotor_command_.publish(command_);
   }
@@ -316,6 +336,9 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   bool have_imu_ = false;
   bool estimate_ready_ = false;  // the plant's first state arrived
   bool was_armed_ = false;
+  bool stop_when_landed_ = false, has_flown_ = false, stop_requested_ = false;
+  Time landed_at_ = -1;
+  static constexpr double kStopLinger_s = 3.0;
   double dt_ = 0.002;
   Time boot_ = 0;
   bool booted_ = false;
