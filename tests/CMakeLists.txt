@@ -97,6 +97,7 @@ target_compile_definitions(osprey_dds_mission_tests PRIVATE OSPREY_SOURCE_DIR="$
                            $<$<BOOL:${OSPREY_SANITIZE}>:OSPREY_SANITIZE_BUILD>)
 target_include_directories(osprey_dds_mission_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/include ${PROJECT_SOURCE_DIR}/interfaces/include)
 add_dependencies(osprey_dds_mission_tests osprey osprey_link_emulator osprey_plugin_link_failsafe osprey_plugin_nmpc osprey_plugin_pick_and_place
+                 osprey_plugin_px4 osprey_plugin_px4_emulator osprey_plugin_feedback_linearization osprey_plugin_mocap_ekf osprey_plugin_joint_pid
                  osprey_plugin_sim_mujoco)
 gtest_discover_tests(osprey_dds_mission_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120 DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")

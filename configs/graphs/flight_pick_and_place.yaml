@@ -22,7 +22,6 @@ nodes:
       # PX4 SITL's offboard link by default: the autopilot sends to this port, the driver answers.
       url: ${OSPREY_PX4_URL:-udp://127.0.0.1:14540}
       engage: command           # the mission engages the autopilot once its inputs are there
-      heartbeat_timeout: 1.0
       rates: {HIGHRES_IMU: 250, ATTITUDE_QUATERNION: 50, LOCAL_POSITION_NED: 30}
       # Attitude only, no body-rate feed-forward: the receding-horizon NMPC starts every plan at the
       # measured state, so the reference's rate is the vehicle's own; fed forward to PX4's rate loop

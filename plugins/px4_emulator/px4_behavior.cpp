@@ -359,6 +359,7 @@ void Px4Behavior::statustext(px4::Severity severity, std::string_view text, std:
   for (std::size_t i = 0; i < more.size() && text.size() + i < m.text.size(); ++i) m.text[text.size() + i] = more[i];
   m.id = 0;  // one chunk
   send(m);
+  sink_.statustext_sent(severity, m.text_view());
 }
 
 // ---- the control step -----------------------------------------------------------------------------

@@ -33,6 +33,9 @@ namespace osprey::px4_emulator {
 class FrameSink {
  public:
   virtual void send(std::span<const std::uint8_t> frame) = 0;
+  /// Every STATUSTEXT the autopilot sends (mode changes, refusals, failsafes), as text: the
+  /// emulator's log shows what a PX4 console would.
+  virtual void statustext_sent(mavlink::px4::Severity /*severity*/, std::string_view /*text*/) {}
 
  protected:
   ~FrameSink() = default;

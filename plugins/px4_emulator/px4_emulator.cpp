@@ -263,6 +263,14 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   void send(std::span<const std::uint8_t> frame) override {
     if (transport_) transport_->write(frame);
   }
+  /// The autopilot's messages in the log (an event each, not per step: the logger is asynchronous).
+  void statustext_sent(osprey::mavlink::px4::Severity severity, std::string_view text) override {
+    const std::string line = "STATUSTEXT: " + std::string(text);
+    if (severity <= osprey::mavlink::px4::Severity::Warning)
+      log().warn(line);
+    else
+      log().info(line);
+  }
 
   /// The plant's truth as PX4's estimate, and its IMU as PX4's sensors (FLU/ENU -> FRD/NED).
   void read_plant() {

@@ -1,0 +1,121 @@
+// Software in the loop (issue 14): the flight graph against the simulated vehicle, two `osprey
+// run --process` children in real time on loopback (configs/graphs/sitl_pick_and_place.yaml). The
+// flight process's px4 driver talks MAVLink over UDP to the vehicle process's PX4 emulator, which
+// flies the MuJoCo plant with its own attitude loop on the flight's SET_ATTITUDE_TARGET; motion
+// capture, joints and gripper cross over DDS. The pick-and-place succeeds from the ground (engage,
+// take off, grasp, place, PX4's landing); a flight process killed mid-flight leaves the vehicle
+// holding in PX4's offboard-loss failsafe. About 25 s and 15 s real time.
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../dds/dds_test_support.hpp"
+#include "../dds/deployed_mission.hpp"
+
+namespace osprey::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr std::uint32_t kDomainSitl = 128;  // beside tests/dds/dds_test_support.hpp's domains
+const std::string kSitlGraph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sitl_pick_and_place.yaml";
+
+/// A UDP port of 127.0.0.1 that is free now (bound to port 0, then released).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t n = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) {
+    if (fd >= 0) ::close(fd);
+    return -1;
+  }
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+/// The deployment's environment: its own DDS vehicle id and the two MAVLink ports.
+std::vector<std::string> sitl_env(const std::string& name) {
+  const int driver = free_udp_port(), emulator = free_udp_port();
+  std::vector<std::string> env = deploy_env(kDomainSitl, unique_vehicle(name));
+  env.push_back("OSPREY_PX4_URL=udp://127.0.0.1:" + std::to_string(driver));
+  env.push_back("OSPREY_PX4_EMULATOR_URL=udp://127.0.0.1:" + std::to_string(emulator) +
+                "?remote=127.0.0.1:" + std::to_string(driver));
+  return env;
+}
+
+TEST(SitlPickAndPlace, TheFlightGraphPicksAndPlacesThroughTheAutopilotEmulator) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  const auto env = sitl_env("sitl");
+  DeployedProcess vehicle("vehicle", env, {}, {}, kSitlGraph);
+  DeployedProcess flight("flight", env, {}, {}, kSitlGraph);
+  ASSERT_EQ(flight.wait(90s), 0) << flight.log() << vehicle.log();
+  ASSERT_EQ(vehicle.wait(30s), 0) << vehicle.log();
+  const auto f = flight.summary(), v = vehicle.summary();
+  EXPECT_EQ(f["success"], true) << f.dump(2);
+  EXPECT_EQ(f["stop_reason"], "mission: mission complete");
+  EXPECT_EQ(f["grasped"], true);
+  EXPECT_EQ(f["placed"], true);
+  EXPECT_LT(f["tip_error_at_grasp_m"].get<double>(), 0.015);  // the mission's grasp tolerance
+  EXPECT_LT(f["placement_error_m"].get<double>(), 0.05);
+  EXPECT_LT(f["max_tilt_deg"].get<double>(), 30.0);
+  EXPECT_EQ(f["autopilot_link_losses"], 0);
+  EXPECT_LT(std::abs(f["autopilot_clock_offset_s"].get<double>()), 0.05) << "one machine, one clock";
+  // The engagement and the landing went through PX4's offboard state machine, in this order.
+  const std::string log = flight.log();
+  const std::size_t engaged = log.find("offboard: engaged (armed, OFFBOARD)");
+  const std::size_t take_off = log.find("phase wait -> take_off");
+  const std::size_t landing = log.find("handing over to the autopilot's landing (NAV_LAND)");
+  const std::size_t landed = log.find("the autopilot landed and disarmed");
+  ASSERT_NE(engaged, std::string::npos) << log;
+  ASSERT_NE(landed, std::string::npos) << log;
+  EXPECT_LT(engaged, take_off);
+  EXPECT_LT(take_off, landing);
+  EXPECT_LT(landing, landed);
+  // The vehicle: landed and disarmed by PX4's land detector, no failsafe, the object on the pad.
+  EXPECT_EQ(v["stop_reason"], "autopilot: px4_emulator: the vehicle landed and disarmed after its flight") << v.dump(2);
+  EXPECT_EQ(v["armed"], false);
+  EXPECT_EQ(v["landed_state"], "ON_GROUND");
+  EXPECT_EQ(v["failsafes"], 0);
+  EXPECT_EQ(v["object_held"], false);
+  EXPECT_LT(v["object_distance_to_place"].get<double>(), 0.05);
+  EXPECT_NE(vehicle.log().find("STATUSTEXT: Landing detected"), std::string::npos) << vehicle.log();
+}
+
+TEST(SitlPickAndPlace, TheVehicleHoldsWhenTheFlightProcessIsKilled) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  const auto env = sitl_env("sitl_kill");
+  DeployedProcess vehicle("vehicle", env, {}, {}, kSitlGraph);
+  DeployedProcess flight("flight", env, {}, {}, kSitlGraph);
+  // In the air at the cruise height, on its way to the object: the companion dies (no shutdown).
+  ASSERT_TRUE(flight.wait_for_log("phase take_off -> approach", 60s)) << flight.log() << vehicle.log();
+  flight.child->kill_hard();
+  // PX4 leaves OFFBOARD after COM_OF_LOSS_T (1 s) without setpoints and holds (AUTO.LOITER).
+  ASSERT_TRUE(vehicle.wait_for_log("STATUSTEXT: Failsafe: offboard signal lost, holding", 10s)) << vehicle.log();
+  std::this_thread::sleep_for(3s);  // the hold itself: it must not drift off or come down
+  vehicle.child->signal(SIGINT);
+  EXPECT_EQ(vehicle.wait(20s), 128 + SIGINT) << vehicle.log();
+  const auto v = vehicle.summary();
+  EXPECT_EQ(v["final_mode"], "AUTO.LOITER") << v.dump(2);
+  EXPECT_EQ(v["armed"], true);
+  EXPECT_EQ(v["landed_state"], "IN_AIR");
+  EXPECT_EQ(v["failsafes"], 1);
+  const auto& p = v["final_position"];
+  ASSERT_TRUE(p.is_array() && p.size() == 3) << v.dump(2);
+  // Where the take-off ended: over the start (-1.5, 0) at the cruise height of 1 m.
+  EXPECT_NEAR(p[2].get<double>(), 1.0, 0.3) << v.dump(2);
+  EXPECT_LT(std::hypot(p[0].get<double>() + 1.5, p[1].get<double>()), 0.5) << v.dump(2);
+  // The vehicle's process noticed the companion go (its DDS link) and kept flying.
+  EXPECT_EQ(v["link"]["flight"]["state"], "lost") << v.dump(2);
+}
+
+}  // namespace
+}  // namespace osprey::test
