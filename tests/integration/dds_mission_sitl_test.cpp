@@ -4,7 +4,8 @@
 // flies the MuJoCo plant with its own attitude loop on the flight's SET_ATTITUDE_TARGET; motion
 // capture, joints and gripper cross over DDS. The pick-and-place succeeds from the ground (engage,
 // take off, grasp, place, PX4's landing); a flight process killed mid-flight leaves the vehicle
-// holding in PX4's offboard-loss failsafe. About 25 s and 15 s real time.
+// holding in PX4's offboard-loss failsafe; a refused arm aborts on the ground with PX4's reason.
+// About 25 s, 15 s and 6 s real time.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -115,6 +116,30 @@ TEST(SitlPickAndPlace, TheVehicleHoldsWhenTheFlightProcessIsKilled) {
   EXPECT_LT(std::hypot(p[0].get<double>() + 1.5, p[1].get<double>()), 0.5) << v.dump(2);
   // The vehicle's process noticed the companion go (its DDS link) and kept flying.
   EXPECT_EQ(v["link"]["flight"]["state"], "lost") << v.dump(2);
+}
+
+// PX4 refuses to arm (the emulator's refuse_arm: a pre-arm check failing): the mission never takes
+// off, and says why, with PX4's result code; the driver's log has PX4's own words.
+TEST(SitlPickAndPlace, ARefusedArmAbortsTheMissionOnTheGroundWithPx4sReason) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  const auto env = sitl_env("sitl_refused");
+  const std::vector<std::string> refuse = {"--set", "autopilot.refuse_arm=\"Preflight Fail: Accel uncalibrated\""};
+  DeployedProcess vehicle("vehicle", env, refuse, {}, kSitlGraph);
+  DeployedProcess flight("flight", env, refuse, {}, kSitlGraph);
+  EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
+  vehicle.child->signal(SIGINT);
+  EXPECT_EQ(vehicle.wait(20s), 128 + SIGINT) << vehicle.log();
+  const auto f = flight.summary(), v = vehicle.summary();
+  EXPECT_EQ(f["success"], false) << f.dump(2);
+  EXPECT_EQ(f["aborted_in"], "wait") << f.dump(2);
+  EXPECT_NE(f["abort_reason"].get<std::string>().find("command 400 refused with MAV_RESULT 2"), std::string::npos)
+      << f.dump(2);
+  EXPECT_NE(flight.log().find("Arming denied: Preflight Fail: Accel uncalibrated"), std::string::npos) << flight.log();
+  EXPECT_EQ(flight.log().find("phase wait -> take_off"), std::string::npos) << flight.log();
+  EXPECT_EQ(v["armed"], false) << v.dump(2);
+  EXPECT_EQ(v["landed_state"], "ON_GROUND");
+  ASSERT_TRUE(v["final_position"].is_array()) << v.dump(2);
+  EXPECT_LT(v["final_position"][2].get<double>(), 0.2) << "it never left the ground";
 }
 
 }  // namespace

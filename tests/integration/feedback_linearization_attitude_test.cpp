@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "osprey/geometry/lie.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/attitude_setpoint.hpp"
+#include "osprey/messages/vector.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/multibody/flat_state.hpp"
 #include "osprey/multibody/loader.hpp"
@@ -244,6 +246,32 @@ TEST(FeedbackLinearizationAttitude, HoldRepeatsAndFailsafeIsLevelAtTheHeading) {
   EXPECT_LT((sp.orientation - Eigen::Vector4d(std::cos(yaw / 2), 0, 0, std::sin(yaw / 2))).norm(), 1e-6);
   EXPECT_EQ(sp.body_rates, Vector3d::Zero());
   EXPECT_NEAR(sp.thrust_n, 0.9 * weight, 1e-6 * weight);
+}
+
+// Far off its attitude and spinning, the vehicle makes osprey's own attitude loop ask for torques
+// the rotors cannot give: the prioritized allocation keeps the torques and its collective leaves
+// the control law's. PX4 allocates itself, so the setpoint carries the law's thrust (in SITL the
+// allocation's collective held a take-off at full thrust until it was 50 m up).
+TEST(FeedbackLinearizationAttitude, ASaturatedAllocationDoesNotRaiseTheSetpointsThrust) {
+  Loop loop("", true);
+  auto& wrench = loop.node.reader<msg::Vector>("wrench", 1);
+  loop.x.g.p = Vector3d(0, 0, 1);
+  loop.x.g.R = Eigen::AngleAxisd(0.8, Vector3d::UnitX()).toRotationMatrix();
+  loop.x.v.head<3>() = Vector3d(8.0, 0.0, 0.0);  // omega, body axes
+  msg::MultibodyState s;
+  s.stamp = 0;
+  s.x = loop.flat();
+  s.valid = true;
+  loop.state.publish(s);
+  loop.node.step(0);
+  const auto sp = loop.setpoint->take();
+  const auto w = wrench.take();
+  ASSERT_TRUE(sp && w);
+  const double law = w->data[5], allocated = w->data[11];
+  ASSERT_GT(std::abs(allocated - law), 0.5) << "the allocation is not saturated: the case tests nothing";
+  const mb::ThrustCurve curve = mb::ThrustCurve::collective(loop.model);
+  EXPECT_NEAR(sp->thrust_n, std::clamp(law, 0.0, curve.max_thrust()), 1e-9);
+  EXPECT_NEAR(sp->thrust, curve.command(sp->thrust_n), 1e-12);
 }
 
 }  // namespace
