@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "guarded_sertype.hpp"
 #include "osprey/dds/error.hpp"
 
 namespace osprey::dds {
@@ -129,6 +130,15 @@ struct ListenerGuard {
   }
 };
 
+/// `qos` restricted to XCDR1, the data representation osprey writes and reads (guarded_sertype.hpp):
+/// a reader does not match a writer that offers XCDR2 only, and a writer writes XCDR1.
+Qos xcdr1_only(const Qos& qos) {
+  Qos q = qos;
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(q.get(), 1, &xcdr1);
+  return q;
+}
+
 template <class Poll>
 bool poll_until(std::chrono::nanoseconds timeout, Poll&& done) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -159,9 +169,9 @@ const std::string& Participant::config_xml() const { return handle_->parent->con
 Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& type, const std::string& name,
              const Qos& qos)
     : name_(name) {
-  const dds_entity_t t = check(dds_create_topic(participant.handle(), &type, name.c_str(), qos.get(), nullptr),
-                               "dds_create_topic('" + name + "', " + type.m_typename + ")");
-  handle_ = make_child(t, participant.handle_);
+  const detail::GuardedTopic t = detail::create_guarded_topic(participant.handle(), type, name, qos.get());
+  handle_ = make_child(t.topic, participant.handle_);
+  sertype_ = t.sertype;
 }
 
 dds_entity_t Topic::handle() const { return handle_->entity; }
@@ -176,7 +186,8 @@ Writer::Writer(const Participant& participant, const Topic& topic, const Qos& qo
     guard.listener = dds_create_listener(state.get());
     dds_lset_offered_incompatible_qos(guard.listener, on_offered_incompatible);
   }
-  const dds_entity_t w = check(dds_create_writer(participant.handle(), topic.handle(), qos.get(), guard.listener),
+  const dds_entity_t w =
+      check(dds_create_writer(participant.handle(), topic.handle(), xcdr1_only(qos).get(), guard.listener),
                                "dds_create_writer('" + topic.name() + "')");
   handle_ = make_child(w, topic.handle_);
   handle_->listener = std::move(state);
@@ -214,7 +225,8 @@ Reader::Reader(const Participant& participant, const Topic& topic, const Qos& qo
     if (incompatible) dds_lset_requested_incompatible_qos(guard.listener, on_requested_incompatible);
     if (data) dds_lset_data_available(guard.listener, on_data_available);
   }
-  const dds_entity_t r = check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), guard.listener),
+  const dds_entity_t r =
+      check(dds_create_reader(participant.handle(), topic.handle(), xcdr1_only(qos).get(), guard.listener),
                                "dds_create_reader('" + topic.name() + "')");
   handle_ = make_child(r, topic.handle_);
   handle_->listener = std::move(state);

@@ -2,6 +2,10 @@
 // and the QoS object. Every entity deletes itself when its owner goes away, children before their
 // parents (a child keeps its parent alive). Every failing call throws DdsError (error.hpp).
 //
+// Every Topic has osprey's sertype (guarded_sertype.hpp in src/dds/, docs/dds.md): a received
+// sample that is not XCDR1 or whose length does not fit the type is refused before Cyclone
+// deserializes it, and counted (refused_samples). Readers and writers use XCDR1 only.
+//
 // A Participant always joins a domain that osprey created with an explicit network config
 // (network_config.hpp, default loopback only); it never lets Cyclone create a domain implicitly
 // from its defaults or CYCLONEDDS_URI.
@@ -80,13 +84,28 @@ class Topic {
         const Qos& qos = Qos());
   dds_entity_t handle() const;
   const std::string& name() const { return name_; }
+  /// osprey's sertype of the topic: its serdata ops are the checked receive path (tests, fuzzing).
+  const ddsi_sertype* sertype() const { return sertype_; }
 
  private:
   friend class Writer;
   friend class Reader;
   std::shared_ptr<detail::Handle> handle_;
   std::string name_;
+  const ddsi_sertype* sertype_ = nullptr;
 };
+
+/// Received samples of one DDS type that osprey's sertype refused before Cyclone read them.
+struct RefusedSamples {
+  std::uint64_t count = 0;
+  std::string last_reason;  ///< why the last one was refused (empty if none was)
+};
+/// Refusals of DDS type `dds_type_name` (e.g. "osprey::msg::Imu") in this process, over every
+/// domain, topic and reader of the type (Cyclone deserializes a sample once per type, before any
+/// reader sees it).
+RefusedSamples refused_samples(const std::string& dds_type_name);
+/// Refusals of every type in this process.
+std::uint64_t refused_samples_total();
 
 class Writer {
  public:
