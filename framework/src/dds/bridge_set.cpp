@@ -97,6 +97,9 @@ Value BridgeSet::report() const {
     Value e = Value::make_map();
     e.set("received", Value::from_int(static_cast<std::int64_t>(in->received.load())));
     e.set("rejected", Value::from_int(static_cast<std::int64_t>(in->reader->rejected())));
+    // Refused before Cyclone read them (guarded_sertype.hpp): per type, over the process.
+    const std::string dds_type = dds_type_name(in->reader->codec().type_name());
+    e.set("refused", Value::from_int(static_cast<std::int64_t>(refused_samples(dds_type).count)));
     r.set(in->reader->topic().name(), std::move(e));
   }
   return r;
