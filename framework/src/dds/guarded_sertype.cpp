@@ -39,7 +39,7 @@ constexpr std::uint32_t kMaxPadding = 3;
 struct Guard {
   std::string type_name;
   std::uint32_t min_payload = 0;    ///< XCDR1 bytes after the header of the smallest sample
-  std::uint32_t max_payload = 0;    ///< of the largest (0: no bound, the type has sequences or strings)
+  std::uint32_t max_payload = 0;    ///< of the largest (0: no bound, the type is not of fixed size)
   std::atomic<std::uint64_t> refused{0};
   std::mutex mutex;                 // last_reason
   std::string last_reason;
@@ -235,8 +235,8 @@ ddsi_sertype_default* cyclone_template(const dds_topic_descriptor_t& desc, const
   return st;
 }
 
-/// The XCDR1 size of a sample of `type` whose bytes are all zero (empty sequences and strings):
-/// no valid XCDR1 sample of the type is shorter.
+/// The XCDR1 size of a sample of the fixed-size `type` whose bytes are all zero: that of every
+/// sample of it.
 std::uint32_t smallest_xcdr1_payload(const ddsi_sertype_default& type) {
   std::vector<std::max_align_t> zero(type.type.size / sizeof(std::max_align_t) + 1);
   dds_ostream_t os;
@@ -253,9 +253,13 @@ Guard* guard_for(const ddsi_sertype_default& type) {
   if (g == nullptr) {
     g = new Guard;
     g->type_name = type.c.type_name;
-    g->min_payload = smallest_xcdr1_payload(type);
-    // A fixed-size type is as long as its zero sample (and its padding).
-    if (type.c.fixed_size && g->min_payload > 0) g->max_payload = g->min_payload + kMaxPadding;
+    // A fixed-size type is as long as its zero sample (and its padding). A type with sequences or
+    // strings is left to Cyclone's XCDR1 checks, which are right (a zero sample of it, with null
+    // buffers, is not one Cyclone's serializer takes).
+    if (type.c.fixed_size) {
+      g->min_payload = smallest_xcdr1_payload(type);
+      if (g->min_payload > 0) g->max_payload = g->min_payload + kMaxPadding;
+    }
   }
   return g;
 }
