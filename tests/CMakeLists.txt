@@ -56,6 +56,7 @@ list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/(vision|led_markers)
 list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/dds_mission_[^/]*_test\\.cpp$")
 # The PX4 emulator's software-in-the-loop runs in real time: its own executable, run serially.
 list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/px4_emulator_[^/]*_test\\.cpp$")
+list(FILTER OSPREY_INTEGRATION_TEST_SOURCES EXCLUDE REGEX "/px4_driver_emulator_test\\.cpp$")
 add_executable(osprey_integration_tests ${OSPREY_INTEGRATION_TEST_SOURCES})
 target_link_libraries(osprey_integration_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
                       nlohmann_json::nlohmann_json)
@@ -76,12 +77,14 @@ add_executable(osprey_link_emulator ${CMAKE_CURRENT_SOURCE_DIR}/tools/link_emula
 target_link_libraries(osprey_link_emulator PRIVATE osprey_compile_options)
 
 # The PX4 emulator (plugins/px4_emulator) behind the MuJoCo plant in real time, against a scripted
-# MAVLink peer over UDP on 127.0.0.1 (issue 14); serial, so that the real-time graph gets the CPUs.
-add_executable(osprey_px4_emulator_tests ${CMAKE_CURRENT_SOURCE_DIR}/integration/px4_emulator_sitl_test.cpp)
+# MAVLink peer over UDP on 127.0.0.1, and against the px4 driver (issue 14); serial, so that the
+# real-time graph gets the CPUs.
+add_executable(osprey_px4_emulator_tests ${CMAKE_CURRENT_SOURCE_DIR}/integration/px4_emulator_sitl_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/integration/px4_driver_emulator_test.cpp)
 target_link_libraries(osprey_px4_emulator_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
 target_compile_definitions(osprey_px4_emulator_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(osprey_px4_emulator_tests osprey_plugin_px4_emulator osprey_plugin_sim_mujoco)
+add_dependencies(osprey_px4_emulator_tests osprey_plugin_px4_emulator osprey_plugin_sim_mujoco osprey_plugin_px4)
 gtest_discover_tests(osprey_px4_emulator_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 120
                      DISCOVERY_TIMEOUT 60)
 

@@ -566,7 +566,7 @@ void Px4Behavior::emit(Stream s, std::int64_t now) {
     }
     case Stream::HighresImu: {
       mav::HighresImu m;
-      m.time_usec = time_usec(now);
+      m.time_usec = time_usec(e.imu_time_ns >= 0 ? std::min(e.imu_time_ns, now) : now);
       m.xacc = static_cast<float>(e.accel_frd.x());
       m.yacc = static_cast<float>(e.accel_frd.y());
       m.zacc = static_cast<float>(e.accel_frd.z());

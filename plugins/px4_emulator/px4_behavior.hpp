@@ -94,6 +94,9 @@ struct VehicleEstimate {
   Eigen::Vector3d velocity_frd = Eigen::Vector3d::Zero();        ///< body velocity (ODOMETRY)
   Eigen::Vector3d accel_frd = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< specific force (HIGHRES_IMU)
   Eigen::Vector3d gyro_frd = Eigen::Vector3d::Zero();            ///< measured rates (HIGHRES_IMU)
+  /// When the IMU sample was taken, on the boot clock [ns] (HIGHRES_IMU.time_usec, as PX4 stamps
+  /// the sample, not the send); -1: unknown, the send time.
+  std::int64_t imu_time_ns = -1;
 };
 
 /// What the emulator counted (the plugin reports them).

@@ -113,6 +113,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
         {"landed_state", "MAV_LANDED_STATE name at the end"},
         {"writes_dropped", "frames the transport could not send"},
         {"serial_device", "url pty: the pseudo-terminal the driver opens as its serial port"},
+        {"boot_time_s", "the executor's time at which the boot clock started (time_boot_ms 0, TIMESYNC tc1 0) [s]"},
     };
     return d;
   }
@@ -199,6 +200,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     }
     receive();
     const std::int64_t now = t - boot_;
+    if (have_imu_) estimate_.imu_time_ns = std::max<std::int64_t>(0, imu_stamp_ - boot_);  // the sample's time
     behavior_->update(now, estimate_, dt_);
     const auto sp = behavior_->setpoint(estimate_, dt_);
     if (sp) {
@@ -232,6 +234,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     c.report("armed", osprey::Value::from_bool(behavior_->armed()));
     c.report("landed_state",
              osprey::Value::from_string(px4::landed_state_name(static_cast<std::uint8_t>(behavior_->landed_state()))));
+    if (booted_) c.report("boot_time_s", osprey::Value::from_double(osprey::to_seconds(boot_)));
     if (!serial_device_.empty()) c.report("serial_device", osprey::Value::from_string(serial_device_));
     if (transport_)
       c.report("writes_dropped",
@@ -266,6 +269,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     }
     if (const auto imu = imu_.latest()) {
       have_imu_ = true;
+      imu_stamp_ = imu->stamp;
       estimate_.gyro_frd = frames::frd_from_flu(imu->angular_velocity);
       estimate_.accel_frd = frames::frd_from_flu(imu->linear_acceleration);
     }
@@ -314,6 +318,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   std::array<std::uint8_t, 2048> rx_{};
   emu::VehicleEstimate estimate_;
   bool have_imu_ = false;
+  Time imu_stamp_ = 0;  // the plant's IMU sample time (executor clock)
   bool estimate_ready_ = false;  // the plant's first state arrived
   bool was_armed_ = false;
   double dt_ = 0.002;

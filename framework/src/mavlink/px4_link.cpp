@@ -1,7 +1,11 @@
 #include "osprey/mavlink/px4_link.hpp"
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 
 #include "osprey/geometry/px4_frames.hpp"
@@ -28,6 +32,18 @@ LinkEvent event(LinkEvent::Kind kind, const CommandOutcome* command = nullptr, i
   e.text = text;
   e.severity = severity;
   return e;
+}
+
+/// How long the datagram just read from `fd` waited in the socket before it was read [ns]: the
+/// kernel's receive stamp (SIOCGSTAMPNS, CLOCK_REALTIME; the first call turns stamping on and may
+/// fail) against the clock now. Nothing (-1) for a descriptor without stamps (serial, in-memory).
+std::int64_t datagram_wait_ns(int fd) {
+  if (fd < 0) return -1;
+  timespec stamp{}, now{};
+  if (::ioctl(fd, SIOCGSTAMPNS, &stamp) != 0 || ::clock_gettime(CLOCK_REALTIME, &now) != 0) return -1;
+  const std::int64_t wait = (static_cast<std::int64_t>(now.tv_sec) - stamp.tv_sec) * kNanosecondsPerSecond +
+                            (static_cast<std::int64_t>(now.tv_nsec) - stamp.tv_nsec);
+  return wait >= 0 && wait < kNanosecondsPerSecond ? wait : -1;  // a clock step: not usable
 }
 
 }  // namespace
@@ -178,7 +194,15 @@ void Link::on_timesync(const Frame& frame, const Timesync& ts, Time now) {
       (ts.target_component != 0 && ts.target_component != config_.component_id))
     return;
   if (std::find(sent_ts1_.begin(), sent_ts1_.end(), ts.ts1) == sent_ts1_.end() || ts.ts1 > now) return;
-  const std::int64_t rtt = now - ts.ts1;
+  // The reply's arrival, not the step that read it: the owner polls once a step, so a reply waits
+  // up to a period in the socket, which the midpoint below would take for half a round trip's
+  // asymmetry (at 250 Hz, an offset up to 2 ms off). A UDP datagram's kernel receive stamp says
+  // how long it waited; elsewhere (serial) the read time stands.
+  Time received = now;
+  if (transport_.message_boundaries())
+    if (const std::int64_t wait = datagram_wait_ns(transport_.native_handle()); wait >= 0)
+      received = std::max<Time>(ts.ts1, now - wait);
+  const std::int64_t rtt = received - ts.ts1;
   if (rtt > config_.timesync_max_rtt) {
     ++stats_.timesync_discarded;
     return;

@@ -14,7 +14,9 @@
 //     or timed-out command is an event with PX4's MAV_RESULT and the STATUSTEXT that came with it;
 //   - TIMESYNC: requests every timesync_period; the offset (autopilot - osprey clock) is the one of
 //     the sample with the smallest round trip among the last kTimesyncWindow (a min-RTT filter: the
-//     smallest round trip is the least disturbed by queueing); answers the autopilot's requests;
+//     smallest round trip is the least disturbed by queueing); a reply's arrival is its UDP
+//     datagram's kernel receive stamp (the owner polls once a step: a reply read a step late would
+//     bias the midpoint by half a period), the read time on serial; answers the autopilot's requests;
 //   - the offboard engagement PX4 documents: setpoints streamed faster than 2 Hz for more than 1 s
 //     before DO_SET_MODE OFFBOARD (176, custom main mode 6), then ARM (400); see Link::EngageState;
 //   - SET_ATTITUDE_TARGET from msg::VehicleAttitudeSetpoint and ODOMETRY (estimator MOCAP) from the
