@@ -192,10 +192,23 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
     px4::LinkEventSink* sink = this;
     link_ = std::make_unique<px4::Link>(*transport_, config_, sink);
     engage_requested_ = false;
+    first_step_ = -1;
+    heard_ = silence_reported_ = false;
   }
 
   void DoStep(osprey::Time t) override {
     link_->poll(t);
+    if (first_step_ < 0) first_step_ = t;
+    heard_ = heard_ || link_->connected();
+    if (!heard_ && !silence_reported_ && t - first_step_ > config_.heartbeat_timeout) {
+      // Never heard at all (a lost link is reported as such): say so once, and what to check.
+      silence_reported_ = true;
+      context().logger().error(
+          "no HEARTBEAT from an autopilot on " + url_ + " within " +
+          osprey::format_significant(osprey::to_seconds(config_.heartbeat_timeout)) +
+          " s: is it powered and connected, and does the URL match its MAVLink link (udp: the remote port PX4 "
+          "listens on, e.g. 14580 for SITL; serial: the device and baud rate)? No command is sent until it answers");
+    }
     while (const auto c = command_.take()) {
       switch (c->command) {
         case VehicleCommand::kEngage: link_->request_engage(t); break;
@@ -310,6 +323,8 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
   px4::LinkConfig config_;
   bool auto_engage_ = false;
   bool engage_requested_ = false;
+  osprey::Time first_step_ = -1;
+  bool heard_ = false, silence_reported_ = false;  // an autopilot's HEARTBEAT ever; the silence logged
   std::unique_ptr<osprey::transport::ByteTransport> transport_;
   std::unique_ptr<px4::Link> link_;
   std::string last_refusal_;

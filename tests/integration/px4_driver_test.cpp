@@ -3,6 +3,7 @@
 // setpoints have streamed, publishes telemetry on osprey's clock, and reports the link's loss when
 // the autopilot goes quiet. Then the bad inputs: URL, rates, signing key, device, port in use.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -162,6 +163,15 @@ TEST(Px4Driver, AnAutopilotThatNeverAnswersLeavesEveryStepShortAndIsReported) {
   EXPECT_FALSE(s->connected);
   EXPECT_EQ(s->heartbeat_age_s, -1.0);
   EXPECT_EQ(s->engage_state, VehicleStatus::kStreaming);  // waits for a link to engage on
+  // A clear error within the heartbeat timeout (1.5 s), once, naming the URL and what to check.
+  std::size_t said = 0;
+  for (const auto& w : node.warnings())
+    if (w.find("no HEARTBEAT from an autopilot on udp://127.0.0.1:0?remote=127.0.0.1:") != std::string::npos) {
+      ++said;
+      EXPECT_CONTAINS(w, "within 1.5 s");
+      EXPECT_CONTAINS(w, "remote port");
+    }
+  EXPECT_EQ(said, 1u);
   node.deactivate();
   EXPECT_EQ(node.report_int("commands_sent"), 0);  // no command goes to nobody
   EXPECT_GE(node.report_int("frames_sent"), 3);    // the companion HEARTBEAT, 1 Hz
@@ -172,6 +182,11 @@ TEST(Px4Driver, BadParametersAreInputErrorsNamingTheField) {
   EXPECT_CONTAINS(configure_error("px4", "{url: 'tcp://127.0.0.1:5760'}"), "url 'tcp://127.0.0.1:5760' is neither");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1'}"), "udp://127.0.0.1");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'serial:///dev/ttyACM0:123'}"), "123");
+  EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1:99999'}"), "port '99999' is not a number from 0 to 65535");
+  EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1:0?remote=px4.local:14580'}"),
+                  "host 'px4.local' is not a numeric IPv4 address");
+  EXPECT_CONTAINS(configure_error("px4", "{url: 'serial:///dev/ttyACM0'}"), "serial:///dev/ttyACM0");
+  EXPECT_CONTAINS(configure_error("px4", "{url: ''}"), "is neither");
   const std::string rates = configure_error("px4", "{url: 'udp://127.0.0.1:0', rates: {HIGHRES_IMUU: 100}}");
   EXPECT_CONTAINS(rates, "rates: 'HIGHRES_IMUU' is not a MAVLink message osprey knows");
   EXPECT_CONTAINS(rates, "HIGHRES_IMU");
@@ -197,6 +212,21 @@ TEST(Px4Driver, ADeviceThatCannotBeOpenedIsAnInputErrorAtActivation) {
   osprey::transport::UdpTransport taken("udp://127.0.0.1:0");
   EXPECT_CONTAINS(activate_error("udp://127.0.0.1:" + std::to_string(taken.local_port())),
                   std::to_string(taken.local_port()));
+  // A path that is not a serial port (a regular file): said so, not a crash or a hang.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("osprey-px4-driver-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "ttyNOT";
+  std::ofstream(file) << "not a tty\n";
+  EXPECT_CONTAINS(activate_error("serial://" + file.string() + ":57600"), "is not a serial device");
+  // A device the user may not open (mode 000): permission denied, with the dialout group hint.
+  std::filesystem::permissions(file, std::filesystem::perms::none);
+  if (::geteuid() != 0) {  // root opens it anyway
+    const std::string denied = activate_error("serial://" + file.string() + ":57600");
+    EXPECT_CONTAINS(denied, "permission denied opening serial device '" + file.string() + "'");
+    EXPECT_CONTAINS(denied, "dialout");
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
