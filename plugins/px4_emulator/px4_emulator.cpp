@@ -318,7 +318,7 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
   std::array<std::uint8_t, 2048> rx_{};
   emu::VehicleEstimate estimate_;
   bool have_imu_ = false;
-  Time imu_stamp_ = 0;  // the plant's IMU sample time (executor clock)
+  Time imu_stamp_ = 0;           // the plant's IMU sample time (executor clock)
   bool estimate_ready_ = false;  // the plant's first state arrived
   bool was_armed_ = false;
   double dt_ = 0.002;

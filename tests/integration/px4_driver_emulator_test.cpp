@@ -68,9 +68,9 @@ class Sitl {
     fc.name = "fc";
     fc.plugin = "px4";
     fc.rate_hz = 250.0;
-    fc.params = load_yaml_string("{url: 'udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(port) + "', " +
-                                     driver_params + "}",
-                                 "the test's driver node");
+    fc.params = load_yaml_string(
+        "{url: 'udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(port) + "', " + driver_params + "}",
+        "the test's driver node");
     spec.nodes.push_back(std::move(fc));
     RunOptions options;
     options.log_to_stderr = false;
@@ -175,7 +175,8 @@ class Sitl {
       height_ = p->position.z() - *start_z_;
       history_.emplace_back(Clock::now(), height_);
     }
-    while (history_.size() > 2 && std::chrono::duration<double>(history_.back().first - history_[1].first).count() > 0.1)
+    while (history_.size() > 2 &&
+           std::chrono::duration<double>(history_.back().first - history_[1].first).count() > 0.1)
       history_.pop_front();
     if (!streaming || Clock::now() - last_setpoint < 4ms) return;
     last_setpoint = Clock::now();
@@ -271,8 +272,7 @@ TEST(Px4DriverEmulator, TelemetryComesAtTheRatesTheDriverAsksForOnOspreysClock) 
   Sitl sitl({}, "rates: {HIGHRES_IMU: 100, ATTITUDE_QUATERNION: 40}");
   ASSERT_TRUE(sitl.wait([&] { return sitl.state() && sitl.state()->clock_synced; }, 15s)) << "no TIMESYNC";
   sitl.keep(1000ms, [] {});  // the SET_MESSAGE_INTERVALs answered, the filter's window filled
-  while (sitl.imu.take()) {
-  }
+  while (sitl.imu.take()) {}
   sitl.plant_imu.clear();
   const std::size_t poses_before = sitl.poses;
   const auto start = Clock::now();
@@ -357,7 +357,8 @@ TEST(Px4DriverEmulator, WhenOspreyStopsSendingTheEmulatorHoldsAndDoesNotReengage
     min_h = std::min(min_h, sitl.height());
     max_h = std::max(max_h, sitl.height());
     const auto st = sitl.state();
-    reengaged = reengaged || st->offboard || st->custom_mode != kLoiter || st->engage_state != VehicleStatus::kDisengaged;
+    reengaged =
+        reengaged || st->offboard || st->custom_mode != kLoiter || st->engage_state != VehicleStatus::kDisengaged;
   });
   std::printf("[ measured ] height in hold: %.3f .. %.3f m\n", min_h, max_h);
   EXPECT_FALSE(reengaged);

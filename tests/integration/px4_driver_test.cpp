@@ -182,7 +182,8 @@ TEST(Px4Driver, BadParametersAreInputErrorsNamingTheField) {
   EXPECT_CONTAINS(configure_error("px4", "{url: 'tcp://127.0.0.1:5760'}"), "url 'tcp://127.0.0.1:5760' is neither");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1'}"), "udp://127.0.0.1");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'serial:///dev/ttyACM0:123'}"), "123");
-  EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1:99999'}"), "port '99999' is not a number from 0 to 65535");
+  EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1:99999'}"),
+                  "port '99999' is not a number from 0 to 65535");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'udp://127.0.0.1:0?remote=px4.local:14580'}"),
                   "host 'px4.local' is not a numeric IPv4 address");
   EXPECT_CONTAINS(configure_error("px4", "{url: 'serial:///dev/ttyACM0'}"), "serial:///dev/ttyACM0");
@@ -213,8 +214,8 @@ TEST(Px4Driver, ADeviceThatCannotBeOpenedIsAnInputErrorAtActivation) {
   EXPECT_CONTAINS(activate_error("udp://127.0.0.1:" + std::to_string(taken.local_port())),
                   std::to_string(taken.local_port()));
   // A path that is not a serial port (a regular file): said so, not a crash or a hang.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("osprey-px4-driver-test-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("osprey-px4-driver-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path file = dir / "ttyNOT";
   std::ofstream(file) << "not a tty\n";

@@ -4,15 +4,18 @@
 // refusals, TIMESYNC, and the frames of the setpoints and the mocap odometry.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../support/scripted_autopilot.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/geometry/px4_frames.hpp"
 #include "osprey/mavlink/px4_link.hpp"
+#include "osprey/transport/udp.hpp"
 
 namespace mav = osprey::mavlink;
 namespace px4 = osprey::mavlink::px4;
@@ -271,6 +274,61 @@ TEST(Px4Link, TimesyncEstimatesTheOffsetWithinHalfTheShortestRoundTrip) {
   EXPECT_NEAR(out.angular_velocity.x(), 0.1, 1e-6);
   EXPECT_NEAR(out.angular_velocity.y(), -0.2, 1e-6);
   EXPECT_FALSE(b.link.take_imu(out));  // taken once
+}
+
+// Over a real UDP socket on 127.0.0.1: the autopilot answers at once, the link reads the reply
+// only 8 ms later (its owner polls once a step). Timed by the read, every round trip would be
+// 8 ms and the offset 4 ms off; timed by the datagram's kernel receive stamp, it is not.
+TEST(Px4Link, OverUdpATimesyncReplyReadLateIsTimedByItsArrival) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto clock = [&] {
+    return static_cast<Time>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count());
+  };
+  constexpr Time kOffset = 7 * kS + 123 * kMs;  // the autopilot's clock - ours
+  osprey::transport::UdpTransport autopilot("udp://127.0.0.1:0");
+  osprey::transport::UdpTransport driver("udp://127.0.0.1:0?remote=127.0.0.1:" +
+                                         std::to_string(autopilot.local_port()));
+  px4::LinkConfig config;
+  config.message_rates.clear();
+  config.timesync_period = 200 * kMs;  // 20 ms until 4 samples
+  px4::Link link(driver, config);
+  mav::Encoder encoder(1, 1);
+  mav::Parser parser;
+  std::array<std::uint8_t, 2048> in{};
+  std::array<std::uint8_t, mav::kMaxFrameLength> out{};
+  const auto send = [&](const auto& m) {
+    autopilot.write({out.data(), encoder.encode(m, std::span<std::uint8_t>(out))});
+  };
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  while (link.stats().timesync_samples < 6 && Clock::now() < deadline) {
+    link.update(clock());  // our HEARTBEAT, then a TIMESYNC request when due
+    // The autopilot: a HEARTBEAT, and each request answered the moment it is read.
+    if (autopilot.wait_readable(std::chrono::milliseconds(2)))
+      while (const std::size_t n = autopilot.read(in)) {
+        std::span<const std::uint8_t> rest(in.data(), n);
+        while (const mav::Frame* f = parser.next(rest))
+          if (const auto ts = mav::decode<mav::Timesync>(*f); ts && ts->tc1 == 0) {
+            mav::Timesync reply;
+            reply.tc1 = clock() + kOffset;
+            reply.ts1 = ts->ts1;
+            reply.target_system = 1;
+            reply.target_component = 191;
+            send(reply);
+          }
+        while (parser.finish()) {}
+      }
+    mav::Heartbeat hb;
+    hb.type = px4::kTypeQuadrotor;
+    hb.autopilot = px4::kAutopilotPx4;
+    send(hb);
+    std::this_thread::sleep_for(std::chrono::milliseconds(8));  // the owner's late step: what is tested
+    link.poll(clock());
+  }
+  ASSERT_TRUE(link.clock_synced());
+  ASSERT_GE(link.stats().timesync_samples, 6u);
+  EXPECT_LT(link.clock_offset_rtt_ns(), 4 * kMs) << "the round trip includes the late read";
+  EXPECT_NEAR(static_cast<double>(link.clock_offset_ns()), static_cast<double>(kOffset), 1e6);
 }
 
 TEST(Px4Link, TimesyncDiscardsSlowRoundTripsAndAnswersTheAutopilot) {
