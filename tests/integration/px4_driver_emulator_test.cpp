@@ -168,23 +168,25 @@ class Sitl {
 
   void tick() {
     // The height from the driver's attitude output (PX4's LOCAL_POSITION_NED, world ENU), the
-    // vertical speed over the last 100 ms of it.
+    // vertical speed over the last 100 ms of it, on the messages' stamps (osprey's clock: the
+    // test's own loop may run late on a loaded machine); a small integral for the thrust model.
     while (const auto p = pose.take()) {
       ++poses;
       if (!start_z_) start_z_ = p->position.z();
       height_ = p->position.z() - *start_z_;
-      history_.emplace_back(Clock::now(), height_);
+      history_.emplace_back(to_seconds(p->stamp), height_);
     }
-    while (history_.size() > 2 &&
-           std::chrono::duration<double>(history_.back().first - history_[1].first).count() > 0.1)
-      history_.pop_front();
+    while (history_.size() > 2 && history_.back().first - history_[1].first > 0.1) history_.pop_front();
     if (!streaming || Clock::now() - last_setpoint < 4ms) return;
+    const double dt_loop = std::min(0.05, std::chrono::duration<double>(Clock::now() - last_setpoint).count());
     last_setpoint = Clock::now();
     double thrust = 0.0;
     if (start_z_ && history_.size() >= 2) {
-      const double dt = std::chrono::duration<double>(history_.back().first - history_.front().first).count();
+      const double dt = history_.back().first - history_.front().first;
       const double v_up = dt > 0.02 ? (history_.back().second - history_.front().second) / dt : 0.0;
-      const double a = std::clamp(2.0 * (altitude - height_) - 2.5 * v_up, -3.0, 3.0);
+      if (std::abs(altitude - height_) < 0.3)
+        integral_ = std::clamp(integral_ + 0.5 * (altitude - height_) * dt_loop, -1.0, 1.0);
+      const double a = std::clamp(2.0 * (altitude - height_) - 2.5 * v_up + integral_, -3.0, 3.0);
       thrust = curve_->command(mass_ * (9.81 + a));
     }
     msg::VehicleAttitudeSetpoint sp;  // level, heading osprey's +x (where the vehicle starts)
@@ -200,7 +202,8 @@ class Sitl {
   std::optional<multibody::ThrustCurve> curve_;
   std::optional<double> start_z_;
   double height_ = 0;
-  std::deque<std::pair<Clock::time_point, double>> history_;
+  std::deque<std::pair<double, double>> history_;  // (stamp [s], height [m])
+  double integral_ = 0;
 };
 
 TEST(Px4DriverEmulator, EngagesOffboardAndArmsWithEveryCommandAccepted) {
@@ -329,8 +332,9 @@ TEST(Px4DriverEmulator, WhenOspreyStopsSendingTheEmulatorHoldsAndDoesNotReengage
   sitl.streaming = true;
   ASSERT_TRUE(sitl.wait([&] { return sitl.engage_state() == VehicleStatus::kEngaged; }, 15s))
       << "engage state " << sitl.engage_state();
-  ASSERT_TRUE(sitl.wait([&] { return std::abs(sitl.height() - 1.0) < 0.15; }, 12s)) << "height " << sitl.height();
-  sitl.keep(500ms, [] {});
+  ASSERT_TRUE(sitl.wait([&] { return std::abs(sitl.height() - 1.0) < 0.25; }, 12s)) << "height " << sitl.height();
+  sitl.keep(1000ms, [] {});
+  ASSERT_NEAR(sitl.height(), 1.0, 0.3) << "not hovering";
 
   // osprey stops sending: COM_OF_LOSS_T (1 s) later the emulator leaves OFFBOARD for AUTO.LOITER,
   // which the driver sees on the next HEARTBEAT (1 Hz).
