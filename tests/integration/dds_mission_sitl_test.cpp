@@ -11,6 +11,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -109,11 +110,25 @@ TEST(SitlPickAndPlace, TheVehicleHoldsWhenTheFlightProcessIsKilled) {
   EXPECT_EQ(v["armed"], true);
   EXPECT_EQ(v["landed_state"], "IN_AIR");
   EXPECT_EQ(v["failsafes"], 1);
-  const auto& p = v["final_position"];
-  ASSERT_TRUE(p.is_array() && p.size() == 3) << v.dump(2);
-  // Where the take-off ended: over the start (-1.5, 0) at the cruise height of 1 m.
-  EXPECT_NEAR(p[2].get<double>(), 1.0, 0.3) << v.dump(2);
-  EXPECT_LT(std::hypot(p[0].get<double>() + 1.5, p[1].get<double>()), 0.5) << v.dump(2);
+  // The hold: from a second after the failsafe (PX4 brakes from the approach's speed) to the end,
+  // the vehicle stays where it stopped, in the air (the plant's truth, recorded by the vehicle).
+  const std::string log = vehicle.log();
+  const std::size_t failsafe = log.find("STATUSTEXT: Failsafe: offboard signal lost, holding");
+  const std::size_t stamp = log.rfind("t=", failsafe);
+  ASSERT_NE(stamp, std::string::npos) << log;
+  const double t_failsafe = std::stod(log.substr(stamp + 2));
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e9), high = Eigen::Vector3d::Constant(-1e9);
+  int held = 0;
+  for (const std::vector<double>& row : vehicle.csv("plant.truth_state")) {
+    if (row.size() < 4 || row[0] * 1e-9 < t_failsafe + 1.0) continue;
+    const Eigen::Vector3d p(row[1], row[2], row[3]);
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+    ++held;
+  }
+  ASSERT_GT(held, 500) << "the hold was recorded for less than a second";
+  EXPECT_LT((high - low).maxCoeff(), 0.2) << "drifted: from " << low.transpose() << " to " << high.transpose();
+  EXPECT_GT(low.z(), 0.6) << "came down";
   // The vehicle's process noticed the companion go (its DDS link) and kept flying.
   EXPECT_EQ(v["link"]["flight"]["state"], "lost") << v.dump(2);
 }
