@@ -213,3 +213,10 @@ target_link_libraries(osprey_mavlink_peer_tests PRIVATE osprey_framework osprey_
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(osprey_mavlink_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(osprey_mavlink_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# The Dynamixel codec and serial transport against a fake servo chain in Python on a pseudo-terminal
+# (peers/dynamixel/README.md); the standard library only; skips, saying so, without python3.
+add_executable(osprey_dynamixel_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/dynamixel/python_peer_test.cpp)
+target_link_libraries(osprey_dynamixel_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+target_compile_definitions(osprey_dynamixel_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(osprey_dynamixel_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

@@ -2,6 +2,7 @@
 #include "osprey/transport/serial.hpp"
 
 #include <fcntl.h>
+#include <linux/serial.h>
 #include <sys/file.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -125,6 +126,14 @@ SerialTransport::SerialTransport(std::string_view url) : url_(url) {
       ::tcsetattr(fd_, TCSANOW, &tio) != 0)
     fail("serial device '" + parsed.device + "': cannot set " + std::to_string(parsed.baud) +
          " baud, 8N1, raw: " + std::strerror(errno));
+  // Low-latency mode where the adapter's driver has it (FTDI, e.g. a U2D2: otherwise its 16 ms
+  // latency timer holds every reply of a half-duplex servo bus back). A pseudo-terminal or a
+  // CDC-ACM port has no serial_struct (ENOTTY, EINVAL): nothing to set there.
+  serial_struct serial{};
+  if (::ioctl(fd_, TIOCGSERIAL, &serial) == 0) {
+    serial.flags |= ASYNC_LOW_LATENCY;
+    low_latency_ = ::ioctl(fd_, TIOCSSERIAL, &serial) == 0;
+  }
   ::tcflush(fd_, TCIOFLUSH);
 }
 

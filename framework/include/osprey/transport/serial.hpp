@@ -39,11 +39,15 @@ class SerialTransport final : public ByteTransport {
   const std::string& url() const override { return url_; }
   const TransportStats& stats() const override { return stats_; }
   unsigned baud() const { return baud_; }
+  /// Whether the adapter's driver took ASYNC_LOW_LATENCY (TIOCSSERIAL); false where it has no such
+  /// mode (a pseudo-terminal, CDC-ACM).
+  bool low_latency() const { return low_latency_; }
 
  private:
   std::string url_;
   int fd_ = -1;
   unsigned baud_ = 0;
+  bool low_latency_ = false;
   TransportStats stats_;
 };
 
