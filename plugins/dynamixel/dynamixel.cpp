@@ -336,7 +336,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
         log().warn(servo_text(i) + " answers again after " + std::to_string(s.missed) + " missed reads");
       }
       s.missed = 0;
-      if (r.error & dxl::kErrorAlert) alert_seen_ = true;
+      if ((r.error & dxl::kErrorAlert) && s.status <= 0) alert_seen_ = true;  // not yet known: read why
       if ((r.error & dxl::kErrorMask) || r.size < xm::kPresentBlockLength) continue;
       const auto data = r.data();
       const dxl::ServoConfig& c = servos_[i];
