@@ -32,5 +32,6 @@ target_link_libraries(osprey_bench PRIVATE osprey_vision)
 add_dependencies(osprey_bench osprey_plugin_led_markers)
 # bench_dds.cpp: the Cyclone C API, the `osprey dds-echo` far end, and ddsperf for reference.
 target_link_libraries(osprey_bench PRIVATE CycloneDDS::ddsc)
+target_link_libraries(osprey_bench PRIVATE osprey_dynamixel_servo_chain)  # bench_dynamixel.cpp: the emulator's servo chain
 target_compile_definitions(osprey_bench PRIVATE OSPREY_CLI="$<TARGET_FILE:osprey>")
 add_dependencies(osprey_bench osprey)
