@@ -39,7 +39,9 @@ std::vector<ServoConfig> parse_servo_config(const Value& servos, const multibody
                      "of the model (" + joint_names(model) + ")");
   std::vector<ServoConfig> out;
   bool have_gripper = false;
-  for (const auto& [name, v] : servos.as_map()) {
+  for (const auto& entry : servos.as_map()) {
+    const std::string& name = entry.first;
+    const Value& v = entry.second;  // not a structured binding: clang 14 does not capture those
     const std::string at = "servos." + name;
     if (!v.is_map()) throw InputError(v.where(), at + ": expected a map {id, model, joint, ...}");
     for (const auto& [key, field] : v.as_map())
