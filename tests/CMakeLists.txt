@@ -68,7 +68,7 @@ target_include_directories(osprey_integration_tests PRIVATE ${PROJECT_SOURCE_DIR
 add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plugin_camera_synthetic osprey_plugin_led_markers
                  osprey_plugin_px4)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
-add_dependencies(osprey_integration_tests osprey_plugin_dynamixel osprey_plugin_dynamixel_emulator)  # integration/dynamixel_*
+add_dependencies(osprey_integration_tests osprey_plugin_dynamixel osprey_plugin_dynamixel_emulator osprey_plugin_sim_mujoco)  # integration/dynamixel_*
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 

@@ -165,6 +165,65 @@ TEST(DynamixelDriver, SetsUpTheServosAndFollowsJointAndGripperCommands) {
   EXPECT_TRUE(b.driver->warnings().empty()) << b.driver->warnings().front();
 }
 
+TEST(DynamixelDriver, FollowsAJointCommandOnTheMujocoPlantThroughTheEmulator) {
+  // sim_mujoco hovering (its joint servos track the emulator's joint_command), the emulator between
+  // its ports and the pty, the driver on the pty: a command to the driver moves the plant's arm.
+  NodeHarness sim("sim_mujoco",
+                  "{model: '" + kModel +
+                      "', start_in_hover: true, object: false, initial_position: [0, 0, 2], mocap_position_noise: 0, "
+                      "mocap_orientation_noise: 0, gyro_noise: 0, gyro_bias: 0, accel_noise: 0, accel_bias: 0}",
+                  1000.0);
+  NodeHarness emulator("dynamixel_emulator", emulator_params(), 1000.0);
+  auto& sim_joints = sim.reader<osprey::msg::JointState>("joint_state", 4);
+  auto& sim_gripper = sim.reader<osprey::msg::GripperState>("gripper_state", 4);
+  auto& to_sim_joints = sim.writer<osprey::msg::JointCommand>("joint_command");
+  auto& to_sim_gripper = sim.writer<osprey::msg::GripperCommand>("gripper_command");
+  auto& to_emulator_joints = emulator.writer<osprey::msg::JointState>("joint_state");
+  auto& to_emulator_gripper = emulator.writer<osprey::msg::GripperState>("gripper_state");
+  auto& emulator_goals = emulator.reader<osprey::msg::JointCommand>("joint_command", 4);
+  auto& emulator_gripper = emulator.reader<osprey::msg::GripperCommand>("gripper_command", 4);
+  sim.activate();
+  emulator.activate();
+  NodeHarness driver("dynamixel", driver_params(emulator.reports().find("serial_device")->as_string()));
+  auto& command = driver.writer<osprey::msg::JointCommand>("joint_command");
+  auto& joints = driver.reader<osprey::msg::JointState>("joint_state", 4);
+  auto& status = driver.reader<osprey::msg::Vector>("servo_status", 4);
+  driver.activate();
+  osprey::Time t = 0;
+  const auto run = [&](double seconds) {
+    const osprey::Time end = t + osprey::from_seconds(seconds);
+    while (t < end) {
+      for (int k = 0; k < 4; ++k) {
+        t += 1'000'000;
+        sim.step(t);
+        if (auto m = sim_joints.take()) to_emulator_joints.publish(*m);
+        if (auto m = sim_gripper.take()) to_emulator_gripper.publish(*m);
+        emulator.step(t);
+        if (auto m = emulator_goals.take()) to_sim_joints.publish(*m);
+        if (auto m = emulator_gripper.take()) to_sim_gripper.publish(*m);
+      }
+      driver.step(t);
+    }
+  };
+  run(0.3);
+  ASSERT_TRUE(status.latest());
+  EXPECT_EQ(status.latest()->data, (std::vector<double>{0, 0, 0}));
+  ASSERT_TRUE(joints.latest());
+  // The plant's neutral joints (clamped into the limits), as its servos hold them under gravity.
+  EXPECT_NEAR(joints.latest()->position[0], 1.309, 0.05);
+  EXPECT_NEAR(joints.latest()->position[1], 0.0, 0.05);
+  osprey::msg::JointCommand c;
+  c.position = Eigen::Vector2d(2.2, 0.6);
+  command.publish(c);
+  run(2.0);
+  const auto js = joints.latest();
+  EXPECT_NEAR(js->position[0], 2.2, 0.02);
+  EXPECT_NEAR(js->position[1], 0.6, 0.02);
+  EXPECT_NEAR(js->velocity.norm(), 0.0, 0.05);
+  driver.deactivate();
+  EXPECT_EQ(driver.report_int("read_timeouts"), 0);
+}
+
 TEST(DynamixelDriver, ServoThatNeverAnswersIsCountedAndReportedFailed) {
   Bench b("no_reply_ids: [2]", "setup_retries: 2");
   b.run(0.3);
