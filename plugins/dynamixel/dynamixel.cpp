@@ -12,7 +12,8 @@
 // operating mode (position; current-based position for the gripper), the gripper's goal current,
 // torque on. Then each step: the replies of the last SYNC_READ (present current, velocity and
 // position of every servo, one transaction) are published, the newest goals go out in one
-// SYNC_WRITE, and the next SYNC_READ starts; every error_check_period (and after a status with
+// SYNC_WRITE (Goal Position; with joint_mode current, Goal Current from torque commands), and the
+// next SYNC_READ starts; every error_check_period (and after a status with
 // the alert bit) a SYNC_READ of Hardware Error Status instead. A servo with a hardware error, or
 // without a reply max_missed times in a row, is reported failed on `servo_status` and logged once.
 // Buffers are sized at configuration and messages come from pools: nothing allocates per step.
@@ -92,6 +93,10 @@ class DynamixelDriver final : public osprey::HardwareDriver {
         ParamSpec::real("torque_constant", 1.8)
             .range(0.01, 100)
             .describe("joint torque per ampere of Present Current (XM430-W350 at 12 V: about 1.8) [N m/A]"),
+        ParamSpec::string("joint_mode", std::string("position"))
+            .one_of({"position", "current"})
+            .describe("the arm's servos: position (Goal Position from position commands) or current (Goal Current "
+                      "= torque / torque_constant from torque commands, the paper's u; zero beyond a joint limit)"),
     };
     d.reports = {
         {"servos_ready", "servos set up and in the cyclic read"},
@@ -126,6 +131,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     max_missed_ = static_cast<int>(p.get_int("max_missed"));
     error_check_period_ = osprey::from_seconds(p.get_double("error_check_period"));
     torque_constant_ = p.get_double("torque_constant");
+    current_mode_ = p.get_string("joint_mode") == "current";
     n_ = model_->num_joints();
 
     setup_.clear();
@@ -134,7 +140,10 @@ class DynamixelDriver final : public osprey::HardwareDriver {
       setup_.push_back({SetupAction::Ping, i, 0, 0, 0, "PING"});
       setup_.push_back({SetupAction::Write, i, xm::kTorqueEnable, 1, 0, "torque off"});
       setup_.push_back({SetupAction::Write, i, xm::kOperatingMode, 1,
-                        s.gripper() ? xm::kModeCurrentBasedPosition : xm::kModePosition, "operating mode"});
+                        s.gripper()      ? xm::kModeCurrentBasedPosition
+                        : current_mode_ ? xm::kModeCurrent
+                                        : xm::kModePosition,
+                        "operating mode"});
       if (s.gripper())
         setup_.push_back({SetupAction::Write, i, xm::kGoalCurrent, 2, xm::units_from_amperes(s.grip_current),
                           "goal current (the grip)"});
@@ -227,6 +236,8 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     bool have_present = false;
     double position = 0, velocity = 0, current = 0;  ///< joint space [rad], [rad/s]; [A]
     std::int32_t goal_ticks = -1;                     ///< -1: none yet (hold where it is)
+    bool have_current = false;                        ///< joint_mode current: a goal current was commanded
+    double torque = 0.0;                              ///< joint_mode current: the commanded joint torque [N m]
   };
 
   std::string servo_text(std::size_t i) const {
@@ -377,11 +388,21 @@ class DynamixelDriver final : public osprey::HardwareDriver {
   void take_commands() {
     if (auto c = joint_command_.take()) {
       while (auto newer = joint_command_.take()) c = std::move(newer);
-      if (c->mode != osprey::msg::JointControlMode::kPosition || c->position.size() != n_ || !c->position.allFinite()) {
+      const auto wanted = current_mode_ ? osprey::msg::JointControlMode::kTorque : osprey::msg::JointControlMode::kPosition;
+      const Eigen::VectorXd& values = current_mode_ ? c->torque : c->position;
+      if (c->mode != wanted || values.size() != n_ || !values.allFinite()) {
         if (!warned_command_)
-          log().warn("joint_command ignored: the servos take position commands of " + std::to_string(n_) +
-                     " finite angles (mode position)");
+          log().warn(std::string("joint_command ignored: the servos take ") +
+                     (current_mode_ ? "torque" : "position") + " commands of " + std::to_string(n_) +
+                     " finite values (joint_mode " + (current_mode_ ? "current" : "position") + ")");
         warned_command_ = true;
+      } else if (current_mode_) {
+        for (std::size_t i = 0; i < servos_.size(); ++i) {
+          if (servos_[i].gripper()) continue;
+          state_[i].torque = values[servos_[i].joint_index];
+          state_[i].have_current = true;
+        }
+        goals_changed_ = true;
       } else {
         for (std::size_t i = 0; i < servos_.size(); ++i) {
           const dxl::ServoConfig& s = servos_[i];
@@ -405,10 +426,12 @@ class DynamixelDriver final : public osprey::HardwareDriver {
   }
 
   void write_goals(Time t) {
+    if (current_mode_) write_currents(t);
     if (!goals_changed_) return;
     std::size_t count = 0;
     for (std::size_t k = 0; k < active_count_; ++k) {
       const std::size_t i = active_index_[k];
+      if (current_mode_ && !servos_[i].gripper()) continue;  // Goal Current, above
       if (state_[i].goal_ticks < 0 || state_[i].status > 0) continue;  // no goal yet, or a hardware error
       write_ids_[count] = servos_[i].id;
       dxl::put_u32(write_data_.data() + 4 * count, static_cast<std::uint32_t>(state_[i].goal_ticks));
@@ -418,6 +441,28 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     if (count == 0) return;
     const std::size_t n = dxl::encode_sync_write(out_, xm::kGoalPosition, 4, std::span(write_ids_.data(), count),
                                                  std::span<const std::uint8_t>(write_data_.data(), 4 * count));
+    bus_->begin(std::span<const std::uint8_t>(out_.data(), n), {}, t);
+  }
+
+  /// joint_mode current: SYNC_WRITE of Goal Current, every step (the limit guard depends on the
+  /// newest positions). A servo outside its joint's limits gets no current pushing it further out.
+  void write_currents(Time t) {
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < active_count_; ++k) {
+      const std::size_t i = active_index_[k];
+      const dxl::ServoConfig& c = servos_[i];
+      const ServoState& s = state_[i];
+      if (c.gripper() || !s.have_current || s.status > 0) continue;
+      double tau = s.torque;
+      if ((s.position >= c.upper && tau > 0) || (s.position <= c.lower && tau < 0)) tau = 0;
+      write_ids_[count] = c.id;
+      dxl::put_u16(write_data_.data() + 2 * count,
+                   static_cast<std::uint16_t>(xm::units_from_amperes(c.direction * tau / torque_constant_)));
+      ++count;
+    }
+    if (count == 0) return;
+    const std::size_t n = dxl::encode_sync_write(out_, xm::kGoalCurrent, 2, std::span(write_ids_.data(), count),
+                                                 std::span<const std::uint8_t>(write_data_.data(), 2 * count));
     bus_->begin(std::span<const std::uint8_t>(out_.data(), n), {}, t);
   }
 
@@ -479,6 +524,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
   int max_missed_ = 25;
   Time error_check_period_ = 0;
   double torque_constant_ = 1.8;
+  bool current_mode_ = false;
   Eigen::Index n_ = 0;
   int gripper_ = -1;
 

@@ -118,6 +118,7 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
     chain_.emplace(std::move(chain), p.get_double("crc_error_rate"), static_cast<std::uint64_t>(p.get_int("seed")));
     n_ = model_->num_joints();
     command_.position = Eigen::VectorXd::Zero(n_);
+    command_.torque = Eigen::VectorXd::Zero(n_);
     for (const auto& s : servos_)
       if (!s.gripper()) command_.position[s.joint_index] = std::clamp(0.0, s.lower, s.upper);
     out_.reserve(4096);
@@ -194,6 +195,7 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
   void publish(Time t) {
     bool any = false, gripper = false;
     bool close = false;
+    bool current_mode = false;
     for (std::size_t i = 0; i < servos_.size(); ++i) {
       const dxl::ServoConfig& s = servos_[i];
       if (!chain_->torque_on(i)) continue;  // limp: the plant keeps its last command
@@ -201,14 +203,20 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
       if (s.gripper()) {
         gripper = true;
         close = std::abs(q - s.closed) < std::abs(q - s.open);
+      } else if (chain_->operating_mode(i) == xm::kModeCurrent) {
+        // Current mode: Goal Current is the joint's torque (the plant in torque mode).
+        command_.torque[s.joint_index] = s.direction * xm::amperes_from_units(chain_->goal_current(i)) * torque_constant_;
+        current_mode = any = true;
       } else {
         command_.position[s.joint_index] = q;
+        command_.torque[s.joint_index] = 0.0;
         any = true;
       }
     }
     if (any) {
       command_.stamp = t;
-      command_.mode = osprey::msg::JointControlMode::kPosition;
+      // One mode for the whole arm (a JointCommand has one): current when any servo is in current mode.
+      command_.mode = current_mode ? osprey::msg::JointControlMode::kTorque : osprey::msg::JointControlMode::kPosition;
       joint_command_.publish(command_);
     }
     if (gripper && (!gripper_sent_ || close != gripper_close_)) {
@@ -237,7 +245,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
   osprey::InputPort<osprey::msg::GripperState> gripper_state_{*this, "gripper_state",
                                                               "the plant's gripper: the gripper servo's position"};
   osprey::OutputPort<osprey::msg::JointCommand> joint_command_{
-      *this, "joint_command", "the servos' profiled goals (position mode), while their torque is on"};
+      *this, "joint_command",
+      "the servos' profiled goals (position mode; torque mode: Goal Current x torque_constant), while their torque is on"};
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_command_{
       *this, "gripper_command", "close when the gripper servo's goal is nearer closed than open (on a change)"};
 

@@ -83,7 +83,8 @@ struct Bench {
       for (int k = 0; k < 4; ++k) {
         t += 1'000'000;
         emulator.step(t);
-        if (const auto c = servo_goals.latest()) plant_q = c->position;
+        if (const auto c = servo_goals.latest(); c && c->mode == osprey::msg::JointControlMode::kPosition)
+          plant_q = c->position;  // in torque mode the stub plant stays where it is
         if (const auto g = servo_gripper.latest()) plant_opening = g->close ? 0.0 : 1.0;
         publish_plant(plant_q, plant_opening);
       }
@@ -222,6 +223,35 @@ TEST(DynamixelDriver, FollowsAJointCommandOnTheMujocoPlantThroughTheEmulator) {
   EXPECT_NEAR(js->velocity.norm(), 0.0, 0.05);
   driver.deactivate();
   EXPECT_EQ(driver.report_int("read_timeouts"), 0);
+}
+
+TEST(DynamixelDriver, CurrentModeSendsTorqueCommandsAsGoalCurrents) {
+  Bench b("", "joint_mode: current");
+  b.run(0.3);
+  ASSERT_EQ(b.servo_status(), (std::vector<double>{0, 0, 0}));
+  osprey::msg::JointCommand c;
+  c.mode = osprey::msg::JointControlMode::kTorque;
+  c.torque = Eigen::Vector2d(0.5, -0.3);
+  b.command->publish(c);
+  b.run(0.05);
+  const auto goals = b.servo_goals.latest();
+  ASSERT_TRUE(goals);
+  EXPECT_EQ(goals->mode, osprey::msg::JointControlMode::kTorque);
+  const double unit = 2.69e-3 * 1.8;  // one Goal Current unit as a torque
+  EXPECT_NEAR(goals->torque[0], 0.5, unit);
+  EXPECT_NEAR(goals->torque[1], -0.3, unit);
+  // At joint_1's upper limit (2.880) a torque pushing further out becomes zero.
+  b.plant_q[0] = 2.9;
+  b.run(0.05);
+  EXPECT_NEAR(b.servo_goals.latest()->torque[0], 0.0, 1e-12);
+  EXPECT_NEAR(b.servo_goals.latest()->torque[1], -0.3, unit);
+  // A position command is refused in current mode, with one warning.
+  osprey::msg::JointCommand p;
+  p.position = Eigen::Vector2d(2.0, 0.0);
+  b.command->publish(p);
+  b.run(0.05);
+  ASSERT_EQ(b.driver->warnings().size(), 1u);
+  EXPECT_CONTAINS(b.driver->warnings().front(), "joint_command ignored: the servos take torque commands of 2");
 }
 
 TEST(DynamixelDriver, ServoThatNeverAnswersIsCountedAndReportedFailed) {
