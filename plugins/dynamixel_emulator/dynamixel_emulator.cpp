@@ -64,7 +64,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
             .range(0.01, 100)
             .describe("joint torque per ampere: the plant's torque as Present Current [N m/A]"),
         ParamSpec::reals("no_reply_ids", std::vector<double>{})
-            .describe("fault: the servos with these ids never answer"),
+            .describe("fault: the servos with these ids do not answer (from no_reply_after on)"),
+        ParamSpec::real("no_reply_after", 0.0).range(0, 1e6).describe("fault: ... from this time on [s]; 0: never"),
         ParamSpec::real("crc_error_rate", 0.0).range(0, 1).describe("fault: the fraction of replies with a bad CRC"),
         ParamSpec::integer("overload_id", 0).range(0, 252).describe("fault: this servo reports an overload (0: none)"),
         ParamSpec::real("overload_after", 0.0)
@@ -105,7 +106,13 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
       e.id = s.id;
       e.model_number = s.model_number;
       e.firmware = static_cast<std::uint8_t>(p.get_int("firmware"));
-      e.faults.no_reply = std::find(no_reply.begin(), no_reply.end(), double(s.id)) != no_reply.end();
+      if (std::find(no_reply.begin(), no_reply.end(), double(s.id)) != no_reply.end()) {
+        const double after = p.get_double("no_reply_after");
+        if (after > 0)
+          e.faults.no_reply_after_s = after;
+        else
+          e.faults.no_reply = true;
+      }
       if (s.id == overload_id) {
         e.faults.overload_after_s = p.get_double("overload_after");
         overload_found = true;

@@ -156,7 +156,6 @@ std::uint8_t ServoChain::write(std::size_t i, std::uint16_t address, std::span<c
 
 void ServoChain::handle(const dxl::Packet& p, Time now, std::vector<std::uint8_t>& out) {
   out.clear();
-  (void)now;
   ++counters_.instructions;
   const auto params = p.params;
   if (p.id == dxl::kBroadcastId && (p.instruction == dxl::kSyncRead || p.instruction == dxl::kSyncWrite)) {
@@ -167,7 +166,7 @@ void ServoChain::handle(const dxl::Packet& p, Time now, std::vector<std::uint8_t
         const int i = index_of(params[k]);
         if (i < 0) continue;
         const auto u = static_cast<std::size_t>(i);
-        if (servos_[u].faults.no_reply) {
+        if (silent(u, now)) {
           ++counters_.not_answered;
           continue;
         }
@@ -178,7 +177,7 @@ void ServoChain::handle(const dxl::Packet& p, Time now, std::vector<std::uint8_t
     } else {
       for (std::size_t k = 4; k + 1 + length <= params.size(); k += 1 + std::size_t{length}) {
         const int i = index_of(params[k]);
-        if (i >= 0 && !servos_[static_cast<std::size_t>(i)].faults.no_reply)
+        if (i >= 0 && !silent(static_cast<std::size_t>(i), now))
           (void)write(static_cast<std::size_t>(i), address, params.subspan(k + 1, length));
       }
     }
@@ -186,7 +185,7 @@ void ServoChain::handle(const dxl::Packet& p, Time now, std::vector<std::uint8_t
   }
   for (std::size_t u = 0; u < servos_.size(); ++u) {
     if (p.id != dxl::kBroadcastId && tables_[u][xm::kId] != p.id) continue;
-    if (servos_[u].faults.no_reply) {
+    if (silent(u, now)) {
       ++counters_.not_answered;
       continue;
     }

@@ -25,6 +25,7 @@ namespace xm430 = osprey::dynamixel::xm430;
 
 struct ServoFaults {
   bool no_reply = false;            ///< never answers (a servo off the bus)
+  double no_reply_after_s = -1.0;   ///< >= 0: stops answering at this time (a connector coming loose)
   double overload_after_s = -1.0;   ///< >= 0: Hardware Error Status overload from this time on
 };
 
@@ -70,6 +71,10 @@ class ServoChain {
  private:
   using Table = std::array<std::uint8_t, xm430::kControlTableSize>;
   int index_of(std::uint8_t id) const;
+  bool silent(std::size_t i, Time now) const {
+    const ServoFaults& f = servos_[i].faults;
+    return f.no_reply || (f.no_reply_after_s >= 0 && to_seconds(now) >= f.no_reply_after_s);
+  }
   void reply(std::size_t i, std::uint8_t error, std::span<const std::uint8_t> params, std::vector<std::uint8_t>& out);
   std::uint8_t read(std::size_t i, std::uint16_t address, std::uint16_t length, std::span<const std::uint8_t>& data);
   std::uint8_t write(std::size_t i, std::uint16_t address, std::span<const std::uint8_t> data);

@@ -275,6 +275,25 @@ TEST(DynamixelDriver, ServoThatNeverAnswersIsCountedAndReportedFailed) {
   EXPECT_CONTAINS(b.driver->reports().find("failed_servos")->as_string(), "elbow (id 2): no answer to PING");
 }
 
+TEST(DynamixelDriver, ServoThatFallsSilentIsRetriedCountedAndReportedAfterMaxMissed) {
+  Bench b("no_reply_ids: [1], no_reply_after: 0.5", "max_missed: 10");
+  b.run(0.45);
+  EXPECT_EQ(b.servo_status(), (std::vector<double>{0, 0, 0}));
+  // From 0.5 s every read times out (8 ms) and is retried: 10 of them in a row, about 0.1 s.
+  b.run(0.2);
+  EXPECT_EQ(b.servo_status(), (std::vector<double>{-1, 0, 0}));
+  ASSERT_EQ(b.driver->warnings().size(), 1u);
+  EXPECT_CONTAINS(b.driver->warnings().front(), "servo 'shoulder' (id 1) on serial://");
+  EXPECT_CONTAINS(b.driver->warnings().front(), "no reply to 10 reads in a row; joint 'joint_1' reported failed");
+  // The others are still read (their replies come before the timeout).
+  const osprey::Time before = b.joints->latest()->stamp;
+  b.run(0.1);
+  EXPECT_GT(b.joints->latest()->stamp, before);
+  b.driver->deactivate();
+  EXPECT_GE(b.driver->report_int("read_timeouts"), 10);
+  EXPECT_EQ(b.driver->report_int("replies_missing"), b.driver->report_int("read_timeouts"));
+}
+
 TEST(DynamixelDriver, OverloadAlertIsReportedAsAFailedJointOnce) {
   Bench b("overload_id: 3, overload_after: 0.5", "error_check_period: 10");
   b.run(0.4);
