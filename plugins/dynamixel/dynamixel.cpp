@@ -249,7 +249,8 @@ class DynamixelDriver final : public osprey::HardwareDriver {
 
   void fail_servo(std::size_t i, double status, const std::string& why) {
     ServoState& s = state_[i];
-    const bool first = s.status == kStatusOk;
+    if (s.status > 0 && status < 0) return;  // a hardware error stays (until a power cycle), silent or not
+    const bool first = s.status == kStatusOk || (status > 0 && s.status < 0);  // a hardware error is news
     s.status = status;
     if (!first) return;
     const std::string text = servo_text(i) + " on " + url_ + ": " + why + "; " + joint_text(i) + " reported failed";
