@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <string>
+#include <thread>
 
 #include "../dds/child_process.hpp"
 #include "../support/cli.hpp"
@@ -79,4 +80,55 @@ TEST(ServosCliErrors, BadInputIsExit2) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   r = run_cli("servos scan /dev/ttyUSB0 --baud 1234");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(ServosCliSitl, ScanFindsTheEmulatedServosOfARealTimeSimulation) {
+  // The simulator's process as in software-in-the-loop: the MuJoCo plant behind the servo-bus
+  // emulator, `osprey run --real-time`; the bring-up CLI from another process on the pty the
+  // emulator names in <out>/servos.serial_device.
+  osprey::test::TempDir dir;
+  const std::string model = osprey::test::source_path("configs/models/quadrotor_arm.yaml").string();
+  const auto graph = dir.write("sitl_servos.yaml", R"(osprey: 1
+name: sitl_servos
+seed: 1
+duration: 60.0
+nodes:
+  - name: plant
+    plugin: sim_mujoco
+    rate: 500
+    params: {model: ')" + model + R"(', initial_position: [0, 0, 2], start_in_hover: true, object: false}
+  - name: servos
+    plugin: dynamixel_emulator
+    rate: 1000
+    params:
+      model: ')" + model + R"('
+      servos:
+        shoulder: {id: 1, model: xm430-w350, joint: joint_1, zero_offset: 2.0}
+        elbow: {id: 2, model: xm430-w350, joint: joint_2, direction: -1, zero_offset: 0.5}
+        gripper: {id: 3, model: xm430-w350, joint: gripper, open: 0.6, closed: -0.3, grip_current: 0.5}
+connections:
+  - {from: plant.joint_state, to: servos.joint_state}
+  - {from: plant.gripper_state, to: servos.gripper_state}
+  - {from: servos.joint_command, to: plant.joint_command}
+  - {from: servos.gripper_command, to: plant.gripper_command}
+)");
+  const auto out = dir.path() / "out";
+  osprey::test::ChildProcess sim({OSPREY_CLI, "run", graph.string(), "--real-time", "--out", out.string()}, {},
+                                 (dir.path() / "run.log").string());
+  ASSERT_TRUE(sim.started());
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  std::string device;
+  while (device.empty() && std::chrono::steady_clock::now() < deadline) {
+    std::string text = osprey::test::read_file(out / "servos.serial_device");
+    if (!text.empty() && text.back() == '\n') device = text.substr(0, text.size() - 1);
+    if (device.empty()) std::this_thread::sleep_for(20ms);  // polling for the file, not a synchronisation
+  }
+  ASSERT_FALSE(device.empty()) << osprey::test::read_file(dir.path() / "run.log");
+  const auto r = run_cli("servos scan " + device + " --to 5 --timeout 0.2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_CONTAINS(r.output, "id 1  XM430-W350 (1020)  firmware 46  position 1");
+  EXPECT_CONTAINS(r.output, "id 3  XM430-W350 (1020)  firmware 46  position ");
+  EXPECT_CONTAINS(r.output, "3 servos on serial://" + device + ":1000000");
+  sim.signal(SIGTERM);
+  EXPECT_TRUE(sim.wait(20s).has_value());
 }
