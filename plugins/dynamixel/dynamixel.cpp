@@ -189,7 +189,10 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     pending_ = Pending::None;
     take_commands();
     write_goals(t);
-    if (active_count_ == 0) return;
+    if (active_count_ == 0) {
+      publish_status(t);  // nothing to read: the failures are all there is to say
+      return;
+    }
     if (t >= next_error_check_ || alert_seen_) {
       const std::size_t n = dxl::encode_sync_read(out_, xm::kHardwareErrorStatus, 1, active_ids());
       bus_->begin(std::span<const std::uint8_t>(out_.data(), n), active_ids(), t);
@@ -323,6 +326,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
       active_ids_[active_count_++] = servos_[i].id;
     }
     next_error_check_ = t;
+    publish_status(t);
     if (active_count_ == servos_.size())
       log().info("dynamixel bus " + url_ + ": " + std::to_string(active_count_) + " servos ready");
     else

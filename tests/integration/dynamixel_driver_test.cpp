@@ -8,6 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <thread>
+#include <unistd.h>
+
+#include "../dds/child_process.hpp"
 
 #include "../support/paths.hpp"
 #include "node_harness.hpp"
@@ -323,6 +327,30 @@ TEST(DynamixelDriver, CrcErrorsAreCountedAndTheCycleGoesOn) {
   // last may still be waiting for its timeout).
   EXPECT_NEAR(b.driver->report_int("replies_missing"), bad, 1);
   EXPECT_GT(b.driver->report_int("cycles"), 150);
+}
+
+TEST(DynamixelDriver, AnotherModelOnTheIdIsASetupFailure) {
+  // The independent Python peer's chain, all XM430-W210 (1030), where the config says W350.
+  if (::access("/usr/bin/python3", X_OK) != 0) GTEST_SKIP() << "python3 is not installed";
+  const std::string script = (osprey::test::source_dir() / "tests/peers/dynamixel/fake_servo.py").string();
+  osprey::test::ChildProcess peer({"/usr/bin/python3", script, "--ids", "1,2,3", "--model", "1030"});
+  const auto line = peer.read_line(std::chrono::seconds(10));
+  ASSERT_TRUE(line && line->rfind("SLAVE ", 0) == 0);
+  NodeHarness driver("dynamixel", driver_params(line->substr(6), "reply_timeout: 0.5"));
+  auto& status = driver.reader<osprey::msg::Vector>("servo_status", 4);
+  driver.activate();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  const auto start = std::chrono::steady_clock::now();
+  while (!status.latest() && std::chrono::steady_clock::now() < deadline) {
+    driver.step(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));  // the step rate, not a synchronisation
+  }
+  ASSERT_TRUE(status.latest());
+  EXPECT_EQ(status.latest()->data, (std::vector<double>{-2, -2, -2}));
+  ASSERT_FALSE(driver.warnings().empty());
+  EXPECT_CONTAINS(driver.warnings().front(),
+                  "servo 'shoulder' (id 1) on serial://" + line->substr(6) +
+                      ":1000000: answers PING as XM430-W210, the config says xm430-w350");
 }
 
 TEST(DynamixelDriver, MissingDeviceNamesIt) {
