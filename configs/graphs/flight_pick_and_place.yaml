@@ -4,12 +4,13 @@
 #   px4 (MAVLink) -> imu -> mocap_ekf -> nmpc -> feedback_linearization (attitude + thrust) -> px4
 #   joint_pid -> the arm's servos;  pick_and_place: engage (OFFBOARD, arm), take off, approach,
 #   grasp, retrieve, place, land with PX4's own landing.
-# Its devices' inputs are left to the deployment that includes it: the motion-capture pose
-# (estimator.mocap, px4.mocap_pose), the arm's joint states (estimator.joints, arm.joints) and
-# commands (arm.command), the object's pose (mission.object) and the gripper (mission.gripper,
-# mission.gripper_command). Software in the loop: configs/graphs/sitl_pick_and_place.yaml gives them
-# from the simulated vehicle over DDS (the servo and mocap protocols are issue 15). On the vehicle
-# only the autopilot's URL differs: OSPREY_PX4_URL=serial:///dev/ttyACM0:921600 (docs/px4.md).
+# The arm's servos are Dynamixel XM430s on their bus (arm_servos: joint states, goals, the gripper,
+# servo failures). Still left to the deployment that includes it: the motion-capture pose
+# (estimator.mocap, px4.mocap_pose) and the object's pose (mission.object); software in the loop,
+# configs/graphs/sitl_pick_and_place.yaml gives them from the simulated vehicle over DDS. Devices
+# from the environment: OSPREY_PX4_URL (serial:///dev/ttyACM0:921600 on the vehicle, docs/px4.md),
+# OSPREY_SERVOS_URL (the U2D2); SITL sets both to its emulators. The servo map must equal the
+# emulator's (sitl_vehicle.yaml, servo_bus).
 osprey: 1
 name: flight_pick_and_place
 seed: 1
@@ -27,6 +28,17 @@ nodes:
       # measured state, so the reference's rate is the vehicle's own; fed forward to PX4's rate loop
       # it sustained a +-40 deg pitch oscillation in SITL.
       body_rates: false
+  - name: arm_servos
+    plugin: dynamixel
+    rate: 250
+    params:
+      # The arm's Dynamixel bus (a U2D2): serial:///dev/serial/by-id/usb-FTDI_..._U2D2-if00-port0:1000000
+      url: ${OSPREY_SERVOS_URL:-serial:///dev/ttyUSB0:1000000}
+      model: ../models/quadrotor_arm.yaml
+      servos:
+        shoulder: {id: 1, model: xm430-w350, joint: joint_1, zero_offset: 2.0}
+        elbow:    {id: 2, model: xm430-w350, joint: joint_2, direction: -1, zero_offset: 0.5}
+        gripper:  {id: 3, model: xm430-w350, joint: gripper, open: 0.6, closed: -0.3, grip_current: 0.5}
   - name: estimator
     plugin: mocap_ekf
     rate: 250
@@ -68,6 +80,7 @@ nodes:
       takeoff_duration_s: 3.0        # from the ground
       approach_duration_s: 2.6
       grasp_tolerance_m: 0.015
+      grasp_dwell_s: 0.3             # the tip settled, not passing through (PX4's attitude loop lags)
       phase_timeout_s: 30.0
       engage_timeout_s: 20.0
       place_position: [1.2, 0.0, 0.95]
@@ -103,4 +116,10 @@ connections:
   - {from: controller.attitude_setpoint, to: px4.attitude_setpoint}
   - {from: px4.autopilot, to: mission.autopilot}
   - {from: mission.autopilot_command, to: px4.command, depth: 4}
+  - {from: arm_servos.joint_state, to: estimator.joints}
+  - {from: arm_servos.joint_state, to: arm.joints}
+  - {from: arm.command, to: arm_servos.joint_command}
+  - {from: arm_servos.gripper_state, to: mission.gripper}
+  - {from: mission.gripper_command, to: arm_servos.gripper_command, depth: 4}
+  - {from: arm_servos.servo_status, to: mission.servos}
 record: all

@@ -1,8 +1,9 @@
 # Software in the loop (issue 14): the flight graph (flight_pick_and_place.yaml) against the
 # simulated vehicle (sitl_vehicle.yaml: the MuJoCo plant behind the PX4 autopilot emulator), two
 # processes in real time on loopback. The autopilot link is MAVLink over UDP between the px4
-# driver and the emulator, exactly as with a real PX4; the devices that issue 15 puts on their own
-# protocols (motion capture, the arm's servos, the gripper, the object's pose) cross over DDS:
+# driver and the emulator, exactly as with a real PX4; the arm's servos and the gripper are
+# Dynamixel Protocol 2.0 between the dynamixel driver and the servo-bus emulator on a pty (linked
+# at $OSPREY_SITL_DIR/servos); motion capture and the object's pose still cross over DDS:
 #   osprey run configs/graphs/sitl_pick_and_place.yaml --process vehicle --out out/sitl/vehicle &
 #   osprey run configs/graphs/sitl_pick_and_place.yaml --process flight --out out/sitl/flight
 # (`scripts/osprey-dev sitl` runs both and prints the summaries.) The vehicle's process ends when
@@ -19,16 +20,13 @@ include:
       autopilot.url: ${OSPREY_PX4_EMULATOR_URL:-udp://127.0.0.1:14580?remote=127.0.0.1:14540}
       autopilot.stop_when_landed: true
   - file: flight_pick_and_place.yaml
+    set:
+      arm_servos.url: serial://${OSPREY_SITL_DIR:-/tmp/osprey-sitl}/servos:1000000
 connections:
-  # The devices of the flight graph, from the simulated vehicle (issue 15: NatNet, Dynamixel).
+  # The devices of the flight graph that still cross over DDS (issue 15: NatNet, the camera).
   - {from: plant.mocap_pose, to: estimator.mocap, depth: 4}
   - {from: plant.mocap_pose, to: px4.mocap_pose}
-  - {from: plant.joint_state, to: estimator.joints}
-  - {from: plant.joint_state, to: arm.joints}
-  - {from: arm.command, to: plant.joint_command}
   - {from: plant.object_pose, to: mission.object}
-  - {from: plant.gripper_state, to: mission.gripper}
-  - {from: mission.gripper_command, to: plant.gripper_command, depth: 4}
 summary:
   final_mode: autopilot.final_mode
   armed: autopilot.armed
@@ -43,5 +41,5 @@ deploy:
   vehicle_id: ${OSPREY_VEHICLE_ID:-uav1}
   clock: vehicle       # the flight adopts the simulated vehicle's clock (mocap stamps)
   processes:
-    vehicle: [plant, autopilot]
-    flight: [px4, estimator, planner, controller, arm, mission]
+    vehicle: [plant, autopilot, servo_bus]
+    flight: [px4, arm_servos, estimator, planner, controller, arm, mission]

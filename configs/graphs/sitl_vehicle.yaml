@@ -1,5 +1,6 @@
 # The vehicle side of software-in-the-loop with PX4's MAVLink (issue 14): the MuJoCo plant of the
-# pick-and-place scene (object on its stand, drop-off pad) behind the PX4 autopilot emulator,
+# pick-and-place scene (object on its stand, drop-off pad) behind the PX4 autopilot emulator and the
+# arm's Dynamixel bus emulator (a pty linked at $OSPREY_SITL_DIR/servos, default /tmp/osprey-sitl),
 # which answers on udp://127.0.0.1:14580 and sends to 127.0.0.1:14540 (PX4 SITL's offboard
 # ports), as a flight controller would: the companion's flight graph runs the px4 driver against
 # it exactly as against the real vehicle.
@@ -23,6 +24,17 @@ nodes:
       place_position: [1.2, 0.0, 0.87]
       object_mass: 0.1
       object_size: [0.05, 0.05, 0.16]
+  - name: servo_bus
+    plugin: dynamixel_emulator
+    rate: 1000
+    params:
+      model: ../models/quadrotor_arm.yaml
+      # A pseudo-terminal, with a stable name for the flight graph's driver (serial://LINK:1000000).
+      device_link: ${OSPREY_SITL_DIR:-/tmp/osprey-sitl}/servos
+      servos:   # as the flight graph's arm_servos
+        shoulder: {id: 1, model: xm430-w350, joint: joint_1, zero_offset: 2.0}
+        elbow:    {id: 2, model: xm430-w350, joint: joint_2, direction: -1, zero_offset: 0.5}
+        gripper:  {id: 3, model: xm430-w350, joint: gripper, open: 0.6, closed: -0.3, grip_current: 0.5}
   - name: autopilot
     plugin: px4_emulator
     rate: 500
@@ -42,4 +54,8 @@ connections:
   - {from: plant.truth_state, to: autopilot.truth_state}
   - {from: plant.imu, to: autopilot.imu, depth: 4}
   - {from: autopilot.rotor_command, to: plant.rotor_command}
+  - {from: plant.joint_state, to: servo_bus.joint_state}
+  - {from: plant.gripper_state, to: servo_bus.gripper_state}
+  - {from: servo_bus.joint_command, to: plant.joint_command}
+  - {from: servo_bus.gripper_command, to: plant.gripper_command}
 record: all

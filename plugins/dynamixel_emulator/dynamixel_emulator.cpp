@@ -59,6 +59,12 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
         ParamSpec::string("url", std::string("pty"))
             .describe("pty: a pseudo-terminal whose slave the driver opens (its path in <out>/<node>.serial_device "
                       "and the serial_device report); or serial://DEVICE:BAUD (a null-modem cable)"),
+        ParamSpec::string("device_link", std::string(""))
+            .describe("url pty: also a symbolic link at this path to the pty's slave, a stable name for the driver's "
+                      "url (serial://LINK:BAUD) given before the run (its folder: this user's, 0700); \"\": none"),
+        ParamSpec::real("held_opening", 0.3)
+            .range(0.06, 1.0)
+            .describe("the gripper's opening (0 closed .. 1 open) where its jaws stop on a held object"),
         ParamSpec::integer("firmware", 46).range(0, 255).describe("the firmware version PING answers"),
         ParamSpec::real("torque_constant", 1.8)
             .range(0.01, 100)
@@ -89,6 +95,10 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
     model_.emplace(osprey::multibody::model_from_param(p));
     servos_ = dxl::parse_servo_config(p.at("servos"), *model_, p.get_string("model"));
     url_ = p.get_string("url");
+    device_link_ = p.get_string("device_link");
+    held_opening_ = p.get_double("held_opening");
+    if (!device_link_.empty() && url_ != "pty")
+      throw InputError(p.where("device_link"), "parameter 'device_link': only with url pty (got url '" + url_ + "')");
     if (url_ != "pty") {
       try {
         (void)osprey::transport::parse_serial_url(url_);  // the port opens at activation
@@ -136,6 +146,7 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
     if (url_ == "pty") {
       auto pty = std::make_unique<osprey::transport::PtyTransport>();
       serial_device_ = pty->slave_path();
+      if (!device_link_.empty()) pty->link_slave(device_link_);
       transport_ = std::move(pty);
       write_device_file();
       context().report("serial_device", osprey::Value::from_string(serial_device_));
@@ -183,8 +194,11 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
       double q = 0, qd = 0, tau = 0;
       if (s.gripper()) {
         if (!gs) continue;
-        q = s.closed + gs->opening * (s.open - s.closed);
-        // Squeezing an object: the grip current flows (the plant has no gripper torque).
+        // Squeezing an object: the jaws stop on it, short of closed (the plant's gripper closes its
+        // stroke and welds the object instead), and the grip current flows (the plant has no
+        // gripper torque): what a current-based position servo shows of a held object.
+        const double opening = gs->held ? std::max(gs->opening, held_opening_) : gs->opening;
+        q = s.closed + opening * (s.open - s.closed);
         if (gs->held) tau = s.direction * s.grip_current * torque_constant_;
       } else {
         if (!js || js->position.size() != n_) continue;
@@ -261,6 +275,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
   std::vector<dxl::ServoConfig> servos_;
   std::optional<emu::ServoChain> chain_;
   std::string url_;
+  std::string device_link_;
+  double held_opening_ = 0.3;
   std::string serial_device_;
   double torque_constant_ = 1.8;
   double dt_ = 0.001;

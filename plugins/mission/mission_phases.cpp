@@ -142,6 +142,7 @@ void MissionPhases::safety_checks(Time t) {
     return abort(t, "tilt " + osprey::format_significant(tilt_deg_, 3) + " deg > max_tilt_deg " +
                         osprey::format_significant(max_tilt_deg_, 3));
   if (const std::string problem = autopilot_problem(); !problem.empty()) return abort(t, problem);
+  if (servos_fed() && !servo_failure_.empty()) return abort(t, "the arm's " + servo_failure_);
   if (to_seconds(t - last_valid_state_) > stale_s_)
     return abort(t, "no valid state for " + osprey::format_significant(to_seconds(t - last_valid_state_), 3) + " s");
   if (to_seconds(t - phase_start_) > phase_timeout_s_)
@@ -240,6 +241,13 @@ void MissionPhases::correct_or_abort(Time t, double arrived, int kind, double er
 
 void MissionPhases::wait(Time t) {
   if (!(have_state_ && state_valid_ && have_object_ && have_gripper_)) return;
+  if (servos_fed() && !(have_servos_ && servos_ok_)) {  // the arm's servos first: their setup
+    if (servo_wait_from_ < 0) servo_wait_from_ = t;
+    if (to_seconds(t - servo_wait_from_) > engage_timeout_s_)
+      abort(t, "the arm's servos are not ready after " + osprey::format_significant(engage_timeout_s_, 3) +
+                   " s (engage_timeout_s): " + (have_servos_ ? servo_failure_ : std::string("no servo status")));
+    return;
+  }
   if (autopilot_fed() && !autopilot_engaged(t)) return;
   mission_start_ = t;
   gripper(t, false);
@@ -283,7 +291,14 @@ void MissionPhases::approach(Time t) {
   const double err = (tip_pos_ - grasp_point_).norm();
   tip_error_ = err;
   const double arrived = since_arrival(t);
+  // Within tolerance for grasp_dwell_s without a break (the base settled, not passing through).
   if (arrived >= 0 && err < grasp_tol_) {
+    if (within_since_ < 0) within_since_ = t;
+  } else {
+    within_since_ = -1;
+  }
+  if (within_since_ >= 0 && to_seconds(t - within_since_) >= grasp_dwell_s_) {
+    within_since_ = -1;
     tip_error_at_grasp_ = err;
     ++attempts_;
     gripper(t, true);

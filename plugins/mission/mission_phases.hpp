@@ -43,6 +43,9 @@ class MissionPhases : public Component {
   /// the autopilot (OFFBOARD, arm) before the take-off, watches that it stays engaged, and lands
   /// with the autopilot's own landing.
   virtual bool autopilot_fed() const = 0;
+  /// Input `servos` is connected to the arm's servo driver's status: the mission waits until every
+  /// servo is ready, and aborts when one fails.
+  virtual bool servos_fed() const = 0;
   /// Input `vehicle` is connected to the vehicle's failsafe status.
   virtual bool vehicle_fed() const = 0;
 
@@ -110,8 +113,13 @@ class MissionPhases : public Component {
   Time last_object_ = -1;  ///< when the last object estimate arrived (-1: none yet)
   bool stop_when_done_ = true;
   double engage_timeout_s_ = 20.0;
+  double grasp_dwell_s_ = 0.0;
+  Time within_since_ = -1;  ///< approach: since when the tip has stayed within the grasp tolerance
   msg::VehicleStatus autopilot_;    ///< the driver's last status (when autopilot_fed())
   bool have_autopilot_ = false;
+  bool have_servos_ = false, servos_ok_ = false;
+  std::string servo_failure_;  ///< the first failed servo of the last servo status, empty if none
+  Time servo_wait_from_ = -1;
   bool engage_sent_ = false;        ///< kEngage sent (once: the driver retries its commands itself)
   Time engage_from_ = -1;           ///< when the mission started waiting for the engagement
   bool autopilot_landing_ = false;  ///< kLand sent: the autopilot lands, setpoints are ignored

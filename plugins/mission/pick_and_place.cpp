@@ -7,12 +7,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "mission_phases.hpp"
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
+#include "osprey/format.hpp"
 #include "osprey/messages/autopilot.hpp"
 #include "osprey/messages/failsafe.hpp"
 #include "osprey/messages/gripper.hpp"
@@ -63,6 +66,11 @@ class PickAndPlace final : public MissionPhases {
         ParamSpec::real("grasp_tolerance_m", 0.03)
             .range(1e-4, 1)
             .describe("tip error below which the gripper closes [m]"),
+        ParamSpec::real("grasp_dwell_s", 0.0)
+            .range(0.0, 10)
+            .describe("approach: the tip stays within grasp_tolerance_m this long before the gripper closes [s] (a "
+                      "vehicle under an autopilot's slower attitude loop is still pitching when the tip first "
+                      "passes the grasp point: 0.5 m ahead, a 5 deg pitch moves it 4 cm)"),
         ParamSpec::real("settle_timeout_s", 2.0)
             .range(0, 60)
             .describe("time after a planned arrival to get within tolerance before the phase fails [s]"),
@@ -189,6 +197,7 @@ class PickAndPlace final : public MissionPhases {
     abort_hold_s_ = p.get_double("abort_hold_s");
     stop_when_done_ = p.get_bool("stop_when_done");
     engage_timeout_s_ = p.get_double("engage_timeout_s");
+    grasp_dwell_s_ = p.get_double("grasp_dwell_s");
     link_timeout_ = osprey::from_seconds(p.get_double("link_timeout_s"));
   }
 
@@ -258,6 +267,17 @@ class PickAndPlace final : public MissionPhases {
     while (auto c = command_in_.take())
       if (c->command == osprey::msg::MissionCommand::kResume) resume_requested_ = true;
     while (link_in_.take()) last_link_ = t;
+    if (auto sv = servos_in_.latest()) {
+      servos_ok_ = true;
+      servo_failure_.clear();
+      for (std::size_t i = 0; i < sv->data.size(); ++i) {
+        const double v = sv->data[i];
+        if (v == 0.0) continue;
+        servos_ok_ = false;
+        if (servo_failure_.empty()) servo_failure_ = servo_problem(i, sv->data.size(), v);
+      }
+      have_servos_ = true;
+    }
     if (auto a = autopilot_in_.latest()) {
       autopilot_ = *a;
       have_autopilot_ = true;
@@ -293,6 +313,25 @@ class PickAndPlace final : public MissionPhases {
   }
   bool link_fed() const override { return link_in_.connected(); }
   bool autopilot_fed() const override { return autopilot_in_.connected(); }
+  bool servos_fed() const override { return servos_in_.connected(); }
+
+  /// "servo 3 of 3 (in id order): hardware error 0x20 (overload)" for the driver's servo_status value v.
+  static std::string servo_problem(std::size_t i, std::size_t n, double v) {
+    const std::string which = "servo " + std::to_string(i + 1) + " of " + std::to_string(n) + " (in id order): ";
+    if (v == -1.0) return which + "no reply";
+    if (v == -2.0) return which + "its setup failed";
+    if (!(v > 0.0 && v < 256.0)) return which + "status " + osprey::format_significant(v, 4);
+    const int bits = static_cast<int>(v);
+    static constexpr std::pair<int, const char*> kErrors[] = {
+        {0x01, "input voltage"}, {0x04, "overheating"}, {0x08, "motor encoder"}, {0x10, "electrical shock"},
+        {0x20, "overload"}};
+    std::string names;
+    for (const auto& [bit, name] : kErrors)
+      if (bits & bit) names += (names.empty() ? "" : ", ") + std::string(name);
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", bits);
+    return which + "hardware error " + hex + (names.empty() ? "" : " (" + names + ")");
+  }
   bool vehicle_fed() const override { return vehicle_in_.connected(); }
 
   osprey::InputPort<osprey::msg::MultibodyState> state_in_{*this, "state", "estimated vehicle and arm state",
@@ -316,6 +355,10 @@ class PickAndPlace final : public MissionPhases {
       *this, "autopilot",
       "an autopilot driver's status (px4): the mission engages it before the take-off, aborts when it stops "
       "following the setpoints, and lands with the autopilot's landing"};
+  osprey::InputPort<osprey::msg::Vector> servos_in_{
+      *this, "servos",
+      "the arm's servo status (dynamixel servo_status: 0 ok per servo): the mission starts when every servo is "
+      "ready and aborts when one fails"};
   osprey::OutputPort<ManipulationGoal> goal_{*this, "goal", "goals for the planner"};
   osprey::OutputPort<osprey::msg::VehicleCommand> autopilot_command_{
       *this, "autopilot_command", "to the autopilot driver: engage (OFFBOARD, arm) before the take-off, land at the end"};

@@ -27,11 +27,20 @@ class PtyTransport final : public ByteTransport {
   /// The slave's path (/dev/pts/N): the other side opens serial://PATH:BAUD.
   const std::string& slave_path() const { return slave_path_; }
 
+  /// A stable name for the slave, as socat's link= gives one: a symbolic link `link` to
+  /// slave_path(), so that a graph names serial://LINK:BAUD before the pty exists. The link's
+  /// folder is made (mode 0700) when missing and must be a directory of this user's that nobody
+  /// else may write (not a symbolic link: /tmp is everyone's); an old symbolic link at `link` (a
+  /// run that died) is replaced, anything else there is refused. Removed with the transport when it
+  /// still points here. Throws InputError naming the path and what is wrong.
+  void link_slave(const std::string& link);
+
  private:
   int master_ = -1;
   int slave_ = -1;  ///< held open so that the master never sees a hang-up while no one has the slave
   std::string slave_path_;
   std::string url_;
+  std::string link_;
   TransportStats stats_;
 };
 
