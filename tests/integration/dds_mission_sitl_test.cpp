@@ -4,8 +4,8 @@
 // flies the MuJoCo plant with its own attitude loop on the flight's SET_ATTITUDE_TARGET; motion
 // capture, joints and gripper cross over DDS. The pick-and-place succeeds from the ground (engage,
 // take off, grasp, place, PX4's landing); a flight process killed mid-flight leaves the vehicle
-// holding in PX4's offboard-loss failsafe; a refused arm aborts on the ground with PX4's reason.
-// About 25 s, 15 s and 6 s real time.
+// holding in PX4's offboard-loss failsafe; a refused arm aborts on the ground with PX4's reason; an
+// overloaded gripper servo aborts the mission and PX4 lands. About 25, 15, 6 and 20 s real time.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -14,6 +14,9 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -44,21 +47,40 @@ int free_udp_port() {
   return ntohs(a.sin_port);
 }
 
-/// The deployment's environment: its own DDS vehicle id and the two MAVLink ports.
-std::vector<std::string> sitl_env(const std::string& name) {
+/// The deployment's environment: its own DDS vehicle id, the two MAVLink ports and the folder of
+/// the servo bus's pty link (`dir`).
+std::vector<std::string> sitl_env(const std::string& name, const std::filesystem::path& dir) {
   const int driver = free_udp_port(), emulator = free_udp_port();
   std::vector<std::string> env = deploy_env(kDomainSitl, unique_vehicle(name));
+  env.push_back("OSPREY_SITL_DIR=" + (dir / "sitl").string());
   env.push_back("OSPREY_PX4_URL=udp://127.0.0.1:" + std::to_string(driver));
   env.push_back("OSPREY_PX4_EMULATOR_URL=udp://127.0.0.1:" + std::to_string(emulator) +
                 "?remote=127.0.0.1:" + std::to_string(driver));
   return env;
 }
 
+/// The vehicle's process, and once its servo bus is up (the flight's driver opens it at
+/// activation), the flight's.
+struct Sitl {
+  Sitl(const std::string& name, const std::vector<std::string>& extra = {})
+      : env(sitl_env(name, dir.path())), vehicle("vehicle", env, extra, {}, kSitlGraph) {
+    const auto link = dir.path() / "sitl" / "servos";
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (!std::filesystem::is_symlink(link) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    flight = std::make_unique<DeployedProcess>("flight", env, extra, std::vector<std::string>{}, kSitlGraph);
+  }
+  TempDir dir;
+  std::vector<std::string> env;
+  DeployedProcess vehicle;
+  std::unique_ptr<DeployedProcess> flight;
+};
+
 TEST(SitlPickAndPlace, TheFlightGraphPicksAndPlacesThroughTheAutopilotEmulator) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  const auto env = sitl_env("sitl");
-  DeployedProcess vehicle("vehicle", env, {}, {}, kSitlGraph);
-  DeployedProcess flight("flight", env, {}, {}, kSitlGraph);
+  Sitl sitl("sitl");
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
   ASSERT_EQ(flight.wait(90s), 0) << flight.log() << vehicle.log();
   ASSERT_EQ(vehicle.wait(30s), 0) << vehicle.log();
   const auto f = flight.summary(), v = vehicle.summary();
@@ -94,9 +116,9 @@ TEST(SitlPickAndPlace, TheFlightGraphPicksAndPlacesThroughTheAutopilotEmulator) 
 
 TEST(SitlPickAndPlace, TheVehicleHoldsWhenTheFlightProcessIsKilled) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  const auto env = sitl_env("sitl_kill");
-  DeployedProcess vehicle("vehicle", env, {}, {}, kSitlGraph);
-  DeployedProcess flight("flight", env, {}, {}, kSitlGraph);
+  Sitl sitl("sitl_kill");
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
   // In the air at the cruise height, on its way to the object: the companion dies (no shutdown).
   ASSERT_TRUE(flight.wait_for_log("phase take_off -> approach", 60s)) << flight.log() << vehicle.log();
   flight.child->kill_hard();
@@ -137,10 +159,9 @@ TEST(SitlPickAndPlace, TheVehicleHoldsWhenTheFlightProcessIsKilled) {
 // off, and says why, with PX4's result code; the driver's log has PX4's own words.
 TEST(SitlPickAndPlace, ARefusedArmAbortsTheMissionOnTheGroundWithPx4sReason) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  const auto env = sitl_env("sitl_refused");
-  const std::vector<std::string> refuse = {"--set", "autopilot.refuse_arm=\"Preflight Fail: Accel uncalibrated\""};
-  DeployedProcess vehicle("vehicle", env, refuse, {}, kSitlGraph);
-  DeployedProcess flight("flight", env, refuse, {}, kSitlGraph);
+  Sitl sitl("sitl_refused", {"--set", "autopilot.refuse_arm=\"Preflight Fail: Accel uncalibrated\""});
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
   EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
   vehicle.child->signal(SIGINT);
   EXPECT_EQ(vehicle.wait(20s), 128 + SIGINT) << vehicle.log();
@@ -155,6 +176,28 @@ TEST(SitlPickAndPlace, ARefusedArmAbortsTheMissionOnTheGroundWithPx4sReason) {
   EXPECT_EQ(v["landed_state"], "ON_GROUND");
   ASSERT_TRUE(v["final_position"].is_array()) << v.dump(2);
   EXPECT_LT(v["final_position"][2].get<double>(), 0.2) << "it never left the ground";
+}
+
+// The gripper's servo overloads in flight (the servo-bus emulator's fault: Hardware Error Status
+// 0x20, the alert bit, torque off): the driver reports it failed, the mission aborts with the
+// servo and the error, hovers, and PX4 lands the vehicle.
+TEST(SitlPickAndPlace, AGripperServoOverloadAbortsTheMissionAndTheAutopilotLands) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  Sitl sitl("sitl_overload", {"--set", "servo_bus.overload_id=3", "--set", "servo_bus.overload_after=10.0"});
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
+  EXPECT_EQ(flight.wait(90s), 1) << flight.log() << vehicle.log();
+  EXPECT_EQ(vehicle.wait(30s), 0) << vehicle.log();
+  const auto f = flight.summary(), v = vehicle.summary();
+  EXPECT_EQ(f["success"], false) << f.dump(2);
+  EXPECT_NE(f["abort_reason"].get<std::string>().find("the arm's servo 3 of 3 (in id order): hardware error 0x20 (overload)"),
+            std::string::npos)
+      << f.dump(2);
+  EXPECT_NE(f["aborted_in"], "wait");
+  EXPECT_NE(flight.log().find("handing over to the autopilot's landing (NAV_LAND)"), std::string::npos) << flight.log();
+  EXPECT_EQ(v["armed"], false) << v.dump(2);
+  EXPECT_EQ(v["landed_state"], "ON_GROUND");
+  EXPECT_EQ(v["failsafes"], 0) << "landed on the mission's command, not PX4's failsafe";
 }
 
 }  // namespace
