@@ -71,8 +71,14 @@ void MissionPhases::step_mission(Time t) {
       }
       break;
     case kAbort:
+      if (takeover_ == kTakeoverHold && !hold_sent_) {
+        hold_sent_ = true;
+        context().logger().warn("handing the vehicle to the autopilot: AUTO.LOITER on its own estimate");
+        publish_autopilot_command(msg::VehicleCommand::kHold, t);
+      }
+      if (takeover_ == kTakeoverLand && !autopilot_landed(t)) break;
       // With an autopilot that still flies the setpoints, the hover ends in its own landing.
-      if (to_seconds(t - phase_start_) >= abort_hold_s_ && autopilot_fed() &&
+      if (takeover_ == kTakeoverNone && to_seconds(t - phase_start_) >= abort_hold_s_ && autopilot_fed() &&
           (autopilot_landing_ || (autopilot_.armed && autopilot_.offboard)) && !autopilot_landed(t))
         break;
       if (stop_when_done_ && !stop_sent_ && to_seconds(t - phase_start_) >= abort_hold_s_ && finish_vehicle(t)) {
@@ -143,8 +149,11 @@ void MissionPhases::safety_checks(Time t) {
                         osprey::format_significant(max_tilt_deg_, 3));
   if (const std::string problem = autopilot_problem(); !problem.empty()) return abort(t, problem);
   if (servos_fed() && !servo_failure_.empty()) return abort(t, "the arm's " + servo_failure_);
-  if (to_seconds(t - last_valid_state_) > stale_s_)
+  if (to_seconds(t - last_valid_state_) > stale_s_) {
+    // Blind: with an autopilot, its own estimate takes over at once (hold or land).
+    if (autopilot_fed()) takeover_ = state_loss_land_ ? kTakeoverLand : kTakeoverHold;
     return abort(t, "no valid state for " + osprey::format_significant(to_seconds(t - last_valid_state_), 3) + " s");
+  }
   if (to_seconds(t - phase_start_) > phase_timeout_s_)
     return abort(t, std::string(phase_name(phase_)) + " timed out after " +
                         osprey::format_significant(phase_timeout_s_, 3) + " s");

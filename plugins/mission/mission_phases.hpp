@@ -114,6 +114,10 @@ class MissionPhases : public Component {
   bool stop_when_done_ = true;
   double engage_timeout_s_ = 20.0;
   double grasp_dwell_s_ = 0.0;
+  bool state_loss_land_ = true;  ///< with an autopilot, a lost state: land (else hold, AUTO.LOITER)
+  enum Takeover { kTakeoverNone, kTakeoverHold, kTakeoverLand };
+  Takeover takeover_ = kTakeoverNone;  ///< the abort hands the vehicle to the autopilot at once
+  bool hold_sent_ = false;
   Time within_since_ = -1;  ///< approach: since when the tip has stayed within the grasp tolerance
   msg::VehicleStatus autopilot_;    ///< the driver's last status (when autopilot_fed())
   bool have_autopilot_ = false;

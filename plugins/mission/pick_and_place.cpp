@@ -136,6 +136,10 @@ class PickAndPlace final : public MissionPhases {
             .range(0.1, 600)
             .describe("with an autopilot (input `autopilot`): abort when it is not armed in OFFBOARD this long after "
                       "the mission asked it to engage [s]"),
+        ParamSpec::string("state_loss_action", std::string("land"))
+            .one_of({"hold", "land"})
+            .describe("with an autopilot: when the state is invalid for stale_timeout_s (motion capture lost), the "
+                      "autopilot takes over at once on its own estimate: land (NAV_LAND) or hold (AUTO.LOITER)"),
         ParamSpec::boolean("stop_when_done", true).describe("end the run when the mission finishes or aborts"),
         ParamSpec::real("link_timeout_s", 1.0)
             .range(1e-3, 60)
@@ -198,6 +202,7 @@ class PickAndPlace final : public MissionPhases {
     stop_when_done_ = p.get_bool("stop_when_done");
     engage_timeout_s_ = p.get_double("engage_timeout_s");
     grasp_dwell_s_ = p.get_double("grasp_dwell_s");
+    state_loss_land_ = p.get_string("state_loss_action") == "land";
     link_timeout_ = osprey::from_seconds(p.get_double("link_timeout_s"));
   }
 

@@ -62,13 +62,19 @@ std::vector<std::string> sitl_env(const std::string& name, const std::filesystem
 /// The vehicle's process, and once its servo bus is up (the flight's driver opens it at
 /// activation), the flight's.
 struct Sitl {
-  Sitl(const std::string& name, const std::vector<std::string>& extra = {})
-      : env(sitl_env(name, dir.path())), vehicle("vehicle", env, extra, {}, kSitlGraph) {
+  /// `extra`: arguments of both processes; `vehicle_extra`: of the vehicle's only (its faults).
+  Sitl(const std::string& name, const std::vector<std::string>& extra = {},
+       const std::vector<std::string>& vehicle_extra = {})
+      : env(sitl_env(name, dir.path())), vehicle("vehicle", env, concat(extra, vehicle_extra), {}, kSitlGraph) {
     const auto link = dir.path() / "sitl" / "servos";
     const auto deadline = std::chrono::steady_clock::now() + 30s;
     while (!std::filesystem::is_symlink(link) && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(20ms);
     flight = std::make_unique<DeployedProcess>("flight", env, extra, std::vector<std::string>{}, kSitlGraph);
+  }
+  static std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
   }
   TempDir dir;
   std::vector<std::string> env;
@@ -198,6 +204,48 @@ TEST(SitlPickAndPlace, AGripperServoOverloadAbortsTheMissionAndTheAutopilotLands
   EXPECT_EQ(v["armed"], false) << v.dump(2);
   EXPECT_EQ(v["landed_state"], "ON_GROUND");
   EXPECT_EQ(v["failsafes"], 0) << "landed on the mission's command, not PX4's failsafe";
+}
+
+// The motion capture stops in flight (the plant's mocap_pose reaches no reader from t = 7 s: on its
+// way to the object): the flight's estimate goes stale, and the mission hands the vehicle to the
+// autopilot at once, which holds on its own estimate (state_loss_action hold) or lands (the default).
+constexpr const char* kMocapStops = "node=plant,port=mocap_pose,kind=stop_publishing,at=7";
+
+TEST(SitlPickAndPlace, WithTheMotionCaptureLostTheAutopilotHoldsOnItsOwnEstimate) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  Sitl sitl("sitl_mocap_hold", {"--set", "mission.state_loss_action=hold"}, {"--fault", kMocapStops});
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
+  EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
+  std::this_thread::sleep_for(2s);  // the hold, with nobody sending setpoints
+  vehicle.child->signal(SIGINT);
+  EXPECT_EQ(vehicle.wait(20s), 128 + SIGINT) << vehicle.log();
+  const auto f = flight.summary(), v = vehicle.summary();
+  EXPECT_NE(f["abort_reason"].get<std::string>().find("no valid state"), std::string::npos) << f.dump(2);
+  EXPECT_NE(flight.log().find("handing the vehicle to the autopilot: AUTO.LOITER on its own estimate"),
+            std::string::npos)
+      << flight.log();
+  EXPECT_EQ(v["final_mode"], "AUTO.LOITER") << v.dump(2);
+  EXPECT_EQ(v["armed"], true);
+  EXPECT_EQ(v["landed_state"], "IN_AIR");
+  EXPECT_EQ(v["failsafes"], 0) << "PX4 held on the companion's command, not on its offboard-loss failsafe";
+  ASSERT_TRUE(v["final_position"].is_array()) << v.dump(2);
+  EXPECT_GT(v["final_position"][2].get<double>(), 0.6) << v.dump(2);
+}
+
+TEST(SitlPickAndPlace, WithTheMotionCaptureLostTheAutopilotLands) {
+  if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
+  Sitl sitl("sitl_mocap_land", {}, {"--fault", kMocapStops});
+  DeployedProcess& vehicle = sitl.vehicle;
+  DeployedProcess& flight = *sitl.flight;
+  EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
+  EXPECT_EQ(vehicle.wait(30s), 0) << vehicle.log();
+  const auto f = flight.summary(), v = vehicle.summary();
+  EXPECT_NE(f["abort_reason"].get<std::string>().find("no valid state"), std::string::npos) << f.dump(2);
+  EXPECT_NE(flight.log().find("the autopilot landed and disarmed"), std::string::npos) << flight.log();
+  EXPECT_EQ(v["armed"], false) << v.dump(2);
+  EXPECT_EQ(v["landed_state"], "ON_GROUND");
+  EXPECT_EQ(v["failsafes"], 0);
 }
 
 }  // namespace

@@ -367,6 +367,17 @@ void Link::land(Time) {
   set_state(VehicleStatus::kIdle);
 }
 
+void Link::hold(Time) {
+  CommandLong c;
+  c.command = kCmdDoSetMode;
+  c.param1 = kModeFlagCustomModeEnabled;
+  c.param2 = static_cast<float>(MainMode::Auto);
+  c.param3 = static_cast<float>(AutoSubMode::Loiter);
+  queue_command(c);
+  awaiting_ack_ = false;
+  set_state(VehicleStatus::kIdle);
+}
+
 // ---- the periodic part -------------------------------------------------------------------------
 
 void Link::update(Time now) {

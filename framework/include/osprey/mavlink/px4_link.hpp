@@ -167,6 +167,9 @@ class Link {
   void arm(Time now);
   void disarm(Time now, bool force = false);
   void land(Time now);
+  /// DO_SET_MODE AUTO.LOITER: the autopilot holds where it is on its own estimate (the companion
+  /// lost its state: the setpoints it would send are blind).
+  void hold(Time now);
   /// COMMAND_LONG `command` with its retries; false when the queue is full (counted).
   bool queue_command(const CommandLong& command);
 

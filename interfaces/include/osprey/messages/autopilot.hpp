@@ -53,6 +53,7 @@ struct VehicleCommand {
   static constexpr int kArm = 2;     ///< ARM only
   static constexpr int kDisarm = 3;  ///< DISARM (PX4 refuses in the air unless forced)
   static constexpr int kLand = 4;    ///< NAV_LAND: the autopilot lands on its own estimate
+  static constexpr int kHold = 5;    ///< AUTO.LOITER: the autopilot holds where it is on its own estimate
   Time stamp = 0;
   int command = kEngage;
 
