@@ -55,6 +55,10 @@ nodes:
       replan_iterations: 1    # one warm-started Newton step per replan (real-time iteration)
       min_dt: 0.02
       payload_mass: 0.1       # the object
+      # Lifting off, the vehicle bounces off the ground on its arm, which swings: from some of
+      # those states no rollout is finite (SITL: 2 runs in 6). The plan in force carries on and
+      # the next period replans; only 0.3 s of failed replans fail the goal.
+      replan_failure_timeout_s: 0.3
   - name: controller
     plugin: feedback_linearization
     rate: 250

@@ -46,7 +46,8 @@ std::string url_of(const ServoArgs& a) {
 std::string no_answer_hint(const std::string& url) {
   return "is the bus powered (a U2D2 does not power the servos), the baud rate the servos' (XM430 leave the "
          "factory at 57600: --baud 57600), the adapter's TTL/RS-485 switch right, and nothing else (the "
-         "dynamixel driver) on " + url + "?";
+         "dynamixel driver) on " +
+         url + "?";
 }
 
 Time steady_ns() {
@@ -89,8 +90,8 @@ std::string angle_text(std::int32_t ticks) {
 }
 
 int scan(const ServoArgs& a) {
-  if (a.first_id > a.last_id) throw InputError("--from " + std::to_string(a.first_id) + " is above --to " +
-                                               std::to_string(a.last_id));
+  if (a.first_id > a.last_id)
+    throw InputError("--from " + std::to_string(a.first_id) + " is above --to " + std::to_string(a.last_id));
   Session s(a);
   int found = 0;
   for (int id = a.first_id; id <= a.last_id; ++id) {
@@ -205,7 +206,8 @@ CLI::Validator real_option(double lo, double hi, const std::string& unit) {
 
 void add_common(CLI::App& sub, ServoArgs& a) {
   sub.add_option("port", a.port, "the bus: a device (/dev/ttyUSB0) or serial://DEVICE:BAUD")->required();
-  sub.add_option("--baud", a.baud, "baud rate for a device path (default 1000000)")->check(integer_option(9600, 4000000));
+  sub.add_option("--baud", a.baud, "baud rate for a device path (default 1000000)")
+      ->check(integer_option(9600, 4000000));
   sub.add_option("--timeout", a.timeout_s, "seconds to wait for each reply (scan 0.05, move 0.2)")
       ->check(seconds_option(60));
 }

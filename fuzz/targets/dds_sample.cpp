@@ -65,7 +65,9 @@ void check_normalize(const std::vector<char>& bytes, const osprey::dds::MessageC
   const bool guard_intact = std::all_of(payload.begin() + size, payload.end(), [](char c) { return c == kGuard; });
   if (!accepted || !guard_intact || offset > size)
     throw fz::Finding("Cyclone's dds_stream_normalize_data " +
-                      std::string(!guard_intact ? "wrote past the end of" : accepted ? "accepted" : "refused") +
+                      std::string(!guard_intact ? "wrote past the end of"
+                                  : accepted    ? "accepted"
+                                                : "refused") +
                       " an XCDR1 " + std::string(codec.type_name()) + " sample of " + std::to_string(size) +
                       " bytes (content " + std::to_string(offset) + ") that osprey's sertype accepted");
 }

@@ -23,7 +23,8 @@ void check(const dxl::Packet& p, dxl::Accept accept) {
   std::array<std::uint8_t, dxl::kMaxPacketSize> out{};
   const std::size_t n = p.is_status() ? dxl::encode_status(out, p.id, p.error, p.params)
                                       : dxl::encode_instruction(out, p.id, p.instruction, p.params);
-  if (n == 0) throw Finding("a delivered packet does not encode again (" + std::to_string(p.params.size()) + " params)");
+  if (n == 0)
+    throw Finding("a delivered packet does not encode again (" + std::to_string(p.params.size()) + " params)");
   const std::vector<std::uint8_t> params(p.params.begin(), p.params.end());
   const std::uint8_t id = p.id, instruction = p.instruction, error = p.error;
   dxl::Parser parser(accept);
@@ -55,8 +56,9 @@ OSPREY_FUZZ_TARGET(dynamixel) {
   std::array<std::uint8_t, 4 * dxl::kMaxPacketSize> tail{};
   const std::uint8_t params[3] = {0xFF, 0xFF, 0xFD};  // stuffed on the wire
   const auto encode = [&](std::size_t at, std::uint8_t id) {
-    return accept == dxl::Accept::Status ? dxl::encode_status(std::span(tail).subspan(at), id, 0, params)
-                                         : dxl::encode_instruction(std::span(tail).subspan(at), id, dxl::kWrite, params);
+    return accept == dxl::Accept::Status
+               ? dxl::encode_status(std::span(tail).subspan(at), id, 0, params)
+               : dxl::encode_instruction(std::span(tail).subspan(at), id, dxl::kWrite, params);
   };
   const std::size_t n1 = encode(0, 0x21);
   const std::size_t at2 = n1 + dxl::kMaxPacketSize;

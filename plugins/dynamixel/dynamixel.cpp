@@ -140,7 +140,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
       setup_.push_back({SetupAction::Ping, i, 0, 0, 0, "PING"});
       setup_.push_back({SetupAction::Write, i, xm::kTorqueEnable, 1, 0, "torque off"});
       setup_.push_back({SetupAction::Write, i, xm::kOperatingMode, 1,
-                        s.gripper()      ? xm::kModeCurrentBasedPosition
+                        s.gripper()     ? xm::kModeCurrentBasedPosition
                         : current_mode_ ? xm::kModeCurrent
                                         : xm::kModePosition,
                         "operating mode"});
@@ -233,14 +233,15 @@ class DynamixelDriver final : public osprey::HardwareDriver {
   enum class Pending { None, Read, ErrorRead };
 
   struct ServoState {
-    bool ready = false;        ///< set up, in the cyclic read
-    double status = kStatusOk; ///< servo_status: 0, a Hardware Error Status byte, or kStatusNoReply / kStatusSetupFailed
-    int missed = 0;            ///< reads in a row without its reply
+    bool ready = false;  ///< set up, in the cyclic read
+    double status =
+        kStatusOk;   ///< servo_status: 0, a Hardware Error Status byte, or kStatusNoReply / kStatusSetupFailed
+    int missed = 0;  ///< reads in a row without its reply
     bool have_present = false;
     double position = 0, velocity = 0, current = 0;  ///< joint space [rad], [rad/s]; [A]
-    std::int32_t goal_ticks = -1;                     ///< -1: none yet (hold where it is)
-    bool have_current = false;                        ///< joint_mode current: a goal current was commanded
-    double torque = 0.0;                              ///< joint_mode current: the commanded joint torque [N m]
+    std::int32_t goal_ticks = -1;                    ///< -1: none yet (hold where it is)
+    bool have_current = false;                       ///< joint_mode current: a goal current was commanded
+    double torque = 0.0;                             ///< joint_mode current: the commanded joint torque [N m]
   };
 
   std::string servo_text(std::size_t i) const {
@@ -258,8 +259,8 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     if (!first) return;
     const std::string text = servo_text(i) + " on " + url_ + ": " + why + "; " + joint_text(i) + " reported failed";
     log().error(text);
-    failed_text_ += (failed_text_.empty() ? "" : "; ") + servos_[i].name + " (id " + std::to_string(servos_[i].id) +
-                    "): " + why;
+    failed_text_ +=
+        (failed_text_.empty() ? "" : "; ") + servos_[i].name + " (id " + std::to_string(servos_[i].id) + "): " + why;
   }
 
   std::span<const std::uint8_t> active_ids() const { return {active_ids_.data(), active_count_}; }
@@ -283,11 +284,11 @@ class DynamixelDriver final : public osprey::HardwareDriver {
         if (r.error & dxl::kErrorAlert) alert_seen_ = true;
         advance();
       } else if (attempts_ > setup_retries_) {
-        fail_servo(a.servo, kStatusNoReply,
-                   std::string("no answer to ") + a.what + " within " +
-                       osprey::format_significant(osprey::to_seconds(reply_timeout_)) + " s (" +
-                       std::to_string(attempts_) + " attempts): is it powered, on this bus at this baud rate, with id " +
-                       std::to_string(s.id) + "?");
+        fail_servo(
+            a.servo, kStatusNoReply,
+            std::string("no answer to ") + a.what + " within " +
+                osprey::format_significant(osprey::to_seconds(reply_timeout_)) + " s (" + std::to_string(attempts_) +
+                " attempts): is it powered, on this bus at this baud rate, with id " + std::to_string(s.id) + "?");
         advance();
       }
     }
@@ -393,13 +394,14 @@ class DynamixelDriver final : public osprey::HardwareDriver {
   void take_commands() {
     if (auto c = joint_command_.take()) {
       while (auto newer = joint_command_.take()) c = std::move(newer);
-      const auto wanted = current_mode_ ? osprey::msg::JointControlMode::kTorque : osprey::msg::JointControlMode::kPosition;
+      const auto wanted =
+          current_mode_ ? osprey::msg::JointControlMode::kTorque : osprey::msg::JointControlMode::kPosition;
       const Eigen::VectorXd& values = current_mode_ ? c->torque : c->position;
       if (c->mode != wanted || values.size() != n_ || !values.allFinite()) {
         if (!warned_command_)
-          log().warn(std::string("joint_command ignored: the servos take ") +
-                     (current_mode_ ? "torque" : "position") + " commands of " + std::to_string(n_) +
-                     " finite values (joint_mode " + (current_mode_ ? "current" : "position") + ")");
+          log().warn(std::string("joint_command ignored: the servos take ") + (current_mode_ ? "torque" : "position") +
+                     " commands of " + std::to_string(n_) + " finite values (joint_mode " +
+                     (current_mode_ ? "current" : "position") + ")");
         warned_command_ = true;
       } else if (current_mode_) {
         for (std::size_t i = 0; i < servos_.size(); ++i) {
@@ -436,7 +438,7 @@ class DynamixelDriver final : public osprey::HardwareDriver {
     std::size_t count = 0;
     for (std::size_t k = 0; k < active_count_; ++k) {
       const std::size_t i = active_index_[k];
-      if (current_mode_ && !servos_[i].gripper()) continue;  // Goal Current, above
+      if (current_mode_ && !servos_[i].gripper()) continue;            // Goal Current, above
       if (state_[i].goal_ticks < 0 || state_[i].status > 0) continue;  // no goal yet, or a hardware error
       write_ids_[count] = servos_[i].id;
       dxl::put_u32(write_data_.data() + 4 * count, static_cast<std::uint32_t>(state_[i].goal_ticks));

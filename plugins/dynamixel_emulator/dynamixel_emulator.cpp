@@ -55,7 +55,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
     d.default_rate_hz = 1000.0;
     d.params = {
         ParamSpec::path("model").describe("model YAML (URDF + rotors): the joints, as the driver's"),
-        ParamSpec::map("servos", true).describe("the servos, the same map as the dynamixel driver's (ids, joints, ...)"),
+        ParamSpec::map("servos", true)
+            .describe("the servos, the same map as the dynamixel driver's (ids, joints, ...)"),
         ParamSpec::string("url", std::string("pty"))
             .describe("pty: a pseudo-terminal whose slave the driver opens (its path in <out>/<node>.serial_device "
                       "and the serial_device report); or serial://DEVICE:BAUD (a null-modem cable)"),
@@ -147,8 +148,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
       auto pty = std::make_unique<osprey::transport::PtyTransport>();
       serial_device_ = pty->slave_path();
       if (!device_link_.empty()) pty->link_slave(device_link_);
+      osprey::transport::announce_slave(*pty, context(), "Dynamixel servo emulator");
       transport_ = std::move(pty);
-      write_device_file();
       context().report("serial_device", osprey::Value::from_string(serial_device_));
     } else {
       transport_ = osprey::transport::open_transport(url_);
@@ -226,7 +227,8 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
         close = std::abs(q - s.closed) < std::abs(q - s.open);
       } else if (chain_->operating_mode(i) == xm::kModeCurrent) {
         // Current mode: Goal Current is the joint's torque (the plant in torque mode).
-        command_.torque[s.joint_index] = s.direction * xm::amperes_from_units(chain_->goal_current(i)) * torque_constant_;
+        command_.torque[s.joint_index] =
+            s.direction * xm::amperes_from_units(chain_->goal_current(i)) * torque_constant_;
         current_mode = any = true;
       } else {
         command_.position[s.joint_index] = q;
@@ -250,24 +252,14 @@ class DynamixelEmulator final : public osprey::HardwareDriver {
     }
   }
 
-  /// url pty: the slave's path in <out>/<node>.serial_device (for the driver's side to find).
-  void write_device_file() {
-    log().info("Dynamixel servo emulator on the serial port " + serial_device_);
-    const std::string& dir = context().output_dir();
-    if (dir.empty()) return;
-    const std::filesystem::path file = std::filesystem::path(dir) / (context().name() + ".serial_device");
-    std::ofstream out(file);
-    out << serial_device_ << "\n";
-    if (!out) log().warn("could not write " + file.string());
-  }
-
   osprey::InputPort<osprey::msg::JointState> joint_state_{
       *this, "joint_state", "the plant's joints (model order): Present Position, Velocity, Current"};
   osprey::InputPort<osprey::msg::GripperState> gripper_state_{*this, "gripper_state",
                                                               "the plant's gripper: the gripper servo's position"};
   osprey::OutputPort<osprey::msg::JointCommand> joint_command_{
       *this, "joint_command",
-      "the servos' profiled goals (position mode; torque mode: Goal Current x torque_constant), while their torque is on"};
+      "the servos' profiled goals (position mode; torque mode: Goal Current x torque_constant), while their torque is "
+      "on"};
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_command_{
       *this, "gripper_command", "close when the gripper servo's goal is nearer closed than open (on a change)"};
 

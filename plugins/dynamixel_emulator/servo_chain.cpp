@@ -75,8 +75,8 @@ void ServoChain::set_present(std::size_t i, std::int32_t ticks, std::int32_t vel
   set32(i, xm::kPresentPosition, ticks);
   set32(i, xm::kPresentVelocity, velocity);
   const std::int16_t limit = current_limit(i);
-  dxl::put_u16(&tables_[i][xm::kPresentCurrent], static_cast<std::uint16_t>(std::clamp<std::int16_t>(
-                                                      current, static_cast<std::int16_t>(-limit), limit)));
+  dxl::put_u16(&tables_[i][xm::kPresentCurrent],
+               static_cast<std::uint16_t>(std::clamp<std::int16_t>(current, static_cast<std::int16_t>(-limit), limit)));
   tables_[i][xm::kMoving] = std::abs(velocity) > 1 ? 1 : 0;
 }
 

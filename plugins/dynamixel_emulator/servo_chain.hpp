@@ -24,9 +24,9 @@ namespace osprey::dynamixel_emulator {
 namespace xm430 = osprey::dynamixel::xm430;
 
 struct ServoFaults {
-  bool no_reply = false;            ///< never answers (a servo off the bus)
-  double no_reply_after_s = -1.0;   ///< >= 0: stops answering at this time (a connector coming loose)
-  double overload_after_s = -1.0;   ///< >= 0: Hardware Error Status overload from this time on
+  bool no_reply = false;           ///< never answers (a servo off the bus)
+  double no_reply_after_s = -1.0;  ///< >= 0: stops answering at this time (a connector coming loose)
+  double overload_after_s = -1.0;  ///< >= 0: Hardware Error Status overload from this time on
 };
 
 class ServoChain {

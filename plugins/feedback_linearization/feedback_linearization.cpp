@@ -467,7 +467,8 @@ class FeedbackLinearization final : public osprey::Controller {
   }
 
   /// `thrust_n`: the control law's collective [N] for the attitude setpoint; NaN: that of u.
-  void publish_allocated(osprey::Time t, const VectorXd& u, double thrust_n = std::numeric_limits<double>::quiet_NaN()) {
+  void publish_allocated(osprey::Time t, const VectorXd& u,
+                         double thrust_n = std::numeric_limits<double>::quiet_NaN()) {
     auto rotors = rotors_pool_->acquire();
     rotors->stamp = t;
     rotors->speeds_squared = u;

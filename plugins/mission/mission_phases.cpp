@@ -420,7 +420,8 @@ bool MissionPhases::autopilot_engaged(Time t) {
 std::string MissionPhases::autopilot_problem() const {
   if (!autopilot_fed() || autopilot_landing_) return {};
   if (!have_autopilot_ || !autopilot_.connected) return "the link to the autopilot is lost";
-  if (!autopilot_.offboard) return "the autopilot left OFFBOARD (custom mode " + std::to_string(autopilot_.custom_mode) + ")";
+  if (!autopilot_.offboard)
+    return "the autopilot left OFFBOARD (custom mode " + std::to_string(autopilot_.custom_mode) + ")";
   if (!autopilot_.armed) return "the autopilot disarmed";
   return {};
 }

@@ -118,8 +118,8 @@ class MissionPhases : public Component {
   enum Takeover { kTakeoverNone, kTakeoverHold, kTakeoverLand };
   Takeover takeover_ = kTakeoverNone;  ///< the abort hands the vehicle to the autopilot at once
   bool hold_sent_ = false;
-  Time within_since_ = -1;  ///< approach: since when the tip has stayed within the grasp tolerance
-  msg::VehicleStatus autopilot_;    ///< the driver's last status (when autopilot_fed())
+  Time within_since_ = -1;        ///< approach: since when the tip has stayed within the grasp tolerance
+  msg::VehicleStatus autopilot_;  ///< the driver's last status (when autopilot_fed())
   bool have_autopilot_ = false;
   bool have_servos_ = false, servos_ok_ = false;
   std::string servo_failure_;  ///< the first failed servo of the last servo status, empty if none

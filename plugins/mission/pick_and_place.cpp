@@ -327,9 +327,11 @@ class PickAndPlace final : public MissionPhases {
     if (v == -2.0) return which + "its setup failed";
     if (!(v > 0.0 && v < 256.0)) return which + "status " + osprey::format_significant(v, 4);
     const int bits = static_cast<int>(v);
-    static constexpr std::pair<int, const char*> kErrors[] = {
-        {0x01, "input voltage"}, {0x04, "overheating"}, {0x08, "motor encoder"}, {0x10, "electrical shock"},
-        {0x20, "overload"}};
+    static constexpr std::pair<int, const char*> kErrors[] = {{0x01, "input voltage"},
+                                                              {0x04, "overheating"},
+                                                              {0x08, "motor encoder"},
+                                                              {0x10, "electrical shock"},
+                                                              {0x20, "overload"}};
     std::string names;
     for (const auto& [bit, name] : kErrors)
       if (bits & bit) names += (names.empty() ? "" : ", ") + std::string(name);
@@ -366,7 +368,8 @@ class PickAndPlace final : public MissionPhases {
       "ready and aborts when one fails"};
   osprey::OutputPort<ManipulationGoal> goal_{*this, "goal", "goals for the planner"};
   osprey::OutputPort<osprey::msg::VehicleCommand> autopilot_command_{
-      *this, "autopilot_command", "to the autopilot driver: engage (OFFBOARD, arm) before the take-off, land at the end"};
+      *this, "autopilot_command",
+      "to the autopilot driver: engage (OFFBOARD, arm) before the take-off, land at the end"};
   osprey::OutputPort<osprey::msg::GripperCommand> gripper_out_{*this, "gripper_command", "open / close"};
   osprey::OutputPort<osprey::msg::MissionStatus> status_out_{*this, "status", "phase and live checks, every step"};
   osprey::OutputPort<osprey::msg::MissionCommand> vehicle_command_{

@@ -25,6 +25,7 @@
 #include "osprey/component.hpp"
 #include "osprey/families/dynamics_model.hpp"
 #include "osprey/families/solver.hpp"
+#include "osprey/format.hpp"
 #include "osprey/message_pool.hpp"
 #include "osprey/messages/actuators.hpp"
 #include "osprey/messages/planning.hpp"
@@ -101,6 +102,11 @@ class Nmpc final : public osprey::Component {
             .describe(
                 "mass of the object [kg]: while a goal says the gripper holds it, the model carries it at the tip "
                 "(the template's model plugin must take 'payload_mass', as quadrotor_arm does)"),
+        ParamSpec::real("replan_failure_timeout_s", 0.0)
+            .range(0.0, 60)
+            .describe("receding: a replan that fails (warm and cold) keeps the last good plan in force and the next "
+                      "period tries again; the goal fails when replans have failed this long without a break [s]; 0: "
+                      "the first failed replan fails the goal"),
         ParamSpec::real("max_solve_time_s", 0.0)
             .range(0.0, 60.0)
             .describe("wall-time budget per solve in real-time runs (0: none). Never applied in sim time, where it "
@@ -134,6 +140,7 @@ class Nmpc final : public osprey::Component {
     replan_iterations_ = static_cast<int>(p.get_int("replan_iterations"));
     min_dt_ = p.get_double("min_dt");
     max_solve_time_s_ = p.get_double("max_solve_time_s");
+    replan_failure_timeout_ = osprey::from_seconds(p.get_double("replan_failure_timeout_s"));
     terms_.payload_mass = p.get_double("payload_mass");
     // Why replan from the plan: a replan from the estimate starts the new reference at the
     // measured state, so the tracking controller never sees an error and its integrators never
@@ -223,6 +230,7 @@ class Nmpc final : public osprey::Component {
     goal_.kind = g.kind;
     ++goals_;
     solves_this_goal_ = 0;
+    failing_since_ = -1;
     active_ = true;
     if (!have_state_) {
       state_code_ = PlannerStatus::kFailed;
@@ -294,7 +302,31 @@ class Nmpc final : public osprey::Component {
     const auto start = std::chrono::steady_clock::now();
     // A warm start that no longer fits (the open-loop rollout of the shifted controls from a state
     // far off the plan diverges) gets one cold retry from the hover guess before the goal fails.
-    if (!solve(t, replan_iterations_, warm_, false)) solve(t, first_iterations_, osprey::Trajectory{});
+    if (replan_failure_timeout_ <= 0) {
+      if (!solve(t, replan_iterations_, warm_, false)) solve(t, first_iterations_, osprey::Trajectory{});
+    } else if (solve(t, replan_iterations_, warm_, false) || solve(t, first_iterations_, osprey::Trajectory{}, false)) {
+      if (failing_since_ >= 0)
+        context().logger().info("goal " + std::to_string(goal_.sequence) + ": replanning again after " +
+                                osprey::format_significant(osprey::to_seconds(t - failing_since_), 3) +
+                                " s of failed replans");
+      failing_since_ = -1;
+    } else {
+      // The estimate may be passing through a state the model cannot roll out from (a vehicle
+      // lifting off with its arm swinging): the plan in force goes on, the next period tries again.
+      ++failures_;
+      if (failing_since_ < 0) {
+        failing_since_ = t;
+        context().logger().warn("goal " + std::to_string(goal_.sequence) + ": replan failed: " + last_message_ +
+                                " (the last good plan stays in force; retrying for up to " +
+                                osprey::format_significant(osprey::to_seconds(replan_failure_timeout_), 3) + " s)");
+      }
+      if (t - failing_since_ >= replan_failure_timeout_) {
+        state_code_ = PlannerStatus::kFailed;
+        context().logger().warn("goal " + std::to_string(goal_.sequence) + ": replans failed for " +
+                                osprey::format_significant(osprey::to_seconds(t - failing_since_), 3) +
+                                " s: the goal fails");
+      }
+    }
     ++replans_;
     if (last_replan_ >= 0) replan_time_s_ += osprey::to_seconds(t - last_replan_);
     last_replan_ = t;
@@ -337,6 +369,7 @@ class Nmpc final : public osprey::Component {
     ++solves_this_goal_;
     last_iterations_ = stats.iterations;
     last_status_ = static_cast<int>(stats.status);
+    last_message_ = std::string(osprey::status_name(stats.status)) + ": " + stats.message;
     bool finite = !trial_.x.empty() && trial_.u.size() + 1 == trial_.x.size();
     for (const auto& x : trial_.x) finite = finite && x.allFinite();
     for (const auto& u : trial_.u) finite = finite && u.allFinite();
@@ -437,6 +470,8 @@ class Nmpc final : public osprey::Component {
   Mode mode_ = Mode::Receding;
   int first_iterations_ = 100, replan_iterations_ = 3;
   double min_dt_ = 0.01, max_solve_time_s_ = 0.0, replan_tube_m_ = 0.08;
+  Time replan_failure_timeout_ = 0, failing_since_ = -1;
+  std::string last_message_;
   bool replan_from_reference_ = true;
 
   std::unique_ptr<osprey::Context> solver_context_;

@@ -312,7 +312,8 @@ class Px4Driver final : public osprey::HardwareDriver, private px4::LinkEventSin
       *this, "attitude_setpoint", "attitude, body rates, normalised thrust (osprey frames) -> SET_ATTITUDE_TARGET"};
   osprey::InputPort<osprey::msg::Pose> mocap_{*this, "mocap_pose",
                                               "base link pose from motion capture -> ODOMETRY (estimator MOCAP)"};
-  osprey::InputPort<VehicleCommand> command_{*this, "command", "engage (OFFBOARD + ARM), arm, disarm, land, hold (AUTO.LOITER)"};
+  osprey::InputPort<VehicleCommand> command_{*this, "command",
+                                             "engage (OFFBOARD + ARM), arm, disarm, land, hold (AUTO.LOITER)"};
   osprey::OutputPort<osprey::msg::Imu> imu_{*this, "imu", "HIGHRES_IMU in base link axes (FLU), osprey's clock"};
   osprey::OutputPort<osprey::msg::Pose> attitude_{
       *this, "attitude", "PX4's estimate: ATTITUDE_QUATERNION with LOCAL_POSITION_NED, world ENU, osprey's clock"};

@@ -15,6 +15,7 @@
 
 #include "autopilot_control.hpp"
 #include "osprey/families/node_families.hpp"
+#include "osprey/format.hpp"
 #include "osprey/geometry/lie.hpp"
 #include "osprey/geometry/px4_frames.hpp"
 #include "osprey/mavlink/parser.hpp"
@@ -22,7 +23,6 @@
 #include "osprey/messages/imu.hpp"
 #include "osprey/messages/state.hpp"
 #include "osprey/multibody/model.hpp"
-#include "osprey/format.hpp"
 #include "osprey/multibody/model_param.hpp"
 #include "osprey/multibody/thrust_curve.hpp"
 #include "osprey/plugin.hpp"
@@ -181,8 +181,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
       // An emulated serial port: the driver opens serial://<slave>:BAUD.
       auto pty = std::make_unique<osprey::transport::PtyTransport>();
       serial_device_ = pty->slave_path();
+      osprey::transport::announce_slave(*pty, context(), "PX4 emulator");
       transport_ = std::move(pty);
-      write_device_file();
     } else {
       transport_ = osprey::transport::open_transport(url_);
     }
@@ -222,7 +222,8 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
     if (behavior_->landed_state() == osprey::mavlink::px4::LandedState::InAir) has_flown_ = true;
     // The run ends a few seconds after the landing: the companion hears the disarmed HEARTBEAT
     // (1 Hz) before the simulated vehicle, its motion capture with it, goes away.
-    const bool landed = has_flown_ && !was_armed_ && behavior_->landed_state() == osprey::mavlink::px4::LandedState::OnGround;
+    const bool landed =
+        has_flown_ && !was_armed_ && behavior_->landed_state() == osprey::mavlink::px4::LandedState::OnGround;
     if (!landed) landed_at_ = -1;
     if (stop_when_landed_ && landed && !stop_requested_) {
       if (landed_at_ < 0) {
@@ -314,17 +315,6 @@ class Px4Emulator final : public osprey::HardwareDriver, private emu::FrameSink 
       if (transport_->message_boundaries())
         while (const osprey::mavlink::Frame* f = parser_.finish()) behavior_->handle(*f, boot_time());
     }
-  }
-
-  /// url pty: the slave's path in <out>/<node>.serial_device (for the driver's side to find).
-  void write_device_file() {
-    log().info("PX4 emulator on the serial port " + serial_device_);
-    const std::string& dir = context().output_dir();
-    if (dir.empty()) return;
-    const std::filesystem::path file = std::filesystem::path(dir) / (context().name() + ".serial_device");
-    std::ofstream out(file);
-    out << serial_device_ << "\n";
-    if (!out) log().warn("could not write " + file.string());
   }
 
   /// The autopilot's boot time now [ns] (the executor's clock since the first step).

@@ -16,8 +16,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../dds/dds_test_support.hpp"
@@ -196,8 +196,9 @@ TEST(SitlPickAndPlace, AGripperServoOverloadAbortsTheMissionAndTheAutopilotLands
   EXPECT_EQ(vehicle.wait(30s), 0) << vehicle.log();
   const auto f = flight.summary(), v = vehicle.summary();
   EXPECT_EQ(f["success"], false) << f.dump(2);
-  EXPECT_NE(f["abort_reason"].get<std::string>().find("the arm's servo 3 of 3 (in id order): hardware error 0x20 (overload)"),
-            std::string::npos)
+  EXPECT_NE(
+      f["abort_reason"].get<std::string>().find("the arm's servo 3 of 3 (in id order): hardware error 0x20 (overload)"),
+      std::string::npos)
       << f.dump(2);
   EXPECT_NE(f["aborted_in"], "wait");
   EXPECT_NE(flight.log().find("handing over to the autopilot's landing (NAV_LAND)"), std::string::npos) << flight.log();

@@ -41,7 +41,8 @@ TEST_F(ServosCli, ScanListsIdModelFirmwarePosition) {
   const auto r = run_cli("servos scan " + device_ + " --to 6 --timeout 0.2");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_CONTAINS(r.output, "id 1  XM430-W350 (1020)  firmware 46  position 2148 (0.1534 rad)");
-  EXPECT_CONTAINS(r.output, "id 4  XM430-W350 (1020)  firmware 46  position 2448 (0.6136 rad)  HARDWARE ERROR: overload");
+  EXPECT_CONTAINS(r.output,
+                  "id 4  XM430-W350 (1020)  firmware 46  position 2448 (0.6136 rad)  HARDWARE ERROR: overload");
   EXPECT_CONTAINS(r.output, "2 servos on serial://" + device_ + ":1000000");
 }
 
@@ -62,7 +63,8 @@ TEST(ServosCliErrors, NothingAnswersIsExit1WithinTheTimeout) {
   const auto r = run_cli("servos scan " + silent.slave_path() + " --to 9 --timeout 0.02");
   EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_CONTAINS(r.output, "no servo answered PING 0..9 on serial://" + silent.slave_path() + ":1000000 within 0.02 s");
+  EXPECT_CONTAINS(r.output,
+                  "no servo answered PING 0..9 on serial://" + silent.slave_path() + ":1000000 within 0.02 s");
   EXPECT_CONTAINS(r.output, "the baud rate the servos'");
 }
 

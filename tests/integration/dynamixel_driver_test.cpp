@@ -7,9 +7,9 @@
 // limits outside the URDF's, an unknown joint, a joint without a servo.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <string>
 #include <thread>
-#include <unistd.h>
 
 #include "../dds/child_process.hpp"
 
@@ -348,9 +348,8 @@ TEST(DynamixelDriver, AnotherModelOnTheIdIsASetupFailure) {
   ASSERT_TRUE(status.latest());
   EXPECT_EQ(status.latest()->data, (std::vector<double>{-2, -2, -2}));
   ASSERT_FALSE(driver.warnings().empty());
-  EXPECT_CONTAINS(driver.warnings().front(),
-                  "servo 'shoulder' (id 1) on serial://" + line->substr(6) +
-                      ":1000000: answers PING as XM430-W210, the config says xm430-w350");
+  EXPECT_CONTAINS(driver.warnings().front(), "servo 'shoulder' (id 1) on serial://" + line->substr(6) +
+                                                 ":1000000: answers PING as XM430-W210, the config says xm430-w350");
 }
 
 TEST(DynamixelDriver, MissingDeviceNamesIt) {
@@ -370,34 +369,29 @@ TEST(DynamixelDriver, BadParameters) {
   EXPECT_CONTAINS(configure_error("dynamixel", "{url: 'serial:///dev/ttyUSB0:1234', " + base + kServos + "}"),
                   "baud rate 1234 is not one termios supports");
   const std::string url = "{url: 'serial:///dev/ttyUSB0:1000000', " + base;
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
-                                                   "b: {id: 1, model: xm430-w350, joint: joint_2}}}"),
+  EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
+                                                     "b: {id: 1, model: xm430-w350, joint: joint_2}}}"),
                   "servos.b.id: id 1 is servo 'a' too");
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: xm430-w350, joint: joint_1, limits: "
-                                                   "[1.0, 2.0]}, b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
+  EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: joint_1, limits: "
+                                                     "[1.0, 2.0]}, b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
                   "servos.a.limits: [1, 2] rad is outside the URDF's limits of joint 'joint_1', [1.309, 2.88] rad");
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: xm430-w350, joint: wrist}, "
-                                                   "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
+  EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: wrist}, "
+                                                     "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
                   "servos.a.joint: the model");
   EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}}}"),
                   "servos: joint 'joint_2' of the model");
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: ax12, joint: joint_1}, "
-                                                   "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
+  EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: ax12, joint: joint_1}, "
+                                                     "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
                   "servos.a.model: expected xm430-w350 or xm430-w210");
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
-                                                   "b: {id: 2, model: xm430-w350, joint: joint_2, zero_offset: 0.5}, "
-                                                   "g: {id: 3, model: xm430-w350, joint: gripper, open: 1, closed: 0, "
-                                                   "grip_current: 9}}}"),
-                  "servos.g.grip_current: expected a current in (0, 3.21] A");
+  EXPECT_CONTAINS(
+      configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
+                                         "b: {id: 2, model: xm430-w350, joint: joint_2, zero_offset: 0.5}, "
+                                         "g: {id: 3, model: xm430-w350, joint: gripper, open: 1, closed: 0, "
+                                         "grip_current: 9}}}"),
+      "servos.g.grip_current: expected a current in (0, 3.21] A");
   // joint_2 reaches pi: a servo turning -pi..pi around its centre needs an offset.
-  EXPECT_CONTAINS(configure_error("dynamixel", url +
-                                                   "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
-                                                   "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
+  EXPECT_CONTAINS(configure_error("dynamixel", url + "servos: {a: {id: 1, model: xm430-w350, joint: joint_1}, "
+                                                     "b: {id: 2, model: xm430-w350, joint: joint_2}}}"),
                   "servos.b: joint limits [-1.5708, 3.14159] rad are servo angles [-1.5708, 3.14159] rad with "
                   "zero_offset 0: beyond the servo's -pi..pi");
   EXPECT_CONTAINS(configure_error("dynamixel_emulator", "{" + base + kServos + ", overload_id: 9}"),

@@ -43,7 +43,8 @@ TEST(DynamixelAllocation, SyncCycleAllocatesNothing) {
         std::span<const std::uint8_t> in(rx.data(), n);
         while (const dxl::Packet* p = servo_side.next(in))
           if (p->instruction == dxl::kSyncRead)
-            for (std::size_t i = 0; i < 3; ++i) pty.write(std::span<const std::uint8_t>(replies[i].data(), reply_size[i]));
+            for (std::size_t i = 0; i < 3; ++i)
+              pty.write(std::span<const std::uint8_t>(replies[i].data(), reply_size[i]));
       }
     }
     if (bus.state() == dxl::Bus::State::Done && dxl::get_u32(bus.reply(2).data(), 6) == 2050) ++reads;

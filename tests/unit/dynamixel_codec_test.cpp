@@ -145,8 +145,7 @@ TEST(DynamixelStuffing, BothWays) {
   const auto packet = take(b, n);
   EXPECT_EQ(n, 7u + 1 + 2 + 6 + 1 + 2);
   EXPECT_EQ(dxl::get_u16(packet, 5), 1 + 2 + 6 + 1 + 2);
-  EXPECT_EQ(std::vector<std::uint8_t>(packet.begin() + 10, packet.begin() + 17),
-            bytes("00 FF FF FD FD 10 FF"));
+  EXPECT_EQ(std::vector<std::uint8_t>(packet.begin() + 10, packet.begin() + 17), bytes("00 FF FF FD FD 10 FF"));
   dxl::Parser parser(dxl::Accept::Instructions);
   const auto got = parse_all(parser, packet);
   ASSERT_EQ(got.size(), 1u);
@@ -230,7 +229,8 @@ TEST(Xm430Units, TicksAndRadiansBothWays) {
   EXPECT_EQ(dxl::xm430::radians_from_ticks(2048), 0.0);
   EXPECT_NEAR(dxl::xm430::radians_from_ticks(3072), std::numbers::pi / 2, 1e-12);
   EXPECT_NEAR(dxl::xm430::radians_from_ticks(0), -std::numbers::pi, 1e-12);
-  for (const int t : {0, 1, 1000, 2048, 3000, 4095}) EXPECT_EQ(dxl::xm430::ticks_from_radians(dxl::xm430::radians_from_ticks(t)), t);
+  for (const int t : {0, 1, 1000, 2048, 3000, 4095})
+    EXPECT_EQ(dxl::xm430::ticks_from_radians(dxl::xm430::radians_from_ticks(t)), t);
   EXPECT_NEAR(dxl::xm430::rad_per_s_from_units(100), 100 * 0.229 * 2 * std::numbers::pi / 60, 1e-12);
   EXPECT_EQ(dxl::xm430::units_from_amperes(1.0), 372);
   EXPECT_EQ(dxl::xm430::units_from_amperes(100.0), dxl::xm430::kMaxCurrentUnits);

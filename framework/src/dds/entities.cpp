@@ -188,7 +188,7 @@ Writer::Writer(const Participant& participant, const Topic& topic, const Qos& qo
   }
   const dds_entity_t w =
       check(dds_create_writer(participant.handle(), topic.handle(), xcdr1_only(qos).get(), guard.listener),
-                               "dds_create_writer('" + topic.name() + "')");
+            "dds_create_writer('" + topic.name() + "')");
   handle_ = make_child(w, topic.handle_);
   handle_->listener = std::move(state);
 }
@@ -227,7 +227,7 @@ Reader::Reader(const Participant& participant, const Topic& topic, const Qos& qo
   }
   const dds_entity_t r =
       check(dds_create_reader(participant.handle(), topic.handle(), xcdr1_only(qos).get(), guard.listener),
-                               "dds_create_reader('" + topic.name() + "')");
+            "dds_create_reader('" + topic.name() + "')");
   handle_ = make_child(r, topic.handle_);
   handle_->listener = std::move(state);
 }

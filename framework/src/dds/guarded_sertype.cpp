@@ -38,10 +38,10 @@ constexpr std::uint32_t kMaxPadding = 3;
 /// the process, never freed (Cyclone's receive threads may use it until the process ends).
 struct Guard {
   std::string type_name;
-  std::uint32_t min_payload = 0;    ///< XCDR1 bytes after the header of the smallest sample
-  std::uint32_t max_payload = 0;    ///< of the largest (0: no bound, the type is not of fixed size)
+  std::uint32_t min_payload = 0;  ///< XCDR1 bytes after the header of the smallest sample
+  std::uint32_t max_payload = 0;  ///< of the largest (0: no bound, the type is not of fixed size)
   std::atomic<std::uint64_t> refused{0};
-  std::mutex mutex;                 // last_reason
+  std::mutex mutex;  // last_reason
   std::string last_reason;
 };
 
@@ -104,9 +104,8 @@ bool admit(const ddsi_sertype* type, ddsi_serdata_kind kind, const unsigned char
 
 // The four serdata ops Cyclone's default sertype uses, and osprey's checked copy of each.
 constexpr std::size_t kOpsCount = 4;
-const std::array<const ddsi_serdata_ops*, kOpsCount> kCycloneOps = {&ddsi_serdata_ops_cdr, &ddsi_serdata_ops_cdr_nokey,
-                                                                    &ddsi_serdata_ops_xcdr2,
-                                                                    &ddsi_serdata_ops_xcdr2_nokey};
+const std::array<const ddsi_serdata_ops*, kOpsCount> kCycloneOps = {
+    &ddsi_serdata_ops_cdr, &ddsi_serdata_ops_cdr_nokey, &ddsi_serdata_ops_xcdr2, &ddsi_serdata_ops_xcdr2_nokey};
 
 /// The first header bytes of a fragment chain: Cyclone guarantees that the first fragment holds
 /// the encoding header whole (ddsi_serdata.h); null if it does not.
@@ -198,7 +197,8 @@ T* ddsrt_copy(const T* p, std::size_t count) {
 
 std::uint32_t sertype_flags(const ddsi_sertype& c) {
   return (c.typekind_no_key ? DDSI_SERTYPE_FLAG_TOPICKIND_NO_KEY : 0u) |
-         (c.request_keyhash ? DDSI_SERTYPE_FLAG_REQUEST_KEYHASH : 0u) | (c.fixed_size ? DDSI_SERTYPE_FLAG_FIXED_SIZE : 0u);
+         (c.request_keyhash ? DDSI_SERTYPE_FLAG_REQUEST_KEYHASH : 0u) |
+         (c.fixed_size ? DDSI_SERTYPE_FLAG_FIXED_SIZE : 0u);
 }
 
 /// A sertype equal to the one Cyclone's dds_create_topic builds for `desc` with `serdata_ops`
@@ -214,10 +214,8 @@ ddsi_sertype_default* cyclone_template(const dds_topic_descriptor_t& desc, const
   ddsi_sertype_extensibility ext = DDSI_SERTYPE_EXT_FINAL;
   if (!dds_stream_extensibility(desc.m_ops, &ext)) ext = DDSI_SERTYPE_EXT_FINAL;
   st->encoding_format = ddsi_sertype_extensibility_enc_format(ext);
-  st->write_encoding_version = static_cast<std::uint16_t>(serdata_ops == &ddsi_serdata_ops_cdr ||
-                                                                  serdata_ops == &ddsi_serdata_ops_cdr_nokey
-                                                              ? kXcdr1
-                                                              : kXcdr2);
+  st->write_encoding_version = static_cast<std::uint16_t>(
+      serdata_ops == &ddsi_serdata_ops_cdr || serdata_ops == &ddsi_serdata_ops_cdr_nokey ? kXcdr1 : kXcdr2);
   st->type.size = desc.m_size;
   st->type.align = desc.m_align;
   st->type.flagset = desc.m_flagset;
@@ -229,7 +227,8 @@ ddsi_sertype_default* cyclone_template(const dds_topic_descriptor_t& desc, const
   st->type.ops.nops = dds_stream_countops(desc.m_ops, desc.m_nkeys, desc.m_keys);
   st->type.ops.ops = ddsrt_copy(desc.m_ops, st->type.ops.nops);
   if (desc.m_flagset & DDS_TOPIC_XTYPES_METADATA) {
-    st->type.typeinfo_ser = {desc.type_information.sz, ddsrt_copy(desc.type_information.data, desc.type_information.sz)};
+    st->type.typeinfo_ser = {desc.type_information.sz,
+                             ddsrt_copy(desc.type_information.data, desc.type_information.sz)};
     st->type.typemap_ser = {desc.type_mapping.sz, ddsrt_copy(desc.type_mapping.data, desc.type_mapping.sz)};
   }
   return st;
@@ -300,7 +299,8 @@ GuardedTopic create_guarded_topic(dds_entity_t participant, const dds_topic_desc
     throw DdsError(what + ": the type needs XCDR2 (appendable, mutable or optional members); osprey reads XCDR1 only",
                    DDS_RETCODE_UNSUPPORTED);
   // 1. Cyclone's own sertype for the descriptor, registered in the domain.
-  TopicGuard plain{check(dds_create_topic(participant, &type, name.c_str(), qos, nullptr), "dds_create_topic(" + what + ")")};
+  TopicGuard plain{
+      check(dds_create_topic(participant, &type, name.c_str(), qos, nullptr), "dds_create_topic(" + what + ")")};
   // 2. Its address: dds_create_topic_sertype interns an equal sertype and returns the registered one.
   const ddsi_sertype_default* cyclone = nullptr;
   TopicGuard lookup;
@@ -317,8 +317,9 @@ GuardedTopic create_guarded_topic(dds_entity_t participant, const dds_topic_desc
     lookup.entity = 0;
   }
   if (cyclone == nullptr)
-    throw DdsError(what + ": Cyclone's sertype for the type is not the one osprey expects (a libddsc other than "
-                          "0.10.2?); osprey cannot check received samples (docs/dds.md)",
+    throw DdsError(what +
+                       ": Cyclone's sertype for the type is not the one osprey expects (a libddsc other than "
+                       "0.10.2?); osprey cannot check received samples (docs/dds.md)",
                    DDS_RETCODE_ERROR);
   const ddsi_serdata_ops* checked = checked_for(cyclone->c.serdata_ops);
   if (checked == nullptr || cyclone->c.ops != &ddsi_sertype_ops_default)

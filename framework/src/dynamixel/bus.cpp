@@ -41,8 +41,7 @@ bool Bus::begin(std::span<const std::uint8_t> packet, std::span<const std::uint8
     replies_[i].size = 0;
   }
   // Stale bytes (a late reply of an abandoned transaction) are not this transaction's replies.
-  for (int reads = 0; reads < 8 && transport_.read(rx_) > 0; ++reads) {
-  }
+  for (int reads = 0; reads < 8 && transport_.read(rx_) > 0; ++reads) {}
   parser_.reset();
   ++stats_.transactions;
   if (!transport_.write(packet)) {

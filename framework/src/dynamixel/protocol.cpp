@@ -72,8 +72,7 @@ std::size_t encode_packet(std::span<std::uint8_t> out, std::uint8_t id, std::spa
 }  // namespace
 
 std::uint16_t crc16(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
-  for (const std::uint8_t b : bytes)
-    crc = static_cast<std::uint16_t>((crc << 8) ^ kCrcTable[((crc >> 8) ^ b) & 0xFF]);
+  for (const std::uint8_t b : bytes) crc = static_cast<std::uint16_t>((crc << 8) ^ kCrcTable[((crc >> 8) ^ b) & 0xFF]);
   return crc;
 }
 

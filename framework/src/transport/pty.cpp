@@ -2,16 +2,18 @@
 #include "osprey/transport/pty.hpp"
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <pty.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
+#include "osprey/context.hpp"
 #include "osprey/value.hpp"
 #include "stream_io.hpp"
 
@@ -47,7 +49,7 @@ void PtyTransport::link_slave(const std::string& link) {
   if (link.empty() || link.size() > 4000) fail("expected a path");
   const fs::path path(link);
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  struct stat st{};
+  struct stat st {};
   if (::lstat(folder.c_str(), &st) != 0) {
     if (errno != ENOENT) fail("cannot read its folder: " + std::string(std::strerror(errno)));
     std::error_code ec;
@@ -56,7 +58,8 @@ void PtyTransport::link_slave(const std::string& link) {
     ::chmod(folder.c_str(), 0700);
     if (::lstat(folder.c_str(), &st) != 0) fail("cannot read its folder: " + std::string(std::strerror(errno)));
   }
-  if (!S_ISDIR(st.st_mode)) fail("its folder '" + folder.string() + "' is not a directory (a symbolic link is refused)");
+  if (!S_ISDIR(st.st_mode))
+    fail("its folder '" + folder.string() + "' is not a directory (a symbolic link is refused)");
   if (st.st_uid != ::geteuid()) fail("its folder '" + folder.string() + "' belongs to another user");
   if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
     fail("its folder '" + folder.string() + "' is writable by others (chmod go-w, or another folder)");
@@ -71,5 +74,15 @@ void PtyTransport::link_slave(const std::string& link) {
 std::size_t PtyTransport::read(std::span<std::uint8_t> buffer) { return read_stream(master_, buffer, stats_); }
 
 bool PtyTransport::write(std::span<const std::uint8_t> bytes) { return write_stream(master_, bytes, stats_); }
+
+void announce_slave(const PtyTransport& pty, Context& context, const std::string& what) {
+  context.logger().info(what + " on the serial port " + pty.slave_path());
+  const std::string& dir = context.output_dir();
+  if (dir.empty()) return;
+  const std::filesystem::path file = std::filesystem::path(dir) / (context.name() + ".serial_device");
+  std::ofstream out(file);
+  out << pty.slave_path() << "\n";
+  if (!out) context.logger().warn("could not write " + file.string());
+}
 
 }  // namespace osprey::transport

@@ -106,9 +106,8 @@ TEST_F(PythonPeer, SyncWriteThenSyncRead) {
   const std::uint8_t ids[3] = {1, 2, 3};
   std::uint8_t goals[12];
   for (int i = 0; i < 3; ++i) dxl::put_u32(goals + 4 * i, static_cast<std::uint32_t>(1000 + 500 * i));
-  ASSERT_TRUE(bus_->transact(std::span<const std::uint8_t>(
-                                 out_.data(), dxl::encode_sync_write(out_, xm::kGoalPosition, 4, ids, goals)),
-                             {}));
+  ASSERT_TRUE(bus_->transact(
+      std::span<const std::uint8_t>(out_.data(), dxl::encode_sync_write(out_, xm::kGoalPosition, 4, ids, goals)), {}));
   // Present current, velocity and position of all three in one transaction, as the driver reads them.
   const std::size_t n = dxl::encode_sync_read(out_, xm::kPresentBlock, xm::kPresentBlockLength, ids);
   ASSERT_TRUE(bus_->transact(std::span<const std::uint8_t>(out_.data(), n), ids));

@@ -30,15 +30,15 @@ struct Reply {
 };
 
 struct BusStats {
-  std::uint64_t transactions = 0;  ///< instruction packets sent
-  std::uint64_t completed = 0;     ///< transactions whose replies all arrived
-  std::uint64_t timeouts = 0;      ///< transactions with replies missing at their deadline
-  std::uint64_t replies = 0;       ///< status packets expected and received
-  std::uint64_t missing = 0;       ///< replies expected and not received in time
-  std::uint64_t unexpected = 0;    ///< status packets from an id not expected (or already answered)
-  std::uint64_t error_status = 0;  ///< replies with an error code (low 7 bits of ERR)
-  std::uint64_t alerts = 0;        ///< replies with the hardware alert bit
-  std::uint64_t send_failures = 0; ///< packets the transport did not take whole
+  std::uint64_t transactions = 0;   ///< instruction packets sent
+  std::uint64_t completed = 0;      ///< transactions whose replies all arrived
+  std::uint64_t timeouts = 0;       ///< transactions with replies missing at their deadline
+  std::uint64_t replies = 0;        ///< status packets expected and received
+  std::uint64_t missing = 0;        ///< replies expected and not received in time
+  std::uint64_t unexpected = 0;     ///< status packets from an id not expected (or already answered)
+  std::uint64_t error_status = 0;   ///< replies with an error code (low 7 bits of ERR)
+  std::uint64_t alerts = 0;         ///< replies with the hardware alert bit
+  std::uint64_t send_failures = 0;  ///< packets the transport did not take whole
 };
 
 class Bus {

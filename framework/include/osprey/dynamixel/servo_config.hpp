@@ -21,18 +21,18 @@
 namespace osprey::dynamixel {
 
 struct ServoConfig {
-  std::string name;             ///< the key in `servos` (for messages)
-  std::uint8_t id = 1;          ///< bus id, 0..252
+  std::string name;     ///< the key in `servos` (for messages)
+  std::uint8_t id = 1;  ///< bus id, 0..252
   std::uint16_t model_number = 0;
-  std::string model;            ///< "xm430-w350"
-  std::string joint;            ///< a URDF joint, or "gripper"
-  int joint_index = -1;         ///< in the model's joint vector r; -1 for the gripper
-  double zero_offset = 0.0;     ///< the joint's angle at servo angle 0 [rad]
-  int direction = 1;            ///< +1 or -1
+  std::string model;                ///< "xm430-w350"
+  std::string joint;                ///< a URDF joint, or "gripper"
+  int joint_index = -1;             ///< in the model's joint vector r; -1 for the gripper
+  double zero_offset = 0.0;         ///< the joint's angle at servo angle 0 [rad]
+  int direction = 1;                ///< +1 or -1
   double lower = 0.0, upper = 0.0;  ///< joint limits [rad]: the URDF's, or tighter ones given
   // The gripper servo (joint: gripper): joint-space angles, and the current it grips with.
   double open = 0.0, closed = 0.0;
-  double grip_current = 0.0;    ///< [A]: Goal Current in current-based position mode
+  double grip_current = 0.0;  ///< [A]: Goal Current in current-based position mode
 
   bool gripper() const { return joint_index < 0; }
   /// The servo's angle [rad] for joint angle `q`, and back.

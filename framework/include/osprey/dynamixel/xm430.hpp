@@ -22,10 +22,10 @@ inline constexpr std::uint16_t kDriveMode = 10;
 inline constexpr std::uint16_t kOperatingMode = 11;
 inline constexpr std::uint16_t kHomingOffset = 20;  // 4
 inline constexpr std::uint16_t kTemperatureLimit = 31;
-inline constexpr std::uint16_t kMaxVoltageLimit = 32;  // 2
-inline constexpr std::uint16_t kMinVoltageLimit = 34;  // 2
-inline constexpr std::uint16_t kCurrentLimit = 38;     // 2
-inline constexpr std::uint16_t kVelocityLimit = 44;    // 4
+inline constexpr std::uint16_t kMaxVoltageLimit = 32;   // 2
+inline constexpr std::uint16_t kMinVoltageLimit = 34;   // 2
+inline constexpr std::uint16_t kCurrentLimit = 38;      // 2
+inline constexpr std::uint16_t kVelocityLimit = 44;     // 4
 inline constexpr std::uint16_t kMaxPositionLimit = 48;  // 4
 inline constexpr std::uint16_t kMinPositionLimit = 52;  // 4
 inline constexpr std::uint16_t kShutdown = 63;
@@ -34,16 +34,16 @@ inline constexpr std::uint16_t kTorqueEnable = 64;
 inline constexpr std::uint16_t kLed = 65;
 inline constexpr std::uint16_t kStatusReturnLevel = 68;
 inline constexpr std::uint16_t kHardwareErrorStatus = 70;
-inline constexpr std::uint16_t kGoalCurrent = 102;       // 2, signed
-inline constexpr std::uint16_t kGoalVelocity = 104;      // 4
+inline constexpr std::uint16_t kGoalCurrent = 102;          // 2, signed
+inline constexpr std::uint16_t kGoalVelocity = 104;         // 4
 inline constexpr std::uint16_t kProfileAcceleration = 108;  // 4
-inline constexpr std::uint16_t kProfileVelocity = 112;   // 4
-inline constexpr std::uint16_t kGoalPosition = 116;      // 4
-inline constexpr std::uint16_t kRealtimeTick = 120;      // 2
+inline constexpr std::uint16_t kProfileVelocity = 112;      // 4
+inline constexpr std::uint16_t kGoalPosition = 116;         // 4
+inline constexpr std::uint16_t kRealtimeTick = 120;         // 2
 inline constexpr std::uint16_t kMoving = 122;
-inline constexpr std::uint16_t kPresentCurrent = 126;    // 2, signed
-inline constexpr std::uint16_t kPresentVelocity = 128;   // 4, signed
-inline constexpr std::uint16_t kPresentPosition = 132;   // 4, signed
+inline constexpr std::uint16_t kPresentCurrent = 126;       // 2, signed
+inline constexpr std::uint16_t kPresentVelocity = 128;      // 4, signed
+inline constexpr std::uint16_t kPresentPosition = 132;      // 4, signed
 inline constexpr std::uint16_t kPresentInputVoltage = 144;  // 2
 inline constexpr std::uint16_t kPresentTemperature = 146;
 inline constexpr std::uint16_t kControlTableSize = 147;  ///< through Present Temperature (no indirect area)
@@ -117,8 +117,8 @@ inline std::int32_t ticks_from_radians(double rad) {
 inline double rad_per_s_from_units(std::int32_t units) { return units * kRadPerSecondPerUnit; }
 inline double amperes_from_units(std::int16_t units) { return units * kAmperePerUnit; }
 inline std::int16_t units_from_amperes(double a) {
-  return static_cast<std::int16_t>(std::lround(std::clamp(a / kAmperePerUnit, -double(kMaxCurrentUnits),
-                                                          double(kMaxCurrentUnits))));
+  return static_cast<std::int16_t>(
+      std::lround(std::clamp(a / kAmperePerUnit, -double(kMaxCurrentUnits), double(kMaxCurrentUnits))));
 }
 
 }  // namespace osprey::dynamixel::xm430

@@ -8,6 +8,10 @@
 
 #include "osprey/transport/byte_transport.hpp"
 
+namespace osprey {
+class Context;
+}
+
 namespace osprey::transport {
 
 class PtyTransport final : public ByteTransport {
@@ -43,5 +47,10 @@ class PtyTransport final : public ByteTransport {
   std::string link_;
   TransportStats stats_;
 };
+
+/// An emulator's pseudo-terminal made known: logged ("WHAT on the serial port /dev/pts/N") and its
+/// slave's path written to <out>/<node>.serial_device (for the driver's side to find) when the run
+/// has an output folder (a warning when the file cannot be written).
+void announce_slave(const PtyTransport& pty, Context& context, const std::string& what);
 
 }  // namespace osprey::transport
