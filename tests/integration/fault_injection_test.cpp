@@ -275,6 +275,36 @@ TEST(FaultInjection, ASolverThatFailsKeepsTheLastGoodPlanAndTheMissionAbortsToAH
   }
 }
 
+// With replan_failure_timeout_s (the flight graph's 0.3 s), failed replans do not fail the goal at
+// once: 20 faulty solves from solve 120 (10 replans, warm and cold, 0.1 s) are ridden out on the
+// plan in force and the mission completes; replans that keep failing fail the goal after 0.3 s.
+TEST(FaultInjection, ReplanFailuresWithinTheTimeoutAreRiddenOutAndBeyondItFailTheGoal) {
+  {
+    FaultRun r;
+    run_faulted(r,
+                "--set planner.replan_failure_timeout_s=0.3 --set 'planner.solver={plugin: faulty_solver, params: "
+                "{solver: {plugin: stagewise_newton}, fault: diverge, from_solve: 120, solves: 20}}'");
+    EXPECT_EQ(r.cli.exit_code, 0) << r.cli.output;
+    EXPECT_EQ(r.summary["success"], true) << r.summary.dump(2);
+    EXPECT_GT(r.summary["nmpc_failures"].get<int>(), 0) << r.summary.dump(2);
+    const std::string log = read_file(r.dir.path() / "osprey.log");
+    EXPECT_NE(log.find("replan failed: diverged"), std::string::npos) << log;
+    EXPECT_NE(log.find("replanning again after"), std::string::npos) << log;
+  }
+  {
+    FaultRun r;
+    run_faulted(r,
+                "--set planner.replan_failure_timeout_s=0.3 --set 'planner.solver={plugin: faulty_solver, params: "
+                "{solver: {plugin: stagewise_newton}, fault: diverge, from_solve: 120}}'");
+    EXPECT_EQ(r.cli.exit_code, 1) << r.cli.output;
+    EXPECT_EQ(r.summary["aborted_in"], "approach") << r.summary.dump(2);
+    const std::string log = read_file(r.dir.path() / "osprey.log");
+    EXPECT_NE(log.find("s: the goal fails"), std::string::npos) << log;
+    expect_finite_actuators(r);
+    expect_holds_or_lands(r, 1.0);
+  }
+}
+
 TEST(FaultInjection, AControllerThatThrowsStopsTheGraphCleanlyNamingNodeAndPlugin) {
   FaultRun r;
   run_faulted(r, "--fault node=controller,kind=throw_in_step,at=3");
