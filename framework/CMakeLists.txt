@@ -4,7 +4,7 @@ file(GLOB OSPREY_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/scenario/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/mavlink/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/transport/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamixel/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/transport/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamixel/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/mcap/*.cpp)
 add_library(osprey_framework SHARED ${OSPREY_FRAMEWORK_SOURCES})
 add_library(osprey::framework ALIAS osprey_framework)
 set_target_properties(osprey_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME osprey_framework
@@ -33,6 +33,11 @@ target_link_libraries(osprey_framework PRIVATE osprey_dds_types CycloneDDS::ddsc
 # library Cyclone's security plugins use too (Debian libssl-dev).
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 target_link_libraries(osprey_framework PRIVATE OpenSSL::Crypto)
+# MCAP recordings (src/mcap/): zlib's CRC-32, chunk compression with Debian's libzstd and liblz4.
+find_package(ZLIB REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+target_link_libraries(osprey_framework PRIVATE ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
 # The plugin folder relative to the framework library itself (plugin_loader.cpp), installed and in
 # the build tree: a host searches the plugins of the install it runs from, wherever that now is.
 file(RELATIVE_PATH OSPREY_PLUGINDIR_FROM_LIBDIR /${CMAKE_INSTALL_LIBDIR} /${OSPREY_INSTALL_PLUGINDIR})

@@ -27,6 +27,7 @@ const std::vector<std::string> kSecurityKeys = {"dir", "protection"};
 const std::vector<std::string> kFailsafeKeys = {"timeout_s", "action",  "heartbeat_period_s",
                                                 "node",      "command", "link_inputs"};
 const std::vector<std::string> kIncludeKeys = {"file", "set"};
+const std::vector<std::string> kRecordKeys = {"topics", "format", "compression"};
 // Rates outside this range are typos: periods must fit the nanosecond clock comfortably.
 constexpr double kMinRateHz = 1e-3;
 constexpr double kMaxRateHz = 1e9;
@@ -245,6 +246,14 @@ class Parser {
       return;
     }
     NodeSpec* node = find_node(path[0]);
+    if (!node && path[0] == "record" && path.size() == 2 && (path[1] == "format" || path[1] == "compression")) {
+      value.set_where(where);
+      if (path[1] == "format")
+        record_format(value);
+      else
+        record_compression(value);
+      return;
+    }
     if (!node) {
       std::vector<std::string> names;
       for (const auto& n : spec.nodes) names.push_back(n.name);
@@ -325,13 +334,38 @@ class Parser {
     }
   }
 
+  void record_format(const Value& v) {
+    const std::string f = v.is_string() ? v.as_string() : std::string();
+    if (f != "csv" && f != "mcap" && f != "both")
+      throw InputError(v.where(), "'record.format' must be csv, mcap or both");
+    spec.record_format = f;
+  }
+  void record_compression(const Value& v) {
+    const std::string c = v.is_string() ? v.as_string() : std::string();
+    if (c != "zstd" && c != "lz4" && c != "none")
+      throw InputError(v.where(), "'record.compression' must be zstd, lz4 or none (MCAP chunk compression)");
+    spec.record_compression = c;
+  }
+
   void parse_record(const Value& rec) {
+    if (rec.is_map()) {
+      check_keys(rec, kRecordKeys, "'record'");
+      if (const Value* f = rec.find("format")) record_format(*f);
+      if (const Value* c = rec.find("compression")) record_compression(*c);
+      if (const Value* t = rec.find("topics")) {
+        if (t->is_map()) throw InputError(t->where(), "'record.topics' must be 'all' or a list of NODE.PORT outputs");
+        parse_record(*t);
+      }
+      return;
+    }
     if (rec.is_string() && rec.as_string() == "all") {
       spec.record_all = true;
     } else if (rec.is_list()) {
       for (const Value& r : rec.as_list()) spec.record.emplace_back(parse_port_ref(r, "a record entry"), r.where());
     } else {
-      throw InputError(rec.where(), "'record' must be 'all' or a list of NODE.PORT outputs");
+      throw InputError(rec.where(),
+                       "'record' must be 'all', a list of NODE.PORT outputs or {topics: ..., format: csv|mcap|both, "
+                       "compression: zstd|lz4|none}");
     }
   }
 

@@ -41,8 +41,8 @@ std::string seconds_text(Time t) { return format_significant(to_seconds(t), 6) +
 }  // namespace
 
 RecordedTopic::RecordedTopic(std::string name, const MessageTypeInfo& type, const RecorderOptions& options,
-                             std::function<void()> wake)
-    : name_(std::move(name)), type_(type), options_(options), wake_(std::move(wake)) {}
+                             std::function<void()> wake, RowSink* sink)
+    : name_(std::move(name)), type_(type), options_(options), wake_(std::move(wake)), sink_(sink) {}
 
 void RecordedTopic::on_message(const OutputBase&, const std::shared_ptr<const void>& message) {
   std::unique_lock lock(mutex_);
@@ -114,6 +114,7 @@ std::string RecordedTopic::file_name(std::size_t k) const {
 
 bool RecordedTopic::open(const std::filesystem::path& dir, std::string& error) {
   dir_ = dir;
+  if (!options_.csv) return true;
   files_.emplace_back();
   header_written_.push_back(false);
   if (files_[0].open(dir / file_name(0))) return true;
@@ -159,6 +160,7 @@ std::string RecordedTopic::write(bool final, bool& opened) {
   std::string error;
   for (const LogFile& f : files_)
     if (f.failed()) error = f.error();
+  if (error.empty() && sink_) error = sink_->error();
   std::lock_guard lock(mutex_);
   failed_ = true;
   rows_failed_ += unwritten + buffer_.rows;
@@ -173,6 +175,12 @@ std::string RecordedTopic::write(bool final, bool& opened) {
 }
 
 bool RecordedTopic::write_chunk(const Chunk& chunk, const std::vector<std::string>& headers, bool& opened) {
+  if (!options_.csv) {
+    if (!sink_->rows(*this, chunk.file, headers[chunk.file], chunk.lines)) return false;
+    rows_written_ += chunk.rows;
+    last_written_ = std::max(last_written_, chunk.last);
+    return true;
+  }
   while (files_.size() <= chunk.file) {
     files_.emplace_back();
     header_written_.push_back(false);
@@ -185,6 +193,7 @@ bool RecordedTopic::write_chunk(const Chunk& chunk, const std::vector<std::strin
     header_written_[chunk.file] = true;
   }
   if (!f.append(chunk.lines)) return false;
+  if (sink_) sink_->rows(*this, chunk.file, headers[chunk.file], chunk.lines);  // its failure is the recorder's to report
   rows_written_ += chunk.rows;
   last_written_ = std::max(last_written_, chunk.last);
   return true;

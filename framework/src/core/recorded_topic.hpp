@@ -24,6 +24,18 @@
 
 namespace osprey::recording {
 
+class RecordedTopic;
+
+/// Where the writer also sends a topic's rows (the MCAP recording, mcap_recording.hpp).
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  /// Whole lines of file `file` (header `header`, no newline) of `topic`; false (with error())
+  /// when the rows could not be kept.
+  virtual bool rows(const RecordedTopic& topic, std::size_t file, const std::string& header, std::string_view lines) = 0;
+  virtual const std::string& error() const = 0;
+};
+
 /// Rows for one of a topic's files.
 struct Chunk {
   std::size_t file = 0;
@@ -35,8 +47,9 @@ struct Chunk {
 class RecordedTopic final : public OutputTap {
  public:
   /// `wake` asks the writer to run before its period.
+  /// `sink` (may be null) gets every row the writer writes; without options.csv it is the only output.
   RecordedTopic(std::string name, const MessageTypeInfo& type, const RecorderOptions& options,
-                std::function<void()> wake);
+                std::function<void()> wake, RowSink* sink = nullptr);
 
   /// The publishing node's thread: formats the row and buffers it; never touches a file.
   void on_message(const OutputBase& port, const std::shared_ptr<const void>& message) override;
@@ -73,6 +86,7 @@ class RecordedTopic final : public OutputTap {
   const MessageTypeInfo& type_;
   const RecorderOptions& options_;
   const std::function<void()> wake_;
+  RowSink* const sink_;
 
   mutable std::mutex mutex_;          // the fields below, between the tap and the writer
   std::vector<std::string> headers_;  // one per file, "stamp,..." without the newline

@@ -6,17 +6,21 @@
 #include <thread>
 
 #include "osprey/core/log_file.hpp"
+#include "mcap_recording.hpp"
 #include "recorded_topic.hpp"
 
 namespace osprey {
 namespace fs = std::filesystem;
 using recording::RecordedTopic;
+using recording::RowSink;
 
 struct Recorder::Impl {
   RecorderOptions options;
   fs::path dir;
   mutable std::mutex writer_mutex;  // the files, the topic list, the fields below
   std::vector<std::unique_ptr<RecordedTopic>> topics;
+  std::unique_ptr<recording::McapRecording> mcap;  // with options.mcap_file
+  bool mcap_failed = false;
   std::vector<std::string> errors;
   bool dir_failed = false;
   bool index_failed = false;
@@ -36,6 +40,7 @@ struct Recorder::Impl {
   /// Under writer_mutex: every topic's rows to its files (`final`: all of them), then fdatasync.
   void write_all(bool final, bool sync);
   void write_index();
+  void check_mcap();
 };
 
 void Recorder::Impl::writer_loop() {
@@ -71,10 +76,21 @@ void Recorder::Impl::write_all(bool final, bool sync) {
       if (std::string e = t->sync(false); !e.empty()) error(std::move(e));
   }
   if (opened) write_index();
+  if (mcap) {
+    mcap->tick(std::chrono::steady_clock::now());
+    check_mcap();
+  }
+}
+
+void Recorder::Impl::check_mcap() {
+  if (mcap && mcap->failed() && !mcap_failed) {
+    mcap_failed = true;
+    error(mcap->error() + "; the MCAP file ends at its last complete chunk");
+  }
 }
 
 void Recorder::Impl::write_index() {
-  if (dir_failed || index_failed) return;
+  if (dir_failed || index_failed || !options.csv) return;
   std::string text = "topic,type,file\n";
   for (const auto& t : topics)
     for (const std::string& file : t->files())
@@ -90,8 +106,16 @@ Recorder::Recorder(fs::path log_dir, RecorderOptions options)
   Impl& m = *impl_;
   m.options = std::move(options);
   m.dir = dir_;
+  if (!m.options.mcap_file.empty()) {
+    m.mcap = std::make_unique<recording::McapRecording>(m.options.mcap_file, m.options);
+    if (m.mcap->failed()) {
+      m.mcap_failed = true;
+      m.error(m.mcap->error() + "; no topic is recorded to MCAP");
+      if (!m.options.csv) m.dir_failed = true;
+    }
+  }
   std::error_code ec;
-  fs::create_directories(dir_, ec);
+  if (m.options.csv) fs::create_directories(dir_, ec);
   if (ec) {
     m.dir_failed = true;
     m.error("cannot create the log folder '" + dir_.string() + "': " + ec.message() + "; no topic is recorded");
@@ -108,7 +132,8 @@ void Recorder::add(OutputBase& port, const std::string& topic) {
   };
   std::lock_guard lock(m.writer_mutex);
   if (m.closed) return;
-  m.topics.push_back(std::make_unique<RecordedTopic>(topic, port.type(), m.options, wake));
+  RowSink* sink = m.mcap && !m.mcap_failed ? m.mcap.get() : nullptr;
+  m.topics.push_back(std::make_unique<RecordedTopic>(topic, port.type(), m.options, wake, sink));
   RecordedTopic& t = *m.topics.back();
   if (m.dir_failed) {
     t.fail();
@@ -142,6 +167,10 @@ RecorderStatus Recorder::close() {
       for (auto& t : m.topics) {
         t->stop();
         if (std::string e = t->sync(true); !e.empty()) m.error(std::move(e));
+      }
+      if (m.mcap && !m.mcap_failed) {
+        m.mcap->close();
+        m.check_mcap();
       }
     }
   }

@@ -57,6 +57,12 @@ void Runtime::Impl::open_recorder() {
   RecorderOptions ro;
   ro.on_write_error = [this](const std::string& message) { shared.log_problem("recorder: " + message); };
   ro.on_notice = [this](const std::string& message) { shared.log_logger->info("recorder: {}", message); };
+  const std::string& format = graph.spec.record_format;
+  ro.csv = format != "mcap";
+  if (format == "mcap" || format == "both") {
+    ro.mcap_file = options.output_dir / "log.mcap";
+    ro.mcap_compression = mcap::parse_compression(graph.spec.record_compression, "'record.compression'");
+  }
   recorder = std::make_unique<Recorder>(options.output_dir / "log", std::move(ro));
   // A faulted output is recorded as its readers see it (NodeSet::output: its gate's).
   for (const PortRef& r : graph.recorded) recorder->add(nodes->output(r), r.str());

@@ -93,6 +93,9 @@ struct GraphSpec {
   std::vector<ConnectionSpec> connections;
   bool record_all = false;
   std::vector<std::pair<PortRef, SourceLocation>> record;
+  /// `record: {topics: ..., format: csv|mcap|both, compression: zstd|lz4|none}` (docs/recording.md).
+  std::string record_format = "csv";
+  std::string record_compression = "zstd";
   /// `summary:` {KEY: NODE.REPORT, ...}: what the run's summary.json shows, from Context::report
   /// (PortRef::port holds the report key). In file order.
   std::vector<std::pair<std::string, std::pair<PortRef, SourceLocation>>> summary;

@@ -1,6 +1,11 @@
 // Records chosen outputs to one CSV file per topic in <out>/log/ (docs/recording.md; the flush
 // policy and what a crash, a kill or a full disk can lose: docs/reliability.md).
 //
+// MCAP (RecorderOptions::mcap_file): the same rows as JSON messages in one MCAP file, one channel
+// per topic, zstd- or lz4-compressed chunks (osprey/mcap/mcap.hpp, osprey/mcap/json_rows.hpp).
+// The tap formats the same CSV row either way; the writer thread turns rows into JSON, fills and
+// compresses the chunks, so a node's cost per message does not depend on the format.
+//
 // Format: <node>.<port>.csv, first line "stamp,<field>,..." with the field names from the
 // message's field list (vectors flattened as name.0, name.1, ...), then one line per message: the
 // stamp in integer nanoseconds and the values in shortest round-trip decimal. CSV because every
@@ -27,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "osprey/mcap/mcap.hpp"
 #include "osprey/port.hpp"
 
 namespace osprey {
@@ -41,6 +47,15 @@ struct RecorderOptions {
   std::size_t max_buffer_bytes = std::size_t{16} << 20;
   /// Wall time between two fdatasync of every file (survives a power loss); 0: only at close.
   std::chrono::milliseconds sync_period{2000};
+  /// Write the CSV files (and topics.csv) in the log folder; false: MCAP only (the folder is not made).
+  bool csv = true;
+  /// Also (or, without csv, only) write this MCAP file; empty: none.
+  std::filesystem::path mcap_file;
+  mcap::Compression mcap_compression = mcap::Compression::zstd;
+  /// An MCAP chunk is written when its records reach this many bytes (uncompressed) ...
+  std::size_t mcap_chunk_bytes = std::size_t{1} << 20;
+  /// ... or when its first message has waited this long (wall time): what a SIGKILL can lose.
+  std::chrono::milliseconds mcap_chunk_period{1000};
   /// Called once per file that cannot be created, written, synced or closed ("cannot write
   /// 'PATH': No space left on device; ..."), from the writer thread or the caller of add/close.
   std::function<void(const std::string&)> on_write_error;
