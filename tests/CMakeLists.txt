@@ -219,6 +219,17 @@ target_link_libraries(osprey_mavlink_peer_tests PRIVATE osprey_framework osprey_
 target_compile_definitions(osprey_mavlink_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(osprey_mavlink_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 
+# MCAP recordings read by @mcap/core (peers/mcap/README.md): Node.js and the peer's npm packages
+# (scripts/osprey-dev deps); skips, saying so, when node is absent.
+add_executable(osprey_mcap_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/mcap/mcap_peer_test.cpp)
+target_link_libraries(osprey_mcap_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(osprey_mcap_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           OSPREY_BINARY_DIR="${PROJECT_BINARY_DIR}" OSPREY_CLI="$<TARGET_FILE:osprey>")
+add_dependencies(osprey_mcap_peer_tests osprey osprey_test_plugins)
+gtest_discover_tests(osprey_mcap_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
+
 # The Dynamixel codec and serial transport against a fake servo chain in Python on a pseudo-terminal
 # (peers/dynamixel/README.md); the standard library only; skips, saying so, without python3.
 add_executable(osprey_dynamixel_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/dynamixel/python_peer_test.cpp)

@@ -6,7 +6,9 @@
 //
 // Output: {"reader", "library", "topics": {TOPIC: {"schema", "schemaEncoding", "schemaValid",
 // "messageEncoding", "count", "first": {"logTime", "publishTime", "data"}, "last": {...}}},
-// "chunks", "messages", "complete"} ("complete": the stream reader reached the footer's magic).
+// "chunks", "messages", "complete"} ("complete": the stream reader reached the footer's magic);
+// indexed: "chunkIndexes" [{offset, length, compression}]; stream: "chunkMessages" (messages per
+// chunk, counted up to each chunk's MessageIndex records) and "error" (what the reader threw).
 // Chunks are decompressed with fzstd (zstd) and lz4js (lz4); @mcap/core brings none itself.
 "use strict";
 
@@ -107,6 +109,11 @@ async function indexed(file) {
     library: reader.header.library,
     topics: summarize(reader, topics, reader.channelsById, reader.schemasById),
     chunks: reader.chunkIndexes.length,
+    chunkIndexes: reader.chunkIndexes.map((c) => ({
+      offset: c.chunkStartOffset.toString(),
+      length: c.chunkLength.toString(),
+      compression: c.compression,
+    })),
     messages,
     statisticsMessages: reader.statistics ? reader.statistics.messageCount.toString() : null,
     complete: true,
@@ -123,6 +130,8 @@ function stream(file) {
   let messages = 0;
   let chunks = 0;
   let error = null;
+  const chunkMessages = [];  // messages per chunk: those before each group of MessageIndex records
+  let sinceIndex = 0;
   for (;;) {
     let record;
     try {
@@ -136,9 +145,13 @@ function stream(file) {
     else if (record.type === "Schema") schemas.set(record.id, record);
     else if (record.type === "Channel") channels.set(record.id, record);
     else if (record.type === "ChunkIndex") chunks += 1;
-    else if (record.type === "Message") {
+    else if (record.type === "MessageIndex" && sinceIndex > 0) {
+      chunkMessages.push(sinceIndex);
+      sinceIndex = 0;
+    } else if (record.type === "Message") {
       note(topics, record);
       messages += 1;
+      sinceIndex += 1;
     }
   }
   return {
@@ -146,6 +159,7 @@ function stream(file) {
     library,
     topics: summarize(reader, topics, channels, schemas),
     chunks,
+    chunkMessages,
     messages,
     complete: reader.done(),
     error,
