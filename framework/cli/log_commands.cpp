@@ -145,14 +145,14 @@ int csv_to_mcap(const fs::path& in, const fs::path& out, mcap::Compression compr
   for (std::size_t k = 0; k < files.size(); ++k) {
     File& f = files[k];
     if (f.lines.empty()) {
-      layouts.emplace_back("stamp");
+      layouts.emplace_back("stamp", "", nullptr);
       channel_of.push_back(0);
       continue;
     }
     const std::string_view header = f.lines[0];
     if (!header.starts_with("stamp"))
       throw InputError("'" + f.path.string() + "' line 1: a recorded topic's header begins with 'stamp'");
-    layouts.emplace_back(header, f.lines.size() > 1 ? f.lines[1] : std::string_view{});
+    layouts.emplace_back(header, f.lines.size() > 1 ? f.lines[1] : std::string_view{}, mcap::field_kinds(f.type));
     auto s = schemas.find(f.type);
     if (s == schemas.end()) s = schemas.emplace(f.type, writer.add_schema(f.type, "jsonschema", layouts.back().schema(f.type))).first;
     auto c = channels.find(f.topic);

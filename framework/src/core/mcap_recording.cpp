@@ -20,7 +20,7 @@ bool McapRecording::rows(const RecordedTopic& topic, std::size_t file, const std
     const std::string_view type = topic.type().name;
     auto schema = schemas_.find(type);
     if (schema == schemas_.end()) {
-      const mcap::RowLayout sample(header, lines.substr(0, lines.find('\n')));
+      const mcap::RowLayout sample(header, lines.substr(0, lines.find('\n')), mcap::field_kinds(type));
       schema = schemas_.emplace(std::string(type), writer_.add_schema(std::string(type), "jsonschema", sample.schema(type))).first;
     }
     Topic t;
@@ -29,7 +29,9 @@ bool McapRecording::rows(const RecordedTopic& topic, std::size_t file, const std
   }
   Topic& t = it->second;
   if (t.layouts.size() <= file) t.layouts.resize(file + 1);
-  if (!t.layouts[file]) t.layouts[file] = std::make_unique<mcap::RowLayout>(header, lines.substr(0, lines.find('\n')));
+  if (!t.layouts[file])
+    t.layouts[file] = std::make_unique<mcap::RowLayout>(header, lines.substr(0, lines.find('\n')),
+                                                        mcap::field_kinds(topic.type().name));
   const mcap::RowLayout& layout = *t.layouts[file];
   std::size_t begin = 0;
   while (begin < lines.size()) {

@@ -38,7 +38,8 @@ struct Node {
   std::string name;
   bool array = false;  // children are named 0, 1, ...
   std::size_t column = 0;  // a leaf: its column (1..)
-  bool text = false;
+  FieldKind::Kind kind = FieldKind::number;
+  std::size_t fixed_size = 0;  // an array of a fixed size
   std::vector<std::unique_ptr<Node>> children;
 
   Node* child(std::string_view n) {
@@ -50,9 +51,15 @@ struct Node {
   }
 };
 
-void emit(const Node& n, std::vector<std::pair<std::string, std::size_t>>& pieces, std::string& literal) {
+struct RawPiece {
+  std::string literal;
+  std::size_t column;
+  bool boolean;
+};
+
+void emit(const Node& n, std::vector<RawPiece>& pieces, std::string& literal) {
   if (n.children.empty()) {
-    pieces.emplace_back(std::move(literal), n.column);
+    pieces.push_back({std::move(literal), n.column, n.kind == FieldKind::boolean});
     literal.clear();
     return;
   }
@@ -72,12 +79,29 @@ void emit(const Node& n, std::vector<std::pair<std::string, std::size_t>>& piece
 
 void schema_of(const Node& n, std::string& out) {
   if (n.children.empty()) {
-    out += n.text ? R"({"type":"string"})" : R"({"type":["number","null"]})";
+    switch (n.kind) {
+      case FieldKind::string:
+        out += R"({"type":"string"})";
+        break;
+      case FieldKind::boolean:
+        out += R"({"type":"boolean"})";
+        break;
+      case FieldKind::integer:
+        out += R"({"type":"integer"})";
+        break;
+      case FieldKind::number:
+        out += R"({"type":["number","null"]})";
+        break;
+    }
     return;
   }
   if (n.array) {
     out += R"({"type":"array","items":)";
     schema_of(*n.children.front(), out);
+    if (n.fixed_size > 0) {
+      const std::string size = std::to_string(n.fixed_size);
+      out += R"(,"minItems":)" + size + R"(,"maxItems":)" + size;
+    }
     out += '}';
     return;
   }
@@ -132,33 +156,48 @@ std::vector<std::string_view> split_csv_cells(std::string_view line) {
   return cells;
 }
 
-RowLayout::RowLayout(std::string_view header, std::string_view sample) {
+RowLayout::RowLayout(std::string_view header, std::string_view sample, const FieldKinds* kinds) {
   const std::vector<std::string_view> names = split_csv_cells(header);
   const std::vector<std::string_view> cells = split_csv_cells(sample);
   columns_ = names.size();
   Node root;
   for (std::size_t col = 1; col < names.size(); ++col) {
     Node* n = &root;
+    Node* parent = nullptr;
     std::string_view rest = names[col];
     while (true) {
       const std::size_t dot = rest.find('.');
       const std::string_view part = rest.substr(0, dot);
       if (all_digits(part) && n != &root) n->array = n->array || n->children.empty();
+      parent = n;
       n = n->child(part);
       if (dot == std::string_view::npos) break;
       rest.remove_prefix(dot + 1);
     }
     n->column = col;
-    n->text = col < cells.size() && !cells[col].empty() && cells[col].front() == '"';
+    const bool quoted = col < cells.size() && !cells[col].empty() && cells[col].front() == '"';
+    n->kind = quoted ? FieldKind::string : FieldKind::number;
+    if (kinds) {
+      const std::string_view full = names[col];
+      const std::size_t dot = full.rfind('.');
+      const bool element = parent && parent->array && dot != std::string_view::npos;
+      const std::string_view key = element ? full.substr(0, dot) : full;
+      for (const auto& [name, kind] : *kinds) {
+        if (name != key || kind.array != element) continue;
+        n->kind = kind.kind;
+        if (element) parent->fixed_size = kind.fixed_size;
+        break;
+      }
+    }
   }
-  std::vector<std::pair<std::string, std::size_t>> pieces;
+  std::vector<RawPiece> pieces;
   std::string literal;
   if (root.children.empty()) {
     literal = "{}";
   } else {
     emit(root, pieces, literal);
   }
-  for (auto& [text, column] : pieces) pieces_.push_back({std::move(text), column});
+  for (auto& p : pieces) pieces_.push_back({std::move(p.literal), p.column, p.boolean});
   closing_ = std::move(literal);
   schema_of(root, schema_body_);
   if (root.children.empty()) schema_body_ = R"({"type":"object","properties":{}})";
@@ -174,7 +213,10 @@ bool RowLayout::append_json(std::string_view row, std::string& out, std::int64_t
     }
     if (piece < pieces_.size() && pieces_[piece].column == column) {
       out += pieces_[piece].literal;
-      append_cell(out, cell);
+      if (pieces_[piece].boolean && (cell == "0" || cell == "1"))
+        out += cell == "1" ? "true" : "false";
+      else
+        append_cell(out, cell);
       ++piece;
     }
     return true;

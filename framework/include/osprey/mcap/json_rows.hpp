@@ -8,8 +8,13 @@
 // same bytes; JSON has no NaN or infinity: NaN (and an empty cell) is null, +-infinity is
 // +-1e999 (JSON's grammar allows it; JavaScript and Python read it as infinity).
 //
-// The JSON schema (draft 2020-12) of a layout has every field the header names: numbers
-// {"type":["number","null"]}, text {"type":"string"}, arrays of them, objects of them.
+// The JSON schema (draft 2020-12) of a layout has every field the header names. The kinds come from
+// the message type's field list where the framework knows the type (FieldKinds, field_kinds():
+// every type of interfaces/include/osprey/messages/ but the camera frame): a bool is a JSON
+// boolean {"type":"boolean"} (true/false, 1/0 in the CSV), an integer or enum {"type":"integer"},
+// a float {"type":["number","null"]}, text {"type":"string"}; a fixed-size array (Eigen fixed size,
+// std::array) has minItems = maxItems, a std::vector or dynamic Eigen vector does not. For another
+// type (a plugin's own) the header and a sample row decide: quoted cells are strings, the rest numbers.
 #pragma once
 
 #include <cstdint>
@@ -19,11 +24,23 @@
 
 namespace osprey::mcap {
 
+/// What a message type's field list says of a field: its JSON kind and, for an array, its fixed
+/// size (0: variable). Keyed by the CSV name without the element index ("tip", "pose.position").
+struct FieldKind {
+  enum Kind { number, integer, boolean, string } kind = number;
+  bool array = false;
+  std::size_t fixed_size = 0;
+};
+using FieldKinds = std::vector<std::pair<std::string, FieldKind>>;
+
+/// The field kinds of a message type the framework knows (by kTypeName), or null.
+const FieldKinds* field_kinds(std::string_view type_name);
+
 class RowLayout {
  public:
   /// `header`: a CSV header line (no newline), first column "stamp". `sample`: a row of it, whose
   /// quoted cells make the schema's string fields (may be empty).
-  RowLayout(std::string_view header, std::string_view sample = {});
+  RowLayout(std::string_view header, std::string_view sample = {}, const FieldKinds* kinds = nullptr);
 
   /// The JSON object of `row` (a CSV line of this header, no newline), appended to `out`; the
   /// stamp cell is returned in `stamp`. False when the row's first cell is not an integer stamp.
@@ -36,6 +53,7 @@ class RowLayout {
   struct Piece {
     std::string literal;  // before the value
     std::size_t column;   // 1.. (0: the closing literal)
+    bool boolean;         // "1"/"0" cells are true/false
   };
   std::vector<Piece> pieces_;
   std::string closing_;
