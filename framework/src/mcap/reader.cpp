@@ -156,6 +156,10 @@ Reader::Reader(const fs::path& path) : path_(path) {
   Cursor c{data_, sizeof kMagic};
   if (c.get<std::uint8_t>() != kHeader || c.bad)
     throw InputError(named + " is not an MCAP file (no Header record after the magic)");
+  Cursor header{c.bytes(static_cast<std::size_t>(std::min<std::uint64_t>(c.get<std::uint64_t>(), data_.size())))};
+  header.string();
+  header.string();
+  if (c.bad || header.bad) throw InputError(named + " is not an MCAP file (it is cut short in its Header record)");
 }
 
 FileInfo Reader::info() const {
