@@ -1,7 +1,13 @@
 #!/usr/bin/python3
 """Plots of a pick-and-place run from its recorded log (docs/recording.md), with matplotlib.
 
-  plot_pick_and_place.py RUN_DIR [--sweep SWEEP_DIR] [--runs K]
+  plot_pick_and_place.py RUN_DIR|LOG.mcap [--sweep SWEEP_DIR] [--runs K]
+
+RUN_DIR is an `osprey run --out` folder with a CSV log (RUN_DIR/log/) or an MCAP log
+(RUN_DIR/log.mcap, `record: {format: mcap}`); a .mcap file may be given itself. An MCAP log is read
+through `osprey log convert` into a temporary CSV folder: its chunks are zstd- or lz4-compressed,
+and Python's standard library reads neither (the osprey binary: $OSPREY, else `osprey` on PATH,
+else build/bin/osprey of this checkout).
 
 RUN_DIR/trajectory.png   the paper's Fig. 3: desired (the reference in force at each instant) vs
                          actual base position, attitude and joint angles over time, mission phases
@@ -14,7 +20,10 @@ import argparse
 import csv
 import math
 import os
+import shutil
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 
@@ -103,8 +112,29 @@ def shade_phases(ax, status_rows):
                 start, phase = row[0], int(row[1])
 
 
-def plot_trajectory(run_dir):
-    log = os.path.join(run_dir, "log")
+def osprey_binary():
+    """The osprey CLI that converts MCAP logs."""
+    if os.environ.get("OSPREY"):
+        return os.environ["OSPREY"]
+    on_path = shutil.which("osprey")
+    if on_path:
+        return on_path
+    built = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "bin", "osprey")
+    if os.access(built, os.X_OK):
+        return built
+    sys.exit("reading an MCAP log needs the osprey CLI: set $OSPREY or put osprey on PATH")
+
+
+def mcap_to_csv(mcap_file, tmp):
+    """`osprey log convert FILE TMP/log`: the CSV log folder of an MCAP log."""
+    out = os.path.join(tmp, "log")
+    r = subprocess.run([osprey_binary(), "log", "convert", mcap_file, out], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"{mcap_file}: osprey log convert failed: {(r.stderr or r.stdout).strip()}")
+    return out
+
+
+def plot_trajectory(run_dir, log):
     tps = topics(log)
     actual = find_topic(tps, "osprey.msg.MultibodyState", prefer=("plant", "truth", "estimator"))
     reference = find_topic(tps, "osprey.msg.ReferenceTrajectory", prefer=("nmpc", "planner"))
@@ -214,9 +244,18 @@ def main():
     if not a.run_dir and not a.sweep:
         p.error("give RUN_DIR and/or --sweep SWEEP_DIR")
     if a.run_dir:
-        if not os.path.isdir(os.path.join(a.run_dir, "log")):
-            sys.exit(f"{a.run_dir}: not a run folder (no log/); expected the --out folder of osprey run")
-        print("wrote", plot_trajectory(a.run_dir))
+        run_dir, mcap_file = a.run_dir, None
+        if os.path.isfile(a.run_dir) and a.run_dir.endswith(".mcap"):
+            run_dir, mcap_file = os.path.dirname(os.path.abspath(a.run_dir)), a.run_dir
+        elif not os.path.isdir(os.path.join(a.run_dir, "log")) and os.path.isfile(os.path.join(a.run_dir, "log.mcap")):
+            mcap_file = os.path.join(a.run_dir, "log.mcap")
+        elif not os.path.isdir(os.path.join(a.run_dir, "log")):
+            sys.exit(f"{a.run_dir}: not a run folder (no log/ nor log.mcap); expected the --out folder of osprey run")
+        if mcap_file:
+            with tempfile.TemporaryDirectory(prefix="osprey_plot_") as tmp:
+                print("wrote", plot_trajectory(run_dir, mcap_to_csv(mcap_file, tmp)))
+        else:
+            print("wrote", plot_trajectory(run_dir, os.path.join(run_dir, "log")))
     if a.sweep:
         print("wrote", plot_tip_paths(a.sweep, a.runs))
 
