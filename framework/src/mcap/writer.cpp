@@ -71,7 +71,7 @@ struct Writer::Impl {
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;  // per channel: (log time, offset)
   std::vector<ChunkIndexEntry> chunk_indexes;
 
-  std::string out, compressed;  // scratch, kept
+  std::string out;  // scratch, kept
   ZSTD_CCtx* zstd = nullptr;
 
   ~Impl() {
@@ -116,33 +116,35 @@ struct Writer::Impl {
     finish_record(to, r);
   }
 
-  bool compress(std::string_view source) {
-    compressed.clear();
+  /// Appends `source` compressed to `to` (stored as is without compression); false on failure.
+  bool compress(std::string_view source, std::string& to) {
+    const std::size_t at = to.size();
     switch (options.compression) {
       case Compression::none:
+        to.append(source);
         return true;
       case Compression::zstd: {
         if (!zstd) zstd = ZSTD_createCCtx();
-        compressed.resize(ZSTD_compressBound(source.size()));
-        const std::size_t n = ZSTD_compressCCtx(zstd, compressed.data(), compressed.size(), source.data(), source.size(),
-                                                options.zstd_level);
+        to.resize(at + ZSTD_compressBound(source.size()));
+        const std::size_t n =
+            ZSTD_compressCCtx(zstd, to.data() + at, to.size() - at, source.data(), source.size(), options.zstd_level);
         if (ZSTD_isError(n)) {
           error = "cannot compress a chunk with zstd: " + std::string(ZSTD_getErrorName(n));
           return false;
         }
-        compressed.resize(n);
+        to.resize(at + n);
         return true;
       }
       case Compression::lz4: {
         LZ4F_preferences_t prefs{};
         prefs.frameInfo.contentSize = source.size();
-        compressed.resize(LZ4F_compressFrameBound(source.size(), &prefs));
-        const std::size_t n = LZ4F_compressFrame(compressed.data(), compressed.size(), source.data(), source.size(), &prefs);
+        to.resize(at + LZ4F_compressFrameBound(source.size(), &prefs));
+        const std::size_t n = LZ4F_compressFrame(to.data() + at, to.size() - at, source.data(), source.size(), &prefs);
         if (LZ4F_isError(n)) {
           error = "cannot compress a chunk with lz4: " + std::string(LZ4F_getErrorName(n));
           return false;
         }
-        compressed.resize(n);
+        to.resize(at + n);
         return true;
       }
     }
@@ -154,13 +156,10 @@ struct Writer::Impl {
     if (chunk_messages == 0) return true;
     out.clear();
     pending_definitions(out);
-    if (!compress(records)) return false;
-    const std::string_view body = options.compression == Compression::none ? std::string_view(records) : compressed;
     ChunkIndexEntry entry;
     entry.start = chunk_start;
     entry.end = chunk_end;
     entry.offset = offset + out.size();
-    entry.compressed_size = body.size();
     entry.uncompressed_size = records.size();
     const std::size_t r = begin_record(out, kChunk);
     put<std::uint64_t>(out, chunk_start);
@@ -168,8 +167,12 @@ struct Writer::Impl {
     put<std::uint64_t>(out, records.size());
     put<std::uint32_t>(out, crc_update(0, records));
     put_string(out, compression_name(options.compression));
-    put<std::uint64_t>(out, body.size());
-    out.append(body);
+    const std::size_t body_length = out.size();
+    put<std::uint64_t>(out, 0);
+    if (!compress(records, out)) return false;  // straight into the record: no copy
+    entry.compressed_size = out.size() - body_length - 8;
+    for (std::size_t i = 0; i < 8; ++i)
+      out[body_length + i] = static_cast<char>((entry.compressed_size >> (8 * i)) & 0xff);
     finish_record(out, r);
     entry.length = offset + out.size() - entry.offset;
     const std::uint64_t indexes_at = offset + out.size();

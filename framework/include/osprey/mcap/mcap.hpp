@@ -37,7 +37,7 @@ struct WriterOptions {
   Compression compression = Compression::zstd;
   /// A chunk is compressed and written once its records reach this many bytes (uncompressed).
   std::size_t chunk_bytes = std::size_t{1} << 20;
-  int zstd_level = 3;
+  int zstd_level = 1;
   std::string profile;  ///< Header.profile ("" : no ROS profile)
   std::string library = "osprey";
 };
