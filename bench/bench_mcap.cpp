@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -84,6 +85,8 @@ void write_state(benchmark::State& state, Format format) {
 /// CSV row into the topic's buffer, the same in every format), the writer thread running on its
 /// period as in a run. One message every 20 us (50 000 a second, about the main job's rate in sim
 /// time, which the writer keeps up with in both formats); only the publish is timed (manual time).
+/// Counters: median_ns and p99_ns of a publish (the mean also counts the publishes that the
+/// scheduler interrupted, more often while the writer thread works on the other core).
 void publish_cost(benchmark::State& state, Format format) {
   std::vector<std::shared_ptr<const msg::MultibodyState>> messages;
   for (int k = 0; k < 4096; ++k) messages.push_back(state_at(k));
@@ -96,6 +99,8 @@ void publish_cost(benchmark::State& state, Format format) {
     o.mcap_file = dir / "log.mcap";
   }
   std::uint64_t lost = 0;
+  std::vector<double> ns;
+  ns.reserve(static_cast<std::size_t>(state.max_iterations));
   {
     Owner owner;
     OutputPort<msg::MultibodyState> out(owner, "truth_state");
@@ -110,6 +115,7 @@ void publish_cost(benchmark::State& state, Format format) {
       out.publish(messages[k++ & 4095]);
       const auto end = std::chrono::steady_clock::now();
       state.SetIterationTime(std::chrono::duration<double>(end - begin).count());
+      ns.push_back(std::chrono::duration<double, std::nano>(end - begin).count());
       next = begin + std::chrono::microseconds(20);
     }
     lost = recorder.close().rows_lost();
@@ -117,6 +123,11 @@ void publish_cost(benchmark::State& state, Format format) {
   fs::remove_all(dir);
   if (lost > 0) state.SkipWithError("the recorder's writer fell behind");
   state.SetItemsProcessed(state.iterations());
+  if (!ns.empty()) {
+    std::sort(ns.begin(), ns.end());
+    state.counters["median_ns"] = ns[ns.size() / 2];
+    state.counters["p99_ns"] = ns[ns.size() * 99 / 100];
+  }
 }
 
 }  // namespace
