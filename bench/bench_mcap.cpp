@@ -109,8 +109,7 @@ void publish_cost(benchmark::State& state, Format format) {
     std::size_t k = 0;
     auto next = std::chrono::steady_clock::now();
     for (auto _ : state) {
-      while (std::chrono::steady_clock::now() < next) {
-      }
+      while (std::chrono::steady_clock::now() < next) {}
       const auto begin = std::chrono::steady_clock::now();
       out.publish(messages[k++ & 4095]);
       const auto end = std::chrono::steady_clock::now();

@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -19,9 +19,9 @@
 #include "command.hpp"
 #include "osprey/core/log_file.hpp"
 #include "osprey/format.hpp"
-#include "osprey/message.hpp"
 #include "osprey/mcap/json_rows.hpp"
 #include "osprey/mcap/mcap.hpp"
+#include "osprey/message.hpp"
 #include "osprey/value.hpp"
 
 namespace osprey::cli {
@@ -86,9 +86,10 @@ int log_info(const std::string& file) {
   std::cout << "start: " << seconds(info.start) << ", end: " << seconds(info.end) << ", duration: " << seconds(duration)
             << "\n";
   std::string compressions;
-  for (const std::string& c : info.compressions) compressions += (compressions.empty() ? "" : ", ") + (c.empty() ? std::string("none") : c);
-  std::cout << "messages: " << info.message_count << " in " << info.chunk_count << " chunks, compression: "
-            << (compressions.empty() ? "none" : compressions) << "\n";
+  for (const std::string& c : info.compressions)
+    compressions += (compressions.empty() ? "" : ", ") + (c.empty() ? std::string("none") : c);
+  std::cout << "messages: " << info.message_count << " in " << info.chunk_count
+            << " chunks, compression: " << (compressions.empty() ? "none" : compressions) << "\n";
   std::cout << "topics: " << info.channels.size() << "\n";
   std::size_t width = 5;
   for (const auto& [id, ch] : info.channels) width = std::max(width, ch.topic.size());
@@ -97,7 +98,8 @@ int log_info(const std::string& file) {
     const auto count = info.message_counts.find(id);
     std::cout << "  " << ch.topic << std::string(width - ch.topic.size() + 2, ' ')
               << (schema == info.schemas.end() ? std::string("(no schema)") : schema->second.name) << "  "
-              << (count == info.message_counts.end() ? 0 : count->second) << " messages (" << ch.message_encoding << ")\n";
+              << (count == info.message_counts.end() ? 0 : count->second) << " messages (" << ch.message_encoding
+              << ")\n";
   }
   return 0;
 }
@@ -154,7 +156,8 @@ int csv_to_mcap(const fs::path& in, const fs::path& out, mcap::Compression compr
       throw InputError("'" + f.path.string() + "' line 1: a recorded topic's header begins with 'stamp'");
     layouts.emplace_back(header, f.lines.size() > 1 ? f.lines[1] : std::string_view{}, mcap::field_kinds(f.type));
     auto s = schemas.find(f.type);
-    if (s == schemas.end()) s = schemas.emplace(f.type, writer.add_schema(f.type, "jsonschema", layouts.back().schema(f.type))).first;
+    if (s == schemas.end())
+      s = schemas.emplace(f.type, writer.add_schema(f.type, "jsonschema", layouts.back().schema(f.type))).first;
     auto c = channels.find(f.topic);
     if (c == channels.end()) c = channels.emplace(f.topic, writer.add_channel(s->second, f.topic, "json")).first;
     channel_of.push_back(c->second);
@@ -249,8 +252,8 @@ int mcap_to_csv(const fs::path& in, const fs::path& out) {
   }
   if (std::string e = write_whole_file(out / "topics.csv", index); !e.empty()) throw std::runtime_error(e);
   std::cout << "wrote " << out.string() << ": " << topics.size() << " topics, " << seen.message_count << " messages in "
-            << files << " files" << (seen.truncated ? " (the MCAP file ends early: read up to its last complete record)" : "")
-            << "\n";
+            << files << " files"
+            << (seen.truncated ? " (the MCAP file ends early: read up to its last complete record)" : "") << "\n";
   return 0;
 }
 

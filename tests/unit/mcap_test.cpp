@@ -200,9 +200,7 @@ TEST(McapFile, InputThatIsNotAnMcapFileIsRefusedWithItsName) {
       EXPECT_NE(what.find(fragment), std::string::npos) << what;
     }
   };
-  {
-    std::ofstream(dir.path() / "log.csv") << "stamp,a\n1,2\n";
-  }
+  { std::ofstream(dir.path() / "log.csv") << "stamp,a\n1,2\n"; }
   refused(dir.path() / "log.csv", "not an MCAP file");
   { std::ofstream(dir.path() / "short.mcap") << "\x89MCA"; }
   refused(dir.path() / "short.mcap", "not an MCAP file");

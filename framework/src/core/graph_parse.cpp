@@ -337,15 +337,15 @@ class Parser {
   void record_format(const Value& v) {
     const std::string f = v.is_string() ? v.as_string() : std::string();
     if (f != "csv" && f != "mcap" && f != "both")
-      throw InputError(v.where(), "'record.format' must be csv, mcap or both" + (v.is_string() ? ", not '" + f + "'" : std::string()));
+      throw InputError(v.where(), "'record.format' must be csv, mcap or both" +
+                                      (v.is_string() ? ", not '" + f + "'" : std::string()));
     spec.record_format = f;
   }
   void record_compression(const Value& v) {
     const std::string c = v.is_string() ? v.as_string() : std::string();
     if (c != "zstd" && c != "lz4" && c != "none")
-      throw InputError(v.where(),
-                       "'record.compression' must be zstd, lz4 or none (MCAP chunk compression)" +
-                           (v.is_string() ? ", not '" + c + "'" : std::string()));
+      throw InputError(v.where(), "'record.compression' must be zstd, lz4 or none (MCAP chunk compression)" +
+                                      (v.is_string() ? ", not '" + c + "'" : std::string()));
     spec.record_compression = c;
   }
 

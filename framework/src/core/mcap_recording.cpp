@@ -21,7 +21,9 @@ bool McapRecording::rows(const RecordedTopic& topic, std::size_t file, const std
     auto schema = schemas_.find(type);
     if (schema == schemas_.end()) {
       const mcap::RowLayout sample(header, lines.substr(0, lines.find('\n')), mcap::field_kinds(type));
-      schema = schemas_.emplace(std::string(type), writer_.add_schema(std::string(type), "jsonschema", sample.schema(type))).first;
+      schema =
+          schemas_.emplace(std::string(type), writer_.add_schema(std::string(type), "jsonschema", sample.schema(type)))
+              .first;
     }
     Topic t;
     t.channel = writer_.add_channel(schema->second, topic.name(), "json");

@@ -193,7 +193,8 @@ bool RecordedTopic::write_chunk(const Chunk& chunk, const std::vector<std::strin
     header_written_[chunk.file] = true;
   }
   if (!f.append(chunk.lines)) return false;
-  if (sink_) sink_->rows(*this, chunk.file, headers[chunk.file], chunk.lines);  // its failure is the recorder's to report
+  if (sink_)
+    sink_->rows(*this, chunk.file, headers[chunk.file], chunk.lines);  // its failure is the recorder's to report
   rows_written_ += chunk.rows;
   last_written_ = std::max(last_written_, chunk.last);
   return true;

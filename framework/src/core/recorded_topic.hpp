@@ -32,7 +32,8 @@ class RowSink {
   virtual ~RowSink() = default;
   /// Whole lines of file `file` (header `header`, no newline) of `topic`; false (with error())
   /// when the rows could not be kept.
-  virtual bool rows(const RecordedTopic& topic, std::size_t file, const std::string& header, std::string_view lines) = 0;
+  virtual bool rows(const RecordedTopic& topic, std::size_t file, const std::string& header,
+                    std::string_view lines) = 0;
   virtual const std::string& error() const = 0;
 };
 

@@ -5,8 +5,8 @@
 #include <mutex>
 #include <thread>
 
-#include "osprey/core/log_file.hpp"
 #include "mcap_recording.hpp"
+#include "osprey/core/log_file.hpp"
 #include "recorded_topic.hpp"
 
 namespace osprey {

@@ -24,8 +24,10 @@ namespace osprey::mcap {
 namespace {
 
 template <class T>
-concept EigenFixed = requires { std::remove_cvref_t<T>::SizeAtCompileTime; } &&
-                     (std::remove_cvref_t<T>::SizeAtCompileTime > 0);
+concept EigenFixed = requires {
+  std::remove_cvref_t<T>::SizeAtCompileTime;
+}
+&&(std::remove_cvref_t<T>::SizeAtCompileTime > 0);
 template <class T>
 struct IsStdArray : std::false_type {};
 template <class T, std::size_t N>

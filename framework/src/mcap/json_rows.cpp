@@ -36,7 +36,7 @@ void json_string(std::string& out, std::string_view s) {
 
 struct Node {
   std::string name;
-  bool array = false;  // children are named 0, 1, ...
+  bool array = false;      // children are named 0, 1, ...
   std::size_t column = 0;  // a leaf: its column (1..)
   FieldKind::Kind kind = FieldKind::number;
   std::size_t fixed_size = 0;  // an array of a fixed size
@@ -80,18 +80,10 @@ void emit(const Node& n, std::vector<RawPiece>& pieces, std::string& literal) {
 void schema_of(const Node& n, std::string& out) {
   if (n.children.empty()) {
     switch (n.kind) {
-      case FieldKind::string:
-        out += R"({"type":"string"})";
-        break;
-      case FieldKind::boolean:
-        out += R"({"type":"boolean"})";
-        break;
-      case FieldKind::integer:
-        out += R"({"type":"integer"})";
-        break;
-      case FieldKind::number:
-        out += R"({"type":["number","null"]})";
-        break;
+      case FieldKind::string: out += R"({"type":"string"})"; break;
+      case FieldKind::boolean: out += R"({"type":"boolean"})"; break;
+      case FieldKind::integer: out += R"({"type":"integer"})"; break;
+      case FieldKind::number: out += R"({"type":["number","null"]})"; break;
     }
     return;
   }
@@ -292,24 +284,12 @@ struct Flattener {
       switch (e) {
         case '"':
         case '\\':
-        case '/':
-          out += e;
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 't':
-          out += '\t';
-          break;
+        case '/': out += e; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'n': out += '\n'; break;
+        case 'r': out += '\r'; break;
+        case 't': out += '\t'; break;
         case 'u': {
           if (s.size() - at < 4) fail("short \\u escape");
           unsigned code = 0;
@@ -328,8 +308,7 @@ struct Flattener {
           }
           break;
         }
-        default:
-          fail("bad escape");
+        default: fail("bad escape");
       }
     }
   }

@@ -44,16 +44,11 @@ struct FileDescriptor {
 
 std::string kind_of(fs::file_type t) {
   switch (t) {
-    case fs::file_type::fifo:
-      return "a FIFO";
-    case fs::file_type::socket:
-      return "a socket";
-    case fs::file_type::block:
-      return "a block device";
-    case fs::file_type::character:
-      return "a character device";
-    default:
-      return "not a regular file";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::socket: return "a socket";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::character: return "a character device";
+    default: return "not a regular file";
   }
 }
 
@@ -138,7 +133,8 @@ Reader::Reader(const fs::path& path) : path_(path) {
   const FileDescriptor fd{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
   if (fd.fd < 0) throw InputError("cannot read " + named + ": " + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd.fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(named + " is not a regular file, not an MCAP file");
+  if (::fstat(fd.fd, &st) != 0 || !S_ISREG(st.st_mode))
+    throw InputError(named + " is not a regular file, not an MCAP file");
   if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes)
     throw InputError(named + " is larger than 4 GiB, the most an MCAP file is read");
   data_.resize(static_cast<std::size_t>(st.st_size));
@@ -176,7 +172,8 @@ FileInfo Reader::info() const {
     return scan_because("the file does not end with the MCAP magic (its writer did not finish)");
   const std::size_t footer_at = all.size() - sizeof kMagic - footer_size;
   Cursor f{all.substr(footer_at, footer_size)};
-  if (f.get<std::uint8_t>() != kFooter || f.get<std::uint64_t>() != 20) return scan_because("no Footer record at the end");
+  if (f.get<std::uint8_t>() != kFooter || f.get<std::uint64_t>() != 20)
+    return scan_because("no Footer record at the end");
   const std::uint64_t summary_start = f.get<std::uint64_t>();
   f.get<std::uint64_t>();  // summary offsets: the summary is read whole
   const std::uint32_t summary_crc = f.get<std::uint32_t>();
@@ -250,7 +247,8 @@ FileInfo Reader::scan(const std::function<void(const ChannelRecord&, const Messa
     if (r.bad) throw InputError(named + ": a Message record is cut short");
     const auto ch = info.channels.find(m.channel);
     if (ch == info.channels.end())
-      throw InputError(named + ": a message on channel " + std::to_string(m.channel) + " comes before its Channel record");
+      throw InputError(named + ": a message on channel " + std::to_string(m.channel) +
+                       " comes before its Channel record");
     if (info.message_count == 0) info.start = info.end = m.log_time;
     info.start = std::min(info.start, m.log_time);
     info.end = std::max(info.end, m.log_time);

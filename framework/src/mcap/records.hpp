@@ -32,7 +32,8 @@ enum Opcode : std::uint8_t {
 template <class T>
 void put(std::string& out, T value) {
   char bytes[sizeof(T)];
-  for (std::size_t i = 0; i < sizeof(T); ++i) bytes[i] = static_cast<char>((static_cast<std::uint64_t>(value) >> (8 * i)) & 0xff);
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    bytes[i] = static_cast<char>((static_cast<std::uint64_t>(value) >> (8 * i)) & 0xff);
   out.append(bytes, sizeof(T));
 }
 inline void put_string(std::string& out, std::string_view s) {
@@ -78,7 +79,8 @@ struct Cursor {
   T get() {
     if (!has(sizeof(T))) return T{};
     std::uint64_t v = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[at + i])) << (8 * i);
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[at + i])) << (8 * i);
     at += sizeof(T);
     return static_cast<T>(v);
   }

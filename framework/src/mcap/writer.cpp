@@ -15,12 +15,9 @@ using namespace detail;
 
 std::string_view compression_name(Compression c) {
   switch (c) {
-    case Compression::zstd:
-      return "zstd";
-    case Compression::lz4:
-      return "lz4";
-    case Compression::none:
-      break;
+    case Compression::zstd: return "zstd";
+    case Compression::lz4: return "lz4";
+    case Compression::none: break;
   }
   return "";
 }
@@ -56,8 +53,8 @@ struct Writer::Impl {
   LogFile file;
   std::string error;
   bool opened = false, closed = false;
-  std::uint64_t offset = 0;     // bytes appended
-  std::uint32_t data_crc = 0;   // of every byte before DataEnd
+  std::uint64_t offset = 0;    // bytes appended
+  std::uint32_t data_crc = 0;  // of every byte before DataEnd
   std::vector<SchemaRecord> schemas;
   std::vector<ChannelRecord> channels;
   std::size_t schemas_written = 0, channels_written = 0;
@@ -120,9 +117,7 @@ struct Writer::Impl {
   bool compress(std::string_view source, std::string& to) {
     const std::size_t at = to.size();
     switch (options.compression) {
-      case Compression::none:
-        to.append(source);
-        return true;
+      case Compression::none: to.append(source); return true;
       case Compression::zstd: {
         if (!zstd) zstd = ZSTD_createCCtx();
         to.resize(at + ZSTD_compressBound(source.size()));
@@ -309,7 +304,8 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
   return id;
 }
 
-std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic,
+                                  const std::string& message_encoding,
                                   const std::map<std::string, std::string>& metadata) {
   Impl& m = *impl_;
   const auto id = static_cast<std::uint16_t>(m.channels.size());

@@ -114,10 +114,9 @@ class McapPeer : public ::testing::Test {
   fs::path record_both(const std::string& duration, const std::string& compression) {
     const fs::path out = dir_.path() / ("run_" + compression);
     osprey::test::CommandResult r;
-    osprey::test::run_graph_cli("configs/graphs/demo_mock.yaml", out,
-                                "--duration " + duration + " --set record.format=both --set record.compression=" +
-                                    compression,
-                                &r);
+    osprey::test::run_graph_cli(
+        "configs/graphs/demo_mock.yaml", out,
+        "--duration " + duration + " --set record.format=both --set record.compression=" + compression, &r);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return out;
   }

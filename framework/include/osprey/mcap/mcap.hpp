@@ -105,9 +105,9 @@ struct FileInfo {
   std::uint64_t start = 0, end = 0;  ///< log times of the first and last message [ns]
   std::uint64_t chunk_count = 0;
   std::vector<std::string> compressions;  ///< the chunks' (distinct, in order); "" is "none"
-  bool from_summary = false;  ///< false: the summary was missing or damaged, the file was scanned
-  bool truncated = false;     ///< the scan ended at an incomplete record (a killed writer)
-  std::string scan_reason;    ///< why the file was scanned
+  bool from_summary = false;              ///< false: the summary was missing or damaged, the file was scanned
+  bool truncated = false;                 ///< the scan ended at an incomplete record (a killed writer)
+  std::string scan_reason;                ///< why the file was scanned
 };
 
 /// Reads an MCAP file. The whole file is read into memory (at most kMaxFileBytes).
