@@ -26,6 +26,8 @@ class McapRecording final : public RowSink {
   bool failed() const { return writer_.failed(); }
   /// Writes the open chunk when its first message has waited the chunk period.
   void tick(std::chrono::steady_clock::time_point now);
+  /// fdatasync of the chunks written so far.
+  void sync() { writer_.sync(); }
   /// Writes the last chunk and the summary; false (with error()) on failure.
   bool close();
 

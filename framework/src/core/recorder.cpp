@@ -76,8 +76,9 @@ void Recorder::Impl::write_all(bool final, bool sync) {
       if (std::string e = t->sync(false); !e.empty()) error(std::move(e));
   }
   if (opened) write_index();
-  if (mcap) {
+  if (mcap && !mcap_failed) {
     mcap->tick(std::chrono::steady_clock::now());
+    if (sync) mcap->sync();
     check_mcap();
   }
 }

@@ -80,11 +80,19 @@ ChannelRecord parse_channel(Cursor c) {
 std::string decompress(std::string_view compression, std::string_view body, std::uint64_t size) {
   if (size > kMaxChunkBytes)
     throw InputError("a chunk claims " + std::to_string(size) + " uncompressed bytes (at most 1 GiB is read)");
-  std::string out(static_cast<std::size_t>(size), '\0');
   if (compression.empty()) {
     if (body.size() != size) throw InputError("an uncompressed chunk's size is not its records' size");
     return std::string(body);
   }
+  if (compression == "zstd") {
+    // The frame says its size (osprey's writer and most others write it): checked before allocating.
+    const unsigned long long framed = ZSTD_getFrameContentSize(body.data(), body.size());
+    if (framed == ZSTD_CONTENTSIZE_ERROR) throw InputError("a zstd chunk is not a zstd frame");
+    if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
+      throw InputError("a zstd chunk's frame holds " + std::to_string(framed) + " bytes, its record says " +
+                       std::to_string(size));
+  }
+  std::string out(static_cast<std::size_t>(size), '\0');
   if (compression == "zstd") {
     const std::size_t n = ZSTD_decompress(out.data(), out.size(), body.data(), body.size());
     if (ZSTD_isError(n) || n != size)

@@ -349,6 +349,13 @@ bool Writer::write_message(std::uint16_t channel, std::uint64_t log_time, std::u
 
 bool Writer::flush_chunk() { return impl_->flush_chunk(); }
 
+bool Writer::sync() {
+  Impl& m = *impl_;
+  if (!m.opened || m.closed || !m.error.empty()) return m.error.empty();
+  if (!m.file.sync()) m.error = m.file.error();
+  return m.error.empty();
+}
+
 bool Writer::close() {
   Impl& m = *impl_;
   if (!m.opened || m.closed) return m.error.empty();

@@ -62,6 +62,8 @@ class Writer {
   bool write_message(std::uint16_t channel, std::uint64_t log_time, std::uint64_t publish_time, std::string_view data);
   /// Compresses and writes the open chunk (with its message indexes) now, if it has messages.
   bool flush_chunk();
+  /// fdatasync of what was written (survives a power loss); false (with error()) on failure.
+  bool sync();
   /// Writes the last chunk, DataEnd, the summary, the summary offsets and the footer; closes the
   /// file. Idempotent.
   bool close();
