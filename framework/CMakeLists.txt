@@ -4,7 +4,8 @@ file(GLOB OSPREY_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/multibody/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/scenario/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/mavlink/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/transport/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamixel/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/transport/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/dynamixel/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/natnet/*.cpp)
 add_library(osprey_framework SHARED ${OSPREY_FRAMEWORK_SOURCES})
 add_library(osprey::framework ALIAS osprey_framework)
 set_target_properties(osprey_framework PROPERTIES EXPORT_NAME framework OUTPUT_NAME osprey_framework
