@@ -225,3 +225,10 @@ add_executable(osprey_dynamixel_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/dyn
 target_link_libraries(osprey_dynamixel_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
 target_compile_definitions(osprey_dynamixel_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(osprey_dynamixel_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# The NatNet codec against an independent NatNet server in Python on 127.0.0.1
+# (peers/natnet/README.md); the standard library only; skips, saying so, without python3.
+add_executable(osprey_natnet_peer_tests ${CMAKE_CURRENT_SOURCE_DIR}/peers/natnet/python_peer_test.cpp)
+target_link_libraries(osprey_natnet_peer_tests PRIVATE osprey_framework osprey_compile_options GTest::gtest_main)
+target_compile_definitions(osprey_natnet_peer_tests PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(osprey_natnet_peer_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
