@@ -70,6 +70,7 @@ add_dependencies(osprey_integration_tests osprey osprey_test_plugins osprey_plug
                  osprey_plugin_px4)
 target_link_libraries(osprey_integration_tests PRIVATE CycloneDDS::ddsc)  # integration/dds_*_test.cpp
 add_dependencies(osprey_integration_tests osprey_plugin_dynamixel osprey_plugin_dynamixel_emulator osprey_plugin_sim_mujoco)  # integration/dynamixel_*
+add_dependencies(osprey_integration_tests osprey_plugin_natnet osprey_plugin_natnet_emulator)  # integration/natnet_*
 gtest_discover_tests(osprey_integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "OSPREY_PLUGIN_PATH=${OSPREY_PLUGIN_OUTPUT_DIRECTORY}")
 
