@@ -37,5 +37,6 @@ void add_vision_commands(CLI::App& app, Action& selected);    // vision detect
 void add_dds_commands(CLI::App& app, Action& selected);       // topics, echo (DDS introspection)
 void add_px4_commands(CLI::App& app, Action& selected);       // px4 status / listen (MAVLink bring-up)
 void add_servos_commands(CLI::App& app, Action& selected);    // servos scan / move (Dynamixel bring-up)
+void add_natnet_commands(CLI::App& app, Action& selected);    // natnet listen (NatNet motion-capture bring-up)
 
 }  // namespace osprey::cli

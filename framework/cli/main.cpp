@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   osprey::cli::add_dds_commands(app, selected);
   osprey::cli::add_px4_commands(app, selected);
   osprey::cli::add_servos_commands(app, selected);
+  osprey::cli::add_natnet_commands(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
