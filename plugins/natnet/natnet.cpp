@@ -170,6 +170,7 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
   void DoStep(Time t) override {
     now_ = t;
     client_->poll(t);
+    flush();
     if (!model_error_.empty()) throw InputError(model_error_);
     if (!client_->ever_connected() && !connect_error_reported_ && t - client_->connecting_since() >= connect_timeout_) {
       connect_error_reported_ = true;
@@ -276,11 +277,18 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
     }
   }
 
+  /// Frames of this step wait in `pending_` until the drain is done: each is stamped from the
+  /// newest one's receive time back by the transmit ticks between them, so frames that arrived
+  /// together (a mocap rate above the node's) keep their own times.
   void on_frame(const nn::Frame& f, double latency_s) override {
     last_latency_s_ = latency_s;
-    const Time stamp = now_ - osprey::from_seconds(latency_s);
+    if (pending_count_ == pending_.size()) flush();  // more frames in one step than kept: stamp these now
+    PendingFrame& out = pending_[pending_count_++];
+    out.transmit = f.transmit;
+    out.latency_s = latency_s;
     for (std::size_t k = 0; k < targets_.size(); ++k) {
       Target& target = targets_[k];
+      out.tracked[k] = false;
       if (!target.mapped || !target.id) continue;
       const nn::RigidBody* b = f.find(*target.id);
       if (b == nullptr || !b->tracking_valid()) {
@@ -290,15 +298,41 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
       }
       target.untracked_now = false;
       target.last_tracked = now_;
-      const nn::WorldPose w = nn::to_world(up_axis_, *b);
-      auto pose = pose_pools_[k].acquire();
-      pose->stamp = stamp;
-      pose->position = w.position;
-      pose->orientation = w.orientation;
-      outputs_[k]->publish(std::shared_ptr<const osprey::msg::Pose>(std::move(pose)));
-      ++poses_published_;
+      out.tracked[k] = true;
+      out.pose[k] = nn::to_world(up_axis_, *b);
     }
   }
+
+  void flush() {
+    if (pending_count_ == 0) return;
+    const std::uint64_t newest = pending_[pending_count_ - 1].transmit;
+    const std::uint64_t hz = client_->clock_hz();
+    for (std::size_t i = 0; i < pending_count_; ++i) {
+      const PendingFrame& f = pending_[i];
+      double before_s = 0.0;  // transmitted this long before the newest frame
+      if (hz > 0 && newest >= f.transmit) before_s = static_cast<double>(newest - f.transmit) / static_cast<double>(hz);
+      const Time stamp = now_ - osprey::from_seconds(before_s + f.latency_s);
+      for (std::size_t k = 0; k < targets_.size(); ++k) {
+        if (!f.tracked[k]) continue;
+        auto pose = pose_pools_[k].acquire();
+        pose->stamp = stamp;
+        pose->position = f.pose[k].position;
+        pose->orientation = f.pose[k].orientation;
+        outputs_[k]->publish(std::shared_ptr<const osprey::msg::Pose>(std::move(pose)));
+        ++poses_published_;
+      }
+    }
+    pending_count_ = 0;
+  }
+
+  struct PendingFrame {
+    std::uint64_t transmit = 0;
+    double latency_s = 0.0;
+    std::array<bool, 2> tracked{};
+    std::array<nn::WorldPose, 2> pose{};
+  };
+  std::array<PendingFrame, 16> pending_{};
+  std::size_t pending_count_ = 0;
 
   nn::ClientConfig config_;
   nn::UpAxis up_axis_ = nn::UpAxis::Y;

@@ -67,7 +67,8 @@ struct Bench {
   void start_emulator(const std::string& extra, std::uint16_t port) {
     emulator.reset();
     emulator.emplace("natnet_emulator",
-                     "{port: " + std::to_string(port) + ", rate: 100, latency: 0.01" +
+                     "{port: " + std::to_string(port) + ", latency: 0.01" +
+                         (extra.find("rate:") == std::string::npos ? ", rate: 100" : "") +
                          (extra.empty() ? "" : ", " + extra) + "}",
                      500.0);
     plant_vehicle = &emulator->writer<osprey::msg::Pose>("mocap_pose");
@@ -179,6 +180,22 @@ INSTANTIATE_TEST_SUITE_P(Versions, NatNetDriverStreams,
                              if (c == '.') c = '_';
                            return name;
                          });
+
+TEST(NatNetDriver, FramesThatArriveTogetherKeepTheirOwnStamps) {
+  // 500 frames/s into a 250 Hz driver: two frames a step, 2 ms apart in the server's clock.
+  Bench b("rate: 500", "");
+  ASSERT_TRUE(b.run(3.0, [&] { return b.status_of(0) == 0; }));
+  while (b.vehicle->take()) {
+  }
+  b.run(0.5);
+  int poses = 0;
+  while (const auto p = b.vehicle->take()) {
+    ++poses;
+    const osprey::Time sampled = osprey::from_seconds(p->position.x());
+    EXPECT_NEAR(static_cast<double>(p->stamp - sampled), 0.0, 1e4) << "stamp " << p->stamp << " sampled " << sampled;
+  }
+  EXPECT_GE(poses, 240);
+}
 
 TEST(NatNetDriver, AStreamThatStopsIsReportedStaleWithinTheTimeout) {
   Bench b("stop_at: 1.0", "");
