@@ -73,6 +73,7 @@ class NatNetEmulator final : public osprey::HardwareDriver {
     };
     d.reports = {
         {"natnet_port", "the command port the server is on"},
+        {"frames_sampled", "frames sampled (sent, dropped, or before a client connected)"},
         {"frames_sent", "frames sent"},
         {"frames_dropped", "frames dropped on purpose (dropout)"},
         {"connects", "NAT_CONNECT answered"},
@@ -157,6 +158,7 @@ class NatNetEmulator final : public osprey::HardwareDriver {
     if (!udp_) return;
     auto& c = context();
     const auto i = [](std::uint64_t v) { return osprey::Value::from_int(static_cast<std::int64_t>(v)); };
+    c.report("frames_sampled", i(static_cast<std::uint64_t>(frame_number_)));
     c.report("frames_sent", i(frames_sent_));
     c.report("frames_dropped", i(frames_dropped_));
     c.report("connects", i(connects_));

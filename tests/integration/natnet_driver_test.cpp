@@ -17,6 +17,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "node_harness.hpp"
 #include "osprey/messages/pose.hpp"
@@ -195,6 +196,39 @@ TEST(NatNetDriver, FramesThatArriveTogetherKeepTheirOwnStamps) {
     EXPECT_NEAR(static_cast<double>(p->stamp - sampled), 0.0, 1e4) << "stamp " << p->stamp << " sampled " << sampled;
   }
   EXPECT_GE(poses, 240);
+}
+
+TEST(NatNetDriver, TheEmulatorsNoiseAndDropoutsAreSeeded) {
+  const auto positions = [] {
+    Bench b("position_noise: 0.01, orientation_noise: 0.02, dropout: 0.3", "");
+    EXPECT_TRUE(b.run(3.0, [&] { return b.status_of(0) == 0; }));
+    std::vector<double> ys;
+    b.run(5.0);  // about 500 frames: the dropout ratio within 0.1 of 0.3 by 4 sigma
+    while (const auto p = b.vehicle->take()) ys.push_back(p->position.y());
+    b.emulator->deactivate();
+    const auto dropped = b.emulator->report_int("frames_dropped");
+    const auto sampled = b.emulator->report_int("frames_sampled");
+    EXPECT_NEAR(static_cast<double>(dropped) / static_cast<double>(sampled), 0.3, 0.1);
+    return ys;
+  };
+  const std::vector<double> first = positions();
+  ASSERT_GE(first.size(), 40u);
+  double sum = 0, square = 0;
+  for (double y : first) {
+    sum += y - 1.0;
+    square += (y - 1.0) * (y - 1.0);
+  }
+  const double n = static_cast<double>(first.size());
+  EXPECT_NEAR(sum / n, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(square / n), 0.01, 0.004);
+  const std::vector<double> second = positions();  // the same seed: the same noise and dropouts
+  const std::size_t common = std::min(first.size(), second.size());
+  ASSERT_GE(common, 40u);
+  // The runs may start streaming a frame apart; compare from the first common value.
+  std::size_t offset = 0;
+  while (offset < 3 && first[offset] != second[0]) ++offset;
+  ASSERT_LT(offset, 3u) << "no common noise sequence";
+  for (std::size_t i = 0; i + offset < common && i < 20; ++i) EXPECT_EQ(first[i + offset], second[i]);
 }
 
 TEST(NatNetDriver, AStreamThatStopsIsReportedStaleWithinTheTimeout) {
