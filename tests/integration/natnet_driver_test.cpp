@@ -208,6 +208,8 @@ TEST(NatNetDriver, TheEmulatorsNoiseAndDropoutsAreSeeded) {
     b.emulator->deactivate();
     const auto dropped = b.emulator->report_int("frames_dropped");
     const auto sampled = b.emulator->report_int("frames_sampled");
+    EXPECT_GE(b.emulator->report_int("keepalives"), 4);  // one a second from the driver, unicast
+    EXPECT_EQ(b.emulator->report_int("connects"), 1);
     EXPECT_NEAR(static_cast<double>(dropped) / static_cast<double>(sampled), 0.3, 0.1);
     return ys;
   };
