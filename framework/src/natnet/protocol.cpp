@@ -384,10 +384,27 @@ Kind Parser::parse_model_def(std::span<const std::uint8_t> payload) {
     } else if (type == 5) {
       // Camera: name, position (3 f32), orientation (4 f32).
       if (!r.skip_cstring() || !r.skip(28)) s = Section::Truncated;
+    } else if (type == 3) {
+      // Force plate: id, serial, width, length, origin (3 f32), calibration matrix (12 x 12 f32),
+      // corners (4 x 3 f32), plate type, channel data type, channel count, channel names.
+      std::int32_t channels = 0;
+      if (!r.skip(4) || !r.skip_cstring() || !r.skip(4 * (2 + 3 + 144 + 12) + 8) || !r.get(channels))
+        s = Section::Truncated;
+      else if (channels < 0) s = Section::Malformed;
+      for (std::int32_t c = 0; s == Section::Ok && c < channels; ++c)
+        if (!r.skip_cstring()) s = Section::Truncated;
+    } else if (type == 4) {
+      // Device: id, name, serial, device type, channel data type, channel count, channel names.
+      std::int32_t channels = 0;
+      if (!r.skip(4) || !r.skip_cstring() || !r.skip_cstring() || !r.skip(8) || !r.get(channels))
+        s = Section::Truncated;
+      else if (channels < 0) s = Section::Malformed;
+      for (std::int32_t c = 0; s == Section::Ok && c < channels; ++c)
+        if (!r.skip_cstring()) s = Section::Truncated;
     } else {
-      // Force plates and devices before 4.1 carry no size: the rest cannot be found. What came
-      // before is kept (a rigid body's name still resolves).
-      return refuse(stats_.malformed, "MODELDEF dataset of a kind without a size (< 4.1)");
+      // A kind this parser does not know, without a size (< 4.1): where the next dataset begins
+      // cannot be found.
+      return refuse(stats_.malformed, "MODELDEF dataset of an unknown kind without a size (< 4.1)");
     }
     if (s == Section::Truncated) return refuse(stats_.truncated, "MODELDEF cut inside a dataset");
     if (s == Section::Malformed) return refuse(stats_.malformed, "MODELDEF dataset with a negative count");

@@ -11,7 +11,7 @@ Binds 127.0.0.1 on a free command port and prints "PORT <n>" when ready. Then:
                             info: clock 10 MHz, data port, unicast), and the client is streamed to
   NAT_KEEPALIVE          -> nothing (the client stays streamed to)
   NAT_REQUEST_MODELDEF   -> MODELDEF: marker set, rigid bodies base (1), bottle (2), ghost (3), a
-                            skeleton, a camera; in 4.1 also a force plate and a device (by size)
+                            skeleton, a camera, a force plate and a device
   NAT_ECHOREQUEST        -> NAT_ECHORESPONSE (the client's stamp, the server's)
   NAT_REQUEST "frame"    -> one FRAMEOFDATA (below); "truncated" -> a frame cut short (its header
                             says more); "cut" -> a frame cut inside its rigid bodies with a header
@@ -128,10 +128,13 @@ def model_def_payload(layout):
     datasets.append((2, cstr("walker") + struct.pack("<ii", 50, 2) +
                      rigid_body_description(layout, 100, "hip", 1) + rigid_body_description(layout, 101, "knee", 1)))
     datasets.append((5, cstr("cam1") + struct.pack("<3f4f", 1, 2, 3, 0, 0, 0, 1)))
-    if layout.sizes:
-        # A force plate and a device: a 4.1 client skips them by their sizes.
-        datasets.append((3, struct.pack("<i", 7) + cstr("FP-1") + bytes(200)))
-        datasets.append((4, struct.pack("<i", 8) + cstr("daq") + cstr("SN") + bytes(12)))
+    # A force plate and a device (4.1 clients skip them by their sizes, older ones walk them).
+    plate = struct.pack("<i", 7) + cstr("FP-1") + struct.pack("<2f3f", 0.6, 0.4, 0.0, 0.0, 0.0)
+    plate += struct.pack("<144f", *([0.5] * 144)) + struct.pack("<12f", *range(12))
+    plate += struct.pack("<iii", 1, 2, 2) + cstr("Fx") + cstr("Fy")
+    datasets.append((3, plate))
+    device = struct.pack("<i", 8) + cstr("daq") + cstr("SN-1") + struct.pack("<iii", 1, 2, 1) + cstr("ch0")
+    datasets.append((4, device))
     out = struct.pack("<i", len(datasets))
     for kind, body in datasets:
         out += struct.pack("<i", kind)

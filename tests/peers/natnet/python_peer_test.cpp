@@ -96,7 +96,7 @@ TEST_P(NatNetPeer, ModelDefNamesTheRigidBodiesAndSkipsTheRest) {
   send(nn::encode_request_model_def(out_));
   ASSERT_EQ(receive(), nn::Kind::ModelDef) << parser_.last_refusal();
   const nn::ModelDef& m = parser_.model_def();
-  EXPECT_EQ(m.datasets, parser_.version().has_section_sizes() ? 8u : 6u);
+  EXPECT_EQ(m.datasets, 8u);  // marker set, 3 rigid bodies, skeleton, camera, force plate, device
   ASSERT_EQ(m.rigid_bodies.size(), 3u);
   EXPECT_EQ(m.rigid_bodies[0].name, "base");
   EXPECT_EQ(m.rigid_bodies[0].id, 1);
