@@ -58,8 +58,7 @@ TEST(NatNetUpAxis, ARollStaysARollAndAPitchStaysAPitch) {
   const Eigen::Matrix3d roll = rotation(nn::to_world(nn::UpAxis::Y, body(Eigen::Vector3d::UnitX(), 0.3)).orientation);
   EXPECT_TRUE(roll.isApprox(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-6)) << roll;
   // Pitch about osprey's y is a rotation about Motive's -z (osprey y = -Motive z).
-  const Eigen::Matrix3d pitch =
-      rotation(nn::to_world(nn::UpAxis::Y, body(-Eigen::Vector3d::UnitZ(), 0.4)).orientation);
+  const Eigen::Matrix3d pitch = rotation(nn::to_world(nn::UpAxis::Y, body(-Eigen::Vector3d::UnitZ(), 0.4)).orientation);
   EXPECT_TRUE(pitch.isApprox(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix(), 1e-6)) << pitch;
   // Pitched nose-down by 0.4 rad: the forward axis has a downward component -sin(0.4).
   EXPECT_NEAR((pitch * Eigen::Vector3d::UnitX()).z(), -std::sin(0.4), 1e-6);
