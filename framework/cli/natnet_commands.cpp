@@ -132,9 +132,9 @@ int listen(const NatNetArgs& a) {
   }
   const nn::Stats& s = client.parser().stats();
   if (s.refused() > 0)
-    std::cerr << s.refused() << " datagrams refused (" << s.truncated << " truncated, " << s.oversized
-              << " oversized, " << s.malformed << " malformed, " << s.unknown_ids << " unknown ids, "
-              << s.unsupported << " of an unsupported version)\n";
+    std::cerr << s.refused() << " datagrams refused (" << s.truncated << " truncated, " << s.oversized << " oversized, "
+              << s.malformed << " malformed, " << s.unknown_ids << " unknown ids, " << s.unsupported
+              << " of an unsupported version)\n";
   return 0;
 }
 
@@ -156,7 +156,8 @@ void add_natnet_commands(CLI::App& app, Action& selected) {
       ->check(CLI::IsMember({"y", "z"}));
   listen_cmd->add_option("--local-address", args.local_address,
                          "this machine's address facing the server (default 127.0.0.1)");
-  listen_cmd->add_option("--multicast-group", args.multicast_group, "frames on this multicast group (e.g. 239.255.42.99)");
+  listen_cmd->add_option("--multicast-group", args.multicast_group,
+                         "frames on this multicast group (e.g. 239.255.42.99)");
   listen_cmd->add_option("--multicast-interface", args.multicast_interface,
                          "the local interface address the group is joined on (required with --multicast-group)");
 }

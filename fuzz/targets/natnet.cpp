@@ -38,7 +38,8 @@ void check_frame(const nn::Frame& f, const nn::Version& v) {
   if (n == 0) return;  // 64 bodies and a long suffix still fit; only a pathological frame would not
   nn::Parser again;
   again.set_version(v);
-  if (again.parse({out.data(), n}) != nn::Kind::Frame) throw Finding("a delivered frame does not encode and parse back");
+  if (again.parse({out.data(), n}) != nn::Kind::Frame)
+    throw Finding("a delivered frame does not encode and parse back");
   const nn::Frame& g = again.frame();
   if (g.rigid_bodies_kept != f.rigid_bodies_kept || g.frame_number != f.frame_number || g.transmit != f.transmit ||
       g.mid_exposure != f.mid_exposure)

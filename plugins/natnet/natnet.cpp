@@ -33,10 +33,10 @@ using osprey::Time;
 
 // status: one entry per output port (vehicle, object).
 constexpr double kTracked = 0;
-constexpr double kUntracked = 1;  ///< the last frame had the body, tracking invalid (within stale_timeout)
-constexpr double kStale = 2;      ///< no tracked pose for stale_timeout
-constexpr double kConnecting = 3; ///< no MODELDEF yet (the body's id unknown)
-constexpr double kUnmapped = -1;  ///< the port names no rigid body
+constexpr double kUntracked = 1;   ///< the last frame had the body, tracking invalid (within stale_timeout)
+constexpr double kStale = 2;       ///< no tracked pose for stale_timeout
+constexpr double kConnecting = 3;  ///< no MODELDEF yet (the body's id unknown)
+constexpr double kUnmapped = -1;   ///< the port names no rigid body
 
 constexpr std::array<const char*, 2> kPorts = {"vehicle", "object"};
 
@@ -61,9 +61,12 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
             .describe("the NatNet server's command port: udp://HOST:PORT (Motive: Local Interface, Command Port 1510)"),
         ParamSpec::string("local_address", std::string("127.0.0.1"))
             .describe("this machine's address on the network that faces the server (the socket binds it)"),
-        ParamSpec::integer("local_port", 0).range(0, 65535).describe("the client socket's port (frames arrive on it in unicast); 0: any"),
+        ParamSpec::integer("local_port", 0)
+            .range(0, 65535)
+            .describe("the client socket's port (frames arrive on it in unicast); 0: any"),
         ParamSpec::map("bodies", true)
-            .describe("output port -> Motive rigid body name, e.g. {vehicle: base, object: bottle}; ports: vehicle, object"),
+            .describe(
+                "output port -> Motive rigid body name, e.g. {vehicle: base, object: bottle}; ports: vehicle, object"),
         ParamSpec::string("up_axis", std::string("y"))
             .one_of({"y", "z"})
             .describe("Motive's Streaming > Up Axis: y (Motive's default) or z; both become osprey's z-up world"),
@@ -71,7 +74,9 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
             .range(0.001, 60)
             .describe("a body without a tracked pose this long is reported stale (status 2, a log warning) [s]"),
         ParamSpec::real("keepalive_period", 1.0).range(0.01, 60).describe("NAT_KEEPALIVE period in unicast [s]"),
-        ParamSpec::real("retry_period", 0.5).range(0.01, 60).describe("NAT_CONNECT / REQUEST_MODELDEF resent this often until answered [s]"),
+        ParamSpec::real("retry_period", 0.5)
+            .range(0.01, 60)
+            .describe("NAT_CONNECT / REQUEST_MODELDEF resent this often until answered [s]"),
         ParamSpec::real("connect_timeout", 3.0)
             .range(0.01, 3600)
             .describe("no SERVERINFO this long: an error in the log naming the server (the driver keeps trying) [s]"),
@@ -85,7 +90,8 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
         ParamSpec::string("multicast_group", std::string(""))
             .describe("empty: unicast; else the group frames arrive on (Motive's default 239.255.42.99)"),
         ParamSpec::string("multicast_interface", std::string(""))
-            .describe("multicast: this machine's address on the interface the group is joined on (never all interfaces)"),
+            .describe(
+                "multicast: this machine's address on the interface the group is joined on (never all interfaces)"),
         ParamSpec::integer("data_port", 1511).range(1, 65535).describe("multicast: Motive's Data Port"),
     };
     d.reports = {
@@ -124,8 +130,8 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
       std::size_t k = 0;
       while (k < kPorts.size() && port != kPorts[k]) ++k;
       if (k == kPorts.size())
-        throw InputError(name.key_where(), "parameter 'bodies': no output port '" + port +
-                                               "' (the ports are vehicle and object)");
+        throw InputError(name.key_where(),
+                         "parameter 'bodies': no output port '" + port + "' (the ports are vehicle and object)");
       if (!name.is_string() || name.as_string().empty())
         throw InputError(name.where(), "parameter 'bodies." + port + "': expected a Motive rigid body name");
       targets_[k].name = name.as_string();
@@ -162,9 +168,9 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
     }
     connect_error_reported_ = false;
     log().info("NatNet: connecting to " + config_.server + " from port " + std::to_string(client_->local_port()) +
-               (client_->multicast() ? " (frames on multicast " + config_.multicast_group + " via " +
-                                           config_.multicast_interface + ")"
-                                     : " (unicast)"));
+               (client_->multicast()
+                    ? " (frames on multicast " + config_.multicast_group + " via " + config_.multicast_interface + ")"
+                    : " (unicast)"));
   }
 
   void DoStep(Time t) override {
@@ -186,9 +192,12 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
       Target& target = targets_[k];
       double s = kUnmapped;
       if (target.mapped) {
-        if (!target.id) s = kConnecting;
-        else if (!target.last_tracked || t - *target.last_tracked > stale_timeout_) s = kStale;
-        else s = target.untracked_now ? kUntracked : kTracked;
+        if (!target.id)
+          s = kConnecting;
+        else if (!target.last_tracked || t - *target.last_tracked > stale_timeout_)
+          s = kStale;
+        else
+          s = target.untracked_now ? kUntracked : kTracked;
         // A body that never had a pose goes stale stale_timeout after its id is known.
         if (target.id && !target.last_tracked && t - target.known_since <= stale_timeout_) s = kConnecting;
         if (s == kStale && !target.stale_reported) {
@@ -214,9 +223,9 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
     const auto i = [](std::uint64_t v) { return osprey::Value::from_int(static_cast<std::int64_t>(v)); };
     if (client_->ever_connected()) {
       const nn::ServerInfo& info = client_->server_info();
-      c.report("server", osprey::Value::from_string(
-                             info.app_name + " " + std::to_string(info.app_version[0]) + "." +
-                             std::to_string(info.app_version[1]) + "." + std::to_string(info.app_version[2])));
+      c.report("server", osprey::Value::from_string(info.app_name + " " + std::to_string(info.app_version[0]) + "." +
+                                                    std::to_string(info.app_version[1]) + "." +
+                                                    std::to_string(info.app_version[2])));
       c.report("natnet_version", osprey::Value::from_string(info.natnet.text()));
       c.report("clock_hz", i(client_->clock_hz()));
     }
@@ -265,8 +274,9 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
         std::string names;
         for (const auto& d : m.rigid_bodies) names += (names.empty() ? "" : ", ") + d.name;
         model_error_ = "parameter 'bodies." + std::string(kPorts[k]) + "': the NatNet server " + config_.server +
-                       " has no rigid body '" + target.name + "'; its rigid bodies: " +
-                       (names.empty() ? "none" : names) + " (Motive names them in the Assets pane)";
+                       " has no rigid body '" + target.name +
+                       "'; its rigid bodies: " + (names.empty() ? "none" : names) +
+                       " (Motive names them in the Assets pane)";
         return;
       }
       if (!target.id || *target.id != found->id) {
@@ -354,13 +364,14 @@ class NatNetDriver final : public osprey::HardwareDriver, private nn::ClientSink
       "pose of the rigid body bodies.vehicle in the world (z up), as plant.mocap_pose: to estimator.mocap, "
       "px4.mocap_pose; stamp = mid-exposure on osprey's clock"};
   osprey::OutputPort<osprey::msg::Pose> object_{
-      *this, "object", "pose of the rigid body bodies.object in the world (z up), as plant.object_pose: to mission.object"};
+      *this, "object",
+      "pose of the rigid body bodies.object in the world (z up), as plant.object_pose: to mission.object"};
   osprey::OutputPort<osprey::msg::Vector> status_{
       *this, "status",
       "per port (vehicle, object): 0 tracked, 1 untracked (within stale_timeout), 2 stale, 3 connecting, -1 unmapped"};
   std::array<osprey::OutputPort<osprey::msg::Pose>*, 2> outputs_{&vehicle_, &object_};
   std::array<osprey::MessagePool<osprey::msg::Pose>, 2> pose_pools_{osprey::MessagePool<osprey::msg::Pose>{{}},
-                                                                     osprey::MessagePool<osprey::msg::Pose>{{}}};
+                                                                    osprey::MessagePool<osprey::msg::Pose>{{}}};
   std::optional<osprey::MessagePool<osprey::msg::Vector>> status_pool_;
 };
 

@@ -56,7 +56,9 @@ class NatNetEmulator final : public osprey::HardwareDriver {
         ParamSpec::boolean("connection_info", true)
             .describe("SERVERINFO carries the connection info (clock frequency, data port); false: 264 bytes, as "
                       "some 3.x servers"),
-        ParamSpec::string("up_axis", std::string("y")).one_of({"y", "z"}).describe("the streamed up axis (Motive's default y)"),
+        ParamSpec::string("up_axis", std::string("y"))
+            .one_of({"y", "z"})
+            .describe("the streamed up axis (Motive's default y)"),
         ParamSpec::real("rate", 120.0).range(1, 1000).describe("frames per second (the mocap rate)"),
         ParamSpec::real("latency", 0.005)
             .range(0, 0.5)
@@ -66,7 +68,8 @@ class NatNetEmulator final : public osprey::HardwareDriver {
         ParamSpec::real("dropout", 0.0).range(0, 1).describe("probability that a frame is not sent"),
         ParamSpec::real("stop_at", -1.0)
             .range(-1, 1e9)
-            .describe("from this time no frame is sent (the mocap stream lost; commands still answered) [s]; < 0: never"),
+            .describe(
+                "from this time no frame is sent (the mocap stream lost; commands still answered) [s]; < 0: never"),
         ParamSpec::string("vehicle_name", std::string("vehicle")).describe("rigid body name of the vehicle (id 1)"),
         ParamSpec::string("object_name", std::string("object")).describe("rigid body name of the object (id 2)"),
         ParamSpec::real("clock_hz", 10e6).range(1, 1e12).describe("the server's timestamp ticks per second"),
@@ -289,8 +292,10 @@ class NatNetEmulator final : public osprey::HardwareDriver {
   std::uint64_t connects_ = 0;
   std::uint64_t keepalives_ = 0;
 
-  osprey::InputPort<osprey::msg::Pose> vehicle_in_{*this, "mocap_pose", "the plant's mocap_pose: the vehicle's rigid body"};
-  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object_pose", "the plant's object_pose: the object's rigid body"};
+  osprey::InputPort<osprey::msg::Pose> vehicle_in_{*this, "mocap_pose",
+                                                   "the plant's mocap_pose: the vehicle's rigid body"};
+  osprey::InputPort<osprey::msg::Pose> object_in_{*this, "object_pose",
+                                                  "the plant's object_pose: the object's rigid body"};
 };
 
 }  // namespace

@@ -141,8 +141,7 @@ class NatNetDriverStreams : public ::testing::TestWithParam<Stream> {};
 TEST_P(NatNetDriverStreams, PublishesWorldPosesStampedAtMidExposure) {
   const Stream s = GetParam();
   const std::string axis = std::string("up_axis: ") + s.up_axis;
-  Bench b(std::string("version: '") + s.version + "', " + axis +
-              (s.connection_info ? "" : ", connection_info: false"),
+  Bench b(std::string("version: '") + s.version + "', " + axis + (s.connection_info ? "" : ", connection_info: false"),
           axis + (s.connection_info ? "" : ", server_clock_hz: 10000000"));
   ASSERT_TRUE(b.run(3.0, [&] { return b.status_of(0) == 0 && b.status_of(1) == 0; }))
       << "status " << b.status_of(0) << " " << b.status_of(1);
@@ -175,8 +174,8 @@ INSTANTIATE_TEST_SUITE_P(Versions, NatNetDriverStreams,
                          ::testing::Values(Stream{"3.0", "y", false}, Stream{"3.1", "y", true},
                                            Stream{"4.1", "y", true}, Stream{"4.1", "z", true}),
                          [](const auto& param_info) {
-                           std::string name = std::string("NatNet") + param_info.param.version + "_" +
-                                              param_info.param.up_axis + "up";
+                           std::string name =
+                               std::string("NatNet") + param_info.param.version + "_" + param_info.param.up_axis + "up";
                            for (char& c : name)
                              if (c == '.') c = '_';
                            return name;
@@ -186,8 +185,7 @@ TEST(NatNetDriver, FramesThatArriveTogetherKeepTheirOwnStamps) {
   // 500 frames/s into a 250 Hz driver: two frames a step, 2 ms apart in the server's clock.
   Bench b("rate: 500", "");
   ASSERT_TRUE(b.run(3.0, [&] { return b.status_of(0) == 0; }));
-  while (b.vehicle->take()) {
-  }
+  while (b.vehicle->take()) {}
   b.run(0.5);
   int poses = 0;
   while (const auto p = b.vehicle->take()) {
@@ -243,8 +241,7 @@ TEST(NatNetDriver, AStreamThatStopsIsReportedStaleWithinTheTimeout) {
   ASSERT_TRUE(b.run(0.5, [&] { return b.status_of(0) == 2; }));
   EXPECT_LE(b.t, osprey::from_seconds(1.0 + 0.01 + 0.1) + 8 * kMs);
   EXPECT_EQ(b.status_of(1), 2);
-  while (b.vehicle->take()) {
-  }
+  while (b.vehicle->take()) {}
   b.run(0.3);
   EXPECT_FALSE(b.vehicle->take());  // nothing published once stale
   bool warned = false;
@@ -272,8 +269,7 @@ TEST(NatNetDriver, ConnectsAgainAfterTheServerRestarts) {
   ASSERT_TRUE(b.run(1.0, [&] { return b.status_of(0) == 2; }));
   b.run(0.5);
   b.start_emulator("", port);  // and back, on the same port, knowing nothing of the client
-  while (b.vehicle->take()) {
-  }
+  while (b.vehicle->take()) {}
   ASSERT_TRUE(b.run(5.0, [&] { return b.status_of(0) == 0; })) << b.status_of(0);
   EXPECT_TRUE(b.vehicle->take());
   b.driver->deactivate();
@@ -312,7 +308,7 @@ TEST(NatNetDriver, NoServerAnsweringIsAnErrorNamingItWithinTheTimeout) {
   ASSERT_EQ(driver.warnings().size(), 1u);
   EXPECT_LE(t, osprey::from_seconds(0.2) + 8 * kMs);
   EXPECT_CONTAINS(driver.warnings()[0], "no SERVERINFO from NatNet server udp://127.0.0.1:" + std::to_string(port));
-  EXPECT_EQ(status.latest()->data[0], 3);  // connecting
+  EXPECT_EQ(status.latest()->data[0], 3);   // connecting
   EXPECT_EQ(status.latest()->data[1], -1);  // unmapped
   driver.deactivate();
   EXPECT_CONTAINS(driver.reports().find("connect_error")->as_string(), "no SERVERINFO");
@@ -320,10 +316,10 @@ TEST(NatNetDriver, NoServerAnsweringIsAnErrorNamingItWithinTheTimeout) {
 
 TEST(NatNetDriver, ARigidBodyTheServerDoesNotHaveIsAnErrorListingTheOnesItHas) {
   Bench b("", "");
-  NodeHarness driver("natnet",
-                     "{server: 'udp://127.0.0.1:" + std::to_string(b.emulator_port) +
-                         "', bodies: {vehicle: vehicle, object: bottle}}",
-                     250.0);
+  NodeHarness driver(
+      "natnet",
+      "{server: 'udp://127.0.0.1:" + std::to_string(b.emulator_port) + "', bodies: {vehicle: vehicle, object: bottle}}",
+      250.0);
   driver.activate();
   std::string error;
   for (osprey::Time t = 0; t < osprey::from_seconds(3.0) && error.empty(); t += 4 * kMs) {

@@ -30,8 +30,7 @@ sockaddr_in parse_server_url(std::string_view url) {
   if (host.empty()) bad_server(url, "no host");
   unsigned port = 0;
   const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
-  if (port_text.empty() || ec != std::errc() || end != port_text.data() + port_text.size() || port == 0 ||
-      port > 65535)
+  if (port_text.empty() || ec != std::errc() || end != port_text.data() + port_text.size() || port == 0 || port > 65535)
     bad_server(url, "port '" + std::string(port_text) + "' is not a number from 1 to 65535");
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -58,8 +57,8 @@ Client::Client(const ClientConfig& config, ClientSink& sink) : config_(config), 
                           "?remote=" + host + ":" + std::to_string(ntohs(server.sin_port));
   udp_ = std::make_unique<transport::UdpTransport>(url);
   if (!config_.multicast_group.empty())
-    multicast_ = std::make_unique<MulticastReceiver>(config_.multicast_group, config_.multicast_interface,
-                                                     config_.data_port);
+    multicast_ =
+        std::make_unique<MulticastReceiver>(config_.multicast_group, config_.multicast_interface, config_.data_port);
 }
 
 Client::~Client() = default;

@@ -21,8 +21,9 @@ ip_mreq multicast_membership(std::string_view group, std::string_view interface)
   if ((ntohl(m.imr_multiaddr.s_addr) >> 28) != 0xE)
     throw InputError("multicast_group '" + g + "': not a multicast address (224.0.0.0 to 239.255.255.255)");
   if (i.empty())
-    throw InputError("multicast_interface: empty; name the address of the interface that faces the Motive PC "
-                     "(the group is never joined on every interface)");
+    throw InputError(
+        "multicast_interface: empty; name the address of the interface that faces the Motive PC "
+        "(the group is never joined on every interface)");
   if (::inet_pton(AF_INET, i.c_str(), &m.imr_interface) != 1)
     throw InputError("multicast_interface '" + i + "': not a numeric IPv4 address of a local interface");
   if (m.imr_interface.s_addr == htonl(INADDR_ANY))

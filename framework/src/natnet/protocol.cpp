@@ -320,8 +320,8 @@ Kind Parser::parse_server_info(std::span<const std::uint8_t> payload) {
   const auto* name = reinterpret_cast<const char*>(payload.data());
   s.app_name.assign(name, strnlen(name, kNameLength));
   std::memcpy(s.app_version.data(), payload.data() + kNameLength, 4);
-  s.natnet = Version{payload[kNameLength + 4], payload[kNameLength + 5], payload[kNameLength + 6],
-                     payload[kNameLength + 7]};
+  s.natnet =
+      Version{payload[kNameLength + 4], payload[kNameLength + 5], payload[kNameLength + 6], payload[kNameLength + 7]};
   if (payload.size() >= kServerInfoSize) {
     Reader r(payload.subspan(kServerInfoCommonSize));
     std::uint8_t multicast = 0;
@@ -370,17 +370,22 @@ Kind Parser::parse_model_def(std::span<const std::uint8_t> payload) {
     } else if (type == 0) {
       // < 4.1 without sizes: walk the kinds whose layout is known. Marker set: name, n names.
       std::int32_t markers = 0;
-      if (!r.skip_cstring() || !r.get(markers)) s = Section::Truncated;
-      else if (markers < 0) s = Section::Malformed;
+      if (!r.skip_cstring() || !r.get(markers))
+        s = Section::Truncated;
+      else if (markers < 0)
+        s = Section::Malformed;
       for (std::int32_t m = 0; s == Section::Ok && m < markers; ++m)
         if (!r.skip_cstring()) s = Section::Truncated;
     } else if (type == 2) {
       // Skeleton: name, id, bone count, bones (rigid body descriptions).
       std::int32_t id = 0;
       std::int32_t bones = 0;
-      if (!r.skip_cstring() || !r.get(id) || !r.get(bones)) s = Section::Truncated;
-      else if (bones < 0) s = Section::Malformed;
-      for (std::int32_t b = 0; s == Section::Ok && b < bones; ++b) s = read_rigid_body_description(r, version_, nullptr);
+      if (!r.skip_cstring() || !r.get(id) || !r.get(bones))
+        s = Section::Truncated;
+      else if (bones < 0)
+        s = Section::Malformed;
+      for (std::int32_t b = 0; s == Section::Ok && b < bones; ++b)
+        s = read_rigid_body_description(r, version_, nullptr);
     } else if (type == 5) {
       // Camera: name, position (3 f32), orientation (4 f32).
       if (!r.skip_cstring() || !r.skip(28)) s = Section::Truncated;
@@ -390,7 +395,8 @@ Kind Parser::parse_model_def(std::span<const std::uint8_t> payload) {
       std::int32_t channels = 0;
       if (!r.skip(4) || !r.skip_cstring() || !r.skip(4 * (2 + 3 + 144 + 12) + 8) || !r.get(channels))
         s = Section::Truncated;
-      else if (channels < 0) s = Section::Malformed;
+      else if (channels < 0)
+        s = Section::Malformed;
       for (std::int32_t c = 0; s == Section::Ok && c < channels; ++c)
         if (!r.skip_cstring()) s = Section::Truncated;
     } else if (type == 4) {
@@ -398,7 +404,8 @@ Kind Parser::parse_model_def(std::span<const std::uint8_t> payload) {
       std::int32_t channels = 0;
       if (!r.skip(4) || !r.skip_cstring() || !r.skip_cstring() || !r.skip(8) || !r.get(channels))
         s = Section::Truncated;
-      else if (channels < 0) s = Section::Malformed;
+      else if (channels < 0)
+        s = Section::Malformed;
       for (std::int32_t c = 0; s == Section::Ok && c < channels; ++c)
         if (!r.skip_cstring()) s = Section::Truncated;
     } else {
@@ -476,7 +483,8 @@ Kind Parser::parse_frame(std::span<const std::uint8_t> payload) {
     std::int32_t bones = 0;
     if (!r.get(id) || !r.get(bones)) return refuse(stats_.truncated, "frame cut in a skeleton");
     if (bones < 0) return refuse(stats_.malformed, "skeleton with a negative count");
-    if (skip_records(r, bones, kRigidBodySize) != Section::Ok) return refuse(stats_.truncated, "frame cut in a skeleton");
+    if (skip_records(r, bones, kRigidBodySize) != Section::Ok)
+      return refuse(stats_.truncated, "frame cut in a skeleton");
   }
   if (check_size(r, begin, bytes) != Section::Ok) return refuse(stats_.malformed, "skeletons' size disagrees");
 
@@ -499,7 +507,8 @@ Kind Parser::parse_frame(std::span<const std::uint8_t> payload) {
   }
 
   // Labeled markers.
-  if ((s = read_count(r, v, f.labeled_markers, bytes)) != Section::Ok) return refused(s, "frame cut in labeled markers");
+  if ((s = read_count(r, v, f.labeled_markers, bytes)) != Section::Ok)
+    return refused(s, "frame cut in labeled markers");
   begin = r.at();
   if (skip_records(r, f.labeled_markers, kLabeledMarkerSize) != Section::Ok)
     return refuse(stats_.truncated, "frame cut in labeled markers");

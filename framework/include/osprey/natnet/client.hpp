@@ -39,9 +39,9 @@ struct ClientConfig {
   std::uint16_t local_port = 0;             ///< 0: any free port
   Time retry_period = 500'000'000;          ///< NAT_CONNECT / REQUEST_MODELDEF resent this often
   Time keepalive_period = 1'000'000'000;
-  Time server_timeout = 2'000'000'000;      ///< silence this long while streaming: connect again
-  std::uint64_t fallback_clock_hz = 0;      ///< frame ticks per second when SERVERINFO has none
-  std::string multicast_group;              ///< empty: unicast
+  Time server_timeout = 2'000'000'000;  ///< silence this long while streaming: connect again
+  std::uint64_t fallback_clock_hz = 0;  ///< frame ticks per second when SERVERINFO has none
+  std::string multicast_group;          ///< empty: unicast
   std::string multicast_interface;
   std::uint16_t data_port = kDefaultDataPort;  ///< multicast only
   int max_datagrams_per_poll = 64;
@@ -65,10 +65,10 @@ class Client {
     std::uint64_t connects_sent = 0;
     std::uint64_t model_requests_sent = 0;
     std::uint64_t keepalives_sent = 0;
-    std::uint64_t reconnects = 0;          ///< silences that started the handshake over
-    std::uint64_t frames = 0;              ///< delivered
-    std::uint64_t frames_early = 0;        ///< before SERVERINFO and MODELDEF (ignored)
-    std::uint64_t datagrams_cut = 0;       ///< longer than the receive buffer (refused)
+    std::uint64_t reconnects = 0;     ///< silences that started the handshake over
+    std::uint64_t frames = 0;         ///< delivered
+    std::uint64_t frames_early = 0;   ///< before SERVERINFO and MODELDEF (ignored)
+    std::uint64_t datagrams_cut = 0;  ///< longer than the receive buffer (refused)
     std::uint64_t writes_dropped = 0;
   };
 

@@ -125,16 +125,16 @@ struct RigidBody {
 
 struct Frame {
   std::int32_t frame_number = 0;
-  std::int32_t marker_sets = 0;         ///< skipped
-  std::int32_t unlabeled_markers = 0;   ///< the legacy "other markers", skipped
-  std::int32_t rigid_body_count = 0;    ///< as sent
-  std::size_t rigid_bodies_kept = 0;    ///< min(count, kMaxRigidBodies)
+  std::int32_t marker_sets = 0;        ///< skipped
+  std::int32_t unlabeled_markers = 0;  ///< the legacy "other markers", skipped
+  std::int32_t rigid_body_count = 0;   ///< as sent
+  std::size_t rigid_bodies_kept = 0;   ///< min(count, kMaxRigidBodies)
   std::array<RigidBody, kMaxRigidBodies> rigid_bodies{};
-  std::int32_t skeletons = 0;           ///< skipped
-  std::int32_t assets = 0;              ///< skipped (4.1+)
-  std::int32_t labeled_markers = 0;     ///< skipped
-  std::int32_t force_plates = 0;        ///< skipped
-  std::int32_t devices = 0;             ///< skipped
+  std::int32_t skeletons = 0;        ///< skipped
+  std::int32_t assets = 0;           ///< skipped (4.1+)
+  std::int32_t labeled_markers = 0;  ///< skipped
+  std::int32_t force_plates = 0;     ///< skipped
+  std::int32_t devices = 0;          ///< skipped
   std::uint32_t timecode = 0;
   std::uint32_t timecode_sub = 0;
   double timestamp = 0.0;  ///< [s] since the server started
@@ -166,22 +166,22 @@ enum class Kind {
   KeepAlive,
   EchoRequest,
   EchoResponse,
-  Request,         ///< NAT_REQUEST (a command string; not decoded)
-  Response,        ///< NAT_RESPONSE
-  MessageString,   ///< NAT_MESSAGESTRING
+  Request,        ///< NAT_REQUEST (a command string; not decoded)
+  Response,       ///< NAT_RESPONSE
+  MessageString,  ///< NAT_MESSAGESTRING
   Disconnect,
-  Unrecognized,    ///< the other side's NAT_UNRECOGNIZED_REQUEST
+  Unrecognized,  ///< the other side's NAT_UNRECOGNIZED_REQUEST
 };
 const char* kind_name(Kind k);
 
 struct Stats {
   std::uint64_t datagrams = 0;
   std::uint64_t frames = 0;
-  std::uint64_t truncated = 0;    ///< shorter than its header or a count says
-  std::uint64_t oversized = 0;    ///< longer than its header says (or than any NatNet message)
-  std::uint64_t malformed = 0;    ///< negative counts, section sizes that disagree, unknown datasets (< 4.1)
-  std::uint64_t unknown_ids = 0;  ///< message ids NatNet does not define
-  std::uint64_t unsupported = 0;  ///< frames of a version < 3 (or before any SERVERINFO and set_version)
+  std::uint64_t truncated = 0;             ///< shorter than its header or a count says
+  std::uint64_t oversized = 0;             ///< longer than its header says (or than any NatNet message)
+  std::uint64_t malformed = 0;             ///< negative counts, section sizes that disagree, unknown datasets (< 4.1)
+  std::uint64_t unknown_ids = 0;           ///< message ids NatNet does not define
+  std::uint64_t unsupported = 0;           ///< frames of a version < 3 (or before any SERVERINFO and set_version)
   std::uint64_t rigid_bodies_dropped = 0;  ///< beyond kMaxRigidBodies
   std::uint64_t trailing_bytes = 0;        ///< frames with bytes after the suffix (other than the eod tag)
   std::uint64_t refused() const { return truncated + oversized + malformed + unknown_ids + unsupported; }
@@ -247,7 +247,7 @@ std::size_t encode_model_def(std::span<std::uint8_t> out, std::span<const RigidB
 
 /// What encode_frame adds besides the rigid bodies (benchmarks, tests): sections a client skips.
 struct FrameExtras {
-  int markers_per_set = 0;     ///< > 0: one marker set "all" with this many markers
+  int markers_per_set = 0;  ///< > 0: one marker set "all" with this many markers
   int unlabeled_markers = 0;
   int labeled_markers = 0;
 };

@@ -69,8 +69,10 @@ inline WorldPose to_world(UpAxis up, const RigidBody& b) {
   out.position = to_world(up, Eigen::Vector3d(b.position[0], b.position[1], b.position[2]));
   Eigen::Vector4d q(b.orientation[3], b.orientation[0], b.orientation[1], b.orientation[2]);  // qw first
   const double n = q.norm();
-  if (!(n > 1e-9)) q = Eigen::Vector4d(1, 0, 0, 0);
-  else q /= n;
+  if (!(n > 1e-9))
+    q = Eigen::Vector4d(1, 0, 0, 0);
+  else
+    q /= n;
   if (q[0] < 0) q = -q;
   out.orientation = to_world(up, q);
   return out;
