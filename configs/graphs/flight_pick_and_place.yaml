@@ -5,12 +5,11 @@
 #   joint_pid -> the arm's servos;  pick_and_place: engage (OFFBOARD, arm), take off, approach,
 #   grasp, retrieve, place, land with PX4's own landing.
 # The arm's servos are Dynamixel XM430s on their bus (arm_servos: joint states, goals, the gripper,
-# servo failures). Still left to the deployment that includes it: the motion-capture pose
-# (estimator.mocap, px4.mocap_pose) and the object's pose (mission.object); software in the loop,
-# configs/graphs/sitl_pick_and_place.yaml gives them from the simulated vehicle over DDS. Devices
-# from the environment: OSPREY_PX4_URL (serial:///dev/ttyACM0:921600 on the vehicle, docs/px4.md),
-# OSPREY_SERVOS_URL (the U2D2); SITL sets both to its emulators. The servo map must equal the
-# emulator's (sitl_vehicle.yaml, servo_bus).
+# servo failures); the vehicle's and the object's poses come from OptiTrack's NatNet (mocap).
+# Devices from the environment: OSPREY_PX4_URL (serial:///dev/ttyACM0:921600 on the vehicle,
+# docs/px4.md), OSPREY_SERVOS_URL (the U2D2), OSPREY_NATNET_URL (Motive); software in the loop
+# (configs/graphs/sitl_pick_and_place.yaml) points them at its emulators. The servo map must equal
+# the emulator's (sitl_vehicle.yaml, servo_bus).
 osprey: 1
 name: flight_pick_and_place
 seed: 1
@@ -39,6 +38,14 @@ nodes:
         shoulder: {id: 1, model: xm430-w350, joint: joint_1, zero_offset: 2.0}
         elbow:    {id: 2, model: xm430-w350, joint: joint_2, direction: -1, zero_offset: 0.5}
         gripper:  {id: 3, model: xm430-w350, joint: gripper, open: 0.6, closed: -0.3, grip_current: 0.5}
+  - name: mocap
+    plugin: natnet
+    rate: 250
+    params:
+      # Motive's command port (unicast): on the vehicle OSPREY_NATNET_URL=udp://<Motive's address>:1510
+      server: ${OSPREY_NATNET_URL:-udp://127.0.0.1:1510}
+      up_axis: y                # Motive's default streaming up axis
+      bodies: {vehicle: vehicle, object: object}   # graph output -> Motive rigid body name
   - name: estimator
     plugin: mocap_ekf
     rate: 250
@@ -126,4 +133,7 @@ connections:
   - {from: arm_servos.gripper_state, to: mission.gripper}
   - {from: mission.gripper_command, to: arm_servos.gripper_command, depth: 4}
   - {from: arm_servos.servo_status, to: mission.servos}
+  - {from: mocap.vehicle, to: estimator.mocap, depth: 4}
+  - {from: mocap.vehicle, to: px4.mocap_pose}
+  - {from: mocap.object, to: mission.object}
 record: all

@@ -3,14 +3,15 @@
 # processes in real time on loopback. The autopilot link is MAVLink over UDP between the px4
 # driver and the emulator, exactly as with a real PX4; the arm's servos and the gripper are
 # Dynamixel Protocol 2.0 between the dynamixel driver and the servo-bus emulator on a pty (linked
-# at $OSPREY_SITL_DIR/servos); motion capture and the object's pose still cross over DDS:
+# at $OSPREY_SITL_DIR/servos); the vehicle's and the object's poses are NatNet 4.1 between the
+# natnet driver and the NatNet server emulator. DDS carries only the heartbeats and the clock:
 #   osprey run configs/graphs/sitl_pick_and_place.yaml --process vehicle --out out/sitl/vehicle &
 #   osprey run configs/graphs/sitl_pick_and_place.yaml --process flight --out out/sitl/flight
 # (`scripts/osprey-dev sitl` runs both and prints the summaries.) The vehicle's process ends when
 # the vehicle has landed and disarmed; killed mid-flight, the flight leaves PX4's offboard failsafe
 # holding the vehicle (AUTO.LOITER). Ports and DDS domain from the environment, so that tests can
 # run beside each other: OSPREY_PX4_URL (the driver's), OSPREY_PX4_EMULATOR_URL (the emulator's),
-# OSPREY_DEPLOY_DOMAIN, OSPREY_VEHICLE_ID.
+# OSPREY_NATNET_PORT, OSPREY_SITL_DIR, OSPREY_DEPLOY_DOMAIN, OSPREY_VEHICLE_ID.
 osprey: 1
 name: sitl_pick_and_place
 duration: 120.0
@@ -22,11 +23,7 @@ include:
   - file: flight_pick_and_place.yaml
     set:
       arm_servos.url: serial://${OSPREY_SITL_DIR:-/tmp/osprey-sitl}/servos:1000000
-connections:
-  # The devices of the flight graph that still cross over DDS (issue 15: NatNet, the camera).
-  - {from: plant.mocap_pose, to: estimator.mocap, depth: 4}
-  - {from: plant.mocap_pose, to: px4.mocap_pose}
-  - {from: plant.object_pose, to: mission.object}
+      mocap.server: udp://127.0.0.1:${OSPREY_NATNET_PORT:-1510}
 summary:
   final_mode: autopilot.final_mode
   armed: autopilot.armed
@@ -41,5 +38,5 @@ deploy:
   vehicle_id: ${OSPREY_VEHICLE_ID:-uav1}
   clock: vehicle       # the flight adopts the simulated vehicle's clock (mocap stamps)
   processes:
-    vehicle: [plant, autopilot, servo_bus]
-    flight: [px4, arm_servos, estimator, planner, controller, arm, mission]
+    vehicle: [plant, autopilot, servo_bus, mocap_server]
+    flight: [px4, arm_servos, mocap, estimator, planner, controller, arm, mission]

@@ -1,6 +1,7 @@
 # The vehicle side of software-in-the-loop with PX4's MAVLink (issue 14): the MuJoCo plant of the
-# pick-and-place scene (object on its stand, drop-off pad) behind the PX4 autopilot emulator and the
-# arm's Dynamixel bus emulator (a pty linked at $OSPREY_SITL_DIR/servos, default /tmp/osprey-sitl),
+# pick-and-place scene (object on its stand, drop-off pad) behind the PX4 autopilot emulator, the
+# arm's Dynamixel bus emulator (a pty linked at $OSPREY_SITL_DIR/servos, default /tmp/osprey-sitl)
+# and a NatNet server emulator streaming the vehicle and the object (udp 127.0.0.1:$OSPREY_NATNET_PORT),
 # which answers on udp://127.0.0.1:14580 and sends to 127.0.0.1:14540 (PX4 SITL's offboard
 # ports), as a flight controller would: the companion's flight graph runs the px4 driver against
 # it exactly as against the real vehicle.
@@ -35,6 +36,15 @@ nodes:
         shoulder: {id: 1, model: xm430-w350, joint: joint_1, zero_offset: 2.0}
         elbow:    {id: 2, model: xm430-w350, joint: joint_2, direction: -1, zero_offset: 0.5}
         gripper:  {id: 3, model: xm430-w350, joint: gripper, open: 0.6, closed: -0.3, grip_current: 0.5}
+  - name: mocap_server
+    plugin: natnet_emulator
+    rate: 500
+    params:
+      port: ${OSPREY_NATNET_PORT:-1510}   # Motive's command port, on 127.0.0.1
+      version: "4.1"
+      up_axis: y
+      rate: 120.0
+      latency: 0.005
   - name: autopilot
     plugin: px4_emulator
     rate: 500
@@ -58,4 +68,6 @@ connections:
   - {from: plant.gripper_state, to: servo_bus.gripper_state}
   - {from: servo_bus.joint_command, to: plant.joint_command}
   - {from: servo_bus.gripper_command, to: plant.gripper_command}
+  - {from: plant.mocap_pose, to: mocap_server.mocap_pose}
+  - {from: plant.object_pose, to: mocap_server.object_pose}
 record: all

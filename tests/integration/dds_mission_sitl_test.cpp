@@ -53,6 +53,7 @@ std::vector<std::string> sitl_env(const std::string& name, const std::filesystem
   const int driver = free_udp_port(), emulator = free_udp_port();
   std::vector<std::string> env = deploy_env(kDomainSitl, unique_vehicle(name));
   env.push_back("OSPREY_SITL_DIR=" + (dir / "sitl").string());
+  env.push_back("OSPREY_NATNET_PORT=" + std::to_string(free_udp_port()));
   env.push_back("OSPREY_PX4_URL=udp://127.0.0.1:" + std::to_string(driver));
   env.push_back("OSPREY_PX4_EMULATOR_URL=udp://127.0.0.1:" + std::to_string(emulator) +
                 "?remote=127.0.0.1:" + std::to_string(driver));
@@ -207,14 +208,14 @@ TEST(SitlPickAndPlace, AGripperServoOverloadAbortsTheMissionAndTheAutopilotLands
   EXPECT_EQ(v["failsafes"], 0) << "landed on the mission's command, not PX4's failsafe";
 }
 
-// The motion capture stops in flight (the plant's mocap_pose reaches no reader from t = 7 s: on its
+// The motion capture stops in flight (the NatNet server emulator stops streaming at t = 7 s: on its
 // way to the object): the flight's estimate goes stale, and the mission hands the vehicle to the
 // autopilot at once, which holds on its own estimate (state_loss_action hold) or lands (the default).
-constexpr const char* kMocapStops = "node=plant,port=mocap_pose,kind=stop_publishing,at=7";
+constexpr const char* kMocapStops = "mocap_server.stop_at=7.0";  // the NatNet server stops streaming
 
 TEST(SitlPickAndPlace, WithTheMotionCaptureLostTheAutopilotHoldsOnItsOwnEstimate) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  Sitl sitl("sitl_mocap_hold", {"--set", "mission.state_loss_action=hold"}, {"--fault", kMocapStops});
+  Sitl sitl("sitl_mocap_hold", {"--set", "mission.state_loss_action=hold"}, {"--set", kMocapStops});
   DeployedProcess& vehicle = sitl.vehicle;
   DeployedProcess& flight = *sitl.flight;
   EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
@@ -236,7 +237,7 @@ TEST(SitlPickAndPlace, WithTheMotionCaptureLostTheAutopilotHoldsOnItsOwnEstimate
 
 TEST(SitlPickAndPlace, WithTheMotionCaptureLostTheAutopilotLands) {
   if (kSanitizedBuild) GTEST_SKIP() << kRealTimeUnderSanitizers;
-  Sitl sitl("sitl_mocap_land", {}, {"--fault", kMocapStops});
+  Sitl sitl("sitl_mocap_land", {}, {"--set", kMocapStops});
   DeployedProcess& vehicle = sitl.vehicle;
   DeployedProcess& flight = *sitl.flight;
   EXPECT_EQ(flight.wait(60s), 1) << flight.log() << vehicle.log();
