@@ -116,6 +116,27 @@ TEST(TransportUdp, LoopbackBothWaysRepliesToTheLastSender) {
   EXPECT_EQ(pa.stats().refused_frames(), 0u);
 }
 
+// Pinned to its remote (the NatNet client's server): a third socket's datagrams are dropped and
+// counted, and the replies keep going to the remote.
+TEST(TransportUdp, APinnedTransportIgnoresOtherSendersAndKeepsItsRemote) {
+  tr::UdpTransport server("udp://127.0.0.1:0");
+  tr::UdpTransport client("udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(server.local_port()));
+  client.pin_remote();
+  tr::UdpTransport stranger("udp://127.0.0.1:0?remote=127.0.0.1:" + std::to_string(client.local_port()));
+  mav::Encoder encoder(1, 191);
+  mav::Parser pc, ps, px;
+  ASSERT_TRUE(stranger.write(frame_of_heartbeat(encoder)));
+  ASSERT_TRUE(client.write(frame_of_heartbeat(encoder)));  // the client speaks first, to its server
+  EXPECT_EQ(receive(server, ps, 1).size(), 1u);
+  ASSERT_TRUE(server.write(frame_of_heartbeat(encoder)));
+  EXPECT_EQ(receive(client, pc, 1).size(), 1u) << "the server's datagram arrives";
+  EXPECT_EQ(client.stats().foreign_datagrams, 1u) << "the stranger's was dropped";
+  ASSERT_TRUE(client.write(frame_of_heartbeat(encoder)));  // still to the server
+  EXPECT_EQ(receive(server, ps, 1).size(), 1u);
+  std::array<std::uint8_t, 512> buffer{};
+  EXPECT_EQ(stranger.read(buffer), 0u) << "nothing went to the stranger";
+}
+
 TEST(TransportUdp, PortInUseIsAnInputErrorNamingTheAddress) {
   tr::UdpTransport a("udp://127.0.0.1:0");
   const std::string url = "udp://127.0.0.1:" + std::to_string(a.local_port());

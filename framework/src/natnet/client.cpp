@@ -56,6 +56,7 @@ Client::Client(const ClientConfig& config, ClientSink& sink) : config_(config), 
   const std::string url = "udp://" + config_.local_address + ":" + std::to_string(config_.local_port) +
                           "?remote=" + host + ":" + std::to_string(ntohs(server.sin_port));
   udp_ = std::make_unique<transport::UdpTransport>(url);
+  udp_->pin_remote();  // the server's address is known: nobody else redirects the keep-alives
   if (!config_.multicast_group.empty())
     multicast_ =
         std::make_unique<MulticastReceiver>(config_.multicast_group, config_.multicast_interface, config_.data_port);

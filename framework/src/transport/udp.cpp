@@ -119,9 +119,16 @@ std::size_t UdpTransport::read(std::span<std::uint8_t> buffer) {
       if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.read_errors;
       return 0;
     }
-    // Replies go to whoever spoke last (a ground station or an autopilot that moved ports).
-    remote_ = from;
-    has_remote_ = true;
+    if (pinned_) {
+      if (from.sin_addr.s_addr != remote_.sin_addr.s_addr || from.sin_port != remote_.sin_port) {
+        ++stats_.foreign_datagrams;
+        continue;
+      }
+    } else {
+      // Replies go to whoever spoke last (a ground station or an autopilot that moved ports).
+      remote_ = from;
+      has_remote_ = true;
+    }
     std::size_t got = static_cast<std::size_t>(n);
     if (got > buffer.size()) {
       ++stats_.truncated_reads;

@@ -27,11 +27,12 @@ namespace osprey::transport {
 struct TransportStats {
   std::uint64_t bytes_read = 0;
   std::uint64_t bytes_written = 0;
-  std::uint64_t reads = 0;            ///< reads that returned bytes (datagrams, for UDP)
-  std::uint64_t writes_dropped = 0;   ///< writes refused because the kernel buffer was full, or
-                                      ///< (UDP) because no remote is known yet
-  std::uint64_t read_errors = 0;      ///< failed reads other than "nothing to read"
-  std::uint64_t truncated_reads = 0;  ///< UDP datagrams larger than the read buffer (their tail is lost)
+  std::uint64_t reads = 0;              ///< reads that returned bytes (datagrams, for UDP)
+  std::uint64_t writes_dropped = 0;     ///< writes refused because the kernel buffer was full, or
+                                        ///< (UDP) because no remote is known yet
+  std::uint64_t read_errors = 0;        ///< failed reads other than "nothing to read"
+  std::uint64_t truncated_reads = 0;    ///< UDP datagrams larger than the read buffer (their tail is lost)
+  std::uint64_t foreign_datagrams = 0;  ///< UDP, pinned: datagrams from another address than the remote, dropped
 };
 
 class ByteTransport {

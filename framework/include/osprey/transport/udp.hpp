@@ -42,12 +42,17 @@ class UdpTransport final : public ByteTransport {
   bool has_remote() const { return has_remote_; }
   /// Sends to `remote` from now on, until a datagram arrives from elsewhere.
   void set_remote(const sockaddr_in& remote);
+  /// Pinned to its remote (a peer whose address is known, e.g. a NatNet server): datagrams from any
+  /// other address are dropped and counted (stats().foreign_datagrams) instead of becoming the
+  /// new remote, so that a stray or hostile sender on the machine cannot redirect the replies.
+  void pin_remote() { pinned_ = has_remote_; }
 
  private:
   std::string url_;
   int fd_ = -1;
   sockaddr_in remote_{};
   bool has_remote_ = false;
+  bool pinned_ = false;
   TransportStats stats_;
 };
 
