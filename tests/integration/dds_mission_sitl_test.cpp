@@ -7,8 +7,6 @@
 // holding in PX4's offboard-loss failsafe; a refused arm aborts on the ground with PX4's reason; an
 // overloaded gripper servo aborts the mission and PX4 lands. About 25, 15, 6 and 20 s real time.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -22,6 +20,7 @@
 
 #include "../dds/dds_test_support.hpp"
 #include "../dds/deployed_mission.hpp"
+#include "../support/free_port.hpp"
 
 namespace osprey::test {
 namespace {
@@ -30,22 +29,6 @@ using namespace std::chrono_literals;
 
 constexpr std::uint32_t kDomainSitl = 128;  // beside tests/dds/dds_test_support.hpp's domains
 const std::string kSitlGraph = std::string(OSPREY_SOURCE_DIR) + "/configs/graphs/sitl_pick_and_place.yaml";
-
-/// A UDP port of 127.0.0.1 that is free now (bound to port 0, then released).
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t n = sizeof a;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) {
-    if (fd >= 0) ::close(fd);
-    return -1;
-  }
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 /// The deployment's environment: its own DDS vehicle id, the two MAVLink ports and the folder of
 /// the servo bus's pty link (`dir`).

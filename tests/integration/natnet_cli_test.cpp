@@ -1,9 +1,7 @@
 // osprey natnet listen against the NatNet server in Python (tests/peers/natnet/) on 127.0.0.1, for
 // a 4.1 and a 3.0 stream, and its failures: no server answering (exit 1 within the timeout, naming
 // the server), a URL that does not parse (exit 2).
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +12,7 @@
 
 #include "../dds/child_process.hpp"
 #include "../support/cli.hpp"
+#include "osprey/transport/udp.hpp"
 
 using osprey::test::run_cli;
 using namespace std::chrono_literals;
@@ -78,18 +77,11 @@ INSTANTIATE_TEST_SUITE_P(Versions, NatNetCli, ::testing::Values("3.0", "4.1"), [
 });
 
 TEST(NatNetCliErrors, NoServerAnsweringIsExit1WithinTheTimeoutNamingIt) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);  // a port nobody answers on while the test runs
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  const std::string url = "udp://127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  const osprey::transport::UdpTransport silent("udp://127.0.0.1:0");  // a port nobody answers on while the test runs
+  const std::string url = "udp://127.0.0.1:" + std::to_string(silent.local_port());
   const auto start = std::chrono::steady_clock::now();
   const auto r = run_cli("natnet listen " + url + " --timeout 0.5");
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ::close(fd);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_CONTAINS(r.output, "no SERVERINFO from NatNet server " + url + " within 0.5 s");
   EXPECT_LT(took, 5.0);

@@ -6,9 +6,7 @@
 // stale_timeout; a restarted server is connected again. Then the bad inputs: a server URL that does
 // not parse, a port that is not an output, no server answering, a rigid body the server does not
 // have.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -19,11 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/free_port.hpp"
 #include "node_harness.hpp"
 #include "osprey/messages/pose.hpp"
 #include "osprey/messages/vector.hpp"
 
 using osprey::test::configure_error;
+using osprey::test::free_udp_port;
 using osprey::test::NodeHarness;
 
 namespace {
@@ -31,19 +31,6 @@ namespace {
 #define EXPECT_CONTAINS(text, fragment) EXPECT_NE(std::string(text).find(fragment), std::string::npos) << (text)
 
 constexpr osprey::Time kMs = 1'000'000;
-
-/// A UDP port on 127.0.0.1 that was free a moment ago.
-std::uint16_t free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 Eigen::Vector4d yaw(double angle) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()));

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/free_port.hpp"
 #include "../support/paths.hpp"
 #include "osprey/component.hpp"
 #include "osprey/core/graph.hpp"
@@ -46,12 +47,6 @@ using namespace std::chrono_literals;
 
 constexpr std::int64_t kOffboard = px4::custom_mode(px4::MainMode::Offboard);
 constexpr std::int64_t kLoiter = px4::custom_mode(px4::MainMode::Auto, px4::AutoSubMode::Loiter);
-
-/// A port nobody holds now, for the emulator to bind (it answers the last sender, the driver).
-std::uint16_t free_udp_port() {
-  const transport::UdpTransport probe("udp://127.0.0.1:0");
-  return probe.local_port();
-}
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
