@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "mission_phases.hpp"
 #include "osprey/component.hpp"
@@ -272,7 +273,9 @@ class PickAndPlace final : public MissionPhases {
     while (auto c = command_in_.take())
       if (c->command == osprey::msg::MissionCommand::kResume) resume_requested_ = true;
     while (link_in_.take()) last_link_ = t;
-    if (auto sv = servos_in_.latest()) {
+    // The status is judged when it changes (the failure text is built once, not every step).
+    if (auto sv = servos_in_.latest(); sv && (!have_servos_ || sv->data != last_servo_status_)) {
+      last_servo_status_ = sv->data;
       servos_ok_ = true;
       servo_failure_.clear();
       for (std::size_t i = 0; i < sv->data.size(); ++i) {
@@ -375,7 +378,8 @@ class PickAndPlace final : public MissionPhases {
   osprey::OutputPort<osprey::msg::MissionCommand> vehicle_command_{
       *this, "vehicle_command", "resume: the on-board failsafe passes references again; finished: the mission ended"};
 
-  osprey::NestedModel kin_;  ///< the model, its workspace, the tip frame
+  std::vector<double> last_servo_status_;  ///< the servo status last judged
+  osprey::NestedModel kin_;                ///< the model, its workspace, the tip frame
 };
 
 }  // namespace
